@@ -1,0 +1,59 @@
+"""Every pluggy hook of contcore, declared once.
+
+Plugins and problem packages implement any subset of these with
+``@contcore.hookimpl``; an implementation may accept fewer arguments than the spec.
+Packages are found through the entry-point group ``contcore``.
+"""
+
+from __future__ import annotations
+
+import pluggy
+
+PROJECT = "contcore"
+hookspec = pluggy.HookspecMarker(PROJECT)
+hookimpl = pluggy.HookimplMarker(PROJECT)
+
+
+@hookspec
+def contcore_register_toolboxes():
+    """Return a list of :class:`contcore.registry.ToolboxEntry`.
+
+    Called when the plugin manager lists what is installed. A toolbox is a plugin that
+    composes kernel pieces (equilibria, collocation, periodic orbits, ...). All results
+    are collected.
+    """
+
+
+@hookspec
+def contcore_register_problems():
+    """Return a list of :class:`contcore.registry.ProblemEntry`.
+
+    Each entry names a problem (``two-dof``, ``beam``, ...) and a factory building it
+    from keyword parameters. All results are collected; duplicate names are an error.
+    """
+
+
+@hookspec
+def contcore_register_recipes():
+    """Return a list of :class:`contcore.registry.RecipeEntry`.
+
+    A recipe is a named analysis of one problem (``frc-po``, ``frc-qo``, ...) that writes
+    a set of runs into a study. All results are collected.
+    """
+
+
+@hookspec
+def contcore_register_executors():
+    """Return a list of :class:`contcore.registry.ExecutorEntry`.
+
+    An executor factory returns an object with the ``concurrent.futures.Executor``
+    interface. All results are collected.
+    """
+
+
+@hookspec(firstresult=True)
+def contcore_special_point_label(kind, run_name, index):
+    """Return a display label for special point number ``index`` of ``kind`` in a run.
+
+    The first non-None result wins; the default is ``f"{kind}{index}"``.
+    """

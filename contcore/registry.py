@@ -1,0 +1,73 @@
+"""Entries that plugins and problem packages register through the hooks."""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+from attrs import field, frozen
+
+
+@frozen(kw_only=True)
+class ToolboxEntry:
+    """A plugin that composes kernel pieces.
+
+    Parameters
+    ----------
+    name : str
+        Short name, e.g. ``"ep"`` or ``"po"``.
+    description : str
+        One line shown by ``contcore list``.
+    special_points : tuple of str
+        Special-point codes the toolbox can detect.
+    """
+
+    name: str
+    description: str
+    special_points: tuple[str, ...] = ()
+
+
+@frozen(kw_only=True)
+class ProblemEntry:
+    """A problem package's system factory.
+
+    Parameters
+    ----------
+    name : str
+        The problem's name on the command line (``two-dof``).
+    build : callable
+        ``build(**params)`` returns the problem's system definition.
+    description : str
+        One line shown by ``contcore list``.
+    parameters : dict
+        Default values of every parameter ``build`` accepts.
+    outputs : tuple of str
+        Named outputs (e.g. ``("x1", "x2")``).
+    """
+
+    name: str
+    build: Callable[..., Any]
+    description: str = ""
+    parameters: dict[str, Any] = field(factory=dict)
+    outputs: tuple[str, ...] = ()
+
+
+@frozen(kw_only=True)
+class RecipeEntry:
+    """A named analysis of one problem.
+
+    ``run(study, **settings)`` writes its runs into ``study`` and returns them.
+    """
+
+    problem: str
+    name: str
+    run: Callable[..., Any]
+    description: str = ""
+
+
+@frozen(kw_only=True)
+class ExecutorEntry:
+    """A factory ``make(workers)`` returning a ``concurrent.futures.Executor``."""
+
+    name: str
+    make: Callable[[int], Any]
+    description: str = ""

@@ -1,0 +1,263 @@
+"""The forced mechanical system ``M x'' + C x' + K x + f(x, x') = eps f_ext(Omega t)``.
+
+Paper eq. (eom-second-full).  The nonlinearity is a sum of sparse polynomial tensors over
+the stacked state ``z = (x, x')`` so that velocity-dependent terms are representable.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+import scipy.sparse as sp
+from attrs import field, frozen
+
+from contcore.errors import ProblemSpecError
+
+
+def _readonly(a, dtype=float) -> np.ndarray:
+    arr = np.array(a, dtype=dtype, copy=True)
+    arr.setflags(write=False)
+    return arr
+
+
+def _matrix(a):
+    """Keep sparse matrices sparse (CSR), dense ones dense; both read-only for dense."""
+    if sp.issparse(a):
+        return sp.csr_array(a, dtype=float)
+    return _readonly(a)
+
+
+@frozen(kw_only=True, eq=False)
+class PolynomialTensor:
+    r"""One homogeneous degree-``d`` term of the nonlinearity.
+
+    .. math:: f_i(z) \mathrel{+}= \sum_k v_k \prod_{a=1}^{d} z_{c_{k,a}}, \quad i = r_k,
+
+    with ``z = (x, x')`` of length ``2 n``.
+
+    Parameters
+    ----------
+    n : int
+        Number of degrees of freedom.
+    rows : (nnz,) int array
+        Output index ``r_k`` of each term, ``0 <= r_k < n``.
+    cols : (nnz, d) int array
+        Indices ``c_{k,a}`` into ``z``, ``0 <= c < 2 n`` (``>= n`` means a velocity).
+    values : (nnz,) float array
+        Coefficients ``v_k``.
+    """
+
+    n: int
+    rows: np.ndarray = field(converter=lambda a: _readonly(a, np.int64))
+    cols: np.ndarray = field(converter=lambda a: _readonly(np.atleast_2d(a), np.int64))
+    values: np.ndarray = field(converter=_readonly)
+
+    def __attrs_post_init__(self):
+        nnz = self.values.shape[0]
+        if self.values.ndim != 1 or self.rows.shape != (nnz,) or self.cols.shape[0] != nnz:
+            raise ProblemSpecError(
+                f"PolynomialTensor: `rows` {self.rows.shape}, `cols` {self.cols.shape} and "
+                f"`values` {self.values.shape} must describe the same number of terms"
+            )
+        if nnz and (self.rows.min() < 0 or self.rows.max() >= self.n):
+            raise ProblemSpecError(f"PolynomialTensor: `rows` must lie in [0, {self.n})")
+        if nnz and (self.cols.min() < 0 or self.cols.max() >= 2 * self.n):
+            raise ProblemSpecError(
+                f"PolynomialTensor: `cols` must index z = (x, x') in [0, {2 * self.n})"
+            )
+        if not np.all(np.isfinite(self.values)):
+            raise ProblemSpecError("PolynomialTensor: `values` contains NaN or inf")
+
+    @property
+    def degree(self) -> int:
+        """Polynomial degree ``d``."""
+        return self.cols.shape[1]
+
+    @property
+    def nnz(self) -> int:
+        """Number of stored terms."""
+        return self.values.shape[0]
+
+    @property
+    def velocity_dependent(self) -> bool:
+        """Whether any term reads a velocity."""
+        return bool(self.nnz and self.cols.max() >= self.n)
+
+    def evaluate(self, z: np.ndarray) -> np.ndarray:
+        """Force of this term at ``z`` of shape ``(2n,)`` or ``(2n, m)`` (m states)."""
+        z = np.asarray(z)
+        prod = self.values.reshape((-1,) + (1,) * (z.ndim - 1)) * np.prod(z[self.cols], axis=1)
+        out = np.zeros((self.n,) + z.shape[1:], dtype=np.result_type(z, float))
+        np.add.at(out, self.rows, prod)
+        return out
+
+    def jacobian(self, z: np.ndarray) -> sp.csr_array:
+        """Sparse ``(n, 2n)`` derivative of this term with respect to ``z``."""
+        z = np.asarray(z)
+        d = self.degree
+        data, rr, cc = [], [], []
+        zc = z[self.cols]
+        for a in range(d):
+            others = np.prod(np.delete(zc, a, axis=1), axis=1) if d > 1 else np.ones(self.nnz)
+            data.append(self.values * others)
+            rr.append(self.rows)
+            cc.append(self.cols[:, a])
+        return sp.csr_array(
+            (np.concatenate(data), (np.concatenate(rr), np.concatenate(cc))),
+            shape=(self.n, 2 * self.n),
+        )
+
+
+@frozen(kw_only=True, eq=False)
+class HarmonicForcing:
+    r"""``f_ext(Omega t) = a_c cos(Omega t) + a_s sin(Omega t)`` (multiplied by ``eps``)."""
+
+    amplitude_cos: np.ndarray = field(converter=_readonly)
+    amplitude_sin: np.ndarray = field(default=None)
+
+    def __attrs_post_init__(self):
+        if self.amplitude_sin is None:
+            object.__setattr__(self, "amplitude_sin", _readonly(np.zeros_like(self.amplitude_cos)))
+        else:
+            object.__setattr__(self, "amplitude_sin", _readonly(self.amplitude_sin))
+        if self.amplitude_sin.shape != self.amplitude_cos.shape or self.amplitude_cos.ndim != 1:
+            raise ProblemSpecError(
+                "HarmonicForcing: `amplitude_cos` and `amplitude_sin` must be vectors of one length"
+            )
+
+    def complex_amplitude(self) -> np.ndarray:
+        r"""``F`` with ``f_ext = Re(F e^{i Omega t})``, i.e. ``F = a_c - i a_s``."""
+        return self.amplitude_cos - 1j * self.amplitude_sin
+
+    def at(self, phase) -> np.ndarray:
+        """Force at ``Omega t = phase`` (scalar or array of phases, last axis)."""
+        phase = np.asarray(phase, dtype=float)
+        return (
+            np.multiply.outer(self.amplitude_cos, np.cos(phase))
+            + np.multiply.outer(self.amplitude_sin, np.sin(phase))
+        )
+
+
+@frozen(kw_only=True, eq=False)
+class MechanicalSystem:
+    r"""``M x'' + C x' + K x + f(x, x') = eps (a_c cos(Omega t) + a_s sin(Omega t))``.
+
+    Parameters
+    ----------
+    M, C, K : (n, n) dense arrays or scipy.sparse matrices
+        Mass (symmetric positive definite), damping and stiffness.
+    nonlinearity : tuple of PolynomialTensor
+        Terms of ``f``; each of degree >= 2.
+    forcing : HarmonicForcing
+        Shape of the external load.
+    eps : float
+        Forcing amplitude ``eps`` (paper notation).
+    outputs : mapping of str to int or (n,) array
+        Named outputs: a DOF index, or weights ``w`` giving the output ``w @ x``.
+    name : str
+        Human-readable name.
+    parameters : mapping
+        The parameters the system was built from (for provenance only).
+    """
+
+    M: object = field(converter=_matrix)
+    C: object = field(converter=_matrix)
+    K: object = field(converter=_matrix)
+    nonlinearity: tuple = field(converter=tuple, default=())
+    forcing: HarmonicForcing = field(default=None)
+    eps: float = field(default=0.0, converter=float)
+    outputs: Mapping = field(factory=dict, converter=dict)
+    name: str = "system"
+    parameters: Mapping = field(factory=dict, converter=dict)
+
+    def __attrs_post_init__(self):
+        n = self.M.shape[0]
+        for label, mat in (("M", self.M), ("C", self.C), ("K", self.K)):
+            if mat.ndim != 2 or mat.shape != (n, n):
+                raise ProblemSpecError(
+                    f"MechanicalSystem: `{label}` has shape {mat.shape}, expected ({n}, {n}) like `M`"
+                )
+            values = mat.data if sp.issparse(mat) else mat
+            if not np.all(np.isfinite(values)):
+                raise ProblemSpecError(f"MechanicalSystem: `{label}` contains NaN or inf")
+        asym = abs(self.M - self.M.T)
+        asym = asym.max() if sp.issparse(asym) else np.max(asym)
+        scale = abs(self.M).max() if sp.issparse(self.M) else np.max(np.abs(self.M))
+        if asym > 1e-10 * scale:
+            raise ProblemSpecError(
+                f"MechanicalSystem: `M` is not symmetric (max |M - M^T| = {asym:.3e}); "
+                "the mass matrix of a mechanical system must be symmetric positive definite"
+            )
+        for k, tensor in enumerate(self.nonlinearity):
+            if not isinstance(tensor, PolynomialTensor):
+                raise ProblemSpecError(
+                    f"MechanicalSystem: `nonlinearity[{k}]` is {type(tensor).__name__}, "
+                    "expected PolynomialTensor"
+                )
+            if tensor.n != n or tensor.degree < 2:
+                raise ProblemSpecError(
+                    f"MechanicalSystem: `nonlinearity[{k}]` has n={tensor.n}, degree "
+                    f"{tensor.degree}; expected n={n} and degree >= 2"
+                )
+        if self.forcing is None:
+            object.__setattr__(self, "forcing", HarmonicForcing(amplitude_cos=np.zeros(n)))
+        if self.forcing.amplitude_cos.shape != (n,):
+            raise ProblemSpecError(
+                f"MechanicalSystem: forcing has length {self.forcing.amplitude_cos.shape[0]}, "
+                f"expected {n}"
+            )
+        for key, out in self.outputs.items():
+            w = np.asarray(out)
+            if w.ndim == 0:
+                if not 0 <= int(w) < n:
+                    raise ProblemSpecError(f"MechanicalSystem: output {key!r} = {int(w)} is not a DOF index in [0, {n})")
+            elif w.shape != (n,):
+                raise ProblemSpecError(f"MechanicalSystem: output {key!r} has shape {w.shape}, expected ({n},)")
+
+    @property
+    def n(self) -> int:
+        """Number of degrees of freedom."""
+        return self.M.shape[0]
+
+    @property
+    def is_sparse(self) -> bool:
+        """Whether the matrices are stored sparse."""
+        return sp.issparse(self.K)
+
+    @property
+    def max_degree(self) -> int:
+        """Highest polynomial degree in the nonlinearity (1 if linear)."""
+        return max((t.degree for t in self.nonlinearity), default=1)
+
+    def output_weights(self, name: str) -> np.ndarray:
+        """Weights ``w`` (length ``n``) with output ``name`` equal to ``w @ x``."""
+        if name not in self.outputs:
+            raise ProblemSpecError(f"unknown output {name!r}; this system has {sorted(self.outputs)}")
+        out = np.asarray(self.outputs[name])
+        if out.ndim == 0:
+            w = np.zeros(self.n)
+            w[int(out)] = 1.0
+            return w
+        return out.astype(float)
+
+    def internal_force(self, x: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Nonlinear force ``f(x, x')``; ``x, v`` of shape ``(n,)`` or ``(n, m)``."""
+        z = np.concatenate([np.asarray(x), np.asarray(v)], axis=0)
+        out = np.zeros(np.shape(x), dtype=np.result_type(z, float))
+        for tensor in self.nonlinearity:
+            out = out + tensor.evaluate(z)
+        return out
+
+    def internal_force_jacobian(self, x: np.ndarray, v: np.ndarray):
+        """``(df/dx, df/dx')`` as sparse ``(n, n)`` matrices at one state."""
+        z = np.concatenate([x, v])
+        jac = sp.csr_array((self.n, 2 * self.n))
+        for tensor in self.nonlinearity:
+            jac = jac + tensor.jacobian(z)
+        jac = sp.csr_array(jac)
+        return jac[:, : self.n], jac[:, self.n :]
+
+    def forcing_at(self, phase, eps: float | None = None) -> np.ndarray:
+        """``eps f_ext`` at ``Omega t = phase``."""
+        return (self.eps if eps is None else eps) * self.forcing.at(phase)
