@@ -1,0 +1,1 @@
+"""contcore_ep: equilibria of vector fields and their bifurcations."""

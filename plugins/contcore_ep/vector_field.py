@@ -1,0 +1,122 @@
+"""Vector fields ``x' = f(x, p)`` (autonomous) or ``x' = f(t, x, p)`` (forced).
+
+The shared currency of the equilibrium, collocation and periodic-orbit plugins: a problem
+package or the SSM plugin builds a :class:`VectorField`, the plugins continue it.
+
+Calling convention (vectorized over ``m`` states at once):
+
+* ``f(x, p)`` with ``x`` of shape ``(dim,)`` or ``(dim, m)`` and ``p`` of shape ``(npar,)``
+  or ``(npar, m)`` returns ``(dim,)`` or ``(dim, m)``;
+* ``dfdx(x, p)`` returns ``(dim, dim)`` or ``(dim, dim, m)``;
+* ``dfdp(x, p)`` returns ``(dim, npar)`` or ``(dim, npar, m)``;
+* for a non-autonomous field every callable takes ``t`` first: ``f(t, x, p)`` with ``t`` a
+  scalar or of shape ``(m,)``.
+
+Missing Jacobians are replaced by central finite differences (:func:`jacobian_x`).
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+from attrs import field, frozen
+
+from contcore.errors import ProblemSpecError
+
+
+@frozen(kw_only=True, eq=False)
+class VectorField:
+    """A smooth vector field with named parameters.
+
+    Parameters
+    ----------
+    dim : int
+        State dimension.
+    parameters : tuple of str
+        Parameter names, in the order of the vector ``p``.
+    f : callable
+        The right-hand side (see module docstring for the calling convention).
+    dfdx, dfdp : callable or None
+        Analytic Jacobians with respect to state and parameters.
+    autonomous : bool
+        ``False`` if the callables take the time ``t`` first.
+    period_parameter : str or None
+        For a forced field: the parameter ``Omega`` with period ``T = 2 pi / Omega``.
+    state_names : tuple of str
+        Names of the state components (defaults to ``x0, x1, ...``).
+    name : str
+        Human-readable name.
+    """
+
+    dim: int
+    parameters: tuple = field(converter=tuple)
+    f: Callable
+    dfdx: Callable | None = None
+    dfdp: Callable | None = None
+    autonomous: bool = True
+    period_parameter: str | None = None
+    state_names: tuple = field(converter=tuple, default=())
+    name: str = "vector field"
+
+    def __attrs_post_init__(self):
+        if self.dim < 1:
+            raise ProblemSpecError(f"VectorField: `dim` = {self.dim} must be >= 1")
+        if not self.state_names:
+            object.__setattr__(self, "state_names", tuple(f"x{i}" for i in range(self.dim)))
+        if len(self.state_names) != self.dim:
+            raise ProblemSpecError(
+                f"VectorField: {len(self.state_names)} `state_names` for dim = {self.dim}"
+            )
+        if len(set(self.parameters)) != len(self.parameters):
+            raise ProblemSpecError(f"VectorField: duplicate parameter names in {self.parameters}")
+        if self.period_parameter is not None and self.period_parameter not in self.parameters:
+            raise ProblemSpecError(
+                f"VectorField: `period_parameter` {self.period_parameter!r} is not one of "
+                f"the parameters {self.parameters}"
+            )
+
+    @property
+    def npar(self) -> int:
+        """Number of parameters."""
+        return len(self.parameters)
+
+    def parameter_index(self, name: str) -> int:
+        """Position of parameter ``name`` in ``p``; a clear error for unknown names."""
+        try:
+            return self.parameters.index(name)
+        except ValueError:
+            raise ProblemSpecError(
+                f"unknown parameter {name!r}; {self.name} has parameters {self.parameters}"
+            ) from None
+
+    def _args(self, t, x, p):
+        return (x, p) if self.autonomous else (t, x, p)
+
+    def rhs(self, x, p, t=0.0) -> np.ndarray:
+        """``f`` at (t, x, p), whatever the autonomy of the field."""
+        return np.asarray(self.f(*self._args(t, x, p)))
+
+    def jacobian_x(self, x, p, t=0.0) -> np.ndarray:
+        """``df/dx``, analytic if provided, else central differences (vectorized)."""
+        if self.dfdx is not None:
+            return np.asarray(self.dfdx(*self._args(t, x, p)))
+        return _central_difference(lambda xx: self.rhs(xx, p, t), np.asarray(x, float))
+
+    def jacobian_p(self, x, p, t=0.0) -> np.ndarray:
+        """``df/dp``, analytic if provided, else central differences (vectorized)."""
+        if self.dfdp is not None:
+            return np.asarray(self.dfdp(*self._args(t, x, p)))
+        return _central_difference(lambda pp: self.rhs(x, pp, t), np.asarray(p, float))
+
+
+def _central_difference(fun, y: np.ndarray) -> np.ndarray:
+    """Columns ``(fun(y + h e_j) - fun(y - h e_j)) / 2h``; ``y`` is ``(k,)`` or ``(k, m)``."""
+    cols = []
+    for j in range(y.shape[0]):
+        h = 1e-6 * max(1.0, float(np.max(np.abs(y[j]))))
+        yp, ym = y.copy(), y.copy()
+        yp[j] += h
+        ym[j] -= h
+        cols.append((fun(yp) - fun(ym)) / (2 * h))
+    return np.stack(cols, axis=1)
