@@ -1,0 +1,23 @@
+"""Registration of the curved-beam problem with contcore (entry point ``contcore``)."""
+
+from __future__ import annotations
+
+import attrs
+
+import contcore
+from contcore.registry import ProblemEntry
+from contcore_beam.curved_beam import OUTPUTS, BeamParameters, beam
+
+
+@contcore.hookimpl
+def contcore_register_problems():
+    """The ``beam`` problem: eq. (system 2) with the paper's parameters as defaults."""
+    return [
+        ProblemEntry(
+            name="beam",
+            build=beam,
+            description="shallow curved beam, Galerkin on sine modes, 1:2 internal resonance (paper eq. system 2)",
+            parameters=attrs.asdict(BeamParameters()),
+            outputs=OUTPUTS,
+        )
+    ]

@@ -1,0 +1,23 @@
+"""Registration of the coupled-oscillator problem with contcore (entry point ``contcore``)."""
+
+from __future__ import annotations
+
+import attrs
+
+import contcore
+from contcore.registry import ProblemEntry
+from contcore_oscillators.two_dof import OUTPUTS, TwoDOFParameters, two_dof
+
+
+@contcore.hookimpl
+def contcore_register_problems():
+    """The ``two-dof`` problem: eq. (system1) with the paper's parameters as defaults."""
+    return [
+        ProblemEntry(
+            name="two-dof",
+            build=two_dof,
+            description="two coupled oscillators with 1:2 internal resonance (paper eq. system1)",
+            parameters=attrs.asdict(TwoDOFParameters()),
+            outputs=OUTPUTS,
+        )
+    ]
