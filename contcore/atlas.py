@@ -1,0 +1,557 @@
+"""The 1-D atlas: pseudo-arclength continuation of the solution curve of a problem.
+
+Unknowns of the continuation are ``U = (u, mu_active)``; equations ``F(u) = 0`` and
+``g_k(u) - mu_k = 0`` for every parameter (``mu_k`` fixed unless active).  Each step is a
+tangent predictor ``U + h t`` followed by a bordered Newton corrector on
+``t . (U - U_prev) = h``; events are located on the step by the Illinois method.
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Mapping
+
+import numpy as np
+import scipy.sparse as sp
+from attrs import asdict, field, frozen, validators
+
+from contcore.branch import Branch, Point, SpecialPoint, stack_columns
+from contcore.errors import ProblemSpecError, StartPointError
+from contcore.newton import WorkCounters, bordered, bordered_newton, determinant_sign, factorize
+from contcore.problem import Problem
+from contcore.special_points import PointType
+
+log = logging.getLogger(__name__)
+
+
+@frozen(kw_only=True)
+class Settings:
+    """Options of a continuation run.
+
+    Parameters
+    ----------
+    h0, hmin, hmax : float
+        Initial, minimal and maximal arclength step ``ds``.
+    max_steps : int
+        Maximal number of steps in each direction.
+    directions : tuple of int
+        ``(1, -1)`` runs both ways from the start point, ``(1,)`` or ``(-1,)`` one way;
+        ``+1`` increases the first active parameter (or follows ``start_tangent``).
+    newton_tol : float
+        Corrector tolerance on the Newton update.
+    max_newton : int
+        Corrector iterations per step.
+    max_angle : float
+        Largest accepted angle (radians) between consecutive tangents.
+    event_tol : float
+        Arclength tolerance of event location.
+    detect_bp : bool
+        Locate branch points (sign of ``det [H_U; t^T]``).
+    close_loops : bool
+        End the run when the curve returns to its start point.
+    """
+
+    h0: float = field(default=1e-2, validator=validators.gt(0))
+    hmin: float = field(default=1e-8, validator=validators.gt(0))
+    hmax: float = field(default=1e-1, validator=validators.gt(0))
+    max_steps: int = field(default=500, validator=validators.ge(0))
+    directions: tuple = field(default=(1, -1), converter=tuple)
+    newton_tol: float = field(default=1e-10, validator=validators.gt(0))
+    max_newton: int = field(default=10, validator=validators.ge(1))
+    max_angle: float = field(default=0.3, validator=validators.gt(0))
+    event_tol: float = field(default=1e-9, validator=validators.gt(0))
+    detect_bp: bool = False
+    close_loops: bool = True
+
+    def __attrs_post_init__(self):
+        if not self.hmin <= self.h0 <= self.hmax:
+            raise ProblemSpecError(
+                f"step sizes must satisfy hmin <= h0 <= hmax; got hmin={self.hmin}, "
+                f"h0={self.h0}, hmax={self.hmax}"
+            )
+        if not self.directions or any(d not in (1, -1) for d in self.directions):
+            raise ProblemSpecError(f"`directions` must be a tuple of +1/-1, got {self.directions}")
+
+
+class ExtendedSystem:
+    """The continuation system over ``U = (u, mu_active)`` for one problem."""
+
+    def __init__(self, problem: Problem, active: tuple, values: Mapping[str, float], counters):
+        self.problem = problem
+        self.active = active
+        self.names = problem.parameters
+        self.values = np.array([values[n] for n in self.names], dtype=float)
+        self.active_pos = np.array([self.names.index(a) for a in active], dtype=np.int64)
+        self.counters = counters
+
+    @property
+    def dim(self) -> int:
+        return self.problem.dim + len(self.active)
+
+    def split(self, U):
+        return U[: self.problem.dim], U[self.problem.dim :]
+
+    def mu(self, U) -> np.ndarray:
+        mu = self.values.copy()
+        mu[self.active_pos] = U[self.problem.dim :]
+        return mu
+
+    def residual(self, U) -> np.ndarray:
+        u, _ = self.split(U)
+        return np.concatenate([self.problem.residual(u), self.problem.monitor_values(u) - self.mu(U)])
+
+    def jacobian(self, U, res=None) -> sp.csr_array:
+        u, _ = self.split(U)
+        n_eq = self.problem.n_equations
+        f_res = None if res is None else res[:n_eq]
+        fu = self.problem.jacobian(u, f_res)
+        gu = self.problem.monitor_jacobian(u)
+        sel = sp.csr_array(
+            (-np.ones(len(self.active)), (self.active_pos, np.arange(len(self.active)))),
+            shape=(len(self.names), len(self.active)),
+        )
+        top = sp.hstack([fu, sp.csr_array((n_eq, len(self.active)))])
+        return sp.csr_array(sp.vstack([top, sp.hstack([gu, sel])]))
+
+    def params(self, U) -> dict:
+        return dict(zip(self.names, self.problem.monitor_values(self.split(U)[0]).tolist()))
+
+
+@frozen(kw_only=True)
+class _Event:
+    kind: str
+    s: float
+    U: np.ndarray
+    tangent: np.ndarray
+    located: bool
+
+
+class Continuation:
+    """A continuation run, usable as an iterator of accepted :class:`Point` objects.
+
+    Parameters
+    ----------
+    problem : Problem
+        What to continue; its ``u0`` is the start guess.
+    active : sequence of str
+        Active (free) continuation parameters.
+    bounds : dict
+        ``{name: (low, high)}``: the run ends with an ``EP`` point at a bound.
+    uz : dict
+        ``{name: values}``: ``UZ`` points where a parameter takes one of the values.
+    settings : Settings
+        Step sizes, tolerances, directions.
+    name : str
+        Run name.
+    parent : tuple or None
+        ``(run, label)`` the run was started from (provenance, branch graph).
+    start_tangent : array or None
+        Initial direction over ``(u, mu_active)`` (branch switching).
+    start_step : float or None
+        First step size (defaults to ``settings.h0``).
+    """
+
+    def __init__(self, problem, active, bounds=None, uz=None, settings=None, name="run",
+                 parent=None, start_tangent=None, start_step=None):
+        self.settings = settings or Settings()
+        self.name = name
+        self.parent = tuple(parent) if parent is not None else None
+        self.problem0 = problem
+        self.active = tuple(active) if not isinstance(active, str) else (active,)
+        self.bounds = {k: (float(v[0]), float(v[1])) for k, v in (bounds or {}).items()}
+        self.uz = {k: tuple(float(x) for x in np.atleast_1d(v)) for k, v in (uz or {}).items()}
+        self.start_tangent = None if start_tangent is None else np.asarray(start_tangent, float)
+        self.start_step = start_step
+        self.counters = WorkCounters()
+        self.status = "ok"
+        self.message = ""
+        self._points = {d: [] for d in (1, -1)}
+        self._specials: list = []
+        self._label = 0
+        self._check_problem()
+
+    # -- set-up ------------------------------------------------------------------------
+    def _check_problem(self):
+        p = self.problem0
+        names = p.parameters
+        for a in self.active:
+            if a not in names:
+                raise ProblemSpecError(f"unknown active parameter {a!r}; the problem's parameters are {names}")
+        for label, mapping in (("bounds", self.bounds), ("uz", self.uz)):
+            for k in mapping:
+                if k not in names:
+                    raise ProblemSpecError(f"`{label}` names unknown parameter {k!r}; parameters are {names}")
+        for k, (lo, hi) in self.bounds.items():
+            if not lo < hi:
+                raise ProblemSpecError(f"bounds of {k!r} must satisfy low < high, got ({lo}, {hi})")
+        free = p.dim + len(self.active) - p.n_equations - len(names)
+        if free != 1:
+            inactive = [n for n in names if n not in self.active]
+            hint = (f"free one more of {inactive}" if free < 1
+                    else f"fix {free - 1} of the active parameters {self.active}")
+            raise ProblemSpecError(
+                f"problem {p.name!r} has {p.dim} unknowns + {len(self.active)} active parameters "
+                f"and {p.n_equations} equations + {len(names)} parameter conditions: "
+                f"dimension of the solution set is {free}, not 1; {hint}"
+            )
+        if not len(self.active):
+            raise ProblemSpecError("no active parameter given; pass e.g. active=('Omega',)")
+        p.check_finite(p.u0)
+        values = p.parameter_values(p.u0)
+        for k, (lo, hi) in self.bounds.items():
+            if not lo <= values[k] <= hi:
+                raise ProblemSpecError(
+                    f"start value {k} = {values[k]:.6g} lies outside the bounds ({lo}, {hi}); "
+                    "widen the bounds or start elsewhere"
+                )
+
+    def _system(self, problem, values) -> ExtendedSystem:
+        return ExtendedSystem(problem, self.active, values, self.counters)
+
+    def _start(self):
+        problem = self.problem0
+        values = problem.parameter_values(problem.u0)
+        system = self._system(problem, values)
+        U0 = np.concatenate([problem.u0, [values[a] for a in self.active]])
+        if self.start_tangent is not None:
+            if self.start_tangent.shape != U0.shape:
+                raise ProblemSpecError(
+                    f"`start_tangent` has length {self.start_tangent.size}, expected {U0.size} "
+                    "(unknowns followed by active parameters)"
+                )
+            row = self.start_tangent / np.linalg.norm(self.start_tangent)
+        else:
+            row = np.zeros_like(U0)
+            row[problem.dim] = 1.0
+        res = bordered_newton(system, U0, row, row @ U0, self.counters,
+                              tol=self.settings.newton_tol, max_iter=max(self.settings.max_newton, 20))
+        if not res.converged:
+            raise StartPointError(
+                f"the start point of run {self.name!r} did not converge ({res.message}); "
+                f"residual norms {', '.join(f'{h:.2e}' for h in res.history)}. Improve the initial "
+                "guess or check the equations",
+                history=res.history,
+            )
+        U = res.x
+        tangent = self._tangent(system, U, row)
+        if self.start_tangent is None and tangent[problem.dim] < 0:
+            tangent = -tangent
+        if self.start_tangent is not None and tangent @ row < 0:
+            tangent = -tangent
+        return system, U, tangent
+
+    def _tangent(self, system, U, row):
+        """Unit null vector of ``H_U`` with ``row . t = 1`` (then normalised)."""
+        jac = system.jacobian(U)
+        self.counters.jacobians += 1
+        lu = factorize(bordered(jac, row), self.counters)
+        if lu is None:
+            rng = np.random.default_rng(0)
+            lu = factorize(bordered(jac, rng.standard_normal(U.size)), self.counters)
+            if lu is None:
+                raise StartPointError(
+                    f"run {self.name!r}: the Jacobian at the start point has a null space of "
+                    "dimension > 1 (a branch point?); start elsewhere or switch branches"
+                )
+        rhs = np.zeros(U.size)
+        rhs[-1] = 1.0
+        t = lu.solve(rhs)
+        return t / np.linalg.norm(t)
+
+    # -- bookkeeping --------------------------------------------------------------------
+    def _record(self, direction, system, U, tangent, step, tests, columns, arclength):
+        point = Point(index=len(self._points[direction]), u=U[: system.problem.dim], tangent=tangent,
+                      params=system.params(U), columns=columns, direction=direction,
+                      arclength=arclength, step=step, tests=tests)
+        self._points[direction].append(point)
+        return point
+
+    def _label_point(self, kind, point, system):
+        self._label += 1
+        sp_ = SpecialPoint(label=self._label, kind=str(kind), index=point.index, u=point.u,
+                           tangent=point.tangent, params=point.params, columns=point.columns,
+                           metadata=dict(system.problem.metadata), direction=point.direction,
+                           step=point.step)
+        self._specials.append(sp_)
+        log.info("run %s: %s%d at %s", self.name, kind, self._label, point.params)
+        return sp_
+
+    def _evaluate_tests(self, problem, u):
+        results = problem.test_results(u)
+        values = np.concatenate([r.values for r in results]) if results else np.zeros(0)
+        columns = {}
+        for r in results:
+            columns.update(r.columns)
+        return values, columns
+
+    # -- the iterator ---------------------------------------------------------------------
+    def __iter__(self):
+        system0, U0, t0 = self._start()
+        problem0 = system0.problem.updated(U0[: system0.problem.dim])
+        system0 = self._system(problem0, system0.params(U0))
+        tests0, columns0 = self._evaluate_tests(problem0, U0[: problem0.dim])
+        bp0 = self._bp_sign(system0, U0, t0)
+        start = self._record(1, system0, U0, t0, 0.0, tests0, columns0, 0.0)
+        self._label_point(PointType.EP, start, system0)
+        yield start
+        closed = False
+        for direction in self.settings.directions:
+            if closed:
+                break
+            closed = yield from self._sweep(direction, system0, U0, direction * t0, tests0, bp0)
+
+    def _sweep(self, direction, system, U, tangent, tests, bp_sign):
+        s = self.settings
+        h = self.start_step or s.h0
+        arclength = 0.0
+        U_start, t_start = U.copy(), tangent.copy()
+        for step in range(1, s.max_steps + 1):
+            system, U, tangent = self._adapt(system, U, tangent, step)
+            accepted = None
+            while accepted is None:
+                U_pred = U + h * tangent
+                res = bordered_newton(system, U_pred, tangent, tangent @ U + h, self.counters,
+                                      tol=s.newton_tol, max_iter=s.max_newton)
+                if res.converged:
+                    t_new = self._tangent(system, res.x, tangent)
+                    if t_new @ tangent < 0:
+                        t_new = -t_new
+                    angle = float(np.arccos(np.clip(t_new @ tangent, -1.0, 1.0)))
+                    if angle <= s.max_angle or h <= s.hmin:
+                        accepted = (res, t_new)
+                        break
+                    reason = f"angle between tangents {angle:.3f} > max_angle"
+                else:
+                    reason = res.message
+                if h <= s.hmin:
+                    return self._fail(direction, system, U, tangent, h, reason)
+                h = max(0.5 * h, s.hmin)
+            res, t_new = accepted
+            U_new = res.x
+            u_new = U_new[: system.problem.dim]
+            tests_new, columns_new = self._evaluate_tests(system.problem, u_new)
+            bp_new = self._bp_sign(system, U_new, t_new)
+            events = self._events(system, U, tangent, U_new, t_new, tests, tests_new, bp_sign, bp_new)
+            arc0 = arclength
+            stop = None
+            for ev in events:
+                tests_ev, columns_ev = self._evaluate_tests(system.problem, ev.U[: system.problem.dim])
+                pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s)
+                if ev.kind == PointType.EP.value:
+                    self._label_point(PointType.EP, pt, system)
+                    stop = f"parameter bound reached at {pt.params}"
+                    break
+                cls = self._classify(system, ev)
+                if cls is not None:
+                    self._label_point(cls, pt, system)
+                yield pt
+            if stop:
+                self.message = self._join(stop)
+                return False
+            arclength += float(tangent @ (U_new - U))
+            pt = self._record(direction, system, U_new, t_new, h, tests_new, columns_new, arclength)
+            problem = system.problem.updated(u_new)
+            system = self._system(problem, system.params(U_new))
+            yield pt
+            if s.close_loops and step >= 3 and self._closes(U, U_new, U_start, t_start, h):
+                self._label_point(PointType.EP, pt, system)
+                self.message = self._join("closed loop: the curve returned to its start point")
+                return True
+            U, tangent, tests, bp_sign = U_new, t_new, tests_new, bp_new
+            h = self._next_step(h, res.iterations)
+        last = self._points[direction][-1]
+        self._label_point(PointType.EP, last, system)
+        self.message = self._join(f"maximum number of steps ({s.max_steps}) reached in direction {direction:+d}")
+        return False
+
+    def _adapt(self, system, U, tangent, step):
+        problem = system.problem
+        for adapter in problem.adapters:
+            if step % adapter.every:
+                continue
+            u, mu = system.split(U)
+            t_u, t_mu = tangent[: problem.dim], tangent[problem.dim :]
+            out = adapter.fn(problem, u, t_u)
+            if out is None:
+                continue
+            problem, u, t_u = out
+            new = self._system(problem, system.params(U))
+            U = np.concatenate([u, mu])
+            tangent = np.concatenate([t_u, t_mu])
+            tangent = tangent / np.linalg.norm(tangent)
+            return new, U, tangent
+        return system, U, tangent
+
+    def _next_step(self, h, iterations):
+        s = self.settings
+        factor = 1.6 if iterations <= 2 else 1.2 if iterations == 3 else 1.0 if iterations <= 5 else 0.6
+        return float(np.clip(h * factor, s.hmin, s.hmax))
+
+    def _closes(self, U_prev, U_new, U_start, t_start, h):
+        if U_new.shape != U_start.shape or U_prev.shape != U_start.shape:
+            return False
+        seg = U_new - U_prev
+        lam = np.clip((U_start - U_prev) @ seg / max(seg @ seg, 1e-300), 0.0, 1.0)
+        dist = np.linalg.norm(U_prev + lam * seg - U_start)
+        return dist < 0.25 * h and lam < 1.0 and (seg @ t_start) > 0
+
+    def _fail(self, direction, system, U, tangent, h, reason):
+        last = self._points[direction][-1] if self._points[direction] else self._points[1][0]
+        self._label_point(PointType.MX, last, system)
+        self.status = "failed"
+        self.message = self._join(
+            f"corrector failed in direction {direction:+d} at step size {h:.2e} <= hmin "
+            f"({reason}) near {last.params}"
+        )
+        log.warning("run %s: %s", self.name, self.message)
+        return False
+
+    def _join(self, text):
+        return text if not self.message else self.message + "; " + text
+
+    def _bp_sign(self, system, U, tangent):
+        if not self.settings.detect_bp:
+            return 0
+        lu = factorize(bordered(system.jacobian(U), tangent), self.counters)
+        self.counters.jacobians += 1
+        return 0 if lu is None else determinant_sign(lu)
+
+    # -- events -----------------------------------------------------------------------
+    def _events(self, system, U0, t0, U1, t1, tests0, tests1, bp0, bp1):
+        """Every event on the step from ``U0`` to ``U1``, located and sorted by arclength."""
+        s_end = float(t0 @ (U1 - U0))
+        found = []
+        names = system.names
+        params0, params1 = system.params(U0), system.params(U1)
+        for k, (lo, hi) in self.bounds.items():
+            for bound in (lo, hi):
+                if (params0[k] - bound) * (params1[k] - bound) < 0 or (params1[k] - bound == 0 and params0[k] != bound):
+                    j = names.index(k)
+                    g = lambda U, j=j, b=bound: system.problem.monitor_values(system.split(U)[0])[j] - b
+                    found.append(self._locate(system, U0, t0, s_end, g, PointType.EP.value))
+        for k, vals in self.uz.items():
+            j = names.index(k)
+            for val in vals:
+                if (params0[k] - val) * (params1[k] - val) < 0:
+                    g = lambda U, j=j, v=val: system.problem.monitor_values(system.split(U)[0])[j] - v
+                    found.append(self._locate(system, U0, t0, s_end, g, PointType.UZ.value))
+        events = system.problem.events
+        for j, kind in enumerate(events):
+            a, b = tests0[j], tests1[j]
+            if np.isfinite(a) and np.isfinite(b) and a * b < 0:
+                g = lambda U, j=j: self._evaluate_tests(system.problem, system.split(U)[0])[0][j]
+                found.append(self._locate(system, U0, t0, s_end, g, kind, ga=a, gb=b))
+        if bp0 and bp1 and bp0 != bp1:
+            g = lambda U: float(self._bp_sign(system, U, t0))
+            found.append(self._locate(system, U0, t0, s_end, g, PointType.BP.value, ga=bp0, gb=bp1))
+        found.sort(key=lambda ev: ev.s)
+        return found
+
+    def _point_at(self, system, U0, t0, s):
+        res = bordered_newton(system, U0 + s * t0, t0, t0 @ U0 + s, self.counters,
+                              tol=self.settings.newton_tol, max_iter=self.settings.max_newton)
+        return res.x if res.converged else None
+
+    def _locate(self, system, U0, t0, s_end, g, kind, ga=None, gb=None):
+        """Illinois (modified regula falsi) on the arclength ``s`` of the step."""
+        a, b = 0.0, s_end
+        ga = g(U0) if ga is None else ga
+        U1 = self._point_at(system, U0, t0, s_end)
+        gb = g(U1) if gb is None else gb
+        Ua, Ub = U0, U1
+        side = 0
+        for _ in range(60):
+            if abs(b - a) <= self.settings.event_tol * (1 + abs(s_end)):
+                break
+            c = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
+            if not min(a, b) < c < max(a, b):
+                c = 0.5 * (a + b)
+            Uc = self._point_at(system, U0, t0, c)
+            if Uc is None:
+                break
+            gc = g(Uc)
+            if gc == 0:
+                a = b = c
+                Ua = Ub = Uc
+                break
+            if gc * gb < 0:
+                a, ga, Ua = b, gb, Ub
+                side = 0
+            else:
+                ga = ga * 0.5 if side == 1 else ga
+                side = 1
+            b, gb, Ub = c, gc, Uc
+        located = abs(b - a) <= 10 * self.settings.event_tol * (1 + abs(s_end))
+        U = Ub if abs(gb) <= abs(ga) else Ua
+        s = b if U is Ub else a
+        tangent = self._tangent(system, U, t0)
+        if tangent @ t0 < 0:
+            tangent = -tangent
+        return _Event(kind=kind, s=float(s), U=U, tangent=tangent, located=bool(located))
+
+    def _classify(self, system, ev):
+        if ev.kind in (PointType.UZ.value, PointType.BP.value):
+            return ev.kind
+        u = ev.U[: system.problem.dim]
+        for test in system.problem.tests:
+            if ev.kind in test.events and test.classify is not None:
+                return test.classify(u[test.idx], test.data, ev.kind)
+        return ev.kind
+
+    # -- results ----------------------------------------------------------------------
+    def points(self) -> list:
+        """Accepted points ordered along the curve (backward sweep reversed, then forward)."""
+        back = self._points[-1][::-1]
+        return back + self._points[1]
+
+    def branch(self) -> Branch:
+        """The run's :class:`Branch` so far (also after an interruption)."""
+        back = self._points[-1]
+        n_back = len(back)
+        ordered = self.points()
+
+        def position(sp_):
+            return n_back - 1 - sp_.index if sp_.direction == -1 else n_back + sp_.index
+
+        specials = tuple(
+            SpecialPoint(label=sp_.label, kind=sp_.kind, index=position(sp_), u=sp_.u,
+                         tangent=sp_.tangent, params=sp_.params, columns=sp_.columns,
+                         metadata=sp_.metadata, direction=sp_.direction, step=sp_.step)
+            for sp_ in self._specials
+        )
+        columns = {}
+        if ordered:
+            names = list(ordered[0].params)
+            for name in names:
+                columns[name] = np.array([p.params[name] for p in ordered])
+            columns["arclength"] = np.array([p.direction * p.arclength for p in ordered])
+            columns["direction"] = np.array([p.direction for p in ordered])
+            columns["step"] = np.array([p.step for p in ordered])
+            columns.update(stack_columns([dict(p.columns) for p in ordered]))
+        return Branch(name=self.name, problem=self.problem0.name, active=self.active,
+                      columns=columns, solutions=tuple(p.u for p in ordered),
+                      special_points=specials, status=self.status,
+                      message=self.message or "finished", parent=self.parent,
+                      settings=_settings_dict(self))
+
+    def interrupted(self, reason: str) -> None:
+        """Mark the run as interrupted (the points so far are kept)."""
+        self.status = "interrupted"
+        self.message = self._join(reason)
+
+
+def _settings_dict(run: Continuation) -> dict:
+    d = asdict(run.settings)
+    d["directions"] = list(d["directions"])
+    d["bounds"] = {k: list(v) for k, v in run.bounds.items()}
+    d["uz"] = {k: list(v) for k, v in run.uz.items()}
+    d["work"] = run.counters.as_dict()
+    return d
+
+
+def continuation(problem, active, **kwargs) -> Branch:
+    """Run a continuation to its end and return the :class:`Branch` (see :class:`Continuation`)."""
+    run = Continuation(problem, active, **kwargs)
+    for _ in run:
+        pass
+    return run.branch()

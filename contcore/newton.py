@@ -1,0 +1,124 @@
+"""Newton's method on the bordered (pseudo-arclength) system with sparse LU."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from attrs import define, frozen
+
+
+@define
+class WorkCounters:
+    """Work done by a run: residuals, Jacobians, LU factorisations, Newton iterations."""
+
+    residuals: int = 0
+    jacobians: int = 0
+    factorizations: int = 0
+    newton_iterations: int = 0
+
+    def as_dict(self) -> dict:
+        """Counters as a plain dict."""
+        return {
+            "residuals": self.residuals,
+            "jacobians": self.jacobians,
+            "factorizations": self.factorizations,
+            "newton_iterations": self.newton_iterations,
+        }
+
+
+@frozen(kw_only=True, eq=False)
+class NewtonResult:
+    """Outcome of a bordered Newton solve.
+
+    ``lu`` is the factorisation of the last bordered matrix (reused for the tangent),
+    ``history`` the residual norms, ``message`` why it stopped.
+    """
+
+    converged: bool
+    x: np.ndarray
+    iterations: int
+    history: tuple
+    message: str
+    lu: object = None
+
+
+def factorize(matrix, counters: WorkCounters):
+    """Sparse LU of ``matrix``; ``None`` when it is exactly singular."""
+    counters.factorizations += 1
+    try:
+        return spla.splu(sp.csc_matrix(matrix))
+    except RuntimeError:
+        return None
+
+
+def bordered(jac: sp.csr_array, row: np.ndarray) -> sp.csc_matrix:
+    """``[[J], [row]]`` as CSC (the extra row is the arclength constraint)."""
+    return sp.csc_matrix(sp.vstack([sp.csr_matrix(jac), sp.csr_matrix(row.reshape(1, -1))]))
+
+
+def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10):
+    r"""Solve ``H(x) = 0, row . x = target`` by Newton's method.
+
+    The bordered Jacobian ``[[H_x], [row^T]]`` is factorised once per iteration (sparse LU).
+    Convergence: ``|dx|_inf <= tol (1 + |x|_inf)`` and ``|H|_inf <= sqrt(tol)``;
+    divergence (residual growing by 1e6 or non-finite) stops early.
+    """
+    x = np.array(x0, dtype=float)
+    history = []
+    lu = None
+    for it in range(1, max_iter + 1):
+        res = system.residual(x)
+        counters.residuals += 1
+        rnorm = float(np.max(np.abs(res))) if res.size else 0.0
+        history.append(rnorm)
+        if not np.isfinite(rnorm):
+            return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
+                                message="residual is NaN or inf", lu=lu)
+        if it > 2 and rnorm > 1e6 * max(history[0], 1e-12):
+            return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
+                                message="Newton diverged", lu=lu)
+        jac = system.jacobian(x, res)
+        counters.jacobians += 1
+        lu = factorize(bordered(jac, row), counters)
+        if lu is None:
+            return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
+                                message="singular Jacobian", lu=None)
+        rhs = -np.concatenate([res, [row @ x - target]])
+        dx = lu.solve(rhs)
+        counters.newton_iterations += 1
+        x = x + dx
+        if not np.all(np.isfinite(x)):
+            return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
+                                message="Newton update is NaN or inf", lu=lu)
+        if np.max(np.abs(dx)) <= tol * (1.0 + np.max(np.abs(x))) and rnorm <= np.sqrt(tol):
+            return NewtonResult(converged=True, x=x, iterations=it, history=tuple(history),
+                                message="converged", lu=lu)
+    return NewtonResult(converged=False, x=x, iterations=max_iter, history=tuple(history),
+                        message=f"no convergence in {max_iter} iterations", lu=lu)
+
+
+def permutation_sign(perm: np.ndarray) -> int:
+    """Sign (+1/-1) of a permutation given as an index array."""
+    perm = np.asarray(perm)
+    visited = np.zeros(perm.size, dtype=bool)
+    sign = 1
+    for start in range(perm.size):
+        if visited[start]:
+            continue
+        length = 0
+        j = start
+        while not visited[j]:
+            visited[j] = True
+            j = perm[j]
+            length += 1
+        if length % 2 == 0:
+            sign = -sign
+    return sign
+
+
+def determinant_sign(lu) -> int:
+    """Sign of the determinant of the matrix factorised by ``lu`` (scipy SuperLU)."""
+    diag = lu.U.diagonal()
+    sign = int(np.prod(np.sign(diag)))
+    return sign * permutation_sign(lu.perm_r) * permutation_sign(lu.perm_c)

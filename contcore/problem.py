@@ -1,0 +1,359 @@
+"""Continuation problems composed of functions over one unknown vector ``u``.
+
+A plugin adds *zero functions* (equations ``F(u) = 0``), *monitor functions* (whose values
+define named continuation parameters) and *test functions* (whose sign changes are events)
+to a :class:`ProblemBuilder`, each with the index set of ``u`` it reads.  ``build()`` gives a
+frozen :class:`Problem` that the atlas continues.  Missing Jacobians are computed by sparse
+forward differences with column grouping (:mod:`contcore.colouring`).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Mapping
+
+import attrs
+import numpy as np
+import scipy.sparse as sp
+from attrs import field, frozen
+
+from contcore.colouring import GroupedDifferences
+from contcore.errors import ProblemSpecError
+from contcore.special_points import point_type
+
+
+def _index_array(idx) -> np.ndarray:
+    arr = np.array(idx, dtype=np.int64).reshape(-1)
+    arr.setflags(write=False)
+    return arr
+
+
+@frozen(kw_only=True)
+class TestResult:
+    """Values of a test function (one per event) and per-point columns to record.
+
+    Parameters
+    ----------
+    values : (k,) array
+        Test-function values; an event ``events[j]`` lies where ``values[j]`` changes sign.
+    columns : dict
+        Scalars or fixed-size arrays stored per point (e.g. ``n_unstable``, eigenvalues).
+    """
+
+    values: np.ndarray = field(converter=lambda v: np.atleast_1d(np.asarray(v, dtype=float)))
+    columns: Mapping[str, Any] = field(factory=dict)
+
+
+@frozen(kw_only=True, eq=False)
+class Function:
+    """One function of a problem (see :class:`ProblemBuilder` for the meaning of fields)."""
+
+    name: str
+    kind: str
+    fn: Callable
+    idx: np.ndarray = field(converter=_index_array)
+    dim: int
+    jac: Callable | None = None
+    data: Any = None
+    update: Callable | None = None
+    params: tuple = ()
+    events: tuple = ()
+    classify: Callable | None = None
+    differences: GroupedDifferences | None = None
+
+    def evaluate(self, u: np.ndarray):
+        """``fn(u[idx], data)``."""
+        return self.fn(u[self.idx], self.data)
+
+    def value(self, u: np.ndarray) -> np.ndarray:
+        """Evaluation as a checked float vector of length ``dim``."""
+        out = np.asarray(self.evaluate(u), dtype=float).reshape(-1)
+        if out.shape[0] != self.dim:
+            raise ProblemSpecError(
+                f"function {self.name!r} returned {out.shape[0]} values, declared dim={self.dim}"
+            )
+        return out
+
+    def jacobian(self, u: np.ndarray, f0: np.ndarray | None = None):
+        """``d fn / d u[idx]`` as a sparse ``(dim, len(idx))`` matrix."""
+        v = u[self.idx]
+        if self.jac is not None:
+            jac = self.jac(v, self.data)
+            jac = sp.csr_array(jac) if sp.issparse(jac) else sp.csr_array(np.atleast_2d(jac))
+            if jac.shape != (self.dim, self.idx.size):
+                raise ProblemSpecError(
+                    f"Jacobian of {self.name!r} has shape {jac.shape}, expected "
+                    f"({self.dim}, {self.idx.size})"
+                )
+            return jac
+        f0 = self.value(u) if f0 is None else f0
+        return self.differences(
+            lambda w: np.asarray(self.fn(w, self.data), dtype=float).reshape(-1), v.astype(float), f0
+        )
+
+    def updated(self, u: np.ndarray) -> "Function":
+        """Copy with ``data = update(u[idx], data)`` (no-op without an update)."""
+        if self.update is None:
+            return self
+        return attrs.evolve(self, data=self.update(u[self.idx], self.data))
+
+
+@frozen(kw_only=True, eq=False)
+class Adapter:
+    """``fn(problem, u, t) -> (problem, u, t) | None`` called every ``every`` steps."""
+
+    fn: Callable
+    every: int = 1
+
+
+@frozen(kw_only=True, eq=False)
+class Problem:
+    """A frozen composition of zero, monitor and test functions over ``u``.
+
+    The continuation parameters are the outputs of the monitor functions, in order.
+    """
+
+    name: str
+    u0: np.ndarray
+    zeros: tuple
+    monitors: tuple
+    tests: tuple
+    adapters: tuple = ()
+    metadata: Mapping[str, np.ndarray] = field(factory=dict)
+    slices: Mapping[str, np.ndarray] = field(factory=dict)
+    rebuild: Any = None
+
+    @property
+    def dim(self) -> int:
+        """Number of unknowns."""
+        return self.u0.shape[0]
+
+    @property
+    def n_equations(self) -> int:
+        """Number of zero-function rows."""
+        return sum(f.dim for f in self.zeros)
+
+    @property
+    def parameters(self) -> tuple:
+        """Names of all continuation parameters, in order."""
+        return tuple(name for mon in self.monitors for name in mon.params)
+
+    @property
+    def events(self) -> tuple:
+        """Event codes of all test functions, in order of their values."""
+        return tuple(e for t in self.tests for e in t.events)
+
+    def residual(self, u: np.ndarray) -> np.ndarray:
+        """Stacked zero functions ``F(u)``."""
+        if not self.zeros:
+            return np.zeros(0)
+        return np.concatenate([f.value(u) for f in self.zeros])
+
+    def jacobian(self, u: np.ndarray, residual: np.ndarray | None = None) -> sp.csr_array:
+        """Sparse ``dF/du`` assembled from the functions' blocks."""
+        return _assemble(self.zeros, u, self.dim, residual)
+
+    def monitor_values(self, u: np.ndarray) -> np.ndarray:
+        """Values of every continuation parameter's monitor at ``u``."""
+        if not self.monitors:
+            return np.zeros(0)
+        return np.concatenate([m.value(u) for m in self.monitors])
+
+    def monitor_jacobian(self, u: np.ndarray) -> sp.csr_array:
+        """Sparse derivative of the monitor values."""
+        return _assemble(self.monitors, u, self.dim, None)
+
+    def parameter_values(self, u: np.ndarray) -> dict:
+        """``{name: value}`` of all continuation parameters at ``u``."""
+        return dict(zip(self.parameters, self.monitor_values(u).tolist()))
+
+    def test_results(self, u: np.ndarray) -> list:
+        """:class:`TestResult` of every test function at ``u``."""
+        results = []
+        for test in self.tests:
+            res = test.evaluate(u)
+            if not isinstance(res, TestResult):
+                res = TestResult(values=res)
+            if res.values.shape[0] != len(test.events):
+                raise ProblemSpecError(
+                    f"test function {test.name!r} returned {res.values.shape[0]} values for "
+                    f"{len(test.events)} events {test.events}"
+                )
+            results.append(res)
+        return results
+
+    def updated(self, u: np.ndarray) -> "Problem":
+        """Copy with every function's data updated at the accepted point ``u``."""
+        return attrs.evolve(
+            self,
+            zeros=tuple(f.updated(u) for f in self.zeros),
+            monitors=tuple(f.updated(u) for f in self.monitors),
+            tests=tuple(f.updated(u) for f in self.tests),
+        )
+
+    def check_finite(self, u: np.ndarray) -> None:
+        """Raise ProblemSpecError naming the first function returning NaN/inf at ``u``."""
+        for f in self.zeros + self.monitors:
+            val = f.value(u)
+            if not np.all(np.isfinite(val)):
+                raise ProblemSpecError(
+                    f"function {f.name!r} returned NaN or inf at the start point; "
+                    "check the vector field and the initial solution"
+                )
+
+
+def _assemble(functions, u, dim, residual) -> sp.csr_array:
+    rows, cols, vals = [], [], []
+    offset = 0
+    for f in functions:
+        f0 = None
+        if residual is not None and f.jac is None:
+            f0 = residual[offset : offset + f.dim]
+        block = sp.coo_array(f.jacobian(u, f0))
+        rows.append(block.row + offset)
+        cols.append(f.idx[block.col])
+        vals.append(block.data)
+        offset += f.dim
+    if not functions:
+        return sp.csr_array((0, dim))
+    return sp.csr_array(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(offset, dim)
+    )
+
+
+class ProblemBuilder:
+    """Compose a :class:`Problem` function by function.
+
+    Every ``add_*`` method takes ``idx``, the indices of ``u`` that the function reads; its
+    callable receives ``v = u[idx]`` and the function's ``data``.
+    """
+
+    def __init__(self, name: str = "problem"):
+        self.name = name
+        self._u0: list[np.ndarray] = []
+        self._size = 0
+        self._slices: dict[str, np.ndarray] = {}
+        self._functions: dict[str, list[Function]] = {"zero": [], "monitor": [], "test": []}
+        self._names: set[str] = set()
+        self._adapters: list[Adapter] = []
+        self._metadata: dict[str, np.ndarray] = {}
+        self._rebuild = None
+
+    def add_unknowns(self, name: str, u0) -> np.ndarray:
+        """Append unknowns with initial values ``u0``; return their indices into ``u``."""
+        values = np.atleast_1d(np.asarray(u0, dtype=float)).reshape(-1)
+        if name in self._slices:
+            raise ProblemSpecError(f"unknowns {name!r} were already added to problem {self.name!r}")
+        if not np.all(np.isfinite(values)):
+            raise ProblemSpecError(f"initial values of unknowns {name!r} contain NaN or inf")
+        idx = np.arange(self._size, self._size + values.size)
+        idx.setflags(write=False)
+        self._u0.append(values)
+        self._size += values.size
+        self._slices[name] = idx
+        return idx
+
+    def _check(self, name, idx):
+        if name in self._names:
+            raise ProblemSpecError(f"a function named {name!r} is already in problem {self.name!r}")
+        idx = _index_array(idx)
+        if idx.size and (idx.min() < 0 or idx.max() >= self._size):
+            raise ProblemSpecError(
+                f"function {name!r} reads indices outside the {self._size} unknowns added so far"
+            )
+        self._names.add(name)
+        return idx
+
+    def _differences(self, name, idx, dim, jac, sparsity):
+        if jac is not None:
+            return None
+        if sparsity is None:
+            sparsity = np.ones((dim, idx.size), dtype=bool)
+        if sparsity.shape != (dim, idx.size):
+            raise ProblemSpecError(
+                f"sparsity of {name!r} has shape {sparsity.shape}, expected ({dim}, {idx.size})"
+            )
+        return GroupedDifferences(sparsity)
+
+    def add_zero(self, name, fn, idx, dim, jac=None, sparsity=None, data=None, update=None):
+        """Add ``dim`` equations ``fn(u[idx], data) = 0``.
+
+        ``jac(v, data)`` returns ``(dim, len(idx))`` (dense or sparse); without it a forward
+        difference Jacobian with column grouping of ``sparsity`` (default dense) is used.
+        ``update(v, data)`` returns new data after every accepted point.
+        """
+        idx = self._check(name, idx)
+        self._functions["zero"].append(
+            Function(name=name, kind="zero", fn=fn, idx=idx, dim=int(dim), jac=jac, data=data,
+                     update=update, differences=self._differences(name, idx, int(dim), jac, sparsity))
+        )
+
+    def add_monitor(self, name, fn, idx, params, jac=None, data=None, update=None):
+        """Add a monitor whose outputs define the continuation parameters ``params``."""
+        params = tuple(params)
+        idx = self._check(name, idx)
+        taken = {p for f in self._functions["monitor"] for p in f.params}
+        clash = taken.intersection(params)
+        if clash or len(set(params)) != len(params):
+            raise ProblemSpecError(f"parameter names {sorted(clash) or params} are defined twice")
+        self._functions["monitor"].append(
+            Function(name=name, kind="monitor", fn=fn, idx=idx, dim=len(params), jac=jac,
+                     data=data, update=update, params=params,
+                     differences=self._differences(name, idx, len(params), jac, None))
+        )
+
+    def add_parameters(self, params, idx):
+        """Parameters that are components of ``u``: ``params[j] = u[idx[j]]``."""
+        idx = _index_array(idx)
+        params = tuple(params)
+        if idx.size != len(params):
+            raise ProblemSpecError(f"{len(params)} parameter names for {idx.size} indices")
+        eye = sp.identity(idx.size, format="csr")
+        self.add_monitor(
+            "parameters:" + ",".join(params), _identity, idx, params, jac=lambda v, d: eye
+        )
+
+    def add_test(self, name, fn, idx, events, data=None, classify=None, update=None):
+        """Add a test function ``fn(v, data) -> TestResult`` with one value per event code.
+
+        ``classify(v, data, event)`` may rename a located event or discard it (return None).
+        """
+        idx = self._check(name, idx)
+        events = tuple(point_type(e) for e in events)
+        self._functions["test"].append(
+            Function(name=name, kind="test", fn=fn, idx=idx, dim=len(events), data=data,
+                     update=update, events=events, classify=classify)
+        )
+
+    def add_adapter(self, fn, every: int = 1):
+        """Call ``fn(problem, u, t)`` every ``every`` accepted steps (e.g. to remesh)."""
+        self._adapters.append(Adapter(fn=fn, every=max(1, int(every))))
+
+    def set_metadata(self, key: str, value):
+        """Arrays saved with every labelled point (plugins rebuild problems from them)."""
+        arr = np.array(value)
+        arr.setflags(write=False)
+        self._metadata[key] = arr
+
+    def set_rebuild(self, spec):
+        """How to rebuild this problem from a saved point, ``("module:function", kwargs)``."""
+        self._rebuild = spec
+
+    def build(self) -> Problem:
+        """The frozen problem."""
+        u0 = np.concatenate(self._u0) if self._u0 else np.zeros(0)
+        u0.setflags(write=False)
+        return Problem(
+            name=self.name,
+            u0=u0,
+            zeros=tuple(self._functions["zero"]),
+            monitors=tuple(self._functions["monitor"]),
+            tests=tuple(self._functions["test"]),
+            adapters=tuple(self._adapters),
+            metadata=dict(self._metadata),
+            slices=dict(self._slices),
+            rebuild=self._rebuild,
+        )
+
+
+def _identity(v, data):
+    return v
