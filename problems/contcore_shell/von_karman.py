@@ -1,0 +1,178 @@
+r"""Von Karman membrane nonlinearity of flat facets, written in global element DOFs.
+
+In each facet's local frame the membrane strain is (spec shell_fe.md, Sect. 8)
+
+.. math:: \varepsilon(q) = B_L q + \big(\tfrac12 w_x^2,\ \tfrac12 w_y^2,\
+          w_x w_y + u_x u_y + v_x v_y\big),
+
+with the linear-triangle gradients ``w_x = g_wx . q`` etc. (the in-plane quadratic terms
+appear in the shear component only, as in the reference model).  The element energy is
+
+.. math:: U(q) = \tfrac12 q^T (K_{loc} - A B_L^T A_m B_L) q + \tfrac12 A\,\varepsilon^T A_m \varepsilon,
+
+so the nonlinear force and tangent (the parts beyond ``K_loc q`` and ``K_loc``) are
+
+.. math:: f_{nl} = A\big[B_L^T A_m \varepsilon_{nl} + B_{NL}^T N\big],\qquad
+          K_{nl} = A\big[B_L^T A_m B_{NL} + B_{NL}^T A_m B_L + B_{NL}^T A_m B_{NL}\big]
+                   + A \sum_a N_a K_a,
+
+with ``N = A_m eps``, ``B_NL = d eps_nl / dq`` and ``K_a`` the Hessians of ``eps_nl``.  All
+quantities are constant over the facet, so the area weight ``A`` integrates exactly.  Every
+row operator is rotated once to global element DOFs (``B_L T``, ``g T``), so evaluation needs
+no rotations; ``x_e`` are the 18 global DOFs (u_X u_Y u_Z theta_X theta_Y theta_Z per node).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from attrs import field, frozen
+
+from contcore_shell.facet_geometry import FacetGeometry
+from contcore_shell.lumped_mass import MEMBRANE_DOFS
+from contcore_shell.membrane import basic_strain_matrix
+
+# Rows of `gradients`: derivatives of the linear interpolants, in this order.
+GRADIENT_NAMES = ("w_x", "w_y", "u_x", "u_y", "v_x", "v_y")
+# Symmetric 6x6 pattern of the shear Hessian K_xy in gradient space.
+_SHEAR_PAIRS = ((0, 1), (2, 3), (4, 5))
+
+
+def _readonly(a) -> np.ndarray:
+    arr = np.array(a, dtype=float, copy=True)
+    arr.setflags(write=False)
+    return arr
+
+
+def element_rotation(geometry: FacetGeometry) -> np.ndarray:
+    """``T = blockdiag(R, ..., R)`` (E, 18, 18): local element DOFs ``q = T x_e``."""
+    t = np.zeros((geometry.n_elements, 18, 18))
+    for b in range(6):
+        t[:, 3 * b : 3 * b + 3, 3 * b : 3 * b + 3] = geometry.rotation
+    return t
+
+
+def _local_gradients(geometry: FacetGeometry) -> np.ndarray:
+    """``(g_wx, g_wy, g_ux, g_uy, g_vx, g_vy)`` (E, 6, 18) on local element DOFs."""
+    xd, yd = geometry.coordinate_differences()
+    two_a = 2 * geometry.area
+    g = np.zeros((geometry.n_elements, 6, 18))
+    for a in range(3):
+        b, c = (a + 1) % 3, (a + 2) % 3
+        dndx, dndy = yd[:, b, c] / two_a, xd[:, c, b] / two_a
+        for row, component in ((0, 2), (2, 0), (4, 1)):
+            g[:, row, 6 * a + component] = dndx
+            g[:, row + 1, 6 * a + component] = dndy
+    return g
+
+
+@frozen(kw_only=True, eq=False)
+class VonKarmanFacets:
+    """Global-frame strain operators of ``E`` facets.
+
+    Parameters
+    ----------
+    area : (E,) float array
+        Facet areas ``A`` [m^2].
+    membrane_matrix : (3, 3) float array
+        ``A_m`` [N/m].
+    basic_strain : (E, 3, 18) float array
+        ``B_L T``: linear membrane strain from global element DOFs [1/m].
+    gradients : (E, 6, 18) float array
+        ``g T`` for ``GRADIENT_NAMES``: in-plane gradients of the local u, v, w [1/m].
+    """
+
+    area: np.ndarray = field(converter=_readonly)
+    membrane_matrix: np.ndarray = field(converter=_readonly)
+    basic_strain: np.ndarray = field(converter=_readonly)
+    gradients: np.ndarray = field(converter=_readonly)
+
+    @classmethod
+    def from_geometry(cls, geometry: FacetGeometry, membrane_matrix: np.ndarray) -> "VonKarmanFacets":
+        """Rotate the local ``B_L`` and gradient rows of ``geometry`` to global element DOFs."""
+        t = element_rotation(geometry)
+        b_local = np.zeros((geometry.n_elements, 3, 18))
+        b_local[:, :, MEMBRANE_DOFS] = basic_strain_matrix(geometry)
+        return cls(
+            area=geometry.area,
+            membrane_matrix=membrane_matrix,
+            basic_strain=b_local @ t,
+            gradients=_local_gradients(geometry) @ t,
+        )
+
+    @property
+    def n_elements(self) -> int:
+        """Number of facets."""
+        return self.area.shape[0]
+
+    def _quadratic_strain(self, grads: np.ndarray) -> np.ndarray:
+        """``eps_nl`` (E, 3, m) from gradients (E, 6, m)."""
+        wx, wy, ux, uy, vx, vy = (grads[:, k] for k in range(6))
+        return np.stack([0.5 * wx**2, 0.5 * wy**2, wx * wy + ux * uy + vx * vy], axis=1)
+
+    def strain(self, xe: np.ndarray) -> np.ndarray:
+        """Membrane strain ``eps`` (E, 3, m) at element DOFs ``xe`` (E, 18, m)."""
+        grads = np.einsum("egi,eim->egm", self.gradients, xe)
+        return np.einsum("eai,eim->eam", self.basic_strain, xe) + self._quadratic_strain(grads)
+
+    def energy(self, xe: np.ndarray) -> np.ndarray:
+        r"""Nonlinear part of the strain energy (E, m) [J]: ``U - x^T K x / 2`` per element."""
+        eps_lin = np.einsum("eai,eim->eam", self.basic_strain, xe)
+        eps = self.strain(xe)
+        return 0.5 * self.area[:, None] * (self._strain_norm(eps) - self._strain_norm(eps_lin))
+
+    def _strain_norm(self, eps: np.ndarray) -> np.ndarray:
+        """``eps^T A_m eps`` (E, m) for strains (E, 3, m)."""
+        return np.einsum("eam,ab,ebm->em", eps, self.membrane_matrix, eps)
+
+    def force(self, xe: np.ndarray) -> np.ndarray:
+        """Nonlinear internal force ``f_nl`` (E, 18, m) [N] at element DOFs ``xe`` (E, 18, m)."""
+        grads = np.einsum("egi,eim->egm", self.gradients, xe)
+        eps_nl = self._quadratic_strain(grads)
+        eps = np.einsum("eai,eim->eam", self.basic_strain, xe) + eps_nl
+        n_res = np.einsum("ab,ebm->eam", self.membrane_matrix, eps)
+        n_quad = np.einsum("ab,ebm->eam", self.membrane_matrix, eps_nl)
+        wx, wy, ux, uy, vx, vy = (grads[:, k] for k in range(6))
+        n1, n2, n3 = n_res[:, 0], n_res[:, 1], n_res[:, 2]
+        # B_NL^T N = g^T c with c the gradient-space coefficients of the Hessians K_a.
+        c = np.stack([n1 * wx + n3 * wy, n2 * wy + n3 * wx, n3 * uy, n3 * ux, n3 * vy, n3 * vx], axis=1)
+        out = np.einsum("eai,eam->eim", self.basic_strain, n_quad)
+        out += np.einsum("egi,egm->eim", self.gradients, c)
+        return self.area[:, None, None] * out
+
+    def tangent(self, xe: np.ndarray) -> np.ndarray:
+        """Nonlinear tangent ``K_nl = d f_nl / d x_e`` (E, 18, 18) [N/m] at ``xe`` (E, 18)."""
+        grads = np.einsum("egi,ei->eg", self.gradients, xe)
+        wx, wy, ux, uy, vx, vy = (grads[:, k] for k in range(6))
+        zero = np.zeros_like(wx)
+        jac = np.stack(
+            [
+                np.stack([wx, zero, zero, zero, zero, zero], axis=1),
+                np.stack([zero, wy, zero, zero, zero, zero], axis=1),
+                np.stack([wy, wx, uy, ux, vy, vx], axis=1),
+            ],
+            axis=1,
+        )
+        b_nl = jac @ self.gradients
+        eps = np.einsum("eai,ei->ea", self.basic_strain, xe) + self._quadratic_strain(grads[..., None])[..., 0]
+        n_res = eps @ self.membrane_matrix.T
+        am = self.membrane_matrix
+        k = np.einsum("eai,ab,ebj->eij", self.basic_strain, am, b_nl)
+        k += np.swapaxes(k, 1, 2)
+        k += np.einsum("eai,ab,ebj->eij", b_nl, am, b_nl)
+        stress = np.zeros((self.n_elements, 6, 6))
+        stress[:, 0, 0], stress[:, 1, 1] = n_res[:, 0], n_res[:, 1]
+        for p, q in _SHEAR_PAIRS:
+            stress[:, p, q] = stress[:, q, p] = n_res[:, 2]
+        k += np.einsum("egi,egh,ehj->eij", self.gradients, stress, self.gradients)
+        return self.area[:, None, None] * k
+
+    def hessians(self) -> np.ndarray:
+        """``K_a`` (E, 3, 18, 18): Hessians of ``eps_nl`` in global element DOFs."""
+        g = self.gradients
+        k = np.zeros((self.n_elements, 3, 18, 18))
+        k[:, 0] = np.einsum("ei,ej->eij", g[:, 0], g[:, 0])
+        k[:, 1] = np.einsum("ei,ej->eij", g[:, 1], g[:, 1])
+        for p, q in _SHEAR_PAIRS:
+            outer = np.einsum("ei,ej->eij", g[:, p], g[:, q])
+            k[:, 2] += outer + np.swapaxes(outer, 1, 2)
+        return k
