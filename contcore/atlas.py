@@ -240,19 +240,23 @@ class Continuation:
             tangent = -tangent
         return system, U, tangent
 
-    def _tangent(self, system, U, row):
-        """Unit null vector of ``H_U`` with ``row . t = 1`` (then normalised)."""
+    def _tangent(self, system, U, row, strict=True):
+        """Unit null vector of ``H_U`` with ``row . t = 1`` (then normalised).
+
+        At an exactly singular point (a located branch point) ``None`` is returned unless
+        ``strict``, in which case the start point is reported as not regular.
+        """
         jac = system.jacobian(U)
         self.counters.jacobians += 1
         lu = factorize(bordered(jac, row), self.counters)
         if lu is None:
-            rng = np.random.default_rng(0)
-            lu = factorize(bordered(jac, rng.standard_normal(U.size)), self.counters)
-            if lu is None:
-                raise StartPointError(
-                    f"run {self.name!r}: the Jacobian at the start point has a null space of "
-                    "dimension > 1 (a branch point?); start elsewhere or switch branches"
-                )
+            if not strict:
+                return None
+            raise StartPointError(
+                f"run {self.name!r}: the Jacobian at the start point has a null space of "
+                "dimension > 1 (a branch point?); start elsewhere or use "
+                "contcore.switching.switch_at_branch_point"
+            )
         rhs = np.zeros(U.size)
         rhs[-1] = 1.0
         t = lu.solve(rhs)
@@ -424,8 +428,11 @@ class Continuation:
         names = system.names
         params0, params1 = system.params(U0), system.params(U1)
         for k, (lo, hi) in self.bounds.items():
+            if not lo <= params1[k] <= hi and params0[k] in (lo, hi):
+                found.append(_Event(kind=PointType.EP.value, s=0.0, U=U0, tangent=t0, located=True))
+                continue
             for bound in (lo, hi):
-                if (params0[k] - bound) * (params1[k] - bound) < 0 or (params1[k] - bound == 0 and params0[k] != bound):
+                if (params0[k] - bound) * (params1[k] - bound) < 0 or (params1[k] == bound != params0[k]):
                     j = names.index(k)
                     g = lambda U, j=j, b=bound: system.problem.monitor_values(system.split(U)[0])[j] - b
                     found.append(self._locate(system, U0, t0, s_end, g, PointType.EP.value))
@@ -484,7 +491,10 @@ class Continuation:
         located = abs(b - a) <= 10 * self.settings.event_tol * (1 + abs(s_end))
         U = Ub if abs(gb) <= abs(ga) else Ua
         s = b if U is Ub else a
-        tangent = self._tangent(system, U, t0)
+        tangent = self._tangent(system, U, t0, strict=False)
+        if tangent is None:  # exactly at a branch point: the step's secant is the limit tangent
+            secant = U1 - U0 if U1 is not None else t0
+            tangent = secant / np.linalg.norm(secant)
         if tangent @ t0 < 0:
             tangent = -tangent
         return _Event(kind=kind, s=float(s), U=U, tangent=tangent, located=bool(located))

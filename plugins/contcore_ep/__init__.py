@@ -1,1 +1,13 @@
-"""contcore_ep: equilibria of vector fields and their bifurcations."""
+"""contcore_ep: equilibria of vector fields and their bifurcations.
+
+``equilibrium_problem(field, x0, p0)`` builds the continuation problem; its stability test
+reports SN (fold), HB (Hopf, with frequency) and BP (branch point) events.
+``hopf_data(field, x, p)`` gives the frequency and eigenvector at a Hopf point;
+``contcore.switching.switch_at_branch_point`` starts the crossing branch at a BP.
+"""
+
+from contcore_ep.equilibrium import equilibrium_problem, equilibrium_state
+from contcore_ep.hopf import HopfData, hopf_data
+from contcore_ep.vector_field import VectorField
+
+__all__ = ["HopfData", "VectorField", "equilibrium_problem", "equilibrium_state", "hopf_data"]
