@@ -1,0 +1,204 @@
+r"""Reduced dynamics on the forced SSM in rotating coordinates (spec ssm.md §4; paper eq. (7)).
+
+In the frame ``q_i = z_i e^{i m_i Omega t}`` the normal-form reduced dynamics is autonomous:
+
+.. math:: \dot z_i = (\lambda_i - i m_i \Omega) z_i + N_i(z, \bar z) + \epsilon r_i,
+          \qquad N_i = \sum_{k \in K_i} \beta_{i,k} \prod_j z_j^{l_j} \bar z_j^{j_j}.
+
+*Cartesian* state ``(Re z_1, Im z_1, Re z_2, Im z_2, ...)`` (smooth everywhere, used for limit
+cycles); *polar* state ``(rho_1, theta_1, rho_2, theta_2, ...)`` with ``z_i = rho_i e^{i theta_i}``:
+
+.. math:: \dot\rho_i = \mathrm{Re}\, G_i, \quad \dot\theta_i = \mathrm{Im}\, G_i / \rho_i,
+          \quad G_i = e^{-i\theta_i} \dot z_i,
+
+which is the paper's eq. (7) written compactly.  Jacobians with respect to the state and to the
+parameters ``(Omega, eps)`` are analytic (Wirtinger calculus: ``d/dx = d/dz + d/dzbar``,
+``d/dy = i (d/dz - d/dzbar)``).  Everything is vectorised over many states.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from attrs import field, frozen
+
+from contcore_ep.vector_field import VectorField
+
+PARAMETERS = ("Omega", "eps")
+
+
+def _readonly(a, dtype=None) -> np.ndarray:
+    arr = np.array(a, dtype=dtype, copy=True)
+    arr.setflags(write=False)
+    return arr
+
+
+@frozen(eq=False)
+class ReducedDynamics:
+    """Coefficients of the rotating-frame reduced dynamics.
+
+    Attributes
+    ----------
+    lam : (M,) complex
+        Master eigenvalues ``lambda_i`` (``Im > 0``).
+    resonance : (M,) int
+        ``m_i``.
+    exponents : (T, 2M) int
+        Exponents ``(l_1, j_1, l_2, j_2, ...)`` of the nonlinear terms.
+    mode : (T,) int
+        Equation (master mode) of each term.
+    beta : (T,) complex
+        Coefficients ``beta_{i,k}``.
+    r : (M,) complex
+        Modal forcing ``r_i`` (zero for unforced modes).
+    """
+
+    lam: np.ndarray = field(converter=lambda a: _readonly(a, complex))
+    resonance: np.ndarray = field(converter=lambda a: _readonly(a, np.int64))
+    exponents: np.ndarray = field(converter=lambda a: _readonly(a, np.int64))
+    mode: np.ndarray = field(converter=lambda a: _readonly(a, np.int64))
+    beta: np.ndarray = field(converter=lambda a: _readonly(a, complex))
+    r: np.ndarray = field(converter=lambda a: _readonly(a, complex))
+
+    @property
+    def n_modes(self) -> int:
+        """Number of master modes ``M`` (state dimension ``2M``)."""
+        return self.lam.size
+
+    def complex_rhs(self, z: np.ndarray, Omega, eps):
+        """``(zdot, d zdot/dz, d zdot/d zbar)`` for ``z`` of shape ``(M, s)``; Jacobians ``(M, M, s)``."""
+        M = self.n_modes
+        s = z.shape[1]
+        p = np.empty((2 * M, s), dtype=complex)
+        p[0::2], p[1::2] = z, np.conj(z)
+        top = int(self.exponents.max(initial=1))
+        powers = np.stack([np.ones_like(p)] + [p**e for e in range(1, top + 1)])  # (top+1, 2M, s)
+        cols = np.arange(2 * M)
+        factors = powers[self.exponents, cols[None, :]]  # (T, 2M, s)
+        mon = np.prod(factors, axis=1)
+        dfac = self.exponents[:, :, None] * powers[np.maximum(self.exponents - 1, 0), cols[None, :]]
+        dmon = np.empty_like(factors)
+        for a in range(2 * M):
+            dmon[:, a] = dfac[:, a] * np.prod(np.delete(factors, a, axis=1), axis=1)
+        onehot = np.zeros((M, self.mode.size))
+        onehot[self.mode, np.arange(self.mode.size)] = 1.0
+        weighted = self.beta[:, None] * mon
+        zdot = onehot @ weighted
+        dN = np.einsum("it,tas->ias", onehot, self.beta[:, None, None] * dmon)  # (M, 2M, s)
+        detune = self.lam[:, None] - 1j * self.resonance[:, None] * Omega  # (M, s)
+        zdot = zdot + detune * z + eps * self.r[:, None]
+        Dz = dN[:, 0::2].copy()
+        Dzb = dN[:, 1::2].copy()
+        idx = np.arange(M)
+        Dz[idx, idx] += detune
+        return zdot, Dz, Dzb
+
+    # --- Cartesian -------------------------------------------------------------------------
+
+    def cartesian_rhs(self, x, p):
+        """``x' `` of the Cartesian ROM; ``x`` ``(2M,)``/``(2M, m)``, ``p`` ``(2,)``/``(2, m)``."""
+        X, P, single = _as_columns(x, p)
+        zdot, _, _ = self.complex_rhs(X[0::2] + 1j * X[1::2], P[0], P[1])
+        return _out(_interleave(zdot), single)
+
+    def cartesian_jacobian_x(self, x, p):
+        """``d x'/dx``, shape ``(2M, 2M)`` or ``(2M, 2M, m)``."""
+        X, P, single = _as_columns(x, p)
+        _, Dz, Dzb = self.complex_rhs(X[0::2] + 1j * X[1::2], P[0], P[1])
+        M = self.n_modes
+        J = np.empty((2 * M, 2 * M, X.shape[1]))
+        dx, dy = Dz + Dzb, 1j * (Dz - Dzb)
+        J[0::2, 0::2], J[1::2, 0::2] = dx.real, dx.imag
+        J[0::2, 1::2], J[1::2, 1::2] = dy.real, dy.imag
+        return _out(J, single)
+
+    def cartesian_jacobian_p(self, x, p):
+        """``d x'/d(Omega, eps)``, shape ``(2M, 2)`` or ``(2M, 2, m)``."""
+        X, P, single = _as_columns(x, p)
+        z = X[0::2] + 1j * X[1::2]
+        dOmega = -1j * self.resonance[:, None] * z
+        deps = np.broadcast_to(self.r[:, None], z.shape)
+        return _out(np.stack([_interleave(dOmega), _interleave(deps)], axis=1), single)
+
+    # --- polar -----------------------------------------------------------------------------
+
+    def polar_rhs(self, x, p):
+        """``(rho_i, theta_i)' ``; singular at ``rho_i = 0`` (use the Cartesian form there)."""
+        X, P, single = _as_columns(x, p)
+        rho, th = X[0::2], X[1::2]
+        zdot, _, _ = self.complex_rhs(rho * np.exp(1j * th), P[0], P[1])
+        G = np.exp(-1j * th) * zdot
+        out = np.empty_like(X)
+        out[0::2], out[1::2] = G.real, G.imag / rho
+        return _out(out, single)
+
+    def polar_jacobian_x(self, x, p):
+        """``d (rho, theta)'/d (rho, theta)``."""
+        X, P, single = _as_columns(x, p)
+        rho, th = X[0::2], X[1::2]
+        e = np.exp(1j * th)
+        zdot, Dz, Dzb = self.complex_rhs(rho * e, P[0], P[1])
+        G = np.conj(e) * zdot
+        dz_drho = Dz * e[None] + Dzb * np.conj(e)[None]  # (M, M, s): d zdot_i / d rho_j
+        dz_dth = 1j * rho[None] * (Dz * e[None] - Dzb * np.conj(e)[None])
+        dG_drho = np.conj(e)[:, None] * dz_drho
+        dG_dth = np.conj(e)[:, None] * dz_dth
+        M = self.n_modes
+        idx = np.arange(M)
+        dG_dth[idx, idx] -= 1j * G
+        J = np.empty((2 * M, 2 * M, X.shape[1]))
+        J[0::2, 0::2], J[0::2, 1::2] = dG_drho.real, dG_dth.real
+        J[1::2, 0::2] = dG_drho.imag / rho[:, None]
+        J[1::2, 1::2] = dG_dth.imag / rho[:, None]
+        J[2 * idx + 1, 2 * idx] -= G.imag / rho**2
+        return _out(J, single)
+
+    def polar_jacobian_p(self, x, p):
+        """``d (rho, theta)'/d (Omega, eps)``."""
+        X, P, single = _as_columns(x, p)
+        rho, th = X[0::2], X[1::2]
+        s = X.shape[1]
+        M = self.n_modes
+        out = np.zeros((2 * M, 2, s))
+        out[1::2, 0] = -self.resonance[:, None]
+        deps = np.exp(-1j * th) * self.r[:, None]
+        out[0::2, 1], out[1::2, 1] = deps.real, deps.imag / rho
+        return _out(out, single)
+
+    def vector_fields(self, name: str):
+        """``(polar, cartesian)`` :class:`VectorField` s with parameters ``("Omega", "eps")``."""
+        M = self.n_modes
+        polar = VectorField(
+            dim=2 * M, parameters=PARAMETERS, f=self.polar_rhs, dfdx=self.polar_jacobian_x,
+            dfdp=self.polar_jacobian_p, autonomous=True,
+            state_names=tuple(n for i in range(1, M + 1) for n in (f"rho{i}", f"theta{i}")),
+            name=f"{name} ROM (polar)",
+        )
+        cartesian = VectorField(
+            dim=2 * M, parameters=PARAMETERS, f=self.cartesian_rhs, dfdx=self.cartesian_jacobian_x,
+            dfdp=self.cartesian_jacobian_p, autonomous=True,
+            state_names=tuple(n for i in range(1, M + 1) for n in (f"Rez{i}", f"Imz{i}")),
+            name=f"{name} ROM (Cartesian)",
+        )
+        return polar, cartesian
+
+
+def _as_columns(x, p):
+    """States as ``(dim, m)`` and parameters as ``(2, m)`` columns; remember a single state."""
+    X = np.asarray(x, dtype=float)
+    P = np.asarray(p, dtype=float)
+    single = X.ndim == 1 and P.ndim == 1
+    X = X.reshape(X.shape[0], -1)
+    P = P.reshape(P.shape[0], -1)
+    m = max(X.shape[1], P.shape[1])
+    return np.broadcast_to(X, (X.shape[0], m)), np.broadcast_to(P, (P.shape[0], m)), single
+
+
+def _interleave(z: np.ndarray) -> np.ndarray:
+    """``(Re z_1, Im z_1, Re z_2, ...)`` rows from complex rows ``z``."""
+    out = np.empty((2 * z.shape[0],) + z.shape[1:])
+    out[0::2], out[1::2] = z.real, z.imag
+    return out
+
+
+def _out(a: np.ndarray, single: bool) -> np.ndarray:
+    return a[..., 0] if single else a

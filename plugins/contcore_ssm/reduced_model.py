@@ -1,0 +1,301 @@
+r"""The SSM-based reduced model of a forced mechanical system, and :func:`reduce`.
+
+``rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2))`` runs the whole pipeline of
+spec ssm.md: linear spectral analysis (§1), autonomous SSM and normal-form reduced dynamics
+(§2), leading-order non-autonomous part (§3), rotating-frame reduced model in polar and
+Cartesian coordinates (§4; paper eq. (7)), and offers the maps back to physical space (§5).
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+from attrs import frozen
+
+from contcore.errors import ConvergenceError, ProblemSpecError
+from contcore_ep.vector_field import VectorField
+from contcore_ssm.autonomous_ssm import AutonomousSSM, compute_autonomous_ssm, master_coordinates
+from contcore_ssm.invariance import invariance_residual
+from contcore_ssm.non_autonomous import forced_response_coefficient, modal_force
+from contcore_ssm.physical_response import (
+    PeriodicResponse,
+    TorusResponse,
+    full_state,
+    parametrisation_coordinates,
+    periodic_cycle_interpolant,
+    to_complex,
+)
+from contcore_ssm.reduced_dynamics import ReducedDynamics
+from contcore_ssm.resonance import ResonantMonomial, check_resonance, resonant_coordinates
+from contcore_ssm.spectrum import LinearSpectrum, linear_spectrum
+
+logger = logging.getLogger(__name__)
+
+
+@frozen(eq=False)
+class ReducedModel:
+    """SSM-reduced model of ``system`` over the master modes.
+
+    Attributes
+    ----------
+    system : MechanicalSystem
+        The full model.
+    spectrum : LinearSpectrum
+        Its linear modes (``spectrum.eigenvalues[master]`` are the master eigenvalues).
+    master : tuple of int
+        Master mode numbers (0-based, modes sorted by frequency).
+    resonance : tuple of int
+        Declared internal resonance ``(m_1, ..., m_M)``.
+    ssm : AutonomousSSM
+        Coefficients ``W_m``, ``R_m``.
+    dynamics : ReducedDynamics
+        Rotating-frame reduced dynamics coefficients ``beta``, ``r``.
+    polar, cartesian : VectorField
+        The reduced model as vector fields with parameters ``("Omega", "eps")``.
+    eps : float
+        Forcing amplitude of ``system`` (default ``eps`` of the maps).
+    base_frequency : float
+        ``Omega_0`` with ``omega_i ~ m_i Omega_0`` (the forcing resonance is at ``Omega ~ Omega_0``).
+    """
+
+    system: object
+    spectrum: LinearSpectrum
+    master: tuple
+    resonance: tuple
+    ssm: AutonomousSSM
+    dynamics: ReducedDynamics
+    polar: VectorField
+    cartesian: VectorField
+    eps: float
+    base_frequency: float
+
+    @property
+    def order(self) -> int:
+        """Expansion order."""
+        return self.ssm.order
+
+    @property
+    def master_eigenvalues(self) -> np.ndarray:
+        """``lambda_i`` of the master modes."""
+        return self.dynamics.lam.copy()
+
+    @property
+    def modal_force(self) -> np.ndarray:
+        """``r_i`` (reduced forcing per unit ``eps``) of each master mode."""
+        return self.dynamics.r.copy()
+
+    @property
+    def resonant_monomials(self) -> tuple:
+        """All retained terms ``beta q^l conj(q)^j`` of the ``q_i`` equations, by mode then order."""
+        return tuple(
+            ResonantMonomial(int(i), tuple(int(e) for e in exps), complex(b))
+            for i, exps, b in zip(self.dynamics.mode, self.dynamics.exponents, self.dynamics.beta)
+        )
+
+    def resonance_report(self) -> str:
+        """Human-readable table of the resonant monomials and their coefficients."""
+        lines = [f"resonance {self.resonance}, master modes {self.master}, order {self.order}"]
+        for term in self.resonant_monomials:
+            lines.append(
+                f"  q{term.mode + 1}' : order {term.order}  exponents {term.exponents}  "
+                f"beta = {term.coefficient.real:+.8e} {term.coefficient.imag:+.8e}i"
+            )
+        return "\n".join(lines)
+
+    def _eps(self, eps) -> float:
+        return self.eps if eps is None else float(eps)
+
+    def forced_response_coefficient(self, Omega: float) -> np.ndarray:
+        """``x_0(Omega)`` (length ``2n``), recomputed for every ``Omega`` (spec §3)."""
+        phi, _, lam = master_coordinates(self.spectrum, self.master)
+        return forced_response_coefficient(self.system, phi, lam, self.resonance, self.dynamics.r, Omega)
+
+    def periodic_orbit(self, state, Omega: float, eps: float | None = None, n_samples: int = 128,
+                       coordinates: str = "cartesian") -> PeriodicResponse:
+        """Periodic orbit of the full system from a reduced fixed point (spec §5.1).
+
+        Parameters
+        ----------
+        state : (2M,) array
+            Fixed point of the reduced model in ``coordinates``.
+        Omega, eps : float
+            Parameters of the fixed point (``eps`` defaults to ``self.eps``).
+        n_samples : int
+            Number of time samples over ``[0, 2 pi / Omega]``, both ends included.
+        coordinates : {"cartesian", "polar"}
+        """
+        eps = self._eps(eps)
+        z = to_complex(state, coordinates)
+        t = np.linspace(0.0, 2 * np.pi / Omega, n_samples)
+        p = parametrisation_coordinates(z[:, None], self.resonance, Omega * t[None, :])
+        zt = full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, Omega * t)
+        return PeriodicResponse(t, zt, float(Omega), eps)
+
+    def torus(self, times, states, Omega: float, eps: float | None = None, period: float | None = None,
+              n_phase: int = 128, coordinates: str = "cartesian") -> TorusResponse:
+        """Invariant torus of the full system from a reduced limit cycle (spec §5.2).
+
+        Parameters
+        ----------
+        times : (k,) array
+            Sample times of the cycle, increasing.
+        states : (2M, k) array
+            Cycle states at ``times``.  Without ``period`` the last sample must repeat the first.
+        Omega, eps : float
+            Parameters of the cycle.
+        period : float, optional
+            ``T_s``; if given, the samples cover ``[times[0], times[0] + T_s)``.
+        n_phase : int
+            Samples of the forcing phase over ``[0, 2 pi / Omega]``.
+        coordinates : {"cartesian", "polar"}
+            Coordinates of ``states`` (Cartesian recommended; polar angles must be continuous).
+        """
+        eps = self._eps(eps)
+        spline, s, Ts = periodic_cycle_interpolant(times, states, period)
+        t = np.linspace(0.0, 2 * np.pi / Omega, n_phase)
+        shifted = np.mod(s[:, None] + t[None, :], Ts)
+        zeta = to_complex(spline(shifted.reshape(-1)), coordinates)  # (M, ns * nt)
+        phase = np.tile(Omega * t, s.size)
+        p = parametrisation_coordinates(zeta, self.resonance, phase)
+        zt = full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, phase)
+        return TorusResponse(s, t, zt.reshape(zt.shape[0], s.size, t.size), float(Omega), eps, Ts)
+
+    def poincare_points(self, states, Omega: float, eps: float | None = None,
+                        coordinates: str = "cartesian") -> np.ndarray:
+        """Full states on the section ``t = 0 mod 2 pi / Omega`` of reduced states sampled there (spec §5.3).
+
+        ``states`` (2M, k) are reduced states at times ``t_k = k 2 pi / Omega`` (e.g. a stroboscopic
+        sequence of a reduced trajectory, or a cycle at any times for its torus' curve).
+        """
+        eps = self._eps(eps)
+        z = to_complex(np.asarray(states).reshape(np.shape(states)[0], -1), coordinates)
+        phase = np.zeros(z.shape[1])
+        p = parametrisation_coordinates(z, self.resonance, phase)
+        return full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, phase)
+
+    def amplitude(self, output: str, response) -> float:
+        """``max |w . x|`` over all samples of a :class:`PeriodicResponse` or :class:`TorusResponse`.
+
+        ``output`` is a named output of the system (e.g. ``"x1"``).
+        """
+        w = self.system.output_weights(output)
+        x = response.z[: self.system.n]
+        return float(np.max(np.abs(np.tensordot(w, x, axes=(0, 0)))))
+
+    def invariance_residual(self, radius: float, n_samples: int = 16, seed: int = 0) -> float:
+        """Relative invariance residual at ``|q_i| = radius`` (see :mod:`contcore_ssm.invariance`)."""
+        return invariance_residual(self.system, self.ssm, radius, n_samples, seed)
+
+    def initial_fixed_point(self, Omega: float, eps: float | None = None, guess=None, tol: float = 1e-12,
+                            max_iter: int = 50) -> np.ndarray:
+        """Cartesian fixed point of the reduced model at ``(Omega, eps)`` by damped Newton (spec §4.4).
+
+        Starts from ``guess`` or from the linear response ``z_i = -eps r_i / (lambda_i - i m_i Omega)``.
+        Raises :class:`~contcore.errors.ConvergenceError` (with the residual history) on failure.
+        """
+        eps = self._eps(eps)
+        p = np.array([Omega, eps], dtype=float)
+        if guess is None:
+            detune = self.dynamics.lam - 1j * np.asarray(self.resonance) * Omega
+            z = -eps * self.dynamics.r / detune
+            x = np.empty(2 * z.size)
+            x[0::2], x[1::2] = z.real, z.imag
+        else:
+            x = np.array(guess, dtype=float)
+        field = self.cartesian
+        res = field.rhs(x, p)
+        history = [float(np.linalg.norm(res))]
+        for _ in range(max_iter):
+            if history[-1] <= tol * max(1.0, float(np.linalg.norm(x))):
+                return x
+            step = np.linalg.solve(field.jacobian_x(x, p), -res)
+            damping = 1.0
+            while damping > 1e-4:
+                trial = x + damping * step
+                trial_res = field.rhs(trial, p)
+                if np.linalg.norm(trial_res) < history[-1]:
+                    break
+                damping /= 2
+            x, res = trial, trial_res
+            history.append(float(np.linalg.norm(res)))
+        if history[-1] <= tol * max(1.0, float(np.linalg.norm(x))):
+            return x
+        raise ConvergenceError(
+            f"initial_fixed_point: Newton did not converge at Omega = {Omega}, eps = {eps} "
+            f"(residual {history[-1]:.3e}); give a `guess` or start nearer the linear regime",
+            tuple(history),
+        )
+
+
+def reduce(system, master, order: int, resonance=None, *, formulation: str = "second", reltol: float = 0.5,
+           frequency_tol: float = 0.05, spectrum: LinearSpectrum | None = None,
+           spectral_method: str = "auto", use_symmetry: bool = True) -> ReducedModel:
+    """SSM reduction of a forced mechanical system over ``master`` modes.
+
+    Parameters
+    ----------
+    system : MechanicalSystem
+        The full model ``M x'' + C x' + K x + f(x, x') = eps f_ext(Omega t)``.
+    master : sequence of int
+        Master modes, 0-based positions in the frequency-sorted spectrum.
+    order : int
+        Expansion order ``q >= 1`` of the autonomous SSM.
+    resonance : sequence of int, optional
+        Internal resonance ``(m_1, ..., m_M)``: ``omega_i ~ m_i Omega``; default all ones (1:1:...).
+    formulation : {"second", "first"}
+        Homological solves in ``n x n`` second-order or ``2n x 2n`` first-order form.
+    reltol : float
+        Tolerance of the undeclared-inner-resonance check (spec §2.3).
+    frequency_tol : float
+        Allowed relative detuning of the declared resonance.
+    spectrum : LinearSpectrum, optional
+        Precomputed modes; computed by :func:`linear_spectrum` otherwise.
+    spectral_method : str
+        ``method`` of :func:`linear_spectrum`.
+    use_symmetry : bool
+        Exploit conjugate symmetry (half the solves).
+
+    Returns
+    -------
+    ReducedModel
+    """
+    master = tuple(int(i) for i in np.atleast_1d(master))
+    if len(master) == 0 or len(set(master)) != len(master) or min(master) < 0:
+        raise ProblemSpecError(f"reduce: `master` = {master} must be distinct non-negative mode numbers")
+    if int(order) != order or order < 1:
+        raise ProblemSpecError(f"reduce: `order` = {order!r} must be an integer >= 1")
+    if formulation not in ("second", "first"):
+        raise ProblemSpecError(f"reduce: `formulation` = {formulation!r}; use 'second' or 'first'")
+    resonance = tuple(int(m) for m in (resonance if resonance is not None else (1,) * len(master)))
+    if spectrum is None:
+        spectrum = linear_spectrum(system, n_modes=max(master) + 3 if system.n > 2 else None,
+                                   method=spectral_method)
+    if max(master) >= spectrum.n_modes:
+        raise ProblemSpecError(
+            f"reduce: `master` = {master} but only {spectrum.n_modes} underdamped modes were computed"
+        )
+    base = check_resonance(spectrum.frequencies[list(master)], resonance, frequency_tol)
+    ssm = compute_autonomous_ssm(system, spectrum, master, resonance, int(order), formulation=formulation,
+                                 use_symmetry=use_symmetry, reltol=reltol)
+    _, theta, _ = master_coordinates(spectrum, master)
+    dynamics = _reduced_dynamics(ssm, spectrum.eigenvalues[list(master)], resonance,
+                                 modal_force(system, theta, resonance))
+    polar, cartesian = dynamics.vector_fields(system.name)
+    logger.info("reduced %s over modes %s to order %d", system.name, master, order)
+    return ReducedModel(system, spectrum, master, resonance, ssm, dynamics, polar, cartesian,
+                        float(system.eps), base)
+
+
+def _reduced_dynamics(ssm: AutonomousSSM, lam, resonance, r) -> ReducedDynamics:
+    """Collect the resonant terms of the ``q_i`` rows of ``R`` (orders >= 2)."""
+    basis = ssm.basis
+    mode, exps, beta = [], [], []
+    for i in range(len(resonance)):
+        for col in np.flatnonzero(basis.orders >= 2):
+            if 2 * i in resonant_coordinates(basis.indices[col], ssm.nu):
+                mode.append(i)
+                exps.append(basis.indices[col])
+                beta.append(ssm.R[2 * i, col])
+    exps = np.asarray(exps, dtype=np.int64).reshape(-1, basis.l)
+    return ReducedDynamics(lam, resonance, exps, mode, beta, r)
