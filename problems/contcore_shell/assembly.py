@@ -58,7 +58,8 @@ class ElementAssembler:
     indptr, indices : int arrays
         CSR pattern (n x n) of the union of all element blocks.
     entry_position : (E * 18 * 18,) int array
-        Position in the CSR data of each element-matrix entry (``-1`` if constrained).
+        Position in the CSR data of each element-matrix entry; entries touching a
+        constrained DOF go to the discard slot ``nnz``.
     """
 
     n: int
@@ -76,7 +77,7 @@ class ElementAssembler:
         cols = np.repeat(element_dofs[:, None, :], element_dofs.shape[1], axis=1).ravel()
         valid = (rows >= 0) & (cols >= 0)
         keys, inverse = np.unique(rows[valid] * n + cols[valid], return_inverse=True)
-        position = np.full(rows.shape, -1, dtype=np.int64)
+        position = np.full(rows.shape, keys.size, dtype=np.int64)
         position[valid] = inverse
         indptr = np.concatenate([[0], np.cumsum(np.bincount(keys // n, minlength=n))])
         return cls(n=n, element_dofs=element_dofs, indptr=indptr, indices=keys % n, entry_position=position)
@@ -88,10 +89,10 @@ class ElementAssembler:
 
     def matrix_data(self, element_matrices: np.ndarray) -> np.ndarray:
         """CSR data (nnz,) of the sum of element matrices (E, 18, 18) on the fixed pattern."""
-        valid = self.entry_position >= 0
-        return np.bincount(
-            self.entry_position[valid], weights=np.asarray(element_matrices).ravel()[valid], minlength=self.nnz
+        summed = np.bincount(
+            self.entry_position, weights=np.asarray(element_matrices).ravel(), minlength=self.nnz + 1
         )
+        return summed[: self.nnz]
 
     def matrix_from_data(self, data: np.ndarray) -> sp.csr_array:
         """A CSR matrix on the fixed pattern with the given data (copied pattern arrays)."""

@@ -140,31 +140,33 @@ class VonKarmanFacets:
         return self.area[:, None, None] * out
 
     def tangent(self, xe: np.ndarray) -> np.ndarray:
-        """Nonlinear tangent ``K_nl = d f_nl / d x_e`` (E, 18, 18) [N/m] at ``xe`` (E, 18)."""
+        """Nonlinear tangent ``K_nl = d f_nl / d x_e`` (E, 18, 18) [N/m] at ``xe`` (E, 18).
+
+        With ``B_NL = J g`` (``J`` the 3 x 6 derivative of ``eps_nl`` with respect to the
+        gradients) every term is a product through the 6-dimensional gradient space:
+        ``K_nl = A [X g + g^T X^T + g^T (J^T A_m J + S) g]``, ``X = B_L^T A_m J``, ``S`` the
+        stress-weighted Hessian pattern.
+        """
         grads = np.einsum("egi,ei->eg", self.gradients, xe)
         wx, wy, ux, uy, vx, vy = (grads[:, k] for k in range(6))
-        zero = np.zeros_like(wx)
-        jac = np.stack(
-            [
-                np.stack([wx, zero, zero, zero, zero, zero], axis=1),
-                np.stack([zero, wy, zero, zero, zero, zero], axis=1),
-                np.stack([wy, wx, uy, ux, vy, vx], axis=1),
-            ],
-            axis=1,
-        )
-        b_nl = jac @ self.gradients
+        jac = np.zeros((self.n_elements, 3, 6))
+        jac[:, 0, 0], jac[:, 1, 1] = wx, wy
+        jac[:, 2] = np.stack([wy, wx, uy, ux, vy, vx], axis=1)
         eps = np.einsum("eai,ei->ea", self.basic_strain, xe) + self._quadratic_strain(grads[..., None])[..., 0]
         n_res = eps @ self.membrane_matrix.T
-        am = self.membrane_matrix
-        k = np.einsum("eai,ab,ebj->eij", self.basic_strain, am, b_nl)
-        k += np.swapaxes(k, 1, 2)
-        k += np.einsum("eai,ab,ebj->eij", b_nl, am, b_nl)
-        stress = np.zeros((self.n_elements, 6, 6))
-        stress[:, 0, 0], stress[:, 1, 1] = n_res[:, 0], n_res[:, 1]
+        am_jac = np.matmul(self.membrane_matrix, jac)
+        core = np.matmul(np.swapaxes(jac, 1, 2), am_jac)
+        core[:, 0, 0] += n_res[:, 0]
+        core[:, 1, 1] += n_res[:, 1]
         for p, q in _SHEAR_PAIRS:
-            stress[:, p, q] = stress[:, q, p] = n_res[:, 2]
-        k += np.einsum("egi,egh,ehj->eij", self.gradients, stress, self.gradients)
-        return self.area[:, None, None] * k
+            core[:, p, q] += n_res[:, 2]
+            core[:, q, p] += n_res[:, 2]
+        # K_nl / A = [g^T | X] @ [core g + X^T ; g], one batched product of inner size 12.
+        g = self.gradients
+        x_mat = np.matmul(np.swapaxes(self.basic_strain, 1, 2), am_jac)
+        left = np.concatenate([np.swapaxes(g, 1, 2), x_mat], axis=2)
+        right = np.concatenate([np.matmul(core, g) + np.swapaxes(x_mat, 1, 2), g], axis=1)
+        return np.matmul(left, self.area[:, None, None] * right)
 
     def hessians(self) -> np.ndarray:
         """``K_a`` (E, 3, 18, 18): Hessians of ``eps_nl`` in global element DOFs."""
