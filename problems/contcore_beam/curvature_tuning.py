@@ -13,6 +13,8 @@ frequencies depend on ``a0`` only through ``sqrt(kappa) a0``.
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 import scipy.linalg
 import scipy.optimize
@@ -35,6 +37,7 @@ def crossing_a0(n: int, kappa: float) -> float:
     ``k_j`` iff the secular equation :math:`1 + \kappa a_0^2 \sum_j \delta_j^2 / (k_j - \lambda) = 0`
     holds; solved for ``a0`` at ``lambda = (2 pi)^4``.
     """
+    _check_model("crossing_a0", n, kappa)
     k = galerkin.bending_stiffness(n)
     delta = galerkin.curvature_load(n, 1.0)
     odd = delta != 0.0
@@ -42,20 +45,30 @@ def crossing_a0(n: int, kappa: float) -> float:
     return float(np.sqrt(-1.0 / (kappa * secular)))
 
 
-def _check_request(n, kappa, ratio, bracket):
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
-        raise ProblemSpecError(f"tune_a0: `n` = {n!r} must be an integer >= 2")
-    if not np.isfinite(kappa) or kappa <= 0:
-        raise ProblemSpecError(f"tune_a0: `kappa` = {kappa!r} must be a finite number > 0")
-    if not np.isfinite(ratio) or ratio <= 1.0:
+def _check_model(caller, n, kappa):
+    if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < 2:
+        raise ProblemSpecError(f"{caller}: `n` = {n!r} must be an integer >= 2")
+    if not isinstance(kappa, numbers.Real) or not np.isfinite(kappa) or kappa <= 0:
+        raise ProblemSpecError(f"{caller}: `kappa` = {kappa!r} must be a finite number > 0")
+
+
+def _check_ratio(ratio):
+    if not isinstance(ratio, numbers.Real) or not np.isfinite(ratio) or ratio <= 1.0:
         raise ProblemSpecError(
             f"tune_a0: `ratio` = {ratio!r} must be a finite frequency ratio omega_2/omega_1 > 1"
         )
-    lo, hi = bracket
+
+
+def _checked_bracket(bracket) -> tuple[float, float]:
+    try:
+        lo, hi = (float(b) for b in bracket)
+    except (TypeError, ValueError):
+        lo = hi = float("nan")
     if not (np.isfinite(lo) and np.isfinite(hi) and 0.0 <= lo < hi):
         raise ProblemSpecError(
             f"tune_a0: `bracket` = {bracket!r} must be two finite rises 0 <= lo < hi"
         )
+    return lo, hi
 
 
 def tune_a0(n: int = 5, kappa: float = 1.0, ratio: float = 2.0, bracket=None) -> float:
@@ -89,17 +102,17 @@ def tune_a0(n: int = 5, kappa: float = 1.0, ratio: float = 2.0, bracket=None) ->
         If the ratio does not cross ``ratio`` inside ``bracket``; the message gives the ratios
         at both ends.
     """
+    _check_model("tune_a0", n, kappa)
+    _check_ratio(ratio)
     if bracket is None:
-        _check_request(n, kappa, ratio, (0.0, 1.0))
         a_cross = crossing_a0(n, kappa)
         bracket = (a_cross, _UPPER_BRACKET_FACTOR * a_cross)
-    _check_request(n, kappa, ratio, tuple(bracket))
+    lo, hi = _checked_bracket(bracket)
 
     def mismatch(a0):
         omega = linear_frequencies(n, kappa, a0)
         return omega[1] / omega[0] - ratio
 
-    lo, hi = (float(b) for b in bracket)
     g_lo, g_hi = mismatch(lo), mismatch(hi)
     if np.sign(g_lo) == np.sign(g_hi):
         raise ResonanceError(

@@ -88,3 +88,13 @@ def test_bracket_without_a_root_raises():
 def test_bad_request_raises_problem_spec_error_naming_it(kwargs, named):
     with pytest.raises(ProblemSpecError, match=f"`{named}`"):
         tune_a0(**kwargs)
+
+
+def test_bracket_that_is_not_a_pair_raises():
+    with pytest.raises(ProblemSpecError, match="`bracket`"):
+        tune_a0(bracket=(1.0, 2.0, 3.0))
+
+
+def test_crossing_a0_rejects_a_model_without_the_antisymmetric_mode():
+    with pytest.raises(ProblemSpecError, match="`n`"):
+        crossing_a0(1, 1.0)
