@@ -1,0 +1,205 @@
+"""Collocation equations of one trajectory segment ``x' = T f(t, x, p)`` on ``tau in [0, 1]``.
+
+On interval ``i`` (length ``h_i``) with base-point states ``x_{ij}`` the residual at the
+Gauss node ``c_k`` is
+
+.. math:: r_{ik} = \\sum_{j=0}^{ncol} x_{ij} \\, \\ell_j'(c_k)
+                   - h_i \\, T \\, f\\big(t_{ik}, \\textstyle\\sum_j x_{ij} \\ell_j(c_k), p\\big),
+
+the collocation condition ``dx/dtau = T f`` multiplied by ``h_i`` (COCO's ``coll``, AUTO's
+orthogonal collocation).  Time is ``t = T tau``: for an autonomous field the period ``T``
+is an unknown; for a forced field it is tied to the forcing frequency ``Omega``
+(``VectorField.period_parameter``) by ``T = periods * 2 pi / Omega``.
+
+Unknown layout of the vector ``v`` read by the segment: the states at the ``N`` base
+points, row by row (``x.reshape(N, dim)``), then ``T`` (autonomous fields only), then the
+``npar`` parameters.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from attrs import field, frozen
+
+from contcore.errors import ProblemSpecError
+from contcore_coll.mesh import Mesh
+from contcore_ep.vector_field import VectorField
+
+
+@frozen(eq=False)
+class CollocationSegment:
+    """The collocation zero function of a segment and its sparse Jacobian.
+
+    Parameters
+    ----------
+    field : VectorField
+        The vector field (autonomous, or forced with a ``period_parameter``).
+    mesh : Mesh
+        Mesh and collocation degree.
+    periods : int
+        Forced fields only: the segment spans ``periods`` forcing periods
+        (2 for an orbit born in a period doubling).
+
+    Notes
+    -----
+    The sparsity pattern is computed once: every collocation row depends on the
+    ``(ncol + 1) dim`` states of its interval, on ``T`` and on ``p``, always in the same
+    sorted column order, so the CSR arrays ``indices`` and ``indptr`` are fixed and a
+    Jacobian evaluation only fills ``data``.
+    """
+
+    field: VectorField
+    mesh: Mesh
+    periods: int = 1
+    _indices: np.ndarray = field(init=False, repr=False)
+    _indptr: np.ndarray = field(init=False, repr=False)
+
+    def __attrs_post_init__(self):
+        vf = self.field
+        if not vf.autonomous and vf.period_parameter is None:
+            raise ProblemSpecError(
+                f"CollocationSegment: the forced field {vf.name!r} needs a `period_parameter` "
+                "(the forcing frequency Omega, T = 2 pi / Omega)"
+            )
+        if not isinstance(self.periods, (int, np.integer)) or self.periods < 1:
+            raise ProblemSpecError(f"CollocationSegment: `periods` = {self.periods!r} must be >= 1")
+        ntst, ncol, dim = self.mesh.ntst, self.mesh.ncol, vf.dim
+        per_row = (ncol + 1) * dim + self.n_period + vf.npar
+        first = (np.arange(ntst) * ncol * dim)[:, None, None, None]
+        local = np.arange((ncol + 1) * dim)[None, None, None, :]
+        xcols = np.broadcast_to(first + local, (ntst, ncol, dim, (ncol + 1) * dim))
+        tail = self.n_states + np.arange(self.n_period + vf.npar)
+        tcols = np.broadcast_to(tail, (ntst, ncol, dim, tail.size))
+        indices = np.concatenate([xcols, tcols], axis=3).ravel().astype(np.int32)
+        indptr = (np.arange(self.n_equations + 1) * per_row).astype(np.int32)
+        object.__setattr__(self, "_indices", indices)
+        object.__setattr__(self, "_indptr", indptr)
+
+    @property
+    def dim(self) -> int:
+        """State dimension."""
+        return self.field.dim
+
+    @property
+    def n_states(self) -> int:
+        """Number of state unknowns ``N dim``."""
+        return self.mesh.npoints * self.field.dim
+
+    @property
+    def n_period(self) -> int:
+        """1 if ``T`` is an unknown (autonomous field), else 0."""
+        return 1 if self.field.autonomous else 0
+
+    @property
+    def n_unknowns(self) -> int:
+        """Length of the vector ``v`` read by the segment."""
+        return self.n_states + self.n_period + self.field.npar
+
+    @property
+    def n_equations(self) -> int:
+        """Number of collocation equations ``ntst ncol dim``."""
+        return self.mesh.ntst * self.mesh.ncol * self.field.dim
+
+    @property
+    def omega_index(self) -> int | None:
+        """Position of the forcing frequency in ``p`` (forced fields), else None."""
+        if self.field.autonomous:
+            return None
+        return self.field.parameter_index(self.field.period_parameter)
+
+    def split(self, v: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
+        """``v -> (x (N, dim), T, p)`` with ``T`` computed from ``Omega`` for forced fields."""
+        v = np.asarray(v, float)
+        if v.shape != (self.n_unknowns,):
+            raise ProblemSpecError(
+                f"CollocationSegment: `v` has shape {v.shape}, expected ({self.n_unknowns},)"
+            )
+        x = v[: self.n_states].reshape(self.mesh.npoints, self.dim)
+        p = v[self.n_states + self.n_period :]
+        return x, self.period(v), p
+
+    def period(self, v: np.ndarray) -> float:
+        """The segment's duration ``T``."""
+        if self.field.autonomous:
+            return float(v[self.n_states])
+        omega = float(v[self.n_states + self.omega_index])
+        return self.periods * 2.0 * np.pi / omega
+
+    def node_states(self, x: np.ndarray) -> np.ndarray:
+        """States at the collocation nodes, ``(ntst, ncol, dim)``."""
+        return np.einsum("kj,ijd->ikd", self.mesh.basis.values, self.mesh.interval_states(x))
+
+    def _flat_nodes(self, x, T):
+        xc = self.node_states(x)
+        xm = xc.reshape(-1, self.dim).T  # (dim, m): the field's vectorised convention
+        tm = T * self.mesh.node_times.ravel()
+        return xc, xm, tm
+
+    def residual(self, v: np.ndarray) -> np.ndarray:
+        """The collocation residuals ``r_{ik}``, flattened to ``(ntst ncol dim,)``."""
+        x, T, p = self.split(v)
+        _, xm, tm = self._flat_nodes(x, T)
+        f = self.field.rhs(xm, p, tm).T.reshape(self.mesh.ntst, self.mesh.ncol, self.dim)
+        dx = np.einsum("kj,ijd->ikd", self.mesh.basis.derivatives, self.mesh.interval_states(x))
+        return (dx - self.mesh.h[:, None, None] * T * f).ravel()
+
+    def state_blocks(self, v: np.ndarray) -> np.ndarray:
+        """``d r / d x`` per interval: ``(ntst, ncol dim, (ncol + 1) dim)``.
+
+        Row ``(k, d)``, column ``(j, e)`` holds
+        ``l_j'(c_k) delta_{de} - h_i T l_j(c_k) df_d/dx_e(t_{ik}, x(c_k))``.
+        """
+        x, T, p = self.split(v)
+        return self._state_values(x, T, p).reshape(
+            self.mesh.ntst, self.mesh.ncol * self.dim, (self.mesh.ncol + 1) * self.dim
+        )
+
+    def _state_values(self, x, T, p):
+        ntst, ncol, dim = self.mesh.ntst, self.mesh.ncol, self.dim
+        _, xm, tm = self._flat_nodes(x, T)
+        a = np.moveaxis(self.field.jacobian_x(xm, p, tm), 2, 0).reshape(ntst, ncol, dim, dim)
+        basis = self.mesh.basis
+        eye = np.eye(dim)
+        vx = basis.derivatives[None, :, None, :, None] * eye[None, None, :, None, :]
+        vx = vx - (self.mesh.h * T)[:, None, None, None, None] * (
+            basis.values[None, :, None, :, None] * a[:, :, :, None, :]
+        )
+        return vx.reshape(ntst, ncol, dim, (ncol + 1) * dim)
+
+    def _tail_values(self, x, T, p):
+        """Columns ``d r / d T`` (autonomous) and ``d r / d p``: ``(ntst, ncol, dim, n_period + npar)``."""
+        ntst, ncol, dim, npar = self.mesh.ntst, self.mesh.ncol, self.dim, self.field.npar
+        _, xm, tm = self._flat_nodes(x, T)
+        h = self.mesh.h[:, None, None, None]
+        cols = []
+        if self.field.autonomous:
+            f = self.field.rhs(xm, p, tm).T.reshape(ntst, ncol, dim, 1)
+            cols.append(-h * f)
+        if npar:
+            fp = np.moveaxis(self.field.jacobian_p(xm, p, tm), 2, 0).reshape(ntst, ncol, dim, npar)
+            dp = -h * T * fp
+            if not self.field.autonomous:
+                j = self.omega_index
+                dp[..., j] += (-h[..., 0] * (-T / p[j]) * self._time_rescaling(xm, p, tm, T))
+            cols.append(dp)
+        return np.concatenate(cols, axis=3)
+
+    def _time_rescaling(self, xm, p, tm, T):
+        """``d (T f(T tau, x, p)) / d T = f + t df/dt`` at the nodes, ``(ntst, ncol, dim)``.
+
+        ``df/dt`` comes from a central difference in ``t``: a VectorField carries no time
+        derivative.
+        """
+        dt = 1e-6 * max(1.0, T)
+        ft = (self.field.rhs(xm, p, tm + dt) - self.field.rhs(xm, p, tm - dt)) / (2 * dt)
+        g = self.field.rhs(xm, p, tm) + tm[None, :] * ft
+        return g.T.reshape(self.mesh.ntst, self.mesh.ncol, self.dim)
+
+    def jacobian(self, v: np.ndarray) -> sp.csr_matrix:
+        """Sparse ``d r / d v`` of shape ``(n_equations, n_unknowns)`` on the fixed pattern."""
+        x, T, p = self.split(v)
+        data = np.concatenate([self._state_values(x, T, p), self._tail_values(x, T, p)], axis=3)
+        return sp.csr_matrix(
+            (data.ravel(), self._indices, self._indptr), shape=(self.n_equations, self.n_unknowns)
+        )

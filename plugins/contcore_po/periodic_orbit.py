@@ -1,0 +1,302 @@
+"""Periodic-orbit problems: a collocation segment closed by periodicity and a phase condition.
+
+Autonomous field ``x' = f(x, p)``: unknowns ``u = (x at the N base points, T, p)``, equations
+
+* collocation ``x' = T f(x, p)`` on ``tau in [0, 1]`` (:mod:`contcore_coll.segment`),
+* periodicity ``x(1) - x(0) = 0``,
+* the integral phase condition against the previous accepted point
+  (:mod:`contcore_po.phase_condition`, refreshed by the kernel's ``update``),
+
+and continuation parameters ``vf.parameters`` plus the period ``"T"``.  A curve of cycles in
+one system parameter is a run with that parameter *and* ``"T"`` active (the period is an
+unknown); a run at fixed period frees a second system parameter instead (large fixed
+periods approximate homoclinic orbits).
+
+Forced field ``x' = f(t, x, p)``: the period is tied to the forcing frequency,
+``T = periods * 2 pi / Omega`` with ``Omega = vf.period_parameter``, the forcing phase fixes
+the time origin, and there is no phase condition and no ``"T"`` parameter; ``u = (x, p)``.
+
+At every point the test function ``po.floquet`` computes the Floquet multipliers by
+condensation of the collocation Jacobian (:mod:`contcore_po.floquet`) and records the columns
+``n_unstable``, ``multipliers``, ``floquet.trivial_error``, ``period``, ``coll.err``, and per
+state component ``amp.<name>`` (``max |x_i|`` over the mesh) and ``ptp.<name>``
+(``max x_i - min x_i``).  Its events are PD, SN (a multiplier through +1: fold or branch
+point of cycles), NS (classified against neutral saddles) and, when a period threshold is
+given, Tinf (``T`` passing it).
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+import scipy.sparse as sp
+from attrs import frozen
+
+from contcore.errors import ProblemSpecError
+from contcore.problem import Problem, ProblemBuilder, TestResult
+from contcore_coll.mesh import Mesh
+from contcore_coll.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
+from contcore_coll.segment import CollocationSegment
+from contcore_ep.vector_field import VectorField
+from contcore_po.floquet import bifurcation_tests, floquet_multipliers, is_neimark_sacker, monodromy
+from contcore_po.phase_condition import PhaseCondition
+
+PERIOD = "T"
+
+
+@frozen(kw_only=True, eq=False)
+class OrbitSpec:
+    """Everything but the mesh and the solution that defines a periodic-orbit problem.
+
+    Parameters
+    ----------
+    field : VectorField
+        The vector field.
+    ncol : int
+        Collocation nodes per interval.
+    periods : int
+        Forced fields: number of forcing periods spanned by the orbit.
+    period_threshold : float or None
+        Emit ``Tinf`` where the period ``T`` crosses this value.
+    adaptation : MeshAdaptation or None
+        Mesh adaptation between steps (``None``: fixed mesh).
+    unstable_tol : float
+        A multiplier counts as unstable if ``|mu| > 1 + unstable_tol``.
+    name : str
+        Problem name.
+    """
+
+    field: VectorField
+    ncol: int = 4
+    periods: int = 1
+    period_threshold: float | None = None
+    adaptation: MeshAdaptation | None = None
+    unstable_tol: float = 1e-6
+    name: str = "po"
+
+
+def parameter_vector(field: VectorField, p) -> np.ndarray:
+    """``p`` as a float vector in the order of ``field.parameters`` (accepts a mapping)."""
+    if isinstance(p, Mapping):
+        missing = [n for n in field.parameters if n not in p]
+        if missing:
+            raise ProblemSpecError(f"`p` lacks values for the parameters {missing} of {field.name!r}")
+        p = [p[n] for n in field.parameters]
+    p = np.asarray(p, dtype=float).reshape(-1)
+    if p.size != field.npar:
+        raise ProblemSpecError(
+            f"`p` has {p.size} values; {field.name!r} has parameters {field.parameters}"
+        )
+    return p
+
+
+def periodic_orbit(field: VectorField, t, x, p, *, ntst: int = 40, ncol: int = 4,
+                   period_threshold: float | None = None, adaptation: MeshAdaptation | None = None,
+                   unstable_tol: float = 1e-6, name: str = "po") -> Problem:
+    """A periodic-orbit problem from one period of a trajectory.
+
+    Parameters
+    ----------
+    field : VectorField
+        Autonomous, or forced with a ``period_parameter``.
+    t : (m,) array
+        Increasing sample times covering exactly one period, ``t[-1] - t[0] = T``.  For a
+        forced field ``T`` must be a whole number of forcing periods ``2 pi / Omega`` and
+        ``t[0]`` is the forcing phase origin (use 0).
+    x : (dim, m) array
+        States at the times ``t`` (interpolated linearly onto the mesh).
+    p : sequence or mapping
+        Parameter values.
+    ntst, ncol : int
+        Number of mesh intervals and of Gauss collocation nodes per interval.
+    period_threshold : float, optional
+        Detect ``Tinf`` where the period crosses this value.
+    adaptation : MeshAdaptation, optional
+        Adapt the mesh (and ``ntst``) between continuation steps.
+    unstable_tol : float
+        Tolerance on ``|mu| - 1`` in the count ``n_unstable``.
+    name : str
+        Problem name.
+
+    Returns
+    -------
+    Problem
+        See the module docstring for unknowns, parameters, tests and columns.
+    """
+    t = np.asarray(t, float).reshape(-1)
+    x = np.asarray(x, float)
+    if x.ndim != 2 or x.shape != (field.dim, t.size) or t.size < 3:
+        raise ProblemSpecError(
+            f"periodic_orbit: `x` must have shape (dim, len(t)) = ({field.dim}, {t.size}) with "
+            f">= 3 samples, got {x.shape}"
+        )
+    if np.any(np.diff(t) <= 0):
+        raise ProblemSpecError("periodic_orbit: `t` must increase strictly")
+    pvec = parameter_vector(field, p)
+    period = float(t[-1] - t[0])
+    periods = 1
+    if not field.autonomous:
+        forcing = 2.0 * np.pi / pvec[field.parameter_index(field.period_parameter)]
+        periods = int(round(period / forcing))
+        if periods < 1 or abs(period - periods * forcing) > 1e-6 * period:
+            raise ProblemSpecError(
+                f"periodic_orbit: the samples span T = {period:.8g}, not a whole number of forcing "
+                f"periods 2 pi / {field.period_parameter} = {forcing:.8g}"
+            )
+    spec = OrbitSpec(field=field, ncol=ncol, periods=periods, period_threshold=period_threshold,
+                     adaptation=adaptation, unstable_tol=unstable_tol, name=name)
+    mesh = Mesh.uniform(ntst, ncol)
+    tau = (t - t[0]) / period
+    xb = np.stack([np.interp(mesh.base_times, tau, xi) for xi in x], axis=1)
+    xb[-1] = xb[0]
+    return orbit_problem(spec, mesh, xb, period, pvec)
+
+
+def forced_periodic_orbit(field: VectorField, x_samples, p, *, periods: int = 1, **options) -> Problem:
+    """A forced periodic orbit from states sampled uniformly over ``periods`` forcing periods.
+
+    Parameters
+    ----------
+    field : VectorField
+        A forced field (``autonomous=False``) with a ``period_parameter``.
+    x_samples : (dim, m) array
+        States at ``t_k = k T / m``, ``k = 0 .. m - 1``, ``T = periods * 2 pi / Omega``
+        (the end point ``t = T`` is not repeated).
+    p : sequence or mapping
+        Parameter values (including ``Omega``).
+    periods : int
+        Forcing periods spanned by the orbit.
+    **options
+        Passed to :func:`periodic_orbit` (``ntst``, ``ncol``, ``adaptation``, ...).
+    """
+    if field.autonomous:
+        raise ProblemSpecError(
+            f"forced_periodic_orbit: {field.name!r} is autonomous; use periodic_orbit with the period free"
+        )
+    x_samples = np.asarray(x_samples, float)
+    if x_samples.ndim != 2 or x_samples.shape[0] != field.dim:
+        raise ProblemSpecError(
+            f"forced_periodic_orbit: `x_samples` must have shape (dim={field.dim}, m), got {x_samples.shape}"
+        )
+    pvec = parameter_vector(field, p)
+    period = periods * 2.0 * np.pi / pvec[field.parameter_index(field.period_parameter)]
+    m = x_samples.shape[1]
+    t = np.arange(m + 1) * period / m
+    x = np.concatenate([x_samples, x_samples[:, :1]], axis=1)
+    return periodic_orbit(field, t, x, pvec, **options)
+
+
+def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: np.ndarray) -> Problem:
+    """Build the periodic-orbit problem on ``mesh`` from base-point states ``x`` (N, dim).
+
+    ``period`` is ignored for forced fields (it follows from ``Omega``).  This is also the
+    constructor used after remeshing and by the branch-switching functions.
+    """
+    field = spec.field
+    if field.autonomous and PERIOD in field.parameters:
+        raise ProblemSpecError(
+            f"the vector field {field.name!r} has a parameter named {PERIOD!r}, which is the period "
+            "parameter of an autonomous periodic orbit; rename it"
+        )
+    segment = CollocationSegment(field, mesh, periods=spec.periods)
+    b = ProblemBuilder(name=spec.name)
+    ix = b.add_unknowns("po.x", x.ravel())
+    it = b.add_unknowns("po.T", [period]) if field.autonomous else np.zeros(0, dtype=np.int64)
+    ip = b.add_unknowns("po.p", p)
+    iall = np.concatenate([ix, it, ip])
+    b.add_zero("coll.collocation", lambda v, d: segment.residual(v), iall, dim=segment.n_equations,
+               jac=lambda v, d: segment.jacobian(v))
+    dim = field.dim
+    ends = np.concatenate([ix[:dim], ix[-dim:]])
+    periodicity = sp.csr_matrix(np.hstack([-np.eye(dim), np.eye(dim)]))
+    b.add_zero("po.periodicity", lambda v, d: v[dim:] - v[:dim], ends, dim=dim,
+               jac=lambda v, d: periodicity)
+    if field.autonomous:
+        phase = PhaseCondition.from_orbit(mesh, x)
+        b.add_zero("po.phase", lambda v, d: d.residual(v), ix, dim=1,
+                   jac=lambda v, d: d.weights.reshape(1, -1), data=phase,
+                   update=lambda v, d: PhaseCondition.from_orbit(mesh, v.reshape(-1, dim)))
+        b.add_parameters((PERIOD,), it)
+    b.add_parameters(field.parameters, ip)
+    events = ("PD", "SN", "NS") + (("Tinf",) if spec.period_threshold is not None else ())
+    b.add_test("po.floquet", lambda v, d: _stability(spec, segment, v), iall, events=events,
+               classify=lambda v, d, event: _classify(segment, v, event))
+    if spec.adaptation is not None:
+        b.add_adapter(lambda problem, u, tu: _remesh(spec, segment, problem, u, tu),
+                      every=spec.adaptation.every)
+    b.set_metadata("coll.mesh", mesh.breaks)
+    b.set_metadata("coll.ncol", mesh.ncol)
+    b.set_metadata("po.periods", spec.periods)
+    b.set_metadata("po.dim", dim)
+    b.set_metadata("po.autonomous", field.autonomous)
+    return b.build()
+
+
+def segment_of(field: VectorField, metadata: Mapping) -> CollocationSegment:
+    """The collocation segment of a saved point, from its ``coll.*`` / ``po.*`` metadata."""
+    try:
+        breaks = np.asarray(metadata["coll.mesh"], float)
+        ncol = int(metadata["coll.ncol"])
+        periods = int(metadata["po.periods"])
+    except KeyError as err:
+        raise ProblemSpecError(
+            f"the point carries no periodic-orbit metadata ({err.args[0]!r} missing); "
+            "pass a point of a run built by contcore_po"
+        ) from None
+    return CollocationSegment(field, Mesh(breaks, Mesh.uniform(1, ncol).basis), periods=periods)
+
+
+def multipliers_at(segment: CollocationSegment, v: np.ndarray):
+    """:class:`~contcore_po.floquet.FloquetMultipliers` of the orbit ``v = (x, [T], p)``."""
+    x, period, p = segment.split(v)
+    m = monodromy(segment.state_blocks(v), segment.dim)
+    flow = None
+    if segment.field.autonomous:
+        flow = segment.field.rhs(x[0], p)
+    return floquet_multipliers(m, flow)
+
+
+def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray) -> TestResult:
+    x, period, _ = segment.split(v)
+    floquet = multipliers_at(segment, v)
+    tests = bifurcation_tests(floquet.multipliers)
+    values = [tests["PD"], tests["SN"], tests["NS"]]
+    if spec.period_threshold is not None:
+        values.append(period - spec.period_threshold)
+    columns = {
+        "n_unstable": floquet.count_unstable(spec.unstable_tol),
+        "multipliers": floquet.multipliers,
+        "floquet.trivial_error": floquet.trivial_error,
+        "period": period,
+        "coll.err": float(np.max(error_estimate(segment.mesh, x))),
+    }
+    for k, state in enumerate(segment.field.state_names):
+        columns[f"amp.{state}"] = float(np.max(np.abs(x[:, k])))
+        columns[f"ptp.{state}"] = float(np.max(x[:, k]) - np.min(x[:, k]))
+    return TestResult(values=np.array(values), columns=columns)
+
+
+def _classify(segment: CollocationSegment, v: np.ndarray, event: str) -> str | None:
+    if event == "NS":
+        mu = multipliers_at(segment, v).multipliers
+        return "NS" if is_neimark_sacker(mu) else None
+    return event
+
+
+def _remesh(spec: OrbitSpec, segment: CollocationSegment, problem: Problem, u: np.ndarray, tu: np.ndarray):
+    """Kernel adapter: equidistribute the mesh, transfer ``u`` and its tangent, rebuild."""
+    mesh = segment.mesh
+    n = segment.n_states
+    x = u[:n].reshape(-1, segment.dim)
+    new = adapted_mesh(mesh, x, spec.adaptation)
+    if new is None:
+        return None
+    x_new = transfer(mesh, new, x)
+    tx_new = transfer(mesh, new, tu[:n].reshape(-1, segment.dim))
+    rest, trest = u[n:], tu[n:]
+    period = float(rest[0]) if spec.field.autonomous else 0.0
+    p = rest[segment.n_period :]
+    new_problem = orbit_problem(spec, new, x_new, period, p)
+    return new_problem, np.concatenate([x_new.ravel(), rest]), np.concatenate([tx_new.ravel(), trest])
+

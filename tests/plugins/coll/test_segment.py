@@ -1,0 +1,71 @@
+"""Collocation residual and sparse Jacobian of a segment."""
+
+import numpy as np
+import pytest
+
+from contcore.errors import ProblemSpecError
+from contcore_coll.mesh import Mesh
+from contcore_coll.segment import CollocationSegment
+from contcore_ep.vector_field import VectorField
+
+
+def _brusselator(x, p):
+    a, b = p[0], p[1]
+    return np.array([a - (b + 1) * x[0] + x[0] ** 2 * x[1], b * x[0] - x[0] ** 2 * x[1]])
+
+
+def _forced_duffing(t, x, p):
+    omega, c = p[0], p[1]
+    return np.array([x[1], -c * x[1] - x[0] - x[0] ** 3 + 0.3 * np.cos(omega * t)])
+
+
+def _fd_jacobian(fun, v, h=1e-6):
+    cols = []
+    for k in range(v.size):
+        e = np.zeros(v.size)
+        e[k] = h
+        cols.append((fun(v + e) - fun(v - e)) / (2 * h))
+    return np.stack(cols, axis=1)
+
+
+@pytest.mark.parametrize(
+    "field",
+    [
+        VectorField(dim=2, parameters=("a", "b"), f=_brusselator),
+        VectorField(dim=2, parameters=("Omega", "c"), f=_forced_duffing, autonomous=False,
+                    period_parameter="Omega"),
+    ],
+    ids=["autonomous", "forced"],
+)
+def test_jacobian_matches_central_differences(field):
+    segment = CollocationSegment(field, Mesh(np.array([0.0, 0.2, 0.5, 0.55, 1.0]), Mesh.uniform(1, 3).basis))
+    v = 0.5 + np.random.default_rng(0).random(segment.n_unknowns)
+    jac = segment.jacobian(v).toarray()
+    assert np.max(np.abs(jac - _fd_jacobian(segment.residual, v))) < 1e-7
+
+
+def test_residual_vanishes_for_polynomial_solution():
+    # x' = T * (2 tau, 1) has the exact solution x = (tau^2, tau) T ... with t = T tau
+    field = VectorField(dim=2, parameters=(), f=lambda x, p: np.array([2 * x[1], np.ones_like(x[1])]))
+    mesh = Mesh.uniform(5, 2)
+    T = 1.7
+    tau = mesh.base_times
+    x = np.stack([(T * tau) ** 2, T * tau], axis=1)
+    v = np.concatenate([x.ravel(), [T]])
+    assert np.max(np.abs(CollocationSegment(field, mesh).residual(v))) < 1e-13
+
+
+def test_forced_segment_needs_period_parameter():
+    field = VectorField(dim=2, parameters=("Omega", "c"), f=_forced_duffing, autonomous=False)
+    with pytest.raises(ProblemSpecError, match="period_parameter"):
+        CollocationSegment(field, Mesh.uniform(4, 3))
+
+
+def test_pattern_is_fixed_across_evaluations():
+    field = VectorField(dim=2, parameters=("a", "b"), f=_brusselator)
+    segment = CollocationSegment(field, Mesh.uniform(6, 4))
+    rng = np.random.default_rng(3)
+    j1 = segment.jacobian(rng.random(segment.n_unknowns))
+    j2 = segment.jacobian(rng.random(segment.n_unknowns))
+    assert np.array_equal(j1.indices, j2.indices) and np.array_equal(j1.indptr, j2.indptr)
+    assert j1.nnz == 6 * 4 * 2 * (5 * 2 + 1 + 2)
