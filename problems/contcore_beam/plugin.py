@@ -16,7 +16,10 @@ def contcore_register_problems():
         ProblemEntry(
             name="beam",
             build=beam,
-            description="shallow curved beam, Galerkin on sine modes, 1:2 internal resonance (paper eq. system 2)",
+            description=(
+                "shallow curved beam, Galerkin on sine modes, 1:2 internal resonance "
+                "(paper eq. system 2)"
+            ),
             parameters=attrs.asdict(BeamParameters()),
             outputs=OUTPUTS,
         )

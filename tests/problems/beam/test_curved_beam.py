@@ -46,7 +46,8 @@ def _stretching_force(q, n, kappa, a0):
     x, w = np.polynomial.legendre.leggauss(NODES)
     xi, w = 0.5 * (x + 1), 0.5 * w
     k = np.pi * np.arange(1, n + 1)[:, None]
-    phi, phi_x, phi_xx = np.sqrt(2) * np.sin(k * xi), np.sqrt(2) * k * np.cos(k * xi), -np.sqrt(2) * k**2 * np.sin(k * xi)
+    phi = np.sqrt(2) * np.sin(k * xi)
+    phi_x, phi_xx = np.sqrt(2) * k * np.cos(k * xi), -np.sqrt(2) * k**2 * np.sin(k * xi)
     eta_x, eta_xx = q @ phi_x, q @ phi_xx
     phi0_x, phi0_xx = 4 * a0 * (1 - 2 * xi), -8 * a0 * np.ones_like(xi)
     half_stretch, cross_stretch = np.sum(w * 0.5 * eta_x**2), np.sum(w * phi0_x * eta_x)

@@ -70,5 +70,6 @@ def test_stiffness_adds_the_rank_one_curvature_term():
 
 
 def test_point_load_is_the_mode_shape_at_the_load():
-    expected = 5.0 * np.sqrt(2.0) * np.array([np.sin(np.pi / 4), 1.0, np.sin(3 * np.pi / 4), 0.0, np.sin(5 * np.pi / 4)])
+    quarter = np.sin(np.pi / 4)
+    expected = 5.0 * np.sqrt(2.0) * np.array([quarter, 1.0, quarter, 0.0, -quarter])
     np.testing.assert_allclose(galerkin.point_load(5, 5.0, 0.25), expected, atol=1e-14)
