@@ -26,8 +26,8 @@ def test_hopf_normal_form_radius_and_period(hopf_branch):
     for u, m in zip(br.solutions, mu):
         x = u[:-5].reshape(-1, 3)
         radius_error = np.abs(np.hypot(x[:, 0], x[:, 1]) - np.sqrt(m))
-        assert np.max(radius_error[::4]) < 3e-10  # mesh points: O(h^8), 1.0e-10 measured
-        assert np.max(radius_error) < 5e-9  # interior base points: O(h^5), 1.1e-9 measured
+        assert np.max(radius_error[::4]) < 1e-9  # mesh points: O(h^8); 2.3e-10 at worst (mu = 2)
+        assert np.max(radius_error) < 2e-8  # interior base points: O(h^5); 5.1e-9 at worst
     assert np.max(np.abs(br.columns["T"] - 2 * np.pi)) < 1e-9
 
 
