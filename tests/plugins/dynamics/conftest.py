@@ -64,7 +64,7 @@ def steady_linear_chain(Omega, eps=0.1):
     return amp.real, (1j * Omega * amp).real
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def chains():
     """The three-mass chains and their closed-form responses."""
     return SimpleNamespace(linear=linear_chain, nonlinear=nonlinear_chain,
