@@ -13,6 +13,7 @@ import scipy.sparse as sp
 from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
+from contcore_ssm.full_system_field import first_order_field
 
 
 def _readonly(a, dtype=float) -> np.ndarray:
@@ -261,3 +262,11 @@ class MechanicalSystem:
     def forcing_at(self, phase, eps: float | None = None) -> np.ndarray:
         """``eps f_ext`` at ``Omega t = phase``."""
         return (self.eps if eps is None else eps) * self.forcing.at(phase)
+
+    def first_order_field(self):
+        """The full system ``z' = (v, M^{-1}(eps f_ext - C v - K x - f))`` as a forced VectorField.
+
+        Parameters ``("Omega", "eps")``, ``period_parameter="Omega"``, analytic Jacobians; see
+        :mod:`contcore_ssm.full_system_field`.
+        """
+        return first_order_field(self)

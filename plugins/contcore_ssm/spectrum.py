@@ -236,13 +236,13 @@ def _shift_invert(system, k) -> LinearSpectrum:
     phi = V[:n, keep]
     theta = np.empty_like(phi)
     for c, j in enumerate(keep):
-        # left vectors of (A, B) are conj of right vectors of (A^T, B^T) at conj(lambda)
+        # u^* A = lambda u^* B  <=>  A^T u = conj(lambda) B^T u  (A, B real)
         match = np.argmin(np.abs(lamt - np.conj(lam[j])))
         if abs(lamt[match] - np.conj(lam[j])) > 1e-6 * abs(lam[j]):
             raise ConvergenceError(
                 f"linear_spectrum: no left eigenvector found for lambda = {lam[j]:.8g}"
             )
-        theta[:, c] = np.conj(U[:n, match])
+        theta[:, c] = U[:n, match]
     return _gauged(lam[keep], phi, theta, system.M, system.C, "shift_invert")
 
 
