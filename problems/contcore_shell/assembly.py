@@ -95,8 +95,13 @@ class ElementAssembler:
         return summed[: self.nnz]
 
     def matrix_from_data(self, data: np.ndarray) -> sp.csr_array:
-        """A CSR matrix on the fixed pattern with the given data (copied pattern arrays)."""
-        return sp.csr_array((data, self.indices.copy(), self.indptr.copy()), shape=(self.n, self.n))
+        """A CSR matrix on the fixed pattern owning copies of ``data`` and the pattern arrays.
+
+        Copies keep later in-place edits of the matrix (``eliminate_zeros``) away from the caller's data.
+        """
+        return sp.csr_array(
+            (np.array(data, dtype=float), self.indices.copy(), self.indptr.copy()), shape=(self.n, self.n)
+        )
 
     def matrix(self, element_matrices: np.ndarray) -> sp.csr_array:
         """Assembled sparse (n, n) matrix of element matrices (E, 18, 18)."""

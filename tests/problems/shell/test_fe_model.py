@@ -124,7 +124,6 @@ def test_first_frequency_decreases_monotonically_under_refinement(section):
     assert np.all(np.diff(omegas) < 0)
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize(
     "nd, expected",
     [(12, (149.221, 298.534, 341.258)), (16, (149.218, 298.288, 342.773)), (20, (149.217, 298.173, 343.475))],
