@@ -340,6 +340,10 @@ class Continuation:
             stop = None
             for ev in events:
                 tests_ev, columns_ev = self._evaluate_tests(system.problem, ev.U[: system.problem.dim])
+                if ev.kind == PointType.EP.value and ev.s == 0.0:  # the start point is on a bound
+                    self._label_point(PointType.EP, self._last_point(direction), system)
+                    stop = "the run leaves the parameter bounds at its start point"
+                    break
                 pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s)
                 if ev.kind == PointType.EP.value:
                     self._label_point(PointType.EP, pt, system)
@@ -350,7 +354,7 @@ class Continuation:
                     self._label_point(cls, pt, system)
                 yield pt
             if stop:
-                self.message = self._join(stop)
+                self.message = self._join(f"direction {direction:+d}: {stop}")
                 return False
             arclength += float(tangent @ (U_new - U))
             pt = self._record(direction, system, U_new, t_new, h, tests_new, columns_new, arclength)
@@ -399,8 +403,11 @@ class Continuation:
         dist = np.linalg.norm(U_prev + lam * seg - U_start)
         return dist < 0.25 * h and lam < 1.0 and (seg @ t_start) > 0
 
+    def _last_point(self, direction):
+        return self._points[direction][-1] if self._points[direction] else self._points[1][0]
+
     def _fail(self, direction, system, U, tangent, h, reason):
-        last = self._points[direction][-1] if self._points[direction] else self._points[1][0]
+        last = self._last_point(direction)
         self._label_point(PointType.MX, last, system)
         self.status = "failed"
         self.message = self._join(
@@ -474,6 +481,9 @@ class Continuation:
             if not min(a, b) < c < max(a, b):
                 c = 0.5 * (a + b)
             Uc = self._point_at(system, U0, t0, c)
+            if Uc is None:  # exactly singular at c (e.g. a branch point): bisect instead
+                c = 0.5 * (a + b) if c != 0.5 * (a + b) else a + 0.25 * (b - a)
+                Uc = self._point_at(system, U0, t0, c)
             if Uc is None:
                 break
             gc = g(Uc)

@@ -7,8 +7,9 @@ For ``x' = f(x, p)`` with eigenvalues ``lambda_i`` of ``A = f_x``:
   which vanishes when a complex pair crosses the imaginary axis (and at neutral saddles,
   which :func:`classify_hopf` discards).
 
-Both are reported as ``sign * exp(mean log |factor|)`` (a geometric mean): continuous, zero
-exactly where the product is, and free of overflow.  Small systems use a dense eigen-
+Both are reported as ``sign(product) * min |factor|``: continuous (a minimum of continuous
+functions), zero exactly where the product is, linear through a simple zero (so the event
+locator converges fast) and free of overflow.  Small systems use a dense eigen-
 decomposition; above ``dense_limit`` unknowns the SN test comes from the sign and pivots of
 a sparse LU of ``A`` and stability from the few eigenvalues nearest the origin
 (shift-invert Arnoldi), so no dense eigenproblem of the whole Jacobian is solved.
@@ -20,19 +21,20 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from contcore.errors import ConvergenceError
 from contcore.newton import determinant_sign
 
 
-def geometric_sign_mean(factors: np.ndarray) -> float:
-    """``sign(prod f) * exp(mean log|f|)`` for real or complex-conjugate-closed factors."""
+def signed_min(factors: np.ndarray) -> float:
+    """``sign(prod f) * min |f|`` for real or conjugate-closed complex factors."""
     factors = np.asarray(factors)
     if factors.size == 0:
         return 1.0
     mags = np.abs(factors)
     if np.any(mags == 0):
         return 0.0
-    prod_phase = np.prod(factors / mags)
-    return float(np.sign(prod_phase.real) * np.exp(np.mean(np.log(mags))))
+    phase = np.prod(factors / mags)
+    return float(np.sign(phase.real) * mags.min())
 
 
 def dense_tests(A: np.ndarray, tol: float = 1e-10):
@@ -40,25 +42,37 @@ def dense_tests(A: np.ndarray, tol: float = 1e-10):
     lam = np.linalg.eigvals(A)
     lam = lam[np.lexsort((-lam.imag, -lam.real))]
     iu = np.triu_indices(lam.size, k=1)
-    psi_sn = geometric_sign_mean(lam)
-    psi_hb = geometric_sign_mean(lam[iu[0]] + lam[iu[1]]) if lam.size > 1 else 1.0
+    psi_sn = signed_min(lam)
+    psi_hb = signed_min(lam[iu[0]] + lam[iu[1]]) if lam.size > 1 else 1.0
     n_unstable = int(np.sum(lam.real > tol * max(1.0, np.max(np.abs(lam)))))
     return psi_sn, psi_hb, n_unstable, lam
 
 
 def sparse_tests(A, n_eigs: int = 8):
-    """SN test from a sparse LU and the ``n_eigs`` eigenvalues nearest 0 (shift-invert)."""
+    """SN and HB tests from a sparse LU and the ``n_eigs`` eigenvalues nearest 0.
+
+    The sign of ``det A`` comes from the LU factors, the magnitudes from shift-invert
+    Arnoldi: only eigenvalues near the origin are monitored (for mechanical systems, the
+    low modes), which is what makes this usable for thousands of unknowns.
+    """
     A = sp.csc_matrix(A)
     lu = spla.splu(A)
-    diag = np.abs(lu.U.diagonal())
-    psi_sn = determinant_sign(lu) * float(np.exp(np.mean(np.log(np.maximum(diag, 1e-300)))))
     k = min(n_eigs, A.shape[0] - 2)
-    lam = spla.eigs(spla.aslinearoperator(A), k=k, sigma=0.0, which="LM",
-                    OPinv=spla.LinearOperator(A.shape, matvec=lu.solve, dtype=float),
-                    return_eigenvectors=False, v0=np.ones(A.shape[0]))
+    ncv = min(A.shape[0] - 1, max(4 * k, 40))  # room for clustered spectra (weakly coupled cells)
+    try:
+        lam = spla.eigs(spla.aslinearoperator(A), k=k, sigma=0.0, which="LM", ncv=ncv,
+                        OPinv=spla.LinearOperator(A.shape, matvec=lu.solve, dtype=float),
+                        return_eigenvectors=False, v0=np.ones(A.shape[0]), maxiter=20 * A.shape[0])
+    except spla.ArpackNoConvergence as err:
+        raise ConvergenceError(
+            f"shift-invert Arnoldi found only {len(err.eigenvalues)} of the {k} eigenvalues "
+            f"nearest 0 of the {A.shape[0]}-dimensional Jacobian; raise `dense_limit` above "
+            "the system size to use a dense eigensolver"
+        ) from None
     lam = lam[np.lexsort((-lam.imag, -lam.real))]
+    psi_sn = determinant_sign(lu) * float(np.min(np.abs(lam)))
     iu = np.triu_indices(lam.size, k=1)
-    psi_hb = geometric_sign_mean(lam[iu[0]] + lam[iu[1]])
+    psi_hb = signed_min(lam[iu[0]] + lam[iu[1]])
     n_unstable = int(np.sum(lam.real > 1e-10 * max(1.0, np.max(np.abs(lam)))))
     return psi_sn, psi_hb, n_unstable, lam
 

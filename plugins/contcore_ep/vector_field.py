@@ -20,6 +20,7 @@ from __future__ import annotations
 from typing import Callable
 
 import numpy as np
+import scipy.sparse as sp
 from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
@@ -98,9 +99,11 @@ class VectorField:
         return np.asarray(self.f(*self._args(t, x, p)))
 
     def jacobian_x(self, x, p, t=0.0) -> np.ndarray:
-        """``df/dx``, analytic if provided, else central differences (vectorized)."""
+        """``df/dx``, analytic if provided (sparse matrices stay sparse), else central
+        differences (vectorized)."""
         if self.dfdx is not None:
-            return np.asarray(self.dfdx(*self._args(t, x, p)))
+            jac = self.dfdx(*self._args(t, x, p))
+            return jac if sp.issparse(jac) else np.asarray(jac)
         return _central_difference(lambda xx: self.rhs(xx, p, t), np.asarray(x, float))
 
     def jacobian_p(self, x, p, t=0.0) -> np.ndarray:

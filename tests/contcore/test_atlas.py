@@ -1,0 +1,114 @@
+import numpy as np
+import pytest
+
+from contcore import Continuation, Settings, StartPointError, continuation
+from contcore.problem import ProblemBuilder
+
+
+def test_fold_located_and_curve_followed(fold):
+    br = continuation(fold, ["p"], bounds={"p": (-1, 2)}, settings=Settings(h0=0.1, hmax=0.2))
+    sn = br.special("SN")
+    assert len(sn) == 1
+    assert abs(sn[0].params["p"]) < 1e-9 and abs(sn[0].u[0]) < 1e-9
+    x, p = np.array(br.solutions).T
+    np.testing.assert_allclose(p, x ** 2, atol=1e-9)
+    assert br.status == "ok" and "bound" in br.message
+
+
+def test_boundary_points_end_each_direction(fold):
+    br = continuation(fold, ["p"], bounds={"p": (-1, 2)}, settings=Settings(h0=0.1, hmax=0.2))
+    ends = [s for s in br.special("EP") if s.label != 1]
+    assert sorted(round(s.params["p"], 9) for s in ends) == [2.0, 2.0]
+    assert sorted(np.sign(s.u[0]) for s in ends) == [-1.0, 1.0]
+
+
+def test_user_values_are_labelled_on_both_sheets(fold):
+    br = continuation(fold, ["p"], bounds={"p": (-1, 2)}, uz={"p": [0.25]}, settings=Settings(h0=0.1, hmax=0.2))
+    uz = br.special("UZ")
+    np.testing.assert_allclose(sorted(s.u[0] for s in uz), [-0.5, 0.5], atol=1e-9)
+
+
+def test_several_events_in_one_step_are_all_found():
+    b = ProblemBuilder("line")
+    ix = b.add_unknowns("x", [0.0])
+    ip = b.add_unknowns("p", [0.0])
+    b.add_zero("f", lambda v, d: [v[0] - v[1]], np.r_[ix, ip], dim=1)
+    b.add_parameters(["p"], ip)
+    b.add_test("t", lambda v, d: [v[0] - 0.31, v[0] - 0.33, v[0] - 0.35], ix, events=["SN", "HB", "PD"])
+    br = continuation(b.build(), ["p"], bounds={"p": (-0.5, 0.5)},
+                      settings=Settings(h0=0.5, hmax=0.5, directions=(1,)))
+    found = {s.kind: s.params["p"] for s in br.special_points if s.kind in ("SN", "HB", "PD")}
+    assert found.keys() == {"SN", "HB", "PD"}
+    np.testing.assert_allclose([found["SN"], found["HB"], found["PD"]], [0.31, 0.33, 0.35], atol=1e-9)
+    order = [s.kind for s in sorted(br.special_points, key=lambda s: s.index) if s.kind in found]
+    assert order == ["SN", "HB", "PD"]
+
+
+def test_isola_detected_as_closed_loop(circle):
+    br = continuation(circle, ["p"], settings=Settings(h0=0.05, hmax=0.1, max_steps=1000))
+    assert "closed loop" in br.message
+    assert all(d == 1 for d in br.columns["direction"])
+    x, p = np.array(br.solutions).T
+    np.testing.assert_allclose(x ** 2 + p ** 2, 1.0, atol=1e-9)
+    assert p.min() < -0.995 and p.max() > 0.995  # steps of 0.1 pass within h^2/8 of the extrema
+
+
+def test_max_steps_ends_with_end_point(fold):
+    br = continuation(fold, ["p"], settings=Settings(h0=0.01, hmax=0.01, max_steps=5, directions=(1,)))
+    assert br.n_points == 6
+    assert br.special_points[-1].kind == "EP"
+    assert "maximum number of steps" in br.message
+
+
+def test_corrector_failure_keeps_points_and_records_mx():
+    b = ProblemBuilder("wall")
+    ix = b.add_unknowns("x", [0.0])
+    ip = b.add_unknowns("p", [0.0])
+    # the equation has no solution beyond p = 0.5: Newton must fail there
+    b.add_zero("f", lambda v, d: [v[0] - v[1] if v[1] < 0.5 else np.nan], np.r_[ix, ip], dim=1,
+               jac=lambda v, d: np.array([[1.0, -1.0]]))
+    b.add_parameters(["p"], ip)
+    br = continuation(b.build(), ["p"], settings=Settings(h0=0.1, hmax=0.1, hmin=1e-4, directions=(1,)))
+    assert br.status == "failed"
+    assert br.special_points[-1].kind == "MX"
+    assert "corrector failed" in br.message and "hmin" in br.message
+    p = br.columns["p"]
+    assert p.max() < 0.5 and p.max() > 0.49 and br.n_points > 5
+
+
+def test_iterator_yields_each_accepted_point(fold):
+    run = Continuation(fold, ["p"], settings=Settings(h0=0.1, hmax=0.1, max_steps=3, directions=(1,)))
+    params = [pt.params["p"] for pt in run]
+    assert len(params) == 4 and params == sorted(params)
+    assert run.branch().n_points == 4
+
+
+def test_start_point_failure_carries_newton_history():
+    b = ProblemBuilder("none")
+    ix = b.add_unknowns("x", [1.0])
+    ip = b.add_unknowns("p", [-1.0])
+    b.add_zero("f", lambda v, d: [v[0] ** 2 + 1.0 + v[1] ** 2], np.r_[ix, ip], dim=1)
+    b.add_parameters(["p"], ip)
+    with pytest.raises(StartPointError) as err:
+        continuation(b.build(), ["p"])
+    assert len(err.value.history) > 1 and "did not converge" in str(err.value)
+
+
+def test_kernel_branch_point_detection_on_crossing_lines():
+    b = ProblemBuilder("cross")
+    ix = b.add_unknowns("x", [-1.0])
+    ip = b.add_unknowns("p", [-1.0])
+    b.add_zero("f", lambda v, d: [v[0] ** 2 - v[1] ** 2], np.r_[ix, ip], dim=1)
+    b.add_parameters(["p"], ip)
+    br = continuation(b.build(), ["p"], bounds={"p": (-1, 1)},
+                      settings=Settings(h0=0.13, hmax=0.13, detect_bp=True, directions=(1,)))
+    bp = br.special("BP")
+    # the corrector on the arclength hyperplane is conditioned like 1/s near a branch point,
+    # which limits the bisection on the determinant sign to about sqrt(machine eps)
+    assert len(bp) == 1 and abs(bp[0].params["p"]) < 1e-6
+
+
+def test_work_counters_recorded(fold):
+    br = continuation(fold, ["p"], bounds={"p": (-1, 2)}, settings=Settings(h0=0.1, hmax=0.2))
+    work = br.settings["work"]
+    assert work["factorizations"] >= work["newton_iterations"] > 0

@@ -1,0 +1,70 @@
+import types
+
+import pytest
+
+import contcore
+from contcore import PluginError, hookspecs
+from contcore.plugin_manager import executors, get_plugin_manager, problem, problems, recipes, toolboxes
+from contcore.registry import ExecutorEntry, ProblemEntry, RecipeEntry, ToolboxEntry
+
+
+def _fake_plugin(name="fake", module="fake"):
+    """A plugin module implementing every hook of contcore/hookspecs.py."""
+    mod = types.ModuleType(f"{module}_{name}")
+
+    @contcore.hookimpl
+    def contcore_register_toolboxes():
+        return [ToolboxEntry(name=f"{name}-tb", description="fake toolbox")]
+
+    @contcore.hookimpl
+    def contcore_register_problems():
+        return [ProblemEntry(name=f"{name}-problem", build=lambda **kw: kw, parameters={"a": 1})]
+
+    @contcore.hookimpl
+    def contcore_register_recipes():
+        return [RecipeEntry(problem=f"{name}-problem", name="frc", run=lambda study, **kw: [])]
+
+    @contcore.hookimpl
+    def contcore_register_executors():
+        return [ExecutorEntry(name=f"{name}-exec", make=lambda workers: None)]
+
+    @contcore.hookimpl
+    def contcore_special_point_label(kind, run_name, index):
+        return f"{kind}-{index}"
+
+    for fn in (contcore_register_toolboxes, contcore_register_problems, contcore_register_recipes,
+               contcore_register_executors, contcore_special_point_label):
+        setattr(mod, fn.__name__, fn)
+    return mod
+
+
+def test_fake_plugin_implements_every_hook():
+    specs = {n for n in dir(hookspecs) if n.startswith("contcore_")}
+    assert specs <= set(dir(_fake_plugin()))
+
+
+def test_fresh_manager_collects_registrations():
+    pm = get_plugin_manager(load_entry_points=False, plugins=[_fake_plugin()])
+    assert list(problems(pm)) == ["fake-problem"]
+    assert list(recipes(pm)) == [("fake-problem", "frc")]
+    assert list(toolboxes(pm)) == ["fake-tb"]
+    assert list(executors(pm)) == ["fake-exec"]
+    assert pm.hook.contcore_special_point_label(kind="HB", run_name="r", index=1) == "HB-1"
+
+
+def test_duplicate_problem_names_are_an_error():
+    pm = get_plugin_manager(load_entry_points=False, plugins=[_fake_plugin(), _fake_plugin(module="other")])
+    with pytest.raises(PluginError, match="two packages register the problem"):
+        problems(pm)
+
+
+def test_unknown_problem_lists_known_ones():
+    pm = get_plugin_manager(load_entry_points=False, plugins=[_fake_plugin()])
+    with pytest.raises(PluginError, match="fake-problem"):
+        problem(pm, "nope")
+
+
+def test_managers_are_independent():
+    a = get_plugin_manager(load_entry_points=False, plugins=[_fake_plugin("a")])
+    b = get_plugin_manager(load_entry_points=False)
+    assert problems(b) == {} and list(problems(a)) == ["a-problem"]

@@ -1,0 +1,75 @@
+import numpy as np
+import pytest
+
+from contcore import Continuation, ProblemSpecError
+from contcore.problem import ProblemBuilder
+
+
+def test_finite_difference_jacobian_matches_analytic(fold):
+    b = ProblemBuilder()
+    ix = b.add_unknowns("x", [0.7])
+    ip = b.add_unknowns("p", [0.3])
+    b.add_zero("f", lambda v, d: [v[1] - v[0] ** 2], np.r_[ix, ip], dim=1)
+    b.add_parameters(["p"], ip)
+    fd = b.build()
+    u = np.array([0.7, 0.3])
+    np.testing.assert_allclose(fd.jacobian(u).toarray(), fold.jacobian(u).toarray(), atol=1e-6)
+
+
+def test_dimension_mismatch_names_the_parameters_to_free():
+    b = ProblemBuilder("two")
+    ix = b.add_unknowns("x", [1.0, 1.0])
+    ip = b.add_unknowns("p", [1.0, 2.0])
+    b.add_zero("f", lambda v, d: v[:2] - v[2:], np.r_[ix, ip], dim=2)
+    b.add_parameters(["a", "b"], ip)
+    with pytest.raises(ProblemSpecError, match="not 1") as err:
+        Continuation(b.build(), active=())
+    assert "active parameter" in str(err.value) or "free" in str(err.value)
+
+
+def test_too_many_active_parameters_is_reported(fold):
+    b = ProblemBuilder("over")
+    ix = b.add_unknowns("x", [1.0])
+    ip = b.add_unknowns("p", [1.0, 0.0])
+    b.add_zero("f", lambda v, d: [v[1] - v[0] ** 2], np.r_[ix, ip], dim=1)
+    b.add_parameters(["p", "q"], ip)
+    with pytest.raises(ProblemSpecError, match="fix 1 of the active parameters"):
+        Continuation(b.build(), active=("p", "q"))
+
+
+def test_unknown_active_parameter(fold):
+    with pytest.raises(ProblemSpecError, match="unknown active parameter 'Omega'"):
+        Continuation(fold, active=("Omega",))
+
+
+def test_bounds_excluding_the_start_point(fold):
+    with pytest.raises(ProblemSpecError, match="outside the bounds"):
+        Continuation(fold, active=("p",), bounds={"p": (2.0, 3.0)})
+
+
+def test_nan_from_a_user_function_is_named():
+    b = ProblemBuilder()
+    ix = b.add_unknowns("x", [1.0])
+    ip = b.add_unknowns("p", [1.0])
+    b.add_zero("user.f", lambda v, d: [np.nan], np.r_[ix, ip], dim=1)
+    b.add_parameters(["p"], ip)
+    with pytest.raises(ProblemSpecError, match="'user.f' returned NaN"):
+        Continuation(b.build(), active=("p",))
+
+
+def test_duplicate_function_names_are_rejected():
+    b = ProblemBuilder()
+    ix = b.add_unknowns("x", [1.0])
+    b.add_zero("f", lambda v, d: v, ix, dim=1)
+    with pytest.raises(ProblemSpecError, match="already"):
+        b.add_zero("f", lambda v, d: v, ix, dim=1)
+
+
+def test_wrong_output_length_is_reported():
+    b = ProblemBuilder()
+    ix = b.add_unknowns("x", [1.0])
+    ip = b.add_unknowns("p", [1.0])
+    b.add_zero("f", lambda v, d: [0.0, 0.0], np.r_[ix, ip], dim=1)
+    b.add_parameters(["p"], ip)
+    with pytest.raises(ProblemSpecError, match="returned 2 values, declared dim=1"):
+        b.build().residual(np.array([1.0, 1.0]))
