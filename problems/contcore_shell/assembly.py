@@ -115,8 +115,8 @@ class ElementAssembler:
     def scatter(self, element_vectors: np.ndarray) -> np.ndarray:
         """Sum of element vectors (E, 18, m) into free DOFs (n, m)."""
         m = element_vectors.shape[2]
-        valid = self.element_dofs >= 0
-        rows = self.element_dofs[valid]
-        values = element_vectors[valid]  # (k, m)
-        index = (rows[:, None] * m + np.arange(m)).ravel()
-        return np.bincount(index, weights=values.ravel(), minlength=self.n * m).reshape(self.n, m)
+        # Constrained entries (index -1) land in the discard row n.
+        rows = np.where(self.element_dofs >= 0, self.element_dofs, self.n)
+        index = (rows[:, :, None] * m + np.arange(m)).ravel() if m > 1 else rows.ravel()
+        summed = np.bincount(index, weights=element_vectors.ravel(), minlength=(self.n + 1) * m)
+        return summed[: self.n * m].reshape(self.n, m)

@@ -85,6 +85,17 @@ class VonKarmanFacets:
     membrane_matrix: np.ndarray = field(converter=_readonly)
     basic_strain: np.ndarray = field(converter=_readonly)
     gradients: np.ndarray = field(converter=_readonly)
+    # [B_L T; g T] (E, 9, 18) and A [B_L T; g T]^T (E, 18, 9): one product in, one out per force.
+    _operators: np.ndarray = field(init=False, repr=False)
+    _weighted_transpose: np.ndarray = field(init=False, repr=False)
+
+    def __attrs_post_init__(self):
+        operators = np.concatenate([self.basic_strain, self.gradients], axis=1)
+        weighted = np.ascontiguousarray(self.area[:, None, None] * np.swapaxes(operators, 1, 2))
+        operators.setflags(write=False)
+        weighted.setflags(write=False)
+        object.__setattr__(self, "_operators", operators)
+        object.__setattr__(self, "_weighted_transpose", weighted)
 
     @classmethod
     def from_geometry(cls, geometry: FacetGeometry, membrane_matrix: np.ndarray) -> "VonKarmanFacets":
@@ -126,18 +137,22 @@ class VonKarmanFacets:
 
     def force(self, xe: np.ndarray) -> np.ndarray:
         """Nonlinear internal force ``f_nl`` (E, 18, m) [N] at element DOFs ``xe`` (E, 18, m)."""
-        grads = np.einsum("egi,eim->egm", self.gradients, xe)
+        strains_and_grads = np.matmul(self._operators, xe)
+        grads = strains_and_grads[:, 3:]
         eps_nl = self._quadratic_strain(grads)
-        eps = np.einsum("eai,eim->eam", self.basic_strain, xe) + eps_nl
-        n_res = np.einsum("ab,ebm->eam", self.membrane_matrix, eps)
-        n_quad = np.einsum("ab,ebm->eam", self.membrane_matrix, eps_nl)
+        n_res = np.matmul(self.membrane_matrix, strains_and_grads[:, :3] + eps_nl)
         wx, wy, ux, uy, vx, vy = (grads[:, k] for k in range(6))
         n1, n2, n3 = n_res[:, 0], n_res[:, 1], n_res[:, 2]
+        coefficients = np.empty_like(strains_and_grads)
+        coefficients[:, :3] = np.matmul(self.membrane_matrix, eps_nl)
         # B_NL^T N = g^T c with c the gradient-space coefficients of the Hessians K_a.
-        c = np.stack([n1 * wx + n3 * wy, n2 * wy + n3 * wx, n3 * uy, n3 * ux, n3 * vy, n3 * vx], axis=1)
-        out = np.einsum("eai,eam->eim", self.basic_strain, n_quad)
-        out += np.einsum("egi,egm->eim", self.gradients, c)
-        return self.area[:, None, None] * out
+        coefficients[:, 3] = n1 * wx + n3 * wy
+        coefficients[:, 4] = n2 * wy + n3 * wx
+        coefficients[:, 5] = n3 * uy
+        coefficients[:, 6] = n3 * ux
+        coefficients[:, 7] = n3 * vy
+        coefficients[:, 8] = n3 * vx
+        return np.matmul(self._weighted_transpose, coefficients)
 
     def tangent(self, xe: np.ndarray) -> np.ndarray:
         """Nonlinear tangent ``K_nl = d f_nl / d x_e`` (E, 18, 18) [N/m] at ``xe`` (E, 18).
