@@ -116,6 +116,19 @@ class ShellSystem(MechanicalSystem):
             raise ProblemSpecError(
                 f"ShellSystem: `fe_model` must be a ShellFEModel with n = {self.n} free DOFs"
             )
+        self._check_tensors_match_elements()
+
+    def _check_tensors_match_elements(self):
+        """Refuse a ``nonlinearity`` that the element-level force would silently ignore."""
+        x = 1e-3 * np.random.default_rng(0).standard_normal(self.n)
+        element = self.fe_model.internal_force.force(x)
+        tensor = MechanicalSystem.internal_force(self, x, np.zeros_like(x))
+        mismatch = np.linalg.norm(tensor - element) / max(np.linalg.norm(element), np.finfo(float).tiny)
+        if mismatch > 1e-10:
+            raise ProblemSpecError(
+                f"ShellSystem: `nonlinearity` differs from the element force of `fe_model` (relative "
+                f"mismatch {mismatch:.2e}); build a plain MechanicalSystem for a modified nonlinearity"
+            )
 
     def internal_force(self, x: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Nonlinear force ``f(x) = T2(x, x) + T3(x, x, x)`` [N]; ``x, v`` (n,) or (n, m); ``v`` unused."""

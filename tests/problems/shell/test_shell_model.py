@@ -1,5 +1,6 @@
 """The paper's shell as a MechanicalSystem: wiring, damping, outputs (spec shell_fe.md, Sects. 3, 10)."""
 
+import attrs
 import numpy as np
 import pytest
 
@@ -75,3 +76,12 @@ def test_unknown_parameter_is_rejected_by_name():
 def test_non_finite_load_is_rejected():
     with pytest.raises(ProblemSpecError, match="load"):
         shell(n_width=2, n_length=4, load=np.inf)
+
+
+def test_changed_nonlinearity_is_refused_rather_than_silently_ignored(paper_system):
+    with pytest.raises(ProblemSpecError, match="nonlinearity"):
+        attrs.evolve(paper_system, nonlinearity=paper_system.nonlinearity[:1])
+
+
+def test_evolving_the_forcing_amplitude_keeps_the_fast_force(paper_system):
+    assert attrs.evolve(paper_system, eps=0.06).eps == 0.06
