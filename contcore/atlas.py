@@ -149,10 +149,14 @@ class Continuation:
         Initial direction over ``(u, mu_active)`` (branch switching).
     start_step : float or None
         First step size (defaults to ``settings.h0``).
+    extrema : sequence of str
+        Active parameters whose extrema along the curve are labelled ``EX`` (where the
+        tangent component ``d mu / ds`` changes sign, e.g. ``d eps / d Omega = 0`` on a
+        two-parameter curve: isola births and simple bifurcations).
     """
 
     def __init__(self, problem, active, bounds=None, uz=None, settings=None, name="run",
-                 parent=None, start_tangent=None, start_step=None):
+                 parent=None, start_tangent=None, start_step=None, extrema=()):
         self.settings = settings or Settings()
         self.name = name
         self.parent = tuple(parent) if parent is not None else None
@@ -162,6 +166,7 @@ class Continuation:
         self.uz = {k: tuple(float(x) for x in np.atleast_1d(v)) for k, v in (uz or {}).items()}
         self.start_tangent = None if start_tangent is None else np.asarray(start_tangent, float)
         self.start_step = start_step
+        self.extrema = tuple(extrema)
         self.counters = WorkCounters()
         self.status = "ok"
         self.message = ""
@@ -177,6 +182,9 @@ class Continuation:
         for a in self.active:
             if a not in names:
                 raise ProblemSpecError(f"unknown active parameter {a!r}; the problem's parameters are {names}")
+        for k in self.extrema:
+            if k not in self.active:
+                raise ProblemSpecError(f"`extrema` names {k!r}, which is not an active parameter {self.active}")
         for label, mapping in (("bounds", self.bounds), ("uz", self.uz)):
             for k in mapping:
                 if k not in names:
@@ -257,10 +265,7 @@ class Continuation:
                 "dimension > 1 (a branch point?); start elsewhere or use "
                 "contcore.switching.switch_at_branch_point"
             )
-        rhs = np.zeros(U.size)
-        rhs[-1] = 1.0
-        t = lu.solve(rhs)
-        return t / np.linalg.norm(t)
+        return _unit_null_vector(lu, U.size)
 
     # -- bookkeeping --------------------------------------------------------------------
     def _record(self, direction, system, U, tangent, step, tests, columns, arclength):
@@ -317,7 +322,8 @@ class Continuation:
                 res = bordered_newton(system, U_pred, tangent, tangent @ U + h, self.counters,
                                       tol=s.newton_tol, max_iter=s.max_newton)
                 if res.converged:
-                    t_new = self._tangent(system, res.x, tangent)
+                    # the last corrector factorisation is within newton_tol of the solution
+                    t_new = _unit_null_vector(res.lu, res.x.size)
                     if t_new @ tangent < 0:
                         t_new = -t_new
                     angle = float(np.arccos(np.clip(t_new @ tangent, -1.0, 1.0)))
@@ -455,6 +461,11 @@ class Continuation:
             if np.isfinite(a) and np.isfinite(b) and a * b < 0:
                 g = lambda U, j=j: self._evaluate_tests(system.problem, system.split(U)[0])[0][j]
                 found.append(self._locate(system, U0, t0, s_end, g, kind, ga=a, gb=b))
+        for k in self.extrema:
+            j = system.problem.dim + self.active.index(k)
+            if t0[j] * t1[j] < 0:
+                g = lambda U, j=j: self._tangent(system, U, t0)[j]
+                found.append(self._locate(system, U0, t0, s_end, g, PointType.EX.value, ga=t0[j], gb=t1[j]))
         if bp0 and bp1 and bp0 != bp1:
             g = lambda U: float(self._bp_sign(system, U, t0))
             found.append(self._locate(system, U0, t0, s_end, g, PointType.BP.value, ga=bp0, gb=bp1))
@@ -510,7 +521,7 @@ class Continuation:
         return _Event(kind=kind, s=float(s), U=U, tangent=tangent, located=bool(located))
 
     def _classify(self, system, ev):
-        if ev.kind in (PointType.UZ.value, PointType.BP.value):
+        if ev.kind in (PointType.UZ.value, PointType.BP.value, PointType.EX.value):
             return ev.kind
         u = ev.U[: system.problem.dim]
         for test in system.problem.tests:
@@ -558,6 +569,14 @@ class Continuation:
         """Mark the run as interrupted (the points so far are kept)."""
         self.status = "interrupted"
         self.message = self._join(reason)
+
+
+def _unit_null_vector(lu, size: int) -> np.ndarray:
+    """Solve ``[H_U; row^T] t = e_last`` with a factorised bordered matrix; normalise."""
+    rhs = np.zeros(size)
+    rhs[-1] = 1.0
+    t = lu.solve(rhs)
+    return t / np.linalg.norm(t)
 
 
 def _settings_dict(run: Continuation) -> dict:

@@ -112,3 +112,17 @@ def test_work_counters_recorded(fold):
     br = continuation(fold, ["p"], bounds={"p": (-1, 2)}, settings=Settings(h0=0.1, hmax=0.2))
     work = br.settings["work"]
     assert work["factorizations"] >= work["newton_iterations"] > 0
+
+
+def test_extrema_of_a_parameter_along_a_curve_are_labelled(circle):
+    b_settings = Settings(h0=0.05, hmax=0.1, max_steps=1000)
+    from contcore.problem import ProblemBuilder
+    b = ProblemBuilder("ellipse")
+    iu = b.add_unknowns("xy", [2.0, 0.0])
+    b.add_zero("f", lambda v, d: [(v[0] / 2) ** 2 + v[1] ** 2 - 1.0], iu, dim=1)
+    b.add_parameters(["a", "e"], iu)
+    br = continuation(b.build(), ["a", "e"], extrema=("e",), settings=b_settings)
+    ex = br.special("EX")
+    assert len(ex) == 2
+    np.testing.assert_allclose(sorted(s.params["e"] for s in ex), [-1, 1], atol=1e-9)
+    np.testing.assert_allclose([s.params["a"] for s in ex], [0, 0], atol=1e-6)
