@@ -13,14 +13,10 @@ import scipy.sparse as sp
 from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
+from contcore_shell.readonly import readonly_int_array
 
 DOFS_PER_NODE = 6
 
-
-def _readonly_int(a) -> np.ndarray:
-    arr = np.array(a, dtype=np.int64, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 def element_global_dofs(triangles: np.ndarray) -> np.ndarray:
@@ -63,10 +59,10 @@ class ElementAssembler:
     """
 
     n: int
-    element_dofs: np.ndarray = field(converter=_readonly_int)
-    indptr: np.ndarray = field(converter=_readonly_int)
-    indices: np.ndarray = field(converter=_readonly_int)
-    entry_position: np.ndarray = field(converter=_readonly_int)
+    element_dofs: np.ndarray = field(converter=readonly_int_array)
+    indptr: np.ndarray = field(converter=readonly_int_array)
+    indices: np.ndarray = field(converter=readonly_int_array)
+    entry_position: np.ndarray = field(converter=readonly_int_array)
 
     @classmethod
     def from_numbering(cls, global_dofs: np.ndarray, numbering: np.ndarray) -> "ElementAssembler":

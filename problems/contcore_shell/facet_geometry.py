@@ -15,12 +15,8 @@ import numpy as np
 from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
+from contcore_shell.readonly import readonly_array
 
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(kw_only=True, eq=False)
@@ -35,8 +31,8 @@ class FacetGeometry:
         Local in-plane coordinates of the three nodes, relative to the centroid [m].
     """
 
-    rotation: np.ndarray = field(converter=_readonly)
-    xy: np.ndarray = field(converter=_readonly)
+    rotation: np.ndarray = field(converter=readonly_array)
+    xy: np.ndarray = field(converter=readonly_array)
 
     @property
     def n_elements(self) -> int:

@@ -24,12 +24,8 @@ from contcore_shell.mesh import PanelMesh
 from contcore_shell.plate_bending import bending_stiffness
 from contcore_shell.shell_section import ShellSection
 from contcore_shell.von_karman import VonKarmanFacets, element_rotation
+from contcore_shell.readonly import readonly_int_array
 
-
-def _readonly_int(a) -> np.ndarray:
-    arr = np.array(a, dtype=np.int64, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 def local_stiffness(geometry: FacetGeometry, section: ShellSection) -> np.ndarray:
@@ -74,7 +70,7 @@ class ShellFEModel:
 
     mesh: PanelMesh
     section: ShellSection
-    numbering: np.ndarray = field(converter=_readonly_int)
+    numbering: np.ndarray = field(converter=readonly_int_array)
     stiffness: sp.csr_array
     mass: sp.csr_array
     internal_force: ShellInternalForce

@@ -15,12 +15,8 @@ from attrs import field, frozen
 from contcore.errors import ProblemSpecError
 from contcore_shell.assembly import ElementAssembler
 from contcore_shell.von_karman import VonKarmanFacets
+from contcore_shell.readonly import readonly_array
 
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(kw_only=True, eq=False)
@@ -39,7 +35,7 @@ class ShellInternalForce:
 
     facets: VonKarmanFacets
     assembler: ElementAssembler
-    linear_data: np.ndarray = field(converter=_readonly)
+    linear_data: np.ndarray = field(converter=readonly_array)
 
     @property
     def n(self) -> int:

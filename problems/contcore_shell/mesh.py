@@ -21,12 +21,8 @@ import numpy as np
 from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
+from contcore_shell.readonly import readonly_array, readonly_int_array
 
-
-def _readonly(a, dtype=float) -> np.ndarray:
-    arr = np.array(a, dtype=dtype, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(kw_only=True, eq=False)
@@ -43,9 +39,9 @@ class PanelMesh:
         Nodes on the two short ends ``Y = 0`` and ``Y = length``.
     """
 
-    nodes: np.ndarray = field(converter=_readonly)
-    triangles: np.ndarray = field(converter=lambda a: _readonly(a, np.int64))
-    supported_nodes: np.ndarray = field(converter=lambda a: _readonly(a, np.int64))
+    nodes: np.ndarray = field(converter=readonly_array)
+    triangles: np.ndarray = field(converter=readonly_int_array)
+    supported_nodes: np.ndarray = field(converter=readonly_int_array)
 
     @property
     def n_nodes(self) -> int:

@@ -30,17 +30,13 @@ from attrs import field, frozen
 from contcore_shell.facet_geometry import FacetGeometry
 from contcore_shell.lumped_mass import MEMBRANE_DOFS
 from contcore_shell.membrane import basic_strain_matrix
+from contcore_shell.readonly import readonly_array
 
 # Rows of `gradients`: derivatives of the linear interpolants, in this order.
 GRADIENT_NAMES = ("w_x", "w_y", "u_x", "u_y", "v_x", "v_y")
 # Symmetric 6x6 pattern of the shear Hessian K_xy in gradient space.
 _SHEAR_PAIRS = ((0, 1), (2, 3), (4, 5))
 
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 def element_rotation(geometry: FacetGeometry) -> np.ndarray:
@@ -81,10 +77,10 @@ class VonKarmanFacets:
         ``g T`` for ``GRADIENT_NAMES``: in-plane gradients of the local u, v, w [1/m].
     """
 
-    area: np.ndarray = field(converter=_readonly)
-    membrane_matrix: np.ndarray = field(converter=_readonly)
-    basic_strain: np.ndarray = field(converter=_readonly)
-    gradients: np.ndarray = field(converter=_readonly)
+    area: np.ndarray = field(converter=readonly_array)
+    membrane_matrix: np.ndarray = field(converter=readonly_array)
+    basic_strain: np.ndarray = field(converter=readonly_array)
+    gradients: np.ndarray = field(converter=readonly_array)
     # [B_L T; g T] (E, 9, 18) and A [B_L T; g T]^T (E, 18, 9): one product in, one out per force.
     _operators: np.ndarray = field(init=False, repr=False)
     _weighted_transpose: np.ndarray = field(init=False, repr=False)

@@ -132,3 +132,11 @@ def test_fine_mesh_frequencies_match_the_convergence_table(nd, expected, section
     mesh = cylindrical_panel(n_width=nd, n_length=2 * nd)
     omega, _ = ShellFEModel.build(mesh, section, supported_translations(mesh)).natural_modes(3)
     assert np.allclose(omega, expected, rtol=0, atol=6e-4)
+
+
+def test_rigidly_shifted_mesh_has_the_same_frequencies(paper_model, section):
+    mesh = cylindrical_panel()
+    shifted = type(mesh)(nodes=mesh.nodes + [3.0, -7.0, 5.0], triangles=mesh.triangles,
+                         supported_nodes=mesh.supported_nodes)
+    omega, _ = ShellFEModel.build(shifted, section, supported_translations(shifted)).natural_modes(5)
+    assert np.allclose(omega, paper_model.natural_modes(5)[0], rtol=1e-10)
