@@ -86,6 +86,8 @@ class CollocationBasis:
         ``l_j(c_k)``.
     derivatives : (ncol, ncol + 1) array
         ``l_j'(c_k)`` (derivative with respect to ``s``).
+    nodal_bound : float
+        ``max_{s in [0, 1]} prod_j |s - b_j|``, the constant of the interpolation-error bound.
     """
 
     ncol: int = field()
@@ -94,6 +96,7 @@ class CollocationBasis:
     weights: np.ndarray = field(init=False)
     values: np.ndarray = field(init=False)
     derivatives: np.ndarray = field(init=False)
+    nodal_bound: float = field(init=False)
 
     @ncol.validator
     def _check_ncol(self, _, value):
@@ -112,3 +115,6 @@ class CollocationBasis:
         object.__setattr__(self, "weights", _readonly(0.5 * w))
         object.__setattr__(self, "values", _readonly(lagrange_values(base, nodes)))
         object.__setattr__(self, "derivatives", _readonly(lagrange_derivatives(base, nodes)))
+        s = np.linspace(0.0, 1.0, 4001)  # the maximum is attained inside an interval of b
+        bound = float(np.max(np.abs(np.prod(s[:, None] - base[None, :], axis=1))))
+        object.__setattr__(self, "nodal_bound", bound)

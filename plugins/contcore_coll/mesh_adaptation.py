@@ -71,16 +71,10 @@ def derivative_density(mesh: Mesh, x: np.ndarray, periodic: bool = True) -> np.n
     return 0.5 * (np.max(np.abs(at_points[:-1]), axis=1) + np.max(np.abs(at_points[1:]), axis=1))
 
 
-def nodal_bound(base: np.ndarray) -> float:
-    """``omega_m = max_{s in [0, 1]} prod_j |s - b_j|`` (sampled finely; it is attained inside)."""
-    s = np.linspace(0.0, 1.0, 4001)
-    return float(np.max(np.abs(np.prod(s[:, None] - base[None, :], axis=1))))
-
-
 def error_estimate(mesh: Mesh, x: np.ndarray, periodic: bool = True) -> np.ndarray:
     """Local error indicators ``e_i = omega_m h_i^{m+1} ||x^{(m+1)}||_i / (m+1)!``, ``(ntst,)``."""
     m = mesh.ncol
-    scale = nodal_bound(mesh.basis.base) / factorial(m + 1)
+    scale = mesh.basis.nodal_bound / factorial(m + 1)
     return scale * mesh.h ** (m + 1) * derivative_density(mesh, x, periodic)
 
 
@@ -109,7 +103,7 @@ def adapted_mesh(mesh: Mesh, x: np.ndarray, settings: MeshAdaptation, periodic: 
     err = error_estimate(mesh, x, periodic)
     phi = derivative_density(mesh, x, periodic) ** (1.0 / (m + 1))
     total = float(np.sum(phi * mesh.h))
-    scale = nodal_bound(mesh.basis.base) / factorial(m + 1)
+    scale = mesh.basis.nodal_bound / factorial(m + 1)
     need = int(np.ceil(total * (scale / settings.tol) ** (1.0 / (m + 1))))
     ntst = mesh.ntst
     if need > ntst or need < ntst // 2:
