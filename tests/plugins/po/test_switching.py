@@ -1,0 +1,85 @@
+"""Branch switching: Hopf point -> cycles, branch point of cycles -> the second family."""
+
+import numpy as np
+import pytest
+
+from contcore.atlas import Continuation, Settings
+from contcore.errors import ProblemSpecError
+from contcore_ep.vector_field import VectorField
+from contcore_po import cycles_from_branch_point, cycles_from_hopf, periodic_orbit
+
+
+def _run(start, active, bounds, **settings):
+    run = Continuation(start.problem, active=active, bounds=bounds, name="switched",
+                       parent=start.parent, start_tangent=start.start_tangent(active),
+                       settings=Settings(directions=(1,), **settings))
+    for _ in run:
+        pass
+    return run.branch()
+
+
+def test_hopf_switch_follows_sqrt_law(sl_field):
+    # Stuart-Landau at its Hopf point mu = 0: J = [[0, -omega], [omega, 0]] (+ the w block),
+    # eigenvalue i omega with eigenvector (1, -i, 0); cycles r = sqrt(mu), T = 2 pi / (omega - beta mu)
+    omega, beta = 2.0, 1.0
+    start = cycles_from_hopf(sl_field, x=np.zeros(3), p={"mu": 0.0, "omega": omega, "beta": beta, "lam": 0.5},
+                             omega=omega, eigenvector=np.array([1.0, -1j, 0.0]), amplitude=0.05,
+                             ntst=20, parent=("equilibria", 3))
+    br = _run(start, ("mu", "T"), {"mu": (-1.0, 0.5)}, h0=0.02, hmax=0.2)
+    assert br.status == "ok" and br.parent == ("equilibria", 3)
+    mu = br.columns["mu"]
+    assert mu[-1] == pytest.approx(0.5)
+    assert np.max(np.abs(br.columns["amp.x0"] - np.sqrt(mu))) < 2e-3  # amp over base points
+    radius = [np.max(np.hypot(*u[:-5].reshape(-1, 3)[:, :2].T)) for u in br.solutions]
+    assert np.max(np.abs(np.array(radius) - np.sqrt(mu))) < 1e-8
+    assert np.max(np.abs(br.columns["T"] - 2 * np.pi / (omega - beta * mu))) < 1e-8
+
+
+def test_hopf_switch_reads_an_hb_point(sl_field):
+    class HopfPoint:  # the fields contcore_ep stores at an HB point
+        u = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.5])
+        params = {"mu": 0.0, "omega": 1.0, "beta": 0.0, "lam": 0.5}
+        columns = {"omega": 1.0}
+        metadata = {"ep.hopf_vector": np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])}
+
+    start = cycles_from_hopf(sl_field, HopfPoint(), amplitude=0.1, ntst=10)
+    x = start.problem.u0[:-5].reshape(-1, 3)
+    assert np.allclose(np.hypot(x[:, 0], x[:, 1]), 0.1)
+    assert start.problem.u0[-5] == pytest.approx(2 * np.pi)
+
+
+def test_hopf_switch_needs_the_eigenvector(sl_field):
+    with pytest.raises(ProblemSpecError, match="eigenvector"):
+        cycles_from_hopf(sl_field, x=np.zeros(3), p=[0.0, 1.0, 0.0, 0.5], omega=1.0)
+
+
+def _pitchfork_field():
+    """Hopf normal form (r = 1) times ``z' = nu z - z^3``: at nu = 0 the cycle z = 0 meets
+    the two cycles ``z = +-sqrt(nu)`` in a symmetric branch point."""
+    def f(x, p):
+        r2 = x[0] ** 2 + x[1] ** 2
+        return np.array([x[0] - x[1] - x[0] * r2, x[0] + x[1] - x[1] * r2, p[0] * x[2] - x[2] ** 3])
+
+    return VectorField(dim=3, parameters=("nu",), f=f, name="pitchfork of cycles")
+
+
+def test_branch_point_of_cycles_and_switch():
+    field = _pitchfork_field()
+    t = np.linspace(0, 2 * np.pi, 60)
+    x = np.array([np.cos(t), np.sin(t), 0 * t])
+    problem = periodic_orbit(field, t, x, [-0.5], ntst=10, ncol=4)
+    run = Continuation(problem, active=("nu", "T"), bounds={"nu": (-0.5, 0.5)}, name="z0",
+                       settings=Settings(h0=0.05, hmax=0.2, directions=(1,), detect_bp=True))
+    for _ in run:
+        pass
+    first = run.branch()
+    bp = first.special("BP")
+    assert len(bp) == 1 and abs(bp[0].params["nu"]) < 1e-6
+    # the multiplier exp(nu T) crosses +1 there as well: the SN test fires at the same point
+    assert [abs(s.params["nu"]) < 1e-6 for s in first.special("SN")] == [True]
+    start = cycles_from_branch_point(field, bp[0], ("nu", "T"), amplitude=0.05, parent=("z0", bp[0].label))
+    second = _run(start, ("nu", "T"), {"nu": (-0.5, 0.5)}, h0=0.02, hmax=0.1)
+    z = np.array([np.max(np.abs(u[:-2].reshape(-1, 3)[:, 2])) for u in second.solutions])
+    nu = second.columns["nu"]
+    assert second.status == "ok" and nu[-1] == pytest.approx(0.5)
+    assert np.max(np.abs(z[1:] - np.sqrt(nu[1:]))) < 1e-8
