@@ -9,7 +9,12 @@ field built here can be sent to a process pool or a dask cluster.
   Time-Series Analysis*, 2003, table).
 * :func:`henon` -- ``(x, y) -> (1 - a x^2 + y, b x)``; at (1.4, 0.3) the exponents are
   about 0.419 and -1.623 (Sprott 2003).
+* :func:`rossler` -- ``x' = -y - z``, ``y' = x + a y``, ``z' = b + z (x - c)``; with
+  ``a = b = 0.2`` the attractor is a period-1, -2, -4 cycle at ``c = 2.5, 3.5, 4`` and chaotic
+  at ``c = 5.7`` (Rossler 1976; Strogatz, *Nonlinear Dynamics and Chaos*, Sect. 12.3).
 * :func:`van_der_pol` -- a stable limit cycle (exponents 0 and negative).
+* :func:`duffing` -- ``x'' + c x' + k x + alpha x^3 = F cos(Omega t)``, forced; coexisting
+  periodic orbits (hysteresis) on the bent resonance peak.
 * :func:`stuart_landau_pair` -- two uncoupled Hopf normal forms: a stable 2-torus with
   frequencies ``omega1``, ``omega2`` (exponents 0, 0 and negative).
 * :func:`one_to_two_normal_form` -- the Cartesian ROM of a 1:2 internal resonance, spec
@@ -64,6 +69,25 @@ def henon() -> DiscreteMap:
     return DiscreteMap(dim=2, parameters=("a", "b"), g=_henon_g, dgdx=_henon_dgdx, name="Henon")
 
 
+def _rossler_f(x, p):
+    a, b, c = p[0], p[1], p[2]
+    return np.stack([-x[1] - x[2], x[0] + a * x[1], b + x[2] * (x[0] - c)])
+
+
+def _rossler_dfdx(x, p):
+    a, c = p[0], p[2]
+    zero, one = np.zeros_like(x[0]), np.ones_like(x[0])
+    return np.array([[zero, -one, -one], [one, a * one, zero], [x[2], zero, x[0] - c]])
+
+
+def rossler() -> VectorField:
+    """The Rossler system, parameters ``(a, b, c)``."""
+    return VectorField(
+        dim=3, parameters=("a", "b", "c"), f=_rossler_f, dfdx=_rossler_dfdx,
+        state_names=("x", "y", "z"), name="Rossler",
+    )
+
+
 def _vdp_f(x, p):
     mu = p[0]
     return np.stack([x[1], mu * (1 - x[0] ** 2) * x[1] - x[0]])
@@ -80,6 +104,25 @@ def van_der_pol() -> VectorField:
     return VectorField(
         dim=2, parameters=("mu",), f=_vdp_f, dfdx=_vdp_dfdx, state_names=("x", "v"),
         name="van der Pol",
+    )
+
+
+def _duffing_f(t, x, p):
+    c, k, alpha, omega, force = p[0], p[1], p[2], p[3], p[4]
+    return np.stack([x[1], force * np.cos(omega * t) - c * x[1] - k * x[0] - alpha * x[0] ** 3])
+
+
+def _duffing_dfdx(t, x, p):
+    c, k, alpha = p[0], p[1], p[2]
+    zero, one = np.zeros_like(x[0]), np.ones_like(x[0])
+    return np.array([[zero, one], [-k - 3 * alpha * x[0] ** 2, -c * one]])
+
+
+def duffing() -> VectorField:
+    """The forced Duffing oscillator, parameters ``(c, k, alpha, Omega, F)``."""
+    return VectorField(
+        dim=2, parameters=("c", "k", "alpha", "Omega", "F"), f=_duffing_f, dfdx=_duffing_dfdx,
+        autonomous=False, period_parameter="Omega", state_names=("x", "v"), name="Duffing",
     )
 
 
