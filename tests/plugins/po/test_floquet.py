@@ -1,0 +1,83 @@
+"""Monodromy by condensation and the bifurcation test functions against closed forms."""
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from contcore_coll.mesh import Mesh
+from contcore_coll.segment import CollocationSegment
+from contcore_ep.vector_field import VectorField
+from contcore_po.floquet import (
+    bifurcation_tests,
+    floquet_multipliers,
+    is_neimark_sacker,
+    monodromy,
+    variational_solution,
+)
+
+A = np.array([[0.0, 1.0, 0.0], [-4.0, -0.3, 0.5], [0.2, 0.0, -1.0]])
+
+
+def _linear_forced():
+    def f(t, x, p):
+        return np.einsum("ij,j...->i...", A, x) + np.array([[0.0], [1.0], [0.0]]) * np.cos(p[0] * t)
+
+    return VectorField(dim=3, parameters=("Omega",), f=f, dfdx=lambda t, x, p: np.repeat(A[:, :, None], np.size(t), axis=2),
+                       autonomous=False, period_parameter="Omega")
+
+
+def test_monodromy_of_linear_system_is_matrix_exponential():
+    segment = CollocationSegment(_linear_forced(), Mesh.uniform(40, 4))
+    omega = 1.3
+    v = np.concatenate([np.zeros(segment.n_states), [omega]])
+    m = monodromy(segment.state_blocks(v), 3)
+    assert np.max(np.abs(m - expm(A * 2 * np.pi / omega))) < 1e-12
+
+
+def test_variational_solution_is_fundamental_matrix_at_base_points():
+    segment = CollocationSegment(_linear_forced(), Mesh(np.linspace(0, 1, 31) ** 1.5, Mesh.uniform(1, 4).basis))
+    omega = 0.9
+    v = np.concatenate([np.zeros(segment.n_states), [omega]])
+    y0 = np.array([1.0, -0.5, 2.0])
+    y = variational_solution(segment.state_blocks(v), 3, y0)
+    times = segment.mesh.base_times * 2 * np.pi / omega
+    exact = np.stack([expm(A * t) @ y0 for t in times])
+    assert np.max(np.abs(y - exact)) < 1e-9
+
+
+def test_trivial_multiplier_is_deflated():
+    # M with M q = q for the flow direction q and eigenvalues {1, 0.5, -2} otherwise
+    rng = np.random.default_rng(4)
+    basis = np.linalg.qr(rng.standard_normal((3, 3)))[0]
+    m = basis @ np.array([[1.0, 0.3, -0.2], [0.0, 0.5, 0.1], [0.0, 0.0, -2.0]]) @ basis.T
+    res = floquet_multipliers(m, flow_direction=3.0 * basis[:, 0])
+    assert np.allclose(res.multipliers, [-2.0, 0.5]) and res.trivial_error < 1e-14
+    assert res.count_unstable() == 1
+
+
+def test_deflation_is_well_conditioned_at_a_fold():
+    # Jordan block at 1: eig(M) is ill conditioned, the deflated multiplier is not
+    m = np.array([[1.0, 1.0], [0.0, 1.0 + 1e-9]])
+    res = floquet_multipliers(m, flow_direction=np.array([1.0, 0.0]))
+    assert abs(res.multipliers[0] - (1.0 + 1e-9)) < 1e-15
+
+
+@pytest.mark.parametrize(
+    "mu, signs",
+    [
+        ([0.5, -0.9], (1, -1, -1)),
+        ([0.5, -1.1], (-1, -1, -1)),
+        ([1.1, -0.9], (1, 1, 1)),
+        ([0.9 * np.exp(1j), 0.9 * np.exp(-1j)], (1, 1, -1)),
+        ([1.1 * np.exp(1j), 1.1 * np.exp(-1j)], (1, 1, 1)),
+    ],
+)
+def test_bifurcation_test_signs(mu, signs):
+    tests = bifurcation_tests(np.array(mu))
+    assert (np.sign(tests["PD"]), np.sign(tests["SN"]), np.sign(tests["NS"])) == signs
+
+
+def test_neimark_sacker_versus_neutral_saddle():
+    assert is_neimark_sacker(np.array([np.exp(0.3j), np.exp(-0.3j), 0.2]))
+    assert not is_neimark_sacker(np.array([2.0, 0.5, 0.1]))
+    assert not is_neimark_sacker(np.array([2.0, 0.5, 0.3 * np.exp(1j), 0.3 * np.exp(-1j)]))

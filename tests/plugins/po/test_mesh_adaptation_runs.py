@@ -1,0 +1,69 @@
+"""Mesh adaptation during a run: van der Pol relaxation oscillations vs DOP853 periods.
+
+``x'' - mu (1 - x^2) x' + x = 0`` develops steep fronts as ``mu`` grows; on a fixed mesh of
+20 intervals the period is off by 0.16 at mu = 5 (and spurious folds appear), while the
+adapted mesh keeps the error estimate near its tolerance and the period matches a
+DOP853 reference (rtol 1e-13, period from successive section crossings).
+"""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from contcore.atlas import Settings, continuation
+from contcore_coll import MeshAdaptation
+from contcore_ep.vector_field import VectorField
+from contcore_po import periodic_orbit
+
+
+def _rhs(x, p):
+    return np.array([x[1], p[0] * (1 - x[0] ** 2) * x[1] - x[0]])
+
+
+def _dfdx(x, p):
+    zero, one = np.zeros_like(x[0]), np.ones_like(x[0])
+    return np.array([[zero, one], [-2 * p[0] * x[0] * x[1] - one, p[0] * (1 - x[0] ** 2)]])
+
+
+def _upward(t, x):
+    return x[1]
+
+
+_upward.direction = 1.0
+
+
+def _reference_period(mu):
+    sol = solve_ivp(lambda t, x: _rhs(x, [mu]), (0, 90), [2.0, 0.0], method="DOP853", rtol=1e-13,
+                    atol=1e-13, events=_upward)
+    return float(np.diff(sol.t_events[0][-2:])[0])
+
+
+@pytest.fixture(scope="module")
+def adapted_branch():
+    field = VectorField(dim=2, parameters=("mu",), f=_rhs, dfdx=_dfdx, name="van der Pol")
+    sol = solve_ivp(lambda t, x: _rhs(x, [1.0]), (0, 100), [2.0, 0.0], rtol=1e-11, atol=1e-12,
+                    dense_output=True, events=_upward)
+    t = np.linspace(*sol.t_events[0][-2:], 200)
+    problem = periodic_orbit(field, t, sol.sol(t), [1.0], ntst=20, ncol=4,
+                             adaptation=MeshAdaptation(tol=1e-6, ntst_min=10, ntst_max=300))
+    return continuation(problem, active=("mu", "T"), bounds={"mu": (1.0, 6.0)}, uz={"mu": (5.0,)},
+                        settings=Settings(h0=0.1, hmax=1.0, directions=(1,)))
+
+
+def test_adapted_run_reaches_the_end_without_spurious_folds(adapted_branch):
+    assert adapted_branch.status == "ok"
+    assert adapted_branch.columns["mu"][-1] == pytest.approx(6.0)
+    assert not adapted_branch.special("SN")
+
+
+def test_mesh_grows_and_error_estimate_stays_near_tolerance(adapted_branch):
+    uz = adapted_branch.special("UZ")[0]
+    assert len(uz.metadata["coll.mesh"]) - 1 > 40
+    err = adapted_branch.columns["coll.err"]  # point 0 is on the initial 20-interval mesh
+    assert err[0] > 1e-5 and err[1] < 1e-5 and np.max(err[2:]) < 2e-6
+
+
+def test_period_matches_integration(adapted_branch):
+    for point in adapted_branch.special("UZ") + adapted_branch.special("EP"):
+        mu = point.params["mu"]
+        assert abs(point.params["T"] - _reference_period(mu)) < 1e-7 * point.params["T"]
