@@ -210,14 +210,7 @@ class ReducedModel:
             if history[-1] <= tol * max(1.0, float(np.linalg.norm(x))):
                 return x
             step = np.linalg.solve(field.jacobian_x(x, p), -res)
-            damping = 1.0
-            while damping > 1e-4:
-                trial = x + damping * step
-                trial_res = field.rhs(trial, p)
-                if np.linalg.norm(trial_res) < history[-1]:
-                    break
-                damping /= 2
-            x, res = trial, trial_res
+            x, res = _backtrack(field, p, x, step, history[-1])
             history.append(float(np.linalg.norm(res)))
         if history[-1] <= tol * max(1.0, float(np.linalg.norm(x))):
             return x
@@ -226,6 +219,18 @@ class ReducedModel:
             f"(residual {history[-1]:.3e}); give a `guess` or start nearer the linear regime",
             tuple(history),
         )
+
+
+def _backtrack(field, p, x, step, norm0):
+    """Halve the Newton step until the residual decreases; the full step if none does."""
+    damping = 1.0
+    while damping > 1e-3:
+        trial = x + damping * step
+        trial_res = field.rhs(trial, p)
+        if np.linalg.norm(trial_res) < norm0:
+            return trial, trial_res
+        damping /= 2
+    return x + step, field.rhs(x + step, p)
 
 
 def reduce(system, master, order: int, resonance=None, *, formulation: str = "second", reltol: float = 0.5,
