@@ -1,0 +1,230 @@
+r"""Curves of folds (saddle-nodes) of equilibria in two parameters, minimally augmented.
+
+Unknowns ``u = (x, p)``; equations
+
+.. math:: f(x, p) = 0, \qquad g(x, p) = 0, \qquad
+          \begin{pmatrix} A & b \\ c^T & 0 \end{pmatrix}
+          \begin{pmatrix} v \\ g \end{pmatrix} = \begin{pmatrix} 0 \\ 1 \end{pmatrix},
+
+with ``A = f_x(x, p)`` and borders ``b, c`` (Govaerts 2000, Sect. 4.4; Kuznetsov 2004,
+Sect. 10.2.1).  ``g`` vanishes exactly where ``A`` is singular, the bordered matrix stays
+regular at a simple fold, and only one scalar equation is added, so a sparse ``A`` of any
+size keeps its sparsity.  With the adjoint solution ``[A^T c; b^T 0] [w; h] = [0; 1]``,
+``g_z = -w^T A_z v``; ``A_z v`` comes from :mod:`contcore_ep.directional_derivatives`.
+After every accepted point the borders are reset to the normalised ``v`` and ``w`` there.
+
+Test functions along the curve (at ``g = 0``, ``v`` and ``w`` are the right and left null
+vectors, normalised continuously by the borders):
+
+* ``CP`` (cusp): ``w^T f_xx(v, v) / (|w| |v|^2)``, the quadratic normal-form coefficient;
+* ``BT`` (Bogdanov-Takens): ``w^T v / (|w| |v|)``, zero when the zero eigenvalue becomes
+  a double, non-semisimple one.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from attrs import field, frozen
+
+from contcore.errors import ConvergenceError, ProblemSpecError
+from contcore.problem import ProblemBuilder, TestResult
+from contcore_ep.directional_derivatives import hessian_form, hessian_x_along, mixed_along
+from contcore_ep.two_parameter_start import CurveStart
+from contcore_ep.vector_field import VectorField
+
+
+def _readonly(a) -> np.ndarray:
+    arr = np.array(a, dtype=float, copy=True)
+    arr.setflags(write=False)
+    return arr
+
+
+@frozen(kw_only=True, eq=False)
+class FoldBorders:
+    """Borders ``b`` (column) and ``c`` (row) of the bordered fold matrix."""
+
+    b: np.ndarray = field(converter=_readonly)
+    c: np.ndarray = field(converter=_readonly)
+
+
+@frozen(kw_only=True, eq=False)
+class FoldData:
+    """What the fold-curve functions read: the field, the split of ``u``, the borders."""
+
+    field: VectorField
+    borders: FoldBorders
+    dense_limit: int
+
+    @property
+    def dim(self) -> int:
+        return self.field.dim
+
+
+def bordered_null_vectors(A, borders: FoldBorders):
+    """``(v, w, g)`` from the bordered system and its transpose (see module docstring)."""
+    n = A.shape[0]
+    rhs = np.zeros(n + 1)
+    rhs[-1] = 1.0
+    b, c = borders.b.reshape(-1, 1), borders.c.reshape(1, -1)
+    try:
+        if sp.issparse(A):
+            lu = spla.splu(sp.csc_matrix(sp.block_array([[sp.csr_array(A), b], [c, None]])))
+            right, left = lu.solve(rhs), lu.solve(rhs, trans="T")
+        else:
+            m = np.block([[np.asarray(A), b], [c, np.zeros((1, 1))]])
+            right, left = np.linalg.solve(m, rhs), np.linalg.solve(m.T, rhs)
+    except (RuntimeError, np.linalg.LinAlgError):
+        raise ConvergenceError(
+            "the bordered fold matrix [A b; c^T 0] is singular: the zero eigenvalue of f_x is "
+            "not simple here (or the borders are orthogonal to the null vectors); start the fold "
+            "curve from another point"
+        ) from None
+    return right[:n], left[:n], float(right[n])
+
+
+def _split(v, data):
+    return v[: data.dim], v[data.dim :]
+
+
+def _rhs(v, data):
+    x, p = _split(v, data)
+    return data.field.rhs(x, p)
+
+
+def _hstack(blocks):
+    if any(sp.issparse(blk) for blk in blocks):
+        return sp.hstack([sp.csr_array(blk) for blk in blocks], format="csr")
+    return np.hstack([np.asarray(blk, float) for blk in blocks])
+
+
+def _rhs_jacobian(v, data):
+    x, p = _split(v, data)
+    fp = np.asarray(data.field.jacobian_p(x, p), float).reshape(data.dim, -1)
+    return _hstack([data.field.jacobian_x(x, p), fp])
+
+
+def _singularity(v, data):
+    x, p = _split(v, data)
+    return np.array([bordered_null_vectors(data.field.jacobian_x(x, p), data.borders)[2]])
+
+
+def _singularity_jacobian(v, data):
+    x, p = _split(v, data)
+    right, left, _ = bordered_null_vectors(data.field.jacobian_x(x, p), data.borders)
+    gx = -np.asarray(hessian_x_along(data.field, x, p, right).T @ left).reshape(-1)
+    gp = -(mixed_along(data.field, x, p, right).T @ left)
+    return np.concatenate([gx, gp]).reshape(1, -1)
+
+
+def _borders_at(v, data) -> FoldData:
+    x, p = _split(v, data)
+    right, left, _ = bordered_null_vectors(data.field.jacobian_x(x, p), data.borders)
+    borders = FoldBorders(b=left / np.linalg.norm(left), c=right / np.linalg.norm(right))
+    return FoldData(field=data.field, borders=borders, dense_limit=data.dense_limit)
+
+
+def _normal_form_tests(v, data) -> TestResult:
+    x, p = _split(v, data)
+    A = data.field.jacobian_x(x, p)
+    right, left, g = bordered_null_vectors(A, data.borders)
+    nr, nl = np.linalg.norm(right), np.linalg.norm(left)
+    cusp = float(left @ hessian_form(data.field, x, p, right)) / (nl * nr * nr)
+    bt = float(left @ right) / (nl * nr)
+    columns = {"fold.cusp": cusp, "fold.bt": bt, "fold.g": g}
+    if data.dim <= data.dense_limit:
+        dense = A.toarray() if sp.issparse(A) else np.asarray(A)
+        columns["eigenvalues"] = np.sort_complex(np.linalg.eigvals(dense))
+    return TestResult(values=[cusp, bt], columns=columns)
+
+
+def initial_borders(A) -> FoldBorders:
+    """Borders near the null vectors of an (almost) singular ``A``: two sweeps of bordered
+    inverse iteration from fixed pseudo-random borders (dense or sparse ``A``)."""
+    rng = np.random.default_rng(12345)
+    n = A.shape[0]
+    borders = FoldBorders(b=rng.standard_normal(n), c=rng.standard_normal(n))
+    for _ in range(2):
+        right, left, _ = bordered_null_vectors(A, borders)
+        borders = FoldBorders(b=left / np.linalg.norm(left), c=right / np.linalg.norm(right))
+    return borders
+
+
+def point_state(field: VectorField, point, x=None, p=None):
+    """``(x, p)`` of an equilibrium run's labelled point (or the given overrides)."""
+    if point is not None:
+        u = np.asarray(point.u, float)
+        if u.size != field.dim + field.npar:
+            raise ProblemSpecError(
+                f"`point` has {u.size} unknowns; an equilibrium point of {field.name!r} has "
+                f"dim + npar = {field.dim + field.npar}; pass a point of a contcore_ep run"
+            )
+        x = u[: field.dim] if x is None else x
+        p = [point.params[n] for n in field.parameters] if p is None else p
+    if x is None or p is None:
+        raise ProblemSpecError("give a labelled `point` or both the state `x` and parameters `p`")
+    x = np.asarray(x, float).reshape(-1)
+    p = np.asarray(p, float).reshape(-1)
+    if x.shape != (field.dim,) or p.shape != (field.npar,):
+        raise ProblemSpecError(
+            f"`x` must have {field.dim} and `p` {field.npar} values for {field.name!r}; got "
+            f"{x.size} and {p.size}"
+        )
+    return x, p
+
+
+def check_curve_parameters(field: VectorField, params) -> tuple:
+    """The two curve parameters, validated against ``field.parameters``."""
+    params = (params,) if isinstance(params, str) else tuple(params)
+    if len(params) != 2 or len(set(params)) != 2:
+        raise ProblemSpecError(f"`params` must name two different parameters, got {params}")
+    for name in params:
+        field.parameter_index(name)
+    return params
+
+
+def fold_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=None,
+               name: str = "fold_curve", parent=None, dense_limit: int = 200) -> CurveStart:
+    """The curve of folds of equilibria through a labelled ``SN`` point, in two parameters.
+
+    Parameters
+    ----------
+    field : VectorField
+        Autonomous field ``x' = f(x, p)``.
+    point : SpecialPoint, optional
+        An ``SN`` point of a :func:`~contcore_ep.equilibrium_problem` run.
+    params : pair of str
+        The two parameters freed along the curve (the first sets the positive direction).
+    x, p : array, optional
+        State and parameter vector at a fold (instead of, or overriding, ``point``).
+    name : str
+        Problem name.
+    parent : tuple, optional
+        ``(run, label)`` of ``point``, recorded as the branch-graph edge.
+    dense_limit : int
+        Up to this dimension the eigenvalues are recorded in the column ``eigenvalues``.
+
+    Returns
+    -------
+    CurveStart
+        The minimally augmented problem (module docstring) with tests ``CP`` and ``BT`` and
+        columns ``fold.cusp``, ``fold.bt``, ``fold.g``; ``active = params``.
+    """
+    if not field.autonomous:
+        raise ProblemSpecError(f"fold_curve: {field.name!r} is forced; folds of equilibria need x' = f(x, p)")
+    params = check_curve_parameters(field, params)
+    x0, p0 = point_state(field, point, x, p)
+    data = FoldData(field=field, borders=initial_borders(field.jacobian_x(x0, p0)),
+                    dense_limit=dense_limit)
+    b = ProblemBuilder(name=name)
+    ix = b.add_unknowns("ep.x", x0)
+    ip = b.add_unknowns("ep.p", p0)
+    iv = np.concatenate([ix, ip])
+    b.add_zero("ep.f", _rhs, iv, dim=field.dim, jac=_rhs_jacobian, data=data)
+    b.add_zero("fold.g", _singularity, iv, dim=1, jac=_singularity_jacobian, data=data,
+               update=_borders_at)
+    b.add_parameters(field.parameters, ip)
+    b.add_test("fold.tests", _normal_form_tests, iv, events=("CP", "BT"), data=data,
+               update=_borders_at)
+    return CurveStart(problem=b.build(), active=params, curve_parameters=params, parent=parent)

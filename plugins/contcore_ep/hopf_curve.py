@@ -1,0 +1,196 @@
+r"""Curves of Hopf points of equilibria in two parameters (standard augmented system).
+
+Unknowns ``u = (x, p, v, kappa)`` with ``v`` real; equations
+
+.. math:: f(x, p) = 0, \qquad (A^2 + \kappa I)\, v = 0, \qquad q_1^T v = 1, \qquad q_2^T v = 0,
+
+``A = f_x(x, p)`` (Roose & Hlavacek 1985; Kuznetsov 2004, Sect. 10.2.2).  At a Hopf point
+with eigenvalues ``+- i omega`` the real two-dimensional invariant subspace of the pair is the
+kernel of ``A^2 + omega^2 I``, so ``kappa = omega^2``; ``q_1, q_2`` (an orthonormal pair in that
+subspace at the previous point, reset after every accepted point) pick one ``v`` in it.  The
+system is regular at Bogdanov-Takens points, where ``kappa`` passes through 0 and the curve
+goes on as a curve of neutral saddles (real eigenvalues ``+- sqrt(-kappa)``): ``BT`` is
+the event ``kappa = 0``.  Only ``dim + 1`` unknowns are added and sparse Jacobians stay
+sparse; the frequency comes out directly (column ``omega = sqrt(kappa)``).
+
+Jacobian: ``d[(A^2 + kappa) v]/dz = A_z (A v) + A (A_z v)`` with ``A_z u`` from
+:mod:`contcore_ep.directional_derivatives`, ``d/dv = A^2 + kappa I``, ``d/dkappa = v``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from attrs import field, frozen
+
+from contcore.errors import ProblemSpecError
+from contcore.problem import ProblemBuilder, TestResult
+from contcore_ep.directional_derivatives import hessian_x_along, mixed_along
+from contcore_ep.fold_curve import check_curve_parameters, point_state
+from contcore_ep.hopf import hopf_data
+from contcore_ep.two_parameter_start import CurveStart
+from contcore_ep.vector_field import VectorField
+
+#: below this ratio |A v_perp| / (|A| |v|) the previous q_2 is kept (A v almost parallel to v)
+DEGENERATE_RATIO = 1e-8
+
+
+def _readonly(a) -> np.ndarray:
+    arr = np.array(a, dtype=float, copy=True)
+    arr.setflags(write=False)
+    return arr
+
+
+@frozen(kw_only=True, eq=False)
+class HopfCurveData:
+    """Field, split of ``u`` and the normalisation vectors ``q_1``, ``q_2``."""
+
+    field: VectorField
+    q1: np.ndarray = field(converter=_readonly)
+    q2: np.ndarray = field(converter=_readonly)
+    dense_limit: int = 200
+
+    @property
+    def dim(self) -> int:
+        return self.field.dim
+
+
+def _split(v, data):
+    n, npar = data.dim, data.field.npar
+    return v[:n], v[n : n + npar], v[n + npar : 2 * n + npar], float(v[-1])
+
+
+def _rhs(v, data):
+    x, p, _, _ = _split(v, data)
+    return data.field.rhs(x, p)
+
+
+def _eigen(v, data):
+    x, p, vec, kappa = _split(v, data)
+    A = data.field.jacobian_x(x, p)
+    return np.asarray(A @ (A @ vec)).reshape(-1) + kappa * vec
+
+
+def _normalisation(v, data):
+    _, _, vec, _ = _split(v, data)
+    return np.array([data.q1 @ vec - 1.0, data.q2 @ vec])
+
+
+def _sparse_or_dense(block):
+    return sp.csr_array(block) if sp.issparse(block) else np.asarray(block, float)
+
+
+def _jacobian(v, data):
+    """Rows of ``f`` and of ``(A^2 + kappa) v`` over ``(x, p, v, kappa)``."""
+    x, p, vec, kappa = _split(v, data)
+    n, npar = data.dim, data.field.npar
+    fd = data.field
+    A = _sparse_or_dense(fd.jacobian_x(x, p))
+    fp = np.asarray(fd.jacobian_p(x, p), float).reshape(n, -1)
+    avec = np.asarray(A @ vec).reshape(-1)
+    dx = hessian_x_along(fd, x, p, avec) + A @ hessian_x_along(fd, x, p, vec)
+    dp = mixed_along(fd, x, p, avec) + A @ mixed_along(fd, x, p, vec)
+    dv = A @ A + kappa * (sp.identity(n, format="csr") if sp.issparse(A) else np.eye(n))
+    if sp.issparse(A):
+        return sp.block_array([[A, sp.csr_array(fp), None, None],
+                               [sp.csr_array(dx), sp.csr_array(dp), sp.csr_array(dv),
+                                sp.csr_array(vec.reshape(-1, 1))]], format="csr")
+    top = np.hstack([A, fp, np.zeros((n, n + 1))])
+    bottom = np.hstack([np.asarray(dx), np.asarray(dp), np.asarray(dv), vec.reshape(-1, 1)])
+    return np.vstack([top, bottom])
+
+
+def _normalisation_jacobian(v, data):
+    n, npar = data.dim, data.field.npar
+    jac = np.zeros((2, 2 * n + npar + 1))
+    jac[0, n + npar : 2 * n + npar] = data.q1
+    jac[1, n + npar : 2 * n + npar] = data.q2
+    return jac
+
+
+def normalisation_pair(A, vec: np.ndarray, previous_q2: np.ndarray | None = None):
+    """``(q_1, q_2)``: ``vec`` normalised and the unit part of ``A vec`` orthogonal to it.
+
+    If ``A vec`` is (almost) parallel to ``vec`` (a real eigenvector on a neutral-saddle
+    curve) the part of ``previous_q2`` orthogonal to ``q_1`` is used instead.
+    """
+    q1 = vec / np.linalg.norm(vec)
+    avec = np.asarray(A @ vec).reshape(-1)
+    perp = avec - (q1 @ avec) * q1
+    scale = np.linalg.norm(avec) + np.linalg.norm(vec)
+    if np.linalg.norm(perp) <= DEGENERATE_RATIO * scale:
+        if previous_q2 is None:
+            raise ProblemSpecError(
+                "hopf_curve: A v is parallel to v at the start point, so v spans no invariant "
+                "plane of a complex pair; start from a Hopf point"
+            )
+        perp = previous_q2 - (q1 @ previous_q2) * q1
+    return q1, perp / np.linalg.norm(perp)
+
+
+def _updated(v, data):
+    x, p, vec, _ = _split(v, data)
+    q1, q2 = normalisation_pair(data.field.jacobian_x(x, p), vec, data.q2)
+    return HopfCurveData(field=data.field, q1=q1, q2=q2, dense_limit=data.dense_limit)
+
+
+def _tests(v, data):
+    x, p, vec, kappa = _split(v, data)
+    columns = {"kappa": kappa, "omega": float(np.sqrt(kappa)) if kappa > 0 else float("nan")}
+    if data.dim <= data.dense_limit:
+        A = data.field.jacobian_x(x, p)
+        dense = A.toarray() if sp.issparse(A) else np.asarray(A)
+        columns["eigenvalues"] = np.sort_complex(np.linalg.eigvals(dense))
+    return TestResult(values=[kappa], columns=columns)
+
+
+def hopf_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=None,
+               name: str = "hopf_curve", parent=None, dense_limit: int = 200) -> CurveStart:
+    """The curve of Hopf points of equilibria through a labelled ``HB`` point, in two parameters.
+
+    Parameters
+    ----------
+    field : VectorField
+        Autonomous field ``x' = f(x, p)``.
+    point : SpecialPoint, optional
+        An ``HB`` point of a :func:`~contcore_ep.equilibrium_problem` run.
+    params : pair of str
+        The two parameters freed along the curve (the first sets the positive direction).
+    x, p : array, optional
+        State and parameters at a Hopf point (instead of, or overriding, ``point``).
+    name : str
+        Problem name.
+    parent : tuple, optional
+        ``(run, label)`` of ``point`` (branch-graph edge).
+    dense_limit : int
+        Up to this dimension the eigenvalues are recorded in the column ``eigenvalues``.
+
+    Returns
+    -------
+    CurveStart
+        The augmented problem of the module docstring, unknown slices ``ep.x``, ``ep.p``,
+        ``hopf.v``, ``hopf.kappa``; test ``BT`` (``kappa = 0``); columns ``kappa``, ``omega``.
+    """
+    if not field.autonomous:
+        raise ProblemSpecError(f"hopf_curve: {field.name!r} is forced; Hopf points need x' = f(x, p)")
+    params = check_curve_parameters(field, params)
+    x0, p0 = point_state(field, point, x, p)
+    hopf = hopf_data(field, x0, p0)
+    A = field.jacobian_x(x0, p0)
+    vec = np.real(hopf.vector)
+    q1, q2 = normalisation_pair(A, vec)
+    data = HopfCurveData(field=field, q1=q1, q2=q2, dense_limit=dense_limit)
+    n = field.dim
+    b = ProblemBuilder(name=name)
+    ix = b.add_unknowns("ep.x", x0)
+    ip = b.add_unknowns("ep.p", p0)
+    iv = b.add_unknowns("hopf.v", vec / (q1 @ vec))
+    ik = b.add_unknowns("hopf.kappa", [hopf.omega ** 2])
+    iall = np.concatenate([ix, ip, iv, ik])
+    b.add_zero("ep.f+hopf.eig", lambda v, d: np.concatenate([_rhs(v, d), _eigen(v, d)]), iall,
+               dim=2 * n, jac=_jacobian, data=data, update=_updated)
+    b.add_zero("hopf.norm", _normalisation, iall, dim=2, jac=_normalisation_jacobian, data=data,
+               update=_updated)
+    b.add_parameters(field.parameters, ip)
+    b.add_test("hopf.tests", _tests, iall, events=("BT",), data=data, update=_updated)
+    return CurveStart(problem=b.build(), active=params, curve_parameters=params, parent=parent)

@@ -1,0 +1,148 @@
+"""Two-parameter curves of folds and Hopf points of equilibria against closed forms.
+
+* ``x' = a + b x - x^3``: folds on ``4 b^3 = 27 a^2``, a cusp (CP) at the origin;
+* Brusselator: Hopf points on ``B = 1 + A^2`` with frequency ``A``;
+* Bogdanov-Takens normal form ``x' = y, y' = b1 + b2 x + x^2 + x y``: folds on
+  ``b1 = b2^2 / 4``, Hopf points on ``b1 = 0, b2 < 0`` with ``omega^2 = -b2`` (neutral saddles
+  for ``b2 > 0``), both curves through the BT point at the origin.
+"""
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from contcore import ProblemSpecError, Settings, Study, continuation
+from contcore_ep import VectorField, equilibrium_problem
+from contcore_ep.fold_curve import fold_curve
+from contcore_ep.hopf_curve import hopf_curve
+
+from tests.plugins.ep.models import brusselator, brusselator_with_slaved_chain
+
+S = Settings(h0=0.05, hmax=0.1)
+
+CUSP = VectorField(dim=1, parameters=("a", "b"),
+                   f=lambda x, p: np.array([p[0] + p[1] * x[0] - x[0] ** 3]),
+                   dfdx=lambda x, p: np.array([[p[1] - 3 * x[0] ** 2]]), name="cusp")
+
+
+def _bt_rhs(x, p):
+    return np.array([x[1], p[0] + p[1] * x[0] + x[0] ** 2 + x[0] * x[1]])
+
+
+def _bt_dfdx(x, p):
+    zero, one = np.zeros_like(x[0]), np.ones_like(x[0])
+    return np.array([[zero, one], [p[1] + 2 * x[0] + x[1], x[0]]])
+
+
+BT = VectorField(dim=2, parameters=("b1", "b2"), f=_bt_rhs, dfdx=_bt_dfdx, name="BT normal form")
+
+
+@pytest.fixture(scope="module")
+def cusp_curve():
+    ep = continuation(equilibrium_problem(CUSP, [1.2], [0.0, 1.0]), ["a"], bounds={"a": (-1, 1)},
+                      settings=S, name="ep")
+    sn = ep.special("SN")[0]
+    run = fold_curve(CUSP, sn, ("a", "b"), parent=("ep", sn.label)).continuation(
+        bounds={"b": (-1, 1.5)}, settings=S, name="fold")
+    for _ in run:
+        pass
+    return run.branch()
+
+
+def test_fold_curve_of_the_cusp_lies_on_the_discriminant(cusp_curve):
+    a, b = cusp_curve.columns["a"], cusp_curve.columns["b"]
+    assert np.ptp(b) > 1.4
+    np.testing.assert_allclose(4 * b ** 3, 27 * a ** 2, atol=1e-12)
+    x = np.array(cusp_curve.solutions)[:, 0]
+    np.testing.assert_allclose(b, 3 * x ** 2, atol=1e-12)
+
+
+def test_cusp_point_is_labelled_at_the_origin(cusp_curve):
+    cp = cusp_curve.special("CP")
+    assert len(cp) == 1
+    assert abs(cp[0].params["a"]) < 1e-12 and abs(cp[0].params["b"]) < 1e-9
+    assert not cusp_curve.special("BT")
+
+
+def test_extremum_of_b_at_the_cusp(cusp_curve):
+    ex = cusp_curve.special("EX")
+    assert len(ex) == 1 and abs(ex[0].params["b"]) < 1e-9
+
+
+def test_fold_curve_ends_at_the_bounds_on_both_sides(cusp_curve):
+    assert cusp_curve.status == "ok"
+    assert cusp_curve.message.count("parameter bound reached") == 2
+    ends = [s for s in cusp_curve.special("EP") if s.index in (0, cusp_curve.n_points - 1)]
+    assert sorted(round(s.params["b"], 12) for s in ends) == [1.5, 1.5]
+
+
+@pytest.mark.parametrize("field, extra", [(brusselator(), 0), (brusselator_with_slaved_chain(40), 40)])
+def test_brusselator_hopf_curve_and_frequency(field, extra):
+    A, B0 = 1.0, 1.5
+    x0 = np.concatenate([[A, B0 / A], np.zeros(extra)])
+    ep = continuation(equilibrium_problem(field, x0, [A, B0], dense_limit=10), ["B"],
+                      bounds={"B": (1.5, 2.5)}, settings=S)
+    hb = ep.special("HB")[0]
+    hc = continuation(hopf_curve(field, hb, ("A", "B")).problem, ["A", "B"], bounds={"A": (0.3, 2.0)},
+                      settings=Settings(h0=0.05, hmax=0.2))
+    a, b = hc.columns["A"], hc.columns["B"]
+    assert a.min() == pytest.approx(0.3) and a.max() == pytest.approx(2.0)
+    np.testing.assert_allclose(b, 1 + a ** 2, atol=1e-11)
+    np.testing.assert_allclose(hc.columns["omega"], a, atol=1e-11)
+    assert not hc.special("BT")
+
+
+@pytest.fixture(scope="module")
+def bt_equilibria():
+    # at b2 = -1.5 the equilibria x^2 + b2 x + b1 = 0 have a Hopf point at x = 0 (b1 = 0)
+    # and a fold at x = 0.75 (b1 = 0.5625)
+    x0 = (1.5 - np.sqrt(1.25)) / 2
+    ep = continuation(equilibrium_problem(BT, [x0, 0.0], [0.25, -1.5]), ["b1"],
+                      bounds={"b1": (-1, 1)}, settings=S, name="ep")
+    return ep
+
+
+def test_bt_normal_form_fold_curve(bt_equilibria):
+    sn = bt_equilibria.special("SN")[0]
+    fc = fold_curve(BT, sn, ("b2", "b1")).continuation(bounds={"b2": (-2, 1)}, settings=S)
+    for _ in fc:
+        pass
+    br = fc.branch()
+    b1, b2 = br.columns["b1"], br.columns["b2"]
+    np.testing.assert_allclose(b1, b2 ** 2 / 4, atol=1e-12)
+    bt = br.special("BT")
+    assert len(bt) == 1 and abs(bt[0].params["b2"]) < 1e-9 and abs(bt[0].params["b1"]) < 1e-12
+    assert not br.special("CP")
+
+
+def test_bt_normal_form_hopf_curve_becomes_neutral_saddles(bt_equilibria):
+    hb = bt_equilibria.special("HB")[0]
+    assert abs(hb.params["b1"]) < 1e-9
+    hc = continuation(hopf_curve(BT, hb, ("b2", "b1")).problem, ["b2", "b1"],
+                      bounds={"b2": (-2, 1)}, settings=S)
+    b1, b2 = hc.columns["b1"], hc.columns["b2"]
+    assert b2.min() == pytest.approx(-2) and b2.max() == pytest.approx(1)
+    np.testing.assert_allclose(b1, 0.0, atol=1e-12)
+    np.testing.assert_allclose(hc.columns["kappa"], -b2, atol=1e-12)
+    bt = hc.special("BT")
+    assert len(bt) == 1 and abs(bt[0].params["b2"]) < 1e-12
+
+
+def test_curves_are_runs_in_the_branch_graph(tmp_path):
+    study = Study(tmp_path / "study")
+    ep = study.run("ep", equilibrium_problem(CUSP, [1.2], [0.0, 1.0]), ["a"], bounds={"a": (-1, 1)},
+                   settings=S)
+    sn = ep.special("SN")[0]
+    start = fold_curve(CUSP, sn, ("a", "b"), parent=("ep", sn.label))
+    study.run("fold", start.problem, bounds={"b": (0.5, 1.5)}, settings=S, **start.study_arguments())
+    assert study.graph.has_edge("ep", "fold")
+    assert study.graph.edges["ep", "fold"]["label"] == sn.label
+    assert nx.is_directed_acyclic_graph(study.graph)
+    assert study.load("fold").parent == ("ep", sn.label)
+
+
+def test_wrong_curve_parameters_are_reported():
+    with pytest.raises(ProblemSpecError, match="two different parameters"):
+        fold_curve(CUSP, x=[1.0], p=[0.0, 1.0], params=("a",))
+    with pytest.raises(ProblemSpecError, match="unknown parameter 'c'"):
+        hopf_curve(brusselator(), x=[1.0, 2.0], p=[1.0, 2.0], params=("A", "c"))
