@@ -28,6 +28,7 @@ from contcore.errors import ProblemSpecError
 from contcore.newton import WorkCounters, bordered
 from contcore.problem import Problem
 from contcore_coll.mesh import Mesh
+from contcore_ep.hopf import hopf_data
 from contcore_ep.vector_field import VectorField
 from contcore_po.floquet import variational_solution
 from contcore_po.periodic_orbit import (
@@ -91,9 +92,11 @@ def cycles_from_hopf(field: VectorField, point=None, *, x=None, p=None, omega=No
         An ``HB`` point of a ``contcore_ep`` run: ``x`` is read from ``point.u[:dim]``, ``p``
         from ``point.params``, ``omega`` from the column or metadata ``"omega"`` and the
         eigenvector from the metadata ``"ep.hopf_vector"`` (complex, or real and imaginary
-        parts stacked as ``(2, dim)``).
+        parts stacked as ``(2, dim)``) where the point carries them; otherwise both come from
+        the eigenproblem of ``f_x(x, p)`` (:func:`contcore_ep.hopf.hopf_data`).
     x, p, omega, eigenvector : optional
-        The same data given directly (they override the point's).
+        The same data given directly (they override the point's); ``omega`` and
+        ``eigenvector`` default to those of :func:`contcore_ep.hopf.hopf_data`.
     amplitude : float
         ``max_tau |x(tau) - x_H|`` of the first cycle.
     ntst, ncol : int
@@ -113,11 +116,14 @@ def cycles_from_hopf(field: VectorField, point=None, *, x=None, p=None, omega=No
         p = dict(point.params) if p is None else p
         omega = (cols.get("omega", meta.get("omega")) if omega is None else omega)
         eigenvector = meta.get("ep.hopf_vector") if eigenvector is None else eigenvector
-    if x is None or p is None or omega is None or eigenvector is None:
+    if x is None or p is None:
         raise ProblemSpecError(
-            "cycles_from_hopf: need the Hopf state `x`, parameters `p`, frequency `omega` and the "
-            "complex `eigenvector` (directly or from an HB point carrying them)"
+            "cycles_from_hopf: need the Hopf state `x` and parameters `p` (directly or from an HB point)"
         )
+    if omega is None or eigenvector is None:
+        hopf = hopf_data(field, x, parameter_vector(field, p))
+        omega = hopf.omega if omega is None else omega
+        eigenvector = hopf.vector if eigenvector is None else eigenvector
     q = np.asarray(eigenvector)
     if q.ndim == 2 and q.shape == (2, field.dim):
         q = q[0] + 1j * q[1]

@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from contcore.atlas import Continuation, Settings
+from contcore.atlas import Continuation, Settings, continuation
 from contcore.errors import ProblemSpecError
+from contcore_ep.equilibrium import equilibrium_problem
 from contcore_ep.vector_field import VectorField
 from contcore_po import cycles_from_branch_point, cycles_from_hopf, periodic_orbit
 
@@ -48,9 +49,22 @@ def test_hopf_switch_reads_an_hb_point(sl_field):
     assert start.problem.u0[-5] == pytest.approx(2 * np.pi)
 
 
-def test_hopf_switch_needs_the_eigenvector(sl_field):
-    with pytest.raises(ProblemSpecError, match="eigenvector"):
-        cycles_from_hopf(sl_field, x=np.zeros(3), p=[0.0, 1.0, 0.0, 0.5], omega=1.0)
+def test_hopf_switch_needs_the_state(sl_field):
+    with pytest.raises(ProblemSpecError, match="`x`"):
+        cycles_from_hopf(sl_field, p=[0.0, 1.0, 0.0, 0.5], omega=1.0)
+
+
+def test_equilibria_to_cycles_through_the_ep_hopf_point(sl_field):
+    problem = equilibrium_problem(sl_field, np.zeros(3), {"mu": -0.5, "omega": 2.0, "beta": 1.0, "lam": 0.5})
+    equilibria = continuation(problem, active=("mu",), bounds={"mu": (-0.5, 0.5)}, name="ep",
+                              settings=Settings(h0=0.1, hmax=0.2, directions=(1,)))
+    hb = equilibria.special("HB")
+    assert len(hb) == 1 and abs(hb[0].params["mu"]) < 1e-8
+    start = cycles_from_hopf(sl_field, hb[0], amplitude=0.05, ntst=20, parent=("ep", hb[0].label))
+    br = _run(start, ("mu", "T"), {"mu": (-1.0, 0.5)}, h0=0.02, hmax=0.2)
+    radius = [np.max(np.hypot(*u[:-5].reshape(-1, 3)[:, :2].T)) for u in br.solutions]
+    assert np.max(np.abs(np.array(radius) - np.sqrt(br.columns["mu"]))) < 1e-8
+    assert br.parent == ("ep", hb[0].label)
 
 
 def _pitchfork_field():
