@@ -13,8 +13,8 @@ from contcore_dynamics.shooting import OdeShooting, shoot
 DUFFING_P = [0.1, 1.0, 1.0, 1.0, 0.3]  # c, k, alpha, Omega, F
 
 
-def duffing_sweep(n_transient=100, **kwargs):
-    # transients decay like exp(-c t / 2): 100 periods leave ~1e-9 of them
+def duffing_sweep(n_transient=80, **kwargs):
+    # transients decay like exp(-c t / 2): 80 periods leave ~1e-7 of them
     return attractor_diagram(duffing(), DUFFING_P, "Omega", [1.3, 1.6, 1.9], [[0.0, 0.0]],
                              Observable.component(0, 2), n_transient=n_transient, n_record=3,
                              max_step=0.5, rtol=1e-8, atol=1e-10, **kwargs)

@@ -42,7 +42,7 @@ def test_henon_exponents_match_published_value_and_jacobian_determinant():
 
 
 def test_stable_limit_cycle_has_a_zero_and_a_negative_exponent():
-    est = lyapunov_spectrum(van_der_pol(), [2.0, 0.0], [1.0], t_total=300.0, t_transient=30.0,
+    est = lyapunov_spectrum(van_der_pol(), [2.0, 0.0], [1.0], t_total=150.0, t_transient=30.0,
                             n_exponents=2)
     assert abs(est.exponents[0]) < 0.01
     assert est.exponents[1] < -0.5

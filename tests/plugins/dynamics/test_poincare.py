@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from contcore.errors import ProblemSpecError
-from contcore_dynamics.first_order import first_order_field
 from contcore_dynamics.implicit_schemes import newmark
 from contcore_dynamics.observables import Observable
 from contcore_dynamics.poincare import (
@@ -12,26 +11,21 @@ from contcore_dynamics.poincare import (
     stroboscopic_section,
     stroboscopic_section_mechanical,
 )
+from contcore_dynamics.reference_systems import duffing as reference_duffing
 from contcore_dynamics.reference_systems import van_der_pol
 from contcore_dynamics.shooting import OdeShooting, StructuralShooting, shoot
 from contcore_ep.vector_field import VectorField
-from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 VDP_PERIOD = 6.6632868593  # mu = 1 (e.g. Strogatz; Grasman 1987)
 VDP_AMPLITUDE = 2.00861986
 
 
-def duffing():
-    cubic = PolynomialTensor(n=1, rows=[0], cols=[[0, 0, 0]], values=[1.0])
-    return MechanicalSystem(M=[[1.0]], C=[[0.1]], K=[[1.0]], nonlinearity=(cubic,),
-                            forcing=HarmonicForcing(amplitude_cos=[1.0]), eps=0.3)
-
-
 def test_stroboscopic_points_of_a_stable_orbit_coincide_with_the_shooting_orbit():
-    field = first_order_field(duffing())
-    orbit = shoot(OdeShooting(field=field, p=[1.4, 0.3]), [0.0, 0.0], 1.4, 0.3)
+    field, p = reference_duffing(), [0.1, 1.0, 1.0, 1.4, 0.3]
+    orbit = shoot(OdeShooting(field=field, p=p, amplitude_parameter="F"), [0.0, 0.0], 1.4, 0.3)
     assert orbit.stable
-    section = stroboscopic_section(field, [0.0, 0.0], [1.4, 0.3], n_periods=20, n_transient=100)
+    # transients decay like exp(-c t / 2) ~ 1e-10 after 100 periods
+    section = stroboscopic_section(field, [0.0, 0.0], p, n_periods=20, n_transient=100)
     assert section.count == 20
     np.testing.assert_allclose(section.states, np.repeat(orbit.u[:, None], 20, axis=1), atol=1e-8)
     np.testing.assert_allclose(section.t, 2 * np.pi / 1.4 * np.arange(100, 120))
