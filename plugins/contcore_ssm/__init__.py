@@ -25,7 +25,8 @@ Public API
 * ``.initial_fixed_point(Omega, eps=None, guess=None)``: Cartesian fixed point by Newton;
 * ``.periodic_orbit(state, Omega, eps=None, n_samples=128, coordinates="cartesian") -> PeriodicResponse``;
 * ``.torus(times, states, Omega, eps=None, period=None, n_phase=128) -> TorusResponse``
-  (``.poincare_curve``), ``.poincare_points(states, Omega, eps=None)``;
+  (``.poincare_curve``), ``.poincare_points(states, Omega, eps=None)``,
+  ``.trajectory(times, states, Omega, eps=None)`` (a reduced trajectory mapped to the full state);
 * ``.amplitude(output, response)``: ``max |x_output|`` over the samples;
 * ``.forced_response_coefficient(Omega)``: ``x_0(Omega)``;
 * ``.invariance_residual(radius)``: relative residual of the invariance equation.

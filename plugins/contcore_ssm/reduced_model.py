@@ -161,6 +161,19 @@ class ReducedModel:
         zt = full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, phase)
         return TorusResponse(s, t, zt.reshape(zt.shape[0], s.size, t.size), float(Omega), eps, Ts)
 
+    def trajectory(self, times, states, Omega: float, eps: float | None = None,
+                   coordinates: str = "cartesian") -> np.ndarray:
+        """Full states ``(2n, k)`` along a reduced trajectory sampled at ``times`` (any times).
+
+        ``z(t) = W(p(t)) + eps X_0(Omega t)`` with ``q_i(t) = zeta_i(t) e^{i m_i Omega t}``: the
+        prediction of a full-system trajectory (chaotic, quasi-periodic or transient) by the ROM.
+        """
+        eps = self._eps(eps)
+        times = np.asarray(times, dtype=float)
+        z = to_complex(states, coordinates)
+        p = parametrisation_coordinates(z, self.resonance, Omega * times)
+        return full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, Omega * times)
+
     def poincare_points(self, states, Omega: float, eps: float | None = None,
                         coordinates: str = "cartesian") -> np.ndarray:
         """Full states on the section ``t = 0 mod 2 pi / Omega`` of reduced states sampled there (spec §5.3).
