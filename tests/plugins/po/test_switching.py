@@ -5,6 +5,7 @@ import pytest
 
 from contcore.atlas import Continuation, Settings, continuation
 from contcore.errors import ProblemSpecError
+from contcore.study import Study
 from contcore_ep.equilibrium import equilibrium_problem
 from contcore_ep.vector_field import VectorField
 from contcore_po import cycles_from_branch_point, cycles_from_hopf, periodic_orbit
@@ -97,3 +98,20 @@ def test_branch_point_of_cycles_and_switch():
     nu = second.columns["nu"]
     assert second.status == "ok" and nu[-1] == pytest.approx(0.5)
     assert np.max(np.abs(z[1:] - np.sqrt(nu[1:]))) < 1e-8
+
+
+def test_switches_are_edges_of_the_study_graph(sl_field, tmp_path):
+    study = Study(tmp_path / "study")
+    problem = equilibrium_problem(sl_field, np.zeros(3), {"mu": -0.5, "omega": 2.0, "beta": 1.0, "lam": 0.5})
+    equilibria = study.run("ep", problem, active=("mu",), bounds={"mu": (-0.5, 0.5)},
+                           settings=Settings(h0=0.1, hmax=0.2, directions=(1,)))
+    hb = equilibria.special("HB")[0]
+    start = cycles_from_hopf(sl_field, hb, amplitude=0.05, ntst=10, parent=("ep", hb.label))
+    active = ("mu", "T")
+    cycles = study.run("cycles", start.problem, active=active, bounds={"mu": (-1.0, 0.3)},
+                       parent=start.parent, start_tangent=start.start_tangent(active),
+                       settings=Settings(h0=0.02, hmax=0.2, directions=(1,)))
+    assert study.graph.has_edge("ep", "cycles")
+    assert study.graph.edges["ep", "cycles"]["kind"] == "HB"
+    loaded = study.load("cycles")
+    assert np.array_equal(loaded.columns["multipliers"], cycles.columns["multipliers"])
