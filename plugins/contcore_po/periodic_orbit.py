@@ -27,6 +27,7 @@ given, Tinf (``T`` passing it).
 
 from __future__ import annotations
 
+import logging
 from typing import Mapping
 
 import numpy as np
@@ -43,6 +44,7 @@ from contcore_po.floquet import bifurcation_tests, floquet_multipliers, is_neima
 from contcore_po.phase_condition import PhaseCondition
 
 PERIOD = "T"
+log = logging.getLogger(__name__)
 
 
 @frozen(kw_only=True, eq=False)
@@ -63,6 +65,10 @@ class OrbitSpec:
         Mesh adaptation between steps (``None``: fixed mesh).
     unstable_tol : float
         A multiplier counts as unstable if ``|mu| > 1 + unstable_tol``.
+    trivial_tol : float
+        Autonomous orbits: while ``|M q - q|`` (the trivial multiplier's error) exceeds this,
+        the multipliers are too inaccurate for bifurcation tests and the PD/SN/NS values are
+        NaN, which the kernel skips (AUTO's "multiplier inaccurate" safeguard).
     name : str
         Problem name.
     """
@@ -73,6 +79,7 @@ class OrbitSpec:
     period_threshold: float | None = None
     adaptation: MeshAdaptation | None = None
     unstable_tol: float = 1e-6
+    trivial_tol: float = 0.05
     name: str = "po"
 
 
@@ -93,7 +100,7 @@ def parameter_vector(field: VectorField, p) -> np.ndarray:
 
 def periodic_orbit(field: VectorField, t, x, p, *, ntst: int = 40, ncol: int = 4,
                    period_threshold: float | None = None, adaptation: MeshAdaptation | None = None,
-                   unstable_tol: float = 1e-6, name: str = "po") -> Problem:
+                   unstable_tol: float = 1e-6, trivial_tol: float = 0.05, name: str = "po") -> Problem:
     """A periodic-orbit problem from one period of a trajectory.
 
     Parameters
@@ -116,6 +123,8 @@ def periodic_orbit(field: VectorField, t, x, p, *, ntst: int = 40, ncol: int = 4
         Adapt the mesh (and ``ntst``) between continuation steps.
     unstable_tol : float
         Tolerance on ``|mu| - 1`` in the count ``n_unstable``.
+    trivial_tol : float
+        Largest error of the trivial multiplier at which PD/SN/NS are still detected.
     name : str
         Problem name.
 
@@ -145,7 +154,8 @@ def periodic_orbit(field: VectorField, t, x, p, *, ntst: int = 40, ncol: int = 4
                 f"periods 2 pi / {field.period_parameter} = {forcing:.8g}"
             )
     spec = OrbitSpec(field=field, ncol=ncol, periods=periods, period_threshold=period_threshold,
-                     adaptation=adaptation, unstable_tol=unstable_tol, name=name)
+                     adaptation=adaptation, unstable_tol=unstable_tol, trivial_tol=trivial_tol,
+                     name=name)
     mesh = Mesh.uniform(ntst, ncol)
     tau = (t - t[0]) / period
     xb = np.stack([np.interp(mesh.base_times, tau, xi) for xi in x], axis=1)
@@ -262,6 +272,10 @@ def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray) -> T
     floquet = multipliers_at(segment, v)
     tests = bifurcation_tests(floquet.multipliers)
     values = [tests["PD"], tests["SN"], tests["NS"]]
+    if floquet.trivial_error > spec.trivial_tol:
+        log.warning("po %s: trivial multiplier off by %.3g > %.3g; PD/SN/NS detection paused "
+                    "(refine the mesh)", spec.name, floquet.trivial_error, spec.trivial_tol)
+        values = [np.nan, np.nan, np.nan]
     if spec.period_threshold is not None:
         values.append(period - spec.period_threshold)
     columns = {

@@ -83,3 +83,22 @@ def test_neimark_sacker_versus_neutral_saddle():
     assert is_neimark_sacker(np.array([np.exp(0.3j), np.exp(-0.3j), 0.2]))
     assert not is_neimark_sacker(np.array([2.0, 0.5, 0.1]))
     assert not is_neimark_sacker(np.array([2.0, 0.5, 0.3 * np.exp(1j), 0.3 * np.exp(-1j)]))
+
+
+def test_inaccurate_multipliers_pause_the_bifurcation_tests():
+    # van der Pol at mu = 5 on 3 intervals: the discrete monodromy is far from M f = f
+    from scipy.integrate import solve_ivp
+
+    from contcore_po import periodic_orbit
+
+    def f(x, p):
+        return np.array([x[1], p[0] * (1 - x[0] ** 2) * x[1] - x[0]])
+
+    field = VectorField(dim=2, parameters=("mu",), f=f)
+    sol = solve_ivp(lambda t, x: f(x, [5.0]), (0, 11.6), [2.0, 0.0], rtol=1e-10, dense_output=True)
+    t = np.linspace(0, 11.6, 100)
+    coarse = periodic_orbit(field, t, sol.sol(t), [5.0], ntst=3, ncol=2)
+    unguarded = periodic_orbit(field, t, sol.sol(t), [5.0], ntst=3, ncol=2, trivial_tol=np.inf)
+    result = coarse.test_results(coarse.u0)[0]
+    assert result.columns["floquet.trivial_error"] > 0.05
+    assert np.all(np.isnan(result.values)) and np.all(np.isfinite(unguarded.test_results(unguarded.u0)[0].values))

@@ -1,0 +1,13 @@
+"""Two-parameter continuation of cycles: PD curves, fold-of-cycle curves, fixed-period families.
+
+Each constructor takes the vector field, a labelled point of a :mod:`contcore_po` run and the
+two parameters, and returns a :class:`~contcore_ep.two_parameter_start.CurveStart` whose
+``continuation(...)`` (or ``study_arguments()``) runs the curve with the right active
+parameters, ``EX`` events for both parameters and the parent label.
+"""
+
+from contcore_po.codim2.fixed_period import fixed_period_family
+from contcore_po.codim2.fold_curve import cycle_fold_curve
+from contcore_po.codim2.pd_curve import pd_curve
+
+__all__ = ["cycle_fold_curve", "fixed_period_family", "pd_curve"]

@@ -1,0 +1,154 @@
+r"""The Floquet eigenfunction of a collocated cycle as extra unknowns and equations.
+
+For the orbit ``v = (x, [T], p)`` of a :class:`~contcore_coll.segment.CollocationSegment`
+with collocation residual ``r(v)``, the eigenfunction ``w`` (values at the ``N`` base points)
+and, for the fold of an autonomous cycle, the period component ``beta`` solve the
+linearised collocation problem
+
+.. math:: r_x(v)\, w + \beta\, r_T(v) = 0, \qquad w(1) - \sigma\, w(0) = 0,
+          \qquad [a^T w = 0], \qquad \tfrac{1}{N} w^T w + \beta^2 = 1,
+
+i.e. ``w' = T f_x(x(t), p) w + beta f(x(t), p)`` discretised by the *same* collocation
+scheme as the orbit.  ``sigma = -1`` is period doubling (a multiplier -1, ``beta`` absent);
+``sigma = +1`` is the fold of cycles: a multiplier +1 of a forced orbit, or for an
+autonomous orbit the null vector ``(w, beta)`` of the orbit's own Jacobian in ``(x, T)``
+(collocation, periodicity, phase condition ``a^T w = 0`` with the orbit's phase weights
+``a``), which exists exactly where the trivial multiplier 1 becomes double.  Because the
+discrete eigenfunction and the discrete monodromy matrix come from the same collocation
+Jacobian, the multiplier of the discrete orbit on the curve is ``sigma`` to the Newton
+tolerance.  The equations add ``N dim (+1)`` unknowns and one more equation: two system
+parameters must be free.
+
+Jacobian: exact in ``(w, beta)`` (the blocks ``r_x``, ``r_T``); in ``v`` it holds the second
+derivatives of the field, computed by forward differences with column grouping on the
+fixed sparsity pattern of ``r_v`` (:class:`contcore.colouring.GroupedDifferences`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from attrs import field, frozen
+
+from contcore.colouring import GroupedDifferences
+from contcore.errors import ConvergenceError
+from contcore_coll.segment import CollocationSegment
+from contcore_po.phase_condition import PhaseCondition
+
+
+def _pattern(segment: CollocationSegment) -> sp.csr_matrix:
+    v = np.ones(segment.n_unknowns)
+    if not segment.field.autonomous:
+        v[segment.n_states + segment.omega_index] = 1.0
+    jac = segment.jacobian(v).copy()
+    jac.data[:] = 1.0
+    return jac
+
+
+@frozen(kw_only=True, eq=False)
+class EigenfunctionEquations:
+    """The equations of the module docstring for one segment.
+
+    Parameters
+    ----------
+    segment : CollocationSegment
+        The orbit's segment (mesh, field, periods).
+    sign : float
+        ``sigma``: -1 (period doubling) or +1 (fold of cycles).
+    with_period : bool
+        Carry ``beta`` and the phase row (fold of an autonomous cycle).
+    """
+
+    segment: CollocationSegment
+    sign: float
+    with_period: bool
+    differences: GroupedDifferences = field(init=False)
+
+    def __attrs_post_init__(self):
+        object.__setattr__(self, "differences", GroupedDifferences(_pattern(self.segment)))
+
+    @property
+    def n_extra(self) -> int:
+        """Unknowns added: ``N dim`` plus ``beta`` if carried."""
+        return self.segment.n_states + int(self.with_period)
+
+    @property
+    def n_rows(self) -> int:
+        """Equations added: collocation, boundary, [phase], normalisation."""
+        return self.segment.n_equations + self.segment.dim + int(self.with_period) + 1
+
+    def split(self, z: np.ndarray):
+        """``z = (v, w, [beta]) -> (v, w, beta)`` (``beta = 0`` when not carried)."""
+        nv, nx = self.segment.n_unknowns, self.segment.n_states
+        beta = float(z[nv + nx]) if self.with_period else 0.0
+        return z[:nv], z[nv : nv + nx], beta
+
+    def _direction(self, w, beta):
+        tail = np.zeros(self.segment.n_period + self.segment.field.npar)
+        if self.with_period:
+            tail[0] = beta
+        return np.concatenate([w, tail])
+
+    def collocation(self, v, w, beta) -> np.ndarray:
+        """``r_x(v) w + beta r_T(v)``."""
+        return self.segment.jacobian(v) @ self._direction(w, beta)
+
+    def residual(self, z: np.ndarray, phase: PhaseCondition | None) -> np.ndarray:
+        """All rows at ``z``; ``phase`` holds the orbit's phase weights (autonomous fold)."""
+        v, w, beta = self.split(z)
+        dim = self.segment.dim
+        rows = [self.collocation(v, w, beta), w[-dim:] - self.sign * w[:dim]]
+        if self.with_period:
+            rows.append([phase.weights @ w])
+        rows.append([w @ w / self.segment.mesh.npoints + beta ** 2 - 1.0])
+        return np.concatenate([np.asarray(r, float).reshape(-1) for r in rows])
+
+    def jacobian(self, z: np.ndarray, phase: PhaseCondition | None) -> sp.csr_array:
+        """Sparse Jacobian over ``z = (v, w, [beta])``."""
+        v, w, beta = self.split(z)
+        seg = self.segment
+        nx, dim, npts = seg.n_states, seg.dim, seg.mesh.npoints
+        jac_v = self.differences(lambda vv: self.collocation(vv, w, beta), v,
+                                 self.collocation(v, w, beta))
+        full = seg.jacobian(v)
+        coll_w = full[:, : nx + int(self.with_period)]
+        bc = sp.lil_array((dim, nx))
+        bc[:, nx - dim :] = np.eye(dim)
+        bc[:, :dim] = -self.sign * np.eye(dim)
+        extra_rows = [sp.hstack([bc, sp.csr_array((dim, int(self.with_period)))])]
+        if self.with_period:
+            extra_rows.append(sp.csr_array(np.append(phase.weights, 0.0).reshape(1, -1)))
+        norm = np.append(2.0 * w / npts, [2.0 * beta] if self.with_period else [])
+        extra_rows.append(sp.csr_array(norm.reshape(1, -1)))
+        bottom = sp.vstack(extra_rows)
+        left = sp.vstack([sp.csr_array(jac_v), sp.csr_array((bottom.shape[0], seg.n_unknowns))])
+        right = sp.vstack([sp.csr_array(coll_w), bottom])
+        return sp.csr_array(sp.hstack([left, right]))
+
+    def operator(self, v: np.ndarray, phase: PhaseCondition | None) -> sp.csc_matrix:
+        """The square linear operator in ``(w, [beta])`` whose null vector is sought."""
+        seg = self.segment
+        nx, dim = seg.n_states, seg.dim
+        z = np.concatenate([v, np.zeros(self.n_extra)])
+        jac = self.jacobian(z, phase)
+        return sp.csc_matrix(jac[:-1, seg.n_unknowns :])
+
+    def null_vector(self, v: np.ndarray, phase: PhaseCondition | None) -> np.ndarray:
+        """Normalised ``(w, [beta])`` at the orbit ``v`` by inverse iteration (sparse LU)."""
+        op = self.operator(v, phase)
+        try:
+            lu = spla.splu(op)
+        except RuntimeError:
+            raise ConvergenceError(
+                "the linearised collocation operator is exactly singular in more than one "
+                "direction at this point; start the curve from a nearby point"
+            ) from None
+        y = np.random.default_rng(2024).standard_normal(op.shape[0])
+        for _ in range(3):
+            y = lu.solve(y)
+            y = y / np.linalg.norm(y)
+        w = y[: self.segment.n_states]
+        beta = float(y[-1]) if self.with_period else 0.0
+        scale = np.sqrt(w @ w / self.segment.mesh.npoints + beta ** 2)
+        return y / scale

@@ -1,0 +1,103 @@
+"""A periodic-orbit problem extended by its Floquet eigenfunction (PD and fold curves).
+
+The orbit part is rebuilt from a labelled point with :func:`contcore_po.orbit_problem` on the
+point's mesh (fixed: no adaptation, whose rebuild would drop the extension) and its zero and
+monitor functions are copied unchanged into a new problem, so the orbit equations, the phase
+condition and the continuation parameters are exactly those of the one-parameter runs.  The
+equations of :mod:`contcore_po.codim2.eigenfunction` are appended.  The one-parameter
+``po.floquet`` test is left out (its PD or SN test function vanishes identically on the
+curve); a test without events records the multipliers instead.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from contcore.errors import ProblemSpecError
+from contcore.problem import Problem, ProblemBuilder, TestResult
+from contcore_coll.segment import CollocationSegment
+from contcore_ep.fold_curve import check_curve_parameters
+from contcore_ep.two_parameter_start import CurveStart
+from contcore_ep.vector_field import VectorField
+from contcore_po.codim2.eigenfunction import EigenfunctionEquations
+from contcore_po.periodic_orbit import PERIOD, OrbitSpec, multipliers_at, orbit_problem, segment_of
+from contcore_po.phase_condition import PhaseCondition
+
+#: largest distance of the critical multiplier from +-1 accepted at a start point
+START_TOLERANCE = 0.1
+
+
+def _copy_orbit(builder: ProblemBuilder, base: Problem) -> None:
+    for name in ("po.x", "po.T", "po.p"):
+        if name in base.slices:
+            builder.add_unknowns(name, base.u0[base.slices[name]])
+    for f in base.zeros:
+        builder.add_zero(f.name, f.fn, f.idx, f.dim, jac=f.jac, data=f.data, update=f.update)
+    for m in base.monitors:
+        builder.add_monitor(m.name, m.fn, m.idx, m.params, jac=m.jac, data=m.data, update=m.update)
+    for key, value in base.metadata.items():
+        builder.set_metadata(key, value)
+
+
+def _floquet_columns(segment: CollocationSegment, sign: float, v: np.ndarray) -> TestResult:
+    floquet = multipliers_at(segment, v)
+    mu = floquet.multipliers
+    critical = mu[int(np.argmin(np.abs(mu - sign)))]
+    columns = {
+        "multipliers": mu,
+        "n_unstable": floquet.count_unstable(),
+        "critical_multiplier": float(critical.real),
+        "critical_error": float(abs(critical - sign)),
+        "period": segment.period(v),
+        "floquet.trivial_error": floquet.trivial_error,
+    }
+    return TestResult(values=np.zeros(0), columns=columns)
+
+
+def eigenfunction_curve(field: VectorField, point, params, sign: float, *, name: str,
+                        parent=None) -> CurveStart:
+    """The orbit of ``point`` with its eigenfunction for the multiplier ``sign`` (-1 or +1).
+
+    See :func:`contcore_po.codim2.pd_curve` and :func:`contcore_po.codim2.cycle_fold_curve`.
+    """
+    params = check_curve_parameters(field, params)
+    segment = segment_of(field, point.metadata)
+    v = np.asarray(point.u, float)
+    if v.size != segment.n_unknowns:
+        raise ProblemSpecError(
+            f"`point` has {v.size} unknowns, its periodic-orbit metadata implies "
+            f"{segment.n_unknowns}; pass a point of a contcore_po run of {field.name!r}"
+        )
+    mu = multipliers_at(segment, v).multipliers
+    gap = float(np.min(np.abs(mu - sign))) if mu.size else np.inf
+    if gap > START_TOLERANCE:
+        raise ProblemSpecError(
+            f"the point has no Floquet multiplier near {sign:+.0f} (closest at distance "
+            f"{gap:.3g}); start from a {'PD' if sign < 0 else 'SN'} point"
+        )
+    x, period, p = segment.split(v)
+    spec = OrbitSpec(field=field, ncol=segment.mesh.ncol, periods=segment.periods, name=name)
+    base = orbit_problem(spec, segment.mesh, x, period, p)
+    with_period = field.autonomous and sign > 0
+    equations = EigenfunctionEquations(segment=segment, sign=float(sign), with_period=with_period)
+    mesh, dim, nx = segment.mesh, segment.dim, segment.n_states
+    phase = PhaseCondition.from_orbit(mesh, x) if with_period else None
+    extra0 = equations.null_vector(v, phase)
+
+    b = ProblemBuilder(name=name)
+    _copy_orbit(b, base)
+    iv = np.concatenate([base.slices[k] for k in ("po.x", "po.T", "po.p") if k in base.slices])
+    iw = b.add_unknowns("eig.w", extra0[:nx])
+    iz = [iv, iw]
+    if with_period:
+        iz.append(b.add_unknowns("eig.beta", extra0[nx:]))
+    update = None
+    if with_period:
+        def update(z, data):
+            return PhaseCondition.from_orbit(mesh, z[:nx].reshape(-1, dim))
+    b.add_zero("eig", equations.residual, np.concatenate(iz), dim=equations.n_rows,
+               jac=equations.jacobian, data=phase, update=update)
+    b.add_test("codim2.floquet", lambda z, d: _floquet_columns(segment, sign, z), iv, events=())
+    b.set_metadata("codim2.sign", float(sign))
+    active = params + ((PERIOD,) if field.autonomous else ())
+    return CurveStart(problem=b.build(), active=active, curve_parameters=params, parent=parent)
