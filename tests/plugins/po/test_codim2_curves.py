@@ -87,7 +87,9 @@ def test_fold_curve_of_cycles_is_a_run_with_a_parent(quartic_fold):
 
 
 def test_closed_fold_curve_of_cycles_ends_as_a_closed_loop():
-    cycles = continuation(_circle_orbit(CIRCLE, 1.0, [0.0, 0.5]), ["mu", "T"], bounds={"mu": (0.0, 1.0)},
+    # mu enters as mu^2: start off mu = 0, where the cycles fold in mu
+    radius = np.sqrt(1 + np.sqrt(1 - 0.3 ** 2 - 0.5 ** 2))
+    cycles = continuation(_circle_orbit(CIRCLE, radius, [0.3, 0.5]), ["mu", "T"], bounds={"mu": (0.3, 1.0)},
                           settings=Settings(h0=0.05, hmax=0.1, directions=(1,)))
     sn = cycles.special("SN")[0]
     assert np.hypot(sn.params["mu"], sn.params["nu"]) == pytest.approx(1.0, abs=1e-9)
