@@ -287,8 +287,8 @@ def reduce(system, master, order: int, resonance=None, *, formulation: str = "se
         raise ProblemSpecError(f"reduce: `formulation` = {formulation!r}; use 'second' or 'first'")
     resonance = tuple(int(m) for m in (resonance if resonance is not None else (1,) * len(master)))
     if spectrum is None:
-        spectrum = linear_spectrum(system, n_modes=max(master) + 3 if system.n > 2 else None,
-                                   method=spectral_method)
+        # exactly the modes up to the highest master: clustered extra modes only slow ARPACK down
+        spectrum = linear_spectrum(system, n_modes=max(master) + 1, method=spectral_method)
     if max(master) >= spectrum.n_modes:
         raise ProblemSpecError(
             f"reduce: `master` = {master} but only {spectrum.n_modes} underdamped modes were computed"

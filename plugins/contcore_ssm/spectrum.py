@@ -183,7 +183,7 @@ def _undamped_modes(system, k):
     K = sp.csc_array(system.K) if system.is_sparse else np.asarray(system.K)
     M = sp.csc_array(system.M) if system.is_sparse else np.asarray(system.M)
     try:
-        w2, U = spla.eigsh(K, k=k, M=M, sigma=0.0, which="LM")
+        w2, U = spla.eigsh(K, k=k, M=M, sigma=0.0, which="LM", ncv=min(n - 1, max(2 * k + 1, 4 * k + 20)))
     except spla.ArpackNoConvergence as exc:
         raise ConvergenceError(f"linear_spectrum: ARPACK did not converge for {k} undamped modes") from exc
     order = np.argsort(w2)
@@ -251,7 +251,7 @@ def _smallest_eigenpairs(A, B, k):
     lu = spla.splu(A)
     op = spla.LinearOperator(A.shape, matvec=lambda x: lu.solve(B @ x), dtype=float)
     try:
-        mu, V = spla.eigs(op, k=k, which="LM")
+        mu, V = spla.eigs(op, k=k, which="LM", ncv=min(A.shape[0] - 1, max(2 * k + 1, 4 * k + 20)))
     except spla.ArpackNoConvergence as exc:
         raise ConvergenceError(f"linear_spectrum: ARPACK did not converge for {k} eigenvalues") from exc
     return 1.0 / mu, V
