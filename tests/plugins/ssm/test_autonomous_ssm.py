@@ -83,3 +83,47 @@ def test_physical_response_independent_of_eigenvector_gauge(two_dof, two_dof_rom
         b = other.periodic_orbit(other.initial_fixed_point(Omega), Omega)
         for out in ("x1", "x2"):
             assert other.amplitude(out, b) == pytest.approx(rom.amplitude(out, a), rel=1e-10)
+
+
+def test_velocity_dependent_nonlinearity_keeps_the_invariance_rate(two_dof):
+    from contcore_ssm import MechanicalSystem, PolynomialTensor
+
+    extra = (
+        PolynomialTensor(n=2, rows=[1], cols=[[2, 3]], values=[0.2]),  # 0.2 v1 v2 in row 2
+        PolynomialTensor(n=2, rows=[0], cols=[[0, 0, 2]], values=[0.3]),  # 0.3 x1^2 v1 in row 1
+    )
+    system = MechanicalSystem(M=two_dof.M, C=two_dof.C, K=two_dof.K, nonlinearity=two_dof.nonlinearity + extra,
+                              forcing=two_dof.forcing, eps=two_dof.eps)
+    for form in ("second", "first"):
+        rom = reduce(system, master=(0, 1), order=4, resonance=(1, 2), formulation=form)
+        ratio = rom.invariance_residual(0.06) / rom.invariance_residual(0.03)
+        assert ratio == pytest.approx(2.0**4, rel=0.15)
+
+
+def test_sparse_storage_with_shift_invert_gives_the_dense_reduced_model():
+    import scipy.sparse as sp
+
+    from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor
+
+    n = 30
+    rng = np.random.default_rng(11)
+    K = 2.5 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)
+    K[0, 0] = 0.6
+    C = 0.004 * np.eye(n) + np.diag(0.003 * rng.random(n))  # not proportional
+    i = np.arange(n - 1)
+    quad = PolynomialTensor(n=n, rows=np.r_[i, i + 1], cols=np.r_[np.stack([i, i + 1], 1), np.stack([i, i], 1)],
+                            values=np.r_[0.5 * np.ones(n - 1), -0.3 * np.ones(n - 1)])
+    cubic = PolynomialTensor(n=n, rows=i, cols=np.stack([i, i, i + 1], 1), values=np.ones(n - 1))
+    load = HarmonicForcing(amplitude_cos=np.r_[1.0, np.zeros(n - 1)])
+
+    def build(mats):
+        return MechanicalSystem(M=mats[0], C=mats[1], K=mats[2], nonlinearity=(quad, cubic), forcing=load, eps=0.01)
+
+    dense = reduce(build([np.eye(n), C, K]), master=(0,), order=5)
+    sparse = reduce(build([sp.csr_array(a) for a in (np.eye(n), C, K)]), master=(0,), order=5,
+                    spectral_method="shift_invert")
+    assert sparse.spectrum.method == "shift_invert"
+    np.testing.assert_allclose(sparse.dynamics.beta, dense.dynamics.beta, rtol=1e-8)
+    np.testing.assert_allclose(sparse.ssm.W, dense.ssm.W, rtol=1e-7, atol=1e-9 * np.abs(dense.ssm.W).max())
+    np.testing.assert_allclose(sparse.forced_response_coefficient(0.75), dense.forced_response_coefficient(0.75),
+                               rtol=1e-8)

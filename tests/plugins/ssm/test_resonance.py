@@ -46,3 +46,21 @@ def test_undeclared_inner_resonance_raises(two_dof):
     # a 1:1 declaration passes a loose frequency check but q1^2 is then near resonant with q2
     with pytest.raises(ResonanceError, match="near resonant"):
         reduce(two_dof, master=(0, 1), order=3, resonance=(1, 1), frequency_tol=1.0)
+
+
+def test_one_to_three_resonance_keeps_its_own_monomials():
+    from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor
+
+    cubic = PolynomialTensor(n=2, rows=[0, 0, 1], cols=[[0, 0, 1], [0, 0, 0], [0, 0, 0]], values=[1.0, 0.5, 0.3])
+    system = MechanicalSystem(M=np.eye(2), C=np.diag([0.002, 0.006]), K=np.diag([1.0, 9.0]), nonlinearity=(cubic,),
+                              forcing=HarmonicForcing(amplitude_cos=[1.0, 0.0]), eps=0.01)
+    rom = reduce(system, master=(0, 1), order=5, resonance=(1, 3))
+    cubic_terms = {(t.mode, t.exponents) for t in rom.resonant_monomials if t.order == 3}
+    assert (0, (0, 2, 1, 0)) in cubic_terms and (1, (3, 0, 0, 0)) in cubic_terms
+    assert (0, (2, 1, 0, 0)) in cubic_terms and (1, (1, 1, 1, 0)) in cubic_terms
+    assert all(sum((l - j) * m for l, j, m in zip(e[0::2], e[1::2], (1, 3))) == (1, 3)[i] for i, e in cubic_terms)
+    beta = {(t.mode, t.exponents): t.coefficient for t in rom.resonant_monomials}
+    assert abs(beta[1, (3, 0, 0, 0)]) > 1e-3  # the 1:3 coupling is active
+    # odd nonlinearity: even orders of W vanish, so the O(5) residual starts at rho^7 (relative rho^6)
+    ratio = rom.invariance_residual(0.08) / rom.invariance_residual(0.04)
+    assert ratio == pytest.approx(2.0**6, rel=0.15)
