@@ -12,7 +12,8 @@ stiffness 0.075 with quadratic (0.5) and cubic (1.0) parts; mass 0 has a softer 
 resonance).  Rayleigh damping C = 0.002 M + 0.001 K.  Master mode: the defect mode, order 5,
 homological equations in the sparse n x n second-order form.  ``chain-1:2``: the same chain with
 two defect modes tuned to an exact 1:2 internal resonance, four-dimensional SSM at order 5
-(63 sparse bordered factorisations).
+(63 sparse bordered factorisations).  ``shell``: the paper's FE shell (contcore_shell, n = 1320,
+about 4.8e5 tensor nonzeros), one timed run per order.
 """
 
 from __future__ import annotations
@@ -87,9 +88,9 @@ def tuned_chain_1to2(n: int = 1000) -> MechanicalSystem:
     return chain(n, coupling=0.05, base=5.29, first=0.49, last=brentq(detuning, 1.5, 2.5, xtol=1e-12))
 
 
-def measure(label, system, master, resonance, order, rho):
+def measure(label, system, master, resonance, order, rho, repeat=REPEAT):
     times = []
-    for _ in range(REPEAT):
+    for _ in range(repeat):
         start = time.perf_counter()
         rom = reduce(system, master=master, order=order, resonance=resonance)
         times.append(time.perf_counter() - start)
@@ -119,6 +120,14 @@ def main():
             measure("beam", system, (0, 1), (1, 2), order, 0.01)
     measure("chain-1000", chain(), (0,), (1,), 5, 0.05)
     measure("chain-1:2", tuned_chain_1to2(), (0, 1), (1, 2), 5, 0.05)
+    try:
+        from contcore_shell import shell
+    except ImportError:
+        print("contcore_shell not importable: shell rows skipped")
+    else:
+        system = shell()
+        for order in (3, 5):
+            measure("shell", system, (0, 1), (1, 2), order, 0.1, repeat=1)
 
 
 if __name__ == "__main__":

@@ -44,11 +44,13 @@ class _PrefixTree:
         cols = tensor.cols
         parents, columns = [], []
         prev_inverse = np.zeros(tensor.nnz, dtype=np.int64)
+        width = 2 * tensor.n
         for j in range(d - 1):
-            key = np.stack([prev_inverse, cols[:, j]], axis=1)
-            uniq, inverse = np.unique(key, axis=0, return_inverse=True)
-            parents.append(uniq[:, 0])
-            columns.append(uniq[:, 1])
+            # (parent, column) pairs encoded as one integer: 1-D unique is much faster than axis=0
+            key = prev_inverse * width + cols[:, j]
+            uniq, inverse = np.unique(key, return_inverse=True)
+            parents.append(uniq // width)
+            columns.append(uniq % width)
             prev_inverse = inverse.reshape(-1)
         scatter = sp.csr_array(
             (tensor.values, (tensor.rows, np.arange(tensor.nnz))), shape=(tensor.n, tensor.nnz)
