@@ -19,9 +19,14 @@ Jacobian, the multiplier of the discrete orbit on the curve is ``sigma`` to the 
 tolerance.  The equations add ``N dim (+1)`` unknowns and one more equation: two system
 parameters must be free.
 
-Jacobian: exact in ``(w, beta)`` (the blocks ``r_x``, ``r_T``); in ``v`` it holds the second
-derivatives of the field, computed by forward differences with column grouping on the
-fixed sparsity pattern of ``r_v`` (:class:`contcore.colouring.GroupedDifferences`).
+Jacobian: exact in ``(w, beta)`` (the blocks ``r_x``, ``r_T``).  In the states ``x`` it has
+the pattern of ``r_x`` with ``f_x`` replaced by the second derivative along the node values
+of the eigenfunction, ``f_xx[w_ik + beta/T ...]``; by the symmetry of second derivatives
+
+.. math:: \partial_{x_e} (f_x(x) u)_d = \partial_\varepsilon [f_x(x + \varepsilon u)]_{de},
+
+which two central differences of ``f_x`` at all nodes give at once (error ``O(eps^2)``).
+The few columns of ``T`` and ``p`` are forward differences of the whole residual.
 """
 
 from __future__ import annotations
@@ -31,17 +36,14 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from attrs import field, frozen
 
-from contcore.colouring import GroupedDifferences
 from contcore.errors import ConvergenceError
 from contcore_coll.segment import CollocationSegment
 from contcore_po.phase_condition import PhaseCondition
 
 
 def _pattern(segment: CollocationSegment) -> sp.csr_matrix:
-    v = np.ones(segment.n_unknowns)
-    if not segment.field.autonomous:
-        v[segment.n_states + segment.omega_index] = 1.0
-    jac = segment.jacobian(v).copy()
+    """The fixed CSR pattern of ``r_v`` (its data ordered as state then tail columns per row)."""
+    jac = segment.jacobian(np.ones(segment.n_unknowns)).copy()
     jac.data[:] = 1.0
     return jac
 
@@ -63,10 +65,10 @@ class EigenfunctionEquations:
     segment: CollocationSegment
     sign: float
     with_period: bool
-    differences: GroupedDifferences = field(init=False)
+    pattern: sp.csr_matrix = field(init=False)
 
     def __attrs_post_init__(self):
-        object.__setattr__(self, "differences", GroupedDifferences(_pattern(self.segment)))
+        object.__setattr__(self, "pattern", _pattern(self.segment))
 
     @property
     def n_extra(self) -> int:
@@ -104,13 +106,46 @@ class EigenfunctionEquations:
         rows.append([w @ w / self.segment.mesh.npoints + beta ** 2 - 1.0])
         return np.concatenate([np.asarray(r, float).reshape(-1) for r in rows])
 
+    def orbit_derivative(self, v: np.ndarray, w: np.ndarray, beta: float) -> sp.csr_matrix:
+        """``d/dv [r_x(v) w + beta r_T(v)]`` on the fixed pattern of ``r_v``.
+
+        ``r_x w + beta r_T`` at node ``(i, k)`` is ``w'_ik - h_i (T f_x(x_ik) w_ik + beta f(x_ik))``;
+        its ``x`` derivative is ``-h_i l_j(c_k) (T f_xx[w_ik] + beta f_x(x_ik))``.
+        """
+        seg = self.segment
+        mesh, dim = seg.mesh, seg.dim
+        x, period, p = seg.split(v)
+        xm = seg.node_states(x).reshape(-1, dim).T
+        wm = seg.node_states(w.reshape(-1, dim)).reshape(-1, dim).T
+        tm = period * mesh.node_times.ravel()
+        eps = 6e-6 * (1.0 + float(np.max(np.abs(x)))) / max(float(np.max(np.abs(wm))), 1e-300)
+        plus = seg.field.jacobian_x(xm + eps * wm, p, tm)
+        minus = seg.field.jacobian_x(xm - eps * wm, p, tm)
+        second = period * (np.asarray(plus) - np.asarray(minus)) / (2.0 * eps)
+        if self.with_period:
+            second = second + beta * np.asarray(seg.field.jacobian_x(xm, p, tm))
+        a = np.moveaxis(second, 2, 0).reshape(mesh.ntst, mesh.ncol, dim, dim)
+        vx = -mesh.h[:, None, None, None, None] * (
+            mesh.basis.values[None, :, None, :, None] * a[:, :, :, None, :]
+        )
+        vx = vx.reshape(mesh.ntst, mesh.ncol, dim, (mesh.ncol + 1) * dim)
+        base = self.collocation(v, w, beta)
+        tail = []
+        for j in range(seg.n_states, seg.n_unknowns):
+            step = 1e-7 * max(1.0, abs(v[j]))
+            shifted = v.copy()
+            shifted[j] += step
+            tail.append((self.collocation(shifted, w, beta) - base) / step)
+        tail = np.stack(tail, axis=1).reshape(mesh.ntst, mesh.ncol, dim, -1)
+        data = np.concatenate([vx, tail], axis=3).ravel()
+        return sp.csr_matrix((data, self.pattern.indices, self.pattern.indptr), shape=self.pattern.shape)
+
     def jacobian(self, z: np.ndarray, phase: PhaseCondition | None) -> sp.csr_array:
         """Sparse Jacobian over ``z = (v, w, [beta])``."""
         v, w, beta = self.split(z)
         seg = self.segment
         nx, dim, npts = seg.n_states, seg.dim, seg.mesh.npoints
-        jac_v = self.differences(lambda vv: self.collocation(vv, w, beta), v,
-                                 self.collocation(v, w, beta))
+        jac_v = self.orbit_derivative(v, w, beta)
         full = seg.jacobian(v)
         coll_w = full[:, : nx + int(self.with_period)]
         bc = sp.lil_array((dim, nx))

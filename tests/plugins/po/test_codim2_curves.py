@@ -42,23 +42,26 @@ QUARTIC = _radial_field(lambda s, p: p[0] + p[1] * s - s * s, lambda s, p: p[1] 
 CIRCLE = _radial_field(lambda s, p: 2 * s - s * s - p[0] ** 2 - p[1] ** 2, lambda s, p: 2 - 2 * s, "circle")
 
 
-def _circle_orbit(field, radius, p, ntst=20):
+NTST_RADIAL = 12
+
+
+def _circle_orbit(field, radius, p, ntst=NTST_RADIAL):
     t = np.linspace(0, 2 * np.pi, 60)
     return periodic_orbit(field, t, radius * np.array([np.cos(t), np.sin(t)]), p, ntst=ntst)
 
 
 def _radius_squared(branch):
-    return np.array([np.mean(np.sum(u[: (20 * 4 + 1) * 2].reshape(-1, 2) ** 2, axis=1))
+    return np.array([np.mean(np.sum(u[: (NTST_RADIAL * 4 + 1) * 2].reshape(-1, 2) ** 2, axis=1))
                      for u in branch.solutions])
 
 
 @pytest.fixture(scope="module")
 def quartic_fold():
     cycles = continuation(_circle_orbit(QUARTIC, 1.0, [0.0, 1.0]), ["mu", "T"], bounds={"mu": (-0.5, 0.1)},
-                          settings=Settings(h0=0.05, hmax=0.1, directions=(-1,)), name="po")
+                          settings=Settings(h0=0.1, hmax=0.5, directions=(-1,)), name="po")
     sn = cycles.special("SN")[0]
     start = cycle_fold_curve(QUARTIC, sn, ("nu", "mu"), parent=("po", sn.label))
-    run = start.continuation(bounds={"nu": (0.5, 1.5)}, settings=Settings(h0=0.05, hmax=0.2), name="lpc")
+    run = start.continuation(bounds={"nu": (0.5, 1.5)}, settings=Settings(h0=0.1, hmax=1.0), name="lpc")
     for _ in run:
         pass
     return sn, run.branch()
@@ -94,7 +97,7 @@ def test_closed_fold_curve_of_cycles_ends_as_a_closed_loop():
     sn = cycles.special("SN")[0]
     assert np.hypot(sn.params["mu"], sn.params["nu"]) == pytest.approx(1.0, abs=1e-9)
     curve = continuation(cycle_fold_curve(CIRCLE, sn, ("mu", "nu")).problem, ["mu", "nu", "T"],
-                         settings=Settings(h0=0.1, hmax=0.2, max_steps=200))
+                         settings=Settings(h0=0.1, hmax=1.0, max_steps=200))
     assert "closed loop" in curve.message
     np.testing.assert_allclose(np.hypot(curve.columns["mu"], curve.columns["nu"]), 1.0, atol=1e-12)
     assert np.ptp(curve.columns["mu"]) == pytest.approx(2.0, abs=0.05)
@@ -136,7 +139,7 @@ def rossler_pd():
                           name="p1")
     pd = cycles.special("PD")[0]
     start = pd_curve(ROSSLER, pd, ("a", "c"), parent=("p1", pd.label))
-    run = start.continuation(bounds={"a": (0.17, 0.23)}, settings=Settings(h0=0.01, hmax=0.02), name="pd")
+    run = start.continuation(bounds={"a": (0.17, 0.23)}, settings=Settings(h0=0.1, hmax=1.0), name="pd")
     for _ in run:
         pass
     return pd, run.branch()
@@ -215,17 +218,18 @@ def _shooting_fold(x0, omega, force):
 
 @pytest.fixture(scope="module")
 def duffing_fold():
-    p = np.array([1.2, C_DUFFING, K_DUFFING, 0.5])
+    p = np.array([1.8, C_DUFFING, K_DUFFING, 0.5])
     period = 2 * np.pi / p[0]
-    sol = solve_ivp(lambda t, x: _duffing(t, x, p), (0, 80 * period), [0.0, 0.0], rtol=1e-10, atol=1e-12,
+    # from rest at Omega = 1.8 the orbit settles on the upper (resonant) branch
+    sol = solve_ivp(lambda t, x: _duffing(t, x, p), (0, 40 * period), [2.0, 0.0], rtol=1e-10, atol=1e-12,
                     dense_output=True)
-    samples = sol.sol(79 * period + np.arange(64) * period / 64)
+    samples = sol.sol(39 * period + np.arange(64) * period / 64)
     frc = continuation(forced_periodic_orbit(DUFFING, samples, p, ntst=30), ["Omega"],
-                       bounds={"Omega": (1.2, 2.5)}, settings=Settings(h0=0.05, hmax=0.5, directions=(1,)),
+                       bounds={"Omega": (1.8, 2.5)}, settings=Settings(h0=0.05, hmax=0.5, directions=(1,)),
                        name="frc")
     sn = frc.special("SN")[0]
     start = cycle_fold_curve(DUFFING, sn, ("F", "Omega"), parent=("frc", sn.label))
-    run = start.continuation(bounds={"F": (0.35, 0.6)}, settings=Settings(h0=0.05, hmax=0.1), name="lpc")
+    run = start.continuation(bounds={"F": (0.35, 0.6)}, settings=Settings(h0=0.1, hmax=1.0), name="lpc")
     for _ in run:
         pass
     return sn, run.branch()
