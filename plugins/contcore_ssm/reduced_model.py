@@ -286,6 +286,11 @@ def reduce(system, master, order: int, resonance=None, *, formulation: str = "se
     if formulation not in ("second", "first"):
         raise ProblemSpecError(f"reduce: `formulation` = {formulation!r}; use 'second' or 'first'")
     resonance = tuple(int(m) for m in (resonance if resonance is not None else (1,) * len(master)))
+    if len(resonance) != len(master) or 1 not in resonance:
+        raise ProblemSpecError(
+            f"reduce: `resonance` = {resonance} must give one m_i per master mode {master} with some "
+            "m_i = 1: the forcing frequency Omega is near omega_i / m_i and drives the modes with m_i = 1"
+        )
     if spectrum is None:
         # exactly the modes up to the highest master: clustered extra modes only slow ARPACK down
         spectrum = linear_spectrum(system, n_modes=max(master) + 1, method=spectral_method)

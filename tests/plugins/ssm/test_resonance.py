@@ -64,3 +64,10 @@ def test_one_to_three_resonance_keeps_its_own_monomials():
     # odd nonlinearity: even orders of W vanish, so the O(5) residual starts at rho^7 (relative rho^6)
     ratio = rom.invariance_residual(0.08) / rom.invariance_residual(0.04)
     assert ratio == pytest.approx(2.0**6, rel=0.15)
+
+
+def test_resonance_without_a_forced_mode_is_rejected(two_dof):
+    from contcore.errors import ProblemSpecError
+
+    with pytest.raises(ProblemSpecError, match="m_i = 1"):
+        reduce(two_dof, master=(0, 1), order=3, resonance=(2, 4))
