@@ -146,3 +146,18 @@ def test_wrong_curve_parameters_are_reported():
         fold_curve(CUSP, x=[1.0], p=[0.0, 1.0], params=("a",))
     with pytest.raises(ProblemSpecError, match="unknown parameter 'c'"):
         hopf_curve(brusselator(), x=[1.0, 2.0], p=[1.0, 2.0], params=("A", "c"))
+
+
+def test_closed_fold_curve_ends_as_a_closed_loop():
+    # x' = x^2 + a^2 + b^2 - 1 folds at x = 0 on the unit circle of (a, b)
+    ring = VectorField(dim=1, parameters=("a", "b"),
+                       f=lambda x, p: np.array([x[0] ** 2 + p[0] ** 2 + p[1] ** 2 - 1.0]),
+                       dfdx=lambda x, p: np.array([[2 * x[0]]]), name="ring")
+    curve = fold_curve(ring, x=[0.0], p=[1.0, 0.0], params=("b", "a")).continuation(
+        settings=Settings(h0=0.1, hmax=0.2, max_steps=200))
+    for _ in curve:
+        pass
+    br = curve.branch()
+    assert "closed loop" in br.message
+    np.testing.assert_allclose(np.hypot(br.columns["a"], br.columns["b"]), 1.0, atol=1e-12)
+    assert len(br.special("EX")) == 4  # extrema of a and b around the circle
