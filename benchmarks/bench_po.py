@@ -10,21 +10,32 @@ Run: ``python benchmarks/bench_po.py``; prints time per step, per Newton iterati
 cost of the pieces (collocation Jacobian, Floquet test, one sparse LU) measured in isolation.
 The LU is timed with the kernel's ordering (SuperLU's default COLAMD) and with
 ``MMD_AT_PLUS_A``: the dense phase-condition and arclength rows make COLAMD (an ordering for
-``A^T A``) fill in heavily, a minimum-degree ordering of ``A + A^T`` does not.
+``A^T A``) fill in heavily, a minimum-degree ordering of ``A + A^T`` does not.  The whole run
+is repeated with the kernel's ``factorize`` swapped for one using ``MMD_AT_PLUS_A`` (inside
+this script only) to show what that kernel change would give.
 """
 
-from __future__ import annotations
+import os
 
-import time
+# timings are for one core: small dense blocks gain nothing from threaded BLAS
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import numpy as np
-import scipy.sparse.linalg as spla
-from scipy.integrate import solve_ivp
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
 
-from contcore.atlas import Continuation, ExtendedSystem, Settings
-from contcore.newton import WorkCounters, bordered
-from contcore_ep.vector_field import VectorField
-from contcore_po import periodic_orbit
+import numpy as np  # noqa: E402
+import scipy.sparse.linalg as spla  # noqa: E402
+from scipy.integrate import solve_ivp  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path[:0] = [str(ROOT), str(ROOT / "plugins")]
+
+from contcore.atlas import Continuation, ExtendedSystem, Settings  # noqa: E402
+from contcore.newton import WorkCounters, bordered  # noqa: E402
+from contcore_ep.vector_field import VectorField  # noqa: E402
+from contcore_po import periodic_orbit  # noqa: E402
 
 W2 = np.array([1.0, 1.21])
 K = 0.5
@@ -73,16 +84,40 @@ def _upward(t, x):
 _upward.direction = 1.0
 
 
-def main(steps=100):
-    field, problem = start_problem()
+def timed_run(problem, steps):
+    """Continue ``steps`` steps; return (branch, seconds, work counters, accepted steps)."""
     settings = Settings(h0=0.05, hmax=0.05, hmin=1e-6, directions=(1,), max_steps=steps)
     run = Continuation(problem, active=("mu", "T"), bounds={"mu": (0.5, 5.0)}, settings=settings)
     t0 = time.perf_counter()
     points = list(run)
-    elapsed = time.perf_counter() - t0
-    branch = run.branch()
-    work = run.counters.as_dict()
-    n_steps = len(points) - 1
+    return run.branch(), time.perf_counter() - t0, run.counters.as_dict(), len(points) - 1
+
+
+def _factorize_mmd(matrix, counters):
+    counters.factorizations += 1
+    try:
+        return spla.splu(matrix.tocsc(), permc_spec="MMD_AT_PLUS_A")
+    except RuntimeError:
+        return None
+
+
+def with_mmd_ordering(problem, steps):
+    """:func:`timed_run` with the kernel's LU ordering swapped for MMD_AT_PLUS_A."""
+    import contcore.atlas
+    import contcore.newton
+
+    saved = contcore.newton.factorize, contcore.atlas.factorize
+    contcore.newton.factorize = contcore.atlas.factorize = _factorize_mmd
+    try:
+        return timed_run(problem, steps)
+    finally:
+        contcore.newton.factorize, contcore.atlas.factorize = saved
+
+
+def main(steps=100):
+    field, problem = start_problem()
+    branch, elapsed, work, n_steps = timed_run(problem, steps)
+    _, elapsed_mmd, work_mmd, steps_mmd = with_mmd_ordering(problem, steps)
 
     u = np.array(branch.solutions[-1])
     coll = problem.zeros[0]
@@ -120,6 +155,9 @@ def main(steps=100):
     print(f"{'Newton iterations':44s} {work['newton_iterations']:12d}")
     print(f"{'time per Newton iteration [ms]':44s} {1e3 * elapsed / work['newton_iterations']:12.2f}")
     print(f"{'LU factorisations':44s} {work['factorizations']:12d}")
+    print(f"{'with MMD_AT_PLUS_A LU: time per step [ms]':44s} {1e3 * elapsed_mmd / steps_mmd:12.2f}")
+    print(f"{'with MMD_AT_PLUS_A LU: per Newton iter. [ms]':44s} "
+          f"{1e3 * elapsed_mmd / work_mmd['newton_iterations']:12.2f}")
     print(f"{'collocation Jacobian alone [ms]':44s} {1e3 * t_jac:12.2f}")
     print(f"{'assembled problem Jacobian [ms]':44s} {1e3 * t_full:12.2f}")
     print(f"{'Floquet test + columns [ms]':44s} {1e3 * t_test:12.2f}")
