@@ -22,7 +22,7 @@ from attrs import field, frozen
 from contcore_ssm.composition import NonlinearComposition
 from contcore_ssm.homological import FirstOrderSolver, SecondOrderSolver
 from contcore_ssm.multi_index import MonomialBasis
-from contcore_ssm.resonance import check_inner_resonances, resonant_coordinates
+from contcore_ssm.resonance import check_inner_resonances, coordinate_frequencies, resonant_coordinates
 
 logger = logging.getLogger(__name__)
 
@@ -130,7 +130,7 @@ def compute_autonomous_ssm(system, spectrum, master, resonance, order: int, *, f
         Near-resonance tolerance of the undeclared-resonance check (spec §2.3, 0.5).
     """
     phi, theta, lam = master_coordinates(spectrum, master)
-    nu = np.stack([np.asarray(resonance), -np.asarray(resonance)], axis=1).reshape(-1)
+    nu = coordinate_frequencies(resonance)
     l = lam.size
     basis = MonomialBasis(l, order)
     n = system.n

@@ -15,7 +15,6 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
-import scipy.sparse as sp
 from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
@@ -124,44 +123,3 @@ class MonomialBasis:
             np.stack([np.ones_like(p[a]) if e == 0 else p[a] ** e for e in range(self.order + 1)])
             for a in range(self.l)
         ]
-
-
-@frozen(eq=False)
-class ProductTable:
-    r"""Pairs ``(alpha, beta)`` with ``alpha + beta = m`` for targets ``m`` in a given column set.
-
-    The truncated polynomial product ``(P Q)_m = \sum_{alpha + beta = m} P_alpha Q_beta`` of
-    coefficient rows ``P, Q`` (shape ``(r, size)``) is ``(P[:, left] * Q[:, right]) @ scatter``.
-    """
-
-    left: np.ndarray
-    right: np.ndarray
-    scatter: sp.csr_array
-
-    @classmethod
-    def build(cls, basis: MonomialBasis, targets: np.ndarray, max_left: int, max_right: int,
-              min_left: int = 1, min_right: int = 1) -> "ProductTable":
-        """Table of pairs with ``min <= |alpha| <= max`` (same for ``beta``) summing to a target."""
-        left, right, dest = [], [], []
-        for t, col in enumerate(targets):
-            m = basis.indices[col]
-            k = int(basis.orders[col])
-            for ka in range(max(min_left, k - max_right), min(max_left, k - min_right) + 1):
-                for a in basis.of_order(ka):
-                    beta = m - basis.indices[a]
-                    if np.all(beta >= 0):
-                        left.append(a)
-                        right.append(basis.position(beta))
-                        dest.append(t)
-        npairs = len(left)
-        scatter = sp.csr_array(
-            (np.ones(npairs), (np.arange(npairs), np.asarray(dest, dtype=np.int64))),
-            shape=(npairs, len(targets)),
-        )
-        return cls(_readonly_int(left), _readonly_int(right), scatter)
-
-    def multiply(self, P: np.ndarray, Q: np.ndarray) -> np.ndarray:
-        """Coefficients of ``P Q`` at the targets, shape ``(r, n_targets)``."""
-        if self.left.size == 0:
-            return np.zeros((P.shape[0], self.scatter.shape[1]), dtype=np.result_type(P, Q))
-        return np.asarray((self.scatter.T @ (P[:, self.left] * Q[:, self.right]).T).T)

@@ -58,34 +58,53 @@ class ReducedDynamics:
     mode: np.ndarray = field(converter=lambda a: _readonly(a, np.int64))
     beta: np.ndarray = field(converter=lambda a: _readonly(a, complex))
     r: np.ndarray = field(converter=lambda a: _readonly(a, complex))
+    _groups: tuple = field(init=False, repr=False)
+
+    def __attrs_post_init__(self):
+        # per equation: (term indices, beta column); plain reductions instead of an (M, T)
+        # matrix product, whose BLAS threading overhead dominates at these sizes
+        groups = tuple(
+            (np.flatnonzero(self.mode == i), self.beta[self.mode == i][:, None]) for i in range(self.lam.size)
+        )
+        object.__setattr__(self, "_groups", groups)
+
+    def _sum_terms(self, values: np.ndarray) -> np.ndarray:
+        """``sum_k beta_{i,k} values_k`` per equation ``i``; ``values`` of shape ``(T, s)``."""
+        return np.stack([(b * values[idx]).sum(axis=0) for idx, b in self._groups])
 
     @property
     def n_modes(self) -> int:
         """Number of master modes ``M`` (state dimension ``2M``)."""
         return self.lam.size
 
-    def complex_rhs(self, z: np.ndarray, Omega, eps):
-        """``(zdot, d zdot/dz, d zdot/d zbar)`` for ``z`` of shape ``(M, s)``; Jacobians ``(M, M, s)``."""
+    def complex_rhs(self, z: np.ndarray, Omega, eps, derivatives: bool = True):
+        """``(zdot, d zdot/dz, d zdot/d zbar)`` for ``z`` of shape ``(M, s)``; Jacobians ``(M, M, s)``.
+
+        With ``derivatives=False`` the Jacobians are returned as ``None``.
+        """
         M = self.n_modes
         s = z.shape[1]
-        p = np.empty((2 * M, s), dtype=complex)
+        l = 2 * M
+        p = np.empty((l, s), dtype=complex)
         p[0::2], p[1::2] = z, np.conj(z)
         top = int(self.exponents.max(initial=1))
-        powers = np.stack([np.ones_like(p)] + [p**e for e in range(1, top + 1)])  # (top+1, 2M, s)
-        cols = np.arange(2 * M)
-        factors = powers[self.exponents, cols[None, :]]  # (T, 2M, s)
-        mon = np.prod(factors, axis=1)
-        dfac = self.exponents[:, :, None] * powers[np.maximum(self.exponents - 1, 0), cols[None, :]]
-        dmon = np.empty_like(factors)
-        for a in range(2 * M):
-            dmon[:, a] = dfac[:, a] * np.prod(np.delete(factors, a, axis=1), axis=1)
-        onehot = np.zeros((M, self.mode.size))
-        onehot[self.mode, np.arange(self.mode.size)] = 1.0
-        weighted = self.beta[:, None] * mon
-        zdot = onehot @ weighted
-        dN = np.einsum("it,tas->ias", onehot, self.beta[:, None, None] * dmon)  # (M, 2M, s)
+        powers = np.empty((top + 1, l, s), dtype=complex)
+        powers[0] = 1.0
+        for e in range(1, top + 1):
+            powers[e] = powers[e - 1] * p
+        cols = np.arange(l)[None, :]
+        factors = powers[self.exponents, cols]  # (T, l, s)
         detune = self.lam[:, None] - 1j * self.resonance[:, None] * Omega  # (M, s)
-        zdot = zdot + detune * z + eps * self.r[:, None]
+        zdot = self._sum_terms(factors.prod(axis=1)) + detune * z + eps * self.r[:, None]
+        if not derivatives:
+            return zdot, None, None
+        dfac = self.exponents[:, :, None] * powers[np.maximum(self.exponents - 1, 0), cols]
+        # product of all factors but the a-th, from prefix and suffix products (no division by 0)
+        ones = np.ones_like(factors[:, :1])
+        prefix = np.concatenate([ones, np.cumprod(factors[:, :-1], axis=1)], axis=1)
+        suffix = np.concatenate([np.cumprod(factors[:, :0:-1], axis=1)[:, ::-1], ones], axis=1)
+        T = factors.shape[0]
+        dN = self._sum_terms((dfac * prefix * suffix).reshape(T, l * s)).reshape(M, l, s)
         Dz = dN[:, 0::2].copy()
         Dzb = dN[:, 1::2].copy()
         idx = np.arange(M)
@@ -97,7 +116,7 @@ class ReducedDynamics:
     def cartesian_rhs(self, x, p):
         """``x' `` of the Cartesian ROM; ``x`` ``(2M,)``/``(2M, m)``, ``p`` ``(2,)``/``(2, m)``."""
         X, P, single = _as_columns(x, p)
-        zdot, _, _ = self.complex_rhs(X[0::2] + 1j * X[1::2], P[0], P[1])
+        zdot, _, _ = self.complex_rhs(X[0::2] + 1j * X[1::2], P[0], P[1], derivatives=False)
         return _out(_interleave(zdot), single)
 
     def cartesian_jacobian_x(self, x, p):
@@ -125,7 +144,7 @@ class ReducedDynamics:
         """``(rho_i, theta_i)' ``; singular at ``rho_i = 0`` (use the Cartesian form there)."""
         X, P, single = _as_columns(x, p)
         rho, th = X[0::2], X[1::2]
-        zdot, _, _ = self.complex_rhs(rho * np.exp(1j * th), P[0], P[1])
+        zdot, _, _ = self.complex_rhs(rho * np.exp(1j * th), P[0], P[1], derivatives=False)
         G = np.exp(-1j * th) * zdot
         out = np.empty_like(X)
         out[0::2], out[1::2] = G.real, G.imag / rho

@@ -31,12 +31,6 @@ def coordinate_frequencies(resonance) -> np.ndarray:
     return np.stack([m, -m], axis=1).reshape(-1)
 
 
-def coordinate_eigenvalues(master_eigenvalues) -> np.ndarray:
-    """``(lambda_1, conj lambda_1, lambda_2, conj lambda_2, ...)``."""
-    lam = np.asarray(master_eigenvalues, dtype=complex)
-    return np.stack([lam, np.conj(lam)], axis=1).reshape(-1)
-
-
 def check_resonance(frequencies, resonance, frequency_tol: float) -> float:
     r"""Verify ``omega_i ~ m_i Omega_0``; return the base frequency ``Omega_0``.
 

@@ -1,6 +1,5 @@
 """Autonomous SSM of the two-DOF 1:2 system: coefficients, symmetry, invariance, formulations, gauge."""
 
-import attrs
 import numpy as np
 import pytest
 
