@@ -105,8 +105,8 @@ def test_two_folds_match_shooting(duffing_branch):
     for fold in folds:
         omega = fold.params["Omega"]
         z = _shooting_fold(np.asarray(fold.u[:2]), omega)
-        assert abs(z[2] - omega) < 1e-7
-        assert np.linalg.norm(z[:2] - fold.u[:2]) < 1e-6
+        assert abs(z[2] - omega) < 1e-9  # 2e-12 measured
+        assert np.linalg.norm(z[:2] - fold.u[:2]) < 1e-8
     assert [f.params["Omega"] > 2.0 for f in folds] == [True, False]  # upper fold first
 
 

@@ -83,8 +83,8 @@ def test_doubled_orbit_spans_two_forcing_periods(branches):
 def test_pd_points_match_shooting(branches, which, k):
     pd = branches[which].special("PD")[0]
     z = _shooting_pd(np.asarray(pd.u[:2]), pd.params["F"], k)
-    assert abs(z[2] - pd.params["F"]) < 1e-7
-    assert np.linalg.norm(z[:2] - pd.u[:2]) < 1e-6
+    assert abs(z[2] - pd.params["F"]) < 1e-9  # 2e-12 measured
+    assert np.linalg.norm(z[:2] - pd.u[:2]) < 1e-8
 
 
 def test_doubled_orbit_is_not_a_fixed_point_of_the_single_period_map(branches):

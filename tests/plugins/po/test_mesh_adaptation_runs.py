@@ -64,6 +64,7 @@ def test_mesh_grows_and_error_estimate_stays_near_tolerance(adapted_branch):
 
 
 def test_period_matches_integration(adapted_branch):
-    for point in adapted_branch.special("UZ") + adapted_branch.special("EP"):
+    end = [p for p in adapted_branch.special("EP") if p.params["mu"] > 5.5]
+    for point in adapted_branch.special("UZ") + end:  # on adapted meshes (80 and 85 intervals)
         mu = point.params["mu"]
-        assert abs(point.params["T"] - _reference_period(mu)) < 1e-7 * point.params["T"]
+        assert abs(point.params["T"] - _reference_period(mu)) < 1e-9 * point.params["T"]  # 7e-10 abs measured

@@ -115,7 +115,7 @@ def test_doubled_branch_starts_at_the_pd_point_with_twice_the_period(cascade):
 def test_pd_points_have_return_map_eigenvalue_minus_one(cascade, branch, iterate):
     pd = cascade[branch].special("PD")[0]
     eig = _map_eigenvalues(_on_section(pd), pd.params["c"], iterate)
-    assert np.min(np.abs(eig + 1.0)) < 1e-5
+    assert np.min(np.abs(eig + 1.0)) < 1e-6  # 7e-9 and 3e-8 measured (difference Jacobian of the map)
 
 
 @pytest.mark.slow

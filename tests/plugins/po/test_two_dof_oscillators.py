@@ -108,8 +108,8 @@ def test_points_match_shooting(frc, kind, test):
     for point in frc.special(kind):
         omega = point.params["Omega"]
         z, mu = _shooting_point(point.u[:4], omega, test)
-        assert abs(z[4] - omega) < 1e-7
-        assert np.linalg.norm(z[:4] - point.u[:4]) < 1e-6
+        assert abs(z[4] - omega) < 1e-9  # 1e-11 .. 4e-11 measured
+        assert np.linalg.norm(z[:4] - point.u[:4]) < 1e-8
         assert np.max(np.abs(np.sort_complex(mu) - np.sort_complex(point.columns["multipliers"]))) < 1e-6
         if kind == "NS":
             assert np.min(np.abs(np.abs(mu[np.abs(mu.imag) > 1e-6]) - 1.0)) < 1e-7
