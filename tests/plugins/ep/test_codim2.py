@@ -52,9 +52,9 @@ def cusp_curve():
 def test_fold_curve_of_the_cusp_lies_on_the_discriminant(cusp_curve):
     a, b = cusp_curve.columns["a"], cusp_curve.columns["b"]
     assert np.ptp(b) > 1.4
-    np.testing.assert_allclose(4 * b ** 3, 27 * a ** 2, atol=1e-12)
+    np.testing.assert_allclose(4 * b ** 3, 27 * a ** 2, atol=1e-12, rtol=0)
     x = np.array(cusp_curve.solutions)[:, 0]
-    np.testing.assert_allclose(b, 3 * x ** 2, atol=1e-12)
+    np.testing.assert_allclose(b, 3 * x ** 2, atol=1e-12, rtol=0)
 
 
 def test_cusp_point_is_labelled_at_the_origin(cusp_curve):
@@ -87,8 +87,8 @@ def test_brusselator_hopf_curve_and_frequency(field, extra):
                       settings=Settings(h0=0.05, hmax=0.2))
     a, b = hc.columns["A"], hc.columns["B"]
     assert a.min() == pytest.approx(0.3) and a.max() == pytest.approx(2.0)
-    np.testing.assert_allclose(b, 1 + a ** 2, atol=1e-11)
-    np.testing.assert_allclose(hc.columns["omega"], a, atol=1e-11)
+    np.testing.assert_allclose(b, 1 + a ** 2, atol=1e-11, rtol=0)
+    np.testing.assert_allclose(hc.columns["omega"], a, atol=1e-11, rtol=0)
     assert not hc.special("BT")
 
 
@@ -109,7 +109,7 @@ def test_bt_normal_form_fold_curve(bt_equilibria):
         pass
     br = fc.branch()
     b1, b2 = br.columns["b1"], br.columns["b2"]
-    np.testing.assert_allclose(b1, b2 ** 2 / 4, atol=1e-12)
+    np.testing.assert_allclose(b1, b2 ** 2 / 4, atol=1e-12, rtol=0)
     bt = br.special("BT")
     assert len(bt) == 1 and abs(bt[0].params["b2"]) < 1e-9 and abs(bt[0].params["b1"]) < 1e-12
     assert not br.special("CP")
@@ -122,8 +122,8 @@ def test_bt_normal_form_hopf_curve_becomes_neutral_saddles(bt_equilibria):
                       bounds={"b2": (-2, 1)}, settings=S)
     b1, b2 = hc.columns["b1"], hc.columns["b2"]
     assert b2.min() == pytest.approx(-2) and b2.max() == pytest.approx(1)
-    np.testing.assert_allclose(b1, 0.0, atol=1e-12)
-    np.testing.assert_allclose(hc.columns["kappa"], -b2, atol=1e-12)
+    np.testing.assert_allclose(b1, 0.0, atol=1e-12, rtol=0)
+    np.testing.assert_allclose(hc.columns["kappa"], -b2, atol=1e-12, rtol=0)
     bt = hc.special("BT")
     assert len(bt) == 1 and abs(bt[0].params["b2"]) < 1e-12
 
@@ -159,5 +159,5 @@ def test_closed_fold_curve_ends_as_a_closed_loop():
         pass
     br = curve.branch()
     assert "closed loop" in br.message
-    np.testing.assert_allclose(np.hypot(br.columns["a"], br.columns["b"]), 1.0, atol=1e-12)
+    np.testing.assert_allclose(np.hypot(br.columns["a"], br.columns["b"]), 1.0, atol=1e-12, rtol=0)
     assert len(br.special("EX")) == 4  # extrema of a and b around the circle
