@@ -23,7 +23,7 @@ import numpy as np
 import scipy.sparse.linalg as spla
 from attrs import field, frozen
 
-from contcore.atlas import ExtendedSystem
+from contcore.atlas import Continuation, ExtendedSystem
 from contcore.errors import ProblemSpecError
 from contcore.newton import WorkCounters, bordered
 from contcore.problem import Problem
@@ -69,10 +69,30 @@ class BranchStart:
 
     def start_tangent(self, active) -> np.ndarray:
         """The kernel's ``start_tangent`` over ``(u, active parameters)``."""
-        active = (active,) if isinstance(active, str) else tuple(active)
+        active = _names(active)
         tail = [float(self.parameter_direction.get(a, 0.0)) for a in active]
         t = np.concatenate([self.direction, tail])
         return t / np.linalg.norm(t)
+
+    def continuation(self, active, **kwargs) -> Continuation:
+        """A :class:`~contcore.atlas.Continuation` along the new branch.
+
+        ``start_tangent`` and ``parent`` are set (an explicit ``parent`` in ``kwargs`` wins);
+        the other ``kwargs`` (``bounds``, ``settings``, ``name``, ...) are passed on.  Use
+        ``settings.directions = (1,)`` to leave the old branch only in the new direction.
+        """
+        kwargs.setdefault("parent", self.parent)
+        return Continuation(self.problem, active=_names(active),
+                            start_tangent=self.start_tangent(active), **kwargs)
+
+    def study_arguments(self, active) -> dict:
+        """Keyword arguments for ``Study.run(name, start.problem, **arguments, ...)``."""
+        return {"active": _names(active), "parent": self.parent,
+                "start_tangent": self.start_tangent(active)}
+
+
+def _names(active) -> tuple:
+    return (active,) if isinstance(active, str) else tuple(active)
 
 
 def _spec(field: VectorField, ncol: int, options: dict, periods: int = 1) -> OrbitSpec:
@@ -215,7 +235,7 @@ def cycles_from_branch_point(field: VectorField, point, active, *, amplitude: fl
     **options
         Further :class:`~contcore_po.periodic_orbit.OrbitSpec` fields of the new problem.
     """
-    active = (active,) if isinstance(active, str) else tuple(active)
+    active = _names(active)
     segment = segment_of(field, point.metadata)
     v = np.asarray(point.u, float)
     x, period, p = segment.split(v)

@@ -12,9 +12,8 @@ from contcore_po import cycles_from_branch_point, cycles_from_hopf, periodic_orb
 
 
 def _run(start, active, bounds, **settings):
-    run = Continuation(start.problem, active=active, bounds=bounds, name="switched",
-                       parent=start.parent, start_tangent=start.start_tangent(active),
-                       settings=Settings(directions=(1,), **settings))
+    run = start.continuation(active, bounds=bounds, name="switched",
+                             settings=Settings(directions=(1,), **settings))
     for _ in run:
         pass
     return run.branch()
@@ -107,10 +106,9 @@ def test_switches_are_edges_of_the_study_graph(sl_field, tmp_path):
                            settings=Settings(h0=0.1, hmax=0.2, directions=(1,)))
     hb = equilibria.special("HB")[0]
     start = cycles_from_hopf(sl_field, hb, amplitude=0.05, ntst=10, parent=("ep", hb.label))
-    active = ("mu", "T")
-    cycles = study.run("cycles", start.problem, active=active, bounds={"mu": (-1.0, 0.3)},
-                       parent=start.parent, start_tangent=start.start_tangent(active),
-                       settings=Settings(h0=0.02, hmax=0.2, directions=(1,)))
+    cycles = study.run("cycles", start.problem, bounds={"mu": (-1.0, 0.3)},
+                       settings=Settings(h0=0.02, hmax=0.2, directions=(1,)),
+                       **start.study_arguments(("mu", "T")))
     assert study.graph.has_edge("ep", "cycles")
     assert study.graph.edges["ep", "cycles"]["kind"] == "HB"
     loaded = study.load("cycles")
