@@ -76,11 +76,10 @@ def test_fold_curve_ends_at_the_bounds_on_both_sides(cusp_curve):
     assert sorted(round(s.params["b"], 12) for s in ends) == [1.5, 1.5]
 
 
-@pytest.mark.parametrize("field, extra", [(brusselator(), 0), (brusselator_with_slaved_chain(40), 40)])
-def test_brusselator_hopf_curve_and_frequency(field, extra):
+def test_brusselator_hopf_curve_and_frequency():
+    field = brusselator()
     A, B0 = 1.0, 1.5
-    x0 = np.concatenate([[A, B0 / A], np.zeros(extra)])
-    ep = continuation(equilibrium_problem(field, x0, [A, B0], dense_limit=10), ["B"],
+    ep = continuation(equilibrium_problem(field, [A, B0 / A], [A, B0]), ["B"],
                       bounds={"B": (1.5, 2.5)}, settings=S)
     hb = ep.special("HB")[0]
     hc = continuation(hopf_curve(field, hb, ("A", "B")).problem, ["A", "B"], bounds={"A": (0.3, 2.0)},
@@ -90,6 +89,19 @@ def test_brusselator_hopf_curve_and_frequency(field, extra):
     np.testing.assert_allclose(b, 1 + a ** 2, atol=1e-11, rtol=0)
     np.testing.assert_allclose(hc.columns["omega"], a, atol=1e-11, rtol=0)
     assert not hc.special("BT")
+
+
+def test_sparse_hopf_curve_of_a_brusselator_driving_a_chain():
+    # the equilibrium (A, B / A, 0, ..., 0) has the Brusselator's Hopf point at B = 1 + A^2
+    field = brusselator_with_slaved_chain(60)
+    x = np.concatenate([[1.0, 2.0], np.zeros(60)])
+    start = hopf_curve(field, x=x, p=[1.0, 2.0], params=("A", "B"), dense_limit=10)
+    hc = continuation(start.problem, ["A", "B"], bounds={"A": (0.5, 1.5)}, settings=Settings(h0=0.05, hmax=0.2))
+    a, b = hc.columns["A"], hc.columns["B"]
+    assert a.min() == pytest.approx(0.5) and a.max() == pytest.approx(1.5)
+    np.testing.assert_allclose(b, 1 + a ** 2, atol=1e-11, rtol=0)
+    np.testing.assert_allclose(hc.columns["omega"], a, atol=1e-11, rtol=0)
+    assert "eigenvalues" not in hc.columns
 
 
 @pytest.fixture(scope="module")

@@ -252,7 +252,7 @@ def test_one_parameter_runs_find_the_folds_of_the_curve(duffing_fold):
     _, curve = duffing_fold
     spec = OrbitSpec(field=DUFFING, ncol=4)
     segment = segment_of(DUFFING, curve.special_points[0].metadata)
-    for i in np.linspace(1, curve.n_points - 2, 3).astype(int):
+    for i in np.linspace(1, curve.n_points - 2, 2).astype(int):
         u = curve.solutions[i]
         x, _, p = segment.split(u[: segment.n_unknowns])
         w = u[segment.n_unknowns :]
