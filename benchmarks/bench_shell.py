@@ -51,7 +51,7 @@ def _per_call(fn, number):
 
 def _row(stage, seconds, memory_mb=None, note=""):
     mem = f"{memory_mb:10.1f}" if memory_mb is not None else f"{'-':>10}"
-    print(f"{stage:<34}{seconds:>12.4f}{mem}  {note}")
+    print(f"{stage:<42}{seconds * 1e3:>12.3f}{mem}  {note}")
 
 
 def _assembly_rows():
@@ -116,7 +116,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="skip SSM O(5), shorter integration")
     args = parser.parse_args()
-    print(f"{'stage':<34}{'time [s]':>12}{'peak MB':>10}  notes")
+    print(f"{'stage':<42}{'time [ms]':>12}{'peak MB':>10}  notes")
     system = _assembly_rows()
     _force_rows(system)
     _ssm_rows(system, (3,) if args.quick else (3, 5))
