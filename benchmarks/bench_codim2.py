@@ -70,7 +70,8 @@ def hopf_rows(rows):
         start = hopf_curve(field, ep.special("HB")[0], ("A", "B"), dense_limit=10)
         br, wall = timed_run(start, bounds={"A": (0.3, 2.0)}, settings=Settings(h0=0.05, hmax=0.2))
         err = np.max(np.abs(br.columns["B"] - 1 - br.columns["A"] ** 2))
-        rows.append((f"Hopf curve, dim {n + 2}", start.problem.dim, br.n_points, wall, f"|B-1-A^2| {err:.1e}"))
+        rows.append((f"Hopf curve, dim {n + 2}", start.problem.dim, br.n_points, wall,
+                     f"|B-1-A^2| {err:.1e}"))
 
 
 def rossler(x, p):
@@ -99,7 +100,8 @@ def pd_rows(rows):
         start = pd_curve(field, cycles.special("PD")[0], ("a", "c"))
         br, wall = timed_run(start, bounds={"a": (0.1, 0.3)}, settings=Settings(h0=0.1, hmax=1.0))
         err = np.max(br.columns["critical_error"])
-        rows.append((f"PD curve Rossler, ntst {ntst}", start.problem.dim, br.n_points, wall, f"|mu+1| {err:.1e}"))
+        rows.append((f"PD curve Rossler, ntst {ntst}", start.problem.dim, br.n_points, wall,
+                     f"|mu+1| {err:.1e}"))
 
 
 def duffing(t, x, p):

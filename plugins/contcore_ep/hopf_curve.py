@@ -83,7 +83,7 @@ def _sparse_or_dense(block):
 def _jacobian(v, data):
     """Rows of ``f`` and of ``(A^2 + kappa) v`` over ``(x, p, v, kappa)``."""
     x, p, vec, kappa = _split(v, data)
-    n, npar = data.dim, data.field.npar
+    n = data.dim
     fd = data.field
     A = _sparse_or_dense(fd.jacobian_x(x, p))
     fp = np.asarray(fd.jacobian_p(x, p), float).reshape(n, -1)

@@ -20,8 +20,8 @@ tolerance.  The equations add ``N dim (+1)`` unknowns and one more equation: two
 parameters must be free.
 
 Jacobian: exact in ``(w, beta)`` (the blocks ``r_x``, ``r_T``).  In the states ``x`` it has
-the pattern of ``r_x`` with ``f_x`` replaced by the second derivative along the node values
-of the eigenfunction, ``f_xx[w_ik + beta/T ...]``; by the symmetry of second derivatives
+the pattern of ``r_x`` with ``T f_x`` replaced by ``T f_xx[w_ik] + beta f_x``, ``w_ik`` the
+eigenfunction at the collocation node; by the symmetry of second derivatives
 
 .. math:: \partial_{x_e} (f_x(x) u)_d = \partial_\varepsilon [f_x(x + \varepsilon u)]_{de},
 
@@ -163,11 +163,9 @@ class EigenfunctionEquations:
 
     def operator(self, v: np.ndarray, phase: PhaseCondition | None) -> sp.csc_matrix:
         """The square linear operator in ``(w, [beta])`` whose null vector is sought."""
-        seg = self.segment
-        nx, dim = seg.n_states, seg.dim
         z = np.concatenate([v, np.zeros(self.n_extra)])
         jac = self.jacobian(z, phase)
-        return sp.csc_matrix(jac[:-1, seg.n_unknowns :])
+        return sp.csc_matrix(jac[:-1, self.segment.n_unknowns :])
 
     def null_vector(self, v: np.ndarray, phase: PhaseCondition | None) -> np.ndarray:
         """Normalised ``(w, [beta])`` at the orbit ``v`` by inverse iteration (sparse LU)."""

@@ -96,7 +96,8 @@ def test_sparse_hopf_curve_of_a_brusselator_driving_a_chain():
     field = brusselator_with_slaved_chain(60)
     x = np.concatenate([[1.0, 2.0], np.zeros(60)])
     start = hopf_curve(field, x=x, p=[1.0, 2.0], params=("A", "B"), dense_limit=10)
-    hc = continuation(start.problem, ["A", "B"], bounds={"A": (0.5, 1.5)}, settings=Settings(h0=0.05, hmax=0.2))
+    hc = continuation(start.problem, ["A", "B"], bounds={"A": (0.5, 1.5)},
+                      settings=Settings(h0=0.05, hmax=0.2))
     a, b = hc.columns["A"], hc.columns["B"]
     assert a.min() == pytest.approx(0.5) and a.max() == pytest.approx(1.5)
     np.testing.assert_allclose(b, 1 + a ** 2, atol=1e-11, rtol=0)

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from contcore.atlas import Continuation, Settings, continuation
+from contcore.atlas import Settings, continuation
 from contcore_ep.vector_field import VectorField
 from contcore_po import forced_periodic_orbit, orbit_problem, periodic_orbit, segment_of
 from contcore_po.codim2 import cycle_fold_curve, pd_curve
@@ -203,7 +203,8 @@ def _shooting_fold(x0, omega, force):
         p = np.array([z[2], C_DUFFING, K_DUFFING, force])
 
         def full(t, y):
-            return np.concatenate([_duffing(t, y[:2], p), (_duffing_dfdx(t, y[:2], p) @ y[2:].reshape(2, 2)).ravel()])
+            phi = _duffing_dfdx(t, y[:2], p) @ y[2:].reshape(2, 2)
+            return np.concatenate([_duffing(t, y[:2], p), phi.ravel()])
 
         sol = solve_ivp(full, (0, 2 * np.pi / z[2]), np.concatenate([z[:2], np.eye(2).ravel()]),
                         method="DOP853", rtol=1e-12, atol=1e-13)

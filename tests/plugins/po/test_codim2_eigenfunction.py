@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-from contcore.colouring import GroupedDifferences
 from contcore_coll.mesh import Mesh
 from contcore_coll.segment import CollocationSegment
 from contcore_po.codim2.eigenfunction import EigenfunctionEquations
