@@ -28,6 +28,8 @@ Public API
   (``.poincare_curve``), ``.poincare_points(states, Omega, eps=None)``,
   ``.trajectory(times, states, Omega, eps=None)`` (a reduced trajectory mapped to the full state);
 * ``.amplitude(output, response)``: ``max |x_output|`` over the samples;
+  ``.fixed_point_amplitudes(outputs, state, Omega)`` and ``.torus_amplitudes(outputs, times, states, Omega)``
+  give the same numbers for many outputs without forming the full state (large models);
 * ``.forced_response_coefficient(Omega)``: ``x_0(Omega)``;
 * ``.invariance_residual(radius)``: relative residual of the invariance equation.
 

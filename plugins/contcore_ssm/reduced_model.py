@@ -126,11 +126,15 @@ class ReducedModel:
         coordinates : {"cartesian", "polar"}
         """
         eps = self._eps(eps)
+        t, p, phase = self._orbit_grid(state, Omega, n_samples, coordinates)
+        zt = full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, phase)
+        return PeriodicResponse(t, zt, float(Omega), eps)
+
+    def _orbit_grid(self, state, Omega, n_samples, coordinates):
+        """Times, coordinates ``p`` and forcing phases of a fixed point's orbit."""
         z = to_complex(state, coordinates)
         t = np.linspace(0.0, 2 * np.pi / Omega, n_samples)
-        p = parametrisation_coordinates(z[:, None], self.resonance, Omega * t[None, :])
-        zt = full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, Omega * t)
-        return PeriodicResponse(t, zt, float(Omega), eps)
+        return t, parametrisation_coordinates(z[:, None], self.resonance, Omega * t[None, :]), Omega * t
 
     def torus(self, times, states, Omega: float, eps: float | None = None, period: float | None = None,
               n_phase: int = 128, coordinates: str = "cartesian") -> TorusResponse:
@@ -152,14 +156,45 @@ class ReducedModel:
             Coordinates of ``states`` (Cartesian recommended; polar angles must be continuous).
         """
         eps = self._eps(eps)
+        s, t, Ts, p, phase = self._torus_grid(times, states, Omega, period, n_phase, coordinates)
+        zt = full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, phase)
+        return TorusResponse(s, t, zt.reshape(zt.shape[0], s.size, t.size), float(Omega), eps, Ts)
+
+    def _torus_grid(self, times, states, Omega, period, n_phase, coordinates):
+        """``(s, t, T_s, p, phase)`` on the torus grid, flattened with ``t`` fastest."""
         spline, s, Ts = periodic_cycle_interpolant(times, states, period)
         t = np.linspace(0.0, 2 * np.pi / Omega, n_phase)
         shifted = np.mod(s[:, None] + t[None, :], Ts)
         zeta = to_complex(spline(shifted.reshape(-1)), coordinates)  # (M, ns * nt)
         phase = np.tile(Omega * t, s.size)
-        p = parametrisation_coordinates(zeta, self.resonance, phase)
-        zt = full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, phase)
-        return TorusResponse(s, t, zt.reshape(zt.shape[0], s.size, t.size), float(Omega), eps, Ts)
+        return s, t, Ts, parametrisation_coordinates(zeta, self.resonance, phase), phase
+
+    def _output_amplitudes(self, outputs, p, phase, Omega, eps) -> dict:
+        """``max |w . x|`` per named output, contracting ``W`` with ``w`` first (cheap for large n)."""
+        n = self.system.n
+        x0 = self.forced_response_coefficient(Omega)[:n]
+        monomials = self.ssm.basis.evaluate(p)
+        result = {}
+        for name in outputs:
+            w = self.system.output_weights(name)
+            series = ((w @ self.ssm.W[:n]) @ monomials).real + 2 * eps * ((w @ x0) * np.exp(1j * phase)).real
+            result[name] = float(np.max(np.abs(series)))
+        return result
+
+    def fixed_point_amplitudes(self, outputs, state, Omega: float, eps: float | None = None,
+                               n_samples: int = 128, coordinates: str = "cartesian") -> dict:
+        """``{output: max_t |x_output(t)|}`` of the periodic orbit of a fixed point, without forming it.
+
+        Same numbers as :meth:`amplitude` on :meth:`periodic_orbit`, at the cost of the named outputs only.
+        """
+        _, p, phase = self._orbit_grid(state, Omega, n_samples, coordinates)
+        return self._output_amplitudes(outputs, p, phase, Omega, self._eps(eps))
+
+    def torus_amplitudes(self, outputs, times, states, Omega: float, eps: float | None = None,
+                         period: float | None = None, n_phase: int = 128, coordinates: str = "cartesian") -> dict:
+        """``{output: max |x_output|}`` over the torus of a reduced cycle (see :meth:`torus`)."""
+        _, _, _, p, phase = self._torus_grid(times, states, Omega, period, n_phase, coordinates)
+        return self._output_amplitudes(outputs, p, phase, Omega, self._eps(eps))
 
     def trajectory(self, times, states, Omega: float, eps: float | None = None,
                    coordinates: str = "cartesian") -> np.ndarray:

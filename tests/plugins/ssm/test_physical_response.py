@@ -81,3 +81,17 @@ def test_polar_and_cartesian_states_map_to_the_same_orbit(rom_and_fixed_point):
     a = rom.periodic_orbit(x_star, OMEGA)
     b = rom.periodic_orbit(polar, OMEGA, coordinates="polar")
     np.testing.assert_allclose(a.z, b.z, atol=1e-14)
+
+
+def test_output_amplitudes_equal_those_of_the_full_responses(rom_and_fixed_point):
+    rom, x_star = rom_and_fixed_point
+    po = rom.periodic_orbit(x_star, OMEGA)
+    amps = rom.fixed_point_amplitudes(("x1", "x2"), x_star, OMEGA)
+    for out in ("x1", "x2"):
+        assert amps[out] == pytest.approx(rom.amplitude(out, po), rel=1e-13)
+    s = np.linspace(0, 90.0, 50, endpoint=False)
+    states = x_star[:, None] + 0.02 * np.array([np.cos(s / 15), np.sin(s / 15), np.sin(s / 15), np.cos(s / 15)])
+    torus = rom.torus(s, states, OMEGA, period=30 * np.pi)
+    amps = rom.torus_amplitudes(("x1", "x2"), s, states, OMEGA, period=30 * np.pi)
+    for out in ("x1", "x2"):
+        assert amps[out] == pytest.approx(rom.amplitude(out, torus), rel=1e-13)
