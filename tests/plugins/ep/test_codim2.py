@@ -10,6 +10,7 @@
 import networkx as nx
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from contcore import ProblemSpecError, Settings, Study, continuation
 from contcore_ep import VectorField, equilibrium_problem
@@ -174,3 +175,31 @@ def test_closed_fold_curve_ends_as_a_closed_loop():
     assert "closed loop" in br.message
     np.testing.assert_allclose(np.hypot(br.columns["a"], br.columns["b"]), 1.0, atol=1e-12, rtol=0)
     assert len(br.special("EX")) == 4  # extrema of a and b around the circle
+
+
+def _shifted_bratu(n):
+    """``u'' + lam e^u + s = 0`` on (0, 1), Dirichlet, n interior nodes: sparse ``f_x``."""
+    h = 1.0 / (n + 1)
+    lap = sp.diags([np.ones(n - 1), -2 * np.ones(n), np.ones(n - 1)], [-1, 0, 1], format="csr") / h ** 2
+    return VectorField(dim=n, parameters=("lam", "s"), f=lambda x, p: lap @ x + p[0] * np.exp(x) + p[1],
+                       dfdx=lambda x, p: sp.csr_array(lap + sp.diags(p[0] * np.exp(x))),
+                       dfdp=lambda x, p: np.column_stack([np.exp(x), np.ones(n)]), name=f"bratu{n}+s")
+
+
+def test_sparse_fold_curve_matches_one_parameter_folds():
+    field = _shifted_bratu(20)
+    ep = continuation(equilibrium_problem(field, np.zeros(20), [0.0, 0.0]), ["lam"],
+                      bounds={"lam": (0.0, 4.0)},
+                      settings=Settings(h0=0.1, hmax=0.5, directions=(1,), max_steps=25))
+    sn = ep.special("SN")[0]
+    curve = continuation(fold_curve(field, sn, ("s", "lam")).problem, ["s", "lam"],
+                         bounds={"s": (-0.5, 0.5)}, settings=Settings(h0=0.05, hmax=0.2))
+    assert curve.message.count("parameter bound reached") == 2
+    for i in (1, curve.n_points - 2):
+        u = curve.solutions[i]
+        lam, s = curve.columns["lam"][i], curve.columns["s"][i]
+        one = continuation(equilibrium_problem(field, u[:20], [lam - 0.05, s]), ["lam"],
+                           bounds={"lam": (lam - 0.05, lam + 0.05)},
+                           settings=Settings(h0=0.02, hmax=0.05, directions=(1,)))
+        found = one.special("SN")
+        assert len(found) == 1 and abs(found[0].params["lam"] - lam) < 1e-8
