@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from contcore.atlas import Settings, continuation
+from contcore import Study
+from contcore.atlas import Settings
 from contcore_ep.vector_field import VectorField
 from contcore_po import forced_periodic_orbit
 from contcore_po.codim2 import pd_curve
@@ -47,16 +48,21 @@ def _monodromy_eigenvalues(omega, h):
 
 
 @pytest.fixture(scope="module")
-def tongue():
+def study(tmp_path_factory):
+    study = Study(tmp_path_factory.mktemp("mathieu"))
     trivial = forced_periodic_orbit(MATHIEU, np.zeros((2, 16)), [2.0, 0.0, DAMPING], ntst=20)
-    ep = continuation(trivial, ["h"], bounds={"h": (0.0, 1.0)},
-                      settings=Settings(h0=0.05, hmax=0.2, directions=(1,)), name="trivial")
-    pd = ep.special("PD")[0]
-    run = pd_curve(MATHIEU, pd, ("Omega", "h"), parent=("trivial", pd.label)).continuation(
-        bounds={"Omega": (1.7, 2.3)}, settings=Settings(h0=0.05, hmax=0.5), name="tongue")
-    for _ in run:
-        pass
-    return run.branch()
+    first = study.run("trivial", trivial, ["h"], bounds={"h": (0.0, 1.0)},
+                      settings=Settings(h0=0.05, hmax=0.2, directions=(1,)))
+    pd = first.special("PD")[0]
+    start = pd_curve(MATHIEU, pd, ("Omega", "h"), parent=("trivial", pd.label))
+    study.run("tongue", start.problem, bounds={"Omega": (1.7, 2.3)}, settings=Settings(h0=0.05, hmax=0.5),
+              **start.study_arguments())
+    return study
+
+
+@pytest.fixture(scope="module")
+def tongue(study):
+    return study.load("tongue")
 
 
 def test_pd_curve_has_the_integrated_multiplier_minus_one(tongue):
@@ -79,4 +85,11 @@ def test_tongue_leaves_through_both_frequency_bounds(tongue):
     assert tongue.message.count("parameter bound reached") == 2
     assert tongue.columns["Omega"].min() == pytest.approx(1.7)
     assert tongue.columns["Omega"].max() == pytest.approx(2.3)
-    assert tongue.parent[0] == "trivial"
+
+
+def test_pd_curve_is_an_edge_of_the_branch_graph(study, tongue):
+    pd = study.load("trivial").special("PD")[0]
+    assert study.graph.has_edge("trivial", "tongue")
+    assert study.graph.edges["trivial", "tongue"]["label"] == pd.label
+    assert study.graph.edges["trivial", "tongue"]["kind"] == "PD"
+    assert tongue.parent == ("trivial", pd.label)
