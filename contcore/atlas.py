@@ -11,14 +11,15 @@ from __future__ import annotations
 import logging
 from typing import Mapping
 
+import attrs
 import numpy as np
 import scipy.sparse as sp
 from attrs import asdict, field, frozen, validators
 
 from contcore.branch import Branch, Point, SpecialPoint, stack_columns
 from contcore.errors import ProblemSpecError, StartPointError
-from contcore.newton import WorkCounters, bordered, bordered_newton, determinant_sign, factorize
-from contcore.problem import Problem
+from contcore.newton import WorkCounters, bordered_newton, determinant_sign, factorize
+from contcore.problem import Problem, triplets
 from contcore.special_points import PointType
 
 log = logging.getLogger(__name__)
@@ -113,6 +114,25 @@ class ExtendedSystem:
         top = sp.hstack([fu, sp.csr_array((n_eq, len(self.active)))])
         return sp.csr_array(sp.vstack([top, sp.hstack([gu, sel])]))
 
+    def bordered_jacobian(self, U, row, res=None) -> sp.csc_matrix:
+        """``[[H_U], [row^T]]`` assembled once from COO triplets (no intermediate stacking)."""
+        u, _ = self.split(U)
+        problem = self.problem
+        n_eq, n_par, dim = problem.n_equations, len(self.names), problem.dim
+        f_res = None if res is None else res[:n_eq]
+        r1, c1, v1 = triplets(problem.zeros, u, f_res)
+        r2, c2, v2 = triplets(problem.monitors, u, None, row_offset=n_eq)
+        n_act = len(self.active)
+        r3 = n_eq + self.active_pos
+        c3 = dim + np.arange(n_act)
+        last = n_eq + n_par
+        r4 = np.full(U.size, last)
+        c4 = np.arange(U.size)
+        rows = np.concatenate([r1, r2, r3, r4])
+        cols = np.concatenate([c1, c2, c3, c4])
+        vals = np.concatenate([v1, v2, -np.ones(n_act), row])
+        return sp.csc_matrix((vals, (rows, cols)), shape=(last + 1, U.size))
+
     def params(self, U) -> dict:
         return dict(zip(self.names, self.problem.monitor_values(self.split(U)[0]).tolist()))
 
@@ -124,6 +144,7 @@ class _Event:
     U: np.ndarray
     tangent: np.ndarray
     located: bool
+    source: str = ""
 
 
 class Continuation:
@@ -254,9 +275,8 @@ class Continuation:
         At an exactly singular point (a located branch point) ``None`` is returned unless
         ``strict``, in which case the start point is reported as not regular.
         """
-        jac = system.jacobian(U)
         self.counters.jacobians += 1
-        lu = factorize(bordered(jac, row), self.counters)
+        lu = factorize(system.bordered_jacobian(U, row), self.counters)
         if lu is None:
             if not strict:
                 return None
@@ -353,7 +373,8 @@ class Continuation:
                 pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s)
                 if ev.kind == PointType.EP.value:
                     self._label_point(PointType.EP, pt, system)
-                    stop = f"parameter bound reached at {pt.params}"
+                    stop = (f"{ev.source} at {pt.params}" if ev.source
+                            else f"parameter bound reached at {pt.params}")
                     break
                 cls = self._classify(system, ev)
                 if cls is not None:
@@ -429,7 +450,7 @@ class Continuation:
     def _bp_sign(self, system, U, tangent):
         if not self.settings.detect_bp:
             return 0
-        lu = factorize(bordered(system.jacobian(U), tangent), self.counters)
+        lu = factorize(system.bordered_jacobian(U, tangent), self.counters)
         self.counters.jacobians += 1
         return 0 if lu is None else determinant_sign(lu)
 
@@ -455,12 +476,14 @@ class Continuation:
                 if (params0[k] - val) * (params1[k] - val) < 0:
                     g = lambda U, j=j, v=val: system.problem.monitor_values(system.split(U)[0])[j] - v
                     found.append(self._locate(system, U0, t0, s_end, g, PointType.UZ.value))
-        events = system.problem.events
-        for j, kind in enumerate(events):
+        sources = [t.name for t in system.problem.tests for _ in t.events]
+        for j, kind in enumerate(system.problem.events):
             a, b = tests0[j], tests1[j]
             if np.isfinite(a) and np.isfinite(b) and a * b < 0:
                 g = lambda U, j=j: self._evaluate_tests(system.problem, system.split(U)[0])[0][j]
-                found.append(self._locate(system, U0, t0, s_end, g, kind, ga=a, gb=b))
+                ev = self._locate(system, U0, t0, s_end, g, kind, ga=a, gb=b)
+                found.append(attrs.evolve(ev, source=f"terminal event of test {sources[j]!r}")
+                             if kind == PointType.EP.value else ev)
         for k in self.extrema:
             j = system.problem.dim + self.active.index(k)
             if t0[j] * t1[j] < 0:

@@ -47,7 +47,7 @@ def factorize(matrix, counters: WorkCounters):
     """Sparse LU of ``matrix``; ``None`` when it is exactly singular."""
     counters.factorizations += 1
     try:
-        return spla.splu(sp.csc_matrix(matrix))
+        return spla.splu(matrix if isinstance(matrix, sp.csc_matrix) else sp.csc_matrix(matrix))
     except RuntimeError:
         return None
 
@@ -60,7 +60,8 @@ def bordered(jac: sp.csr_array, row: np.ndarray) -> sp.csc_matrix:
 def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10):
     r"""Solve ``H(x) = 0, row . x = target`` by Newton's method.
 
-    The bordered Jacobian ``[[H_x], [row^T]]`` is factorised once per iteration (sparse LU).
+    ``system`` provides ``residual(x)`` and ``bordered_jacobian(x, row, residual)``; the
+    bordered Jacobian ``[[H_x], [row^T]]`` is factorised once per iteration (sparse LU).
     Convergence: ``|dx|_inf <= tol (1 + |x|_inf)`` and ``|H|_inf <= sqrt(tol)``;
     divergence (residual growing by 1e6 or non-finite) stops early.
     """
@@ -78,9 +79,8 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10):
         if it > 2 and rnorm > 1e6 * max(history[0], 1e-12):
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
                                 message="Newton diverged", lu=lu)
-        jac = system.jacobian(x, res)
         counters.jacobians += 1
-        lu = factorize(bordered(jac, row), counters)
+        lu = factorize(system.bordered_jacobian(x, row, res), counters)
         if lu is None:
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
                                 message="singular Jacobian", lu=None)

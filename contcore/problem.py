@@ -201,23 +201,30 @@ class Problem:
                 )
 
 
-def _assemble(functions, u, dim, residual) -> sp.csr_array:
+def triplets(functions, u, residual=None, row_offset: int = 0):
+    """COO triplets ``(rows, cols, vals)`` of the stacked Jacobian blocks of ``functions``."""
     rows, cols, vals = [], [], []
-    offset = 0
+    offset = row_offset
     for f in functions:
         f0 = None
         if residual is not None and f.jac is None:
-            f0 = residual[offset : offset + f.dim]
-        block = sp.coo_array(f.jacobian(u, f0))
+            f0 = residual[offset - row_offset : offset - row_offset + f.dim]
+        block = f.jacobian(u, f0)
+        if not isinstance(block, sp.coo_array):
+            block = block.tocoo()
         rows.append(block.row + offset)
         cols.append(f.idx[block.col])
         vals.append(block.data)
         offset += f.dim
     if not functions:
-        return sp.csr_array((0, dim))
-    return sp.csr_array(
-        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(offset, dim)
-    )
+        empty = np.zeros(0, dtype=np.int64)
+        return empty, empty, np.zeros(0)
+    return np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
+
+
+def _assemble(functions, u, dim, residual) -> sp.csr_array:
+    rows, cols, vals = triplets(functions, u, residual)
+    return sp.csr_array((vals, (rows, cols)), shape=(sum(f.dim for f in functions), dim))
 
 
 class ProblemBuilder:
@@ -237,6 +244,25 @@ class ProblemBuilder:
         self._adapters: list[Adapter] = []
         self._metadata: dict[str, np.ndarray] = {}
         self._rebuild = None
+
+    @classmethod
+    def extend(cls, problem: Problem) -> "ProblemBuilder":
+        """A builder holding every piece of ``problem``, to add monitors or tests to it.
+
+        Adapters of the original problem rebuild it from its plugin and so drop additions;
+        extend problems that do not adapt (e.g. fixed-mesh orbits).
+        """
+        b = cls(problem.name)
+        b._u0 = [np.array(problem.u0)]
+        b._size = problem.dim
+        b._slices = dict(problem.slices)
+        b._functions = {"zero": list(problem.zeros), "monitor": list(problem.monitors),
+                        "test": list(problem.tests)}
+        b._names = {f.name for f in problem.zeros + problem.monitors + problem.tests}
+        b._adapters = list(problem.adapters)
+        b._metadata = dict(problem.metadata)
+        b._rebuild = problem.rebuild
+        return b
 
     def add_unknowns(self, name: str, u0) -> np.ndarray:
         """Append unknowns with initial values ``u0``; return their indices into ``u``."""

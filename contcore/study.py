@@ -44,11 +44,14 @@ class Study:
         Created if missing; an existing study is opened (its graph is loaded).
     save_every : int
         Save the branch after this many new points (and at every labelled point).
+    progress : callable or None
+        Default ``progress(run, point)`` callback of :meth:`run`.
     """
 
-    def __init__(self, folder, save_every: int = 25):
+    def __init__(self, folder, save_every: int = 25, progress=None):
         self.folder = Path(folder)
         self.save_every = int(save_every)
+        self.progress = progress
         self.folder.mkdir(parents=True, exist_ok=True)
         self.graph = nx.DiGraph()
         if (self.folder / "study.json").exists():
@@ -84,18 +87,20 @@ class Study:
         return self.folder / name
 
     # -- running ------------------------------------------------------------------------
-    def run(self, name, problem: Problem, active, *, overwrite=False, **kwargs) -> Branch:
+    def run(self, name, problem: Problem, active, *, overwrite=False, progress=None, **kwargs) -> Branch:
         """Run a continuation (see :class:`contcore.atlas.Continuation`) and save it here.
 
         Every accepted point is on disk when the run ends, fails, is interrupted by Ctrl-C
-        or receives SIGTERM (the exception is re-raised after saving).
+        or receives SIGTERM (the exception is re-raised after saving).  ``progress(run,
+        point)`` is called after every accepted point (the CLI draws its progress line).
         """
+        progress = progress or self.progress
         folder = self._run_dir(name)
         if name in self.graph and not overwrite:
             raise ProblemSpecError(f"study {self.folder} already has a run {name!r}; pick another name or pass overwrite=True")
         run = Continuation(problem, active, name=name, **kwargs)
         self._register(run, problem)
-        return self._drive(run, problem, folder)
+        return self._drive(run, problem, folder, progress)
 
     def _register(self, run, problem):
         self.graph.add_node(run.name, problem=problem.name, status="running")
@@ -116,11 +121,13 @@ class Study:
                 return sp_.get("type", "")
         return ""
 
-    def _drive(self, run, problem, folder) -> Branch:
+    def _drive(self, run, problem, folder, progress) -> Branch:
         previous = _install_sigterm()
         saved_at, saved_labels, last_save = 0, 0, time.monotonic()
         try:
-            for count, _ in enumerate(run, start=1):
+            for count, point in enumerate(run, start=1):
+                if progress is not None:
+                    progress(run, point)
                 if (count - saved_at >= self.save_every or len(run._specials) != saved_labels
                         or time.monotonic() - last_save > 5.0):
                     self._save(run.branch(), problem, folder)
@@ -145,6 +152,19 @@ class Study:
         if name not in self.graph:
             raise StorageError(f"study {self.folder} has no run {name!r}; runs: {self.runs}")
         return load_branch(self._run_dir(name))
+
+    def add_columns(self, name: str, columns: dict) -> Branch:
+        """Add post-processed per-point columns (e.g. output amplitudes) to a saved run."""
+        branch = self.load(name)
+        for key, value in columns.items():
+            if np.shape(value)[:1] != (branch.n_points,):
+                raise ProblemSpecError(
+                    f"column {key!r} has {np.shape(value)[:1]} values; run {name!r} has {branch.n_points} points"
+                )
+        branch = attrs.evolve(branch, columns={**branch.columns, **columns})
+        manifest = self.manifest(name)
+        save_branch(self._run_dir(name), branch, None, manifest.get("rebuild"), manifest.get("parameters"))
+        return branch
 
     def manifest(self, name: str) -> dict:
         """The run's ``run.json`` as a dict."""
@@ -203,7 +223,8 @@ class Study:
         return builder(point=point, **spec.get("kwargs", {}))
 
 
-def save_branch(folder: Path, branch: Branch, problem: Problem | None = None) -> None:
+def save_branch(folder: Path, branch: Branch, problem: Problem | None = None, rebuild=None,
+                parameters=None) -> None:
     """Write a branch as ``run.json``, ``branch.npz`` and ``points/<label>.npz``."""
     folder = Path(folder)
     arrays = {f"col:{k}": v for k, v in branch.columns.items()}
@@ -219,7 +240,6 @@ def save_branch(folder: Path, branch: Branch, problem: Problem | None = None) ->
         point_arrays.update({f"col:{k}": np.asarray(v) for k, v in sp_.columns.items()})
         point_arrays.update({f"meta:{k}": np.asarray(v) for k, v in sp_.metadata.items()})
         write_npz(path, point_arrays)
-    rebuild = None
     if problem is not None and problem.rebuild is not None:
         function, kwargs = problem.rebuild
         rebuild = {"function": function, "kwargs": kwargs}
@@ -228,7 +248,7 @@ def save_branch(folder: Path, branch: Branch, problem: Problem | None = None) ->
         "name": branch.name,
         "problem": branch.problem,
         "active": list(branch.active),
-        "parameters": sorted(k for k in branch.columns if k in (problem.parameters if problem else ())),
+        "parameters": list(problem.parameters) if problem is not None else list(parameters or ()),
         "status": branch.status,
         "message": branch.message,
         "parent": list(branch.parent) if branch.parent else None,

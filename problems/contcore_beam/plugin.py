@@ -24,3 +24,14 @@ def contcore_register_problems():
             outputs=OUTPUTS,
         )
     ]
+
+
+@contcore.hookimpl
+def contcore_register_recipes():
+    """The paper's analyses of the curved beam (Sect. 4): O(3), Omega in [39.2, 39.7]."""
+    from contcore_recipes.registry import ProblemDefaults, recipe_entries
+
+    return recipe_entries(ProblemDefaults(
+        problem="beam", build=beam, parameters=attrs.asdict(BeamParameters()),
+        master=(0, 1), resonance=(1, 2), order=3, omega_range=(39.2, 39.7), outputs=("q1", "q2"),
+    ))

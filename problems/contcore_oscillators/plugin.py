@@ -21,3 +21,14 @@ def contcore_register_problems():
             outputs=OUTPUTS,
         )
     ]
+
+
+@contcore.hookimpl
+def contcore_register_recipes():
+    """The paper's analyses of the two-dof system (Sect. 3): O(3), Omega in [0.7, 1.1]."""
+    from contcore_recipes.registry import ProblemDefaults, recipe_entries
+
+    return recipe_entries(ProblemDefaults(
+        problem="two-dof", build=two_dof, parameters=attrs.asdict(TwoDOFParameters()),
+        master=(0, 1), resonance=(1, 2), order=3, omega_range=(0.7, 1.1), outputs=OUTPUTS,
+    ))

@@ -1,0 +1,91 @@
+r"""Forced-response curves of periodic (FRC-PO) and quasi-periodic (FRC-QO) orbits.
+
+FRC-PO: fixed points of the reduced model ``rom.cartesian`` (paper eq. red-nonauto-th in
+Cartesian form) continued in ``Omega``; they are periodic orbits of the full system, their
+SN points folds and their HB points Neimark-Sacker bifurcations of the full system.
+
+FRC-QO: limit cycles of the reduced model born at an HB point, continued in ``Omega`` with
+the period free; each is an invariant 2-torus of the full system.  The run ends where the
+cycles collapse onto a fixed point again (typically the other HB point), detected as the
+cycle's peak-to-peak size falling below ``collapse``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from contcore.atlas import Settings
+from contcore.errors import ProblemSpecError
+from contcore.problem import ProblemBuilder, TestResult
+from contcore.study import Study
+from contcore_ep import equilibrium_problem, hopf_data
+from contcore_po import cycles_from_hopf
+from contcore_recipes.amplitudes import add_orbit_amplitudes, add_torus_amplitudes
+
+PO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5e-2, max_steps=3000, directions=(1,))
+QO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5.0, max_steps=4000, directions=(1,), event_tol=1e-7)
+
+
+def frc_po(study: Study, rom, omega_range, eps=None, name: str = "frc_po",
+           settings: Settings | None = None, outputs=None, parent=None):
+    """Continue ROM fixed points over ``Omega in omega_range`` at forcing ``eps``.
+
+    Returns the :class:`~contcore.branch.Branch`, with ``amp.<output>`` columns of the
+    full system's periodic orbits.
+    """
+    lo, hi = map(float, omega_range)
+    if not lo < hi:
+        raise ProblemSpecError(f"`omega_range` must be increasing, got {omega_range}")
+    eps = rom.eps if eps is None else float(eps)
+    x0 = rom.initial_fixed_point(lo, eps)
+    problem = equilibrium_problem(rom.cartesian, x0, [lo, eps], name=f"{rom.system.name}:rom-ep")
+    study.run(name, problem, ("Omega",), bounds={"Omega": (lo, hi)}, settings=settings or PO_SETTINGS,
+              parent=parent)
+    return add_orbit_amplitudes(study, name, rom, outputs)
+
+
+def _collapse_test(dim: int, npoints: int, threshold: float):
+    def size(v, data):
+        x = v[: npoints * dim].reshape(npoints, dim)
+        return TestResult(values=[float(np.max(np.ptp(x, axis=0))) - threshold])
+
+    return size
+
+
+def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: str = "frc_qo",
+           settings: Settings | None = None, ntst: int = 60, amplitude: float = 1e-3,
+           collapse: float | None = None, outputs=None):
+    """Continue the ROM limit cycles born at HB point number ``hb`` of run ``po_run``.
+
+    Parameters
+    ----------
+    hb : int
+        Which HB point of ``po_run`` (0 = the first in label order, HB1).
+    omega_range : (float, float) or None
+        ``Omega`` bounds (default: those of ``po_run``).
+    amplitude : float
+        Size of the first cycle.
+    collapse : float or None
+        End the run (EP) where the cycle's peak-to-peak size drops below this (default
+        ``amplitude / 2``): the cycles have shrunk back onto a fixed point.
+    """
+    po = study.load(po_run)
+    hbs = po.special("HB")
+    if hb >= len(hbs):
+        raise ProblemSpecError(f"run {po_run!r} has {len(hbs)} HB points; `hb` = {hb} does not exist")
+    point = hbs[hb]
+    field = rom.cartesian
+    x, p = point.u[: field.dim], np.array([point.params["Omega"], point.params["eps"]])
+    data = hopf_data(field, x, p)
+    start = cycles_from_hopf(field, x=x, p=p, omega=data.omega, eigenvector=data.vector,
+                             amplitude=amplitude, ntst=ntst, parent=(po_run, point.label))
+    npoints = ntst * 4 + 1
+    b = ProblemBuilder.extend(start.problem)
+    b.add_test("recipes.collapse", _collapse_test(field.dim, npoints, collapse or amplitude / 2),
+               start.problem.slices["po.x"], events=("EP",))
+    problem = b.build()
+    bounds = omega_range or tuple(po.settings["bounds"]["Omega"])
+    active = ("Omega", "T")
+    study.run(name, problem, active, bounds={"Omega": tuple(bounds)}, settings=settings or QO_SETTINGS,
+              parent=(po_run, point.label), start_tangent=start.start_tangent(active))
+    return add_torus_amplitudes(study, name, rom, outputs)
