@@ -32,6 +32,7 @@ from typing import Mapping
 
 import numpy as np
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 from attrs import frozen
 
 from contcore.errors import ProblemSpecError
@@ -295,7 +296,52 @@ def _classify(segment: CollocationSegment, v: np.ndarray, event: str) -> str | N
     if event == "NS":
         mu = multipliers_at(segment, v).multipliers
         return "NS" if is_neimark_sacker(mu) else None
+    if event == "SN" and is_branch_point(segment, v):
+        return "BP"
     return event
+
+
+def zero_jacobian(segment: CollocationSegment, v: np.ndarray) -> sp.csr_matrix:
+    """Jacobian of collocation, periodicity and (autonomous) phase condition w.r.t. ``(x, [T], p)``.
+
+    The phase condition is taken against the orbit ``v`` itself, which removes the
+    time-shift null vector exactly as the run's condition against the previous point does.
+    """
+    dim, n = segment.dim, segment.n_states
+    rows = [segment.jacobian(v)]
+    ends = sp.lil_matrix((dim, segment.n_unknowns))
+    ends[:, :dim] = -np.eye(dim)
+    ends[:, n - dim : n] = np.eye(dim)
+    rows.append(ends.tocsr())
+    if segment.field.autonomous:
+        x = segment.split(v)[0]
+        weights = PhaseCondition.from_orbit(segment.mesh, x).weights
+        rows.append(sp.csr_matrix(np.concatenate([weights, np.zeros(segment.n_unknowns - n)])[None, :]))
+    return sp.csr_matrix(sp.vstack(rows))
+
+
+def is_branch_point(segment: CollocationSegment, v: np.ndarray, rel_tol: float = 1e-6) -> bool:
+    """True if the zero problem loses row rank with all parameters free: a branch point.
+
+    At a fold of cycles ``[F_x  F_T  F_p]`` keeps full row rank (``F_p`` leaves the range of
+    ``F_x``), at a branch point it does not.  The smallest singular value is
+    ``sqrt(lambda_min(J J^T))``, from three steps of inverse iteration on the sparse LU of
+    ``J J^T``, compared with ``rel_tol max(1, ||J||_inf)`` (the criterion of
+    :mod:`contcore_ep.equilibrium` for equilibria).
+    """
+    jac = zero_jacobian(segment, v)
+    gram = sp.csc_matrix(jac @ jac.T)
+    scale = max(1.0, float(abs(jac).sum(axis=1).max()))
+    try:
+        lu = spla.splu(gram, permc_spec="MMD_AT_PLUS_A")
+    except RuntimeError:  # exactly singular
+        return True
+    y = np.random.default_rng(0).standard_normal(gram.shape[0])
+    for _ in range(3):
+        y = lu.solve(y)
+        y /= np.linalg.norm(y)
+    smallest = float(np.sqrt(max(y @ (gram @ y), 0.0)))
+    return smallest < rel_tol * scale
 
 
 def _remesh(spec: OrbitSpec, segment: CollocationSegment, problem: Problem, u: np.ndarray, tu: np.ndarray):

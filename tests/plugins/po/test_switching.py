@@ -82,15 +82,16 @@ def test_branch_point_of_cycles_and_switch():
     t = np.linspace(0, 2 * np.pi, 60)
     x = np.array([np.cos(t), np.sin(t), 0 * t])
     problem = periodic_orbit(field, t, x, [-0.5], ntst=10, ncol=4)
+    # the multiplier exp(nu T) crosses +1 at nu = 0: the SN test fires, and the rank test
+    # relabels it BP (no determinant monitoring by the kernel needed)
     run = Continuation(problem, active=("nu", "T"), bounds={"nu": (-0.5, 0.5)}, name="z0",
-                       settings=Settings(h0=0.05, hmax=0.2, directions=(1,), detect_bp=True))
+                       settings=Settings(h0=0.05, hmax=0.2, directions=(1,)))
     for _ in run:
         pass
     first = run.branch()
     bp = first.special("BP")
     assert len(bp) == 1 and abs(bp[0].params["nu"]) < 1e-6
-    # the multiplier exp(nu T) crosses +1 there as well: the SN test fires at the same point
-    assert [abs(s.params["nu"]) < 1e-6 for s in first.special("SN")] == [True]
+    assert not first.special("SN")
     start = cycles_from_branch_point(field, bp[0], ("nu", "T"), amplitude=0.05, parent=("z0", bp[0].label))
     second = _run(start, ("nu", "T"), {"nu": (-0.5, 0.5)}, h0=0.02, hmax=0.1)
     z = np.array([np.max(np.abs(u[:-2].reshape(-1, 3)[:, 2])) for u in second.solutions])
