@@ -8,9 +8,10 @@ Newton method: the sparse LU factorization of the tangent
 
 .. math:: S = (1 - \alpha_m) M + (1 - \alpha_f)\bigl(h\gamma (C + f_{,v}) + h^2\beta (K + f_{,x})\bigr)
 
-is kept across iterations and steps and refactored only when the iteration contracts slowly
-(ratio of successive corrections above ``slow_rate``) or diverges, so a linear system is
-factored once per run.
+is kept across iterations and steps and refactored only when the iteration contracts too
+slowly (at the observed rate more than ``max_stale`` further corrections would be needed) or
+diverges, so a linear system is factored once per run. The polynomial forces and their
+Jacobian are evaluated by :class:`~contcore_dynamics.compiled_forces.CompiledForces`.
 
 :func:`integrate_with_sensitivities` also propagates the exact derivatives of the discrete
 map ``(x_0, x'_0) -> (x_N, x'_N)`` (with the initial acceleration consistent with the
@@ -28,6 +29,7 @@ from attrs import frozen
 from scipy.sparse.linalg import splu
 
 from contcore.errors import ConvergenceError, ProblemSpecError
+from contcore_dynamics.compiled_forces import CompiledForces
 from contcore_dynamics.implicit_schemes import ImplicitScheme, generalized_alpha
 from contcore_dynamics.trajectory import Trajectory
 
@@ -41,16 +43,19 @@ class NewtonSettings:
     Parameters
     ----------
     tol : float
-        Converged when ``max|da| <= tol * max(max|a_{n+1}|, max|a_n|)``.
+        Converged when ``max|R| <= tol * (largest term of the balance)``. Polynomial forces
+        expanded in monomials cancel heavily, so round-off can stall the residual near
+        ``1e-11`` relative on stiff FE models; tighten only for small, well-scaled systems.
     max_iter : int
         Iterations allowed per step (the step fails beyond).
-    slow_rate : float
-        Refactor the tangent when ``|da_k| / |da_{k-1}|`` exceeds this.
+    max_stale : float
+        Refactor the tangent when, at the observed contraction rate of the corrections, more
+        than this many further iterations would be needed.
     """
 
-    tol: float = 1e-10
+    tol: float = 1e-8
     max_iter: int = 30
-    slow_rate: float = 0.1
+    max_stale: float = 2.0
 
 
 def _sparse(a):
@@ -66,7 +71,8 @@ class _Marcher:
         self.h = h
         self.newton = newton
         self.M, self.C, self.K = (_sparse(m) for m in (system.M, system.C, system.K))
-        self.linear = not system.nonlinearity
+        self.linear = not any(t.nnz for t in system.nonlinearity)
+        self.forces = None if self.linear else CompiledForces(system)
         self.lu = None
         self.n_factorizations = 0
         self.n_iterations = 0
@@ -75,13 +81,22 @@ class _Marcher:
     def internal(self, x, v):
         """``C v + K x + f(x, v)``."""
         out = self.C @ v + self.K @ x
-        return out + self.system.internal_force(x, v) if not self.linear else out
+        return out + self.forces.force(x, v) if not self.linear else out
+
+    def internal_parts(self, x, v):
+        """``(C v + K x + f, max |C v|, |K x|, |f|)``: the force and the sizes of its terms."""
+        cv, kx = self.C @ v, self.K @ x
+        size = max(float(np.max(np.abs(cv))), float(np.max(np.abs(kx))))
+        if self.linear:
+            return cv + kx, size
+        f = self.forces.force(x, v)
+        return cv + kx + f, max(size, float(np.max(np.abs(f))))
 
     def tangents(self, x, v):
         """``(K + f_x, C + f_v)`` at one state."""
         if self.linear:
             return self.K, self.C
-        fx, fv = self.system.internal_force_jacobian(x, v)
+        fx, fv = self.forces.jacobian(x, v)
         return self.K + fx, self.C + fv
 
     def tangent(self, x, v):
@@ -102,41 +117,74 @@ class _Marcher:
         return x + h * v + h * h * (0.5 - s.beta) * a, v + h * (1 - s.gamma) * a
 
     def step(self, x, v, a, g, load_next):
-        """One step from ``(x, v, a)`` with ``g = C v + K x + f - F_n``; ``None`` on failure."""
+        """One step from ``(x, v, a)`` with ``g = C v + K x + f - F_n``; ``None`` on failure.
+
+        Converged when the balance residual is below ``tol`` times the largest of its terms
+        (inertia, damping, stiffness, nonlinear and external forces), a test that stays
+        meaningful when the stiffness forces exceed the inertia by orders of magnitude.
+        """
         s, h = self.scheme, self.h
         xp, vp = self.predict(x, v, a)
         ma_old = s.alpha_m * (self.M @ a) + s.alpha_f * g
+        load_size = float(np.max(np.abs(load_next)))
         a1 = a.copy()
-        previous = np.inf
+        previous = None
         fresh = False
         for it in range(1, self.newton.max_iter + 1):
             x1, v1 = xp + h * h * s.beta * a1, vp + h * s.gamma * a1
-            if self.lu is None:
-                self.factor(x1, v1)
-                fresh = True
-            g1 = self.internal(x1, v1) - load_next
-            residual = (1 - s.alpha_m) * (self.M @ a1) + ma_old + (1 - s.alpha_f) * g1
-            da = -self.lu.solve(residual)
-            size = float(np.max(np.abs(da)))
+            force, force_size = self.internal_parts(x1, v1)
+            inertia = self.M @ a1
+            residual = (1 - s.alpha_m) * inertia + ma_old + (1 - s.alpha_f) * (force - load_next)
+            size = float(np.max(np.abs(residual)))
             if not np.isfinite(size):
                 return None
-            if size > self.newton.slow_rate * previous and not fresh:
+            target = self.newton.tol * max(force_size, load_size, float(np.max(np.abs(inertia))),
+                                           np.finfo(float).tiny)
+            if size <= target:
+                self.n_iterations += it - 1
+                self.max_step_iterations = max(self.max_step_iterations, it - 1)
+                return x1, v1, a1, force - load_next
+            if self.lu is None or (not fresh and self._slow(size, previous, target)):
                 self.factor(x1, v1)
                 fresh = True
-                da = -self.lu.solve(residual)
-                size = float(np.max(np.abs(da)))
             else:
                 fresh = False
-            a1 = a1 + da
+            a1 = a1 - self.lu.solve(residual)
             previous = size
-            scale = max(float(np.max(np.abs(a1))), float(np.max(np.abs(a))))
             # a linear balance is solved exactly by one solve with its constant tangent
-            if self.linear or size <= self.newton.tol * scale or size == 0.0:
+            if self.linear:
                 self.n_iterations += it
                 self.max_step_iterations = max(self.max_step_iterations, it)
                 x1, v1 = xp + h * h * s.beta * a1, vp + h * s.gamma * a1
                 return x1, v1, a1, self.internal(x1, v1) - load_next
         return None
+
+    def _slow(self, size, previous, target) -> bool:
+        """Whether to refactor the stale tangent at the current iterate.
+
+        With contraction rate ``q = |R_k| / |R_{k-1}|`` of the residual the iteration needs
+        about ``log(target / |R_k|) / log q`` more corrections; refactor when that exceeds
+        ``max_stale``, or when the iteration does not contract.
+        """
+        if previous is None:
+            return False
+        rate = size / previous if previous > 0 else np.inf
+        if rate >= 1.0:
+            return True
+        return np.log(target / size) / np.log(rate) > self.newton.max_stale
+
+
+def _solve_columns(lu, rhs, chunk: int = 8) -> np.ndarray:
+    """``S^{-1} rhs`` for many columns, in Fortran-ordered blocks of ``chunk`` columns.
+
+    SuperLU's multi-column solve was measured up to ~1000x slower on some block widths
+    (e.g. 121 columns of a 60 x 60 tridiagonal factor: 60 ms against 0.2 ms in blocks of 8).
+    """
+    rhs = np.asarray(rhs)
+    out = np.empty_like(rhs)
+    for j in range(0, rhs.shape[1], chunk):
+        out[:, j : j + chunk] = lu.solve(np.asfortranarray(rhs[:, j : j + chunk]))
+    return out
 
 
 def _check_initial(system, x0, v0):
@@ -330,7 +378,7 @@ def integrate_with_sensitivities(
     dx[:, :n] = np.eye(n)
     dv[:, n : 2 * n] = np.eye(n)
     k0, c0 = marcher.tangents(x, v)
-    da = -splu(sp.csc_matrix(marcher.M)).solve(np.asarray(k0 @ dx + c0 @ dv))
+    da = -_solve_columns(splu(sp.csc_matrix(marcher.M)), k0 @ dx + c0 @ dv)
     for k in range(1, n_steps + 1):
         out = marcher.step(x, v, a, g, loads[:, k])
         if out is None:
@@ -347,7 +395,7 @@ def integrate_with_sensitivities(
         rhs = rhs + ((1 - s.alpha_f) * (h * k1 + c1) + s.alpha_f * c0) @ dv
         rhs = rhs + (s.alpha_m * marcher.M + (1 - s.alpha_f) * (h * h * (0.5 - s.beta) * k1 + h * (1 - s.gamma) * c1)) @ da
         rhs[:, -1] += (1 - s.alpha_f) * (k1 @ dxh + c1 @ dvh)
-        da1 = -exact.solve(np.asarray(rhs))
+        da1 = -_solve_columns(exact, rhs)
         dx_new = dx + h * dv + h * h * ((0.5 - s.beta) * da + s.beta * da1)
         dv_new = dv + h * ((1 - s.gamma) * da + s.gamma * da1)
         dx_new[:, -1] += dxh

@@ -11,6 +11,7 @@ from contcore_dynamics.structural_integration import (
     integrate_with_sensitivities,
 )
 
+TIGHT = NewtonSettings(tol=1e-13)  # finite differences need a converged map
 X0 = np.array([0.1, -0.2, 0.05])
 V0 = np.array([0.0, 0.3, 0.1])
 OMEGA = 1.3
@@ -49,9 +50,9 @@ def test_linear_system_is_factored_once_and_solved_once_per_step(chains):
 
 def test_generalized_alpha_with_rho_one_is_the_trapezoidal_rule(chains):
     a = integrate_mechanical(chains.nonlinear(), X0, V0, Omega=OMEGA, n_periods=1,
-                             steps_per_period=60, scheme=generalized_alpha(1.0))
+                             steps_per_period=60, scheme=generalized_alpha(1.0), newton=TIGHT)
     b = integrate_mechanical(chains.nonlinear(), X0, V0, Omega=OMEGA, n_periods=1,
-                             steps_per_period=60, scheme=newmark())
+                             steps_per_period=60, scheme=newmark(), newton=TIGHT)
     # alpha_m = alpha_f = 1/2 with interpolated forces is the trapezoidal (average acceleration) rule
     np.testing.assert_allclose(a.state[:, -1], b.state[:, -1], atol=1e-9)
 
@@ -60,7 +61,7 @@ def test_generalized_alpha_with_rho_one_is_the_trapezoidal_rule(chains):
 def test_sensitivities_match_finite_differences_of_the_discrete_map(chains, scheme):
     system = chains.nonlinear()
     flow = integrate_with_sensitivities(system, X0, V0, Omega=OMEGA, steps_per_period=80,
-                                        scheme=scheme)
+                                        scheme=scheme, newton=TIGHT)
     u0 = np.concatenate([X0, V0])
     delta = 1e-6
     columns = []
@@ -68,7 +69,7 @@ def test_sensitivities_match_finite_differences_of_the_discrete_map(chains, sche
         step = np.zeros(6)
         step[j] = delta
         ends = [integrate_mechanical(system, (u0 + s)[:3], (u0 + s)[3:], Omega=OMEGA, n_periods=1,
-                                     steps_per_period=80, scheme=scheme).state[:, -1]
+                                     steps_per_period=80, scheme=scheme, newton=TIGHT).state[:, -1]
                 for s in (step, -step)]
         columns.append((ends[0] - ends[1]) / (2 * delta))
     np.testing.assert_allclose(flow.jacobian, np.stack(columns, axis=1), atol=5e-9)
@@ -76,9 +77,10 @@ def test_sensitivities_match_finite_differences_of_the_discrete_map(chains, sche
 
 def test_step_derivative_gives_the_frequency_derivative_at_fixed_steps_per_period(chains):
     system = chains.nonlinear()
-    flow = integrate_with_sensitivities(system, X0, V0, Omega=OMEGA, steps_per_period=80)
+    flow = integrate_with_sensitivities(system, X0, V0, Omega=OMEGA, steps_per_period=80, newton=TIGHT)
     d = 1e-6
-    ends = [integrate_with_sensitivities(system, X0, V0, Omega=OMEGA + s, steps_per_period=80).final
+    ends = [integrate_with_sensitivities(system, X0, V0, Omega=OMEGA + s, steps_per_period=80,
+                                         newton=TIGHT).final
             for s in (d, -d)]
     # h = 2 pi / (Omega N), so d/dOmega = d/dh * (-h / Omega)
     np.testing.assert_allclose(flow.step_derivative * (-flow.h / OMEGA), (ends[0] - ends[1]) / (2 * d),
