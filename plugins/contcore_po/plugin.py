@@ -11,6 +11,6 @@ def contcore_register_toolboxes():
         ToolboxEntry(
             name="po",
             description="periodic orbits by collocation: Floquet multipliers, PD/SN/NS/Tinf, switching",
-            special_points=("PD", "SN", "NS", "Tinf"),
+            special_points=("PD", "SN", "BP", "NS", "Tinf"),
         )
     ]

@@ -10,4 +10,4 @@ def test_toolboxes_are_registered():
     pm = get_plugin_manager(load_entry_points=False, plugins=(contcore_coll.plugin, contcore_po.plugin))
     boxes = toolboxes(pm)
     assert set(boxes) == {"coll", "po"}
-    assert set(boxes["po"].special_points) == {"PD", "SN", "NS", "Tinf"}
+    assert set(boxes["po"].special_points) == {"PD", "SN", "BP", "NS", "Tinf"}
