@@ -68,3 +68,33 @@ def test_period_matches_integration(adapted_branch):
     for point in adapted_branch.special("UZ") + end:  # on adapted meshes (80 and 85 intervals)
         mu = point.params["mu"]
         assert abs(point.params["T"] - _reference_period(mu)) < 1e-9 * point.params["T"]  # 7e-10 abs measured
+
+
+def _forced_linear():
+    """``x'' + 0.1 x' + x = cos(Omega t)``: exact orbit ``Re(e^{i Omega t} / (1 - Omega^2 + 0.1 i Omega))``."""
+    def f(t, x, p):
+        return np.array([x[1], -0.1 * x[1] - x[0] + np.cos(p[0] * t)])
+
+    return VectorField(dim=2, parameters=("Omega",), f=f, autonomous=False, period_parameter="Omega")
+
+
+@pytest.mark.parametrize("forced", [False, True], ids=["autonomous", "forced"])
+def test_adapter_transfers_solution_and_tangent(forced, sl_field, sl_samples):
+    if forced:
+        omega = 0.8
+        t = np.linspace(0, 2 * np.pi / omega, 50)
+        z = np.exp(1j * omega * t) / (1 - omega**2 + 0.1j * omega)
+        field, x, p, n_tail = _forced_linear(), np.array([z.real, (1j * omega * z).real]), [omega], 1
+    else:
+        field, p, n_tail = sl_field, [0.5, 2.0, 1.0, 0.5], 5
+        t, x = sl_samples(0.5, 2.0, 1.0, m=400)
+    problem = periodic_orbit(field, t, x, p, ntst=6, ncol=3,
+                             adaptation=MeshAdaptation(tol=1e-9, ntst_min=4, ntst_max=200))
+    u = np.array(problem.u0)
+    tangent = np.sin(np.arange(u.size))
+    new_problem, new_u, new_tangent = problem.adapters[0].fn(problem, u, tangent)
+    ntst = len(new_problem.metadata["coll.mesh"]) - 1
+    assert ntst > 6 and new_u.size == new_tangent.size == new_problem.dim == (3 * ntst + 1) * field.dim + n_tail
+    assert np.array_equal(new_u[-n_tail:], u[-n_tail:]) and np.array_equal(new_tangent[-n_tail:], tangent[-n_tail:])
+    # the transferred orbit stays a near-solution on the new mesh (no jumps at the breaks)
+    assert np.max(np.abs(new_problem.residual(new_u))) < 2.0 * np.max(np.abs(problem.residual(u)))
