@@ -31,7 +31,7 @@ class SerialExecutor(Executor):
         future = Future()
         try:
             future.set_result(fn(*args, **kwargs))
-        except BaseException as exc:  # the future carries any failure to the caller
+        except Exception as exc:  # the future carries the failure to the caller
             future.set_exception(exc)
         return future
 

@@ -118,6 +118,12 @@ class OdeShooting:
 class StructuralShooting:
     """Residual of the discrete period map of a finite-element system.
 
+    Each period starts with the acceleration consistent with the equation of motion. A long
+    Newmark run meets that at every step, so its stroboscopic points repeat the shooting
+    orbit exactly; a generalized-alpha run carries ``a_N`` (which satisfies the
+    alpha-weighted balance only) into the next period, and its stroboscopic points settle
+    ``O(h^2)`` away from this orbit. Both are ``O(h^2)`` approximations of the true orbit.
+
     Parameters
     ----------
     system : MechanicalSystem

@@ -275,6 +275,7 @@ def integrate_mechanical(
     saved = [0]
     states, accelerations = [np.concatenate([x, v])], [a]
     success, message = True, f"{n_steps} steps of {scheme.name}"
+    done = 0
     for k in range(1, n_steps + 1):
         out = marcher.step(x, v, a, g, loads[:, k])
         if out is None:
@@ -284,6 +285,7 @@ def integrate_mechanical(
             logger.warning(message)
             break
         x, v, a, g = out
+        done = k
         if k % save_every == 0:
             saved.append(k)
             states.append(np.concatenate([x, v]))
@@ -297,7 +299,7 @@ def integrate_mechanical(
         success=success,
         message=message,
         stats={
-            "n_steps": len(saved) and saved[-1],
+            "n_steps": done,
             "n_factorizations": marcher.n_factorizations,
             "n_newton_iterations": marcher.n_iterations,
             "max_step_iterations": marcher.max_step_iterations,

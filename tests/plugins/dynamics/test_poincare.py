@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from contcore.errors import ProblemSpecError
-from contcore_dynamics.implicit_schemes import newmark
+from contcore_dynamics.implicit_schemes import generalized_alpha, newmark
 from contcore_dynamics.observables import Observable
 from contcore_dynamics.poincare import (
     event_section,
@@ -84,3 +84,19 @@ def test_unknown_extremum_kind_is_rejected():
     with pytest.raises(ProblemSpecError, match="kind"):
         event_section(van_der_pol(), [2.0, 0.0], [1.0], Observable.component(0, 2),
                       t_record=1.0, kind="inflection")
+
+
+def test_generalized_alpha_stroboscopic_points_depart_from_the_shooting_orbit_at_order_two(chains):
+    # the run carries a_N (alpha-weighted balance) into the next period; shooting restarts
+    # each period with the consistent acceleration
+    system, scheme = chains.nonlinear(), generalized_alpha(0.8)
+    gaps = []
+    for steps in (50, 100):
+        orbit = shoot(StructuralShooting(system=system, steps_per_period=steps, scheme=scheme),
+                      np.zeros(6), 1.3, 0.5)
+        section = stroboscopic_section_mechanical(system, orbit.u[:3], orbit.u[3:], Omega=1.3,
+                                                  n_periods=3, steps_per_period=steps, eps=0.5,
+                                                  scheme=scheme)
+        gaps.append(np.max(np.abs(section.states - orbit.u[:, None]), axis=0))
+    assert max(gaps[0][1], gaps[1][1]) < 1e-13  # the first period is the shooting period
+    assert np.log2(gaps[0][2] / gaps[1][2]) == pytest.approx(2.0, abs=0.15)
