@@ -14,6 +14,7 @@ from contcore_po.periodic_orbit import (
     multipliers_at,
     orbit_problem,
     periodic_orbit,
+    periodic_orbit_at,
     segment_of,
 )
 from contcore_po.switching import BranchStart, cycles_from_branch_point, cycles_from_hopf, doubled_cycles
@@ -33,5 +34,6 @@ __all__ = [
     "multipliers_at",
     "orbit_problem",
     "periodic_orbit",
+    "periodic_orbit_at",
     "segment_of",
 ]

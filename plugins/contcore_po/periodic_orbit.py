@@ -244,6 +244,30 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
     return b.build()
 
 
+def periodic_orbit_at(field: VectorField, point, **options) -> Problem:
+    """The periodic-orbit problem through a labelled point of a ``contcore_po`` run.
+
+    Rebuilds the problem on the point's own mesh (which mesh adaptation may have changed)
+    with the phase condition referred to the point's orbit, so it can start any new run,
+    e.g. ``study.resume(run, label, problem=lambda pt: periodic_orbit_at(field, pt))`` or a
+    fixed-period run from a ``Tinf`` point.
+
+    Parameters
+    ----------
+    field : VectorField
+        The vector field of the run.
+    point : SpecialPoint
+        A labelled point (``u``, ``coll.*`` and ``po.*`` metadata are used).
+    **options
+        :class:`OrbitSpec` fields for the new problem (``period_threshold``, ``adaptation``,
+        ``unstable_tol``, ``trivial_tol``, ``name``).
+    """
+    segment = segment_of(field, point.metadata)
+    x, period, p = segment.split(np.asarray(point.u, float))
+    spec = OrbitSpec(field=field, ncol=segment.mesh.ncol, periods=segment.periods, **options)
+    return orbit_problem(spec, segment.mesh, x, period, p)
+
+
 def segment_of(field: VectorField, metadata: Mapping) -> CollocationSegment:
     """The collocation segment of a saved point, from its ``coll.*`` / ``po.*`` metadata."""
     try:
