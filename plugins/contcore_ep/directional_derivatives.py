@@ -63,3 +63,37 @@ def mixed_along(field: VectorField, x: np.ndarray, p: np.ndarray, u: np.ndarray)
 def hessian_form(field: VectorField, x: np.ndarray, p: np.ndarray, u: np.ndarray) -> np.ndarray:
     """``f_xx(x, p)[u, u]`` (the quadratic term of ``f`` along ``u``): ``(dim,)``."""
     return np.asarray(hessian_x_along(field, x, p, u) @ u).reshape(-1)
+
+
+#: relative step of the second differences in :func:`third_along` (with Richardson
+#: extrapolation the truncation error is O(h^4), the rounding error O(eps / h^2))
+SECOND_DIFFERENCE_STEP = 1e-3
+
+
+def third_along(field: VectorField, x: np.ndarray, p: np.ndarray, w: np.ndarray, u) -> np.ndarray:
+    """``f_xxx(x, p)[w, w, u]`` from second differences of ``f_x`` along ``w``: ``(dim,)``.
+
+    ``S(h) = (f_x(x + h w) - 2 f_x(x) + f_x(x - h w)) / h^2`` is extrapolated as
+    ``(4 S(h) - S(2 h)) / 3`` (Richardson), error ``O(h^4)``; ``u`` may be complex.
+    """
+    scale = float(np.max(np.abs(w)))
+    if scale == 0.0:
+        return np.zeros(field.dim, dtype=np.result_type(u, float))
+    h = SECOND_DIFFERENCE_STEP * (1.0 + float(np.max(np.abs(x)))) / scale
+    zero = _as_matrix(field.jacobian_x(x, p))
+
+    def second(step):
+        plus = _as_matrix(field.jacobian_x(x + step * w, p))
+        minus = _as_matrix(field.jacobian_x(x - step * w, p))
+        return (plus - 2.0 * zero + minus) / (step * step)
+
+    return np.asarray(((4.0 * second(h) - second(2.0 * h)) / 3.0) @ u).reshape(-1)
+
+
+def bilinear(field: VectorField, x: np.ndarray, p: np.ndarray, u, v) -> np.ndarray:
+    """``f_xx(x, p)[u, v]`` for real or complex ``u``, ``v`` (bilinear, no conjugation)."""
+    u = np.asarray(u)
+    out = hessian_x_along(field, x, p, np.real(u).astype(float)) @ v
+    if np.iscomplexobj(u):
+        out = out + 1j * (hessian_x_along(field, x, p, np.imag(u).astype(float)) @ v)
+    return np.asarray(out).reshape(-1)

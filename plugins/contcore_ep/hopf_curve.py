@@ -10,7 +10,10 @@ kernel of ``A^2 + omega^2 I``, so ``kappa = omega^2``; ``q_1, q_2`` (an orthonor
 subspace at the previous point, reset after every accepted point) pick one ``v`` in it.  The
 system is regular at Bogdanov-Takens points, where ``kappa`` passes through 0 and the curve
 goes on as a curve of neutral saddles (real eigenvalues ``+- sqrt(-kappa)``): ``BT`` is
-the event ``kappa = 0``.  Only ``dim + 1`` unknowns are added and sparse Jacobians stay
+the event ``kappa = 0``.  ``GH`` (generalised Hopf, Bautin) is the event ``l_1 = 0`` of the
+first Lyapunov coefficient (:mod:`contcore_ep.lyapunov_coefficient`), evaluated with the
+eigenvector ``q = A v + i omega v`` (indeed ``A q = i omega q`` since ``A^2 v = -omega^2 v``);
+it is undefined (NaN, no event) on neutral saddles.  Only ``dim + 1`` unknowns are added and sparse Jacobians stay
 sparse; the frequency comes out directly (column ``omega = sqrt(kappa)``).
 
 Jacobian: ``d[(A^2 + kappa) v]/dz = A_z (A v) + A (A_z v)`` with ``A_z u`` from
@@ -28,6 +31,7 @@ from contcore.problem import ProblemBuilder, TestResult
 from contcore_ep.directional_derivatives import hessian_x_along, mixed_along
 from contcore_ep.fold_curve import check_curve_parameters, point_state
 from contcore_ep.hopf import hopf_data
+from contcore_ep.lyapunov_coefficient import first_lyapunov_coefficient
 from contcore_ep.two_parameter_start import CurveStart
 from contcore_ep.vector_field import VectorField
 
@@ -136,12 +140,17 @@ def _updated(v, data):
 
 def _tests(v, data):
     x, p, vec, kappa = _split(v, data)
-    columns = {"kappa": kappa, "omega": float(np.sqrt(kappa)) if kappa > 0 else float("nan")}
+    A = data.field.jacobian_x(x, p)
+    omega, l1 = float("nan"), float("nan")
+    if kappa > 0:
+        omega = float(np.sqrt(kappa))
+        q = np.asarray(A @ vec).reshape(-1) + 1j * omega * vec
+        l1 = first_lyapunov_coefficient(data.field, x, p, omega, q)
+    columns = {"kappa": kappa, "omega": omega, "hopf.l1": l1}
     if data.dim <= data.dense_limit:
-        A = data.field.jacobian_x(x, p)
         dense = A.toarray() if sp.issparse(A) else np.asarray(A)
         columns["eigenvalues"] = np.sort_complex(np.linalg.eigvals(dense))
-    return TestResult(values=[kappa], columns=columns)
+    return TestResult(values=[kappa, l1], columns=columns)
 
 
 def hopf_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=None,
@@ -169,7 +178,8 @@ def hopf_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=N
     -------
     CurveStart
         The augmented problem of the module docstring, unknown slices ``ep.x``, ``ep.p``,
-        ``hopf.v``, ``hopf.kappa``; test ``BT`` (``kappa = 0``); columns ``kappa``, ``omega``.
+        ``hopf.v``, ``hopf.kappa``; tests ``BT`` (``kappa = 0``) and ``GH`` (``l_1 = 0``);
+        columns ``kappa``, ``omega``, ``hopf.l1``, ``eigenvalues`` (``dim <= dense_limit``).
     """
     if not field.autonomous:
         raise ProblemSpecError(f"hopf_curve: {field.name!r} is forced; Hopf points need x' = f(x, p)")
@@ -192,5 +202,5 @@ def hopf_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=N
     b.add_zero("hopf.norm", _normalisation, iall, dim=2, jac=_normalisation_jacobian, data=data,
                update=_updated)
     b.add_parameters(field.parameters, ip)
-    b.add_test("hopf.tests", _tests, iall, events=("BT",), data=data, update=_updated)
+    b.add_test("hopf.tests", _tests, iall, events=("BT", "GH"), data=data, update=_updated)
     return CurveStart(problem=b.build(), active=params, curve_parameters=params, parent=parent)

@@ -203,3 +203,68 @@ def test_sparse_fold_curve_matches_one_parameter_folds():
                            settings=Settings(h0=0.02, hmax=0.05, directions=(1,)))
         found = one.special("SN")
         assert len(found) == 1 and abs(found[0].params["lam"] - lam) < 1e-8
+
+
+def _bautin(x, p):
+    b1, b2 = p
+    r2 = x[0] ** 2 + x[1] ** 2
+    g = b1 + b2 * r2 - r2 * r2
+    return np.array([g * x[0] - x[1], x[0] + g * x[1]])
+
+
+BAUTIN = VectorField(dim=2, parameters=("b1", "b2"), f=_bautin, name="Bautin normal form")
+
+
+def test_bautin_point_and_first_lyapunov_coefficient_on_the_hopf_curve():
+    # z' = (b1 + i) z + b2 z |z|^2 - z |z|^4: Hopf curve b1 = 0 with omega = 1; with <q, q> = 1
+    # the real state is sqrt(2) z, so the first Lyapunov coefficient is l1 = 2 b2
+    start = hopf_curve(BAUTIN, x=[0.0, 0.0], p=[0.0, -0.5], params=("b2", "b1"))
+    hc = continuation(start.problem, ["b2", "b1"], bounds={"b2": (-0.5, 0.5)}, settings=S)
+    np.testing.assert_allclose(hc.columns["b1"], 0.0, atol=1e-12, rtol=0)
+    np.testing.assert_allclose(hc.columns["hopf.l1"], 2 * hc.columns["b2"], atol=1e-6, rtol=0)
+    gh = hc.special("GH")
+    assert len(gh) == 1 and abs(gh[0].params["b2"]) < 1e-7
+    assert not hc.special("BT")
+
+
+def _bautin_dfdx(x, p):
+    b1, b2 = p
+    r2 = x[0] ** 2 + x[1] ** 2
+    g = b1 + b2 * r2 - r2 * r2
+    g0, g1 = 2 * x[0] * (b2 - 2 * r2), 2 * x[1] * (b2 - 2 * r2)
+    return np.array([[g + x[0] * g0, x[0] * g1 - 1], [1 + x[1] * g0, g + x[1] * g1]])
+
+
+def _bent_bautin(a=0.7):
+    """The Bautin form in coordinates ``x = y + Q(y)``, ``Q(y) = a (y0^2, y0 y1 + 2 y1^2)``.
+
+    ``y' = M(y)^{-1} F(y + Q(y))`` with ``M = I + DQ``: quadratic terms appear (at b2 = 0.3 the
+    cubic term of the l1 formula alone gives 0.845 instead of 0.6), the linear part and hence
+    the normalisation of ``q`` stay, and ``l1`` is invariant.  Point evaluations only.
+    """
+    def q_map(y):
+        return a * np.array([y[0] ** 2, y[0] * y[1] + 2 * y[1] ** 2])
+
+    def jac_q(y):
+        return a * np.array([[2 * y[0], 0.0], [y[1], y[0] + 4 * y[1]]])
+
+    def f(y, p):
+        return np.linalg.solve(np.eye(2) + jac_q(y), _bautin(y + q_map(y), p))
+
+    def dfdx(y, p):
+        m = np.eye(2) + jac_q(y)
+        fx = _bautin_dfdx(y + q_map(y), p) @ m
+        dm = [a * np.array([[2.0, 0.0], [0.0, 1.0]]), a * np.array([[0.0, 0.0], [1.0, 4.0]])]
+        g = f(y, p)
+        return np.linalg.solve(m, fx - np.column_stack([dm[j] @ g for j in range(2)]))
+
+    return VectorField(dim=2, parameters=("b1", "b2"), f=f, dfdx=dfdx, name="bent Bautin")
+
+
+def test_first_lyapunov_coefficient_is_invariant_under_a_quadratic_change_of_coordinates():
+    field = _bent_bautin()
+    start = hopf_curve(field, x=[0.0, 0.0], p=[0.0, -0.4], params=("b2", "b1"))
+    hc = continuation(start.problem, ["b2", "b1"], bounds={"b2": (-0.4, 0.4)}, settings=S)
+    np.testing.assert_allclose(hc.columns["hopf.l1"], 2 * hc.columns["b2"], atol=1e-6, rtol=0)
+    gh = hc.special("GH")
+    assert len(gh) == 1 and abs(gh[0].params["b2"]) < 1e-7
