@@ -39,6 +39,24 @@ def _copy_orbit(builder: ProblemBuilder, base: Problem) -> None:
         builder.set_metadata(key, value)
 
 
+def orbit_unknowns(field: VectorField, point):
+    """``(segment, v)``: the collocation segment of ``point`` and its orbit unknowns ``(x, [T], p)``.
+
+    A point of a PD or fold curve (metadata ``codim2.sign``) carries the eigenfunction after
+    the orbit; it is dropped, so such points restart curves and families too.
+    """
+    segment = segment_of(field, point.metadata)
+    v = np.asarray(point.u, float)
+    if "codim2.sign" in point.metadata and v.size > segment.n_unknowns:
+        v = v[: segment.n_unknowns]
+    if v.size != segment.n_unknowns:
+        raise ProblemSpecError(
+            f"`point` has {v.size} unknowns, its periodic-orbit metadata implies "
+            f"{segment.n_unknowns}; pass a point of a contcore_po run of {field.name!r}"
+        )
+    return segment, v
+
+
 def _floquet_columns(segment: CollocationSegment, sign: float, v: np.ndarray) -> TestResult:
     floquet = multipliers_at(segment, v)
     mu = floquet.multipliers
@@ -61,13 +79,7 @@ def eigenfunction_curve(field: VectorField, point, params, sign: float, *, name:
     See :func:`contcore_po.codim2.pd_curve` and :func:`contcore_po.codim2.cycle_fold_curve`.
     """
     params = check_curve_parameters(field, params)
-    segment = segment_of(field, point.metadata)
-    v = np.asarray(point.u, float)
-    if v.size != segment.n_unknowns:
-        raise ProblemSpecError(
-            f"`point` has {v.size} unknowns, its periodic-orbit metadata implies "
-            f"{segment.n_unknowns}; pass a point of a contcore_po run of {field.name!r}"
-        )
+    segment, v = orbit_unknowns(field, point)
     mu = multipliers_at(segment, v).multipliers
     gap = float(np.min(np.abs(mu - sign))) if mu.size else np.inf
     if gap > START_TOLERANCE:

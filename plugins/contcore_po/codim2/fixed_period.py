@@ -19,7 +19,8 @@ from contcore.errors import ProblemSpecError
 from contcore_ep.fold_curve import check_curve_parameters
 from contcore_ep.two_parameter_start import CurveStart
 from contcore_ep.vector_field import VectorField
-from contcore_po.periodic_orbit import OrbitSpec, orbit_problem, segment_of
+from contcore_po.codim2.extended_orbit import orbit_unknowns
+from contcore_po.periodic_orbit import OrbitSpec, orbit_problem
 
 
 def fixed_period_family(field: VectorField, point, params, *, name: str = "fixed_period",
@@ -54,13 +55,7 @@ def fixed_period_family(field: VectorField, point, params, *, name: str = "fixed
             "frequency already; continue its orbits in two parameters with the frequency fixed instead"
         )
     params = check_curve_parameters(field, params)
-    segment = segment_of(field, point.metadata)
-    v = np.asarray(point.u, float)
-    if v.size != segment.n_unknowns:
-        raise ProblemSpecError(
-            f"`point` has {v.size} unknowns, its periodic-orbit metadata implies "
-            f"{segment.n_unknowns}; pass a point of a contcore_po run of {field.name!r}"
-        )
+    segment, v = orbit_unknowns(field, point)
     x, period, p = segment.split(v)
     spec = OrbitSpec(field=field, ncol=segment.mesh.ncol, periods=1, name=name, **options)
     problem = orbit_problem(spec, segment.mesh, x, period, p)

@@ -93,3 +93,12 @@ def test_pd_curve_is_an_edge_of_the_branch_graph(study, tongue):
     assert study.graph.edges["trivial", "tongue"]["label"] == pd.label
     assert study.graph.edges["trivial", "tongue"]["kind"] == "PD"
     assert tongue.parent == ("trivial", pd.label)
+
+
+def test_a_point_of_the_curve_restarts_the_curve(tongue):
+    ex = tongue.special("EX")[0]
+    again = pd_curve(MATHIEU, ex, ("h", "Omega"))
+    n = again.problem.slices["po.p"][-1] + 1
+    np.testing.assert_array_equal(again.problem.u0[:n], ex.u[:n])
+    assert again.problem.dim == ex.u.size
+    assert again.active == ("h", "Omega")
