@@ -11,8 +11,8 @@ subspace at the previous point, reset after every accepted point) pick one ``v``
 system is regular at Bogdanov-Takens points, where ``kappa`` passes through 0 and the curve
 goes on as a curve of neutral saddles (real eigenvalues ``+- sqrt(-kappa)``): ``BT`` is
 the event ``kappa = 0``.  ``GH`` (generalised Hopf, Bautin) is the event ``l_1 = 0`` of the
-first Lyapunov coefficient (:mod:`contcore_ep.lyapunov_coefficient`), evaluated with the
-eigenvector ``q = A v + i omega v`` (indeed ``A q = i omega q`` since ``A^2 v = -omega^2 v``);
+first Lyapunov coefficient (:mod:`contcore_ep.lyapunov_coefficient`), evaluated with
+``q = A v + i omega v`` (an eigenvector: ``A q = i omega q`` as ``A^2 v = -omega^2 v``);
 it is undefined (NaN, no event) on neutral saddles.  Only ``dim + 1`` unknowns are added and sparse Jacobians stay
 sparse; the frequency comes out directly (column ``omega = sqrt(kappa)``).
 

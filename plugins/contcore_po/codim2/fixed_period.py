@@ -13,7 +13,6 @@ along the curve, labelled ``EX``.
 
 from __future__ import annotations
 
-import numpy as np
 
 from contcore.errors import ProblemSpecError
 from contcore_ep.fold_curve import check_curve_parameters
