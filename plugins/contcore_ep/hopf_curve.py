@@ -13,8 +13,8 @@ goes on as a curve of neutral saddles (real eigenvalues ``+- sqrt(-kappa)``): ``
 the event ``kappa = 0``.  ``GH`` (generalised Hopf, Bautin) is the event ``l_1 = 0`` of the
 first Lyapunov coefficient (:mod:`contcore_ep.lyapunov_coefficient`), evaluated with
 ``q = A v + i omega v`` (an eigenvector: ``A q = i omega q`` as ``A^2 v = -omega^2 v``);
-it is undefined (NaN, no event) on neutral saddles.  Only ``dim + 1`` unknowns are added and sparse Jacobians stay
-sparse; the frequency comes out directly (column ``omega = sqrt(kappa)``).
+it is undefined (NaN, no event) on neutral saddles.  Only ``dim + 1`` unknowns are added,
+sparse Jacobians stay sparse, and the frequency comes out directly (``omega = sqrt(kappa)``).
 
 Jacobian: ``d[(A^2 + kappa) v]/dz = A_z (A v) + A (A_z v)`` with ``A_z u`` from
 :mod:`contcore_ep.directional_derivatives`, ``d/dv = A^2 + kappa I``, ``d/dkappa = v``.
