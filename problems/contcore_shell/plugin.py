@@ -1,4 +1,4 @@
-"""Registration of the shallow-shell problem with contcore's plugin manager."""
+"""Registration of the shallow-shell problem and its recipes with contcore's plugin manager."""
 
 from __future__ import annotations
 
@@ -21,3 +21,19 @@ def contcore_register_problems():
             outputs=tuple(OUTPUT_POINTS),
         )
     ]
+
+
+@contcore.hookimpl
+def contcore_register_recipes():
+    """The paper's analyses of the shell (Sect. 5): SSM O(5) on modes 1-2, Omega in [144, 153].
+
+    ``frc-po`` continues the reduced fixed points (2 SN + 2 HB + 2 SN at eps = 0.03);
+    ``frc-qo`` adds the quasi-periodic orbits born at HB1.
+    """
+    from contcore_recipes.registry import ProblemDefaults, recipe_entries
+
+    return recipe_entries(ProblemDefaults(
+        problem="shell", build=shell, parameters=attrs.asdict(ShellParameters()),
+        master=(0, 1), resonance=(1, 2), order=5, omega_range=(144.0, 153.0),
+        outputs=tuple(OUTPUT_POINTS),
+    ))
