@@ -12,7 +12,8 @@ Tests, each recorded as an :class:`Evidence`:
   with ``s`` the spread of its running estimate over the last half of the run, otherwise
   regular;
 * ``peak power fraction`` of the PSD of the section sequence: isolated peaks (``>=
-  peak_fraction``) for regular attractors, broadband below.
+  peak_fraction``) for regular attractors, broadband below; it abstains (``inconclusive``)
+  when the sequence is too short for its peak bands to cover less than 20% of the bins.
 
 An aperiodic section is called quasi-periodic or chaotic by the majority of the last two
 tests (a tie goes to the exponent); ``confidence`` is the fraction of the available tests that agree with the verdict.
@@ -27,6 +28,9 @@ from contcore.errors import ProblemSpecError
 from contcore_dynamics.spectrum import power_spectral_density
 
 KINDS = ("equilibrium", "periodic", "quasi-periodic", "chaotic")
+
+#: The spectral test abstains when its peak bands cover more of the bins than this.
+MAX_BAND_FRACTION = 0.2
 
 
 @frozen(kw_only=True)
@@ -155,10 +159,15 @@ def classify_steady_state(
         spectrum = power_spectral_density(points[:, 0])
     if spectrum is not None:
         fraction = spectrum.peak_power_fraction()
-        peaked = fraction >= peak_fraction
-        evidence.append(Evidence(test="peak power fraction", value=fraction, threshold=peak_fraction,
-                                 supports="regular" if peaked else "chaotic"))
-        regular.append(peaked)
+        if spectrum.peak_band_fraction() > MAX_BAND_FRACTION:
+            evidence.append(Evidence(test="peak power fraction", value=fraction,
+                                     threshold=peak_fraction, supports="inconclusive"))
+        else:
+            peaked = fraction >= peak_fraction
+            evidence.append(Evidence(test="peak power fraction", value=fraction,
+                                     threshold=peak_fraction,
+                                     supports="regular" if peaked else "chaotic"))
+            regular.append(peaked)
     if multiple:
         agree = 1 + sum(regular)
         return SteadyStateClass(kind="periodic", period_multiple=multiple,

@@ -44,6 +44,14 @@ class PowerSpectrum:
         order = np.argsort(-self.density[peaks])
         return self.frequency[peaks[order[:count]]]
 
+    def peak_band_fraction(self, count: int = 10, halfwidth: int = 3) -> float:
+        """Fraction of the frequency bins that the bands of :meth:`peak_power_fraction` cover.
+
+        When it is not small the peak power fraction is close to 1 whatever the signal (too
+        few bins to tell peaks from a broad band).
+        """
+        return min(1.0, count * (2 * halfwidth + 1) / self.density.size)
+
     def peak_power_fraction(self, count: int = 10, halfwidth: int = 3) -> float:
         """Fraction of the power within ``halfwidth`` bins of the ``count`` strongest peaks.
 

@@ -9,7 +9,7 @@ from contcore_dynamics.lyapunov import map_lyapunov_spectrum
 from contcore_dynamics.reference_systems import henon
 
 
-def circle_rotation(n=512, rho=np.sqrt(2.0) - 1.0):
+def circle_rotation(n=2048, rho=np.sqrt(2.0) - 1.0):
     k = np.arange(n)
     return np.stack([np.cos(2 * np.pi * rho * k), np.sin(2 * np.pi * rho * k)], axis=1)
 
@@ -62,3 +62,10 @@ def test_conflicting_evidence_lowers_the_confidence():
 def test_too_few_points_are_rejected():
     with pytest.raises(ProblemSpecError, match="section"):
         classify_steady_state(np.ones((2, 2)))
+
+
+def test_spectral_test_abstains_on_a_short_sequence():
+    verdict = classify_steady_state(henon_orbit(n=100), exponent=0.4)
+    spectral = next(e for e in verdict.evidence if e.test == "peak power fraction")
+    assert spectral.supports == "inconclusive"
+    assert verdict.kind == "chaotic" and verdict.confidence == 1.0
