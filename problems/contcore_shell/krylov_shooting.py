@@ -17,8 +17,8 @@ The orbit's state ``z = (x(0), x'(0))`` at forcing phase 0 solves
   iteration, and GMRES works only on the nonlinear coupling, mostly in the resonant modes;
 * all norms are taken in the scaled state ``(x, x' / Omega)`` (both in metres).
 
-Convergence: ``max|r| <= tol * max|z|`` in the scaled state, with ``r`` from a fully converged
-(not replayed) period march.
+Convergence: ``max|r| <= tol * max(|z|, |Phi(z)|)`` in the scaled state, with ``r`` from a
+fully converged (not replayed) period march.
 """
 
 from __future__ import annotations
@@ -29,7 +29,6 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 from attrs import field, frozen
-from scipy.sparse.linalg import LinearOperator, gmres
 
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore_dynamics.implicit_schemes import ImplicitScheme, newmark
@@ -115,7 +114,7 @@ class KrylovOrbit:
     outputs : dict
         ``{name: (N + 1,) array}``: each output over one period at the steps.
     residual_history : tuple of float
-        Scaled relative residual ``max|r| / max|z|`` at every Newton iterate.
+        Scaled relative residual ``max|r| / max(|z|, |Phi(z)|)`` at every Newton iterate.
     krylov_iterations : tuple of int
         GMRES iterations (monodromy-vector products) of every Newton step.
     n_period_marches : int
@@ -136,6 +135,35 @@ class KrylovOrbit:
         if output not in self.outputs:
             raise ProblemSpecError(f"unknown output {output!r}; this orbit has {sorted(self.outputs)}")
         return refined_periodic_max(self.outputs[output][:-1])
+
+
+def minimal_residual(matvec, b: np.ndarray, rtol: float, max_iter: int):
+    """GMRES without restart: ``y`` in the Krylov space minimising ``|b - A y|_2``.
+
+    Arnoldi with modified Gram-Schmidt; stops when the least-squares residual is at most
+    ``rtol |b|`` or after ``max_iter`` products (one product per iteration, none wasted on
+    a final check). Returns ``(y, iterations)``.
+    """
+    beta = np.linalg.norm(b)
+    if beta == 0.0:
+        return np.zeros_like(b), 0
+    basis = [b / beta]
+    hessenberg = np.zeros((max_iter + 1, max_iter))
+    coefficients = np.zeros(0)
+    for j in range(max_iter):
+        w = matvec(basis[j])
+        for i, q in enumerate(basis):
+            hessenberg[i, j] = q @ w
+            w = w - hessenberg[i, j] * q
+        hessenberg[j + 1, j] = np.linalg.norm(w)
+        rhs = np.zeros(j + 2)
+        rhs[0] = beta
+        coefficients = np.linalg.lstsq(hessenberg[: j + 2, : j + 1], rhs, rcond=None)[0]
+        remaining = np.linalg.norm(hessenberg[: j + 2, : j + 1] @ coefficients - rhs)
+        if remaining <= rtol * beta or hessenberg[j + 1, j] == 0.0:
+            break
+        basis.append(w / hessenberg[j + 1, j])
+    return np.column_stack(basis[: coefficients.size]) @ coefficients, coefficients.size
 
 
 class _Newton:
@@ -161,7 +189,8 @@ class _Newton:
         size = np.linalg.norm(self.scale * p)
         if size == 0.0:
             return np.zeros_like(p)
-        delta = self.fd_step * max(np.linalg.norm(self.scale * z), np.finfo(float).tiny) / size
+        reference = max(np.linalg.norm(self.scale * z), np.linalg.norm(self.scale * final), np.finfo(float).tiny)
+        delta = self.fd_step * reference / size
         shifted, _, _ = march(self.marcher, z + delta * p, self.marcher.N, schedule=schedule)
         self.n_marches += 1
         return (shifted - final) / delta - p
@@ -202,7 +231,7 @@ def shoot_krylov(system, z0, Omega: float, eps: float | None = None, *, steps_pe
     scheme : ImplicitScheme or None
         Default Newmark's average-acceleration rule.
     tol : float
-        Converged when ``max|r| <= tol * max|z|`` (scaled state ``(x, x'/Omega)``).
+        Converged when ``max|r| <= tol * max(|z|, |Phi(z)|)`` (scaled state ``(x, x'/Omega)``).
     max_newton : int
         Newton steps allowed.
     krylov_rtol : float
@@ -227,22 +256,19 @@ def shoot_krylov(system, z0, Omega: float, eps: float | None = None, *, steps_pe
     history, krylov = [], []
     for _ in range(max_newton + 1):
         r, final, schedule = newton.residual(z)
-        history.append(float(np.max(np.abs(D * r)) / np.max(np.abs(D * z))))
+        size = max(np.max(np.abs(D * z)), np.max(np.abs(D * final)), np.finfo(float).tiny)
+        history.append(float(np.max(np.abs(D * r)) / size))
         logger.info("shooting at Omega = %.6g: residual %.3e", Omega, history[-1])
         if history[-1] <= tol:
             return _orbit(system, newton, z, eps, history, krylov)
         if len(krylov) == max_newton:
             break
-        count = [0]
-
-        def matvec(y, z=z, final=final, schedule=schedule, count=count):
-            count[0] += 1
+        def matvec(y, z=z, final=final, schedule=schedule):
             p = newton.preconditioner.solve(y / D)
             return D * newton.product(z, final, schedule, p)
 
-        operator = LinearOperator((z.size, z.size), matvec=matvec, dtype=float)
-        y, _ = gmres(operator, -D * r, rtol=krylov_rtol, restart=max_krylov, maxiter=1)
-        krylov.append(count[0])
+        y, iterations = minimal_residual(matvec, -D * r, krylov_rtol, max_krylov)
+        krylov.append(iterations)
         z = z + newton.preconditioner.solve(y / D)
     raise ConvergenceError(
         f"Newton-Krylov shooting of {system.name} at Omega = {Omega}, eps = {eps} did not converge in "
