@@ -18,7 +18,7 @@ from attrs import asdict, field, frozen, validators
 
 from contcore.branch import Branch, Point, SpecialPoint, stack_columns
 from contcore.errors import ProblemSpecError, StartPointError
-from contcore.newton import WorkCounters, bordered_newton, determinant_sign, factorize
+from contcore.newton import WorkCounters, bordered_newton, determinant_sign, factorize, sparsest_ordering
 from contcore.problem import Problem, triplets
 from contcore.special_points import PointType
 
@@ -77,8 +77,10 @@ class Settings:
 class ExtendedSystem:
     """The continuation system over ``U = (u, mu_active)`` for one problem."""
 
-    def __init__(self, problem: Problem, active: tuple, values: Mapping[str, float], counters):
+    def __init__(self, problem: Problem, active: tuple, values: Mapping[str, float], counters,
+                 ordering: str = "COLAMD"):
         self.problem = problem
+        self.ordering = ordering
         self.active = active
         self.names = problem.parameters
         self.values = np.array([values[n] for n in self.names], dtype=float)
@@ -189,6 +191,7 @@ class Continuation:
         self.start_step = start_step
         self.extrema = tuple(extrema)
         self.counters = WorkCounters()
+        self.ordering = "COLAMD"
         self.status = "ok"
         self.message = ""
         self._points = {d: [] for d in (1, -1)}
@@ -235,13 +238,15 @@ class Continuation:
                 )
 
     def _system(self, problem, values) -> ExtendedSystem:
-        return ExtendedSystem(problem, self.active, values, self.counters)
+        return ExtendedSystem(problem, self.active, values, self.counters, self.ordering)
 
     def _start(self):
         problem = self.problem0
         values = problem.parameter_values(problem.u0)
-        system = self._system(problem, values)
         U0 = np.concatenate([problem.u0, [values[a] for a in self.active]])
+        probe = ExtendedSystem(problem, self.active, values, self.counters)
+        self.ordering = sparsest_ordering(probe.bordered_jacobian(U0, np.ones(U0.size)))
+        system = self._system(problem, values)
         if self.start_tangent is not None:
             if self.start_tangent.shape != U0.shape:
                 raise ProblemSpecError(
@@ -276,7 +281,7 @@ class Continuation:
         ``strict``, in which case the start point is reported as not regular.
         """
         self.counters.jacobians += 1
-        lu = factorize(system.bordered_jacobian(U, row), self.counters)
+        lu = factorize(system.bordered_jacobian(U, row), self.counters, system.ordering)
         if lu is None:
             if not strict:
                 return None
@@ -450,7 +455,7 @@ class Continuation:
     def _bp_sign(self, system, U, tangent):
         if not self.settings.detect_bp:
             return 0
-        lu = factorize(system.bordered_jacobian(U, tangent), self.counters)
+        lu = factorize(system.bordered_jacobian(U, tangent), self.counters, system.ordering)
         self.counters.jacobians += 1
         return 0 if lu is None else determinant_sign(lu)
 

@@ -43,13 +43,38 @@ class NewtonResult:
     lu: object = None
 
 
-def factorize(matrix, counters: WorkCounters):
-    """Sparse LU of ``matrix``; ``None`` when it is exactly singular."""
+ORDERINGS = ("COLAMD", "MMD_AT_PLUS_A")
+
+
+def factorize(matrix, counters: WorkCounters, ordering: str = "COLAMD"):
+    """Sparse LU of ``matrix`` with column ``ordering``; ``None`` when exactly singular."""
     counters.factorizations += 1
     try:
-        return spla.splu(matrix if isinstance(matrix, sp.csc_matrix) else sp.csc_matrix(matrix))
+        return spla.splu(matrix if isinstance(matrix, sp.csc_matrix) else sp.csc_matrix(matrix),
+                         permc_spec=ordering)
     except RuntimeError:
         return None
+
+
+def sparsest_ordering(matrix) -> str:
+    """The column ordering of :data:`ORDERINGS` with the fewest nonzeros in ``L + U``.
+
+    The dense arclength row makes COLAMD fill in collocation systems heavily (about 5x
+    more than minimum degree on ``A^T + A``), while minimum degree is slow to compute on
+    banded systems with a dense row; counting the fill once per run picks per problem,
+    deterministically.
+    """
+    matrix = sp.csc_matrix(matrix)
+    best, fill = ORDERINGS[0], None
+    for ordering in ORDERINGS:
+        try:
+            lu = spla.splu(matrix, permc_spec=ordering)
+        except RuntimeError:
+            continue
+        nnz = lu.L.nnz + lu.U.nnz
+        if fill is None or nnz < 0.8 * fill:
+            best, fill = ordering, nnz
+    return best
 
 
 def bordered(jac: sp.csr_array, row: np.ndarray) -> sp.csc_matrix:
@@ -80,7 +105,7 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10):
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
                                 message="Newton diverged", lu=lu)
         counters.jacobians += 1
-        lu = factorize(system.bordered_jacobian(x, row, res), counters)
+        lu = factorize(system.bordered_jacobian(x, row, res), counters, system.ordering)
         if lu is None:
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
                                 message="singular Jacobian", lu=None)

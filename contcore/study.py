@@ -48,7 +48,7 @@ class Study:
         Default ``progress(run, point)`` callback of :meth:`run`.
     """
 
-    def __init__(self, folder, save_every: int = 25, progress=None):
+    def __init__(self, folder, save_every: int = 100, progress=None):
         self.folder = Path(folder)
         self.save_every = int(save_every)
         self.progress = progress
@@ -129,7 +129,7 @@ class Study:
                 if progress is not None:
                     progress(run, point)
                 if (count - saved_at >= self.save_every or len(run._specials) != saved_labels
-                        or time.monotonic() - last_save > 5.0):
+                        or time.monotonic() - last_save > 10.0):
                     self._save(run.branch(), problem, folder)
                     saved_at, saved_labels, last_save = count, len(run._specials), time.monotonic()
         except KeyboardInterrupt as exc:

@@ -6,5 +6,5 @@ from contcore.registry import ToolboxEntry
 
 @hookimpl
 def contcore_register_toolboxes():
-    return [ToolboxEntry(name="ep", description="equilibria of x' = f(x, p): SN, HB, BP; branch switching",
-                         special_points=("SN", "HB", "BP"))]
+    return [ToolboxEntry(name="ep", description="equilibria of x' = f(x, p): SN, HB, BP; branch switching; fold and Hopf curves",
+                         special_points=("SN", "HB", "BP", "CP", "BT", "GH"))]

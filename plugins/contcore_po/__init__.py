@@ -17,6 +17,7 @@ from contcore_po.periodic_orbit import (
     periodic_orbit_at,
     segment_of,
 )
+from contcore_po.codim2 import cycle_fold_curve, fixed_period_family, pd_curve
 from contcore_po.switching import BranchStart, cycles_from_branch_point, cycles_from_hopf, doubled_cycles
 
 __all__ = [
@@ -25,14 +26,17 @@ __all__ = [
     "FloquetMultipliers",
     "OrbitSpec",
     "bifurcation_tests",
+    "cycle_fold_curve",
     "cycles_from_branch_point",
     "cycles_from_hopf",
     "doubled_cycles",
+    "fixed_period_family",
     "floquet_multipliers",
     "forced_periodic_orbit",
     "monodromy",
     "multipliers_at",
     "orbit_problem",
+    "pd_curve",
     "periodic_orbit",
     "periodic_orbit_at",
     "segment_of",

@@ -62,7 +62,7 @@ def add_orbit_amplitudes(study: Study, run: str, rom, outputs=None, n_samples: i
     return study.add_columns(run, cols)
 
 
-def add_torus_amplitudes(study: Study, run: str, rom, outputs=None, n_phase: int = 32, n_cycle: int = 64):
+def add_torus_amplitudes(study: Study, run: str, rom, outputs=None, n_phase: int = 24, n_cycle: int = 48):
     """Columns ``amp.<output>`` over the invariant tori mapped back from a run of cycles.
 
     Each limit cycle of ``rom.cartesian`` (a ``contcore_po`` run) gives a torus of the full

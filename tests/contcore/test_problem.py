@@ -73,3 +73,12 @@ def test_wrong_output_length_is_reported():
     b.add_parameters(["p"], ip)
     with pytest.raises(ProblemSpecError, match="returned 2 values, declared dim=1"):
         b.build().residual(np.array([1.0, 1.0]))
+
+
+def test_extended_problem_keeps_its_functions_and_gains_a_test(fold):
+    b = ProblemBuilder.extend(fold)
+    b.add_test("extra", lambda v, d: [v[0] - 0.5], fold.slices["x"], events=["UZ"])
+    bigger = b.build()
+    assert bigger.dim == fold.dim and bigger.parameters == fold.parameters
+    assert bigger.events == fold.events + ("UZ",)
+    np.testing.assert_array_equal(bigger.residual(np.array([2.0, 1.0])), fold.residual(np.array([2.0, 1.0])))
