@@ -99,7 +99,7 @@ def _return_multiple(points, tol, max_period):
 
 def classify_steady_state(
     section, *, trajectory=None, exponent=None, spectrum=None, rtol: float = 1e-5,
-    max_period: int = 32, exponent_tol: float = 0.0, peak_fraction: float = 0.9,
+    max_period: int = 32, exponent_tol: float = 0.0, peak_fraction: float = 0.99,
     coordinates: str = "states",
 ) -> SteadyStateClass:
     """Classify the attractor behind a sequence of section points.
@@ -121,7 +121,9 @@ def classify_steady_state(
     exponent_tol : float
         Exponents up to this (plus three spreads) count as zero.
     peak_fraction : float
-        Peak power fraction separating isolated peaks from broadband spectra.
+        Peak power fraction separating isolated peaks from broadband spectra. Measured on
+        4096-point stroboscopic sequences: tori 0.9999+; the weakly chaotic two-DOF ROM
+        attractor at Omega = 1.0027 (exponent 0.001) 0.956; Henon 0.37; Lorenz 0.23.
     coordinates : str
         For :class:`SectionPoints`: compare the full ``states`` or only the observable
         ``values`` (use ``values`` for polar states whose angles wind).

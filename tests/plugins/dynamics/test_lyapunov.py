@@ -65,3 +65,19 @@ def test_running_estimate_ends_at_the_reported_exponent():
 def test_too_many_exponents_is_rejected_with_the_argument_named():
     with pytest.raises(ProblemSpecError, match="n_exponents"):
         lyapunov_spectrum(van_der_pol(), [2.0, 0.0], [1.0], t_total=1.0, n_exponents=3)
+
+
+@pytest.mark.slow
+def test_two_dof_rom_chaotic_attractor_has_the_published_exponent():
+    """Paper Sect. 3.3: the O(7) SSM ROM of the coupled oscillators at Omega = 1.0027,
+    eps = 0.01 is chaotic with maximum Lyapunov exponent 0.001 (Fig. chaos_x2, right)."""
+    from contcore_oscillators.two_dof import two_dof
+    from contcore_ssm import reduce
+
+    rom = reduce(two_dof(eps=0.01), master=(0, 1), order=7, resonance=(1, 2))
+    period = 2 * np.pi / 1.0027
+    est = lyapunov_spectrum(rom.cartesian, [0.01, 0.0, 0.0, 0.0], [1.0027, 0.01],
+                            t_total=20000 * period, t_transient=1500 * period, dt=10 * period,
+                            rtol=1e-8, atol=1e-10)
+    assert est.maximum == pytest.approx(1e-3, abs=2e-4)
+    assert est.maximum > 3 * est.spread()
