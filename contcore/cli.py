@@ -12,6 +12,8 @@ import logging
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from contcore import __version__
 from contcore.errors import ContcoreError, ProblemSpecError
 from contcore.plotting import plot_branch, save_figure
@@ -109,9 +111,40 @@ def _figures(study: Study, runs, outputs, x="Omega") -> list:
         ax.set_ylabel(f"||{out}||_inf")
         ax.legend(loc="best", fontsize=8)
         path = folder / f"{x}_{out}.png"
+        zoom = _zoom_window(study, runs, x)
         save_figure(ax, path)
         written.append(path)
+        if zoom is not None:
+            ax, inside = None, []
+            for k, run in enumerate(runs):
+                branch = study.load(run)
+                ax = plot_branch(branch, x, f"amp.{out}", ax=ax, color=colors.get(k, f"C{k}"), label=run)
+                xs = branch.columns[x]
+                inside.append(branch.columns[f"amp.{out}"][(xs >= zoom[0]) & (xs <= zoom[1])])
+            values = np.concatenate(inside)
+            margin = 0.05 * (values.max() - values.min() + 1e-12)
+            ax.set_xlim(*zoom)
+            ax.set_ylim(values.min() - margin, values.max() + margin)
+            ax.set_ylabel(f"||{out}||_inf")
+            ax.legend(loc="best", fontsize=8)
+            path = folder / f"{x}_{out}_zoom.png"
+            save_figure(ax, path)
+            written.append(path)
     return written
+
+
+def _zoom_window(study: Study, runs, x):
+    """The x-range of the narrowest run when it covers under half of the widest (e.g. FRC-QO)."""
+    spans = [(float(np.min(c)), float(np.max(c))) for c in
+             (study.load(r).columns.get(x) for r in runs) if c is not None and c.size]
+    if len(spans) < 2:
+        return None
+    widest = max(hi - lo for lo, hi in spans)
+    lo, hi = min(spans, key=lambda s: s[1] - s[0])
+    if hi - lo >= 0.5 * widest or hi <= lo:
+        return None
+    pad = 0.1 * (hi - lo)
+    return lo - pad, hi + pad
 
 
 def cmd_list(args) -> int:
