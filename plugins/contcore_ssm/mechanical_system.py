@@ -10,6 +10,7 @@ from typing import Mapping
 
 import numpy as np
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
@@ -22,11 +23,66 @@ def _readonly(a, dtype=float) -> np.ndarray:
     return arr
 
 
-def _matrix(a):
-    """Keep sparse matrices sparse (CSR), dense ones dense; both read-only for dense."""
-    if sp.issparse(a):
-        return sp.csr_array(a, dtype=float)
-    return _readonly(a)
+def _matrix(label: str):
+    """Converter keeping sparse matrices sparse (CSR), dense ones dense (read-only).
+
+    Only real numeric entries are accepted: a complex, string or ragged matrix raises
+    :class:`ProblemSpecError` naming ``label`` instead of being cast silently.
+    """
+
+    def convert(a):
+        try:
+            kind = a.dtype.kind if sp.issparse(a) else np.asarray(a).dtype.kind
+        except ValueError as exc:
+            raise ProblemSpecError(f"MechanicalSystem: `{label}` is not a numeric matrix ({exc})") from None
+        if kind not in "biuf":
+            dtype = a.dtype if sp.issparse(a) else np.asarray(a).dtype
+            raise ProblemSpecError(
+                f"MechanicalSystem: `{label}` has dtype {dtype}; pass a real (float) matrix"
+            )
+        if sp.issparse(a):
+            return sp.csr_array(a, dtype=float)
+        return _readonly(a)
+
+    return convert
+
+
+#: Mass matrices up to this size are checked for definiteness by a dense Cholesky factorisation.
+DENSE_DEFINITENESS_MAX_DOF = 3000
+
+
+def _check_positive_definite(M) -> None:
+    r"""Raise unless ``M`` is (numerically) positive definite.
+
+    Dense Cholesky ``M = L L^T`` up to :data:`DENSE_DEFINITENESS_MAX_DOF` DOFs, with the
+    smallest pivot ``min_i L_ii^2`` required above ``1e-13 max_i M_ii`` (a singular or
+    nearly singular mass matrix has no second-order form); larger sparse matrices are
+    checked for a positive diagonal and a nonsingular sparse LU.
+    """
+    n = M.shape[0]
+    diag = M.diagonal() if sp.issparse(M) else np.diag(M)
+    scale = float(np.max(np.abs(diag))) if n else 1.0
+    if np.any(diag <= 0):
+        raise ProblemSpecError(
+            f"MechanicalSystem: `M` has non-positive diagonal entries at DOFs "
+            f"{np.flatnonzero(diag <= 0)[:5].tolist()}; the mass matrix must be positive definite"
+        )
+    if n <= DENSE_DEFINITENESS_MAX_DOF:
+        try:
+            L = np.linalg.cholesky(M.toarray() if sp.issparse(M) else M)
+            pivot = float(np.min(np.diag(L)) ** 2)
+        except np.linalg.LinAlgError:
+            pivot = 0.0
+        if pivot < 1e-13 * scale:
+            raise ProblemSpecError(
+                f"MechanicalSystem: `M` is singular or not positive definite (smallest Cholesky "
+                f"pivot {pivot:.3e}, largest diagonal entry {scale:.3e}); give every DOF a positive mass"
+            )
+        return
+    try:
+        spla.splu(sp.csc_matrix(M))
+    except RuntimeError:
+        raise ProblemSpecError("MechanicalSystem: `M` is singular; give every DOF a positive mass") from None
 
 
 @frozen(kw_only=True, eq=False)
@@ -162,9 +218,9 @@ class MechanicalSystem:
         The parameters the system was built from (for provenance only).
     """
 
-    M: object = field(converter=_matrix)
-    C: object = field(converter=_matrix)
-    K: object = field(converter=_matrix)
+    M: object = field(converter=_matrix("M"))
+    C: object = field(converter=_matrix("C"))
+    K: object = field(converter=_matrix("K"))
     nonlinearity: tuple = field(converter=tuple, default=())
     forcing: HarmonicForcing = field(default=None)
     eps: float = field(default=0.0, converter=float)
@@ -190,6 +246,7 @@ class MechanicalSystem:
                 f"MechanicalSystem: `M` is not symmetric (max |M - M^T| = {asym:.3e}); "
                 "the mass matrix of a mechanical system must be symmetric positive definite"
             )
+        _check_positive_definite(self.M)
         for k, tensor in enumerate(self.nonlinearity):
             if not isinstance(tensor, PolynomialTensor):
                 raise ProblemSpecError(
