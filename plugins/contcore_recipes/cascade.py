@@ -1,0 +1,97 @@
+r"""Cascades of period doublings of quasi-periodic orbits.
+
+At a ``PD`` label of a run of ROM limit cycles (a torus of the full system losing
+stability to a torus of doubled slow period) the doubled cycles are started with
+:func:`contcore_po.doubled_cycles` and continued in ``Omega`` (period ``T`` free); at the
+``PD`` labels of that branch the next doubling starts, down to ``depth`` doublings (paper
+Fig. L3_x2: PD9 -> period-2 -> period-4).  Every run has ``parent = (run, label)``, so the
+cascade is a path in the study's branch graph.
+"""
+
+from __future__ import annotations
+
+import logging
+
+from contcore.atlas import Settings
+from contcore.errors import ProblemSpecError
+from contcore.study import Study
+from contcore_po import doubled_cycles
+from contcore_recipes.amplitudes import add_torus_amplitudes
+
+log = logging.getLogger(__name__)
+
+CASCADE_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=2.0, max_steps=400, directions=(1,),
+                            event_tol=1e-7)
+ACTIVE = ("Omega", "T")
+
+
+def _pd_point(branch, label: int, run: str):
+    for point in branch.special("PD"):
+        if point.label == label:
+            return point
+    raise ProblemSpecError(
+        f"run {run!r} has no PD point with label {label}; its PD labels are "
+        f"{[p.label for p in branch.special('PD')]}"
+    )
+
+
+def period_doubling_cascade(study: Study, rom, run: str, label: int, *, depth: int = 2,
+                            omega_range=None, amplitude: float = 1e-3,
+                            settings: Settings | None = None, max_branches: int = 2,
+                            prefix: str = "cascade", outputs=None) -> list:
+    """Follow period doublings from ``PD`` point ``label`` of ``run`` for ``depth`` levels.
+
+    Parameters
+    ----------
+    study : Study
+        Holds ``run`` (a ``contcore_po`` run of ``rom.cartesian`` cycles, e.g. FRC-QO).
+    rom : ReducedModel
+        The reduced model.
+    run : str
+        The run with the first PD point.
+    label : int
+        The PD label to switch at (paper: PD9).
+    depth : int
+        Number of doublings: 1 gives the period-2 branch, 2 also the period-4 branches.
+    omega_range : (float, float) or None
+        ``Omega`` bounds (default: those of ``run``).
+    amplitude : float
+        Size of the perturbation along the Floquet eigenfunction at each switch.
+    settings : Settings or None
+        Continuation settings (default :data:`CASCADE_SETTINGS`: away from the PD point
+        along growing doubling amplitude; the opposite direction is the same family shifted
+        by half its period).
+    max_branches : int
+        At most this many PD labels of each doubled branch start the next level.
+    prefix : str
+        Runs are named ``f"{prefix}_p{2**level}_{parent label}"``.
+    outputs : sequence of str or None
+        Outputs of the ``amp.<output>`` torus columns.
+
+    Returns
+    -------
+    list of str
+        New run names, level by level.
+    """
+    if depth < 1:
+        raise ProblemSpecError(f"`depth` = {depth} must be >= 1")
+    parents = [(run, _pd_point(study.load(run), int(label), run))]
+    omega = tuple(omega_range or study.load(run).settings["bounds"]["Omega"])
+    names = []
+    for level in range(1, depth + 1):
+        children = []
+        for parent_run, point in parents:
+            name = f"{prefix}_p{2 ** level}_{point.label}"
+            start = doubled_cycles(rom.cartesian, point, amplitude=amplitude,
+                                   parent=(parent_run, point.label))
+            branch = study.run(name, start.problem, bounds={"Omega": omega},
+                               settings=settings or CASCADE_SETTINGS, **start.study_arguments(ACTIVE))
+            log.info("%s: %d points, %d PD, %s", name, branch.n_points, len(branch.special("PD")),
+                     branch.message)
+            add_torus_amplitudes(study, name, rom, outputs)
+            names.append(name)
+            children += [(name, p) for p in branch.special("PD")[:max_branches]]
+        parents = children
+        if not parents:
+            break
+    return names

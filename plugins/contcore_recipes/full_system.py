@@ -1,0 +1,119 @@
+r"""FRC of periodic orbits of the full system by forced collocation (the ROM's reference).
+
+The full first-order system ``z' = F(t, z)`` of a :class:`~contcore_ssm.MechanicalSystem`
+(``system.first_order_field()``) is discretised by :func:`contcore_po.forced_periodic_orbit`
+and continued in ``Omega``, independently of the SSM.  Its folds (SN) correspond to the SN
+points and its Neimark-Sacker points (NS) to the HB points of the ROM's FRC-PO (paper
+Appendix).  A run starts from the linear forced response
+
+    z(t) = Re( Z e^{i Omega t} ),  (K - Omega^2 M + i Omega C) X = eps (a_c - i a_s),
+    Z = (X, i Omega X),
+
+at one end of the window, where the response is small and the linear guess is within
+Newton's reach.  Both ends are used (``Omega`` increasing from ``lo`` and decreasing from
+``hi``), because folds and symmetry-breaking branch points of the full system can stop a
+single run before the other end.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import attrs
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from contcore.atlas import Settings
+from contcore.errors import ProblemSpecError
+from contcore.study import Study
+from contcore_po import forced_periodic_orbit, segment_of
+from contcore_recipes.amplitudes import refined_periodic_max
+
+log = logging.getLogger(__name__)
+
+FULL_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=0.5, max_steps=3000)
+
+
+def linear_response_samples(system, omega: float, eps: float, n_samples: int = 64) -> np.ndarray:
+    """States ``(2n, n_samples)`` of the linear forced response at ``t_k = k 2 pi / (Omega m)``."""
+    M, C, K = (np.asarray(a.toarray() if hasattr(a, "toarray") else a, float)
+               for a in (system.M, system.C, system.K))
+    force = np.asarray(system.forcing.amplitude_cos, float) - 1j * np.asarray(system.forcing.amplitude_sin, float)
+    X = np.linalg.solve(K - omega**2 * M + 1j * omega * C, eps * force)
+    t = np.arange(n_samples) * 2 * np.pi / (omega * n_samples)
+    wave = np.exp(1j * omega * t)
+    return np.concatenate([np.real(X[:, None] * wave), np.real(1j * omega * X[:, None] * wave)])
+
+
+def orbit_amplitudes(system, field, branch, n_samples: int = 256) -> dict:
+    """``amp.<output>``: ``max_t |w . x(t)|`` of each orbit of a forced collocation run.
+
+    The base-point values are interpolated by a periodic cubic spline onto ``n_samples``
+    uniform times and the maximum refined by :func:`refined_periodic_max`.
+    """
+    tau = segment_of(field, branch.special_points[0].metadata).mesh.base_times
+    uniform = np.linspace(0.0, 1.0, n_samples, endpoint=False)
+    cols = {f"amp.{o}": np.empty(branch.n_points) for o in system.outputs}
+    for k, u in enumerate(branch.solutions):
+        x = u[: tau.size * field.dim].reshape(tau.size, field.dim)[:, : system.n]
+        x = np.vstack([x[:-1], x[:1]])
+        values = CubicSpline(tau, x, bc_type="periodic")(uniform)
+        for o in system.outputs:
+            cols[f"amp.{o}"][k] = refined_periodic_max(values @ system.output_weights(o))
+    return cols
+
+
+def frc_po_full(study: Study, system, omega_range, *, eps: float | None = None, name: str = "frc_po_full",
+                ntst: int = 40, ncol: int = 4, settings: Settings | None = None,
+                ends: tuple = ("lo", "hi")) -> list:
+    """Periodic orbits of the full system over ``Omega in omega_range`` by forced collocation.
+
+    Parameters
+    ----------
+    study : Study
+        Where the runs are written.
+    system : MechanicalSystem
+        The full model (its ``eps`` unless ``eps`` is given).
+    omega_range : (float, float)
+        ``Omega`` window (rad / time unit of the model).
+    eps : float or None
+        Forcing amplitude.
+    name : str
+        Runs are ``f"{name}.up"`` (from ``lo``) and ``f"{name}.down"`` (from ``hi``).
+    ntst, ncol : int
+        Collocation mesh.
+    settings : Settings or None
+        Continuation settings (the direction is set per run).
+    ends : tuple of {"lo", "hi"}
+        Which ends of the window start a run.
+
+    Returns
+    -------
+    list of str
+        The run names, each with ``amp.<output>`` columns.
+    """
+    lo, hi = map(float, omega_range)
+    if not 0 < lo < hi:
+        raise ProblemSpecError(f"`omega_range` = {omega_range} must satisfy 0 < lo < hi")
+    if not set(ends) <= {"lo", "hi"} or not ends:
+        raise ProblemSpecError(f"`ends` = {ends} must be a non-empty subset of ('lo', 'hi')")
+    eps = float(system.eps if eps is None else eps)
+    field = system.first_order_field()
+    base = settings or FULL_SETTINGS
+    names = []
+    for end in ends:
+        start, direction, suffix = (lo, 1, "up") if end == "lo" else (hi, -1, "down")
+        samples = linear_response_samples(system, start, eps)
+        problem = forced_periodic_orbit(field, samples, [start, eps], ntst=ntst, ncol=ncol,
+                                        name=f"{system.name}:full-po")
+        run = f"{name}.{suffix}"
+        branch = study.run(run, problem, ("Omega",), bounds={"Omega": (lo, hi)},
+                           settings=_directed(base, direction))
+        log.info("%s: %d points, %s", run, branch.n_points, branch.message)
+        study.add_columns(run, orbit_amplitudes(system, field, study.load(run)))
+        names.append(run)
+    return names
+
+
+def _directed(settings: Settings, direction: int) -> Settings:
+    return attrs.evolve(settings, directions=(direction,))
