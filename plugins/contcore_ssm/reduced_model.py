@@ -13,7 +13,7 @@ import logging
 import numpy as np
 from attrs import frozen
 
-from contcore.errors import ConvergenceError, ProblemSpecError
+from contcore.errors import ConvergenceError, ProblemSpecError, ResonanceError
 from contcore_ep.vector_field import VectorField
 from contcore_ssm.autonomous_ssm import AutonomousSSM, compute_autonomous_ssm, master_coordinates
 from contcore_ssm.invariance import invariance_residual
@@ -235,6 +235,20 @@ class ReducedModel:
         """Relative invariance residual at ``|q_i| = radius`` (see :mod:`contcore_ssm.invariance`)."""
         return invariance_residual(self.system, self.ssm, radius, n_samples, seed)
 
+    #: Largest relative distance ``|Omega - Omega_0| / Omega_0`` of a forcing frequency from the
+    #: base frequency at which the ROM is started (the paper sweeps about 30%).
+    MAX_DETUNING = 0.5
+
+    def _check_forcing_frequency(self, Omega) -> None:
+        base = self.base_frequency
+        if not np.isfinite(Omega) or abs(Omega - base) > self.MAX_DETUNING * base:
+            raise ResonanceError(
+                f"`Omega` = {Omega!r} is far from the master frequencies: the declared resonance "
+                f"{self.resonance} puts the forcing near Omega_0 = {base:.6g}, and the ROM is only "
+                f"started within {self.MAX_DETUNING:.0%} of it; choose Omega in "
+                f"[{(1 - self.MAX_DETUNING) * base:.4g}, {(1 + self.MAX_DETUNING) * base:.4g}] or other master modes"
+            )
+
     def initial_fixed_point(self, Omega: float, eps: float | None = None, guess=None, tol: float = 1e-12,
                             max_iter: int = 50) -> np.ndarray:
         """Cartesian fixed point of the reduced model at ``(Omega, eps)`` by damped Newton (spec §4.4).
@@ -243,6 +257,7 @@ class ReducedModel:
         Raises :class:`~contcore.errors.ConvergenceError` (with the residual history) on failure.
         """
         eps = self._eps(eps)
+        self._check_forcing_frequency(Omega)
         p = np.array([Omega, eps], dtype=float)
         if guess is None:
             detune = self.dynamics.lam - 1j * np.asarray(self.resonance) * Omega
@@ -333,6 +348,7 @@ def reduce(system, master, order: int, resonance=None, *, formulation: str = "se
         raise ProblemSpecError(
             f"reduce: `master` = {master} but only {spectrum.n_modes} underdamped modes were computed"
         )
+    _check_stable_origin(spectrum.eigenvalues, master)
     base = check_resonance(spectrum.frequencies[list(master)], resonance, frequency_tol)
     ssm = compute_autonomous_ssm(system, spectrum, master, resonance, int(order), formulation=formulation,
                                  use_symmetry=use_symmetry, reltol=reltol)
@@ -343,6 +359,24 @@ def reduce(system, master, order: int, resonance=None, *, formulation: str = "se
     logger.info("reduced %s over modes %s to order %d", system.name, master, order)
     return ReducedModel(system, spectrum, master, resonance, ssm, dynamics, polar, cartesian,
                         float(system.eps), base)
+
+
+def _check_stable_origin(eigenvalues, master) -> None:
+    """Raise if a computed mode up to the highest master grows (``Re lambda > 0``).
+
+    The SSM is the invariant manifold tangent to a spectral subspace of a stable origin
+    (paper, Section 2); ``Re lambda = 0`` (conservative backbones, Lyapunov subcentre
+    manifolds) is admitted, growth beyond round-off ``1e-12 |lambda|`` is not.
+    """
+    lam = np.asarray(eigenvalues)
+    growing = np.flatnonzero(lam.real > 1e-12 * np.abs(lam))
+    if growing.size:
+        k = int(growing[0])
+        raise ProblemSpecError(
+            f"reduce: the origin is not asymptotically stable: mode {k} has eigenvalue "
+            f"{complex(lam[k]):.6g} with Re > 0 (`master` = {tuple(master)}); "
+            "check the signs of C and K (the damping must be positive)"
+        )
 
 
 def _reduced_dynamics(ssm: AutonomousSSM, lam, resonance, r) -> ReducedDynamics:
