@@ -29,6 +29,7 @@ from contcore.storage import SCHEMA, read_json, read_npz, write_json, write_npz
 log = logging.getLogger(__name__)
 
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$")
+_REBUILDER = re.compile(r"^contcore(_[a-z0-9_]+)?(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*$")
 
 
 class RunTerminated(KeyboardInterrupt):
@@ -135,6 +136,11 @@ class Study:
         except KeyboardInterrupt as exc:
             run.interrupted("terminated by SIGTERM" if isinstance(exc, RunTerminated) else "interrupted by the user (Ctrl-C)")
             raise
+        except Exception as exc:
+            # an error raised by user code mid-run: the saved run must not read "ok"
+            run.status = "failed"
+            run.message = "; ".join(filter(None, [run.message, f"stopped by {type(exc).__name__}: {exc}"]))
+            raise
         finally:
             _restore_sigterm(previous)
             branch = run.branch()
@@ -192,6 +198,12 @@ class Study:
         saved.pop("work", None)
         step = point.step if np.isfinite(point.step) and point.step > 0 else float(saved.get("h0", 1e-2))
         fields = {f.name for f in attrs.fields(Settings)}
+        unknown = sorted(set(overrides) - fields)
+        if unknown:
+            raise ProblemSpecError(
+                f"resume: unknown setting(s) {unknown}; overrides are `bounds`, `uz` or fields of "
+                f"Settings: {sorted(fields)}"
+            )
         settings = Settings(**{**{k: v for k, v in saved.items() if k in fields},
                                "directions": (1,), **overrides})
         return self.run(new_name or f"{name}-from{label}", problem, tuple(manifest["active"]),
@@ -215,7 +227,14 @@ class Study:
                 f"run {manifest['name']!r} saved no rebuild specification; pass the problem "
                 "(or a callable point -> Problem) to resume it"
             )
-        module, _, func = spec["function"].partition(":")
+        function = spec.get("function") if isinstance(spec, dict) else None
+        module, _, func = str(function).partition(":")
+        if not (isinstance(function, str) and _REBUILDER.match(function)):
+            # a manifest is data: importing an arbitrary module from it would execute code
+            raise StorageError(
+                f"{self._run_dir(manifest['name']) / 'run.json'}: rebuild function {function!r} is not a "
+                "'contcore...:name' function of a contcore package; pass the problem to resume"
+            )
         try:
             builder = getattr(importlib.import_module(module), func)
         except (ImportError, AttributeError) as exc:
@@ -276,6 +295,7 @@ def load_branch(folder: Path) -> Branch:
         raise StorageError(f"{folder / 'branch.npz'}: solution offsets do not match the stored solutions")
     solutions = tuple(flat[a:b] for a, b in zip(offsets[:-1], offsets[1:]))
     columns = {k[4:]: v for k, v in arrays.items() if k.startswith("col:")}
+    _check_consistent(folder, manifest, solutions, columns)
     specials = []
     for entry in manifest["special_points"]:
         try:
@@ -295,6 +315,25 @@ def load_branch(folder: Path) -> Branch:
                   columns=columns, solutions=solutions, special_points=tuple(specials),
                   status=manifest["status"], message=manifest["message"],
                   parent=tuple(parent) if parent else None, settings=manifest.get("settings", {}))
+
+
+def _check_consistent(folder: Path, manifest: dict, solutions, columns) -> None:
+    """Raise :class:`StorageError` when ``run.json`` and ``branch.npz`` disagree."""
+    n = len(solutions)
+    where = folder / "run.json"
+    if manifest.get("n_points", n) != n:
+        raise StorageError(f"{where}: says n_points = {manifest.get('n_points')!r} but "
+                           f"{folder / 'branch.npz'} holds {n} solutions; the files do not belong together")
+    for name, col in columns.items():
+        if col.shape[:1] != (n,):
+            raise StorageError(f"{folder / 'branch.npz'}: column {name!r} has {col.shape[:1]} rows for {n} points")
+    active = manifest["active"]
+    if not (isinstance(active, list) and all(isinstance(a, str) for a in active)):
+        raise StorageError(f"{where}: field 'active' = {active!r} is not a list of parameter names")
+    for entry in manifest["special_points"]:
+        index = entry.get("index") if isinstance(entry, dict) else None
+        if not isinstance(index, int) or not 0 <= index < max(n, 1):
+            raise StorageError(f"{where}: special point {entry!r} has index {index!r} outside the {n} points")
 
 
 def _raise_terminated(signum, frame):
