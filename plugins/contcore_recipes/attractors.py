@@ -95,7 +95,7 @@ def stroboscopic_outputs(job: StrobeJob) -> dict:
     p = np.array([job.omega, job.eps])
     times = np.arange(job.n_periods) * period
     traj = integrate(job.rom.cartesian, job.state, p, (0.0, times[-1] + 0.5 * period), t_eval=times)
-    z = job.rom.poincare_points(traj.x, job.omega, job.eps)
+    z = job.rom.poincare_points(traj.state, job.omega, job.eps)
     n = job.rom.system.n
     return {o: job.rom.system.output_weights(o) @ z[:n] for o in job.outputs}
 

@@ -1,0 +1,106 @@
+r"""Homoclinic bifurcations of quasi-periodic orbits: cycles of a fixed large period.
+
+Where a family of ROM limit cycles (tori of the full system) ends in a homoclinic orbit of
+a saddle fixed point (a periodic orbit of the full system), its period ``T_s`` grows without
+bound (paper Sect. 3.3, Fig. homo_x1, point A).  The curve of homoclinic bifurcations in
+``(Omega, eps)`` is approximated by the cycles of one large fixed period (paper: ``T_s =
+5000``; spec ssm.md §7.3 Fig. 8):
+
+1. cycles are continued from an HB point of an FRC-PO run in ``Omega`` (period free) up to
+   ``T = period``, where the run ends on the bound of ``T`` (an ``EP`` label at exactly that
+   period; a ``Tinf`` label marks the same crossing);
+2. from there :func:`contcore_po.fixed_period_family` frees ``(Omega, eps)`` with ``T``
+   fixed.  An ``EX`` point of ``eps`` along the family is the critical forcing amplitude
+   below which no homoclinic bifurcation exists (paper: ``eps_crit = 0.0232``).
+"""
+
+from __future__ import annotations
+
+import logging
+
+import attrs
+import numpy as np
+
+from contcore.atlas import Settings
+from contcore.errors import ProblemSpecError
+from contcore.study import Study
+from contcore_ep import equilibrium_problem, hopf_data
+from contcore_po import cycles_from_hopf, fixed_period_family
+from contcore_recipes.amplitudes import add_orbit_amplitudes, add_torus_amplitudes
+from contcore_recipes.frc import PO_SETTINGS
+
+log = logging.getLogger(__name__)
+
+APPROACH_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=50.0, max_steps=4000, directions=(1,), event_tol=1e-7)
+FAMILY_SETTINGS = Settings(h0=1e-3, hmin=1e-9, hmax=0.1, max_steps=400, directions=(1, -1))
+
+
+def frc_po_from_above(study: Study, rom, omega_range, *, eps=None, name: str = "frc_po",
+                      settings: Settings | None = None, outputs=None):
+    """FRC-PO like :func:`contcore_recipes.frc_po`, but started at the upper end of the window.
+
+    At large ``eps`` the branch started at the lower end can fold back to it before the
+    resonance (two-dof, ``eps = 0.03``: a fold at ``Omega = 0.9248`` and back to 0.7), so
+    the run that passes the HB points starts above the resonance and decreases ``Omega``.
+    """
+    lo, hi = map(float, omega_range)
+    if not lo < hi:
+        raise ProblemSpecError(f"`omega_range` must be increasing, got {omega_range}")
+    eps = rom.eps if eps is None else float(eps)
+    problem = equilibrium_problem(rom.cartesian, rom.initial_fixed_point(hi, eps), [hi, eps],
+                                  name=f"{rom.system.name}:rom-ep")
+    study.run(name, problem, ("Omega",), bounds={"Omega": (lo, hi)},
+              settings=settings or attrs.evolve(PO_SETTINGS, directions=(-1,)))
+    return add_orbit_amplitudes(study, name, rom, outputs)
+
+
+def large_period_cycles(study: Study, rom, po_run: str, *, hb: int = 0, period: float = 5000.0,
+                        omega_range=None, ntst: int = 80, amplitude: float = 1e-3,
+                        name: str = "tinf_approach", settings: Settings | None = None):
+    """ROM cycles from HB point ``hb`` of ``po_run`` until their period reaches ``period``.
+
+    Returns the :class:`~contcore.branch.Branch`; its last point (an ``EP`` on the bound
+    ``T = period``) is the start of :func:`tinf_curve`.
+    """
+    po = study.load(po_run)
+    hbs = po.special("HB")
+    if hb >= len(hbs):
+        raise ProblemSpecError(f"run {po_run!r} has {len(hbs)} HB points; `hb` = {hb} does not exist")
+    point = hbs[hb]
+    field = rom.cartesian
+    x, p = point.u[: field.dim], np.array([point.params["Omega"], point.params["eps"]])
+    data = hopf_data(field, x, p)
+    if not period > 2 * np.pi / data.omega:
+        raise ProblemSpecError(
+            f"`period` = {period} must exceed the period {2 * np.pi / data.omega:.6g} of the cycles born at the HB point"
+        )
+    start = cycles_from_hopf(field, x=x, p=p, omega=data.omega, eigenvector=data.vector, amplitude=amplitude,
+                             ntst=ntst, parent=(po_run, point.label), period_threshold=0.999 * period)
+    bounds = {"Omega": tuple(omega_range or po.settings["bounds"]["Omega"]), "T": (0.0, float(period))}
+    return study.run(name, start.problem, bounds=bounds, settings=settings or APPROACH_SETTINGS,
+                     **start.study_arguments(("Omega", "T")))
+
+
+def tinf_curve(study: Study, rom, run: str, *, eps_range=(1e-4, 0.05), omega_range=None,
+               name: str = "tinf", settings: Settings | None = None, outputs=None):
+    """The fixed-period family in ``(Omega, eps)`` from the last labelled point of ``run``.
+
+    That point must be the end of :func:`large_period_cycles` at ``T = period``.  Returns
+    the :class:`~contcore.branch.Branch` with ``amp.<output>`` torus columns; its ``EX``
+    points in ``eps`` are the critical amplitudes.
+    """
+    branch = study.load(run)
+    point = branch.special_points[-1]
+    lo, hi = map(float, eps_range)
+    if not 0 < lo < hi:
+        raise ProblemSpecError(f"`eps_range` = {eps_range} must satisfy 0 < lo < hi")
+    start = fixed_period_family(rom.cartesian, point, ("Omega", "eps"), parent=(run, point.label))
+    omega = tuple(omega_range or branch.settings["bounds"]["Omega"])
+    study.run(name, start.problem, bounds={"Omega": omega, "eps": (lo, hi)},
+              settings=settings or FAMILY_SETTINGS, **start.study_arguments())
+    return add_torus_amplitudes(study, name, rom, outputs)
+
+
+def critical_eps(branch) -> list:
+    """``eps`` at the ``EX`` points of a fixed-period family (minima: below them no such cycle)."""
+    return sorted(p.params["eps"] for p in branch.special("EX"))

@@ -1,0 +1,131 @@
+r"""Full-system checks of the reduced model's predictions (paper Appendix).
+
+* **Torus check.**  A stable ROM limit cycle of a run predicts an invariant torus of the
+  full system; its intersection with the period-``2 pi / Omega`` section is the curve
+  ``rom.poincare_points(cycle)`` (spec ssm.md §5.3).  The full system
+  (``system.first_order_field()``) is integrated from the torus' point at the cycle's first
+  state and forcing phase 0, the transient dropped, and the stroboscopic points compared
+  with the curve: the distance of each point to the (densely sampled) curve, relative to
+  the curve's size.
+* **Bifurcation check.**  The ROM's FRC-PO HB and SN points against the NS and SN points of
+  the full system's FRC-PO (:func:`contcore_recipes.full_system.frc_po_full`): for each ROM
+  point the relative ``Omega`` distance to the nearest full-system point of the matching kind.
+
+:func:`validate` writes both into ``<study>/<name>.json`` (atomic).
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from contcore.errors import ProblemSpecError
+from contcore.storage import write_json
+from contcore.study import Study
+from contcore_dynamics import stroboscopic_section
+from contcore_po import segment_of
+
+log = logging.getLogger(__name__)
+
+MATCHING_KIND = {"HB": "NS", "SN": "SN"}
+
+
+def cycle_samples(rom, branch, index: int, n_samples: int) -> np.ndarray:
+    """ROM states ``(2M, n_samples)`` uniform in time over one period of cycle ``index`` of ``branch``."""
+    field = rom.cartesian
+    tau = segment_of(field, branch.special_points[0].metadata).mesh.base_times
+    x = branch.solutions[index][: tau.size * field.dim].reshape(tau.size, field.dim)
+    x = np.vstack([x[:-1], x[:1]])
+    return CubicSpline(tau, x, bc_type="periodic")(np.linspace(0.0, 1.0, n_samples, endpoint=False)).T
+
+
+def torus_check(study: Study, rom, run: str, index: int, *, n_transient: int = 20, n_periods: int = 200,
+                n_curve: int = 2000) -> dict:
+    """Simulate the full system from the torus of cycle ``index`` of ``run``; distance to the predicted curve.
+
+    Returns
+    -------
+    dict
+        ``Omega``, ``eps``, ``T``, ``n_unstable`` of the cycle, ``max_distance`` and
+        ``mean_distance`` of the stroboscopic points to the predicted Poincare curve divided by
+        the curve's diameter, and ``n_points``.
+    """
+    branch = study.load(run)
+    if not 0 <= index < branch.n_points:
+        raise ProblemSpecError(f"`index` = {index} is not a point of run {run!r} (it has {branch.n_points})")
+    omega, eps = float(branch.column("Omega")[index]), float(branch.column("eps")[index])
+    states = cycle_samples(rom, branch, index, n_curve)
+    curve = rom.poincare_points(states, omega, eps)
+    z0 = curve[:, 0]
+    section = stroboscopic_section(rom.system.first_order_field(), z0, [omega, eps], n_periods=n_periods,
+                                   n_transient=n_transient)
+    points = section.states
+    diameter = float(np.max(np.linalg.norm(curve - curve.mean(axis=1, keepdims=True), axis=0)) * 2)
+    distance = np.min(np.linalg.norm(points[:, :, None] - curve[:, None, :], axis=0), axis=1) / diameter
+    result = {"run": run, "index": int(index), "Omega": omega, "eps": eps, "T": float(branch.column("T")[index]),
+              "n_unstable": int(branch.column("n_unstable")[index]), "n_points": int(points.shape[1]),
+              "max_distance": float(distance.max()), "mean_distance": float(distance.mean())}
+    log.info("torus check %s[%d]: max distance %.3g", run, index, result["max_distance"])
+    return result
+
+
+def stable_index(branch) -> int:
+    """The stable cycle of ``branch`` farthest (in points) from its unstable ones."""
+    stable = np.flatnonzero(branch.column("n_unstable") == 0)
+    if stable.size == 0:
+        raise ProblemSpecError("the run has no stable cycle to validate; pass `index`")
+    unstable = np.flatnonzero(branch.column("n_unstable") > 0)
+    if unstable.size == 0:
+        return int(stable[stable.size // 2])
+    gaps = np.min(np.abs(stable[:, None] - unstable[None, :]), axis=1)
+    return int(stable[np.argmax(gaps)])
+
+
+def bifurcation_check(study: Study, po_run: str, full_runs) -> list:
+    """Relative ``Omega`` distances of the ROM's HB / SN points to the full system's NS / SN points."""
+    full = {kind: [p.params["Omega"] for r in full_runs for p in study.load(r).special(kind)]
+            for kind in MATCHING_KIND.values()}
+    rows = []
+    for kind, match in MATCHING_KIND.items():
+        for point in study.load(po_run).special(kind):
+            omega = point.params["Omega"]
+            if not full[match]:
+                rows.append({"kind": kind, "label": point.label, "Omega": omega, "match": match,
+                             "full_Omega": None, "relative_distance": None})
+                continue
+            nearest = min(full[match], key=lambda w: abs(w - omega))
+            rows.append({"kind": kind, "label": point.label, "Omega": omega, "match": match,
+                         "full_Omega": nearest, "relative_distance": abs(nearest - omega) / omega})
+    return rows
+
+
+def validate(study: Study, rom, *, qo_run: str | None = None, index: int | None = None,
+             po_run: str | None = None, full_runs=(), name: str = "validation", **torus_options) -> dict:
+    """Run the checks that have their runs in ``study`` and write ``<study>/<name>.json``.
+
+    Parameters
+    ----------
+    qo_run : str or None
+        Run of ROM cycles for the torus check.
+    index : int or None
+        Its point (default :func:`stable_index`).
+    po_run : str or None
+        ROM FRC-PO run for the bifurcation check, with ``full_runs`` from
+        :func:`~contcore_recipes.full_system.frc_po_full`.
+    **torus_options
+        ``n_transient``, ``n_periods``, ``n_curve`` of :func:`torus_check`.
+    """
+    if qo_run is None and po_run is None:
+        raise ProblemSpecError("validate: give `qo_run` (torus check) and/or `po_run` with `full_runs`")
+    result = {}
+    if qo_run is not None:
+        i = stable_index(study.load(qo_run)) if index is None else int(index)
+        result["torus"] = torus_check(study, rom, qo_run, i, **torus_options)
+    if po_run is not None:
+        if not full_runs:
+            raise ProblemSpecError("validate: `po_run` needs `full_runs` (the full system's FRC-PO runs)")
+        result["bifurcations"] = bifurcation_check(study, po_run, full_runs)
+    write_json(study.folder / f"{name}.json", result)
+    return result
