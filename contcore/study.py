@@ -71,7 +71,7 @@ class Study:
         data.pop("schema")
         try:
             return nx.node_link_graph(data, directed=True, edges="edges")
-        except (KeyError, TypeError, nx.NetworkXError) as exc:
+        except (KeyError, TypeError, AttributeError, ValueError, nx.NetworkXError) as exc:
             raise StorageError(f"{self.folder / 'graph.json'}: not a branch graph ({exc})") from None
 
     @property
