@@ -69,9 +69,11 @@ class ModalPeriodPreconditioner:
     Parameters
     ----------
     modes : (n, n) array
-        Mass-normalised mode shapes.
+        Mass-normalised mode shapes ``Phi`` (columns).
+    mass_modes : (n, n) array
+        ``(M Phi)^T = Phi^{-1}``: modal coordinates of a displacement or velocity.
     inverse_blocks : (n, 2, 2) array
-        ``(B_j - I)^{-1}`` per mode.
+        ``(B_j - I)^{-1}`` per mode, ``B_j`` the mode's period map on ``(q, q')``.
     """
 
     modes: np.ndarray = field(converter=readonly_array)
