@@ -49,3 +49,12 @@ def cycle_radius_error(branch) -> float:
     """Largest ``| max_t |x(t)| - sqrt(mu) |`` over the cycles of a run (closed form)."""
     radius = np.array([np.max(np.hypot(*u[:-2].reshape(-1, 2).T)) for u in branch.solutions])
     return float(np.max(np.abs(radius - np.sqrt(branch.columns["mu"]))))
+
+
+def duffing_final_state(omega: float) -> np.ndarray:
+    """Final state of the forced Duffing oscillator after 20 time units at ``Omega`` (a sweep job)."""
+    from contcore_dynamics import integrate
+    from contcore_dynamics.reference_systems import duffing
+
+    trajectory = integrate(duffing(), [0.1, 0.0], [0.1, 1.0, 1.0, omega, 0.3], (0.0, 20.0))
+    return np.asarray(trajectory.state)[:, -1]
