@@ -1,0 +1,78 @@
+"""Paper Fig. HB2po_x1: FRCs of quasi-periodic and periodic orbits of the two oscillators.
+
+The FRC-PO of Fig. ep_x1_X2 (blue) and the FRC-QO (magenta): limit cycles of the O(3)
+reduced model born at HB1, continued in Omega with their period T free until they collapse
+at HB2; each cycle is an invariant 2-torus of the full system and its amplitude is
+``max |x_i|`` over the torus. The paper counts 20 PD (diamonds) and 20 SN (circles) on the
+FRC-QO at eps = 0.01.
+
+Run ``python examples/fig_HB2po_x1.py --out figures`` (about 3 minutes on 2 cores);
+``--quick`` stops the FRC-QO after 60 steps (past its first fold).
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+from pathlib import Path
+
+import attrs
+
+from contcore import Study
+from contcore.plotting import plot_branch, save_figure
+from contcore_oscillators.two_dof import two_dof
+from contcore_recipes import frc_po, frc_qo
+from contcore_recipes.frc import QO_SETTINGS
+from contcore_ssm import reduce
+
+OMEGA_RANGE = (0.7, 1.1)
+WINDOW = (0.975, 1.022)
+
+
+def fresh_study(folder: Path) -> Study:
+    """An empty study in ``folder`` (a previous run of this script is replaced)."""
+    shutil.rmtree(folder, ignore_errors=True)
+    return Study(folder)
+
+
+def main(out_dir, quick: bool = False) -> dict:
+    """Compute FRC-PO and FRC-QO; write ``HB2po_x1_x1.png`` and ``HB2po_x1_x2.png``.
+
+    Returns the figure paths, the HB frequencies of the FRC-PO, the first Omega of the
+    FRC-QO and the PD and SN frequencies found on it.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    rom = reduce(two_dof(eps=0.01), master=(0, 1), order=3, resonance=(1, 2))
+    study = fresh_study(out / "study_HB2po_x1")
+    po = frc_po(study, rom, OMEGA_RANGE)
+    settings = attrs.evolve(QO_SETTINGS, max_steps=60) if quick else QO_SETTINGS
+    qo = frc_qo(study, rom, "frc_po", hb=0, settings=settings, ntst=40 if quick else 60)
+    figures = []
+    for output in ("x1", "x2"):
+        ax = plot_branch(po, "Omega", f"amp.{output}", color="b", label="periodic")
+        plot_branch(qo, "Omega", f"amp.{output}", ax=ax, color="m", label="quasi-periodic")
+        ax.set_xlim(*WINDOW)
+        ax.set_xlabel(r"$\Omega$")
+        ax.set_ylabel(rf"$\Vert {output[0]}_{output[1]} \Vert_\infty$")
+        ax.legend(loc="best", fontsize=8)
+        ax.set_title("FRC-PO and FRC-QO, two-dof, eps = 0.01, O(3)")
+        path = out / f"HB2po_x1_{output}.png"
+        save_figure(ax, path)
+        figures.append(path)
+    return {
+        "figures": figures,
+        "HB": sorted(p.params["Omega"] for p in po.special("HB")),
+        "qo_start": float(qo.columns["Omega"][0]),
+        "PD": [p.params["Omega"] for p in qo.special("PD")],
+        "SN": [p.params["Omega"] for p in qo.special("SN")],
+    }
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="figures", help="folder for the PNGs and the study")
+    parser.add_argument("--quick", action="store_true", help="reduced settings (seconds)")
+    args = parser.parse_args()
+    result = main(args.out, quick=args.quick)
+    print(f"FRC-QO: {len(result['PD'])} PD and {len(result['SN'])} SN points")

@@ -1,0 +1,86 @@
+"""Every example script runs with ``quick=True``, writes its PNGs, and gets one number right.
+
+The reference values are independent of the example's own computation: full-system forced
+collocation (state of the project, two-dof at eps = 0.01: NS at Omega = 0.987743 and
+1.009667), the paper's published Lyapunov exponent (0.001 at Omega = 1.0027), and the full
+system integrated from the SSM prediction.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+FULL_NS_TWO_DOF = (0.987743, 1.009667)  # full-system collocation, Neimark-Sacker points
+
+
+def load(name: str):
+    spec = importlib.util.spec_from_file_location(f"example_{name}", EXAMPLES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def run(name: str, folder: Path) -> dict:
+    result = load(name).main(folder, quick=True)
+    for path in result["figures"]:
+        assert Path(path).is_file() and Path(path).stat().st_size > 1000, path
+    return result
+
+
+def test_every_example_has_main_and_a_command_line():
+    for script in sorted(EXAMPLES.glob("fig_*.py")):
+        text = script.read_text()
+        assert "def main(out_dir, quick: bool = False)" in text, script.name
+        assert "--quick" in text and "--out" in text, script.name
+
+
+def test_frc_po_two_dof_hopf_points_are_the_full_systems_neimark_sacker_points(tmp_path):
+    result = run("fig_ep_x1_X2", tmp_path)
+    assert len(result["SN"]) == 4
+    # O(3) SSM truncation error of the HB frequencies measured at 1.4e-4 and 4e-5
+    np.testing.assert_allclose(result["HB"], FULL_NS_TWO_DOF, atol=2e-4)
+
+
+def test_frc_qo_two_dof_starts_at_the_full_systems_first_neimark_sacker_point(tmp_path):
+    result = run("fig_HB2po_x1", tmp_path)
+    assert result["qo_start"] == pytest.approx(FULL_NS_TWO_DOF[0], abs=2e-4)
+    # the first fold of the tori comes ~40 steps after HB1, before the quick run stops
+    assert len(result["SN"]) >= 1
+
+
+def test_frc_po_beam_has_four_folds_and_two_hopf_points_in_the_paper_window(tmp_path):
+    result = run("fig_ep_q1_q2", tmp_path)
+    assert len(result["SN"]) == 4 and len(result["HB"]) == 2
+    # paper Fig. HB2po_q1_q2 shows both HB points inside [39.44, 39.52]
+    assert all(39.44 < w < 39.52 for w in result["HB"])
+
+
+def test_frc_qo_beam_starts_at_hb1(tmp_path):
+    result = run("fig_HB2po_q1_q2", tmp_path)
+    assert result["qo_start"] == pytest.approx(result["HB"][0], abs=1e-5)
+    assert len(result["PD"]) >= 1
+
+
+def test_chaos_two_dof_has_the_published_lyapunov_exponent_and_the_full_systems_section(tmp_path):
+    result = run("fig_chaos_x2", tmp_path)
+    # paper: 0.001; the quick average is short (spread of its running estimate ~7e-4)
+    assert 5e-4 < result["lyapunov"] < 2e-3
+    rom, full = result["rom_points"], result["full_points"]
+    for row in (1, 3):  # x2 and x2' on the section: the attractors cover the same box
+        np.testing.assert_allclose([full[row].min(), full[row].max()],
+                                   [rom[row].min(), rom[row].max()], atol=0.05)
+
+
+def test_attractor_diagram_two_dof_has_a_cycle_past_pd10_and_chaos_inside(tmp_path):
+    counts = run("fig_bif_chaos_ex1", tmp_path)["n_distinct"]
+    omegas = sorted(counts)
+    # Omega = 1.0032 lies past PD10 (1.00303) where the main FRC-QO is stable (period 1):
+    # its cycle has two local maxima of Re z1
+    assert max(counts[omegas[-1]]) <= 2
+    # Omega = 1.00266 is in the chaotic window of the paper (1.0027)
+    assert min(counts[omegas[2]]) >= 8
