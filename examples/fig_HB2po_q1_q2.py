@@ -35,6 +35,13 @@ def fresh_study(folder: Path) -> Study:
     return Study(folder)
 
 
+def window_maximum(branches, column: str) -> float:
+    """Largest ``column`` value of ``branches`` at Omega inside :data:`WINDOW`."""
+    values = [b.columns[column][(b.columns["Omega"] >= WINDOW[0]) & (b.columns["Omega"] <= WINDOW[1])]
+              for b in branches]
+    return float(max(v.max() for v in values if v.size))
+
+
 def main(out_dir, quick: bool = False) -> dict:
     """Compute FRC-PO and FRC-QO; write ``HB2po_q1_q2_q1.png`` and ``HB2po_q1_q2_q2.png``.
 
@@ -53,6 +60,7 @@ def main(out_dir, quick: bool = False) -> dict:
         ax = plot_branch(po, "Omega", f"amp.{output}", color="b", label="periodic")
         plot_branch(qo, "Omega", f"amp.{output}", ax=ax, color="m", label="quasi-periodic")
         ax.set_xlim(*WINDOW)
+        ax.set_ylim(0.0, 1.1 * window_maximum((po, qo), f"amp.{output}"))
         ax.set_xlabel(r"$\Omega$")
         ax.set_ylabel(rf"$\Vert {output[0]}_{output[1]} \Vert_\infty$")
         ax.legend(loc="best", fontsize=8)
