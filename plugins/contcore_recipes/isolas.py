@@ -68,8 +68,13 @@ class SimulatedCycle:
 
 
 def simulated_cycle(rom, omega: float, x0, *, eps=None, t_transient: float = 4000.0,
-                    t_record: float = 4000.0, n_samples: int = 400, rtol: float = 1e-5):
-    """The stable ROM cycle reached from ``x0`` at ``omega``, or None if the attractor is not periodic.
+                    t_record: float = 4000.0, n_samples: int = 400, rtol: float = 1e-5,
+                    min_size: float = 1e-3):
+    """The stable ROM cycle reached from ``x0`` at ``omega``, or None if the attractor is not a cycle.
+
+    None is returned for aperiodic verdicts and for a fixed point (whose decaying
+    oscillations also have returning maxima): a "cycle" whose peak-to-peak size over its
+    period is below ``min_size`` times its size.
 
     Parameters
     ----------
@@ -87,6 +92,9 @@ def simulated_cycle(rom, omega: float, x0, *, eps=None, t_transient: float = 400
         Samples of the period handed to :func:`contcore_po.periodic_orbit`.
     rtol : float
         Return tolerance of the classifier (relative to the section points' size).
+    min_size : float
+        Smallest relative peak-to-peak size of a cycle (smaller ones, e.g. within
+        ``min_size`` of a Hopf point, are taken for a fixed point's decaying transient).
     """
     eps = float(rom.eps if eps is None else eps)
     p = np.array([float(omega), eps])
@@ -101,6 +109,10 @@ def simulated_cycle(rom, omega: float, x0, *, eps=None, t_transient: float = 400
     period = float(section.t[k] - section.t[0])
     t = np.linspace(0.0, period, int(n_samples) + 1)
     traj = integrate(field_, section.states[:, 0], p, (0.0, period), t_eval=t)
+    if np.max(np.ptp(traj.state, axis=1)) <= min_size * np.max(np.abs(traj.state)):
+        # maxima of a trajectory spiralling into a stable fixed point return too: not a cycle
+        log.info("attractor at Omega = %g is a fixed point of the ROM", omega)
+        return None
     return SimulatedCycle(omega=float(omega), eps=eps, t=t, x=traj.state, period_multiple=k)
 
 

@@ -22,7 +22,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from contcore.errors import ProblemSpecError
-from contcore.storage import write_json
+from contcore.storage import SCHEMA, write_json
 from contcore.study import Study
 from contcore_dynamics import stroboscopic_section
 from contcore_po import segment_of
@@ -50,7 +50,9 @@ def torus_check(study: Study, rom, run: str, index: int, *, n_transient: int = 2
     dict
         ``Omega``, ``eps``, ``T``, ``n_unstable`` of the cycle, ``max_distance`` and
         ``mean_distance`` of the stroboscopic points to the predicted Poincare curve divided by
-        the curve's diameter, and ``n_points``.
+        the largest norm of the curve's points (the response size),
+        ``max_distance_to_diameter`` (divided by the curve's diameter instead: the error
+        measured on the torus' own scale), and ``n_points``.
     """
     branch = study.load(run)
     if not 0 <= index < branch.n_points:
@@ -63,24 +65,23 @@ def torus_check(study: Study, rom, run: str, index: int, *, n_transient: int = 2
                                    n_transient=n_transient)
     points = section.states
     diameter = float(np.max(np.linalg.norm(curve - curve.mean(axis=1, keepdims=True), axis=0)) * 2)
-    distance = np.min(np.linalg.norm(points[:, :, None] - curve[:, None, :], axis=0), axis=1) / diameter
+    size = float(np.max(np.linalg.norm(curve, axis=0)))
+    distance = np.min(np.linalg.norm(points[:, :, None] - curve[:, None, :], axis=0), axis=1)
     result = {"run": run, "index": int(index), "Omega": omega, "eps": eps, "T": float(branch.column("T")[index]),
               "n_unstable": int(branch.column("n_unstable")[index]), "n_points": int(points.shape[1]),
-              "max_distance": float(distance.max()), "mean_distance": float(distance.mean())}
+              "max_distance": float(distance.max() / size), "mean_distance": float(distance.mean() / size),
+              "max_distance_to_diameter": float(distance.max() / diameter)}
     log.info("torus check %s[%d]: max distance %.3g", run, index, result["max_distance"])
     return result
 
 
 def stable_index(branch) -> int:
-    """The stable cycle of ``branch`` farthest (in points) from its unstable ones."""
+    """The stable cycle of ``branch`` with the largest peak-to-peak size (summed over states)."""
     stable = np.flatnonzero(branch.column("n_unstable") == 0)
     if stable.size == 0:
         raise ProblemSpecError("the run has no stable cycle to validate; pass `index`")
-    unstable = np.flatnonzero(branch.column("n_unstable") > 0)
-    if unstable.size == 0:
-        return int(stable[stable.size // 2])
-    gaps = np.min(np.abs(stable[:, None] - unstable[None, :]), axis=1)
-    return int(stable[np.argmax(gaps)])
+    size = sum(branch.column(c) for c in branch.columns if c.startswith("ptp."))
+    return int(stable[np.argmax(size[stable])])
 
 
 def bifurcation_check(study: Study, po_run: str, full_runs) -> list:
@@ -127,5 +128,5 @@ def validate(study: Study, rom, *, qo_run: str | None = None, index: int | None 
         if not full_runs:
             raise ProblemSpecError("validate: `po_run` needs `full_runs` (the full system's FRC-PO runs)")
         result["bifurcations"] = bifurcation_check(study, po_run, full_runs)
-    write_json(study.folder / f"{name}.json", result)
+    write_json(study.folder / f"{name}.json", {"schema": SCHEMA, **result})
     return result

@@ -1,0 +1,39 @@
+"""Full-system simulation from a predicted torus against its predicted Poincare curve (two-dof)."""
+
+import numpy as np
+import pytest
+
+from contcore.errors import ProblemSpecError
+from contcore.storage import read_json
+from contcore_recipes.validation import cycle_samples, stable_index, validate
+
+
+def test_stable_torus_is_reproduced_by_the_full_system(qo_study, rom3):
+    """Full-system stroboscopic points from a stable predicted torus stay on its Poincare curve.
+
+    The 4-D SSM of the two-dof system is its whole phase space, so only the O(3) truncation
+    errs; measured at Omega = 0.98822 (point 30): max 5.4 %, mean 2.2 % of the response size.
+    """
+    qo = qo_study.load("frc_qo")
+    assert qo.column("n_unstable")[30] == 0
+    result = validate(qo_study, rom3, qo_run="frc_qo", index=30, n_transient=20, n_periods=60,
+                      name="validation_torus")
+    torus = result["torus"]
+    assert torus["n_points"] == 60
+    assert torus["max_distance"] < 0.08 and torus["mean_distance"] < 0.04
+    assert read_json(qo_study.folder / "validation_torus.json")["torus"]["index"] == 30
+
+
+def test_cycle_samples_are_periodic(qo_study, rom3):
+    x = cycle_samples(rom3, qo_study.load("frc_qo"), 5, 64)
+    assert x.shape == (4, 64) and np.all(np.isfinite(x))
+
+
+def test_stable_index_is_a_stable_cycle(qo_study):
+    qo = qo_study.load("frc_qo")
+    assert qo.column("n_unstable")[stable_index(qo)] == 0
+
+
+def test_nothing_to_validate_is_named(qo_study, rom3):
+    with pytest.raises(ProblemSpecError, match="qo_run"):
+        validate(qo_study, rom3)
