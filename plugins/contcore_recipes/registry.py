@@ -1,22 +1,39 @@
 """Turning a problem package's defaults into registered recipes.
 
 ``recipe_entries(defaults)`` returns the :class:`~contcore.registry.RecipeEntry` objects a
-problem package returns from ``contcore_register_recipes``.  Every recipe accepts
-``settings``: the problem's parameters (``eps=0.03``), ``order`` of the SSM, and ranges
-such as ``Omega=(0.7, 1.1)``.
+problem package returns from ``contcore_register_recipes``: ``frc-po``, ``frc-qo``,
+``pd-curves``, ``sn-curves``, ``cascade``, ``tinf``, ``isolas``, ``attractors``,
+``frc-po-full`` and ``validate``.  Every recipe accepts ``settings``: the problem's
+parameters (``eps=0.03``), ``order`` of the SSM, ranges such as ``Omega=(0.7, 1.1)``,
+``ntst``, ``workers``, and its own options listed in :data:`RECIPE_OPTIONS`.  Each returns
+the names of the runs it wrote (``attractors`` writes no run: its diagram is
+``<study>/attractors/diagram.npz``).
 """
 
 from __future__ import annotations
 
+import logging
 from typing import Callable
 
+import attrs
+import numpy as np
 from attrs import field, frozen
 
+from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore.registry import RecipeEntry
 from contcore.study import Study
+from contcore_recipes.attractors import attractors
+from contcore_recipes.cascade import CASCADE_SETTINGS, period_doubling_cascade
+from contcore_recipes.curves import CURVE_SETTINGS, bifurcation_curves
 from contcore_recipes.frc import frc_po, frc_qo
+from contcore_recipes.full_system import frc_po_full
+from contcore_recipes.homoclinic import FAMILY_SETTINGS, frc_po_from_above, large_period_cycles, tinf_curve
+from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
+from contcore_recipes.validation import validate
 from contcore_ssm import reduce
+
+log = logging.getLogger(__name__)
 
 
 @frozen(kw_only=True)
@@ -53,14 +70,38 @@ class ProblemDefaults:
 
 RECIPE_KEYS = {"order", "Omega", "ntst", "workers"}  # workers: used by sweep recipes
 
+#: Options of individual recipes (``--set name=value``), with what they mean.
+RECIPE_OPTIONS = {
+    "pd-curves": {"labels": "PD labels of frc_qo (4 or 4:7; default all)", "eps_max": "upper eps bound (0.03)",
+                  "steps": "max steps per direction (400)"},
+    "sn-curves": {"labels": "SN labels of frc_qo (default all)", "eps_max": "upper eps bound (0.03)",
+                  "steps": "max steps per direction (400)"},
+    "cascade": {"label": "PD label of frc_qo to start at (default: the first)", "depth": "doublings (2)",
+                "steps": "max steps per branch (400)"},
+    "tinf": {"period": "fixed period of the cycles (5000)", "hb": "HB point (0 = lowest Omega)",
+             "eps_max": "upper eps bound (0.05)", "steps": "max steps per direction (400)"},
+    "isolas": {"at": "Omega value(s) to simulate at (a:b:c)", "transient": "ROM time discarded (4000)",
+               "steps": "max steps per direction (2000)"},
+    "attractors": {"n_values": "number of Omega values (41)", "transient": "ROM time discarded (3000)",
+                   "record": "ROM time recorded (1500)"},
+    "frc-po-full": {},
+    "validate": {"index": "frc_qo point of the torus check (default: the largest stable torus)",
+                 "periods": "simulated forcing periods (200)"},
+}
 
-def split_settings(defaults: ProblemDefaults, settings: dict):
-    """``(problem parameters, recipe options)``; unknown names raise ProblemSpecError."""
-    unknown = set(settings) - set(defaults.parameters) - RECIPE_KEYS
+
+def split_settings(defaults: ProblemDefaults, settings: dict, options=()):
+    """``(problem parameters, order, Omega range, ntst)``; unknown names raise ProblemSpecError.
+
+    ``options`` are further names the calling recipe accepts (read them with
+    :func:`recipe_option`).
+    """
+    accepted = RECIPE_KEYS | set(options)
+    unknown = set(settings) - set(defaults.parameters) - accepted
     if unknown:
         raise ProblemSpecError(
             f"unknown setting(s) {sorted(unknown)} for problem {defaults.problem!r}; it takes "
-            f"{sorted(defaults.parameters)} and the recipe options {sorted(RECIPE_KEYS)}"
+            f"{sorted(defaults.parameters)} and the recipe options {sorted(accepted)}"
         )
     params = {k: v for k, v in settings.items() if k in defaults.parameters}
     options = {k: v for k, v in settings.items() if k in RECIPE_KEYS}
@@ -73,9 +114,37 @@ def split_settings(defaults: ProblemDefaults, settings: dict):
     return params, order, omega, int(options.get("ntst", 60))
 
 
+def recipe_option(settings: dict, name: str, default, cast=float):
+    """``cast(settings[name])`` (or ``default``); a value that does not convert raises ProblemSpecError."""
+    if name not in settings:
+        return default
+    value = settings[name]
+    try:
+        return tuple(cast(v) for v in value) if isinstance(value, tuple) else cast(value)
+    except (TypeError, ValueError):
+        raise ProblemSpecError(f"setting `{name}` = {value!r} is not a valid {cast.__name__}") from None
+
+
+def _as_tuple(value):
+    return value if isinstance(value, tuple) or value is None else (value,)
+
+
 def _rom(defaults, params, order):
     system = defaults.build(**params)
     return reduce(system, master=defaults.master, order=order, resonance=defaults.resonance)
+
+
+def _steps(settings, base: Settings) -> Settings:
+    return attrs.evolve(base, max_steps=recipe_option(settings, "steps", base.max_steps, int))
+
+
+def _frc(defaults, study, settings, name):
+    """Reduction, FRC-PO and FRC-QO from HB1 (the runs most recipes start from)."""
+    params, order, omega, ntst = split_settings(defaults, settings, RECIPE_OPTIONS[name])
+    rom = _rom(defaults, params, order)
+    frc_po(study, rom, omega, outputs=defaults.outputs)
+    frc_qo(study, rom, "frc_po", hb=0, ntst=ntst, outputs=defaults.outputs)
+    return rom, omega
 
 
 def run_frc_po(defaults: ProblemDefaults, study: Study, **settings) -> list:
@@ -95,14 +164,128 @@ def run_frc_qo(defaults: ProblemDefaults, study: Study, **settings) -> list:
     return ["frc_po", "frc_qo"]
 
 
+def _curves(kind, name, defaults, study, settings):
+    rom, omega = _frc(defaults, study, settings, name)
+    labels = _as_tuple(recipe_option(settings, "labels", None, int))
+    eps_max = recipe_option(settings, "eps_max", 0.03)
+    return ["frc_po", "frc_qo"] + bifurcation_curves(
+        study, rom, "frc_qo", kind, labels=labels, omega_range=omega, eps_range=(1e-4, eps_max),
+        settings=_steps(settings, CURVE_SETTINGS), outputs=defaults.outputs)
+
+
+def run_pd_curves(defaults: ProblemDefaults, study: Study, **settings) -> list:
+    """FRC-PO, FRC-QO, and the PD curves of tori in (Omega, eps) from its PD labels."""
+    return _curves("PD", "pd-curves", defaults, study, settings)
+
+
+def run_sn_curves(defaults: ProblemDefaults, study: Study, **settings) -> list:
+    """FRC-PO, FRC-QO, and the fold curves of tori in (Omega, eps) from its SN labels."""
+    return _curves("SN", "sn-curves", defaults, study, settings)
+
+
+def run_cascade(defaults: ProblemDefaults, study: Study, **settings) -> list:
+    """FRC-PO, FRC-QO, and the period-doubling cascade from one of its PD labels."""
+    rom, omega = _frc(defaults, study, settings, "cascade")
+    pds = study.load("frc_qo").special("PD")
+    if not pds and "label" not in settings:
+        raise ProblemSpecError("cascade: the FRC-QO has no PD point; widen `Omega` or change `eps`")
+    label = recipe_option(settings, "label", pds[0].label if pds else None, int)
+    return ["frc_po", "frc_qo"] + period_doubling_cascade(
+        study, rom, "frc_qo", label, depth=recipe_option(settings, "depth", 2, int), omega_range=omega,
+        settings=_steps(settings, CASCADE_SETTINGS), outputs=defaults.outputs)
+
+
+def run_tinf(defaults: ProblemDefaults, study: Study, **settings) -> list:
+    """FRC-PO from above, cycles from an HB point up to the fixed period, then the fixed-period family."""
+    params, order, omega, ntst = split_settings(defaults, settings, RECIPE_OPTIONS["tinf"])
+    rom = _rom(defaults, params, order)
+    po = frc_po_from_above(study, rom, omega, outputs=defaults.outputs)
+    by_omega = sorted(range(len(po.special("HB"))), key=lambda i: po.special("HB")[i].params["Omega"])
+    hb = recipe_option(settings, "hb", 0, int)
+    if hb >= len(by_omega):
+        raise ProblemSpecError(f"tinf: `hb` = {hb} but the FRC-PO has {len(by_omega)} HB points")
+    large_period_cycles(study, rom, "frc_po", hb=by_omega[hb], period=recipe_option(settings, "period", 5000.0),
+                        omega_range=omega, ntst=max(ntst, 80))
+    tinf_curve(study, rom, "tinf_approach", eps_range=(1e-4, recipe_option(settings, "eps_max", 0.05)),
+               omega_range=omega, settings=_steps(settings, FAMILY_SETTINGS), outputs=defaults.outputs)
+    return ["frc_po", "tinf_approach", "tinf"]
+
+
+def _fixed_points_near(po, omega):
+    """The FRC-PO fixed points at the sampled ``Omega`` nearest ``omega`` on each of its passes."""
+    w = po.column("Omega")
+    crossings = np.flatnonzero(np.diff(np.sign(w - omega)) != 0)
+    return [po.solutions[k] for k in crossings]
+
+
+def run_isolas(defaults: ProblemDefaults, study: Study, **settings) -> list:
+    """FRC-PO, FRC-QO, then branches from ROM cycles simulated at ``at`` (isola or connected)."""
+    rom, omega = _frc(defaults, study, settings, "isolas")
+    at = _as_tuple(recipe_option(settings, "at", None))
+    if at is None:
+        raise ProblemSpecError("isolas: give the Omega value(s) to simulate at, e.g. --set at=0.9884")
+    po = study.load("frc_po")
+    dim = rom.cartesian.dim
+    names = ["frc_po", "frc_qo"]
+    for i, w in enumerate(at):
+        # the fixed points there, pushed off by 1 %: unstable ones spiral onto the attractors around them
+        starts = [1.01 * u[:dim] for u in _fixed_points_near(po, w)] or [rom.initial_fixed_point(w)]
+        reports = isolas(study, rom, [w], starts, reference="frc_qo", omega_range=omega, prefix=f"isola{i}",
+                         settings=_steps(settings, ISOLA_SETTINGS), outputs=defaults.outputs,
+                         t_transient=recipe_option(settings, "transient", 4000.0))
+        for report in reports:
+            log.info("%s from Omega = %g: closed %s, connects to frc_qo %s", report.run, report.omega,
+                     report.closed, report.connects)
+        names += [r.run for r in reports]
+    return names
+
+
+def run_attractors(defaults: ProblemDefaults, study: Study, **settings) -> list:
+    """SSM reduction and the attractor bifurcation diagram over ``Omega`` (npz + png in the study)."""
+    params, order, omega, _ = split_settings(defaults, settings, RECIPE_OPTIONS["attractors"])
+    rom = _rom(defaults, params, order)
+    attractors(study, rom, omega, n_values=recipe_option(settings, "n_values", 41, int),
+               n_transient=recipe_option(settings, "transient", 3000.0),
+               n_record=recipe_option(settings, "record", 1500.0),
+               workers=recipe_option(settings, "workers", 1, int), outputs=defaults.outputs)
+    return []
+
+
+def run_frc_po_full(defaults: ProblemDefaults, study: Study, **settings) -> list:
+    """The full system's periodic orbits over ``Omega`` by forced collocation (from both ends)."""
+    params, _, omega, _ = split_settings(defaults, settings, RECIPE_OPTIONS["frc-po-full"])
+    ntst = recipe_option(settings, "ntst", 40, int)
+    return frc_po_full(study, defaults.build(**params), omega, ntst=ntst)
+
+
+def run_validate(defaults: ProblemDefaults, study: Study, **settings) -> list:
+    """FRC-PO, FRC-QO, full-system FRC-PO; torus and HB/NS, SN/SN checks written to validation.json."""
+    rom, omega = _frc(defaults, study, settings, "validate")
+    full = frc_po_full(study, rom.system, omega)
+    index = recipe_option(settings, "index", None, int)
+    validate(study, rom, qo_run="frc_qo", index=index, po_run="frc_po", full_runs=full,
+             n_periods=recipe_option(settings, "periods", 200, int))
+    return ["frc_po", "frc_qo", *full]
+
+
+_RECIPES = (
+    ("frc-po", run_frc_po, "SSM reduction; periodic orbits over Omega (SN, HB)"),
+    ("frc-qo", run_frc_qo, "FRC-PO, then quasi-periodic orbits (ROM cycles) from HB1 (PD, SN, NS)"),
+    ("pd-curves", run_pd_curves, "FRC-QO, then PD curves of tori in (Omega, eps) from every PD label"),
+    ("sn-curves", run_sn_curves, "FRC-QO, then fold curves of tori in (Omega, eps) from every SN label"),
+    ("cascade", run_cascade, "FRC-QO, then period-2, period-4, ... tori from a PD label"),
+    ("tinf", run_tinf, "cycles of a fixed large period in (Omega, eps): homoclinic curve, critical eps"),
+    ("isolas", run_isolas, "branches from ROM cycles found by simulation: isolas or connected"),
+    ("attractors", run_attractors, "ROM attractor bifurcation diagram over Omega (max Re z1, stroboscopic outputs)"),
+    ("frc-po-full", run_frc_po_full, "full-system periodic orbits by forced collocation (NS ~ ROM HB)"),
+    ("validate", run_validate, "full-system checks: simulated torus vs ROM Poincare curve, HB/NS and SN distances"),
+)
+
+
 def recipe_entries(defaults: ProblemDefaults) -> list:
     """The registered recipes of one problem."""
     def bind(fn):
         return lambda study, **settings: fn(defaults, study, **settings)
 
-    return [
-        RecipeEntry(problem=defaults.problem, name="frc-po", run=bind(run_frc_po),
-                    description="SSM reduction; periodic orbits over Omega (SN, HB)"),
-        RecipeEntry(problem=defaults.problem, name="frc-qo", run=bind(run_frc_qo),
-                    description="FRC-PO, then quasi-periodic orbits (ROM cycles) from HB1 (PD, SN, NS)"),
-    ]
+    return [RecipeEntry(problem=defaults.problem, name=name, run=bind(fn), description=text)
+            for name, fn, text in _RECIPES]

@@ -1,0 +1,41 @@
+"""The recipes registered for a problem and their settings."""
+
+import pytest
+
+from contcore import Study
+from contcore.errors import ProblemSpecError
+from contcore_oscillators.two_dof import two_dof
+from contcore_recipes.registry import RECIPE_OPTIONS, ProblemDefaults, recipe_entries, recipe_option
+
+NAMES = ("frc-po", "frc-qo", "pd-curves", "sn-curves", "cascade", "tinf", "isolas", "attractors",
+         "frc-po-full", "validate")
+
+
+@pytest.fixture(scope="module")
+def entries():
+    defaults = ProblemDefaults(problem="two-dof", build=two_dof, parameters={"eps": 0.01},
+                               outputs=("x1", "x2"))
+    return {e.name: e for e in recipe_entries(defaults)}
+
+
+def test_all_paper_recipes_are_registered(entries):
+    assert tuple(entries) == NAMES
+    assert set(RECIPE_OPTIONS) >= set(NAMES) - {"frc-po", "frc-qo"}
+
+
+def test_recipe_option_of_another_recipe_is_refused(entries, tmp_path):
+    with pytest.raises(ProblemSpecError, match="depth"):
+        entries["frc-po-full"].run(Study(tmp_path), depth=3)
+
+
+def test_bad_option_value_is_named():
+    with pytest.raises(ProblemSpecError, match="`depth`"):
+        recipe_option({"depth": "two"}, "depth", 2, int)
+
+
+def test_full_system_recipe_runs_through_the_entry(entries, tmp_path):
+    study = Study(tmp_path, save_every=1000)
+    runs = entries["frc-po-full"].run(study, Omega=(1.02, 1.1), ntst=20)
+    assert runs == ["frc_po_full.up", "frc_po_full.down"]
+    down = study.load("frc_po_full.down")
+    assert {p.kind for p in down.special_points} >= {"SN"}  # the right fold near 1.0378 / 1.0782
