@@ -50,7 +50,7 @@ def test_a_repeated_run_is_bit_identical(run):
 
 
 def test_the_repeated_rom_run_contains_its_fold():
-    # from Omega = 0.95 the ROM response folds at SN1 = 0.958009 (measured before, docs/errors.md) and returns to
+    # from Omega = 0.95 the ROM response folds at SN1 = 0.958009 (the ROM FRC-PO fold of the SSM validation) and returns to
     # the bound, so the bit-identical comparison above includes a located event
     branch = RUNS["two-dof-rom"]()
     assert [s.kind for s in branch.special_points] == ["EP", "SN", "EP"]
