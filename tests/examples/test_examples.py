@@ -84,3 +84,37 @@ def test_attractor_diagram_two_dof_has_a_cycle_past_pd10_and_chaos_inside(tmp_pa
     assert max(counts[omegas[-1]]) <= 2
     # Omega = 1.00266 is in the chaotic window of the paper (1.0027)
     assert min(counts[omegas[2]]) >= 8
+
+
+def test_homoclinic_example_first_cycles_have_the_hopf_period(tmp_path):
+    from contcore_oscillators.two_dof import two_dof
+    from contcore_ssm import reduce
+
+    result = run("fig_homo_x1", tmp_path)
+    assert len(result["HB"]) == 2
+    rom = reduce(two_dof(eps=0.03), master=(0, 1), order=3, resonance=(1, 2))
+    for omega, x, period in zip(result["HB"], result["hb_states"], result["start_T"]):
+        eigenvalues = np.linalg.eigvals(rom.cartesian.jacobian_x(x, np.array([omega, 0.03])))
+        hopf = eigenvalues[np.argmin(np.abs(eigenvalues.real))]
+        # a cycle of amplitude 1e-3 has the period 2 pi / Im(lambda) of the linearisation up to O(1e-6)
+        assert period == pytest.approx(2 * np.pi / abs(hopf.imag), rel=1e-4)
+
+
+@pytest.mark.slow
+def test_cascade_example_finds_the_papers_period2_doublings(tmp_path):
+    result = run("fig_L3_x2", tmp_path)
+    # paper Sect. 3.3: two PD points on the Period2 branch near Omega = 1.0025 and 1.003
+    pds = sorted(result["period2_PD"])
+    assert len(pds) >= 2
+    np.testing.assert_allclose(pds[:2], [1.0025, 1.003], atol=3e-4)
+    # the doubled cycle starts at twice the period of the PD9 cycle
+    assert result["period2_T_at_start"] == pytest.approx(2 * result["T_at_PD9"], rel=1e-3)
+
+
+@pytest.mark.slow
+def test_bifurcation_curves_example_curves_start_on_the_frc_qo_and_turn_before_small_eps(tmp_path):
+    result = run("fig_po2PD_x1", tmp_path)
+    for kind in ("PD", "SN"):
+        assert result["start_omega"][kind] == pytest.approx(result["qo_omega"][kind], abs=1e-6)
+    # paper: the PD and SN bifurcations of tori disappear for small eps (curves turn back)
+    assert min(min(v) for v in result["min_eps"].values()) > 1e-4
