@@ -139,7 +139,9 @@ def rom_attractors(rom, omega_values, *, eps=None, initial_states=None, n_transi
     """
     omega_values = np.sort(np.asarray(omega_values, float))
     if omega_values.ndim != 1 or omega_values.size < 1 or np.any(omega_values <= 0):
-        raise ProblemSpecError(f"`omega_values` must be a non-empty 1-D array of positive values, got {omega_values}")
+        raise ProblemSpecError(
+            f"`omega_values` must be a non-empty 1-D array of positive values, got {omega_values}"
+        )
     if int(n_strobe) < 2:
         raise ProblemSpecError(f"`n_strobe` = {n_strobe} must be >= 2")
     eps = float(rom.eps if eps is None else eps)
@@ -211,7 +213,9 @@ def attractors(study: Study, rom, omega_range, *, n_values: int = 41, name: str 
     """
     lo, hi = map(float, omega_range)
     if not 0 < lo <= hi or int(n_values) < 1:
-        raise ProblemSpecError(f"`omega_range` = {omega_range} and `n_values` = {n_values} must give 0 < lo <= hi, n >= 1")
+        raise ProblemSpecError(
+            f"`omega_range` = {omega_range} and `n_values` = {n_values} must give 0 < lo <= hi, n >= 1"
+        )
     points = rom_attractors(rom, np.linspace(lo, hi, int(n_values)), **options)
     folder = study.folder / name
     folder.mkdir(exist_ok=True)

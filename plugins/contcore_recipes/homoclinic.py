@@ -72,7 +72,8 @@ def large_period_cycles(study: Study, rom, po_run: str, *, hb: int = 0, period: 
     data = hopf_data(field, x, p)
     if not period > 2 * np.pi / data.omega:
         raise ProblemSpecError(
-            f"`period` = {period} must exceed the period {2 * np.pi / data.omega:.6g} of the cycles born at the HB point"
+            f"`period` = {period} must exceed the period {2 * np.pi / data.omega:.6g} of the cycles "
+            "born at the HB point"
         )
     start = cycles_from_hopf(field, x=x, p=p, omega=data.omega, eigenvector=data.vector, amplitude=amplitude,
                              ntst=ntst, parent=(po_run, point.label), period_threshold=0.999 * period)

@@ -5,7 +5,8 @@ problem package returns from ``contcore_register_recipes``: ``frc-po``, ``frc-qo
 ``pd-curves``, ``sn-curves``, ``cascade``, ``tinf``, ``isolas``, ``attractors``,
 ``frc-po-full`` and ``validate``.  Every recipe accepts ``settings``: the problem's
 parameters (``eps=0.03``), ``order`` of the SSM, ranges such as ``Omega=(0.7, 1.1)``,
-``ntst``, ``workers``, and its own options listed in :data:`RECIPE_OPTIONS`.  Each returns
+``ntst``, ``workers``, and its own options listed in :data:`RECIPE_OPTIONS`; the recipes
+that start from the FRC-QO also take ``qo_steps`` (its maximum number of steps).  Each returns
 the names of the runs it wrote (``attractors`` writes no run: its diagram is
 ``<study>/attractors/diagram.npz``).
 """
@@ -26,7 +27,7 @@ from contcore.study import Study
 from contcore_recipes.attractors import attractors
 from contcore_recipes.cascade import CASCADE_SETTINGS, period_doubling_cascade
 from contcore_recipes.curves import CURVE_SETTINGS, bifurcation_curves
-from contcore_recipes.frc import frc_po, frc_qo
+from contcore_recipes.frc import QO_SETTINGS, frc_po, frc_qo
 from contcore_recipes.full_system import frc_po_full
 from contcore_recipes.homoclinic import FAMILY_SETTINGS, frc_po_from_above, large_period_cycles, tinf_curve
 from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
@@ -140,10 +141,11 @@ def _steps(settings, base: Settings) -> Settings:
 
 def _frc(defaults, study, settings, name):
     """Reduction, FRC-PO and FRC-QO from HB1 (the runs most recipes start from)."""
-    params, order, omega, ntst = split_settings(defaults, settings, RECIPE_OPTIONS[name])
+    params, order, omega, ntst = split_settings(defaults, settings, set(RECIPE_OPTIONS[name]) | {"qo_steps"})
     rom = _rom(defaults, params, order)
     frc_po(study, rom, omega, outputs=defaults.outputs)
-    frc_qo(study, rom, "frc_po", hb=0, ntst=ntst, outputs=defaults.outputs)
+    qo = attrs.evolve(QO_SETTINGS, max_steps=recipe_option(settings, "qo_steps", QO_SETTINGS.max_steps, int))
+    frc_qo(study, rom, "frc_po", hb=0, ntst=ntst, settings=qo, outputs=defaults.outputs)
     return rom, omega
 
 
