@@ -21,7 +21,7 @@ from contcore_recipes.amplitudes import add_torus_amplitudes
 
 log = logging.getLogger(__name__)
 
-CURVE_SETTINGS = Settings(h0=1e-3, hmin=1e-9, hmax=2e-2, max_steps=400, directions=(1, -1))
+CURVE_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=0.5, max_steps=400, directions=(1, -1))
 CURVE_PARAMETERS = ("Omega", "eps")
 _CONSTRUCTORS = {"PD": pd_curve, "SN": cycle_fold_curve}
 

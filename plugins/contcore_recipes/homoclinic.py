@@ -56,11 +56,14 @@ def frc_po_from_above(study: Study, rom, omega_range, *, eps=None, name: str = "
 
 def large_period_cycles(study: Study, rom, po_run: str, *, hb: int = 0, period: float = 5000.0,
                         omega_range=None, ntst: int = 80, amplitude: float = 1e-3,
-                        name: str = "tinf_approach", settings: Settings | None = None):
+                        name: str = "tinf_approach", settings: Settings | None = None, adaptation=None):
     """ROM cycles from HB point ``hb`` of ``po_run`` until their period reaches ``period``.
 
     Returns the :class:`~contcore.branch.Branch`; its last point (an ``EP`` on the bound
-    ``T = period``) is the start of :func:`tinf_curve`.
+    ``T = period``) is the start of :func:`tinf_curve`.  Near a homoclinic orbit the cycle
+    spends most of its period near the saddle: pass a
+    :class:`~contcore_coll.mesh_adaptation.MeshAdaptation` as ``adaptation`` to
+    equidistribute the collocation error.
     """
     po = study.load(po_run)
     hbs = po.special("HB")
@@ -76,17 +79,19 @@ def large_period_cycles(study: Study, rom, po_run: str, *, hb: int = 0, period: 
             "born at the HB point"
         )
     start = cycles_from_hopf(field, x=x, p=p, omega=data.omega, eigenvector=data.vector, amplitude=amplitude,
-                             ntst=ntst, parent=(po_run, point.label), period_threshold=0.999 * period)
+                             ntst=ntst, parent=(po_run, point.label), period_threshold=0.999 * period,
+                             adaptation=adaptation)
     bounds = {"Omega": tuple(omega_range or po.settings["bounds"]["Omega"]), "T": (0.0, float(period))}
     return study.run(name, start.problem, bounds=bounds, settings=settings or APPROACH_SETTINGS,
                      **start.study_arguments(("Omega", "T")))
 
 
 def tinf_curve(study: Study, rom, run: str, *, eps_range=(1e-4, 0.05), omega_range=None,
-               name: str = "tinf", settings: Settings | None = None, outputs=None):
+               name: str = "tinf", settings: Settings | None = None, outputs=None, adaptation=None):
     """The fixed-period family in ``(Omega, eps)`` from the last labelled point of ``run``.
 
-    That point must be the end of :func:`large_period_cycles` at ``T = period``.  Returns
+    That point must be the end of :func:`large_period_cycles` at ``T = period``;
+    ``adaptation`` as there.  Returns
     the :class:`~contcore.branch.Branch` with ``amp.<output>`` torus columns; its ``EX``
     points in ``eps`` are the critical amplitudes.
     """
@@ -95,7 +100,8 @@ def tinf_curve(study: Study, rom, run: str, *, eps_range=(1e-4, 0.05), omega_ran
     lo, hi = map(float, eps_range)
     if not 0 < lo < hi:
         raise ProblemSpecError(f"`eps_range` = {eps_range} must satisfy 0 < lo < hi")
-    start = fixed_period_family(rom.cartesian, point, ("Omega", "eps"), parent=(run, point.label))
+    start = fixed_period_family(rom.cartesian, point, ("Omega", "eps"), parent=(run, point.label),
+                                adaptation=adaptation)
     omega = tuple(omega_range or branch.settings["bounds"]["Omega"])
     study.run(name, start.problem, bounds={"Omega": omega, "eps": (lo, hi)},
               settings=settings or FAMILY_SETTINGS, **start.study_arguments())
