@@ -58,6 +58,7 @@ def main(out_dir, quick: bool = False) -> dict:
         for sample in branch.samples:
             ax.plot(np.full(sample.points.size, sample.value), sample.points, ".",
                     color=colors.get(branch.direction, "k"), markersize=1.5)
+    ax.ticklabel_format(axis="x", useOffset=False)
     ax.set_xlabel(r"$\Omega$")
     ax.set_ylabel(r"max $\rho_1 \cos\theta_1$ on the attractor")
     ax.set_title("ROM attractors, two-dof, eps = 0.01, O(3)")
