@@ -68,3 +68,11 @@ def test_curves_are_graph_edges_with_torus_amplitudes(qo_study, pd_run, sn_run):
 def test_unknown_label_is_named(qo_study, rom3):
     with pytest.raises(ProblemSpecError, match="label"):
         pd_curves(qo_study, rom3, "frc_qo", labels=[99])
+
+
+def test_torus_amplitude_at_the_start_equals_the_frc_qo_value_at_the_pd_point(qo_study, pd_run):
+    """Same cycle, two runs: the curve's amplitude column at eps = 0.01 is the FRC-QO's at PD4."""
+    pd = [p for p in qo_study.load("frc_qo").special("PD") if p.label == 4][0]
+    k = int(np.argmin(np.abs(pd_run.column("eps") - 0.01) + np.abs(pd_run.column("Omega") - pd.params["Omega"])))
+    qo = qo_study.load("frc_qo")
+    assert pd_run.column("amp.x1")[k] == pytest.approx(qo.column("amp.x1")[pd.index], rel=1e-8)  # measured 1e-11
