@@ -36,7 +36,7 @@ START = np.array([0.01, 0.0, 0.0, 0.0])
 def _durations(quick: bool) -> dict:
     """Transients and records in forcing periods."""
     if quick:
-        return {"transient": 600, "record": 800, "full_record": 400, "lyapunov": 1500}
+        return {"transient": 500, "record": 600, "full_record": 300, "lyapunov": 1000}
     return {"transient": 1500, "record": 4000, "full_record": 2000, "lyapunov": 20000}
 
 

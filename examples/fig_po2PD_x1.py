@@ -36,7 +36,8 @@ from contcore_ssm import reduce  # noqa: E402
 
 OMEGA_RANGE = (0.7, 1.1)
 EPS_RANGE = (1e-4, 0.03)
-CURVE_SETTINGS = Settings(h0=1e-3, hmin=1e-9, hmax=2e-2, max_steps=400, directions=(1, -1))
+# steps are arclengths in the whole discretised cycle (about 1000 unknowns), hence hmax = 1
+CURVE_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=1.0, max_steps=400, directions=(1, -1))
 CONSTRUCTORS = {"PD": pd_curve, "SN": cycle_fold_curve}
 COLORS = {"PD": "k", "SN": "r"}
 
