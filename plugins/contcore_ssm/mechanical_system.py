@@ -23,6 +23,25 @@ def _readonly(a, dtype=float) -> np.ndarray:
     return arr
 
 
+def _real(a, label: str) -> np.ndarray:
+    """Read-only float copy of ``a``; complex or non-numeric input raises (no silent cast)."""
+    arr = np.asarray(a)
+    if arr.dtype.kind not in "biuf":
+        raise ProblemSpecError(f"{label} has dtype {arr.dtype}; pass real numbers")
+    return _readonly(arr)
+
+
+def _indices(a, label: str) -> np.ndarray:
+    """Read-only int64 copy of ``a``; fractional or non-numeric indices raise (no truncation)."""
+    arr = np.asarray(a)
+    if arr.dtype.kind not in "iu" and not (arr.dtype.kind == "f" and np.all(arr == np.round(arr))):
+        raise ProblemSpecError(
+            f"PolynomialTensor: `{label}` must hold integer indices, got dtype {arr.dtype} "
+            f"(e.g. {arr.reshape(-1)[:3].tolist()})"
+        )
+    return _readonly(arr, np.int64)
+
+
 def _matrix(label: str):
     """Converter keeping sparse matrices sparse (CSR), dense ones dense (read-only).
 
@@ -106,9 +125,9 @@ class PolynomialTensor:
     """
 
     n: int
-    rows: np.ndarray = field(converter=lambda a: _readonly(a, np.int64))
-    cols: np.ndarray = field(converter=lambda a: _readonly(np.atleast_2d(a), np.int64))
-    values: np.ndarray = field(converter=_readonly)
+    rows: np.ndarray = field(converter=lambda a: _indices(a, "rows"))
+    cols: np.ndarray = field(converter=lambda a: np.atleast_2d(_indices(a, "cols")))
+    values: np.ndarray = field(converter=lambda a: _real(a, "PolynomialTensor: `values`"))
 
     def __attrs_post_init__(self):
         nnz = self.values.shape[0]
@@ -170,14 +189,14 @@ class PolynomialTensor:
 class HarmonicForcing:
     r"""``f_ext(Omega t) = a_c cos(Omega t) + a_s sin(Omega t)`` (multiplied by ``eps``)."""
 
-    amplitude_cos: np.ndarray = field(converter=_readonly)
+    amplitude_cos: np.ndarray = field(converter=lambda a: _real(a, "HarmonicForcing: `amplitude_cos`"))
     amplitude_sin: np.ndarray = field(default=None)
 
     def __attrs_post_init__(self):
         if self.amplitude_sin is None:
             object.__setattr__(self, "amplitude_sin", _readonly(np.zeros_like(self.amplitude_cos)))
         else:
-            object.__setattr__(self, "amplitude_sin", _readonly(self.amplitude_sin))
+            object.__setattr__(self, "amplitude_sin", _real(self.amplitude_sin, "HarmonicForcing: `amplitude_sin`"))
         if self.amplitude_sin.shape != self.amplitude_cos.shape or self.amplitude_cos.ndim != 1:
             raise ProblemSpecError(
                 "HarmonicForcing: `amplitude_cos` and `amplitude_sin` must be vectors of one length"

@@ -55,6 +55,8 @@ MECHANICAL = {
                             r"`nonlinearity\[0\]` is ndarray, expected PolynomialTensor"),
     "forcing-length": (lambda: _system(forcing=HarmonicForcing(amplitude_cos=np.ones(3))),
                        r"forcing has length 3, expected 2"),
+    "forcing-complex": (lambda: _system(forcing=HarmonicForcing(amplitude_cos=[1j, 0.0])),
+                        r"HarmonicForcing: `amplitude_cos` has dtype complex128"),
     "output-index": (lambda: _system(outputs={"x9": 9}), r"output 'x9' = 9 is not a DOF index"),
 }
 
@@ -66,6 +68,10 @@ TENSORS = {
                        r"must describe the same number of terms"),
     "values-nan": (lambda: PolynomialTensor(n=2, rows=[0], cols=[[0, 0]], values=[np.nan]),
                    r"`values` contains NaN or inf"),
+    "values-complex": (lambda: PolynomialTensor(n=2, rows=[0], cols=[[0, 0]], values=[1j]),
+                       r"`values` has dtype complex128; pass real numbers"),
+    "cols-fractional": (lambda: PolynomialTensor(n=2, rows=[0], cols=[[0.5, 1]], values=[1.0]),
+                        r"`cols` must hold integer indices, got dtype float64 \(e\.g\. \[0\.5, 1\.0\]\)"),
 }
 
 
