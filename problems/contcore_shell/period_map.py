@@ -125,18 +125,19 @@ class StepMarcher:
         g = internal - self.load(step)
         return -self.mass_lu.solve(g), g
 
-    def step(self, k, x, v, a, g, current, replay=None):
+    def step(self, k, x, v, a, g, current, replay=None, guess=None):
         """Step ``k -> k + 1``; returns ``(x, v, a, g, current, iterations, refactors)``.
 
         ``current`` is the index of the factorisation in use. With ``replay = (iterations,
         refactors)`` the step does exactly those corrections with those factorisations.
+        ``guess`` is the first iterate of ``a_{n+1}`` (default ``a_n``).
         """
         s, h = self.s, self.h
         xp = x + h * v + h * h * (0.5 - s.beta) * a
         vp = v + h * (1 - s.gamma) * a
         old = s.alpha_m * (self.M @ a) + s.alpha_f * g
         load = self.load(k + 1)
-        a1 = a.copy()
+        a1 = a.copy() if guess is None else guess
         refactors = []
         previous = None
         it = 0
@@ -216,11 +217,15 @@ def march(marcher: StepMarcher, z0, n_steps: int, save_every: int = 0, schedule:
     planned = {} if schedule is None else _refactors_by_step(schedule)
     iterations, refactor_at = [], []
     saved = [z0.copy()] if save_every else []
+    previous = None
     for k in range(n_steps):
         if restart_each_period and k and k % marcher.N == 0:
             a, g = marcher.consistent_acceleration(x, v, k)
         replay = None if schedule is None else (schedule.iterations[k], planned.get(k, ()))
-        x, v, a, g, current, it, refactors = marcher.step(k, x, v, a, g, current, replay)
+        # linear extrapolation of the acceleration: an O(h^2) first iterate, one correction fewer
+        guess = None if previous is None else 2 * a - previous
+        previous = a
+        x, v, a, g, current, it, refactors = marcher.step(k, x, v, a, g, current, replay, guess)
         iterations.append(it)
         refactor_at.extend((k, i, f) for i, f in refactors)
         if save_every and (k + 1) % save_every == 0:
