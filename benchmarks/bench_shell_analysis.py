@@ -12,6 +12,7 @@ Wall times are single runs; the last column is the process's peak resident memor
 from __future__ import annotations
 
 import argparse
+import os
 import resource
 import sys
 import tempfile
@@ -51,6 +52,7 @@ def _timed(fn):
 
 
 def main(quick: bool):
+    print(f"load average at start: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     print(f"{'stage':<44}{'wall [s]':>10}{'peak MB':>10}  {'target':<10}note")
     t, system = _timed(shell)
     _row("shell() build", t)
@@ -83,6 +85,7 @@ def main(quick: bool):
     _row("Newton-Krylov shooting at Omega = 149", t,
          f"Newton {len(orbit.krylov_iterations)}, GMRES {orbit.krylov_iterations}, "
          f"{orbit.n_period_marches} period marches")
+    print(f"load average at end: {os.getloadavg()[0]:.1f}")
 
 
 if __name__ == "__main__":
