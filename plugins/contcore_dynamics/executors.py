@@ -76,7 +76,7 @@ class DaskExecutor(Executor):
         if address is None:
             self._cluster = distributed.LocalCluster(
                 n_workers=int(workers), threads_per_worker=1, processes=True,
-                dashboard_address=None,
+                dashboard_address=":0",  # any free port: never clash with another cluster
             )
             address = self._cluster
         self._client = distributed.Client(address)
