@@ -70,22 +70,24 @@ def first_frequency(n, k=1.0e4, kg=1.0e2):
 
 def time_run(system, scheme, n_periods=2, steps=500):
     omega = first_frequency(system.n)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     traj = integrate_mechanical(system, np.zeros(system.n), np.zeros(system.n), Omega=omega,
                                 n_periods=n_periods, steps_per_period=steps, scheme=scheme,
                                 save_every=steps)
-    wall = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
     assert traj.success, traj.message
-    return traj.stats["n_steps"] / wall, traj.stats, float(np.max(np.abs(traj.x)))
+    steps = traj.stats["n_steps"]
+    return steps / wall, steps / cpu, traj.stats, float(np.max(np.abs(traj.x)))
 
 
 def main() -> None:
-    print(f"{'system':22s} {'scheme':32s} {'steps/s':>8s} {'Newton/step':>11s} {'LU':>4s} {'max|x|':>9s}")
+    print(f"{'system':22s} {'scheme':32s} {'steps/s':>8s} {'per CPU s':>9s} {'Newton/step':>11s} "
+          f"{'LU':>4s} {'max|x|':>9s}")
     for eps in (1.0, 20.0, 100.0):
         system = spring_chain(1320, eps=eps)
         for scheme in (generalized_alpha(0.9), newmark()):
-            rate, stats, amp = time_run(system, scheme)
-            print(f"{system.n}-DOF, eps={eps:<6g} {scheme.name:32s} {rate:8.0f} "
+            rate, cpu_rate, stats, amp = time_run(system, scheme)
+            print(f"{system.n}-DOF, eps={eps:<6g} {scheme.name:32s} {rate:8.0f} {cpu_rate:9.0f} "
                   f"{stats['n_newton_iterations'] / stats['n_steps']:11.2f} "
                   f"{stats['n_factorizations']:4d} {amp:9.2e}")
     small = spring_chain(60, eps=30.0)
