@@ -66,42 +66,48 @@ def _matrix(label: str):
     return convert
 
 
-#: Mass matrices up to this size are checked for definiteness by a dense Cholesky factorisation.
-DENSE_DEFINITENESS_MAX_DOF = 3000
-
-
 def _check_positive_definite(M) -> None:
     r"""Raise unless ``M`` is (numerically) positive definite.
 
-    Dense Cholesky ``M = L L^T`` up to :data:`DENSE_DEFINITENESS_MAX_DOF` DOFs, with the
-    smallest pivot ``min_i L_ii^2`` required above ``1e-13 max_i M_ii`` (a singular or
-    nearly singular mass matrix has no second-order form); larger sparse matrices are
-    checked for a positive diagonal and a nonsingular sparse LU.
+    By Sylvester's criterion the pivots of Gaussian elimination without row interchanges
+    (``M = L D L^T``) are all positive exactly for a symmetric positive definite ``M``.
+    Dense ``M``: Cholesky ``M = L L^T`` (pivots ``L_ii^2``).  Sparse ``M``: SuperLU with a
+    symmetric fill-reducing ordering and diagonal pivoting only (``diag_pivot_thresh = 0``,
+    ``SymmetricMode``), pivots ``U_ii``; a row interchange means a zero pivot.  The smallest
+    pivot must exceed ``1e-13 max_i M_ii`` (a singular mass matrix has no second-order form).
     """
-    n = M.shape[0]
     diag = M.diagonal() if sp.issparse(M) else np.diag(M)
-    scale = float(np.max(np.abs(diag))) if n else 1.0
+    scale = float(np.max(np.abs(diag))) if diag.size else 1.0
     if np.any(diag <= 0):
         raise ProblemSpecError(
             f"MechanicalSystem: `M` has non-positive diagonal entries at DOFs "
             f"{np.flatnonzero(diag <= 0)[:5].tolist()}; the mass matrix must be positive definite"
         )
-    if n <= DENSE_DEFINITENESS_MAX_DOF:
+    pivot = _smallest_pivot(M)
+    if pivot < 1e-13 * scale:
+        raise ProblemSpecError(
+            f"MechanicalSystem: `M` is singular or not positive definite (smallest pivot "
+            f"{pivot:.3e}, largest diagonal entry {scale:.3e}); give every DOF a positive mass"
+        )
+
+
+def _smallest_pivot(M) -> float:
+    """Smallest pivot of the symmetric elimination of ``M`` (0 if it breaks down)."""
+    if not sp.issparse(M):
         try:
-            L = np.linalg.cholesky(M.toarray() if sp.issparse(M) else M)
-            pivot = float(np.min(np.diag(L)) ** 2)
+            return float(np.min(np.diag(np.linalg.cholesky(M))) ** 2)
         except np.linalg.LinAlgError:
-            pivot = 0.0
-        if pivot < 1e-13 * scale:
-            raise ProblemSpecError(
-                f"MechanicalSystem: `M` is singular or not positive definite (smallest Cholesky "
-                f"pivot {pivot:.3e}, largest diagonal entry {scale:.3e}); give every DOF a positive mass"
-            )
-        return
+            return 0.0
+    if M.nnz == M.shape[0]:  # diagonal (lumped) mass: the diagonal is the pivots
+        return float(np.min(M.diagonal()))
     try:
-        spla.splu(sp.csc_matrix(M))
+        lu = spla.splu(sp.csc_matrix(M), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                       options={"SymmetricMode": True})
     except RuntimeError:
-        raise ProblemSpecError("MechanicalSystem: `M` is singular; give every DOF a positive mass") from None
+        return 0.0
+    if not np.array_equal(lu.perm_r, lu.perm_c):
+        return 0.0
+    return float(np.min(lu.U.diagonal()))
 
 
 @frozen(kw_only=True, eq=False)

@@ -11,7 +11,8 @@ def test_every_test_named_in_the_error_table_exists():
     named = set(re.findall(r"\b(test_[a-z0-9_]+)\b", doc)) - {"test_bad_input", "test_numerical_failure",
                                                              "test_interruption", "test_corrupt_study",
                                                              "test_determinism", "test_kernel_properties",
-                                                             "test_study", "test_executors", "test_resonance"}
+                                                             "test_study", "test_executors", "test_resonance",
+                                                             "test_mass_matrix_check"}
     defined = set()
     for path in (ROOT / "tests").rglob("test_*.py"):
         defined.update(re.findall(r"^def (test_[a-z0-9_]+)\(", path.read_text(), flags=re.M))
