@@ -284,7 +284,7 @@ def _orbit(system, newton, z, eps, history, krylov) -> KrylovOrbit:
     newton.marcher.factors = []
     _, saved, _ = march(newton.marcher, z, newton.marcher.N, save_every=1)
     n = system.n
-    outputs = {name: system.output_weights(name) @ saved[:n] for name in system.outputs}
+    outputs = {name: readonly_array(system.output_weights(name) @ saved[:n]) for name in system.outputs}
     return KrylovOrbit(initial_state=z, Omega=newton.marcher.Omega, eps=eps,
                        steps_per_period=newton.marcher.N, outputs=outputs, residual_history=tuple(history),
                        krylov_iterations=tuple(krylov), n_period_marches=newton.n_marches + 1)
