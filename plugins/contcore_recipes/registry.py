@@ -7,8 +7,8 @@ problem package returns from ``contcore_register_recipes``: ``frc-po``, ``frc-qo
 parameters (``eps=0.03``), ``order`` of the SSM, ranges such as ``Omega=(0.7, 1.1)``,
 ``ntst``, ``workers``, and its own options listed in :data:`RECIPE_OPTIONS`; the recipes
 that start from the FRC-QO also take ``qo_steps`` (its maximum number of steps).  Each returns
-the names of the runs it wrote (``attractors`` writes no run: its diagram is
-``<study>/attractors/diagram.npz``).
+the names of the runs it wrote (the diagram of ``attractors`` is not a run:
+``<study>/attractors/diagram.npz`` and ``.png``).
 """
 
 from __future__ import annotations
@@ -243,14 +243,25 @@ def run_isolas(defaults: ProblemDefaults, study: Study, **settings) -> list:
 
 
 def run_attractors(defaults: ProblemDefaults, study: Study, **settings) -> list:
-    """SSM reduction and the attractor bifurcation diagram over ``Omega`` (npz + png in the study)."""
+    """FRC-PO over the problem's window, then the attractor diagram over ``Omega`` (npz + png).
+
+    The chains start from the FRC-PO fixed points at the lower end of ``Omega``, pushed off
+    by 1 % (unstable ones spiral onto the attractors around them).
+    """
     params, order, omega, _ = split_settings(defaults, settings, RECIPE_OPTIONS["attractors"])
     rom = _rom(defaults, params, order)
+    po = frc_po(study, rom, defaults.omega_range, outputs=defaults.outputs)
+    starts = [1.01 * u[: rom.cartesian.dim] for u in _fixed_points_near(po, omega[0])]
+    if not starts:
+        raise ProblemSpecError(
+            f"attractors: Omega = {omega[0]} is outside the FRC-PO window {defaults.omega_range}; "
+            "no fixed point to start from"
+        )
     attractors(study, rom, omega, n_values=recipe_option(settings, "n_values", 41, int),
                n_transient=recipe_option(settings, "transient", 3000.0),
-               n_record=recipe_option(settings, "record", 1500.0),
+               n_record=recipe_option(settings, "record", 1500.0), initial_states=starts,
                workers=recipe_option(settings, "workers", 1, int), outputs=defaults.outputs)
-    return []
+    return ["frc_po"]
 
 
 def run_frc_po_full(defaults: ProblemDefaults, study: Study, **settings) -> list:

@@ -45,3 +45,24 @@ def test_doubled_cycle_is_not_the_single_one(cascade, rom3):
 def test_depth_must_be_positive(qo_study, rom3):
     with pytest.raises(ProblemSpecError, match="depth"):
         period_doubling_cascade(qo_study, rom3, "frc_qo", 4, depth=0)
+
+
+@pytest.mark.slow
+def test_cascade_from_pd9_matches_the_paper(tmp_path, rom3):
+    """Paper Fig. L3_x2 (spec ssm.md §7.3): period-2 from PD9 with PDs near 1.0025 and 1.003,
+    period-4 with two PDs of its own.  Measured (O(3), ntst 40): PD9 at 1.000488; period-2 PDs
+    1.002408, 1.002917; period-4 PDs 1.002525, 1.002890."""
+    from contcore import Study
+    from contcore_recipes import frc_po, frc_qo
+
+    study = Study(tmp_path, save_every=10_000)
+    frc_po(study, rom3, (0.7, 1.1))
+    qo = frc_qo(study, rom3, "frc_po", ntst=40)
+    pd9 = qo.special("PD")[8]
+    assert pd9.params["Omega"] == pytest.approx(1.0005, abs=2e-4)
+    names = period_doubling_cascade(study, rom3, "frc_qo", pd9.label, depth=2, max_branches=1)
+    p2, p4 = (study.load(n) for n in names)
+    omegas2 = sorted({round(p.params["Omega"], 5) for p in p2.special("PD")})
+    assert omegas2 == pytest.approx([1.0024, 1.0029], abs=2e-4)
+    omegas4 = sorted({round(p.params["Omega"], 5) for p in p4.special("PD")})
+    assert len(omegas4) == 2 and omegas2[0] < omegas4[0] < omegas4[1] < omegas2[1]
