@@ -97,6 +97,11 @@ def equilibrium_problem(field: VectorField, x0, p0, name: str = "ep", stability:
         missing = [k for k in field.parameters if k not in p0]
         if missing:
             raise ProblemSpecError(f"parameter values missing for {missing}")
+        unknown = sorted(set(p0) - set(field.parameters))
+        if unknown:
+            raise ProblemSpecError(
+                f"`p0` names unknown parameters {unknown}; {field.name} has parameters {field.parameters}"
+            )
         p0 = [p0[k] for k in field.parameters]
     p0 = np.asarray(p0, dtype=float).reshape(-1)
     if x0.shape != (field.dim,):

@@ -238,11 +238,14 @@ def test_study_rejects(tmp_path, call, pattern):
     (lambda: VectorField(dim=1, parameters=("a", "a"), f=None), r"duplicate parameter names in \('a', 'a'\)"),
     (lambda: equilibrium_problem(VectorField(dim=2, parameters=("p",), f=None), [0.0], [0.0]),
      r"`x0` has shape \(1,\), expected \(2,\)"),
+    (lambda: equilibrium_problem(VectorField(dim=1, parameters=("p",), f=None), [0.0], {"p": 0.0, "q": 1.0}),
+     r"`p0` names unknown parameters \['q'\]; vector field has parameters \('p',\)"),
     (lambda: periodic_orbit(VectorField(dim=2, parameters=("p",), f=None), [0, 1, 2], np.zeros((2, 4)), [0.0]),
      r"`x` must have shape \(dim, len\(t\)\) = \(2, 3\)"),
     (lambda: periodic_orbit(VectorField(dim=1, parameters=("p",), f=None), [0, 2, 1], np.zeros((1, 3)), [0.0]),
      r"`t` must increase strictly"),
-], ids=["field-dim", "field-duplicate-parameters", "equilibrium-x0-shape", "orbit-x-shape", "orbit-t-order"])
+], ids=["field-dim", "field-duplicate-parameters", "equilibrium-x0-shape", "equilibrium-unknown-parameter",
+        "orbit-x-shape", "orbit-t-order"])
 def test_vector_field_problems_reject(call, pattern):
     with pytest.raises(ProblemSpecError, match=pattern):
         call()
