@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import logging
 
+import numpy as np
+
 from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore.study import Study
@@ -91,6 +93,17 @@ def bifurcation_curves(study: Study, rom, qo_run: str, kind: str, *, labels=None
         add_torus_amplitudes(study, name, rom, outputs)
         names.append(name)
     return names
+
+
+def level_crossings(branch, eps: float) -> np.ndarray:
+    """``Omega`` where a curve run crosses the level ``eps`` (linear interpolation between points).
+
+    Intersecting the PD / SN curves with an ``eps`` level counts and places the PD / SN points
+    of the FRC-QO at that forcing amplitude (paper Fig. po2PD_x1).
+    """
+    e, w = branch.column("eps") - float(eps), branch.column("Omega")
+    k = np.flatnonzero(np.sign(e[:-1]) * np.sign(e[1:]) < 0)
+    return w[k] + (w[k + 1] - w[k]) * e[k] / (e[k] - e[k + 1])
 
 
 def pd_curves(study: Study, rom, qo_run: str, **options) -> list:

@@ -76,3 +76,23 @@ def test_torus_amplitude_at_the_start_equals_the_frc_qo_value_at_the_pd_point(qo
     k = int(np.argmin(np.abs(pd_run.column("eps") - 0.01) + np.abs(pd_run.column("Omega") - pd.params["Omega"])))
     qo = qo_study.load("frc_qo")
     assert pd_run.column("amp.x1")[k] == pytest.approx(qo.column("amp.x1")[pd.index], rel=1e-8)  # measured 1e-11
+
+
+@pytest.mark.slow
+def test_pd_curve_crosses_eps_level_where_a_one_parameter_run_finds_the_pd(pd_run, tmp_path):
+    """At an eps level between 0.01 and the curve's largest eps, the FRC-QO (an independent
+    one-parameter run) has its first PD where the PD curve crosses that level."""
+    from contcore import Study
+    from contcore_oscillators.two_dof import two_dof
+    from contcore_recipes import frc_po, frc_qo
+    from contcore_recipes.curves import level_crossings
+    from contcore_recipes.frc import QO_SETTINGS
+    from contcore_ssm import reduce
+
+    level = 0.5 * (0.01 + pd_run.column("eps").max())
+    (omega,) = level_crossings(pd_run, level)
+    rom = reduce(two_dof(eps=level), master=(0, 1), order=3, resonance=(1, 2))
+    study = Study(tmp_path, save_every=10_000)
+    frc_po(study, rom, (0.7, 1.1))
+    qo = frc_qo(study, rom, "frc_po", ntst=40, settings=attrs.evolve(QO_SETTINGS, max_steps=200))
+    assert qo.special("PD")[0].params["Omega"] == pytest.approx(omega, abs=1e-6)
