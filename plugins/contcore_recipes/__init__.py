@@ -25,7 +25,7 @@ Problem packages register them with their own defaults through
 from contcore_recipes.amplitudes import add_orbit_amplitudes, add_torus_amplitudes
 from contcore_recipes.attractors import attractors, rom_attractors
 from contcore_recipes.cascade import period_doubling_cascade
-from contcore_recipes.curves import bifurcation_curves, pd_curves, sn_curves
+from contcore_recipes.curves import bifurcation_curves, level_crossings, pd_curves, sn_curves
 from contcore_recipes.frc import frc_po, frc_qo
 from contcore_recipes.full_system import frc_po_full
 from contcore_recipes.homoclinic import frc_po_from_above, large_period_cycles, tinf_curve
@@ -34,7 +34,7 @@ from contcore_recipes.validation import validate
 
 __all__ = [
     "add_orbit_amplitudes", "add_torus_amplitudes", "attractors", "bifurcation_curves", "frc_po",
-    "frc_po_from_above", "frc_po_full", "frc_qo", "isolas", "large_period_cycles",
+    "frc_po_from_above", "frc_po_full", "frc_qo", "isolas", "large_period_cycles", "level_crossings",
     "pd_curves", "period_doubling_cascade", "rom_attractors", "simulated_cycle", "sn_curves",
     "tinf_curve", "validate",
 ]
