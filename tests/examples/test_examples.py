@@ -114,7 +114,7 @@ def test_homoclinic_example_first_cycles_have_the_hopf_period(tmp_path):
 def test_cascade_example_finds_the_papers_period2_doublings(tmp_path):
     result = run("fig_L3_x2", tmp_path)
     # paper Sect. 3.3: two PD points on the Period2 branch near Omega = 1.0025 and 1.003
-    pds = sorted(result["period2_PD"])
+    pds = sorted(set(np.round(result["period2_PD"], 6)))  # the branch passes each PD twice
     assert len(pds) >= 2
     np.testing.assert_allclose(pds[:2], [1.0025, 1.003], atol=3e-4)
     # the doubled cycle starts at twice the period of the PD9 cycle
