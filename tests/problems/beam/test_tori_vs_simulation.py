@@ -1,0 +1,87 @@
+"""FRC-QO of the beam (paper Sect. 4, Fig. HB2po_q1_q2) and its tori against the full Galerkin model.
+
+The run starts at HB1 of the O(3) FRC-PO over [39.2, 39.7] and must end where the cycles
+collapse at HB2.  Tori G (unstable, Omega ~ 39.4599) and H (stable, ~ 39.48) of the paper's
+appendix are checked for invariance under the full model's period map: each point of the
+predicted Poincare curve ``rom.torus(...).poincare_curve`` is integrated over one forcing period
+with ``beam().first_order_field()`` (DOP853, independent of the SSM) and must land on the curve
+again (``curve_distance``, relative to the curve's diameter).
+"""
+
+import numpy as np
+import pytest
+
+from contcore import Study
+from contcore_beam import beam
+from contcore_dynamics import stroboscopic_section
+from contcore_po.periodic_orbit import segment_of
+from contcore_recipes import frc_po, frc_qo
+from contcore_shell.torus_reference import curve_distance
+from contcore_ssm import reduce
+
+
+def torus_of_point(rom, branch, k, n_cycle=400):
+    """The full system's torus of cycle ``k`` of a ``frc_qo`` run (cycle resampled uniformly in time)."""
+    field = rom.cartesian
+    tau = segment_of(field, branch.special_points[0].metadata).mesh.base_times
+    x = branch.solutions[k][: tau.size * field.dim].reshape(tau.size, field.dim)
+    uniform = np.linspace(0.0, 1.0, n_cycle, endpoint=False)
+    states = np.stack([np.interp(uniform, tau, x[:, i]) for i in range(field.dim)])
+    period = branch.column("T")[k]
+    return rom.torus(uniform * period, states, branch.column("Omega")[k], branch.column("eps")[k],
+                     period=period, n_phase=3)
+
+
+def period_map_invariance(system, torus, n_points=24):
+    """Largest relative distance to the curve of its points mapped by one full-system period."""
+    curve = torus.poincare_curve
+    field = system.first_order_field()
+    starts = curve[:, :: curve.shape[1] // n_points]
+    mapped = np.stack([stroboscopic_section(field, z, [torus.Omega, torus.eps], n_periods=1).final_state
+                       for z in starts.T], axis=1)
+    distance = curve_distance(curve, mapped)
+    return distance.off_curve / distance.diameter
+
+
+@pytest.fixture(scope="module")
+def qo(tmp_path_factory):
+    rom = reduce(beam(), master=(0, 1), order=3, resonance=(1, 2))
+    study = Study(tmp_path_factory.mktemp("beam_qo"))
+    po = frc_po(study, rom, (39.2, 39.7))
+    # with the default first cycle (1e-3) and threshold (5e-4) the run steps over the collapse at
+    # HB2 (closest cycle size 2.4e-3) and retraces the curve back to HB1
+    branch = frc_qo(study, rom, "frc_po", amplitude=3e-3, collapse=4e-3)
+    return rom, po, branch
+
+
+def _torus_near(branch, omega, unstable):
+    """The point nearest ``omega`` with ``unstable`` unstable multipliers, >= 5 points from any event."""
+    events = np.array([p.index for p in branch.special_points])
+    ok = [k for k in range(branch.n_points)
+          if branch.column("n_unstable")[k] == unstable and np.min(np.abs(events - k)) >= 5]
+    return min(ok, key=lambda k: abs(branch.column("Omega")[k] - omega))
+
+
+@pytest.mark.slow
+def test_frc_qo_from_hb1_ends_at_hb2(qo):
+    _, po, branch = qo
+    hb2 = max(p.params["Omega"] for p in po.special("HB"))
+    assert branch.special_points[-1].kind == "EP"
+    assert branch.special_points[-1].params["Omega"] == pytest.approx(hb2, abs=1e-6)
+
+
+@pytest.mark.slow
+def test_frc_qo_pd_and_sn_counts(qo):
+    """Measured 20 PD (paper 20) and 16 SN (paper 20) between HB1 and HB2."""
+    _, _, branch = qo
+    assert len(branch.special("PD")) == 20
+    assert len(branch.special("SN")) == 16
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("omega, unstable", [(39.4599, 1), (39.48, 0)], ids=["G", "H"])
+def test_predicted_tori_are_invariant_under_the_full_period_map(qo, omega, unstable):
+    rom, _, branch = qo
+    torus = torus_of_point(rom, branch, _torus_near(branch, omega, unstable))
+    error = period_map_invariance(beam(), torus)
+    assert error < 1e-3  # measured 7.6e-5 (G, Omega 39.45989) and 2.1e-4 (H, 39.47993)
