@@ -82,3 +82,32 @@ class CompiledForces:
                 entries.append(others)
         entries = np.concatenate(entries) if entries else np.zeros(0)
         return self.x_pattern.matrix(entries[self.on_x]), self.v_pattern.matrix(entries[~self.on_x])
+
+
+class SystemForces:
+    """The system's own ``internal_force`` / ``internal_force_jacobian``.
+
+    Used when a problem package overrides them with something faster than the tensors
+    (the shell's element-level von Karman force is about 30x cheaper than its assembled
+    cubic tensor).
+    """
+
+    def __init__(self, system):
+        self.system = system
+
+    def force(self, x, v) -> np.ndarray:
+        """``f(x, v)`` at one state."""
+        return np.asarray(self.system.internal_force(x, v))
+
+    def jacobian(self, x, v):
+        """``(df/dx, df/dv)`` at one state."""
+        return self.system.internal_force_jacobian(x, v)
+
+
+def forces_of(system):
+    """:class:`SystemForces` if the system's class overrides the tensor force, else
+    :class:`CompiledForces`."""
+    from contcore_ssm import MechanicalSystem
+
+    overridden = type(system).internal_force is not MechanicalSystem.internal_force
+    return SystemForces(system) if overridden else CompiledForces(system)

@@ -11,7 +11,8 @@ Newton method: the sparse LU factorization of the tangent
 is kept across iterations and steps and refactored only when the iteration contracts too
 slowly (at the observed rate more than ``max_stale`` further corrections would be needed) or
 diverges, so a linear system is factored once per run. The polynomial forces and their
-Jacobian are evaluated by :class:`~contcore_dynamics.compiled_forces.CompiledForces`.
+Jacobian are evaluated by :class:`~contcore_dynamics.compiled_forces.CompiledForces` (or by the
+system's own methods where a problem package overrides them, :func:`~contcore_dynamics.compiled_forces.forces_of`).
 
 :func:`integrate_with_sensitivities` also propagates the exact derivatives of the discrete
 map ``(x_0, x'_0) -> (x_N, x'_N)`` (with the initial acceleration consistent with the
@@ -29,7 +30,7 @@ from attrs import frozen
 from scipy.sparse.linalg import splu
 
 from contcore.errors import ConvergenceError, ProblemSpecError
-from contcore_dynamics.compiled_forces import CompiledForces
+from contcore_dynamics.compiled_forces import forces_of
 from contcore_dynamics.implicit_schemes import ImplicitScheme, generalized_alpha
 from contcore_dynamics.trajectory import Trajectory
 
@@ -72,7 +73,7 @@ class _Marcher:
         self.newton = newton
         self.M, self.C, self.K = (_sparse(m) for m in (system.M, system.C, system.K))
         self.linear = not any(t.nnz for t in system.nonlinearity)
-        self.forces = None if self.linear else CompiledForces(system)
+        self.forces = None if self.linear else forces_of(system)
         self.lu = None
         self.n_factorizations = 0
         self.n_iterations = 0
