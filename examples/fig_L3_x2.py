@@ -31,6 +31,9 @@ from contcore_ssm import reduce
 OMEGA_RANGE = (0.7, 1.1)
 PD_INDEX = 8  # PD9 in the paper's numbering along the FRC-QO
 ACTIVE = ("Omega", "T")
+# samples per cycle for the torus amplitudes: the doubled cycles (T up to ~700) need more
+# than the recipe's default 48 (amp.x2 moves by 5.6e-3 from 48 to 256 on Period2)
+N_CYCLE = 256
 
 
 def fresh_study(folder: Path) -> Study:
@@ -44,7 +47,7 @@ def doubled_branch(study: Study, rom, run: str, point, name: str, settings):
     start = doubled_cycles(rom.cartesian, point, amplitude=1e-3, parent=(run, point.label))
     study.run(name, start.problem, bounds={"Omega": OMEGA_RANGE}, settings=settings,
               **start.study_arguments(ACTIVE))
-    return add_torus_amplitudes(study, name, rom)
+    return add_torus_amplitudes(study, name, rom, n_cycle=N_CYCLE)
 
 
 def main(out_dir, quick: bool = False) -> dict:
@@ -54,7 +57,8 @@ def main(out_dir, quick: bool = False) -> dict:
     rom = reduce(two_dof(eps=0.01), master=(0, 1), order=3, resonance=(1, 2))
     study = fresh_study(out / "study_L3_x2")
     frc_po(study, rom, OMEGA_RANGE)
-    qo = frc_qo(study, rom, "frc_po", hb=0)
+    frc_qo(study, rom, "frc_po", hb=0)
+    qo = add_torus_amplitudes(study, "frc_qo", rom, n_cycle=N_CYCLE)
     pd9, pd10 = qo.special("PD")[PD_INDEX : PD_INDEX + 2]
     steps = 120 if quick else 600
     settings = attrs.evolve(QO_SETTINGS, max_steps=steps, hmax=2.0)
