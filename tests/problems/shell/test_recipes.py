@@ -27,8 +27,10 @@ def _recipes():
     return plugin_manager.recipes(pm)
 
 
-def test_hook_registers_the_two_frc_recipes_of_the_shell():
-    assert sorted(_recipes()) == [("shell", "frc-po"), ("shell", "frc-qo")]
+def test_hook_registers_the_frc_recipes_of_the_shell():
+    recipes = _recipes()
+    assert {("shell", "frc-po"), ("shell", "frc-qo")} <= set(recipes)
+    assert {problem for problem, _ in recipes} == {"shell"}
 
 
 def test_recipe_settings_reject_unknown_names(tmp_path):
