@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from attrs import asdict, field, frozen, validators
 
 from contcore.branch import Branch, Point, SpecialPoint, stack_columns
-from contcore.errors import ProblemSpecError, StartPointError
+from contcore.errors import ConvergenceError, ProblemSpecError, StartPointError
 from contcore.newton import WorkCounters, bordered_newton, determinant_sign, factorize, sparsest_ordering
 from contcore.problem import Problem, triplets
 from contcore.special_points import PointType
@@ -191,6 +191,7 @@ class Continuation:
         self.start_step = start_step
         self.extrema = tuple(extrema)
         self.counters = WorkCounters()
+        self._current = None  # (direction, system) of the sweep in progress
         self.ordering = "COLAMD"
         self.status = "ok"
         self.message = ""
@@ -219,8 +220,13 @@ class Continuation:
         free = p.dim + len(self.active) - p.n_equations - len(names)
         if free != 1:
             inactive = [n for n in names if n not in self.active]
-            hint = (f"free one more of {inactive}" if free < 1
-                    else f"fix {free - 1} of the active parameters {self.active}")
+            if free >= 1:
+                hint = f"fix {free - 1} of the active parameters {self.active}"
+            elif inactive:
+                hint = (f"free one more of {inactive}" if free == 0
+                        else f"free {1 - free} more of {inactive}")
+            else:
+                hint = "every parameter is already active: remove an equation or add a parameter"
             raise ProblemSpecError(
                 f"problem {p.name!r} has {p.dim} unknowns + {len(self.active)} active parameters "
                 f"and {p.n_equations} equations + {len(names)} parameter conditions: "
@@ -259,6 +265,12 @@ class Continuation:
             row[problem.dim] = 1.0
         res = bordered_newton(system, U0, row, row @ U0, self.counters,
                               tol=self.settings.newton_tol, max_iter=max(self.settings.max_newton, 20))
+        if not res.converged and res.message == "singular Jacobian":
+            # the start lies at a fold of the first active parameter: any hyperplane through
+            # U0 that the curve crosses transversally fixes the point as well
+            row = _generic_row(U0.size)
+            res = bordered_newton(system, U0, row, row @ U0, self.counters,
+                                  tol=self.settings.newton_tol, max_iter=max(self.settings.max_newton, 20))
         if not res.converged:
             raise StartPointError(
                 f"the start point of run {self.name!r} did not converge ({res.message}); "
@@ -267,7 +279,9 @@ class Continuation:
                 history=res.history,
             )
         U = res.x
-        tangent = self._tangent(system, U, row)
+        tangent = self._tangent(system, U, row, strict=False)
+        if tangent is None:
+            tangent = self._tangent(system, U, _generic_row(U.size))
         if self.start_tangent is None and tangent[problem.dim] < 0:
             tangent = -tangent
         if self.start_tangent is not None and tangent @ row < 0:
@@ -327,6 +341,7 @@ class Continuation:
         bp0 = self._bp_sign(system0, U0, t0)
         start = self._record(1, system0, U0, t0, 0.0, tests0, columns0, 0.0)
         self._label_point(PointType.EP, start, system0)
+        self._current = (1, system0)
         yield start
         closed = False
         for direction in self.settings.directions:
@@ -336,11 +351,15 @@ class Continuation:
 
     def _sweep(self, direction, system, U, tangent, tests, bp_sign):
         s = self.settings
+        self._current = (direction, system)
         h = self.start_step or s.h0
         arclength = 0.0
         U_start, t_start = U.copy(), tangent.copy()
         for step in range(1, s.max_steps + 1):
-            system, U, tangent = self._adapt(system, U, tangent, step)
+            try:
+                system, U, tangent = self._adapt(system, U, tangent, step)
+            except ConvergenceError as exc:
+                return self._fail(direction, system, U, tangent, h, f"adaptation failed: {exc}")
             accepted = None
             while accepted is None:
                 U_pred = U + h * tangent
@@ -392,6 +411,7 @@ class Continuation:
             pt = self._record(direction, system, U_new, t_new, h, tests_new, columns_new, arclength)
             problem = system.problem.updated(u_new)
             system = self._system(problem, system.params(U_new))
+            self._current = (direction, system)
             yield pt
             if s.close_loops and step >= 3 and self._closes(U, U_new, U_start, t_start, h):
                 self._label_point(PointType.EP, pt, system)
@@ -442,10 +462,9 @@ class Continuation:
         last = self._last_point(direction)
         self._label_point(PointType.MX, last, system)
         self.status = "failed"
-        self.message = self._join(
-            f"corrector failed in direction {direction:+d} at step size {h:.2e} <= hmin "
-            f"({reason}) near {last.params}"
-        )
+        what = (f"corrector failed in direction {direction:+d} at step size {h:.2e} <= hmin ({reason})"
+                if not reason.startswith("adaptation") else f"direction {direction:+d}: {reason}")
+        self.message = self._join(f"{what} near {last.params}")
         log.warning("run %s: %s", self.name, self.message)
         return False
 
@@ -594,9 +613,21 @@ class Continuation:
                       settings=_settings_dict(self))
 
     def interrupted(self, reason: str) -> None:
-        """Mark the run as interrupted (the points so far are kept)."""
+        """Mark the run as interrupted and label its last accepted point (EP) for resuming."""
         self.status = "interrupted"
         self.message = self._join(reason)
+        if self._current is not None:
+            direction, system = self._current
+            last = self._last_point(direction)
+            if not self._specials or self._specials[-1].index != last.index \
+                    or self._specials[-1].direction != last.direction:
+                self._label_point(PointType.EP, last, system)
+
+
+def _generic_row(size: int) -> np.ndarray:
+    """A fixed pseudo-random unit row: transversal to any given curve with probability one."""
+    row = np.random.default_rng(12345).standard_normal(size)
+    return row / np.linalg.norm(row)
 
 
 def _unit_null_vector(lu, size: int) -> np.ndarray:

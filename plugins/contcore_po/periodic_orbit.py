@@ -35,7 +35,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from attrs import frozen
 
-from contcore.errors import ProblemSpecError
+from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.problem import Problem, ProblemBuilder, TestResult
 from contcore_coll.mesh import Mesh
 from contcore_coll.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
@@ -45,6 +45,9 @@ from contcore_po.floquet import bifurcation_tests, floquet_multipliers, is_neima
 from contcore_po.phase_condition import PhaseCondition
 
 PERIOD = "T"
+# an orbit solved on ntst_max intervals whose error estimate stays this far above the
+# tolerance cannot be resolved by equidistribution: the remesher gives up (the run ends MX)
+UNREACHABLE_TOLERANCE_FACTOR = 10.0
 log = logging.getLogger(__name__)
 
 
@@ -373,6 +376,14 @@ def _remesh(spec: OrbitSpec, segment: CollocationSegment, problem: Problem, u: n
     mesh = segment.mesh
     n = segment.n_states
     x = u[:n].reshape(-1, segment.dim)
+    if mesh.ntst >= spec.adaptation.ntst_max:
+        err = float(np.max(error_estimate(mesh, x)))
+        if err > UNREACHABLE_TOLERANCE_FACTOR * spec.adaptation.tol:
+            raise ConvergenceError(
+                f"mesh cannot be adapted: error estimate {err:.2e} on ntst_max = "
+                f"{spec.adaptation.ntst_max} intervals exceeds tol = {spec.adaptation.tol:.1e}; "
+                "raise ntst_max or ncol"
+            )
     new = adapted_mesh(mesh, x, spec.adaptation)
     if new is None:
         return None

@@ -44,17 +44,32 @@ def frc_po(study: Study, rom, omega_range, eps=None, name: str = "frc_po",
     return add_orbit_amplitudes(study, name, rom, outputs)
 
 
-def _collapse_test(dim: int, npoints: int, threshold: float):
-    def size(v, data):
-        x = v[: npoints * dim].reshape(npoints, dim)
-        return TestResult(values=[float(np.max(np.ptp(x, axis=0))) - threshold])
+def _cycle_size(v, dim, npoints):
+    return float(np.max(np.ptp(v[: npoints * dim].reshape(npoints, dim), axis=0)))
 
-    return size
+
+def _add_collapse_test(problem, dim: int, npoints: int, threshold: float, fraction: float):
+    """EP where the cycle's size falls below ``max(threshold, fraction * largest size so far)``.
+
+    The relative part matters on large models, whose continuation can step across the
+    collapse at HB2 and retrace the family; the largest size is carried in the test's data
+    and updated at every accepted point.
+    """
+    def size(v, largest):
+        return TestResult(values=[_cycle_size(v, dim, npoints) - max(threshold, fraction * largest)])
+
+    def track(v, largest):
+        return max(largest, _cycle_size(v, dim, npoints))
+
+    b = ProblemBuilder.extend(problem)
+    b.add_test("recipes.collapse", size, problem.slices["po.x"], events=("EP",),
+               data=_cycle_size(problem.u0[problem.slices["po.x"]], dim, npoints), update=track)
+    return b.build()
 
 
 def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: str = "frc_qo",
            settings: Settings | None = None, ntst: int = 60, amplitude: float = 1e-3,
-           collapse: float | None = None, outputs=None):
+           collapse: float | None = None, collapse_fraction: float = 0.05, outputs=None):
     """Continue the ROM limit cycles born at HB point number ``hb`` of run ``po_run``.
 
     Parameters
@@ -68,6 +83,8 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
     collapse : float or None
         End the run (EP) where the cycle's peak-to-peak size drops below this (default
         ``amplitude / 2``): the cycles have shrunk back onto a fixed point.
+    collapse_fraction : float
+        Also end it where the size falls below this fraction of the largest size so far.
     """
     po = study.load(po_run)
     hbs = po.special("HB")
@@ -80,10 +97,8 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
     start = cycles_from_hopf(field, x=x, p=p, omega=data.omega, eigenvector=data.vector,
                              amplitude=amplitude, ntst=ntst, parent=(po_run, point.label))
     npoints = ntst * 4 + 1
-    b = ProblemBuilder.extend(start.problem)
-    b.add_test("recipes.collapse", _collapse_test(field.dim, npoints, collapse or amplitude / 2),
-               start.problem.slices["po.x"], events=("EP",))
-    problem = b.build()
+    problem = _add_collapse_test(start.problem, field.dim, npoints, collapse or amplitude / 2,
+                                 collapse_fraction)
     bounds = omega_range or tuple(po.settings["bounds"]["Omega"])
     active = ("Omega", "T")
     study.run(name, problem, active, bounds={"Omega": tuple(bounds)}, settings=settings or QO_SETTINGS,

@@ -126,3 +126,44 @@ def test_extrema_of_a_parameter_along_a_curve_are_labelled(circle):
     assert len(ex) == 2
     np.testing.assert_allclose(sorted(s.params["e"] for s in ex), [-1, 1], atol=1e-9)
     np.testing.assert_allclose([s.params["a"] for s in ex], [0, 0], atol=1e-6)
+
+
+def test_start_exactly_at_a_fold_is_accepted():
+    from contcore.problem import ProblemBuilder
+    b = ProblemBuilder("fold-start")
+    ix = b.add_unknowns("x", [0.0])
+    ip = b.add_unknowns("p", [0.0])
+    b.add_zero("f", lambda v, d: [v[1] - v[0] ** 2], np.r_[ix, ip], dim=1,
+               jac=lambda v, d: np.array([[-2 * v[0], 1.0]]))
+    b.add_parameters(["p"], ip)
+    br = continuation(b.build(), ["p"], bounds={"p": (-1, 1)}, settings=Settings(h0=0.1, hmax=0.1))
+    x, p = np.array(br.solutions).T
+    assert x.min() < -0.9 and x.max() > 0.9
+    np.testing.assert_allclose(p, x ** 2, atol=1e-9)
+
+
+def test_failing_adapter_ends_the_run_with_mx(fold):
+    from contcore.errors import ConvergenceError
+    from contcore.problem import ProblemBuilder
+
+    def adapter(problem, u, t):
+        if u[1] > 1.5:
+            raise ConvergenceError("mesh cannot meet its tolerance within ntst_max")
+        return None
+
+    b = ProblemBuilder.extend(fold)
+    b.add_adapter(adapter)
+    br = continuation(b.build(), ["p"], settings=Settings(h0=0.1, hmax=0.1, directions=(1,)))
+    assert br.status == "failed" and br.special_points[-1].kind == "MX"
+    assert "adaptation failed" in br.message and br.columns["p"].max() > 1.5
+
+
+def test_interrupted_run_labels_its_last_point(fold):
+    run = Continuation(fold, ["p"], settings=Settings(h0=0.1, hmax=0.1, directions=(1,)))
+    for k, _ in enumerate(run):
+        if k == 5:
+            break
+    run.interrupted("stopped by the test")
+    br = run.branch()
+    assert br.status == "interrupted"
+    assert br.special_points[-1].kind == "EP" and br.special_points[-1].index == br.n_points - 1

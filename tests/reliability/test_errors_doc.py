@@ -8,11 +8,8 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def test_every_test_named_in_the_error_table_exists():
     doc = (ROOT / "docs" / "errors.md").read_text()
-    named = set(re.findall(r"\b(test_[a-z0-9_]+)\b", doc)) - {"test_bad_input", "test_numerical_failure",
-                                                             "test_interruption", "test_corrupt_study",
-                                                             "test_determinism", "test_kernel_properties",
-                                                             "test_study", "test_executors", "test_resonance",
-                                                             "test_mass_matrix_check"}
+    modules = {path.stem for path in (ROOT / "tests").rglob("test_*.py")}
+    named = set(re.findall(r"\b(test_[a-z0-9_]+)\b", doc)) - modules
     defined = set()
     for path in (ROOT / "tests").rglob("test_*.py"):
         defined.update(re.findall(r"^def (test_[a-z0-9_]+)\(", path.read_text(), flags=re.M))

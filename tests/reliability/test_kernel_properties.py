@@ -95,11 +95,12 @@ def test_fold_run_ends_with_a_recorded_reason_in_both_directions(c, x0):
     assert sorted(s.index for s in ends) == [0, _start_index(branch), branch.n_points - 1]
 
 
-def test_start_exactly_at_a_fold_of_the_active_parameter_is_reported():
-    # the start corrector holds the active parameter fixed, which is singular at its fold
+def test_start_exactly_at_a_fold_of_the_active_parameter_is_continued():
+    # holding the active parameter fixed is singular at its fold; the start corrector then
+    # fixes a generic hyperplane through the start point instead
     poly = np.polynomial.Polynomial([0.0, 0.0, 1.0])
-    with pytest.raises(StartPointError, match=r"did not converge \(singular Jacobian\)"):
-        continuation(_fold_problem(poly, 0.0), ("p",), settings=RUN)
+    br = continuation(_fold_problem(poly, 0.0), ("p",), settings=RUN)
+    assert br.n_points > 3 and br.status == "ok"
 
 
 def _start_index(branch):

@@ -85,8 +85,8 @@ def test_every_accepted_point_is_on_disk(failed_run):
     assert [s.kind for s in loaded.special_points] == [s.kind for s in branch.special_points]
 
 
-def test_error_raised_by_user_code_mid_run_is_saved_as_failed(tmp_path):
-    """An adapter (e.g. a remesher that gives up) raising mid-run: points kept, status failed."""
+def test_remesher_giving_up_ends_the_run_with_mx(tmp_path):
+    """An adapter (a remesher that gives up) raising ConvergenceError: MX, points kept, status failed."""
 
     def give_up(problem, u, tu):
         if u[1] > 0.8:
@@ -100,11 +100,35 @@ def test_error_raised_by_user_code_mid_run_is_saved_as_failed(tmp_path):
     b.add_parameters(["p"], ip)
     b.add_adapter(give_up)
     study = Study(tmp_path / "s")
-    with pytest.raises(ConvergenceError, match="mesh cannot be adapted"):
+    study.run("r", b.build(), ("p",), settings=SETTINGS)
+    loaded = Study(tmp_path / "s").load("r")
+    assert loaded.status == "failed" and loaded.special_points[-1].kind == "MX"
+    assert "adaptation failed: mesh cannot be adapted" in loaded.message
+    p = loaded.columns["p"]
+    assert p[-1] > 0.8 and np.all(np.diff(p) > 0)
+    assert Study(tmp_path / "s").graph.nodes["r"]["status"] == "failed"
+
+
+def test_error_raised_by_user_code_mid_run_is_saved_as_failed(tmp_path):
+    """A user test function raising mid-run: points kept, status failed, exception re-raised."""
+
+    def broken(v, d):
+        if v[0] > 0.8:
+            raise ValueError("user test function broke at x > 0.8")
+        return [1.0]
+
+    b = ProblemBuilder("line")
+    ix = b.add_unknowns("x", [0.5])
+    ip = b.add_unknowns("p", [0.5])
+    b.add_zero("f", lambda v, d: [v[0] - v[1]], np.r_[ix, ip], dim=1)
+    b.add_parameters(["p"], ip)
+    b.add_test("broken", broken, ix, events=["UZ"])
+    study = Study(tmp_path / "s")
+    with pytest.raises(ValueError, match="user test function broke"):
         study.run("r", b.build(), ("p",), settings=SETTINGS)
     loaded = Study(tmp_path / "s").load("r")
     assert loaded.status == "failed"
-    assert "stopped by ConvergenceError: mesh cannot be adapted" in loaded.message
+    assert "stopped by ValueError: user test function broke" in loaded.message
     p = loaded.columns["p"]
-    assert p[-1] > 0.8 and np.all(np.diff(p) > 0)
+    assert p[-1] < 0.8 + 1e-12 and np.all(np.diff(p) > 0)
     assert Study(tmp_path / "s").graph.nodes["r"]["status"] == "failed"
