@@ -37,12 +37,56 @@ def refined_periodic_max(values: np.ndarray) -> float:
     return float(peak + gain)
 
 
+def forced_response_table(rom, omegas, tol: float = 1e-10, max_nodes: int = 64):
+    """``x_0(Omega)`` for every value of ``omegas``, by Chebyshev interpolation when it pays.
+
+    ``x_0`` (a sparse solve of size ``2n`` per frequency) is analytic in ``Omega`` away from
+    the non-master eigenfrequencies, so a few Chebyshev nodes on ``[min, max]`` reproduce it;
+    the node count doubles from 8 until the interpolant matches direct solves at the
+    midpoints between nodes to ``tol`` (relative), and the values are solved directly when
+    no interpolant below ``max_nodes`` does.
+    """
+    omegas = np.asarray(omegas, dtype=float)
+    lo, hi = float(omegas.min()), float(omegas.max())
+    direct = rom.forced_response_coefficient
+    if omegas.size <= 2 * max_nodes or hi <= lo:
+        return [direct(w) for w in omegas]
+    n = 8
+    while n <= max_nodes:
+        nodes = 0.5 * (lo + hi) + 0.5 * (hi - lo) * np.cos(np.pi * (np.arange(n) + 0.5) / n)
+        values = np.array([direct(w) for w in nodes])
+        mids = 0.5 * (nodes[:-1] + nodes[1:])[:: max(1, n // 4)]
+        interp = _barycentric(nodes, values)
+        check = np.array([direct(w) for w in mids])
+        scale = max(np.max(np.abs(check)), 1e-300)
+        if np.max(np.abs(interp(mids) - check)) <= tol * scale:
+            return list(interp(omegas))
+        n *= 2
+    return [direct(w) for w in omegas]
+
+
+def _barycentric(nodes, values):
+    """Barycentric interpolation through Chebyshev points of the first kind."""
+    n = nodes.size
+    k = np.arange(n)
+    weights = (-1.0) ** k * np.sin(np.pi * (k + 0.5) / n)
+
+    def evaluate(x):
+        x = np.atleast_1d(x)
+        diff = x[:, None] - nodes[None, :]
+        exact = diff == 0
+        diff[exact] = 1.0
+        c = weights[None, :] / diff
+        out = (c @ values) / c.sum(axis=1)[:, None]
+        hit = exact.any(axis=1)
+        out[hit] = values[np.argmax(exact[hit], axis=1)]
+        return out
+
+    return evaluate
+
+
 def _outputs(rom, outputs):
     return tuple(outputs) if outputs else tuple(rom.system.outputs)
-
-
-def _output_values(rom, output, z):
-    return np.tensordot(rom.system.output_weights(output), z[: rom.system.n], axes=(0, 0))
 
 
 def add_orbit_amplitudes(study: Study, run: str, rom, outputs=None, n_samples: int = 48):
@@ -54,11 +98,13 @@ def add_orbit_amplitudes(study: Study, run: str, rom, outputs=None, n_samples: i
     branch = study.load(run)
     outputs = _outputs(rom, outputs)
     omega, eps = branch.column("Omega"), branch.column("eps")
+    x0 = forced_response_table(rom, omega)
     cols = {f"amp.{o}": np.empty(branch.n_points) for o in outputs}
     for k, u in enumerate(branch.solutions):
-        response = rom.periodic_orbit(u[: rom.cartesian.dim], omega[k], eps[k], n_samples=n_samples + 1)
+        series = rom.fixed_point_output_series(outputs, u[: rom.cartesian.dim], omega[k], eps[k],
+                                               n_samples=n_samples + 1, x0=x0[k])
         for o in outputs:
-            cols[f"amp.{o}"][k] = refined_periodic_max(_output_values(rom, o, response.z)[:-1])
+            cols[f"amp.{o}"][k] = refined_periodic_max(series[o][:-1])
     return study.add_columns(run, cols)
 
 
@@ -74,13 +120,14 @@ def add_torus_amplitudes(study: Study, run: str, rom, outputs=None, n_phase: int
     field = rom.cartesian
     tau = segment_of(field, branch.special_points[0].metadata).mesh.base_times
     omega, eps, period = branch.column("Omega"), branch.column("eps"), branch.column("T")
+    x0 = forced_response_table(rom, omega)
     cols = {f"amp.{o}": np.empty(branch.n_points) for o in outputs}
     uniform = np.linspace(0.0, 1.0, n_cycle, endpoint=False)
     for k, u in enumerate(branch.solutions):
         x = u[: tau.size * field.dim].reshape(tau.size, field.dim)
         states = np.stack([np.interp(uniform, tau, x[:, i]) for i in range(field.dim)])
-        torus = rom.torus(uniform * period[k], states, omega[k], eps[k], period=period[k],
-                          n_phase=n_phase + 1)
+        series = rom.torus_output_series(outputs, uniform * period[k], states, omega[k], eps[k],
+                                         period=period[k], n_phase=n_phase + 1, x0=x0[k])
         for o in outputs:
-            cols[f"amp.{o}"][k] = refined_periodic_max(_output_values(rom, o, torus.z)[:, :-1])
+            cols[f"amp.{o}"][k] = refined_periodic_max(series[o][:, :-1])
     return study.add_columns(run, cols)

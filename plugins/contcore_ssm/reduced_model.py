@@ -169,17 +169,23 @@ class ReducedModel:
         phase = np.tile(Omega * t, s.size)
         return s, t, Ts, parametrisation_coordinates(zeta, self.resonance, phase), phase
 
-    def _output_amplitudes(self, outputs, p, phase, Omega, eps) -> dict:
-        """``max |w . x|`` per named output, contracting ``W`` with ``w`` first (cheap for large n)."""
+    def _output_series(self, outputs, p, phase, Omega, eps, x0=None) -> dict:
+        """``w . x`` per named output on the samples, contracting ``W`` with ``w`` first (cheap for large n).
+
+        ``x0`` (length ``2n``) replaces ``forced_response_coefficient(Omega)`` when given.
+        """
         n = self.system.n
-        x0 = self.forced_response_coefficient(Omega)[:n]
+        x0 = (self.forced_response_coefficient(Omega) if x0 is None else np.asarray(x0))[:n]
         monomials = self.ssm.basis.evaluate(p)
         result = {}
         for name in outputs:
             w = self.system.output_weights(name)
-            series = ((w @ self.ssm.W[:n]) @ monomials).real + 2 * eps * ((w @ x0) * np.exp(1j * phase)).real
-            result[name] = float(np.max(np.abs(series)))
+            result[name] = ((w @ self.ssm.W[:n]) @ monomials).real + 2 * eps * ((w @ x0) * np.exp(1j * phase)).real
         return result
+
+    def _output_amplitudes(self, outputs, p, phase, Omega, eps) -> dict:
+        """``max |w . x|`` per named output."""
+        return {k: float(np.max(np.abs(v))) for k, v in self._output_series(outputs, p, phase, Omega, eps).items()}
 
     def fixed_point_amplitudes(self, outputs, state, Omega: float, eps: float | None = None,
                                n_samples: int = 128, coordinates: str = "cartesian") -> dict:
@@ -195,6 +201,23 @@ class ReducedModel:
         """``{output: max |x_output|}`` over the torus of a reduced cycle (see :meth:`torus`)."""
         _, _, _, p, phase = self._torus_grid(times, states, Omega, period, n_phase, coordinates)
         return self._output_amplitudes(outputs, p, phase, Omega, self._eps(eps))
+
+    def fixed_point_output_series(self, outputs, state, Omega: float, eps: float | None = None,
+                                  n_samples: int = 128, x0=None, coordinates: str = "cartesian") -> dict:
+        """``{output: (n_samples,) values}`` over one forcing period (both ends included).
+
+        ``x0`` may pass a precomputed :meth:`forced_response_coefficient` of ``Omega``.
+        """
+        _, p, phase = self._orbit_grid(state, Omega, n_samples, coordinates)
+        return self._output_series(outputs, p, phase, Omega, self._eps(eps), x0)
+
+    def torus_output_series(self, outputs, times, states, Omega: float, eps: float | None = None,
+                            period: float | None = None, n_phase: int = 128, x0=None,
+                            coordinates: str = "cartesian") -> dict:
+        """``{output: (cycle samples, n_phase) values}`` on the torus grid of :meth:`torus`."""
+        s, t, _, p, phase = self._torus_grid(times, states, Omega, period, n_phase, coordinates)
+        series = self._output_series(outputs, p, phase, Omega, self._eps(eps), x0)
+        return {k: v.reshape(s.size, t.size) for k, v in series.items()}
 
     def trajectory(self, times, states, Omega: float, eps: float | None = None,
                    coordinates: str = "cartesian") -> np.ndarray:

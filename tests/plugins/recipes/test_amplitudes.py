@@ -19,3 +19,16 @@ def test_refined_maximum_on_a_torus_grid():
     t = np.arange(24) / 24
     grid = 0.8 * np.cos(2 * np.pi * (s[:, None] - 0.013)) * np.cos(2 * np.pi * (t[None, :] + 0.021)) + 0.1
     assert refined_periodic_max(grid) == pytest.approx(0.9, abs=2e-4)
+
+
+def test_forced_response_table_matches_direct_solves_on_the_beam_window():
+    from contcore_ssm import reduce
+    from contcore_beam import beam
+    from contcore_recipes.amplitudes import forced_response_table
+
+    rom = reduce(beam(), master=(0, 1), order=3, resonance=(1, 2))
+    omegas = np.linspace(39.2, 39.7, 401)
+    table = forced_response_table(rom, omegas)
+    for k in (0, 57, 200, 399):
+        direct = rom.forced_response_coefficient(omegas[k])
+        np.testing.assert_allclose(table[k], direct, rtol=0, atol=1e-9 * np.max(np.abs(direct)))
