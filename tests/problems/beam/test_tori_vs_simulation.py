@@ -5,7 +5,8 @@ collapse at HB2.  Tori G (unstable, Omega ~ 39.4599) and H (stable, ~ 39.48) of 
 appendix are checked for invariance under the full model's period map: each point of the
 predicted Poincare curve ``rom.torus(...).poincare_curve`` is integrated over one forcing period
 with ``beam().first_order_field()`` (DOP853, independent of the SSM) and must land on the curve
-again (``curve_distance``, relative to the curve's diameter).
+again (``curve_distance``, relative to the curve's diameter); and long full-model runs (1500
+forcing periods) leave G and come back to H.
 """
 
 import numpy as np
@@ -85,3 +86,36 @@ def test_predicted_tori_are_invariant_under_the_full_period_map(qo, omega, unsta
     torus = torus_of_point(rom, branch, _torus_near(branch, omega, unstable))
     error = period_map_invariance(beam(), torus)
     assert error < 1e-3  # measured 7.6e-5 (G, Omega 39.45989) and 2.1e-4 (H, 39.47993)
+
+
+def section_distances(system, torus, x0, n_periods):
+    """Relative distance of each full-system stroboscopic point from ``x0`` to the torus' curve."""
+    curve = torus.poincare_curve
+    points = stroboscopic_section(system.first_order_field(), x0, [torus.Omega, torus.eps],
+                                  n_periods=n_periods, rtol=1e-8, atol=1e-12).states
+    diameter = curve_distance(curve, curve).diameter
+    return np.array([curve_distance(curve, points[:, k : k + 1]).off_curve for k in range(n_periods)]) / diameter
+
+
+@pytest.mark.slow
+def test_unstable_torus_g_is_left_by_the_full_model(qo):
+    """ROM multiplier 27 per cycle period (T_s = 135, 850 forcing periods): over 1500 periods a
+    start on the predicted curve drifts away by more than two orders of magnitude."""
+    rom, _, branch = qo
+    torus = torus_of_point(rom, branch, _torus_near(branch, 39.4599, 1))
+    d = section_distances(beam(), torus, torus.initial_state, 1500)
+    assert d[-100:].max() > 20 * d[:10].max()  # measured 9.2e-5 -> 0.106
+
+
+@pytest.mark.slow
+def test_stable_torus_h_attracts_the_full_model(qo):
+    """ROM multipliers 0.21 per cycle period (T_s = 157, 1000 forcing periods): a start 5 % off
+    the predicted curve first drifts (transient, largest distance 0.036 near period 400), then
+    comes back at the predicted rate (factor 5.6 over the last 1050 periods; ROM: 5.3)."""
+    rom, _, branch = qo
+    torus = torus_of_point(rom, branch, _torus_near(branch, 39.48, 0))
+    centre = torus.poincare_curve.mean(axis=1)
+    d = section_distances(beam(), torus, centre + 0.95 * (torus.initial_state - centre), 1500)
+    blocks = np.array([b.max() for b in np.array_split(d, 10)])
+    assert blocks[-1] < 0.3 * blocks.max()  # measured 0.0065 / 0.0364
+    assert blocks[-1] < d[0]  # measured 0.0065 < 0.0097
