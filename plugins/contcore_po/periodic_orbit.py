@@ -347,28 +347,26 @@ def zero_jacobian(segment: CollocationSegment, v: np.ndarray) -> sp.csr_matrix:
     return sp.csr_matrix(sp.vstack(rows))
 
 
-def is_branch_point(segment: CollocationSegment, v: np.ndarray, rel_tol: float = 1e-6) -> bool:
+def is_branch_point(segment: CollocationSegment, v: np.ndarray, rel_tol: float = 1e-3) -> bool:
     """True if the zero problem loses row rank with all parameters free: a branch point.
 
     At a fold of cycles ``[F_x  F_T  F_p]`` keeps full row rank (``F_p`` leaves the range of
-    ``F_x``), at a branch point it does not.  The smallest singular value is
-    ``sqrt(lambda_min(J J^T))``, from three steps of inverse iteration on the sparse LU of
-    ``J J^T``, compared with ``rel_tol max(1, ||J||_inf)`` (the criterion of
-    :mod:`contcore_ep.equilibrium` for equilibria).
+    ``F_x``), at a branch point it does not.  Rank loss is judged scale-free: the smallest
+    singular value against the second smallest, ``sigma_1 < rel_tol sigma_2``, both from
+    shift-invert Lanczos on ``J J^T``.  (Against ``||J||`` the test mistook the folds of
+    stiff models, whose small singular values are all small, for branch points.)
     """
     jac = zero_jacobian(segment, v)
     gram = sp.csc_matrix(jac @ jac.T)
-    scale = max(1.0, float(abs(jac).sum(axis=1).max()))
     try:
         lu = spla.splu(gram, permc_spec="MMD_AT_PLUS_A")
     except RuntimeError:  # exactly singular
         return True
-    y = np.random.default_rng(0).standard_normal(gram.shape[0])
-    for _ in range(3):
-        y = lu.solve(y)
-        y /= np.linalg.norm(y)
-    smallest = float(np.sqrt(max(y @ (gram @ y), 0.0)))
-    return smallest < rel_tol * scale
+    inverse = spla.LinearOperator(gram.shape, matvec=lu.solve, dtype=float)
+    mu = spla.eigsh(inverse, k=2, which="LM", return_eigenvectors=False,
+                    v0=np.random.default_rng(0).standard_normal(gram.shape[0]))
+    small, second = np.sort(1.0 / np.abs(mu))
+    return bool(np.sqrt(small) < rel_tol * np.sqrt(second))
 
 
 def _remesh(spec: OrbitSpec, segment: CollocationSegment, problem: Problem, u: np.ndarray, tu: np.ndarray):
