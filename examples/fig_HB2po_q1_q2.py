@@ -13,33 +13,10 @@ Run ``python examples/fig_HB2po_q1_q2.py --out figures`` ;
 from __future__ import annotations
 
 import argparse
-import shutil
-from pathlib import Path
 
-import attrs
-
-from contcore import Study
-from contcore.plotting import plot_branch, save_figure
 from contcore_beam import beam
-from contcore_recipes import frc_po, frc_qo
-from contcore_recipes.frc import QO_SETTINGS
+from contcore_recipes.figures import frc_qo_figures
 from contcore_ssm import reduce
-
-OMEGA_RANGE = (39.2, 39.7)
-WINDOW = (39.44, 39.52)
-
-
-def fresh_study(folder: Path) -> Study:
-    """An empty study in ``folder`` (a previous run of this script is replaced)."""
-    shutil.rmtree(folder, ignore_errors=True)
-    return Study(folder)
-
-
-def window_maximum(branches, column: str) -> float:
-    """Largest ``column`` value of ``branches`` at Omega inside :data:`WINDOW`."""
-    values = [b.columns[column][(b.columns["Omega"] >= WINDOW[0]) & (b.columns["Omega"] <= WINDOW[1])]
-              for b in branches]
-    return float(max(v.max() for v in values if v.size))
 
 
 def main(out_dir, quick: bool = False) -> dict:
@@ -48,34 +25,9 @@ def main(out_dir, quick: bool = False) -> dict:
     Returns the figure paths, the HB frequencies of the FRC-PO, the first Omega of the
     FRC-QO and the PD and SN frequencies found on it.
     """
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     rom = reduce(beam(eps=0.01), master=(0, 1), order=3, resonance=(1, 2))
-    study = fresh_study(out / "study_HB2po_q1_q2")
-    po = frc_po(study, rom, OMEGA_RANGE)
-    settings = attrs.evolve(QO_SETTINGS, max_steps=60) if quick else QO_SETTINGS
-    qo = frc_qo(study, rom, "frc_po", hb=0, settings=settings, ntst=40 if quick else 60)
-    figures = []
-    for output in ("q1", "q2"):
-        ax = plot_branch(po, "Omega", f"amp.{output}", color="b", label="periodic")
-        plot_branch(qo, "Omega", f"amp.{output}", ax=ax, color="m", label="quasi-periodic")
-        ax.set_xlim(*WINDOW)
-        ax.set_ylim(0.0, 1.1 * window_maximum((po, qo), f"amp.{output}"))
-        ax.set_xlabel(r"$\Omega$")
-        ax.set_ylabel(rf"$\Vert {output[0]}_{output[1]} \Vert_\infty$")
-        ax.legend(loc="best", fontsize=8)
-        ax.set_title("FRC-PO and FRC-QO, curved beam, eps = 0.01, O(3)")
-        path = out / f"HB2po_q1_q2_{output}.png"
-        save_figure(ax, path)
-        figures.append(path)
-    return {
-        "figures": figures,
-        "HB": sorted(p.params["Omega"] for p in po.special("HB")),
-        "qo_start": float(qo.columns["Omega"][0]),
-        "PD": [p.params["Omega"] for p in qo.special("PD")],
-        "SN": [p.params["Omega"] for p in qo.special("SN")],
-    }
-
+    return frc_qo_figures(rom, (39.2, 39.7), (39.44, 39.52), ("q1", "q2"), out_dir, "HB2po_q1_q2",
+                          "FRC-PO and FRC-QO, curved beam, eps = 0.01, O(3)", quick=quick)
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])

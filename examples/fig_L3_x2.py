@@ -14,13 +14,13 @@ shortens the doubled branches only: the FRC-QO has to reach PD9 (about 3 minutes
 from __future__ import annotations
 
 import argparse
-import shutil
 from pathlib import Path
 
 import attrs
 import numpy as np
 
 from contcore import Study
+from contcore_recipes.figures import fresh_study
 from contcore.plotting import plot_branch, save_figure
 from contcore_oscillators.two_dof import two_dof
 from contcore_po import doubled_cycles
@@ -34,12 +34,6 @@ ACTIVE = ("Omega", "T")
 # samples per cycle for the torus amplitudes: the doubled cycles (T up to ~700) need more
 # than the recipe's default 48 (amp.x2 moves by 5.6e-3 from 48 to 256 on Period2)
 N_CYCLE = 256
-
-
-def fresh_study(folder: Path) -> Study:
-    """An empty study in ``folder`` (a previous run of this script is replaced)."""
-    shutil.rmtree(folder, ignore_errors=True)
-    return Study(folder)
 
 
 def doubled_branch(study: Study, rom, run: str, point, name: str, settings):

@@ -11,25 +11,10 @@ Run ``python examples/fig_ep_x1_X2.py --out figures``.
 from __future__ import annotations
 
 import argparse
-import shutil
-from pathlib import Path
 
-import attrs
-
-from contcore import Study
-from contcore.plotting import plot_branch, save_figure
 from contcore_oscillators.two_dof import two_dof
-from contcore_recipes import frc_po
-from contcore_recipes.frc import PO_SETTINGS
+from contcore_recipes.figures import frc_po_figures
 from contcore_ssm import reduce
-
-OMEGA_RANGE = (0.7, 1.1)
-
-
-def fresh_study(folder: Path) -> Study:
-    """An empty study in ``folder`` (a previous run of this script is replaced)."""
-    shutil.rmtree(folder, ignore_errors=True)
-    return Study(folder)
 
 
 def main(out_dir, quick: bool = False) -> dict:
@@ -38,27 +23,9 @@ def main(out_dir, quick: bool = False) -> dict:
     ``quick`` takes longer steps (same curve, coarser drawing). Returns the figure paths and
     the frequencies of the SN and HB points.
     """
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     rom = reduce(two_dof(eps=0.01), master=(0, 1), order=3, resonance=(1, 2))
-    study = fresh_study(out / "study_ep_x1_X2")
-    settings = attrs.evolve(PO_SETTINGS, hmax=0.1) if quick else PO_SETTINGS
-    po = frc_po(study, rom, OMEGA_RANGE, settings=settings, name="frc_po")
-    figures = []
-    for output in ("x1", "x2"):
-        ax = plot_branch(po, "Omega", f"amp.{output}", color="b")
-        ax.set_xlabel(r"$\Omega$")
-        ax.set_ylabel(rf"$\Vert {output[0]}_{output[1]} \Vert_\infty$")
-        ax.set_title("FRC-PO, two-dof, eps = 0.01, O(3)")
-        path = out / f"ep_x1_X2_{output}.png"
-        save_figure(ax, path)
-        figures.append(path)
-    return {
-        "figures": figures,
-        "SN": sorted(p.params["Omega"] for p in po.special("SN")),
-        "HB": sorted(p.params["Omega"] for p in po.special("HB")),
-    }
-
+    return frc_po_figures(rom, (0.7, 1.1), ("x1", "x2"), out_dir, "ep_x1_X2",
+                          "FRC-PO, two-dof, eps = 0.01, O(3)", quick_hmax=0.1 if quick else None)
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])

@@ -14,7 +14,6 @@ FRC-QO after 80 steps.
 from __future__ import annotations
 
 import argparse
-import shutil
 from pathlib import Path
 
 import attrs
@@ -25,6 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from contcore import Study  # noqa: E402
+from contcore_recipes.figures import fresh_study  # noqa: E402
 from contcore.plotting import plot_branch  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_po import cycles_from_hopf  # noqa: E402
@@ -37,12 +37,6 @@ EPS = 0.03
 OMEGA_RANGE = (0.5, 1.3)
 T_MAX = 5000.0
 ACTIVE = ("Omega", "T")
-
-
-def fresh_study(folder: Path) -> Study:
-    """An empty study in ``folder`` (a previous run of this script is replaced)."""
-    shutil.rmtree(folder, ignore_errors=True)
-    return Study(folder)
 
 
 def cycles_until_long_period(study: Study, rom, hb, name: str, settings):

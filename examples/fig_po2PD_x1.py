@@ -19,7 +19,6 @@ fewer steps (the FRC-QO itself still takes about 3 minutes).
 from __future__ import annotations
 
 import argparse
-import shutil
 from pathlib import Path
 
 import attrs
@@ -40,12 +39,6 @@ EPS_RANGE = (1e-4, 0.03)
 CURVE_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=1.0, max_steps=400, directions=(1, -1))
 CONSTRUCTORS = {"PD": pd_curve, "SN": cycle_fold_curve}
 COLORS = {"PD": "k", "SN": "r"}
-
-
-def fresh_study(folder: Path) -> Study:
-    """An empty study in ``folder`` (a previous run of this script is replaced)."""
-    shutil.rmtree(folder, ignore_errors=True)
-    return Study(folder)
 
 
 def curve(study: Study, rom, kind: str, point, settings):
