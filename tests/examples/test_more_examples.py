@@ -1,0 +1,38 @@
+"""More paper-figure examples: each runs with ``quick=True``, writes its PNGs, gets one number right.
+
+The reference values are independent of the example's own continuation: the linear natural
+frequency of the finite-element shell (an eigenvalue problem), the first HB point of the
+FRC-PO, and the full system integrated from the SSM prediction.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def run(name: str, folder: Path) -> dict:
+    spec = importlib.util.spec_from_file_location(f"example_{name}", EXAMPLES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    result = module.main(folder, quick=True)
+    for path in result["figures"]:
+        assert Path(path).is_file() and Path(path).stat().st_size > 1000, path
+    return result
+
+
+def test_frc_po_shell_brackets_the_linear_natural_frequency(tmp_path):
+    result = run("fig_ep_z1_z2", tmp_path)
+    assert len(result["SN"]) == 4 and len(result["HB"]) == 2
+    assert all(148.5 < w < 150.0 for w in result["HB"])
+    # the resonance peak bends around omega_1 (eigenvalue of K, M): the unstable window
+    # HB1-HB2 and the inner folds SN2, SN3 enclose it, the first fold lies below it
+    omega_1 = result["omega_1"]
+    assert result["HB"][0] < omega_1 < result["HB"][1]
+    assert result["SN"][1] < omega_1 < result["SN"][2]
+    assert result["SN"][0] < omega_1
