@@ -36,3 +36,18 @@ def test_frc_po_shell_brackets_the_linear_natural_frequency(tmp_path):
     assert result["HB"][0] < omega_1 < result["HB"][1]
     assert result["SN"][1] < omega_1 < result["SN"][2]
     assert result["SN"][0] < omega_1
+
+
+def test_frc_qo_shell_starts_at_hb1_with_the_hopf_period(tmp_path):
+    from contcore_shell import shell
+    from contcore_ssm import reduce
+
+    result = run("fig_HB2po_z1_z2", tmp_path)
+    assert result["qo_start"] == pytest.approx(result["HB"][0], abs=1e-5)
+    rom = reduce(shell(), master=(0, 1), order=5, resonance=(1, 2))
+    p = np.array([result["hb1_omega"], result["eps"]])
+    eigenvalues = np.linalg.eigvals(rom.cartesian.jacobian_x(result["hb1_state"], p))
+    hopf = eigenvalues[np.argmin(np.abs(eigenvalues.real))]
+    # the first cycle (amplitude 1e-3) has the linearisation's period; measured rel. 4e-7
+    assert result["qo_start_T"] == pytest.approx(2 * np.pi / abs(hopf.imag), rel=1e-4)
+    assert len(result["SN"]) >= 1
