@@ -32,6 +32,7 @@ from contcore_dynamics.poincare import (
     stroboscopic_section_mechanical,
 )
 from contcore_dynamics.shooting import OdeShooting, PeriodicOrbit, StructuralShooting, shoot
+from contcore_dynamics.shooting_continuation import shooting_problem
 from contcore_dynamics.spectrum import PowerSpectrum, power_spectral_density
 from contcore_dynamics.structural_integration import (
     DiscreteFlow,
@@ -50,5 +51,6 @@ __all__ = [
     "first_order_field", "forcing_period", "generalized_alpha", "integrate",
     "integrate_mechanical", "integrate_with_sensitivities", "lyapunov_spectrum",
     "map_lyapunov_spectrum", "newmark", "power_spectral_density", "process_pool", "run_batch",
-    "shoot", "stroboscopic_section", "stroboscopic_section_mechanical",
+    "shoot",
+    "shooting_problem", "stroboscopic_section", "stroboscopic_section_mechanical",
 ]
