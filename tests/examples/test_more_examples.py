@@ -51,3 +51,14 @@ def test_frc_qo_shell_starts_at_hb1_with_the_hopf_period(tmp_path):
     # the first cycle (amplitude 1e-3) has the linearisation's period; measured rel. 4e-7
     assert result["qo_start_T"] == pytest.approx(2 * np.pi / abs(hopf.imag), rel=1e-4)
     assert len(result["SN"]) >= 1
+
+
+def test_psd_of_the_quasi_periodic_section_peaks_where_the_full_systems_does(tmp_path):
+    result = run("fig_PSD_qusia", tmp_path)
+    rom, full = result["dominant_frequency"]
+    step = result["frequency_step"]
+    # a torus, not a cycle locked to the forcing: the peak is away from frequency 0
+    assert rom > 2 * step
+    # measured: both at 0.02734 cycles per forcing period (7 bins of 1/256)
+    assert abs(rom - full) <= step
+    assert min(result["peak_power_fraction"]) > 0.99
