@@ -62,3 +62,14 @@ def test_psd_of_the_quasi_periodic_section_peaks_where_the_full_systems_does(tmp
     # measured: both at 0.02734 cycles per forcing period (7 bins of 1/256)
     assert abs(rom - full) <= step
     assert min(result["peak_power_fraction"]) > 0.99
+
+
+def test_lyapunov_beam_attractor_is_chaotic_with_the_published_exponent(tmp_path):
+    result = run("fig_lyapuv_ex2_chaos", tmp_path)
+    running = result["running"]
+    assert running[len(running) // 2 :].min() > 0.0
+    # measured (quick, 5000 time units): final 3.83e-3, last-quarter range 22 % of it
+    tail = running[3 * len(running) // 4 :]
+    assert tail.max() - tail.min() < 0.3 * result["lyapunov"]
+    # paper: 0.0038 (ROM and full system); the full 20000-unit run here gives 3.66e-3
+    assert result["lyapunov"] == pytest.approx(0.0038, rel=0.3)
