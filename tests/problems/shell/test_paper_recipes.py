@@ -9,7 +9,8 @@ cascade (depth 2, 40 steps each) 9 s.
 Independent checks: the critical Floquet multiplier of the curve's end point is recomputed by
 integrating the variational equation along the stored cycle (DOP853), not from the
 collocation matrices the continuation used; the doubled branch's period is compared with the
-parent PD point's period.
+parent PD point's period; the attractor simulated at a stable point of the period-2 branch
+(from the ROM fixed point, through a transient) has the maxima of that continued cycle.
 """
 
 import attrs
@@ -154,3 +155,28 @@ def test_attractor_diagram_has_finite_section_points_at_every_omega(attractor_po
         assert section.size > 0 and np.all(np.isfinite(section)), f"Omega = {omega}"
     for values in attractor_points.strobe.values():
         assert values.size > 0 and np.all(np.isfinite(values))
+
+
+def _cycle_maxima(branch, k, field):
+    """Maxima of ``Re z_1`` along the continued cycle ``k``, integrated over one period (DOP853)."""
+    p = np.array([branch.column("Omega")[k], branch.column("eps")[k]])
+    period = branch.column("T")[k]
+    sol = solve_ivp(lambda t, y: field.f(y, p), (0.0, period), branch.solutions[k][: field.dim],
+                    method="DOP853", rtol=1e-11, atol=1e-13, dense_output=True)
+    q = sol.sol(np.linspace(0.0, period, 20001))[0]
+    return q[1:-1][(q[1:-1] > q[:-2]) & (q[1:-1] > q[2:])]
+
+
+@pytest.mark.slow
+def test_attractor_at_a_stable_period_two_cycle_has_that_cycles_maxima(cascade, paper_rom):
+    """Simulation (transient from the ROM fixed point) against continuation: the same three maxima."""
+    _, (p2, _) = cascade
+    omega = p2.column("Omega")
+    k = int(np.argmin(np.abs(omega - 149.4005)))
+    assert p2.column("n_unstable")[k] == 0
+    expected = _cycle_maxima(p2, k, paper_rom.cartesian)
+    points = rom_attractors(paper_rom, [omega[k]], n_transient=300.0, n_record=200.0, n_strobe=2,
+                            outputs=OUTPUTS)
+    distance = np.abs(points.section[:, None] - expected[None, :])
+    assert np.max(np.min(distance, axis=1)) < 1e-5  # measured < 1e-6 (3 maxima at 149.39980)
+    assert np.all(np.min(distance, axis=0) < 1e-5)
