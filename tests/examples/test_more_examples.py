@@ -73,3 +73,16 @@ def test_lyapunov_beam_attractor_is_chaotic_with_the_published_exponent(tmp_path
     assert tail.max() - tail.min() < 0.3 * result["lyapunov"]
     # paper: 0.0038 (ROM and full system); the full 20000-unit run here gives 3.66e-3
     assert result["lyapunov"] == pytest.approx(0.0038, rel=0.3)
+
+
+@pytest.mark.slow
+def test_period2_torus_section_is_where_the_full_system_goes(tmp_path):
+    result = run("fig_verify_L2_stable", tmp_path)
+    # the Period2 branch leaves PD9 towards larger Omega (paper: between PD9 and PD10)
+    assert result["Omega_PD9"] < result["Omega"] < 1.003
+    size = np.ptp(result["rom_curve"], axis=1).max()
+    distance = result["distance"]
+    # measured: at most 1.2e-2 (1.7 % of the curve's size 0.71), typically 3e-3, over 100 periods
+    assert distance.max() < 0.03 * size
+    # a stable torus: the full system does not drift off the predicted curve
+    assert np.median(distance[len(distance) // 2 :]) < 0.01 * size
