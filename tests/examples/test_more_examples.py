@@ -38,6 +38,7 @@ def test_frc_po_shell_brackets_the_linear_natural_frequency(tmp_path):
     assert result["SN"][0] < omega_1
 
 
+@pytest.mark.slow  # about 30 s: O(5) shell reduction, FRC-PO and 60 FRC-QO steps
 def test_frc_qo_shell_starts_at_hb1_with_the_hopf_period(tmp_path):
     from contcore_shell import shell
     from contcore_ssm import reduce
