@@ -4,7 +4,7 @@ The FRC-PO of Fig. ep_z1_z2 (blue, O(5), Omega in [144, 153]) and the FRC-QO (ma
 limit cycles of the reduced model born at HB1, continued in Omega with their period T free
 until they collapse at HB2; each cycle is an invariant 2-torus of the full shell and its
 amplitude is ``max |z_out_i|`` over the torus. The drawing is zoomed on the window
-[148.5, 150] that holds both HB points.
+[148.5, 150.2] that holds both HB points and the whole FRC-QO.
 
 Run ``python examples/fig_HB2po_z1_z2.py --out figures``; ``--quick`` stops the FRC-QO
 after 60 steps on a 40-interval mesh.
@@ -26,7 +26,7 @@ from contcore_ssm import reduce
 
 OUTPUTS = ("z_out1", "z_out2")
 OMEGA_RANGE = (144.0, 153.0)
-WINDOW = (148.5, 150.0)
+WINDOW = (148.5, 150.2)  # the FRC-QO folds back at 150.02, past HB2
 # written here: contcore_recipes.figures builds its LaTeX label from the output's first
 # letter and index digit, which mathtext rejects for "z_out1"
 LABELS = {"z_out1": r"$\Vert z_{out,1} \Vert_\infty$", "z_out2": r"$\Vert z_{out,2} \Vert_\infty$"}
