@@ -23,7 +23,11 @@ def fresh_study(folder: Path) -> Study:
 
 
 def _label(output: str) -> str:
-    return rf"$\Vert {output[0]}_{output[1:]} \Vert_\infty$"
+    """``x1`` -> ||x_1||_inf, ``z_out1`` -> ||z_out1||_inf (subscript after the first letter or ``_``)."""
+    base, sep, sub = output.partition("_")
+    if not sep:
+        base, sub = output[0], output[1:]
+    return rf"$\Vert {base}_{{\mathrm{{{sub}}}}} \Vert_\infty$"
 
 
 def frc_po_figures(rom, omega_range, outputs, out_dir, prefix: str, title: str, quick_hmax=None) -> dict:
