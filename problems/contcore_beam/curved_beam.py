@@ -23,7 +23,7 @@ import numpy as np
 from attrs import field, frozen
 
 from contcore_beam import galerkin
-from contcore_beam.parameter_validators import integer, real_number, with_overrides
+from contcore.parameters import integer, real_number, with_overrides
 from contcore_ssm.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 OUTPUTS = ("q1", "q2", "w")

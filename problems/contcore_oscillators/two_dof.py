@@ -15,7 +15,7 @@ import attrs
 import numpy as np
 from attrs import field, frozen
 
-from contcore_oscillators.parameter_validators import real_number, with_overrides
+from contcore.parameters import real_number, with_overrides
 from contcore_ssm.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 OUTPUTS = ("x1", "x2")

@@ -1,4 +1,4 @@
-"""Checks on the scalar parameters of a problem, raising :class:`ProblemSpecError`.
+"""Checks on the scalar parameters of a problem package, raising :class:`ProblemSpecError`.
 
 A problem's parameters are a frozen attrs class; these validators make a bad value fail at
 construction with a message that names the parameter, its value and the admissible range.
