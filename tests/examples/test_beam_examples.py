@@ -1,0 +1,40 @@
+"""Curved-beam figures of paper Sect. 4 (group ``beam``): each runs with ``quick=True``, writes its
+PNGs and gets one number right against something computed independently of the example.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def run(name: str, folder: Path) -> dict:
+    spec = importlib.util.spec_from_file_location(f"example_{name}", EXAMPLES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    result = module.main(folder, quick=True)
+    for path in result["figures"]:
+        assert Path(path).is_file() and Path(path).stat().st_size > 1000, path
+    return result
+
+
+def test_beam_schematic_modes_have_the_rom_spectrum_frequencies(tmp_path):
+    from contcore_beam import beam
+    from contcore_ssm import reduce
+
+    result = run("fig_beam", tmp_path)
+    # the SSM's linear spectrum of the damped first-order system (C = 2 mu I): |lambda_j| is the
+    # undamped frequency; computed by the reduction, not by the schematic's eigh of K + H
+    rom = reduce(beam(), master=(0, 1), order=3, resonance=(1, 2))
+    undamped = np.abs(rom.spectrum.eigenvalues[:2])
+    np.testing.assert_allclose(result["omega"], undamped, rtol=1e-10)  # measured 1e-15
+    # paper Sect. 4.1: omega_1 = 39.4784, omega_2 = 78.9580 (printed to 4 decimals)
+    np.testing.assert_allclose(result["omega"], [39.4784, 78.9580], atol=5e-5)
+    # the lowest mode is the antisymmetric sin(2 pi xi), untouched by the curvature (closed form)
+    exact = np.sin(2 * np.pi * result["xi"])
+    assert np.max(np.abs(result["mode_shapes"][0] - exact)) < 1e-12
