@@ -38,3 +38,18 @@ def test_beam_schematic_modes_have_the_rom_spectrum_frequencies(tmp_path):
     # the lowest mode is the antisymmetric sin(2 pi xi), untouched by the curvature (closed form)
     exact = np.sin(2 * np.pi * result["xi"])
     assert np.max(np.abs(result["mode_shapes"][0] - exact)) < 1e-12
+
+
+def test_coexisting_attractors_full_system_stays_on_the_rom_sections(tmp_path):
+    result = run("fig_chaos_isola", tmp_path)
+    for torus, chaos in zip(result["torus"], result["chaos"]):
+        # full 10-dim Galerkin model (DOP853) from the predicted section point, 60 forcing periods:
+        # distance to the ROM's torus curve / its diameter, measured 3.6e-3 (E) and 2.9e-3 (F)
+        assert torus["distance"].max() < 1e-2
+        # chaotic: distance to the nearest of 4000 ROM section points / their diameter,
+        # measured 1.1e-2 and 3.9e-3 (the cloud's spacing is part of it)
+        assert chaos["distance"].max() < 3e-2
+        # a strange attractor: positive maximum exponent (quick: 3000 time units after 3000 of
+        # transient, measured 3.27e-3 and 4.03e-3; paper 0.0038 and 0.0041)
+        assert chaos["lyapunov"] > 0.0
+    assert result["chaos"][1]["lyapunov"] == pytest.approx(0.0041, rel=0.3)
