@@ -81,8 +81,26 @@ def circle_diameter(circle: InvariantCircle, n: int = 400) -> float:
 
 
 def torus_amplitudes(system, period_map: StroboscopicMap, circle: InvariantCircle, outputs,
-                     n_angles: int = 48, n_times: int = 96) -> dict:
-    """``{output: max |w . x|}`` over the full torus swept by ``n_angles`` points of the circle in one period."""
-    states = period_map.flow(circle.sample(n_angles), n_times=n_times)
-    x = states[: system.n].reshape(system.n, -1)
-    return {o: float(np.max(np.abs(system.output_weights(o) @ x))) for o in outputs}
+                     n_angles: int = 128, n_times: int = 129) -> dict:
+    """``{output: max |w . x|}`` over the full torus ``{phi_t(u(theta))}``, ``t in [0, T]``.
+
+    The orbits of ``n_angles`` points of the circle are sampled at ``n_times`` instants of one
+    forcing period; the grid maximum is refined by a parabola through its neighbours along
+    each axis (periodic in ``theta``; in ``t`` unless the maximum lies at an end).
+    """
+    theta = 2 * np.pi * np.arange(n_angles) / n_angles
+    states = period_map.flow(circle(theta), n_times=n_times)
+    result = {}
+    for o in outputs:
+        a = np.abs(np.tensordot(system.output_weights(o), states[: system.n], axes=(0, 0)))
+        j, k = np.unravel_index(int(np.argmax(a)), a.shape)
+        neighbours = [(a[(j - 1) % n_angles, k], a[(j + 1) % n_angles, k])]
+        if 0 < k < n_times - 1:
+            neighbours.append((a[j, k - 1], a[j, k + 1]))
+        gain = 0.0
+        for y0, y2 in neighbours:
+            curvature = y0 - 2 * a[j, k] + y2
+            if curvature < 0:
+                gain += -((y2 - y0) ** 2) / (8 * curvature)
+        result[o] = float(a[j, k] + gain)
+    return result

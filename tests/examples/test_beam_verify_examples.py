@@ -1,0 +1,47 @@
+"""Beam verification figures of the paper's Appendix B: each runs with ``quick=True``, writes its
+PNGs, and one number is checked against the full Galerkin model, computed without the SSM:
+forced collocation (folds and Neimark-Sacker points), invariant circles of the full
+period-2 pi / Omega map (:mod:`contcore_dynamics.invariant_circle`), full-system simulation.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def run(name: str, folder: Path) -> dict:
+    spec = importlib.util.spec_from_file_location(f"example_{name}", EXAMPLES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    result = module.main(folder, quick=True)
+    for path in result["figures"]:
+        assert Path(path).is_file() and Path(path).stat().st_size > 1000, path
+    return result
+
+
+def test_rom_sn_and_hb_points_are_full_system_folds_and_ns_points(tmp_path):
+    result = run("fig_verify_PO_q1q2", tmp_path)
+    assert len(result["SN"]) == 4 and len(result["HB"]) == 2
+    # measured 1.1e-5, 1.2e-6, 1.3e-6, 1.4e-5 (SN) and 1.0e-7, 8.3e-8 (HB)
+    assert max(result["SN_distance"] + result["HB_distance"]) < 1e-4
+
+
+def test_frc_qo_amplitudes_are_those_of_the_full_systems_invariant_tori(tmp_path):
+    result = run("fig_verify_QO_q1q2", tmp_path)
+    assert len(result["Omega"]) == 3
+    difference = max(d.max() for d in result["relative_difference"].values())
+    assert difference < 5e-3  # measured 1.95e-3 (q2 at Omega = 39.45651)
+
+
+@pytest.mark.slow  # about 50 s: FRC-QO up to torus H (480 steps) and two invariant circles, m = 16
+def test_sections_of_tori_g_and_h_lie_on_the_full_invariant_circles(tmp_path):
+    result = run("fig_verify_Tor_q1q2", tmp_path)
+    for name, measured in (("G", 8.8e-4), ("H", 1.2e-3)):
+        assert result[name]["max_distance"] < 5e-3, (name, measured)
+    assert result["G"]["rho_full"] == pytest.approx(result["G"]["rho_rom"], rel=1e-3)  # measured 7.6e-5
