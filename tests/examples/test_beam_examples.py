@@ -42,7 +42,7 @@ def test_beam_schematic_modes_have_the_rom_spectrum_frequencies(tmp_path):
 
 def test_coexisting_attractors_full_system_stays_on_the_rom_sections(tmp_path):
     result = run("fig_chaos_isola", tmp_path)
-    for torus, chaos in zip(result["torus"], result["chaos"]):
+    for torus, chaos, published in zip(result["torus"], result["chaos"], (0.0038, 0.0041)):
         # full 10-dim Galerkin model (DOP853) from the predicted section point, 60 forcing periods:
         # distance to the ROM's torus curve / its diameter, measured 3.6e-3 (E) and 2.9e-3 (F)
         assert torus["distance"].max() < 1e-2
@@ -51,5 +51,18 @@ def test_coexisting_attractors_full_system_stays_on_the_rom_sections(tmp_path):
         assert chaos["distance"].max() < 3e-2
         # a strange attractor: positive maximum exponent (quick: 3000 time units after 3000 of
         # transient, measured 3.27e-3 and 4.03e-3; paper 0.0038 and 0.0041)
-        assert chaos["lyapunov"] > 0.0
-    assert result["chaos"][1]["lyapunov"] == pytest.approx(0.0041, rel=0.3)
+        # (a torus would give 0: its finite-time estimate decays like 1/t)
+        assert chaos["lyapunov"] == pytest.approx(published, rel=0.3)
+
+
+def test_isola_torus_at_e_is_where_the_full_system_goes(tmp_path):
+    result = run("fig_isola_q2_L3", tmp_path)
+    # the full 10-dim Galerkin model, started on the predicted section curve of the stable torus
+    # E (first point of Isola1), 10 + 60 forcing periods: distance / curve diameter, measured 3.6e-3
+    check = result["torus_check_E"]
+    assert check["n_unstable"] == 0
+    assert check["max_distance_to_diameter"] < 1e-2
+    # paper Sect. 4.4: each isola has 4 SN and 2 PD points (the isolas close; gaps 9.5e-3, 1.4e-2)
+    for isola in result["isolas"]:
+        assert isola["closed"]
+        assert (len(isola["SN"]), len(isola["PD"])) == (4, 2)
