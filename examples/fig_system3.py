@@ -58,16 +58,15 @@ def main(out_dir, quick: bool = False) -> dict:
              "z_out2": ("s", "g", r"$z_{out2}$")}
 
     fig = plt.figure(figsize=(12, 5))
-    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d", computed_zorder=False)  # markers over the facets
     shown = xyz * np.array([1.0, 1.0, Z_EXAGGERATION])
     ax3.add_collection3d(Poly3DCollection(shown[mesh.triangles], facecolor=(0.85, 0.85, 0.95),
-                                          edgecolor="k", linewidth=0.3))
+                                          edgecolor="k", linewidth=0.3, zorder=1))
     ax3.scatter(*shown[supported].T, color="k", marker="^", s=12, label="supported (u = 0)")
     for name, node in marks.items():
         marker, color, label = style[name]
         size = 120 if name == "load" else 50
-        lifted = shown[node] + np.array([0.0, 0.0, 0.04])  # above the facets: mplot3d draws no depth order
-        ax3.scatter(*lifted, color=color, marker=marker, s=size, label=label, depthshade=False, zorder=10)
+        ax3.scatter(*shown[node], color=color, marker=marker, s=size, label=label, depthshade=False, zorder=10)
     ax3.set_xlim(0, 1)
     ax3.set_ylim(0, 2)
     ax3.set_zlim(0, 0.5)
