@@ -45,3 +45,13 @@ def test_sections_of_tori_g_and_h_lie_on_the_full_invariant_circles(tmp_path):
     for name, measured in (("G", 8.8e-4), ("H", 1.2e-3)):
         assert result[name]["max_distance"] < 5e-3, (name, measured)
     assert result["G"]["rho_full"] == pytest.approx(result["G"]["rho_rom"], rel=1e-3)  # measured 7.6e-5
+
+
+@pytest.mark.slow  # about 1.5 minutes: FRC-QO up to H and 1000 full-system periods per torus
+def test_full_trajectories_leave_torus_g_and_stay_on_torus_h(tmp_path):
+    result = run("fig_verify_stability_q1q2", tmp_path)
+    g, h = result["G"]["distance"], result["H"]["distance"]
+    # distance to the full invariant circle / diameter: G 2.3e-4 (first 10 periods) -> 8.8e-3
+    # (last 100; ROM multiplier 27 per T_s = 135, i.e. per 850 periods); H stays below 1.3e-3
+    assert g[-100:].max() > 10 * g[:10].max()
+    assert h.max() < 5e-3
