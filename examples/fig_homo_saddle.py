@@ -1,0 +1,89 @@
+"""Paper Fig. homo_saddle: sections of tori approaching the homoclinic orbit (two-dof, eps = 0.03).
+
+Two coupled oscillators, O(3) reduced model, eps = 0.03. The ROM cycles born at HB1 are
+continued (adapted mesh) up to the period T_s = 5000 of the homoclinic orbit (as in Fig.
+homo_x1); cycles labelled at T_s = 350, 450, 600, 800, 1200 on the final approach to
+point A, and the last one, are mapped to the section t = 0 mod 2 pi / Omega of the full
+system: closed invariant curves of the period-2 pi / Omega map, projected on (x2, x2')
+(upper panel) and (x1, x1') (lower). Omega increases towards Omega_homo and the curves
+sharpen into the homoclinic loop with a kink at the saddle fixed point (black cross: the
+ROM's unstable fixed point at Omega_homo, periodic orbit B of the full system, computed by
+Newton's method). The paper samples Omega from 0.9952 to Omega_homo = 0.9963; here point A
+is at 0.99733 (see the report of Fig. poTinf_x2 for the offset).
+
+Run ``python examples/fig_homo_saddle.py --out figures`` (about 1.5 minutes on 2 cores);
+``--quick`` ends the approach at T_s = 1000 (Omega within 1e-6 of the T_s = 5000 value)
+with samples at 350, 450, 600, 800.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from contcore_oscillators.two_dof import two_dof  # noqa: E402
+from contcore_recipes.figures import fresh_study  # noqa: E402
+from contcore_recipes.homoclinic_tori import (  # noqa: E402
+    distance_to_curve,
+    homoclinic_approach,
+    saddle_fixed_point,
+    section_curve,
+)
+from contcore_ssm import reduce  # noqa: E402
+
+EPS = 0.03
+SAMPLE_PERIODS = (350.0, 450.0, 600.0, 800.0, 1200.0)
+
+
+def main(out_dir, quick: bool = False) -> dict:
+    """Write ``homo_saddle.png``; return it with the sampled Omega, T_s and curve-to-saddle distances."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    rom = reduce(two_dof(eps=EPS), master=(0, 1), order=3, resonance=(1, 2))
+    period = 1000.0 if quick else 5000.0
+    approach = homoclinic_approach(fresh_study(out / "study_homo_saddle"), rom, period=period,
+                                   sample_periods=[t for t in SAMPLE_PERIODS if t < period])
+    curves = [section_curve(rom, q) for q in approach.samples]
+    omegas = np.array([q.params["Omega"] for q in approach.samples])
+    periods = np.array([q.params["T"] for q in approach.samples])
+    omega_homo = float(omegas[-1])
+    saddle = saddle_fixed_point(rom, approach.po, omega_homo, EPS)
+    saddle_section = rom.poincare_points(saddle[:, None], omega_homo, EPS)[:, 0]
+    distances = np.array([distance_to_curve(c, saddle_section) for c in curves])
+
+    fig, axes = plt.subplots(2, 1, figsize=(5.5, 8))
+    shades = plt.cm.cool(np.linspace(0.0, 0.8, len(curves) - 1))
+    for ax, (i, j, name) in zip(axes, ((1, 3, "x_2"), (0, 2, "x_1"))):
+        for c, q, colour in zip(curves[:-1], approach.samples[:-1], shades):
+            ax.plot(c[i], c[j], "-", color=colour, lw=0.9,
+                    label=rf"$\Omega$ = {q.params['Omega']:.5f} ($T_s$ = {q.params['T']:.0f})")
+        ax.plot(curves[-1][i], curves[-1][j], "-", color="k", lw=1.4,
+                label=rf"homo orbit, $\Omega_{{homo}}$ = {omega_homo:.5f} ($T_s$ = {periods[-1]:.0f})")
+        ax.plot(saddle_section[i], saddle_section[j], "x", color="r", ms=9, mew=2, label="saddle fixed point")
+        ax.set_xlabel(rf"${name}$")
+        ax.set_ylabel(rf"$\dot {name}$")
+    axes[0].legend(fontsize=6.5, loc="best")
+    axes[0].set_title(rf"period-$2\pi/\Omega$ map, $\epsilon$ = {EPS}, O(3): $\Omega \to \Omega_A$", fontsize=10)
+    fig.tight_layout()
+    path = out / "homo_saddle.png"
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return {"figures": [path], "Omega": omegas, "T": periods, "Omega_homo": omega_homo,
+            "saddle": saddle, "saddle_section": saddle_section, "distance_to_saddle": distances,
+            "curve_size": float(np.ptp(curves[-1], axis=1).max()), "curves": curves}
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="figures", help="folder for the PNG and the study")
+    parser.add_argument("--quick", action="store_true", help="approach ends at T_s = 1000")
+    args = parser.parse_args()
+    result = main(args.out, quick=args.quick)
+    for w, t, d in zip(result["Omega"], result["T"], result["distance_to_saddle"]):
+        print(f"Omega = {w:.6f}, T_s = {t:7.1f}: section curve within {d:.2e} of the saddle")
