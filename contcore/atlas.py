@@ -18,6 +18,7 @@ from attrs import asdict, field, frozen, validators
 
 from contcore.branch import Branch, Point, SpecialPoint, stack_columns
 from contcore.errors import ConvergenceError, ProblemSpecError, StartPointError
+from contcore.krylov import BorderedKrylovSolver
 from contcore.newton import WorkCounters, bordered_newton, determinant_sign, factorize, sparsest_ordering
 from contcore.problem import Problem, triplets
 from contcore.special_points import PointType
@@ -50,6 +51,10 @@ class Settings:
         Locate branch points (sign of ``det [H_U; t^T]``).
     close_loops : bool
         End the run when the curve returns to its start point.
+    krylov_rtol : float
+        Relative residual of the GMRES solves of matrix-free problems (corrector and tangent).
+    max_krylov : int
+        Jacobian-vector products allowed per GMRES solve.
     """
 
     h0: float = field(default=1e-2, validator=validators.gt(0))
@@ -63,6 +68,8 @@ class Settings:
     event_tol: float = field(default=1e-9, validator=validators.gt(0))
     detect_bp: bool = False
     close_loops: bool = True
+    krylov_rtol: float = field(default=1e-8, validator=validators.gt(0))
+    max_krylov: int = field(default=60, validator=validators.ge(1))
 
     def __attrs_post_init__(self):
         if not self.hmin <= self.h0 <= self.hmax:
@@ -78,9 +85,10 @@ class ExtendedSystem:
     """The continuation system over ``U = (u, mu_active)`` for one problem."""
 
     def __init__(self, problem: Problem, active: tuple, values: Mapping[str, float], counters,
-                 ordering: str = "COLAMD"):
+                 ordering: str = "COLAMD", krylov: tuple = (1e-8, 60)):
         self.problem = problem
         self.ordering = ordering
+        self.krylov = krylov
         self.active = active
         self.names = problem.parameters
         self.values = np.array([values[n] for n in self.names], dtype=float)
@@ -134,6 +142,13 @@ class ExtendedSystem:
         cols = np.concatenate([c1, c2, c3, c4])
         vals = np.concatenate([v1, v2, -np.ones(n_act), row])
         return sp.csc_matrix((vals, (rows, cols)), shape=(last + 1, U.size))
+
+    def bordered_solver(self, U, row, res=None):
+        """Something with ``solve(rhs)`` for ``[[H_U], [row^T]]``: its sparse LU (``None`` if
+        exactly singular) or, for a matrix-free problem, a preconditioned GMRES solver."""
+        if self.problem.matrix_free:
+            return BorderedKrylovSolver(self, U, row, res, *self.krylov)
+        return factorize(self.bordered_jacobian(U, row, res), self.counters, self.ordering)
 
     def params(self, U) -> dict:
         return dict(zip(self.names, self.problem.monitor_values(self.split(U)[0]).tolist()))
@@ -234,6 +249,11 @@ class Continuation:
             )
         if not len(self.active):
             raise ProblemSpecError("no active parameter given; pass e.g. active=('Omega',)")
+        if p.matrix_free and self.settings.detect_bp:
+            raise ProblemSpecError(
+                f"problem {p.name!r} is matrix-free: branch points are found by the sign of the "
+                "bordered determinant, which its Krylov solver does not give; set detect_bp=False "
+                "and detect bifurcations with test functions")
         p.check_finite(p.u0)
         values = p.parameter_values(p.u0)
         for k, (lo, hi) in self.bounds.items():
@@ -244,14 +264,16 @@ class Continuation:
                 )
 
     def _system(self, problem, values) -> ExtendedSystem:
-        return ExtendedSystem(problem, self.active, values, self.counters, self.ordering)
+        return ExtendedSystem(problem, self.active, values, self.counters, self.ordering,
+                              (self.settings.krylov_rtol, self.settings.max_krylov))
 
     def _start(self):
         problem = self.problem0
         values = problem.parameter_values(problem.u0)
         U0 = np.concatenate([problem.u0, [values[a] for a in self.active]])
-        probe = ExtendedSystem(problem, self.active, values, self.counters)
-        self.ordering = sparsest_ordering(probe.bordered_jacobian(U0, np.ones(U0.size)))
+        if not problem.matrix_free:
+            probe = ExtendedSystem(problem, self.active, values, self.counters)
+            self.ordering = sparsest_ordering(probe.bordered_jacobian(U0, np.ones(U0.size)))
         system = self._system(problem, values)
         if self.start_tangent is not None:
             if self.start_tangent.shape != U0.shape:
@@ -295,7 +317,7 @@ class Continuation:
         ``strict``, in which case the start point is reported as not regular.
         """
         self.counters.jacobians += 1
-        lu = factorize(system.bordered_jacobian(U, row), self.counters, system.ordering)
+        lu = system.bordered_solver(U, row)
         if lu is None:
             if not strict:
                 return None

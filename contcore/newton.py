@@ -16,6 +16,7 @@ class WorkCounters:
     jacobians: int = 0
     factorizations: int = 0
     newton_iterations: int = 0
+    krylov_iterations: int = 0
 
     def as_dict(self) -> dict:
         """Counters as a plain dict."""
@@ -24,6 +25,7 @@ class WorkCounters:
             "jacobians": self.jacobians,
             "factorizations": self.factorizations,
             "newton_iterations": self.newton_iterations,
+            "krylov_iterations": self.krylov_iterations,
         }
 
 
@@ -85,8 +87,9 @@ def bordered(jac: sp.csr_array, row: np.ndarray) -> sp.csc_matrix:
 def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10):
     r"""Solve ``H(x) = 0, row . x = target`` by Newton's method.
 
-    ``system`` provides ``residual(x)`` and ``bordered_jacobian(x, row, residual)``; the
-    bordered Jacobian ``[[H_x], [row^T]]`` is factorised once per iteration (sparse LU).
+    ``system`` provides ``residual(x)`` and ``bordered_solver(x, row, residual)``: the
+    bordered Jacobian ``[[H_x], [row^T]]`` factorised once per iteration (sparse LU, or a
+    preconditioned GMRES solver for matrix-free problems, :mod:`contcore.krylov`).
     Convergence: ``|dx|_inf <= tol (1 + |x|_inf)`` and ``|H|_inf <= sqrt(tol)``;
     divergence (residual growing by 1e6 or non-finite) stops early.
     """
@@ -105,7 +108,7 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10):
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
                                 message="Newton diverged", lu=lu)
         counters.jacobians += 1
-        lu = factorize(system.bordered_jacobian(x, row, res), counters, system.ordering)
+        lu = system.bordered_solver(x, row, res)
         if lu is None:
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
                                 message="singular Jacobian", lu=None)

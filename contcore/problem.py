@@ -59,6 +59,8 @@ class Function:
     events: tuple = ()
     classify: Callable | None = None
     differences: GroupedDifferences | None = None
+    jvp: Callable | None = None
+    preconditioner: Callable | None = None
 
     def evaluate(self, u: np.ndarray):
         """``fn(u[idx], data)``."""
@@ -76,6 +78,10 @@ class Function:
     def jacobian(self, u: np.ndarray, f0: np.ndarray | None = None):
         """``d fn / d u[idx]`` as a sparse ``(dim, len(idx))`` matrix."""
         v = u[self.idx]
+        if self.jvp is not None:
+            raise ProblemSpecError(
+                f"zero function {self.name!r} is matrix-free (it gives `jvp`, no Jacobian); its "
+                "Jacobian is applied by the atlas's Krylov solver and cannot be assembled")
         if self.jac is not None:
             jac = self.jac(v, self.data)
             jac = sp.csr_array(jac) if sp.issparse(jac) else sp.csr_array(np.atleast_2d(jac))
@@ -131,6 +137,11 @@ class Problem:
     def n_equations(self) -> int:
         """Number of zero-function rows."""
         return sum(f.dim for f in self.zeros)
+
+    @property
+    def matrix_free(self) -> bool:
+        """Whether a zero function gives only Jacobian-vector products (Krylov corrector)."""
+        return any(f.jvp is not None for f in self.zeros)
 
     @property
     def parameters(self) -> tuple:
@@ -300,17 +311,28 @@ class ProblemBuilder:
             )
         return GroupedDifferences(sparsity)
 
-    def add_zero(self, name, fn, idx, dim, jac=None, sparsity=None, data=None, update=None):
+    def add_zero(self, name, fn, idx, dim, jac=None, sparsity=None, data=None, update=None,
+                 jvp=None, preconditioner=None):
         """Add ``dim`` equations ``fn(u[idx], data) = 0``.
 
         ``jac(v, data)`` returns ``(dim, len(idx))`` (dense or sparse); without it a forward
         difference Jacobian with column grouping of ``sparsity`` (default dense) is used.
         ``update(v, data)`` returns new data after every accepted point.
+
+        A *matrix-free* function gives instead ``jvp(v, w, data) -> (dim,)``, the product
+        ``(d fn / d v) w``, and ``preconditioner(v, data) -> (columns, solve)``: ``dim`` positions
+        in ``v`` whose square Jacobian block ``solve(r)`` approximately inverts. The atlas
+        then corrects by GMRES (:mod:`contcore.krylov`) and never assembles this block.
         """
         idx = self._check(name, idx)
+        if jvp is not None and (jac is not None or preconditioner is None):
+            raise ProblemSpecError(
+                f"zero function {name!r}: a matrix-free function gives `jvp` and `preconditioner` "
+                "and no `jac`")
+        differences = None if jvp is not None else self._differences(name, idx, int(dim), jac, sparsity)
         self._functions["zero"].append(
             Function(name=name, kind="zero", fn=fn, idx=idx, dim=int(dim), jac=jac, data=data,
-                     update=update, differences=self._differences(name, idx, int(dim), jac, sparsity))
+                     update=update, differences=differences, jvp=jvp, preconditioner=preconditioner)
         )
 
     def add_monitor(self, name, fn, idx, params, jac=None, data=None, update=None):

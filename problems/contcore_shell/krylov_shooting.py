@@ -31,6 +31,7 @@ import scipy.sparse as sp
 from attrs import field, frozen
 
 from contcore.errors import ConvergenceError, ProblemSpecError
+from contcore.krylov import gmres
 from contcore_dynamics.implicit_schemes import ImplicitScheme, newmark
 from contcore_recipes.amplitudes import refined_periodic_max
 from contcore_shell.period_map import StepMarcher, march
@@ -54,6 +55,36 @@ def _one_step_matrices(k, c, h, s: ImplicitScheme) -> np.ndarray:
     x1 = xp + h * h * s.beta * a1
     v1 = vp + h * s.gamma * a1
     return np.stack([x1, v1, a1], axis=1)
+
+
+@frozen(kw_only=True, eq=False)
+class LinearModes:
+    r"""Mass-normalised modes of ``(K, M)`` and their modal damping, computed once per model.
+
+    Parameters
+    ----------
+    modes : (n, n) array
+        ``Phi`` (columns), ``K phi_j = omega_j^2 M phi_j``, ``Phi^T M Phi = I``.
+    mass_modes : (n, n) array
+        ``(M Phi)^T = Phi^{-1}``: modal coordinates of a displacement or velocity.
+    stiffness : (n,) array
+        ``omega_j^2`` [rad^2/s^2].
+    damping : (n,) array
+        ``c_j = phi_j^T C phi_j`` [1/s] (exact for Rayleigh damping).
+    """
+
+    modes: np.ndarray = field(converter=readonly_array)
+    mass_modes: np.ndarray = field(converter=readonly_array)
+    stiffness: np.ndarray = field(converter=readonly_array)
+    damping: np.ndarray = field(converter=readonly_array)
+
+    @classmethod
+    def of(cls, system) -> "LinearModes":
+        """Dense generalised eigenproblem of ``(K, M)`` (``n^3``; 1320 DOF: a few seconds)."""
+        M = _dense(system.M)
+        omega2, phi = sla.eigh(_dense(system.K), M)
+        c = np.einsum("ij,ij->j", phi, _dense(system.C) @ phi)
+        return cls(modes=phi, mass_modes=(M @ phi).T, stiffness=omega2, damping=c)
 
 
 @frozen(kw_only=True, eq=False)
@@ -81,19 +112,13 @@ class ModalPeriodPreconditioner:
     inverse_blocks: np.ndarray = field(converter=readonly_array)
 
     @classmethod
-    def build(cls, system, Omega: float, steps_per_period: int, scheme: ImplicitScheme):
-        """Dense generalised eigenproblem of ``(K, M)`` (``n^3``; 1320 DOF: a few seconds)."""
-        M = _dense(system.M)
-        omega2, phi = sla.eigh(_dense(system.K), M)
-        c = np.einsum("ij,ij->j", phi, _dense(system.C) @ phi)
-        h = 2 * np.pi / (Omega * steps_per_period)
-        step = _one_step_matrices(omega2, c, h, scheme)
-        period = np.linalg.matrix_power(step, int(steps_per_period))
-        start = np.zeros((omega2.size, 3, 2))
-        start[:, 0, 0] = start[:, 1, 1] = 1.0
-        start[:, 2, 0], start[:, 2, 1] = -omega2, -c
-        block = (period @ start)[:, :2, :] - np.eye(2)
-        return cls(modes=phi, mass_modes=(M @ phi).T, inverse_blocks=np.linalg.inv(block))
+    def build(cls, system, Omega: float, steps_per_period: int, scheme: ImplicitScheme,
+              modes: LinearModes | None = None):
+        """At ``Omega``; pass ``modes`` (:meth:`LinearModes.of`) to skip the eigenproblem."""
+        modes = LinearModes.of(system) if modes is None else modes
+        return cls(modes=modes.modes, mass_modes=modes.mass_modes,
+                   inverse_blocks=np.linalg.inv(modal_period_maps(modes, Omega, steps_per_period, scheme)
+                                                - np.eye(2)))
 
     def solve(self, r: np.ndarray) -> np.ndarray:
         """``(Phi_lin' - I)^{-1} r`` for ``r = (r_x, r_v)`` of length ``2 n``."""
@@ -101,6 +126,19 @@ class ModalPeriodPreconditioner:
         q = np.stack([self.mass_modes @ r[:n], self.mass_modes @ r[n:]], axis=1)
         s = np.einsum("jab,jb->ja", self.inverse_blocks, q)
         return np.concatenate([self.modes @ s[:, 0], self.modes @ s[:, 1]])
+
+
+def modal_period_maps(modes: LinearModes, Omega: float, steps_per_period: int,
+                      scheme: ImplicitScheme) -> np.ndarray:
+    """``(n, 2, 2)``: each unforced mode's discrete period map ``B_j`` on ``(q, q')``."""
+    omega2, c = modes.stiffness, modes.damping
+    h = 2 * np.pi / (Omega * steps_per_period)
+    step = _one_step_matrices(omega2, c, h, scheme)
+    period = np.linalg.matrix_power(step, int(steps_per_period))
+    start = np.zeros((omega2.size, 3, 2))
+    start[:, 0, 0] = start[:, 1, 1] = 1.0
+    start[:, 2, 0], start[:, 2, 1] = -omega2, -c
+    return (period @ start)[:, :2, :]
 
 
 @frozen(kw_only=True, eq=False)
@@ -137,35 +175,6 @@ class KrylovOrbit:
         if output not in self.outputs:
             raise ProblemSpecError(f"unknown output {output!r}; this orbit has {sorted(self.outputs)}")
         return refined_periodic_max(self.outputs[output][:-1])
-
-
-def minimal_residual(matvec, b: np.ndarray, rtol: float, max_iter: int):
-    """GMRES without restart: ``y`` in the Krylov space minimising ``|b - A y|_2``.
-
-    Arnoldi with modified Gram-Schmidt; stops when the least-squares residual is at most
-    ``rtol |b|`` or after ``max_iter`` products (one product per iteration, none wasted on
-    a final check). Returns ``(y, iterations)``.
-    """
-    beta = np.linalg.norm(b)
-    if beta == 0.0:
-        return np.zeros_like(b), 0
-    basis = [b / beta]
-    hessenberg = np.zeros((max_iter + 1, max_iter))
-    coefficients = np.zeros(0)
-    for j in range(max_iter):
-        w = matvec(basis[j])
-        for i, q in enumerate(basis):
-            hessenberg[i, j] = q @ w
-            w = w - hessenberg[i, j] * q
-        hessenberg[j + 1, j] = np.linalg.norm(w)
-        rhs = np.zeros(j + 2)
-        rhs[0] = beta
-        coefficients = np.linalg.lstsq(hessenberg[: j + 2, : j + 1], rhs, rcond=None)[0]
-        remaining = np.linalg.norm(hessenberg[: j + 2, : j + 1] @ coefficients - rhs)
-        if remaining <= rtol * beta or hessenberg[j + 1, j] == 0.0:
-            break
-        basis.append(w / hessenberg[j + 1, j])
-    return np.column_stack(basis[: coefficients.size]) @ coefficients, coefficients.size
 
 
 class _Newton:
@@ -269,7 +278,7 @@ def shoot_krylov(system, z0, Omega: float, eps: float | None = None, *, steps_pe
             p = newton.preconditioner.solve(y / D)
             return D * newton.product(z, final, schedule, p)
 
-        y, iterations = minimal_residual(matvec, -D * r, krylov_rtol, max_krylov)
+        y, iterations, _ = gmres(matvec, -D * r, krylov_rtol, max_krylov)
         krylov.append(iterations)
         z = z + newton.preconditioner.solve(y / D)
     raise ConvergenceError(
