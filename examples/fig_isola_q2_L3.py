@@ -31,7 +31,7 @@ import numpy as np  # noqa: E402
 from contcore.plotting import plot_branch  # noqa: E402
 from contcore_beam import beam  # noqa: E402
 from contcore_beam.coexisting_attractors import EPS, OMEGA_E, OMEGA_F, attractor_start  # noqa: E402
-from contcore_recipes import frc_po, frc_qo, period_doubling_cascade  # noqa: E402
+from contcore_recipes import add_torus_amplitudes, frc_po, frc_qo, period_doubling_cascade  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
 from contcore_recipes.isola_loops import isola_turn  # noqa: E402
 from contcore_recipes.validation import torus_check  # noqa: E402
@@ -41,6 +41,7 @@ OMEGA_RANGE = (39.2, 39.7)
 ISOLA_WINDOW = (39.46, 39.50)
 OUTPUTS = ("q1", "q2")
 PD_FIRST = {0: 8, 1: 10}  # panel -> index of PD9 / PD11 along the FRC-QO
+N_CYCLE = 256
 
 
 def isolas_at_e_and_f(study, rom, reference=None) -> list:
@@ -68,7 +69,8 @@ def main(out_dir, quick: bool = False) -> dict:
         for panel, i in PD_FIRST.items():
             names = period_doubling_cascade(study, rom, "frc_qo", pds[i].label, depth=2, prefix=f"cascade{i + 1}",
                                             outputs=OUTPUTS)
-            cascades[panel] = [study.load(n) for n in names]
+            # the doubled cycles are long (T ~ 330-660): 256 samples per cycle for the amplitude
+            cascades[panel] = [add_torus_amplitudes(study, n, rom, OUTPUTS, n_cycle=N_CYCLE) for n in names]
     isolas = isolas_at_e_and_f(study, rom, reference=None if quick else "frc_qo")
     check = torus_check(study, rom, isolas[0]["run"], 0, n_transient=10, n_periods=60 if quick else 300)
 
@@ -92,6 +94,10 @@ def main(out_dir, quick: bool = False) -> dict:
                             label={"r": "Period2", "k": "Period4"}[color] if level < 2 else None)
         pad = 0.1 * (hi - lo)
         ax.set_xlim(lo - pad, hi + pad)
+        drawn = [b for b in [isola["branch"], qo, *cascades.get(panel, [])] if b is not None]
+        inside = np.concatenate([b.column("amp.q2")[(b.column("Omega") > lo - pad) & (b.column("Omega") < hi + pad)]
+                                 for b in drawn])
+        ax.set_ylim(inside.min() - 0.1 * np.ptp(inside), inside.max() + 0.1 * np.ptp(inside))
         ax.ticklabel_format(axis="x", useOffset=False)
         ax.set_xlabel(r"$\Omega$")
         ax.set_ylabel(r"$\Vert q_2 \Vert_\infty$")

@@ -66,3 +66,38 @@ def test_isola_torus_at_e_is_where_the_full_system_goes(tmp_path):
     for isola in result["isolas"]:
         assert isola["closed"]
         assert (len(isola["SN"]), len(isola["PD"])) == (4, 2)
+
+
+def _monodromy_by_integration(field, x0, p, period):
+    """``Phi(T)`` of ``Phi' = f_x(x(t), p) Phi``, ``Phi(0) = I``, integrated with the orbit (DOP853)."""
+    from scipy.integrate import solve_ivp
+
+    n = field.dim
+
+    def rhs(t, y):
+        phi = y[n:].reshape(n, n)
+        return np.concatenate([field.f(y[:n], p), (field.dfdx(y[:n], p) @ phi).ravel()])
+
+    sol = solve_ivp(rhs, (0.0, period), np.concatenate([x0, np.eye(n).ravel()]), method="DOP853",
+                    rtol=1e-11, atol=1e-13)
+    return sol.y[n:, -1].reshape(n, n)
+
+
+@pytest.mark.slow  # about 35 s: two isolas (collocation, 260 points) and two 50-point fold curves
+def test_fold_curve_ends_have_a_double_multiplier_one_by_direct_integration(tmp_path):
+    from contcore_beam import beam
+    from contcore_ssm import reduce
+
+    result = run("fig_isolapo2SN", tmp_path)
+    field = reduce(beam(), master=(0, 1), order=3, resonance=(1, 2)).cartesian
+    for curve in result["curves"]:
+        end = curve["end"]
+        assert abs(end["eps"] - 0.01) > 3e-4  # the curve left the isolas' level (SN1 / SN7)
+        mu = np.linalg.eigvals(_monodromy_by_integration(field, end["x0"], np.array([end["Omega"], end["eps"]]),
+                                                         end["T"]))
+        near = mu[np.argsort(np.abs(mu - 1.0))]
+        # trivial multiplier and the fold's: a Jordan block at 1, split to 1 +- 0.05 by the
+        # orbit's collocation error (the integrated orbit closes to 2e-5 only), but the pair's
+        # mean stays at 1 (measured 1 + 1.1e-3 and 1 - 2.4e-3); the other two are ~1e-4
+        assert abs(np.mean(near[:2]) - 1.0) < 5e-3
+        assert np.max(np.abs(near[2:])) < 1e-2

@@ -1,0 +1,154 @@
+r"""Fold curves of tori through an isola and the one-parameter branches they predict (paper Sect. 4.4).
+
+A fold (SN) point of a branch of ROM cycles (e.g. an isola from :mod:`contcore_recipes.isola_loops`)
+is continued in ``(Omega, eps)`` with :func:`contcore_po.cycle_fold_curve` (multiplier +1
+double).  Along the curve
+
+* ``EX`` events mark the extrema of ``eps`` (``d eps / d s = 0``, kernel option
+  ``extrema=("eps",)``): the isola births (IB) and the simple bifurcations (SB) where two
+  isolas, or an isola and the main FRC-QO, merge (paper Figs. isolapo2SN, isolapo2SN_3D);
+* ``UZ`` events at given levels ``eps = eps_j`` locate the curve's crossings exactly: each
+  crossing is a fold cycle of the one-parameter family at ``eps_j``.
+
+:func:`level_branches` continues that family: from each crossing not yet on a computed
+branch, the fold cycle (rebuilt with :func:`contcore_po.periodic_orbit_at`) is continued in
+``Omega`` at fixed ``eps_j`` both ways.  Its own SN points are located by the one-parameter
+run's test function, independently of the curve: at every crossing of the level by the curve
+the family has a fold at the same ``Omega`` (and no other fold).
+"""
+
+from __future__ import annotations
+
+import logging
+
+import attrs
+import numpy as np
+
+from contcore.atlas import Settings
+from contcore.errors import ProblemSpecError
+from contcore_po import cycle_fold_curve, periodic_orbit_at
+from contcore_recipes.amplitudes import add_torus_amplitudes
+
+log = logging.getLogger(__name__)
+
+FOLD_CURVE_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=0.5, max_steps=400, directions=(1, -1))
+LEVEL_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5.0, max_steps=150, directions=(1, -1), event_tol=1e-7)
+
+
+def fold_curve(study, rom, run: str, label: int, *, name: str, omega_range, eps_range=(1e-4, 0.015),
+               levels=(), settings: Settings | None = None, outputs=None, n_cycle: int = 256):
+    """Continue the fold of cycles at SN ``label`` of ``run`` in ``(Omega, eps)``; EX at extrema of ``eps``.
+
+    ``levels`` are ``eps`` values where UZ points are placed.  Returns the branch, with
+    ``amp.<output>`` columns (``n_cycle`` samples per cycle).
+    """
+    point = study.load(run).point(int(label))
+    if point.kind != "SN":
+        raise ProblemSpecError(f"label {label} of run {run!r} is a {point.kind} point, not SN")
+    start = cycle_fold_curve(rom.cartesian, point, ("Omega", "eps"), parent=(run, point.label))
+    arguments = start.study_arguments()
+    arguments["extrema"] = ("eps",)
+    kwargs = {"uz": {"eps": tuple(float(v) for v in levels)}} if len(levels) else {}
+    branch = study.run(name, start.problem, bounds={"Omega": tuple(omega_range), "eps": tuple(eps_range)},
+                       settings=settings or FOLD_CURVE_SETTINGS, **kwargs, **arguments)
+    log.info("%s: %d points, %s", name, branch.n_points, branch.message)
+    return add_torus_amplitudes(study, name, rom, outputs, n_cycle=int(n_cycle))
+
+
+def eps_extrema(branch) -> list:
+    """``(Omega, eps)`` of the ``EX`` points (extrema of ``eps``) of a fold-curve run, by ``eps``."""
+    return sorted(((p.params["Omega"], p.params["eps"]) for p in branch.special("EX")), key=lambda w: w[1])
+
+
+def level_points(branch, level: float, tol: float = 1e-9) -> list:
+    """The UZ points of ``branch`` at ``eps = level``, sorted by ``Omega``."""
+    found = [p for p in branch.special("UZ") if abs(p.params["eps"] - float(level)) < tol]
+    return sorted(found, key=lambda p: p.params["Omega"])
+
+
+def level_branches(study, rom, curve_run: str, level: float, *, prefix: str, omega_range,
+                   settings: Settings | None = None, outputs=None, n_cycle: int = 256,
+                   same_tol: float = 1e-6) -> list:
+    """One-parameter runs at ``eps = level`` through the fold cycles where ``curve_run`` crosses it.
+
+    A crossing whose ``Omega`` is within ``same_tol`` of an SN of an earlier run of this
+    level is on that run already and starts nothing.  Returns the branches (with
+    ``amp.<output>`` columns).
+    """
+    curve = study.load(curve_run)
+    points = level_points(curve, level)
+    if not points:
+        raise ProblemSpecError(f"run {curve_run!r} has no UZ point at eps = {level}; pass it in `levels`")
+    branches = []
+    for point in points:
+        omega = point.params["Omega"]
+        if any(abs(p.params["Omega"] - omega) < same_tol for b in branches for p in b.special("SN")):
+            continue
+        name = f"{prefix}_{len(branches)}"
+        problem = periodic_orbit_at(rom.cartesian, point)
+        study.run(name, problem, ("Omega", "T"), bounds={"Omega": tuple(omega_range)},
+                  settings=settings or LEVEL_SETTINGS, parent=(curve_run, point.label))
+        branches.append(add_torus_amplitudes(study, name, rom, outputs, n_cycle=int(n_cycle)))
+        log.info("%s: from the fold at Omega = %.7f: %s", name, omega, branches[-1].message)
+    return branches
+
+
+def distinct(values, tol: float = 1e-6) -> np.ndarray:
+    """Sorted ``values`` with repeats closer than ``tol`` merged (a loop run both ways finds each point twice)."""
+    values = np.sort(np.asarray(values, float))
+    if values.size == 0:
+        return values
+    keep = np.concatenate([[True], np.diff(values) > tol])
+    return values[keep]
+
+
+def isola_fold_study(study, rom, starts, *, eps: float, isola_window, levels=(), eps_range=(1e-4, 0.015),
+                     curve_settings: Settings | None = None, level_settings: Settings | None = None,
+                     level_runs=(), outputs=("q2",)) -> list:
+    """Isolas from simulated cycles, the fold curve through the first SN of each, branches at levels.
+
+    Parameters
+    ----------
+    starts : sequence of (omega, x0, omega_window)
+        Simulation frequency, ROM initial state in the stable cycle's basin, ``Omega`` window
+        of that isola's fold curve and level runs.
+    eps : float
+        Forcing amplitude of the isolas.
+    isola_window : (float, float)
+        ``Omega`` bounds of the isola runs.
+    levels : sequence of float
+        UZ levels of ``eps`` on the fold curves.
+    level_runs : sequence of float
+        Levels (among ``levels``) at which :func:`level_branches` runs are started.
+
+    Returns
+    -------
+    list of dict
+        Per start: ``isola`` (first turn, :func:`contcore_recipes.isola_loops.isola_turn`),
+        ``gap``, ``sn_label`` (the isola's first SN along the run), ``curve`` (run name),
+        ``levels`` (``{level: [run names]}``).
+    """
+    from contcore_recipes.isola_loops import isola_turn
+
+    found = []
+    for k, (omega, x0, window) in enumerate(starts):
+        isola, gap, report = isola_turn(study, rom, omega, x0, eps=eps, name=f"isola{k + 1}",
+                                        omega_range=isola_window, outputs=outputs)
+        if isola is None:
+            raise ProblemSpecError(f"the branch from the cycle at Omega = {omega} did not close (gap {gap:.3g})")
+        first_sn = min(isola.special("SN"), key=lambda p: p.index)
+        curve = f"fold_curve{k + 1}"
+        fold_curve(study, rom, report.run, first_sn.label, name=curve, omega_range=window, eps_range=eps_range,
+                   levels=levels, settings=curve_settings, outputs=outputs)
+        runs = {}
+        for level in level_runs:
+            branches = level_branches(study, rom, curve, level, prefix=f"level{k + 1}_{_tag(level)}",
+                                      omega_range=window, settings=level_settings, outputs=outputs)
+            runs[level] = [b.name for b in branches]
+        found.append({"isola": isola, "gap": gap, "run": report.run, "sn_label": first_sn.label,
+                      "curve": curve, "levels": runs})
+    return found
+
+
+def _tag(level: float) -> str:
+    return f"{level:.6g}".replace(".", "p")
