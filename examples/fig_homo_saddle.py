@@ -6,10 +6,10 @@ homo_x1); cycles labelled at T_s = 350, 450, 600, 800, 1200 on the final approac
 point A, and the last one, are mapped to the section t = 0 mod 2 pi / Omega of the full
 system: closed invariant curves of the period-2 pi / Omega map, projected on (x2, x2')
 (upper panel) and (x1, x1') (lower). Omega increases towards Omega_homo and the curves
-sharpen into the homoclinic loop with a kink at the saddle fixed point (black cross: the
-ROM's unstable fixed point at Omega_homo, periodic orbit B of the full system, computed by
-Newton's method). The paper samples Omega from 0.9952 to Omega_homo = 0.9963; here point A
-is at 0.99733 (see the report of Fig. poTinf_x2 for the offset).
+sharpen into the homoclinic loop with a kink at the saddle fixed point (red cross, zoomed
+in the insets): the ROM's unstable fixed point at Omega_homo, periodic orbit B of the full
+system, computed by Newton's method. The paper samples Omega from 0.9952 to
+Omega_homo = 0.9963; here point A is at 0.99733 (O(3); 0.99718 at O(5), 0.99720 at O(7)).
 
 Run ``python examples/fig_homo_saddle.py --out figures`` (about 1.5 minutes on 2 cores);
 ``--quick`` ends the approach at T_s = 1000 (Omega within 1e-6 of the T_s = 5000 value)
@@ -68,7 +68,16 @@ def main(out_dir, quick: bool = False) -> dict:
         ax.plot(saddle_section[i], saddle_section[j], "x", color="r", ms=9, mew=2, label="saddle fixed point")
         ax.set_xlabel(rf"${name}$")
         ax.set_ylabel(rf"$\dot {name}$")
-    axes[0].legend(fontsize=6.5, loc="best")
+        # zoom on the saddle: the homoclinic curve's kink
+        zoom = ax.inset_axes([0.68, 0.68, 0.3, 0.3])
+        for c, colour in zip(curves, [*shades, "k"]):
+            zoom.plot(c[i], c[j], "-", color=colour, lw=0.9)
+        zoom.plot(saddle_section[i], saddle_section[j], "x", color="r", ms=7, mew=1.5)
+        half = 0.06 * max(np.ptp(curves[-1][i]), np.ptp(curves[-1][j]))
+        zoom.set_xlim(saddle_section[i] - half, saddle_section[i] + half)
+        zoom.set_ylim(saddle_section[j] - half, saddle_section[j] + half)
+        zoom.tick_params(labelsize=6)
+    axes[0].legend(fontsize=6.5, loc="lower left")
     axes[0].set_title(rf"period-$2\pi/\Omega$ map, $\epsilon$ = {EPS}, O(3): $\Omega \to \Omega_A$", fontsize=10)
     fig.tight_layout()
     path = out / "homo_saddle.png"

@@ -41,7 +41,7 @@ def test_framework_chart_names_only_functions_that_exist(tmp_path):
         module.resolve("contcore_ssm.no_such_function")
 
 
-@pytest.mark.slow  # about 60 s on 2 cores: FRC-PO and the ROM cycles from HB1 up to T_s = 1000
+@pytest.mark.slow  # about 45 s on 2 cores: FRC-PO and the ROM cycles from HB1 up to T_s = 1000
 def test_section_curves_close_in_on_the_saddle_found_by_newton(tmp_path):
     result = run("fig_homo_saddle", tmp_path)
     # the saddle is an independent Newton solve of the ROM at Omega_homo (not a point of the
@@ -55,7 +55,7 @@ def test_section_curves_close_in_on_the_saddle_found_by_newton(tmp_path):
     assert result["Omega_homo"] == pytest.approx(0.9963, abs=2e-3)
 
 
-@pytest.mark.slow  # about 60 s on 2 cores: as above, plus one full-system shooting solve
+@pytest.mark.slow  # about 45 s on 2 cores: as above, plus one full-system shooting solve
 def test_saddle_orbit_b_matches_full_system_shooting(tmp_path):
     result = run("fig_saddle_period", tmp_path)
     # measured: SSM orbit B within 1.0e-2 (relative, max over t and states) of the full
@@ -68,7 +68,7 @@ def test_saddle_orbit_b_matches_full_system_shooting(tmp_path):
     assert rom == pytest.approx(full, rel=5e-3)  # measured: within 9e-4
 
 
-@pytest.mark.slow  # about 2 minutes on 2 cores: FRC-QOs from HB1 and HB2 to T_s = 1000, 2 x 80 Tinf steps
+@pytest.mark.slow  # about 3 minutes on 2 busy cores: FRC-QOs from HB1 and HB2 to T_s = 1000, 2 x 80 Tinf steps
 def test_tinf_curve_returns_to_eps_003_where_the_hb2_frc_qo_ends(tmp_path):
     result = run("fig_poTinf_x2", tmp_path)
     # point C two ways: the end (T_s = 1000) of the FRC-QO from HB2 at eps = 0.03, and the
