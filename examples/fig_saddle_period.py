@@ -9,9 +9,10 @@ and the point where |x2| peaks (triangle): they differ, which is why A and B of 
 homo_x1 sit at different amplitudes. The same orbit of the full system, found independently
 by shooting (Newton on the period-2 pi / Omega map, started from the ROM's prediction), is
 drawn dashed red; its Floquet multipliers (two outside the unit circle: a saddle) are
-returned with the ROM's prediction exp(lambda 2 pi / Omega) from the saddle's eigenvalues. Lower panel: torus A (magenta, segments t -> z(s, t) over one forcing
-period) with orbit B; their section intersections are the invariant curve (black) and the
-saddle point (black circle) on it.
+returned with the ROM's prediction exp(lambda 2 pi / Omega) from the saddle's eigenvalues.
+Lower panel: torus A (magenta, segments t -> z(s, t) over one forcing period) with orbit B;
+their section intersections are the invariant curve (black) and the saddle point (black
+circle) on it.
 
 Run ``python examples/fig_saddle_period.py --out figures`` (about 1.5 minutes on 2 cores);
 ``--quick`` ends the approach at T_s = 1000 instead of 5000.
@@ -77,7 +78,8 @@ def main(out_dir, quick: bool = False) -> dict:
     lower = fig.add_subplot(2, 1, 2, projection="3d")
     i, j, k = 0, 1, 3  # x1, x2, x2'
     upper.plot(orbit.z[i], orbit.z[j], orbit.z[k], "-", color="b", label="orbit B (SSM)")
-    upper.plot(full_orbit[i], full_orbit[j], full_orbit[k], "--", color="r", lw=1.0, label="orbit B (full, shooting)")
+    upper.plot(full_orbit[i], full_orbit[j], full_orbit[k], "--", color="r", lw=1.0,
+               label="orbit B (full, shooting)")
     upper.plot([orbit.z[i, 0]], [orbit.z[j, 0]], [orbit.z[k, 0]], "o", color="k", mfc="none", ms=8,
                label="section point (t = 0)")
     upper.plot([orbit.z[i, peak]], [orbit.z[j, peak]], [orbit.z[k, peak]], "^", color="g", ms=7,
@@ -103,7 +105,8 @@ def main(out_dir, quick: bool = False) -> dict:
     plt.close(fig)
     return {"figures": [path], "Omega": omega, "T_s": float(end.params["T"]), "saddle": saddle,
             "orbit_rom": orbit.z, "orbit_full": full_orbit, "distance": distance,
-            "full_multipliers": full.multipliers, "rom_multipliers": predicted, "section_vs_peak_x2": (float(orbit.z[1, 0]), float(orbit.z[1, peak]))}
+            "full_multipliers": full.multipliers, "rom_multipliers": predicted,
+            "section_vs_peak_x2": (float(orbit.z[1, 0]), float(orbit.z[1, peak]))}
 
 
 if __name__ == "__main__":
