@@ -117,3 +117,18 @@ def frc_po_full(study: Study, system, omega_range, *, eps: float | None = None, 
 
 def _directed(settings: Settings, direction: int) -> Settings:
     return attrs.evolve(settings, directions=(direction,))
+
+
+def frc_gap(branch, column: str, omega: float, value: float) -> float:
+    r"""Relative distance of ``(omega, value)`` to a FRC: ``min_j |value - a_j(omega)| / |value|``.
+
+    ``a_j(omega)`` is the branch's ``column`` linearly interpolated on every segment whose
+    ``Omega`` values bracket ``omega`` (a folded curve has several); ``inf`` if none does.
+    """
+    w, a = branch.column("Omega"), branch.column(column)
+    gaps = []
+    for k in np.flatnonzero((w[:-1] - omega) * (w[1:] - omega) <= 0):
+        span = w[k + 1] - w[k]
+        lam = 0.0 if span == 0 else (omega - w[k]) / span
+        gaps.append(abs(value - (a[k] + lam * (a[k + 1] - a[k]))))
+    return min(gaps) / abs(value) if gaps else float("inf")

@@ -57,6 +57,10 @@ class ProblemDefaults:
         Default ``Omega`` window of the FRC.
     outputs : tuple of str
         Outputs whose amplitudes are reported.
+    full_frc : callable or None
+        ``full_frc(study, system, omega_range) -> run names``: how ``frc-po-full`` and
+        ``validate`` compute the full system's periodic orbits (default forced collocation,
+        :func:`contcore_recipes.full_system.frc_po_full`; finite-element models pass shooting).
     """
 
     problem: str
@@ -67,6 +71,7 @@ class ProblemDefaults:
     order: int = 3
     omega_range: tuple = (0.7, 1.1)
     outputs: tuple = ()
+    full_frc: Callable | None = None
 
 
 RECIPE_KEYS = {"order", "Omega", "ntst", "workers"}  # workers: used by sweep recipes
@@ -265,16 +270,19 @@ def run_attractors(defaults: ProblemDefaults, study: Study, **settings) -> list:
 
 
 def run_frc_po_full(defaults: ProblemDefaults, study: Study, **settings) -> list:
-    """The full system's periodic orbits over ``Omega`` by forced collocation (from both ends)."""
+    """The full system's periodic orbits over ``Omega``: forced collocation from both ends, or
+    the problem's own method (``ProblemDefaults.full_frc``, e.g. shooting for FE models)."""
     params, _, omega, _ = split_settings(defaults, settings, RECIPE_OPTIONS["frc-po-full"])
-    ntst = recipe_option(settings, "ntst", 40, int)
-    return frc_po_full(study, defaults.build(**params), omega, ntst=ntst)
+    system = defaults.build(**params)
+    if defaults.full_frc is not None:
+        return defaults.full_frc(study, system, omega)
+    return frc_po_full(study, system, omega, ntst=recipe_option(settings, "ntst", 40, int))
 
 
 def run_validate(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """FRC-PO, FRC-QO, full-system FRC-PO; torus and HB/NS, SN/SN checks written to validation.json."""
     rom, omega = _frc(defaults, study, settings, "validate")
-    full = frc_po_full(study, rom.system, omega)
+    full = (defaults.full_frc or frc_po_full)(study, rom.system, omega)
     index = recipe_option(settings, "index", None, int)
     validate(study, rom, qo_run="frc_qo", index=index, po_run="frc_po", full_runs=full,
              n_periods=recipe_option(settings, "periods", 200, int))
@@ -290,7 +298,7 @@ _RECIPES = (
     ("tinf", run_tinf, "cycles of a fixed large period in (Omega, eps): homoclinic curve, critical eps"),
     ("isolas", run_isolas, "branches from ROM cycles found by simulation: isolas or connected"),
     ("attractors", run_attractors, "ROM attractor bifurcation diagram over Omega (max Re z1, stroboscopic outputs)"),
-    ("frc-po-full", run_frc_po_full, "full-system periodic orbits by forced collocation (NS ~ ROM HB)"),
+    ("frc-po-full", run_frc_po_full, "full-system periodic orbits by forced collocation, or shooting for FE models (NS ~ ROM HB)"),
     ("validate", run_validate, "full-system checks: simulated torus vs ROM Poincare curve, HB/NS and SN distances"),
 )
 

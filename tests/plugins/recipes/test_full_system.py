@@ -54,3 +54,17 @@ def test_validation_json_is_written(qo_study, full, rom3):
 def test_bad_window_is_named(tmp_path):
     with pytest.raises(ProblemSpecError, match="omega_range"):
         frc_po_full(Study(tmp_path), two_dof(), (1.1, 0.9))
+
+
+def test_frc_gap_interpolates_on_every_bracketing_segment():
+    from contcore.branch import Branch
+    from contcore_recipes.full_system import frc_gap
+
+    # a folded curve: Omega goes 1 -> 3 -> 2, amplitude 1 -> 3 -> 5
+    branch = Branch(name="b", problem="p", active=("Omega",),
+                    columns={"Omega": np.array([1.0, 3.0, 2.0]), "amp": np.array([1.0, 3.0, 5.0])},
+                    solutions=(np.zeros(1),) * 3, special_points=(), status="ok", message="")
+    # at Omega = 2.5: 2.5 on the first segment, 4.0 on the second
+    assert frc_gap(branch, "amp", 2.5, 2.5) == 0.0
+    assert frc_gap(branch, "amp", 2.5, 4.4) == pytest.approx(0.4 / 4.4)
+    assert frc_gap(branch, "amp", 5.0, 1.0) == float("inf")

@@ -39,3 +39,17 @@ def test_full_system_recipe_runs_through_the_entry(entries, tmp_path):
     assert runs == ["frc_po_full.up", "frc_po_full.down"]
     down = study.load("frc_po_full.down")
     assert {p.kind for p in down.special_points} >= {"SN"}  # the right fold near 1.0378 / 1.0782
+
+
+def test_full_system_recipe_uses_the_problems_own_method(tmp_path):
+    calls = []
+
+    def shooting(study, system, omega_range):
+        calls.append((system.name, omega_range))
+        return ["by_shooting"]
+
+    defaults = ProblemDefaults(problem="two-dof", build=two_dof, parameters={"eps": 0.01},
+                               outputs=("x1", "x2"), full_frc=shooting)
+    entry = {e.name: e for e in recipe_entries(defaults)}["frc-po-full"]
+    assert entry.run(Study(tmp_path), Omega=(1.0, 1.1)) == ["by_shooting"]
+    assert calls == [(two_dof().name, (1.0, 1.1))]

@@ -1,0 +1,83 @@
+"""Paper Fig. verify PO_z1z2: the shell's FRC-PO by SSM against full-system shooting.
+
+Lines: the O(5) SSM prediction over Omega in [144, 153] (solid stable, dashed unstable, as in
+Fig. ep_z1_z2). Markers: periodic orbits of the 1320-DOF model by Newmark shooting (200 steps
+per period, as in the paper's reference) continued in Omega by contcore's atlas with the
+matrix-free Krylov corrector (contcore_shell.full_frc.frc_po_shooting): circles stable,
+squares unstable (Floquet multipliers by Ritz values on the lowest modes). The paper's
+reference took about two days; the timing of this run is returned and printed.
+
+Run ``python examples/fig_verify_PO_z1z2.py --out figures`` (about an hour on 2 cores);
+``--quick`` shoots 100 steps per period over [144, 144.8] only (a few minutes).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import attrs
+import numpy as np
+
+from contcore.plotting import plot_branch, save_figure
+from contcore_recipes.figures import fresh_study
+from contcore_recipes.frc import PO_SETTINGS, frc_po
+from contcore_recipes.full_system import frc_gap
+from contcore_shell import shell
+from contcore_shell.full_frc import SHOOTING_SETTINGS, frc_po_shooting
+from contcore_ssm import reduce
+
+OUTPUTS = ("z_out1", "z_out2")
+LABELS = {"z_out1": r"$\Vert z_{out,1} \Vert_\infty$ [m]", "z_out2": r"$\Vert z_{out,2} \Vert_\infty$ [m]"}
+
+
+def main(out_dir, quick: bool = False) -> dict:
+    """Write ``verify_PO_z1z2_<output>.png``; return the full points, their gaps to the ROM and timings."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    window = (144.0, 144.8) if quick else (144.0, 153.0)
+    system = shell()
+    study = fresh_study(out / "study_verify_PO_z1z2")
+    started = time.perf_counter()
+    rom = reduce(system, master=(0, 1), order=5, resonance=(1, 2))
+    po = frc_po(study, rom, (144.0, 153.0), settings=PO_SETTINGS, name="frc_po", outputs=OUTPUTS)
+    ssm_seconds = time.perf_counter() - started
+    started = time.perf_counter()
+    settings = attrs.evolve(SHOOTING_SETTINGS, max_steps=4) if quick else SHOOTING_SETTINGS
+    runs = frc_po_shooting(study, system, window, steps_per_period=100 if quick else 200, settings=settings)
+    shooting_seconds = time.perf_counter() - started
+    full = study.load(runs[0])
+    figures = []
+    for output in OUTPUTS:
+        ax = plot_branch(po, "Omega", f"amp.{output}", color="b", label="SSM O(5)")
+        stable = full.column("n_unstable") == 0
+        omega, amp = full.column("Omega"), full.column(f"amp.{output}")
+        ax.plot(omega[stable], amp[stable], "o", mfc="none", color="k", ms=5, label="shooting, stable")
+        ax.plot(omega[~stable], amp[~stable], "s", mfc="none", color="r", ms=5, label="shooting, unstable")
+        ax.set_xlabel(r"$\Omega$ [rad/s]")
+        ax.set_ylabel(LABELS[output])
+        ax.set_title("FRC-PO of the shell: SSM O(5) vs full-system shooting")
+        ax.legend(loc="best", fontsize=8)
+        path = out / f"verify_PO_z1z2_{output}.png"
+        save_figure(ax, path)
+        figures.append(path)
+    gaps = [frc_gap(po, "amp.z_out1", w, a) for w, a in zip(full.column("Omega"), full.column("amp.z_out1"))]
+    return {"figures": figures, "Omega": full.column("Omega"), "gaps": np.array(gaps),
+            "full_stable": full.column("n_unstable") == 0, "rom": po, "full": full,
+            "full_special": [(p.kind, p.params["Omega"]) for p in full.special_points if p.kind != "EP"],
+            "rom_special": [(p.kind, p.params["Omega"]) for p in po.special_points if p.kind in ("SN", "HB")],
+            "ssm_seconds": ssm_seconds, "shooting_seconds": shooting_seconds, "message": full.message}
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="figures", help="folder for the PNGs and the study")
+    parser.add_argument("--quick", action="store_true", help="reduced settings")
+    args = parser.parse_args()
+    result = main(args.out, quick=args.quick)
+    print(f"SSM reduction + FRC-PO {result['ssm_seconds']:.1f} s; shooting FRC {result['shooting_seconds']:.1f} s "
+          f"({result['full'].n_points} points; {result['message']})")
+    print(f"amplitude gap to the ROM curve: max {np.max(result['gaps']):.2e}, median {np.median(result['gaps']):.2e}")
+    print("ROM special points:", ", ".join(f"{k} {w:.4f}" for k, w in result["rom_special"]))
+    print("full special points:", ", ".join(f"{k} {w:.4f}" for k, w in result["full_special"]))

@@ -1,0 +1,92 @@
+r"""FRC of periodic orbits of a finite-element model by Newmark shooting and the kernel's continuation.
+
+The paper's shell reference (Appendix C: COCO's shooting toolbox, Newmark, 200 steps per
+period, maximal step 0.5, about two days): the orbit at the start frequency is found by
+Newton-Krylov shooting (:func:`~contcore_shell.krylov_shooting.shoot_krylov`) from the linear
+forced response ``(K - Omega^2 M + i Omega C) X = eps (a_c - i a_s)``, far from resonance
+where that guess is within Newton's reach, then continued in ``Omega`` by the atlas with the
+matrix-free problem of :mod:`contcore_shell.shooting_continuation` (GMRES corrector, modal
+preconditioner, Floquet multipliers by Ritz values on the lowest modes). SN points are folds
+of the curve and NS points correspond to the ROM's HB points.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import attrs
+import numpy as np
+
+from contcore.atlas import Settings
+from contcore.errors import ProblemSpecError
+from contcore.study import Study
+from contcore_shell.krylov_shooting import LinearModes, shoot_krylov
+from contcore_shell.shooting_continuation import shell_shooting_problem
+
+log = logging.getLogger(__name__)
+
+#: The paper's maximal step 0.5 (arclength in (state / 1 mm, Omega)); GMRES to 1e-5.
+SHOOTING_SETTINGS = Settings(h0=0.1, hmin=1e-6, hmax=0.5, max_steps=400, newton_tol=1e-9, krylov_rtol=1e-5,
+                             max_krylov=60)
+
+
+def linear_response_state(system, Omega: float, eps: float) -> np.ndarray:
+    """``(x(0), x'(0)) = (Re X, Re(i Omega X))`` of the linear forced response at phase 0."""
+    M, C, K = (a.toarray() if hasattr(a, "toarray") else np.asarray(a, float) for a in (system.M, system.C, system.K))
+    force = np.asarray(system.forcing.amplitude_cos, float) - 1j * np.asarray(system.forcing.amplitude_sin, float)
+    X = np.linalg.solve(K - Omega**2 * M + 1j * Omega * C, eps * force)
+    return np.concatenate([X.real, (1j * Omega * X).real])
+
+
+def frc_po_shooting(study: Study, system, omega_range, *, eps: float | None = None, name: str = "frc_po_full",
+                    steps_per_period: int = 200, length: float = 1e-3, n_floquet_modes: int = 4,
+                    settings: Settings | None = None, ends: tuple = ("lo",)) -> list:
+    """Periodic orbits of ``system`` over ``Omega in omega_range`` by shooting (module docstring).
+
+    Parameters
+    ----------
+    study : Study
+        Where the runs are written (``f"{name}.up"`` from ``lo``, ``f"{name}.down"`` from ``hi``).
+    system : MechanicalSystem
+        The full model (its ``eps`` unless ``eps`` is given).
+    omega_range : (float, float)
+        ``Omega`` window [rad/s].
+    steps_per_period : int
+        Newmark steps per forcing period (paper: 200).
+    length : float
+        ``L`` [m] of the state scaling: arclength steps are in units of ``L``.
+    n_floquet_modes : int
+        Modes of the Floquet Ritz subspace.
+    settings : Settings or None
+        Continuation settings (default :data:`SHOOTING_SETTINGS`; the direction is set per run).
+    ends : tuple of {"lo", "hi"}
+        Which ends of the window start a run.
+
+    Returns
+    -------
+    list of str
+        The run names; each has ``amp.<output>``, ``multipliers``, ``n_unstable`` and
+        ``floquet_leak`` columns.
+    """
+    lo, hi = map(float, omega_range)
+    if not 0 < lo < hi:
+        raise ProblemSpecError(f"`omega_range` = {omega_range} must satisfy 0 < lo < hi")
+    if not set(ends) <= {"lo", "hi"} or not ends:
+        raise ProblemSpecError(f"`ends` = {ends} must be a non-empty subset of ('lo', 'hi')")
+    eps = float(system.eps if eps is None else eps)
+    modes = LinearModes.of(system)
+    base = settings or SHOOTING_SETTINGS
+    names = []
+    for end in ends:
+        start, direction, suffix = (lo, 1, "up") if end == "lo" else (hi, -1, "down")
+        orbit = shoot_krylov(system, linear_response_state(system, start, eps), start, eps,
+                             steps_per_period=steps_per_period, tol=1e-10)
+        problem = shell_shooting_problem(system, orbit.initial_state, start, eps, steps_per_period=steps_per_period,
+                                         length=length, n_floquet_modes=n_floquet_modes, modes=modes,
+                                         name=f"{system.name}:full-po-shooting")
+        run = f"{name}.{suffix}"
+        branch = study.run(run, problem, ("Omega",), bounds={"Omega": (lo, hi)},
+                           settings=attrs.evolve(base, directions=(direction,)))
+        log.info("%s: %d points, %s", run, branch.n_points, branch.message)
+        names.append(run)
+    return names
