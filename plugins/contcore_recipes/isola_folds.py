@@ -27,6 +27,7 @@ import numpy as np
 from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore_po import cycle_fold_curve, periodic_orbit_at
+from contcore_po.codim2.extended_orbit import orbit_unknowns
 from contcore_recipes.amplitudes import add_torus_amplitudes
 
 log = logging.getLogger(__name__)
@@ -85,9 +86,15 @@ def level_branches(study, rom, curve_run: str, level: float, *, prefix: str, ome
         if any(abs(p.params["Omega"] - omega) < same_tol for b in branches for p in b.special("SN")):
             continue
         name = f"{prefix}_{len(branches)}"
-        problem = periodic_orbit_at(rom.cartesian, point)
+        # the curve's unknowns carry the eigenfunction after the orbit (x, T, p): keep the orbit
+        _, orbit = orbit_unknowns(rom.cartesian, point)
+        problem = periodic_orbit_at(rom.cartesian, attrs.evolve(point, u=orbit))
+        # the start is a fold in Omega: the kernel's default start hyperplane Omega = Omega_0 is
+        # tangent to the branch there (Newton diverges); T = T_0 cuts it transversally
+        row = np.zeros(problem.dim + 2)
+        row[problem.dim + 1] = 1.0
         study.run(name, problem, ("Omega", "T"), bounds={"Omega": tuple(omega_range)},
-                  settings=settings or LEVEL_SETTINGS, parent=(curve_run, point.label))
+                  settings=settings or LEVEL_SETTINGS, parent=(curve_run, point.label), start_tangent=row)
         branches.append(add_torus_amplitudes(study, name, rom, outputs, n_cycle=int(n_cycle)))
         log.info("%s: from the fold at Omega = %.7f: %s", name, omega, branches[-1].message)
     return branches
@@ -152,3 +159,30 @@ def isola_fold_study(study, rom, starts, *, eps: float, isola_window, levels=(),
 
 def _tag(level: float) -> str:
     return f"{level:.6g}".replace(".", "p")
+
+
+def level_branch_through(study, rom, run: str, label: int, level: float, *, name: str, omega_range,
+                         eps_step_settings: Settings | None = None, settings: Settings | None = None,
+                         outputs=None, n_cycle: int = 256):
+    """The one-parameter family at ``eps = level`` through the cycle continued from ``label`` of ``run``.
+
+    The labelled cycle is first continued in ``eps`` at its own ``Omega`` (``T`` free) to a UZ
+    point at ``level`` (run ``f"{name}_eps"``), then in ``Omega`` at that level (run ``name``).
+    Used where the level is not crossed by a fold curve with a UZ there, e.g. at an ``EX``
+    value of ``eps`` (a simple bifurcation) found after the curve was run.
+    """
+    point = study.load(run).point(int(label))
+    e0 = float(point.params["eps"])
+    lo, hi = sorted((e0, float(level)))
+    span = hi - lo
+    probe = study.run(f"{name}_eps", periodic_orbit_at(rom.cartesian, point), ("eps", "T"),
+                      bounds={"eps": (lo - span, hi + span)}, uz={"eps": (float(level),)},
+                      settings=eps_step_settings or attrs.evolve(LEVEL_SETTINGS, max_steps=100),
+                      parent=(run, point.label))
+    hits = [p for p in probe.special("UZ") if abs(p.params["eps"] - float(level)) < 1e-9]
+    if not hits:
+        raise ProblemSpecError(f"the cycle at label {label} of {run!r} did not reach eps = {level} in eps ({probe.message})")
+    start = min(hits, key=lambda p: p.index)
+    study.run(name, periodic_orbit_at(rom.cartesian, start), ("Omega", "T"), bounds={"Omega": tuple(omega_range)},
+              settings=settings or LEVEL_SETTINGS, parent=(probe.name, start.label))
+    return add_torus_amplitudes(study, name, rom, outputs, n_cycle=int(n_cycle))

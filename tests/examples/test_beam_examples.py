@@ -101,3 +101,15 @@ def test_fold_curve_ends_have_a_double_multiplier_one_by_direct_integration(tmp_
         # mean stays at 1 (measured 1 + 1.1e-3 and 1 - 2.4e-3); the other two are ~1e-4
         assert abs(np.mean(near[:2]) - 1.0) < 5e-3
         assert np.max(np.abs(near[2:])) < 1e-2
+
+
+@pytest.mark.slow  # about 40 s: two isolas, two 50-point fold curves, two level runs at eps = 0.01
+def test_level_run_from_the_fold_cycle_finds_the_isolas_folds(tmp_path):
+    result = run("fig_isolapo2SN_3D", tmp_path)
+    for panel in result["panels"]:
+        # the eps = 0.01 branch starts from the fold curve's cycle at its UZ point (not from the
+        # simulated attractor as the isola did): its own SN test locates the isola's folds again
+        # (its start fold is not an event of its own run); measured agreement 1e-9
+        level, isola = np.array(panel["level_SN"][0.01]), np.array(panel["isola_SN"])
+        assert level.size >= 3
+        assert np.max(np.min(np.abs(level[:, None] - isola[None, :]), axis=1)) < 1e-6
