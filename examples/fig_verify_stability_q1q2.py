@@ -3,7 +3,7 @@
 Curved beam (eq. system 2, eps = 0.01), O(3) reduced model. Tori G (Omega ~ 39.4599, ROM cycle
 unstable) and H (~ 39.48, stable) of the FRC-QO from HB1 are drawn as surfaces
 ``rom.torus(...)`` in (q1, q2, q1'); the full 10-dimensional model is integrated from the
-torus' point at forcing phase 0 (black line, its last 150 periods; DOP853 with the tensors
+torus' point at forcing phase 0 (black line, its last 25 periods; DOP853 with the tensors
 summed densely, :mod:`contcore_dynamics.dense_simulation`). The trajectory leaves G and stays
 on H, as the ROM's stability predicts. Its distance from the torus is measured on the
 stroboscopic section against the full system's own invariant circle
@@ -43,9 +43,9 @@ from contcore_ssm import reduce  # noqa: E402
 EPS = 0.01
 OMEGA_RANGE = (39.2, 39.7)
 TORI = {"G": (39.4599, 1), "H": (39.48, 0)}
-SAMPLES_PER_PERIOD = 8  # of the drawn trajectory
+SAMPLES_PER_PERIOD = 32  # of the drawn trajectory
 COORDINATES = (0, 1, 5)  # q1, q2, q1' of z = (q, q')
-LAST_PERIODS = 150  # of the trajectory drawn over the surface
+LAST_PERIODS = 25  # of the trajectory drawn over the surface
 
 
 def main(out_dir, quick: bool = False) -> dict:
