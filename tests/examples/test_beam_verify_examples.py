@@ -55,3 +55,12 @@ def test_full_trajectories_leave_torus_g_and_stay_on_torus_h(tmp_path):
     # (last 100; ROM multiplier 27 per T_s = 135, i.e. per 850 periods); H stays below 1.3e-3
     assert g[-100:].max() > 10 * g[:10].max()
     assert h.max() < 5e-3
+
+
+@pytest.mark.slow  # about 4 minutes: FRC-QO past PD11, two PD cascades, 4 x 300 full-system periods
+def test_period2_and_period4_sections_match_full_simulations(tmp_path):
+    result = run("fig_verify_L2_3_system2", tmp_path)
+    assert all(name in result for name in "ABCD")
+    # largest distance of the full stroboscopic points to the ROM curve / its diameter: measured
+    # 2.6e-3 (A), 6.1e-3 (B), 3.2e-3 (C), 6.3e-3 (D)
+    assert max(result[name]["distance"].max() for name in "ABCD") < 2e-2
