@@ -159,7 +159,12 @@ def _dense_jacobians(jac, d: int, k: int) -> np.ndarray:
     if isinstance(jac, (tuple, list)):
         return np.stack([j.toarray() if sp.issparse(j) else np.asarray(j) for j in jac], axis=2)
     jac = jac.toarray() if sp.issparse(jac) else np.asarray(jac)
-    return jac.reshape(d, d, k) if jac.shape != (d, d, k) and jac.size == d * d * k else jac
+    if jac.shape == (d, d) and k == 1:
+        return jac[:, :, None]
+    if jac.shape != (d, d, k):
+        raise ProblemSpecError(f"the field's `dfdx` returned shape {jac.shape} for {k} states; a vectorized "
+                               f"field must return ({d}, {d}, {k}) (or use ShootingMap)")
+    return jac
 
 
 @frozen(kw_only=True, eq=False)
