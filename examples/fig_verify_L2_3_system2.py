@@ -5,8 +5,8 @@ from HB1 is continued past PD11; at PD9 and PD11 the cycles of doubled period (P
 started and continued in Omega with T free, and at their PD points the Period4 cycles
 (:func:`contcore_recipes.period_doubling_cascade`, depth 2). A and C are stable Period2 cycles
 (from PD9 and PD11), B and D stable Period4 cycles (on each branch the stable point, away from
-its special points, whose cycle is most clearly doubled). Each cycle mapped to the section t = 0 mod 2 pi / Omega is a closed
-curve of the full period map (blue line); the full 10-dimensional model, started from one point
+its special points, whose cycle is most clearly doubled). Each cycle mapped to the section
+t = 0 mod 2 pi / Omega is a closed curve of the full period map (blue line); the full 10-dimensional model, started from one point
 of the curve, is integrated and sampled at t = k 2 pi / Omega (red circles;
 :mod:`contcore_dynamics.dense_simulation`).
 

@@ -62,7 +62,7 @@ def fourier_basis(theta, n_modes: int) -> np.ndarray:
 
 
 def fourier_basis_derivative(theta, n_modes: int) -> np.ndarray:
-    """``d/dtheta`` of :func:`fourier_basis`: rows ``(0, -sin theta, cos theta, ..., -m sin m theta, m cos m theta)``."""
+    """``d/dtheta`` of :func:`fourier_basis`: rows ``(0, -sin theta, cos theta, ..., m cos m theta)``."""
     theta = np.atleast_1d(np.asarray(theta, float))
     k = np.arange(1, n_modes + 1)
     out = np.zeros((theta.size, 2 * n_modes + 1))
@@ -198,7 +198,8 @@ class StroboscopicMap:
             raise ProblemSpecError(f"StroboscopicMap: {self.field.name} must be forced with a `period_parameter`")
         if self.p.shape != (self.field.npar,):
             raise ProblemSpecError(
-                f"StroboscopicMap: `p` has shape {self.p.shape}; {self.field.name} has parameters {self.field.parameters}"
+                f"StroboscopicMap: `p` has shape {self.p.shape}; {self.field.name} has parameters "
+                f"{self.field.parameters}"
             )
 
     @property
@@ -322,7 +323,8 @@ def invariant_circle(period_map, guess, rho: float, *, n_modes: int | None = Non
         m = int(n_modes)
         guess = np.asarray(guess, float)
         if guess.ndim != 2:
-            raise ProblemSpecError(f"invariant_circle: `guess` must be (d, K) points on the circle; got shape {guess.shape}")
+            raise ProblemSpecError(
+                f"invariant_circle: `guess` must be (d, K) points on the circle; got shape {guess.shape}")
         if m < 1:
             raise ProblemSpecError(f"invariant_circle: `n_modes` = {m} must be >= 1")
         c0 = fit_fourier(guess, m)
