@@ -8,7 +8,9 @@ system: closed invariant curves of the period-2 pi / Omega map, projected on (x2
 (upper panel) and (x1, x1') (lower). Omega increases towards Omega_homo and the curves
 sharpen into the homoclinic loop with a kink at the saddle fixed point (red cross, zoomed
 in the insets): the ROM's unstable fixed point at Omega_homo, periodic orbit B of the full
-system, computed by Newton's method. The paper samples Omega from 0.9952 to
+system, computed by Newton's method. Red circles: the full system's own invariant circle
+at the first sample's Omega (Fourier collocation of the period map and Newton,
+contcore_dynamics.invariant_circle, started from the ROM curve). The paper samples Omega from 0.9952 to
 Omega_homo = 0.9963; here point A is at 0.99733 (O(3); 0.99718 at O(5), 0.99720 at O(7)).
 
 Run ``python examples/fig_homo_saddle.py --out figures`` (about 1.5 minutes on 2 cores);
@@ -31,6 +33,7 @@ from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
 from contcore_recipes.homoclinic_tori import (  # noqa: E402
     distance_to_curve,
+    full_system_circle,
     homoclinic_approach,
     saddle_fixed_point,
     section_curve,
@@ -39,6 +42,7 @@ from contcore_ssm import reduce  # noqa: E402
 
 EPS = 0.03
 SAMPLE_PERIODS = (350.0, 450.0, 600.0, 800.0, 1200.0)
+N_MODES = 40  # Fourier harmonics of the full system's invariant circle
 
 
 def main(out_dir, quick: bool = False) -> dict:
@@ -56,6 +60,10 @@ def main(out_dir, quick: bool = False) -> dict:
     saddle = saddle_fixed_point(rom, approach.po, omega_homo, EPS)
     saddle_section = rom.poincare_points(saddle[:, None], omega_homo, EPS)[:, 0]
     distances = np.array([distance_to_curve(c, saddle_section) for c in curves])
+    # the full system's own invariant circle at the first sample (farthest from A), by Newton
+    circle, rho_rom = full_system_circle(rom, approach.samples[0], n_modes=N_MODES)
+    full_points = circle.sample(200)
+    circle_distance = max(distance_to_curve(curves[0], z) for z in full_points.T)
 
     fig, axes = plt.subplots(2, 1, figsize=(5.5, 8))
     shades = plt.cm.cool(np.linspace(0.0, 0.8, len(curves) - 1))
@@ -66,6 +74,8 @@ def main(out_dir, quick: bool = False) -> dict:
         ax.plot(curves[-1][i], curves[-1][j], "-", color="k", lw=1.4,
                 label=rf"homo orbit, $\Omega_{{homo}}$ = {omega_homo:.5f} ($T_s$ = {periods[-1]:.0f})")
         ax.plot(saddle_section[i], saddle_section[j], "x", color="r", ms=9, mew=2, label="saddle fixed point")
+        ax.plot(full_points[i, ::2], full_points[j, ::2], "o", color="r", mfc="none", ms=3, mew=0.6,
+                label=rf"full system, invariant circle at $\Omega$ = {omegas[0]:.5f}")
         ax.set_xlabel(rf"${name}$")
         ax.set_ylabel(rf"$\dot {name}$")
         # zoom on the saddle: the homoclinic curve's kink
@@ -85,7 +95,9 @@ def main(out_dir, quick: bool = False) -> dict:
     plt.close(fig)
     return {"figures": [path], "Omega": omegas, "T": periods, "Omega_homo": omega_homo,
             "saddle": saddle, "saddle_section": saddle_section, "distance_to_saddle": distances,
-            "curve_size": float(np.ptp(curves[-1], axis=1).max()), "curves": curves}
+            "curve_size": float(np.ptp(curves[-1], axis=1).max()), "curves": curves,
+            "rho_rom": rho_rom, "rho_full": float(circle.rho), "full_circle_distance": float(circle_distance),
+            "first_curve_size": float(np.ptp(curves[0], axis=1).max())}
 
 
 if __name__ == "__main__":
@@ -96,3 +108,6 @@ if __name__ == "__main__":
     result = main(args.out, quick=args.quick)
     for w, t, d in zip(result["Omega"], result["T"], result["distance_to_saddle"]):
         print(f"Omega = {w:.6f}, T_s = {t:7.1f}: section curve within {d:.2e} of the saddle")
+    print(f"full-system invariant circle at Omega = {result['Omega'][0]:.6f}: rotation number "
+          f"{result['rho_full']:.6f} (ROM {result['rho_rom']:.6f}), within {result['full_circle_distance']:.3f} "
+          f"of the ROM curve (size {result['first_curve_size']:.3f})")

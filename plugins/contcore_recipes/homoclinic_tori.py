@@ -231,3 +231,29 @@ def eps_minimum_before_return(branch: Branch, eps: float) -> float:
         if back.size:
             lows.append(ed[: below[0] + back[0]].min())
     return float(min(lows) + eps) if lows else float("nan")
+
+
+def full_system_circle(rom, point, *, n_modes: int = 40, **options):
+    r"""The full system's invariant circle of the period-``2 pi / Omega`` map near a ROM cycle's section.
+
+    The guess is the section curve at ``2m + 1`` uniform times ``s_k = k T_s / (2m + 1)`` of
+    the labelled cycle (uniform angles ``theta = 2 pi s / T_s``), and the rotation number
+    ``rho = 2 pi (2 pi / Omega) / T_s`` (the period map advances ``s`` by one forcing period);
+    :func:`contcore_dynamics.invariant_circle.invariant_circle` then solves
+    ``P(u(theta)) = u(theta + rho)`` for the full system by Fourier collocation and Newton,
+    independently of the SSM.  ``options`` go to that function (``tol``, ``max_iter``).
+
+    Returns ``(circle, rho_rom)``.
+    """
+    from contcore_dynamics.invariant_circle import StroboscopicMap, invariant_circle
+
+    field = rom.cartesian
+    mesh = segment_of(field, point.metadata).mesh
+    nodes = np.asarray(point.u[: mesh.npoints * field.dim]).reshape(mesh.npoints, field.dim)
+    k = 2 * int(n_modes) + 1
+    states = mesh.evaluate(nodes, np.arange(k) / k).T
+    omega, eps, period = point.params["Omega"], point.params["eps"], point.params["T"]
+    guess = rom.poincare_points(states, omega, eps)
+    rho = 2 * np.pi * (2 * np.pi / omega) / period
+    strobe = StroboscopicMap(field=rom.system.first_order_field(), p=np.array([omega, eps]))
+    return invariant_circle(strobe, guess, rho, n_modes=n_modes, **options), float(rho)

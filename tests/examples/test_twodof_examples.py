@@ -41,8 +41,8 @@ def test_framework_chart_names_only_functions_that_exist(tmp_path):
         module.resolve("contcore_ssm.no_such_function")
 
 
-@pytest.mark.slow  # about 45 s on 2 cores: FRC-PO and the ROM cycles from HB1 up to T_s = 1000
-def test_section_curves_close_in_on_the_saddle_found_by_newton(tmp_path):
+@pytest.mark.slow  # about 65 s on 2 busy cores: FRC-PO, ROM cycles from HB1 to T_s = 1000, one full-system circle
+def test_section_curves_close_in_on_the_saddle_and_the_first_is_the_full_systems_circle(tmp_path):
     result = run("fig_homo_saddle", tmp_path)
     # the saddle is an independent Newton solve of the ROM at Omega_homo (not a point of the
     # cycle run); the curves approach it monotonically as T_s grows: measured 4.3e-2, 3.5e-2,
@@ -50,6 +50,11 @@ def test_section_curves_close_in_on_the_saddle_found_by_newton(tmp_path):
     d = result["distance_to_saddle"]
     assert np.all(np.diff(d) < 0)
     assert d[-1] < 1e-2 * result["curve_size"]
+    # the full system's own invariant circle (Fourier collocation + Newton on its period map)
+    # at the first sample: rotation number 0.113303 vs the ROM's 2 pi T / T_s = 0.113372
+    # (6e-4), circle within 0.048 of the ROM curve of size 1.12 (O(3) at eps = 0.03)
+    assert result["rho_full"] == pytest.approx(result["rho_rom"], rel=2e-3)
+    assert result["full_circle_distance"] < 0.06 * result["first_curve_size"]
     # Omega rises towards Omega_homo, which the paper places at 0.9963 (O(3) here: 0.99732)
     assert np.all(np.diff(result["Omega"]) > 0)
     assert result["Omega_homo"] == pytest.approx(0.9963, abs=2e-3)

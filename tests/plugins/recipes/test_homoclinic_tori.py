@@ -92,3 +92,20 @@ def test_distance_to_a_closed_polygon_includes_the_closing_segment():
     assert distance_to_curve(square, np.array([0.0, 0.5])) == 0.0  # on the closing side
     assert distance_to_curve(square, np.array([0.5, 0.4])) == pytest.approx(0.4)
     assert distance_to_curve(square, np.array([2.0, 2.0])) == pytest.approx(np.sqrt(2.0))
+
+
+def test_full_system_circle_turns_like_the_rom_cycle(approach, rom3):
+    """eps = 0.01, T_s = 200, just past HB1: the full system's circle by Newton from the ROM curve.
+
+    Its rotation number is the ROM's ``2 pi T / T_s`` within 1 % (measured 0.19793 vs 0.19976);
+    the circle itself is 20 % larger than the ROM curve here, because the torus has just been
+    born and its size grows like the square root of the distance to the (slightly different)
+    Neimark-Sacker point of the full system: the figure test compares curves far from onset.
+    """
+    from contcore_recipes.homoclinic_tori import full_system_circle
+
+    q = next(p for p in approach.samples if abs(p.params["T"] - 200.0) < 1e-6)
+    circle, rho_rom = full_system_circle(rom3, q, n_modes=12)
+    assert rho_rom == pytest.approx(2 * np.pi * (2 * np.pi / q.params["Omega"]) / 200.0, rel=1e-12)
+    assert circle.rho == pytest.approx(rho_rom, rel=0.02)
+    assert circle.residual_history[-1] < 1e-8 * np.abs(circle.points).max()
