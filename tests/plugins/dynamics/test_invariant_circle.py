@@ -27,7 +27,6 @@ from scipy.special import iv
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore_dynamics import OdeShooting
 from contcore_dynamics.invariant_circle import (
-    InvariantCircle,
     ShootingMap,
     StroboscopicMap,
     fit_fourier,
@@ -163,4 +162,3 @@ def test_non_convergence_raises_with_the_residual_history():
     with pytest.raises(ConvergenceError) as info:
         invariant_circle(strobe(1.0), perturbed_guess(), RHO + 0.3, n_modes=4, max_iter=1)
     assert len(info.value.history) == 2 and info.value.history[0] > 0
-    assert isinstance(InvariantCircle, type)
