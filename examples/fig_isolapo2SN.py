@@ -57,6 +57,11 @@ def compute(out: Path, quick: bool, level_runs=None):
     return rom, study, found
 
 
+def item_first(item) -> float:
+    """``Omega`` of the isola's SN point the fold curve starts from."""
+    return item["isola"].point(item["sn_label"]).params["Omega"]
+
+
 def main(out_dir, quick: bool = False) -> dict:
     """Write ``isolapo2SN.png``; return it with the crossings of eps = 0.01 and the eps extrema per curve."""
     out = Path(out_dir)
@@ -79,9 +84,17 @@ def main(out_dir, quick: bool = False) -> dict:
             values = [p.params["Omega"] for n in names for p in study.load(n).special("SN")]
             level_sn[level] = distinct(values).tolist()
         isola_sn = sorted(p.params["Omega"] for p in item["isola"].special("SN"))
-        ax.plot(isola_sn, np.full(len(isola_sn), EPS), "x", color="m", label=f"SN of Isola{len(result['curves']) + 1}")
+        number = len(result["curves"]) + 1
+        ax.plot(isola_sn, np.full(len(isola_sn), EPS), "x", color="m", label=f"SN of Isola{number} (one-parameter run)")
+        others = [w for w in level_sn.get(EPS, []) if min(abs(np.array(isola_sn) - w)) > 1e-6]
+        if others:
+            ax.plot(others, np.full(len(others), EPS), "+", color="b", markersize=9,
+                    label=f"SN of Isola{number + 2} (run from a crossing)")
+        ax.annotate(f"SN{n0}", (item_first(item), EPS), textcoords="offset points",
+                    xytext=(4, -12), fontsize=8)
         ax.set_xlim(*window)
-        ax.set_ylim(*(EPS_RANGE if not quick else (0.0095, 0.0105)))
+        lowest = float(curve.column("eps").min())
+        ax.set_ylim(*((lowest - 5e-4, EPS_RANGE[1]) if not quick else (0.0095, 0.0105)))
         ax.ticklabel_format(axis="x", useOffset=False)
         ax.set_xlabel(r"$\Omega$")
         ax.set_ylabel(r"$\epsilon$")
