@@ -9,8 +9,7 @@ collocated orbit). The ROM's SN and HB points are compared with the full system'
 Neimark-Sacker (NS) points.
 
 Run ``python examples/fig_verify_PO_q1q2.py --out figures`` (about 1 minute on 2 cores:
-collocation with ntst = 40 from both ends); ``--quick`` uses ntst = 20 from the lower end only
-(about 30 s).
+collocation with ntst = 40 from Omega = 39.2); ``--quick`` uses ntst = 20 (about 30 s).
 """
 
 from __future__ import annotations
@@ -54,7 +53,8 @@ def main(out_dir, quick: bool = False) -> dict:
     rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2))
     study = fresh_study(out / "study_verify_PO_q1q2")
     po = frc_po(study, rom, OMEGA_RANGE, outputs=OUTPUTS)
-    runs = frc_po_full(study, system, OMEGA_RANGE, ntst=20 if quick else 40, ends=("lo",) if quick else ("lo", "hi"))
+    # one run from the linear response at 39.2 covers the whole curve (docs/problems/beam.md)
+    runs = frc_po_full(study, system, OMEGA_RANGE, ntst=20 if quick else 40, ends=("lo",))
     full = [study.load(r) for r in runs]
     # the full runs label their folds BP (docs/problems/beam.md, Validation): take both labels
     folds = sorted({round(p.params["Omega"], 9) for b in full for p in b.special("SN") + b.special("BP")})
@@ -75,7 +75,7 @@ def main(out_dir, quick: bool = False) -> dict:
         ax.set_xlim(*OMEGA_RANGE)
         ax.set_xlabel(r"$\Omega$")
         ax.set_ylabel(rf"$\Vert q_{output[1:]} \Vert_\infty$")
-        ax.legend(loc="upper left", fontsize=8)
+        ax.legend(loc="upper center", fontsize=8)
         ax.set_title("FRC-PO, curved beam, eps = 0.01: SSM vs collocation")
         path = out / f"verify_PO_q1q2_{output}.png"
         save_figure(ax, path)
