@@ -73,13 +73,14 @@ def main(out_dir, quick: bool = False) -> dict:
         ax.set_ylabel(r"$q_2$")
         kind = "unstable" if unstable else "stable"
         ax.set_title(rf"torus {name} ({kind}), $\Omega$ = {prediction['Omega']:.5f}")
-        ax.legend(fontsize=8, loc="best")
         result[name] = {"Omega": prediction["Omega"], "index": index, "rho_rom": prediction["rho"],
                         "rho_full": circle.rho, "max_distance": float(distance.max() / diameter),
                         "residual": circle.residual, "newton_iterations": len(circle.residual_history) - 1,
                         "full_points": circle.points, "rom_points": prediction["points"]}
     fig.suptitle("Period-$2\\pi/\\Omega$ map sections, curved beam, eps = 0.01, O(3)")
-    fig.tight_layout()
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=9)
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
     path = out / "verify_Tor_q1q2.png"
     fig.savefig(path, dpi=130)
     plt.close(fig)
