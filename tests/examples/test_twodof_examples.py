@@ -81,7 +81,7 @@ def test_tinf_curve_returns_to_eps_003_where_the_hb2_frc_qo_ends(tmp_path):
     crossings = result["Tinf_crossings_at_eps"]
     assert crossings.size >= 1
     omega_c = crossings[np.argmin(np.abs(crossings - result["Omega_C_from_HB2"]))]
-    assert omega_c == pytest.approx(result["Omega_C_from_HB2"], abs=1e-5)
+    assert omega_c == pytest.approx(result["Omega_C_from_HB2"], abs=1e-6)  # measured 6e-8 (3e-8 at T_s = 5000)
     assert omega_c < result["Omega_A"] - 5e-4
-    # the arc A -> C dips below eps = 0.03 (paper: eps_crit = 0.0232; here 0.0278 at O(3))
+    # the arc A -> C dips below eps = 0.03 (paper: eps_crit = 0.0232; here 0.02783, 0.02785 at T_s = 5000)
     assert 0.02 < result["eps_crit"] < 0.03
