@@ -32,7 +32,7 @@ from contcore_beam import beam  # noqa: E402
 from contcore_beam.coexisting_attractors import EPS, OMEGA_E, OMEGA_F, attractor_start  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
 from contcore_recipes.isola_folds import (FOLD_CURVE_SETTINGS, distinct, eps_extrema,  # noqa: E402
-                                          isola_fold_study, level_branch_through)
+                                          eps_minima, isola_fold_study, level_branch_through)
 from contcore_ssm import reduce  # noqa: E402
 
 WINDOWS = ((39.47, 39.476), (39.482, 39.486))
@@ -81,11 +81,13 @@ def main(out_dir, quick: bool = False) -> dict:
                 _line3d(ax, b, "m")
             level_sn[level] = distinct([p.params["Omega"] for b in branches for p in b.special("SN")]).tolist()
         extrema = eps_extrema(curve)
-        candidates = [(w, e) for w, e in extrema if SB_RANGE[0] < e < SB_RANGE[1]]
+        # the merging point: a local minimum of eps along the curve in (0.01, 0.011); level runs
+        # at eps = 0.0102, 0.0104, 0.0106 from E and F bracket the merges of the beam's isolas
+        # between 0.0104 and 0.0106 (A) and 0.0102 and 0.0104 (B), around the minima only
+        candidates = [(w, e) for w, e in eps_minima(curve) if SB_RANGE[0] < e < SB_RANGE[1]]
         eps_sb = None
-        if candidates and not quick:
-            # the merging point: the eps minimum of the curve in (0.01, 0.011), see the report
-            omega_sb, eps_sb = min(candidates, key=lambda we: we[1])
+        if len(candidates) == 1 and not quick:
+            omega_sb, eps_sb = candidates[0]
             start = min(item["isola"].special_points, key=lambda p: p.index)
             sb_branch = level_branch_through(study, rom, item["run"], start.label, eps_sb, name=f"level{k + 1}_sb",
                                              omega_range=window, outputs=("q2",))
@@ -100,6 +102,7 @@ def main(out_dir, quick: bool = False) -> dict:
             f"{lev:g}" for lev in sorted(level_sn))
         ax.set_title(title + (" (quick)" if quick else ""), fontsize=9)
         result["panels"].append({"curve": item["curve"], "eps_extrema": extrema, f"eps_{sb}": eps_sb,
+                                 "eps_minima": eps_minima(curve),
                                  "eps_SB": eps_sb, "level_SN": level_sn,
                                  "isola_SN": sorted(p.params["Omega"] for p in item["isola"].special("SN")),
                                  "crossings": {lev: [p.params["Omega"] for p in curve.special("UZ")

@@ -61,6 +61,22 @@ def eps_extrema(branch) -> list:
     return sorted(((p.params["Omega"], p.params["eps"]) for p in branch.special("EX")), key=lambda w: w[1])
 
 
+def eps_minima(branch) -> list:
+    """``(Omega, eps)`` of the ``EX`` points where ``eps`` has a local minimum along the curve, by ``eps``.
+
+    The side is read from the neighbouring points of the run (``eps`` larger on both sides).
+    On the curved beam's fold curves the simple bifurcations SBA / SBB (two isolas merge as
+    ``eps`` grows through them) are such minima; maxima are cusps and isola deaths.
+    """
+    e = branch.column("eps")
+    found = []
+    for p in branch.special("EX"):
+        before, after = e[max(p.index - 2, 0)], e[min(p.index + 2, e.size - 1)]
+        if before > p.params["eps"] and after > p.params["eps"]:
+            found.append((p.params["Omega"], p.params["eps"]))
+    return sorted(found, key=lambda w: w[1])
+
+
 def level_points(branch, level: float, tol: float = 1e-9) -> list:
     """The UZ points of ``branch`` at ``eps = level``, sorted by ``Omega``."""
     found = [p for p in branch.special("UZ") if abs(p.params["eps"] - float(level)) < tol]
