@@ -1,7 +1,8 @@
 """The stages the paper times, measured with contcore on this machine.
 
 Writes the markdown table of ``docs/benchmarks.md`` (stage, paper's time, contcore's wall
-time, what was computed). Run: ``python benchmarks/paper_table.py [--skip-shell]``.
+time, what was computed). Run: ``python benchmarks/paper_table.py [--skip-shell] [--skip-shooting]``
+(the full-system shooting FRC of the shell takes about an hour on 2 cores).
 Each stage runs the same recipe functions the CLI uses, into a temporary study.
 """
 
@@ -52,9 +53,10 @@ def beam_stages(folder):
     return rows
 
 
-def shell_stages(folder):
+def shell_stages(folder, shooting=True):
     from contcore_dynamics import integrate_mechanical
     from contcore_shell import shell
+    from contcore_shell.full_frc import frc_po_shooting
 
     rows = []
     study = Study(folder / "shell")
@@ -78,6 +80,12 @@ def shell_stages(folder):
     total = 4500 * 500 / rate
     rows.append(("shell forward simulation (4500 periods x 500 steps)", "about 5 days", total,
                  f"{rate:.0f} steps/s measured over 500 steps, extrapolated"))
+    if shooting:
+        t_shoot, runs = timed(lambda: frc_po_shooting(study, system, (144.0, 153.0)))
+        full = study.load(runs[0])
+        rows.append(("shell FRC-PO by full-system shooting (Newmark, 200 steps/period)", "about 2 days", t_shoot,
+                     f"{full.n_points} points, {count([full], 'SN')} SN, {count([full], 'NS')} NS, "
+                     f"{full.settings['work']['krylov_iterations']} GMRES products; {full.message[:60]}"))
     return rows
 
 
@@ -92,12 +100,13 @@ def fmt(seconds):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--skip-shell", action="store_true")
+    parser.add_argument("--skip-shooting", action="store_true", help="skip the hour-long shooting FRC")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         rows = beam_stages(folder)
         if not args.skip_shell:
-            rows += shell_stages(folder)
+            rows += shell_stages(folder, shooting=not args.skip_shooting)
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     print(f"Measured {stamp} on {platform.node()} ({platform.machine()}, {os.cpu_count()} cores, "
           f"python {platform.python_version()}), OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}\n")

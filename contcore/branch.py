@@ -7,14 +7,9 @@ from typing import Any, Mapping
 import numpy as np
 from attrs import field, frozen
 
+from contcore.arrays import readonly
 from contcore.errors import ProblemSpecError
 from contcore.special_points import point_type
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(kw_only=True, eq=False)
@@ -26,14 +21,14 @@ class Point:
     """
 
     index: int
-    u: np.ndarray = field(converter=_readonly)
-    tangent: np.ndarray = field(converter=_readonly)
+    u: np.ndarray = field(converter=readonly)
+    tangent: np.ndarray = field(converter=readonly)
     params: Mapping[str, float]
     columns: Mapping[str, Any]
     direction: int
     arclength: float
     step: float
-    tests: np.ndarray = field(converter=_readonly)
+    tests: np.ndarray = field(converter=readonly)
 
 
 @frozen(kw_only=True, eq=False)
@@ -47,8 +42,8 @@ class SpecialPoint:
     label: int
     kind: str
     index: int
-    u: np.ndarray = field(converter=_readonly)
-    tangent: np.ndarray = field(converter=_readonly)
+    u: np.ndarray = field(converter=readonly)
+    tangent: np.ndarray = field(converter=readonly)
     params: Mapping[str, float]
     columns: Mapping[str, Any] = field(factory=dict)
     metadata: Mapping[str, np.ndarray] = field(factory=dict)

@@ -8,7 +8,9 @@ squares unstable (Floquet multipliers by Ritz values on the lowest modes). The p
 reference took about two days; the timing of this run is returned and printed.
 
 Run ``python examples/fig_verify_PO_z1z2.py --out figures`` (about an hour on 2 cores);
-``--quick`` shoots 100 steps per period over [144, 144.8] only (a few minutes).
+``--quick`` takes two continuation steps from 144 only (a few minutes). The shooting orbits
+carry Newmark's O(h^2) error: near 144 the response's sensitivity to the frequency makes it
+about 1e-2 at 100 steps per period and 2.5e-3 at 200 (the paper's choice).
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ def main(out_dir, quick: bool = False) -> dict:
     """Write ``verify_PO_z1z2_<output>.png``; return the full points, their gaps to the ROM and timings."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    window = (144.0, 144.8) if quick else (144.0, 153.0)
+    window = (144.0, 144.5) if quick else (144.0, 153.0)
     system = shell()
     study = fresh_study(out / "study_verify_PO_z1z2")
     started = time.perf_counter()
@@ -44,8 +46,8 @@ def main(out_dir, quick: bool = False) -> dict:
     po = frc_po(study, rom, (144.0, 153.0), settings=PO_SETTINGS, name="frc_po", outputs=OUTPUTS)
     ssm_seconds = time.perf_counter() - started
     started = time.perf_counter()
-    settings = attrs.evolve(SHOOTING_SETTINGS, max_steps=4) if quick else SHOOTING_SETTINGS
-    runs = frc_po_shooting(study, system, window, steps_per_period=100 if quick else 200, settings=settings)
+    settings = attrs.evolve(SHOOTING_SETTINGS, max_steps=2) if quick else SHOOTING_SETTINGS
+    runs = frc_po_shooting(study, system, window, steps_per_period=200, settings=settings)
     shooting_seconds = time.perf_counter() - started
     full = study.load(runs[0])
     figures = []

@@ -16,13 +16,8 @@ from __future__ import annotations
 import numpy as np
 from attrs import field, frozen
 
+from contcore.arrays import readonly_float
 from contcore.errors import ProblemSpecError
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 def lagrange_values(base: np.ndarray, s: np.ndarray) -> np.ndarray:
@@ -110,11 +105,11 @@ class CollocationBasis:
         base = np.linspace(0.0, 1.0, self.ncol + 1)
         g, w = np.polynomial.legendre.leggauss(self.ncol)
         nodes = 0.5 * (g + 1.0)
-        object.__setattr__(self, "base", _readonly(base))
-        object.__setattr__(self, "nodes", _readonly(nodes))
-        object.__setattr__(self, "weights", _readonly(0.5 * w))
-        object.__setattr__(self, "values", _readonly(lagrange_values(base, nodes)))
-        object.__setattr__(self, "derivatives", _readonly(lagrange_derivatives(base, nodes)))
+        object.__setattr__(self, "base", readonly_float(base))
+        object.__setattr__(self, "nodes", readonly_float(nodes))
+        object.__setattr__(self, "weights", readonly_float(0.5 * w))
+        object.__setattr__(self, "values", readonly_float(lagrange_values(base, nodes)))
+        object.__setattr__(self, "derivatives", readonly_float(lagrange_derivatives(base, nodes)))
         s = np.linspace(0.0, 1.0, 4001)  # the maximum is attained inside an interval of b
         bound = float(np.max(np.abs(np.prod(s[:, None] - base[None, :], axis=1))))
         object.__setattr__(self, "nodal_bound", bound)

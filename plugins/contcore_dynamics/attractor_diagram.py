@@ -19,18 +19,13 @@ from __future__ import annotations
 import numpy as np
 from attrs import field, frozen
 
+from contcore.arrays import readonly_float
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore_dynamics.executors import run_batch
 from contcore_dynamics.ode_integration import check_state
 from contcore_dynamics.poincare import event_section
 
 DIRECTIONS = ("up", "down")
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(kw_only=True, eq=False)
@@ -53,8 +48,8 @@ class AttractorSample:
     """
 
     value: float
-    points: np.ndarray = field(converter=_readonly)
-    final_state: np.ndarray = field(converter=_readonly)
+    points: np.ndarray = field(converter=readonly_float)
+    final_state: np.ndarray = field(converter=readonly_float)
     n_distinct: int
     success: bool = True
 
@@ -73,7 +68,7 @@ class AttractorBranch:
         In the order they were computed.
     """
 
-    start: np.ndarray = field(converter=_readonly)
+    start: np.ndarray = field(converter=readonly_float)
     direction: str
     samples: tuple = field(converter=tuple)
 
@@ -93,7 +88,7 @@ class AttractorDiagram:
     """
 
     parameter: str
-    values: np.ndarray = field(converter=_readonly)
+    values: np.ndarray = field(converter=readonly_float)
     branches: tuple = field(converter=tuple)
 
     def scatter(self) -> tuple[np.ndarray, np.ndarray]:
@@ -132,7 +127,7 @@ class SweepSettings:
     """
 
     field: object
-    p: np.ndarray = field(converter=_readonly)
+    p: np.ndarray = field(converter=readonly_float)
     parameter_index: int
     observable: object
     n_transient: float
@@ -155,8 +150,8 @@ class ChainJob:
     """One job: run ``settings`` at ``values`` in order, starting from ``start``."""
 
     settings: SweepSettings
-    values: np.ndarray = field(converter=_readonly)
-    start: np.ndarray = field(converter=_readonly)
+    values: np.ndarray = field(converter=readonly_float)
+    start: np.ndarray = field(converter=readonly_float)
     direction: str
     follow: bool
 

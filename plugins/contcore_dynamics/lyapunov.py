@@ -17,14 +17,9 @@ import numpy as np
 from attrs import field, frozen
 from scipy.integrate import solve_ivp
 
+from contcore.arrays import readonly_float
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore_dynamics.ode_integration import check_state
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(kw_only=True, eq=False)
@@ -44,10 +39,10 @@ class LyapunovEstimate:
         The state at the end (to continue or to start the next run from).
     """
 
-    exponents: np.ndarray = field(converter=_readonly)
-    times: np.ndarray = field(converter=_readonly)
-    running: np.ndarray = field(converter=_readonly)
-    final_state: np.ndarray = field(converter=_readonly)
+    exponents: np.ndarray = field(converter=readonly_float)
+    times: np.ndarray = field(converter=readonly_float)
+    running: np.ndarray = field(converter=readonly_float)
+    final_state: np.ndarray = field(converter=readonly_float)
 
     @property
     def maximum(self) -> float:

@@ -18,18 +18,13 @@ import numpy as np
 from attrs import field, frozen
 from scipy.integrate import solve_ivp
 
+from contcore.arrays import readonly_float
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore_dynamics.implicit_schemes import ImplicitScheme
 from contcore_dynamics.ode_integration import check_state, forcing_period
 from contcore_dynamics.structural_integration import NewtonSettings, integrate_mechanical
 
 _EXTREMA = {"maximum": -1, "minimum": 1}
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(kw_only=True, eq=False)
@@ -51,11 +46,11 @@ class SectionPoints:
         The state where the integration ended (to continue an attractor from).
     """
 
-    t: np.ndarray = field(converter=_readonly)
-    states: np.ndarray = field(converter=_readonly)
-    values: np.ndarray = field(converter=_readonly)
+    t: np.ndarray = field(converter=readonly_float)
+    states: np.ndarray = field(converter=readonly_float)
+    values: np.ndarray = field(converter=readonly_float)
     kind: str
-    final_state: np.ndarray = field(converter=_readonly)
+    final_state: np.ndarray = field(converter=readonly_float)
 
     @property
     def count(self) -> int:

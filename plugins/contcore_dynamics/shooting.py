@@ -26,17 +26,12 @@ import numpy as np
 from attrs import field, frozen
 from scipy.integrate import solve_ivp
 
+from contcore.arrays import readonly
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore_dynamics.implicit_schemes import ImplicitScheme, generalized_alpha
 from contcore_dynamics.structural_integration import NewtonSettings, integrate_with_sensitivities
 
 logger = logging.getLogger(__name__)
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(kw_only=True, eq=False)
@@ -58,7 +53,7 @@ class OdeShooting:
     """
 
     field: object
-    p: np.ndarray = field(converter=lambda a: _readonly(np.asarray(a, float)))
+    p: np.ndarray = field(converter=lambda a: readonly(np.asarray(a, float)))
     amplitude_parameter: str = "eps"
     rtol: float = 1e-10
     atol: float = 1e-12
@@ -174,11 +169,11 @@ class PeriodicOrbit:
         ``max |r|`` at each Newton iterate.
     """
 
-    u: np.ndarray = field(converter=_readonly)
+    u: np.ndarray = field(converter=readonly)
     Omega: float
     eps: float
-    monodromy: np.ndarray = field(converter=_readonly)
-    multipliers: np.ndarray = field(converter=_readonly)
+    monodromy: np.ndarray = field(converter=readonly)
+    multipliers: np.ndarray = field(converter=readonly)
     residual_history: tuple = field(converter=tuple)
 
     @property

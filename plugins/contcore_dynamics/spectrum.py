@@ -12,15 +12,10 @@ import numpy as np
 from attrs import field, frozen
 from scipy import signal as sps
 
+from contcore.arrays import readonly_float
 from contcore.errors import ProblemSpecError
 
 _METHODS = ("welch", "periodogram")
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(kw_only=True, eq=False)
@@ -35,8 +30,8 @@ class PowerSpectrum:
         PSD (signal units squared per frequency unit).
     """
 
-    frequency: np.ndarray = field(converter=_readonly)
-    density: np.ndarray = field(converter=_readonly)
+    frequency: np.ndarray = field(converter=readonly_float)
+    density: np.ndarray = field(converter=readonly_float)
 
     def peak_frequencies(self, count: int = 5) -> np.ndarray:
         """The ``count`` local maxima of the density with the highest power, strongest first."""

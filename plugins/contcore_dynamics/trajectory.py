@@ -5,17 +5,12 @@ from __future__ import annotations
 import numpy as np
 from attrs import field, frozen
 
+from contcore.arrays import readonly_float
 from contcore.errors import ProblemSpecError
 
 
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
-
-
 def _optional_readonly(a):
-    return None if a is None else _readonly(a)
+    return None if a is None else readonly_float(a)
 
 
 @frozen(kw_only=True, eq=False)
@@ -45,8 +40,8 @@ class Trajectory:
         Work counters (right-hand-side evaluations, factorizations, Newton iterations...).
     """
 
-    t: np.ndarray = field(converter=_readonly)
-    state: np.ndarray = field(converter=_readonly)
+    t: np.ndarray = field(converter=readonly_float)
+    state: np.ndarray = field(converter=readonly_float)
     names: tuple = field(converter=tuple, default=())
     n_dof: int | None = None
     acceleration: np.ndarray | None = field(converter=_optional_readonly, default=None)

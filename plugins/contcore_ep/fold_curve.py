@@ -28,6 +28,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from attrs import field, frozen
 
+from contcore.arrays import readonly_float
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
 from contcore_ep.directional_derivatives import hessian_form, hessian_x_along, mixed_along
@@ -35,18 +36,12 @@ from contcore_ep.two_parameter_start import CurveStart
 from contcore_ep.vector_field import VectorField
 
 
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
-
-
 @frozen(kw_only=True, eq=False)
 class FoldBorders:
     """Borders ``b`` (column) and ``c`` (row) of the bordered fold matrix."""
 
-    b: np.ndarray = field(converter=_readonly)
-    c: np.ndarray = field(converter=_readonly)
+    b: np.ndarray = field(converter=readonly_float)
+    c: np.ndarray = field(converter=readonly_float)
 
 
 @frozen(kw_only=True, eq=False)

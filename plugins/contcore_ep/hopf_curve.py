@@ -26,6 +26,7 @@ import numpy as np
 import scipy.sparse as sp
 from attrs import field, frozen
 
+from contcore.arrays import readonly_float
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
 from contcore_ep.directional_derivatives import hessian_x_along, mixed_along
@@ -39,19 +40,13 @@ from contcore_ep.vector_field import VectorField
 DEGENERATE_RATIO = 1e-8
 
 
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
-
-
 @frozen(kw_only=True, eq=False)
 class HopfCurveData:
     """Field, split of ``u`` and the normalisation vectors ``q_1``, ``q_2``."""
 
     field: VectorField
-    q1: np.ndarray = field(converter=_readonly)
-    q2: np.ndarray = field(converter=_readonly)
+    q1: np.ndarray = field(converter=readonly_float)
+    q2: np.ndarray = field(converter=readonly_float)
     dense_limit: int = 200
 
     @property

@@ -23,12 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 from attrs import field, frozen
-
-
-def _readonly(a, dtype=None) -> np.ndarray:
-    arr = np.array(a, dtype=dtype, copy=True)
-    arr.setflags(write=False)
-    return arr
+from contcore.arrays import readonly
 
 
 def interval_propagators(blocks: np.ndarray, dim: int) -> np.ndarray:
@@ -82,10 +77,10 @@ class FloquetMultipliers:
         Orthonormal basis in which ``multipliers`` are the eigenvalues of ``basis^T M basis``.
     """
 
-    multipliers: np.ndarray = field(converter=lambda a: _readonly(a, complex))
+    multipliers: np.ndarray = field(converter=lambda a: readonly(a, complex))
     trivial_error: float
-    monodromy: np.ndarray = field(converter=_readonly)
-    basis: np.ndarray = field(converter=_readonly)
+    monodromy: np.ndarray = field(converter=readonly)
+    basis: np.ndarray = field(converter=readonly)
 
     def count_unstable(self, tol: float = 1e-6) -> int:
         """Number of multipliers with ``|mu| > 1 + tol``."""

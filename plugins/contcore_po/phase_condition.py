@@ -15,13 +15,8 @@ from __future__ import annotations
 import numpy as np
 from attrs import field, frozen
 
+from contcore.arrays import readonly_float
 from contcore_coll.mesh import Mesh
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(eq=False)
@@ -36,7 +31,7 @@ class PhaseCondition:
         ``a . x_prev``.
     """
 
-    weights: np.ndarray = field(converter=_readonly)
+    weights: np.ndarray = field(converter=readonly_float)
     offset: float
 
     @classmethod

@@ -23,6 +23,7 @@ import numpy as np
 import scipy.sparse.linalg as spla
 from attrs import field, frozen
 
+from contcore.arrays import readonly_float
 from contcore.atlas import Continuation, ExtendedSystem
 from contcore.errors import ProblemSpecError
 from contcore.newton import WorkCounters, bordered
@@ -38,12 +39,6 @@ from contcore_po.periodic_orbit import (
     parameter_vector,
     segment_of,
 )
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(kw_only=True, eq=False)
@@ -63,7 +58,7 @@ class BranchStart:
     """
 
     problem: Problem
-    direction: np.ndarray = field(converter=_readonly)
+    direction: np.ndarray = field(converter=readonly_float)
     parameter_direction: Mapping[str, float] = field(factory=dict)
     parent: tuple | None = None
 

@@ -27,18 +27,13 @@ import logging
 import numpy as np
 from attrs import field, frozen
 
+from contcore.arrays import readonly_float
 from contcore.errors import ProblemSpecError
 from contcore.storage import atomic_write_bytes, write_npz
 from contcore.study import Study
 from contcore_dynamics import Observable, attractor_diagram, integrate, process_pool, run_batch
 
 log = logging.getLogger(__name__)
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(kw_only=True, eq=False)
@@ -61,12 +56,12 @@ class AttractorPoints:
         Output name -> ``w . x`` at the stroboscopic points.
     """
 
-    omega: np.ndarray = field(converter=_readonly)
-    section: np.ndarray = field(converter=_readonly)
-    chain: np.ndarray = field(converter=_readonly)
-    fixed: np.ndarray = field(converter=_readonly)
-    strobe_omega: np.ndarray = field(converter=_readonly)
-    strobe_chain: np.ndarray = field(converter=_readonly)
+    omega: np.ndarray = field(converter=readonly_float)
+    section: np.ndarray = field(converter=readonly_float)
+    chain: np.ndarray = field(converter=readonly_float)
+    fixed: np.ndarray = field(converter=readonly_float)
+    strobe_omega: np.ndarray = field(converter=readonly_float)
+    strobe_chain: np.ndarray = field(converter=readonly_float)
     strobe: dict
 
     def arrays(self) -> dict:
@@ -84,7 +79,7 @@ class StrobeJob:
     rom: object
     omega: float
     eps: float
-    state: np.ndarray = field(converter=_readonly)
+    state: np.ndarray = field(converter=readonly_float)
     n_periods: int
     outputs: tuple
 

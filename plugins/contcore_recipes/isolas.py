@@ -21,6 +21,7 @@ import logging
 import numpy as np
 from attrs import field, frozen
 
+from contcore.arrays import readonly_float
 from contcore.atlas import Settings
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.study import Study
@@ -31,12 +32,6 @@ from contcore_recipes.amplitudes import add_torus_amplitudes
 log = logging.getLogger(__name__)
 
 ISOLA_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5.0, max_steps=2000, directions=(1, -1), event_tol=1e-7)
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(kw_only=True, eq=False)
@@ -57,8 +52,8 @@ class SimulatedCycle:
 
     omega: float
     eps: float
-    t: np.ndarray = field(converter=_readonly)
-    x: np.ndarray = field(converter=_readonly)
+    t: np.ndarray = field(converter=readonly_float)
+    x: np.ndarray = field(converter=readonly_float)
     period_multiple: int
 
     @property

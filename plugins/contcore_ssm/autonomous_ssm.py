@@ -19,18 +19,13 @@ import numpy as np
 import scipy.sparse as sp
 from attrs import field, frozen
 
+from contcore.arrays import readonly
 from contcore_ssm.composition import NonlinearComposition
 from contcore_ssm.homological import FirstOrderSolver, SecondOrderSolver
 from contcore_ssm.multi_index import MonomialBasis
 from contcore_ssm.resonance import check_inner_resonances, coordinate_frequencies, resonant_coordinates
 
 logger = logging.getLogger(__name__)
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(eq=False)
@@ -52,10 +47,10 @@ class AutonomousSSM:
     """
 
     basis: MonomialBasis
-    W: np.ndarray = field(converter=_readonly)
-    R: np.ndarray = field(converter=_readonly)
-    lam: np.ndarray = field(converter=_readonly)
-    nu: np.ndarray = field(converter=_readonly)
+    W: np.ndarray = field(converter=readonly)
+    R: np.ndarray = field(converter=readonly)
+    lam: np.ndarray = field(converter=readonly)
+    nu: np.ndarray = field(converter=readonly)
 
     @property
     def order(self) -> int:

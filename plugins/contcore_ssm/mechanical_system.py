@@ -13,14 +13,9 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from attrs import field, frozen
 
+from contcore.arrays import readonly, readonly_float
 from contcore.errors import ProblemSpecError
 from contcore_ssm.full_system_field import first_order_field
-
-
-def _readonly(a, dtype=float) -> np.ndarray:
-    arr = np.array(a, dtype=dtype, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 def _real(a, label: str) -> np.ndarray:
@@ -28,7 +23,7 @@ def _real(a, label: str) -> np.ndarray:
     arr = np.asarray(a)
     if arr.dtype.kind not in "biuf":
         raise ProblemSpecError(f"{label} has dtype {arr.dtype}; pass real numbers")
-    return _readonly(arr)
+    return readonly_float(arr)
 
 
 def _indices(a, label: str) -> np.ndarray:
@@ -39,7 +34,7 @@ def _indices(a, label: str) -> np.ndarray:
             f"PolynomialTensor: `{label}` must hold integer indices, got dtype {arr.dtype} "
             f"(e.g. {arr.reshape(-1)[:3].tolist()})"
         )
-    return _readonly(arr, np.int64)
+    return readonly(arr, np.int64)
 
 
 def _matrix(label: str):
@@ -61,7 +56,7 @@ def _matrix(label: str):
             )
         if sp.issparse(a):
             return sp.csr_array(a, dtype=float)
-        return _readonly(a)
+        return readonly_float(a)
 
     return convert
 
@@ -200,7 +195,7 @@ class HarmonicForcing:
 
     def __attrs_post_init__(self):
         if self.amplitude_sin is None:
-            object.__setattr__(self, "amplitude_sin", _readonly(np.zeros_like(self.amplitude_cos)))
+            object.__setattr__(self, "amplitude_sin", readonly_float(np.zeros_like(self.amplitude_cos)))
         else:
             object.__setattr__(self, "amplitude_sin", _real(self.amplitude_sin, "HarmonicForcing: `amplitude_sin`"))
         if self.amplitude_sin.shape != self.amplitude_cos.shape or self.amplitude_cos.ndim != 1:

@@ -17,13 +17,8 @@ import itertools
 import numpy as np
 from attrs import field, frozen
 
+from contcore.arrays import readonly_int
 from contcore.errors import ProblemSpecError
-
-
-def _readonly_int(a) -> np.ndarray:
-    arr = np.array(a, dtype=np.int64, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 def multi_indices_of_order(l: int, k: int) -> np.ndarray:
@@ -68,9 +63,9 @@ class MonomialBasis:
         idx = np.concatenate([multi_indices_of_order(self.l, k) for k in range(1, self.order + 1)])
         position = {tuple(row): j for j, row in enumerate(idx)}
         conj = np.array([position[tuple(row)] for row in conjugate_multi_index(idx)], dtype=np.int64)
-        object.__setattr__(self, "indices", _readonly_int(idx))
-        object.__setattr__(self, "orders", _readonly_int(idx.sum(axis=1)))
-        object.__setattr__(self, "conjugate", _readonly_int(conj))
+        object.__setattr__(self, "indices", readonly_int(idx))
+        object.__setattr__(self, "orders", readonly_int(idx.sum(axis=1)))
+        object.__setattr__(self, "conjugate", readonly_int(conj))
         object.__setattr__(self, "_position", position)
 
     @property

@@ -17,13 +17,8 @@ import numpy as np
 from attrs import field, frozen
 from scipy.interpolate import CubicSpline
 
+from contcore.arrays import readonly
 from contcore.errors import ProblemSpecError
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(eq=False)
@@ -40,8 +35,8 @@ class PeriodicResponse:
         Forcing frequency and amplitude.
     """
 
-    t: np.ndarray = field(converter=_readonly)
-    z: np.ndarray = field(converter=_readonly)
+    t: np.ndarray = field(converter=readonly)
+    z: np.ndarray = field(converter=readonly)
     Omega: float
     eps: float
 
@@ -67,9 +62,9 @@ class TorusResponse:
         Forcing frequency, amplitude and the reduced cycle period ``T_s``.
     """
 
-    s: np.ndarray = field(converter=_readonly)
-    t: np.ndarray = field(converter=_readonly)
-    z: np.ndarray = field(converter=_readonly)
+    s: np.ndarray = field(converter=readonly)
+    t: np.ndarray = field(converter=readonly)
+    z: np.ndarray = field(converter=readonly)
     Omega: float
     eps: float
     period: float

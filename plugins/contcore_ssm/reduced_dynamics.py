@@ -21,15 +21,10 @@ from __future__ import annotations
 import numpy as np
 from attrs import field, frozen
 
+from contcore.arrays import readonly
 from contcore_ep.vector_field import VectorField
 
 PARAMETERS = ("Omega", "eps")
-
-
-def _readonly(a, dtype=None) -> np.ndarray:
-    arr = np.array(a, dtype=dtype, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(eq=False)
@@ -52,12 +47,12 @@ class ReducedDynamics:
         Modal forcing ``r_i`` (zero for unforced modes).
     """
 
-    lam: np.ndarray = field(converter=lambda a: _readonly(a, complex))
-    resonance: np.ndarray = field(converter=lambda a: _readonly(a, np.int64))
-    exponents: np.ndarray = field(converter=lambda a: _readonly(a, np.int64))
-    mode: np.ndarray = field(converter=lambda a: _readonly(a, np.int64))
-    beta: np.ndarray = field(converter=lambda a: _readonly(a, complex))
-    r: np.ndarray = field(converter=lambda a: _readonly(a, complex))
+    lam: np.ndarray = field(converter=lambda a: readonly(a, complex))
+    resonance: np.ndarray = field(converter=lambda a: readonly(a, np.int64))
+    exponents: np.ndarray = field(converter=lambda a: readonly(a, np.int64))
+    mode: np.ndarray = field(converter=lambda a: readonly(a, np.int64))
+    beta: np.ndarray = field(converter=lambda a: readonly(a, complex))
+    r: np.ndarray = field(converter=lambda a: readonly(a, complex))
     _groups: tuple = field(init=False, repr=False)
 
     def __attrs_post_init__(self):

@@ -30,18 +30,13 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from attrs import field, frozen
 
+from contcore.arrays import readonly_complex
 from contcore.errors import ConvergenceError, ProblemSpecError
 
 logger = logging.getLogger(__name__)
 
 #: systems with at most this many DOFs use the dense QZ algorithm when ``method="auto"``
 DENSE_MAX_DOF = 200
-
-
-def _readonly(a, dtype=complex) -> np.ndarray:
-    arr = np.array(a, dtype=dtype, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @frozen(eq=False)
@@ -60,9 +55,9 @@ class LinearSpectrum:
         Algorithm that produced them.
     """
 
-    eigenvalues: np.ndarray = field(converter=_readonly)
-    phi: np.ndarray = field(converter=_readonly)
-    theta: np.ndarray = field(converter=_readonly)
+    eigenvalues: np.ndarray = field(converter=readonly_complex)
+    phi: np.ndarray = field(converter=readonly_complex)
+    theta: np.ndarray = field(converter=readonly_complex)
     method: str = "dense"
 
     @property

@@ -2,16 +2,11 @@
 
 from __future__ import annotations
 
-import numpy as np
+from contcore.arrays import readonly, readonly_int
+
+readonly_int_array = readonly_int
 
 
-def readonly_array(a, dtype=float) -> np.ndarray:
-    """A read-only copy of ``a`` as an array of ``dtype``."""
-    arr = np.array(a, dtype=dtype, copy=True)
-    arr.setflags(write=False)
-    return arr
-
-
-def readonly_int_array(a) -> np.ndarray:
-    """A read-only copy of ``a`` as an int64 array."""
-    return readonly_array(a, np.int64)
+def readonly_array(a, dtype=float):
+    """:func:`contcore.arrays.readonly` with a float default."""
+    return readonly(a, dtype)
