@@ -12,9 +12,10 @@ and the full model started from its last point (red circles).  Projection on (q2
 For each chaotic attractor the maximum Lyapunov exponent of the ROM is estimated (paper:
 0.0038 and 0.0041).
 
-Run ``python examples/fig_chaos_isola.py --out figures`` (a few minutes); ``--quick`` integrates
-the full model over 60 instead of 600 forcing periods, samples 4000 instead of 20000 ROM
-section points and averages the exponent over 3000 instead of 20000 time units.
+Run ``python examples/fig_chaos_isola.py --out figures`` (about 10 minutes); ``--quick``
+integrates the full model over 60 instead of 2500 (tori) and 600 (chaos) forcing periods, samples
+4000 instead of 20000 ROM section points and averages the exponent over 3000 instead of 20000
+time units (about 30 s).
 """
 
 from __future__ import annotations
@@ -42,8 +43,11 @@ Q2, DQ2 = 1, 6  # (q2, dq2/dt) in the full state (q1..q5, dq1..dq5)
 def _settings(quick: bool) -> dict:
     """Forcing periods of the ROM section / full runs, ROM time units of the exponent."""
     if quick:
-        return {"rom_transient": 20000, "rom_periods": 4000, "full_periods": 60, "lyapunov": 3000.0}
-    return {"rom_transient": 20000, "rom_periods": 20000, "full_periods": 600, "lyapunov": 20000.0}
+        return {"rom_transient": 20000, "rom_periods": 4000, "torus_periods": 60, "full_periods": 60,
+                "lyapunov": 3000.0}
+    # 2500 forcing periods (~400 time units) go once round the tori (T = 390 at E, 382 at F)
+    return {"rom_transient": 20000, "rom_periods": 20000, "torus_periods": 2500, "full_periods": 600,
+            "lyapunov": 20000.0}
 
 
 def torus_section(rom, omega: float, n: dict) -> dict:
@@ -54,7 +58,7 @@ def torus_section(rom, omega: float, n: dict) -> dict:
     t = np.linspace(0.0, cycle.period, N_CURVE)
     states = integrate(rom.cartesian, cycle.x[:, 0], [omega, EPS], (0.0, cycle.period), t_eval=t).state
     curve = cycle_curve(rom, states, omega, EPS)
-    full = full_section(rom, curve[:, 0], omega, EPS, n_periods=n["full_periods"])
+    full = full_section(rom, curve[:, 0], omega, EPS, n_periods=n["torus_periods"])
     return {"period": cycle.period, "rom": curve, "full": full, "distance": section_distance(full, curve)}
 
 
