@@ -41,6 +41,7 @@ EPS = 0.01
 OMEGA_RANGE = (39.2, 39.7)
 PD_INDEX = {"PD9": 8, "PD11": 10}  # along the FRC-QO from HB1 (paper numbering)
 N_CURVE = 2000
+MAX_MARKERS = 500  # full-system section points drawn per panel (all are measured)
 
 
 def doubling_separation(rom, branch, index: int) -> float:
@@ -104,8 +105,11 @@ def main(out_dir, quick: bool = False) -> dict:
         full = DenseFirstOrder(system, omega, eps).simulate(curve[:, 0], n_periods, rtol=1e-9, atol=1e-12)
         distance = np.array([np.min(np.linalg.norm(curve - p[:, None], axis=0)) for p in full.T])
         diameter = float(np.max(np.linalg.norm(curve - curve.mean(axis=1, keepdims=True), axis=0)) * 2)
-        ax.plot(*np.hstack([curve, curve[:, :1]])[:2], "-", color="b", linewidth=1, label="SSM prediction")
-        ax.plot(full[0], full[1], "o", color="r", markerfacecolor="none", markersize=3, label="full system")
+        step = max(1, full.shape[1] // MAX_MARKERS)
+        ax.plot(full[0, ::step], full[1, ::step], "o", color="r", markerfacecolor="none", markersize=3,
+                label="full system" + (f" (every {step}th point)" if step > 1 else ""))
+        ax.plot(*np.hstack([curve, curve[:, :1]])[:2], "-", color="b", linewidth=1, label="SSM prediction",
+                zorder=3)
         level = "Period2" if name in "AC" else "Period4"
         ax.set_title(rf"{name} ({level}), $\Omega$ = {omega:.6f}, {n_periods} periods", fontsize=10)
         ax.set_xlabel(r"$q_1$")

@@ -38,7 +38,7 @@ def test_frc_qo_amplitudes_are_those_of_the_full_systems_invariant_tori(tmp_path
     assert difference < 5e-3  # measured 1.95e-3 (q2 at Omega = 39.45651)
 
 
-@pytest.mark.slow  # about 50 s: FRC-QO up to torus H (480 steps) and two invariant circles, m = 16
+@pytest.mark.slow  # 50 s alone, 150 s on a loaded 2-core machine: FRC-QO up to H, two circles (m = 16)
 def test_sections_of_tori_g_and_h_lie_on_the_full_invariant_circles(tmp_path):
     result = run("fig_verify_Tor_q1q2", tmp_path)
     for name, measured in (("G", 8.8e-4), ("H", 1.2e-3)):
@@ -46,7 +46,7 @@ def test_sections_of_tori_g_and_h_lie_on_the_full_invariant_circles(tmp_path):
     assert result["G"]["rho_full"] == pytest.approx(result["G"]["rho_rom"], rel=1e-3)  # measured 7.6e-5
 
 
-@pytest.mark.slow  # about 1.5 minutes: FRC-QO up to H and 1000 full-system periods per torus
+@pytest.mark.slow  # 1.5 min alone, 3.6 min loaded: FRC-QO up to H, 1000 full-system periods per torus
 def test_full_trajectories_leave_torus_g_and_stay_on_torus_h(tmp_path):
     result = run("fig_verify_stability_q1q2", tmp_path)
     g, h = result["G"]["distance"], result["H"]["distance"]
@@ -56,10 +56,10 @@ def test_full_trajectories_leave_torus_g_and_stay_on_torus_h(tmp_path):
     assert h.max() < 5e-3
 
 
-@pytest.mark.slow  # about 4 minutes: FRC-QO past PD11, two PD cascades, 4 x 300 full-system periods
+@pytest.mark.slow  # 4 min alone, 6.4 min loaded: FRC-QO past PD11, two PD cascades, 4 x 300 periods
 def test_period2_and_period4_sections_match_full_simulations(tmp_path):
     result = run("fig_verify_L2_3_system2", tmp_path)
     assert all(name in result for name in "ABCD")
     # largest distance of the full stroboscopic points to the ROM curve / its diameter: measured
-    # 2.6e-3 (A), 6.1e-3 (B), 3.2e-3 (C), 6.3e-3 (D)
+    # 2.6e-3 (A), 6.1e-3 (B), 3.2e-3 (C), 6.3e-3 (D); full mode (one slow period each) 4.7e-3 to 8.8e-3
     assert max(result[name]["distance"].max() for name in "ABCD") < 2e-2
