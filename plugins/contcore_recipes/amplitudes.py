@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from contcore.errors import ProblemSpecError
 from contcore.study import Study
 from contcore_po.periodic_orbit import segment_of
 
@@ -108,6 +109,16 @@ def add_orbit_amplitudes(study: Study, run: str, rom, outputs=None, n_samples: i
     return study.add_columns(run, cols)
 
 
+def _check_fixed_mesh(branch, run: str) -> None:
+    """Only labelled points store their mesh: a run whose mesh moved cannot be resampled."""
+    meshes = [np.asarray(p.metadata.get("coll.mesh", ())) for p in branch.special_points]
+    if any(m.shape != meshes[0].shape or not np.array_equal(m, meshes[0]) for m in meshes[1:]):
+        raise ProblemSpecError(
+            f"run {run!r} adapted its collocation mesh, and only its labelled points store theirs: "
+            "torus amplitudes of every point need a fixed mesh (continue without `adaptation`, or "
+            "map back the labelled points with rom.torus_output_series)")
+
+
 def add_torus_amplitudes(study: Study, run: str, rom, outputs=None, n_phase: int = 24, n_cycle: int = 48):
     """Columns ``amp.<output>`` over the invariant tori mapped back from a run of cycles.
 
@@ -118,6 +129,7 @@ def add_torus_amplitudes(study: Study, run: str, rom, outputs=None, n_phase: int
     branch = study.load(run)
     outputs = _outputs(rom, outputs)
     field = rom.cartesian
+    _check_fixed_mesh(branch, run)
     tau = segment_of(field, branch.special_points[0].metadata).mesh.base_times
     omega, eps, period = branch.column("Omega"), branch.column("eps"), branch.column("T")
     x0 = forced_response_table(rom, omega)

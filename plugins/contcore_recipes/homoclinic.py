@@ -24,6 +24,7 @@ import numpy as np
 from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore.study import Study
+from contcore_coll.mesh_adaptation import MeshAdaptation
 from contcore_ep import equilibrium_problem, hopf_data
 from contcore_po import cycles_from_hopf, fixed_period_family
 from contcore_recipes.amplitudes import add_orbit_amplitudes, add_torus_amplitudes
@@ -33,6 +34,9 @@ log = logging.getLogger(__name__)
 
 APPROACH_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=50.0, max_steps=4000, directions=(1,), event_tol=1e-7)
 FAMILY_SETTINGS = Settings(h0=1e-3, hmin=1e-9, hmax=0.1, max_steps=400, directions=(1, -1))
+#: mesh adaptation that keeps the collocation error below 1e-5 up to T_s = 5000 (two-dof, O(3));
+#: a uniform 80-interval mesh there has an error of 3e-3 and spurious eps extrema
+TINF_ADAPTATION = MeshAdaptation(tol=1e-6, ntst_min=10, ntst_max=300, every=5)
 
 
 def frc_po_from_above(study: Study, rom, omega_range, *, eps=None, name: str = "frc_po",
@@ -92,8 +96,9 @@ def tinf_curve(study: Study, rom, run: str, *, eps_range=(1e-4, 0.05), omega_ran
 
     That point must be the end of :func:`large_period_cycles` at ``T = period``;
     ``adaptation`` as there.  Returns
-    the :class:`~contcore.branch.Branch` with ``amp.<output>`` torus columns; its ``EX``
-    points in ``eps`` are the critical amplitudes.
+    the :class:`~contcore.branch.Branch` with ``amp.<output>`` torus columns (not with an
+    ``adaptation``: only labelled points then keep their mesh); its ``EX`` points in ``eps``
+    are the critical amplitudes.
     """
     branch = study.load(run)
     point = branch.special_points[-1]
@@ -103,8 +108,10 @@ def tinf_curve(study: Study, rom, run: str, *, eps_range=(1e-4, 0.05), omega_ran
     start = fixed_period_family(rom.cartesian, point, ("Omega", "eps"), parent=(run, point.label),
                                 adaptation=adaptation)
     omega = tuple(omega_range or branch.settings["bounds"]["Omega"])
-    study.run(name, start.problem, bounds={"Omega": omega, "eps": (lo, hi)},
-              settings=settings or FAMILY_SETTINGS, **start.study_arguments())
+    branch = study.run(name, start.problem, bounds={"Omega": omega, "eps": (lo, hi)},
+                       settings=settings or FAMILY_SETTINGS, **start.study_arguments())
+    if adaptation is not None:  # an adapted run keeps the mesh of its labelled points only
+        return branch
     return add_torus_amplitudes(study, name, rom, outputs)
 
 

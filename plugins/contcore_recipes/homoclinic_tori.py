@@ -31,10 +31,9 @@ from contcore.study import Study
 from contcore_coll.mesh_adaptation import MeshAdaptation
 from contcore_ep import hopf_data
 from contcore_po import cycles_from_hopf, segment_of
-from contcore_recipes.homoclinic import APPROACH_SETTINGS, frc_po_from_above
+from contcore_recipes.homoclinic import APPROACH_SETTINGS, TINF_ADAPTATION, frc_po_from_above
 
-#: mesh adaptation that keeps the collocation error below 1e-5 up to T_s = 5000 (two-dof, O(3))
-ADAPTATION = MeshAdaptation(tol=1e-6, ntst_min=10, ntst_max=300, every=5)
+ADAPTATION = TINF_ADAPTATION
 
 
 @attrs.frozen

@@ -29,7 +29,8 @@ from contcore_recipes.cascade import CASCADE_SETTINGS, period_doubling_cascade
 from contcore_recipes.curves import CURVE_SETTINGS, bifurcation_curves
 from contcore_recipes.frc import QO_SETTINGS, frc_po, frc_qo
 from contcore_recipes.full_system import frc_po_full
-from contcore_recipes.homoclinic import FAMILY_SETTINGS, frc_po_from_above, large_period_cycles, tinf_curve
+from contcore_recipes.homoclinic import (FAMILY_SETTINGS, TINF_ADAPTATION, frc_po_from_above, large_period_cycles,
+                                        tinf_curve)
 from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
 from contcore_recipes.validation import validate
 from contcore_ssm import reduce
@@ -212,9 +213,10 @@ def run_tinf(defaults: ProblemDefaults, study: Study, **settings) -> list:
     if hb >= len(by_omega):
         raise ProblemSpecError(f"tinf: `hb` = {hb} but the FRC-PO has {len(by_omega)} HB points")
     large_period_cycles(study, rom, "frc_po", hb=by_omega[hb], period=recipe_option(settings, "period", 5000.0),
-                        omega_range=omega, ntst=max(ntst, 80))
+                        omega_range=omega, ntst=max(ntst, 80), adaptation=TINF_ADAPTATION)
     tinf_curve(study, rom, "tinf_approach", eps_range=(1e-4, recipe_option(settings, "eps_max", 0.05)),
-               omega_range=omega, settings=_steps(settings, FAMILY_SETTINGS), outputs=defaults.outputs)
+               omega_range=omega, settings=_steps(settings, FAMILY_SETTINGS), outputs=defaults.outputs,
+               adaptation=TINF_ADAPTATION)
     return ["frc_po", "tinf_approach", "tinf"]
 
 

@@ -11,6 +11,7 @@ from contcore_oscillators.two_dof import two_dof
 from contcore_recipes.homoclinic import (
     APPROACH_SETTINGS,
     FAMILY_SETTINGS,
+    TINF_ADAPTATION,
     critical_eps,
     frc_po_from_above,
     large_period_cycles,
@@ -49,18 +50,33 @@ def test_period_below_the_hopf_period_is_named(qo_study, rom3):
         large_period_cycles(qo_study, rom3, "frc_po", period=10.0, name="tinf_bad")
 
 
-@pytest.mark.slow
-def test_homoclinic_family_at_eps_003_has_a_critical_eps(tmp_path):
-    """Paper Fig. poTinf_x2: cycles of period 5000 exist only above eps_crit = 0.0232 (O(3)).
+@pytest.mark.slow  # about 5 minutes: two approaches and families on adapted meshes
+def test_critical_eps_of_the_homoclinic_limit_does_not_depend_on_the_fixed_period(tmp_path):
+    """Paper Fig. poTinf_x2: below eps_crit no cycle of a large fixed period exists (O(3)).
 
-    Measured here with T = 1000, ntst = 60 (uniform mesh): the family from point A
-    (Omega = 0.99731 at eps = 0.03) has its smallest eps at 0.0269.
+    Near a homoclinic orbit the period grows without bound, so the family of cycles of period
+    T has an eps minimum that converges as T grows. Measured on the adapted mesh: 0.02785
+    at T = 1000 and 2000 (the paper reports 0.0232; not explained).
     """
     rom = reduce(two_dof(eps=0.03), master=(0, 1), order=3, resonance=(1, 2))
     study = Study(tmp_path, save_every=1000)
     po = frc_po_from_above(study, rom, (0.8, 1.3))
     hb1 = int(np.argmin([p.params["Omega"] for p in po.special("HB")]))
-    large_period_cycles(study, rom, "frc_po", hb=hb1, period=1000.0, ntst=60)
-    curve = tinf_curve(study, rom, "tinf_approach")
-    eps_crit = min(critical_eps(curve))
-    assert 0.02 < eps_crit < 0.03
+    found = []
+    for period in (1000.0, 2000.0):
+        large_period_cycles(study, rom, "frc_po", hb=hb1, period=period, ntst=60, adaptation=TINF_ADAPTATION,
+                            name=f"approach_{period:.0f}")
+        curve = tinf_curve(study, rom, f"approach_{period:.0f}", adaptation=TINF_ADAPTATION,
+                           name=f"tinf_{period:.0f}")
+        found.append(min(critical_eps(curve)))
+    assert found[1] == pytest.approx(found[0], abs=5e-4)
+    assert 0.02 < found[1] < 0.03
+
+
+def test_torus_amplitudes_refuse_a_run_that_adapted_its_mesh(qo_study, rom3):
+    from contcore_recipes import add_torus_amplitudes
+
+    large_period_cycles(qo_study, rom3, "frc_po", period=220.0, ntst=40, adaptation=TINF_ADAPTATION,
+                        settings=attrs.evolve(APPROACH_SETTINGS, hmax=5.0, max_steps=200), name="adapted")
+    with pytest.raises(ProblemSpecError, match="adapted its collocation mesh"):
+        add_torus_amplitudes(qo_study, "adapted", rom3)
