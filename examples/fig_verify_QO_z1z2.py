@@ -5,20 +5,23 @@ reduced model, i.e. invariant tori of the 1320-DOF shell: A (Omega = 149) and B 
 FRC-QO from HB1, C (149.395) on the Period2 branch born at PD5 and D (paper 149.403) on the
 Period4 branch born at the first PD point of Period2 (here that branch starts at 149.4042
 and is stable up to 149.4077, so D is its stable cycle nearest 149.406). Each torus is the
-continuation point nearest to its Omega (the returned Omega is the one used). From the torus' point at the cycle's first state
-and forcing phase 0 the full model is marched (generalized-alpha, rho_inf = 0.9, 500 steps
-per period as in the paper, one continuous run). Left: the predicted torus (surface, output
-plane ``(z_out1, z_out2, z_out1'/Omega)``) with the full model's trajectory over its last
-periods (black). Right: the section ``t = 0 mod 2 pi / Omega`` in ``(z_out1, z_out2)``,
-predicted curve (blue) and the full model's returns (red). Returned per torus: the largest
+continuation point nearest to its Omega (the returned Omega is the one used). From the
+torus' point at the cycle's first state and forcing phase 0 the full model is marched
+(generalized-alpha, rho_inf = 0.9, 500 steps per period as in the paper, one continuous run).
+Left: the predicted torus (surface of its ``(z_out1, z_out2)`` values over the cycle and one
+forcing period) with the full model's trajectory over its last 12 periods (black), drawn with
+the forcing phase as the toroidal angle (``phase_embedding``). Right: the section
+``t = 0 mod 2 pi / Omega`` in ``(z_out1, z_out2)``, predicted curve (blue) and the full
+model's returns (red). Returned per torus: the largest
 distance of a return from the predicted curve and the Hausdorff distance (which also counts
 the curve's parts not yet visited), both relative to the curve's diameter in the 4D output
 plane ``(z_out1, z_out2, z_out1'/Omega, z_out2'/Omega)``.
 
 The paper ran 4500 periods per torus (days). ``python examples/fig_verify_QO_z1z2.py --out
-figures`` marches FULL_PERIODS = 40 periods per torus (20-40 minutes on 2 cores at 70-190
-steps/s); ``--quick`` marches 3 periods per torus and stops the doubled branches after 40
-continuation steps (about 3 minutes).
+figures`` marches FULL_PERIODS = 40 periods per torus (33 minutes on the shared 2-core
+machine at load 10-12; 40 periods cover about a third of each section curve, so the
+Hausdorff distance is then set by the unvisited part); ``--quick`` marches 3 periods per
+torus and stops the doubled branches after 40 continuation steps (6 minutes at load 11).
 """
 
 from __future__ import annotations
@@ -81,15 +84,26 @@ def compare_torus(rom, branch, index: int, n_periods: int) -> dict:
             **section_distances(curve, run.returns)}
 
 
+def phase_embedding(z1, z2, phase, radius):
+    """3D points of the torus with the forcing phase as the toroidal angle:
+    ``((R + z_out1) cos phi, (R + z_out1) sin phi, z_out2)`` -- the section at phase ``phi`` is the
+    ``(z_out1, z_out2)`` curve placed in the half-plane of angle ``phi``."""
+    return (radius + z1) * np.cos(phase), (radius + z1) * np.sin(phase), z2
+
+
 def _draw(fig, row: int, name: str, torus: dict):
-    ax3 = fig.add_subplot(4, 2, 2 * row + 1, projection="3d")
+    ax3 = fig.add_subplot(4, 2, 2 * row + 1, projection="3d", computed_zorder=False)
     s = MM * torus["surface"]
-    ax3.plot_surface(s[0], s[1], s[2], color="c", alpha=0.35, linewidth=0, antialiased=False)
-    tail = MM * torus["trajectory"][:, -12 * SAVE_PER_PERIOD :]  # the last 12 periods
-    ax3.plot(tail[0], tail[1], tail[2], "k-", linewidth=0.4)
-    ax3.set_xlabel(r"$z_{out1}$ [mm]")
-    ax3.set_ylabel(r"$z_{out2}$ [mm]")
-    ax3.set_zlabel(r"$\dot z_{out1}/\Omega$ [mm]")
+    radius = 2.5 * float(np.max(np.abs(s[0])))
+    phase = np.linspace(0.0, 2 * np.pi, s.shape[2])[None, :] * np.ones((s.shape[1], 1))
+    ax3.plot_surface(*phase_embedding(s[0], s[1], phase, radius), color="c", alpha=0.3, linewidth=0,
+                     antialiased=False, zorder=1)
+    tail = MM * torus["trajectory"][:, -12 * SAVE_PER_PERIOD - 1 :]  # the last 12 periods
+    tail_phase = 2 * np.pi * np.arange(tail.shape[1]) / SAVE_PER_PERIOD  # the run starts at phase 0
+    ax3.plot(*phase_embedding(tail[0], tail[1], tail_phase, radius), "k-", linewidth=0.5, zorder=5)
+    ax3.set_xlabel(r"$(R + z_{out1}) \cos \Omega t$ [mm]", fontsize=7)
+    ax3.set_ylabel(r"$(R + z_{out1}) \sin \Omega t$ [mm]", fontsize=7)
+    ax3.set_zlabel(r"$z_{out2}$ [mm]", fontsize=7)
     ax3.set_title(f"torus {name}: $\\Omega$ = {torus['Omega']:.4f}, T = {torus['T']:.3f} s", fontsize=9)
     ax = fig.add_subplot(4, 2, 2 * row + 2)
     c = MM * torus["curve"]

@@ -41,7 +41,7 @@ def test_shell_schematic_is_the_papers_mesh(tmp_path):
     assert result["marked"]["load"] == result["marked"]["z_out1"]  # the load acts at z_out1
 
 
-@pytest.mark.slow  # about 2 minutes at load 4-10: ROM, FRC-QO, one PD and one SN curve (120 steps each way)
+@pytest.mark.slow  # 7 minutes at load 11 (about 2 idle): ROM, FRC-QO, one PD and one SN curve (120 steps each way)
 def test_pd_curve_of_tori_crosses_the_run_level_at_the_next_pd_label(tmp_path):
     """The PD curve from PD1 (continued in (Omega, eps)) comes back to eps = 0.03 at a PD point
     the FRC-QO run located by its own multiplier event (a different continuation)."""
@@ -56,7 +56,7 @@ def test_pd_curve_of_tori_crosses_the_run_level_at_the_next_pd_label(tmp_path):
     assert min(abs(w - far[0]) for w in others) < 1e-4
 
 
-@pytest.mark.slow  # about 1.5 minutes: ROM, FRC-QO, period-2 and period-4 branches (40 steps each)
+@pytest.mark.slow  # 4 minutes at load 11: ROM, FRC-QO, period-2 and period-4 branches (40 steps each)
 def test_period2_tori_start_at_twice_the_period_of_pd5(tmp_path):
     result = run("fig_PD2po_z1", tmp_path)
     # PD5's period comes from the FRC-QO run's event location; the doubled branch is a new
@@ -77,7 +77,7 @@ def _cycle_maxima(field, x0, p, period, component):
     return q[1:-1][(q[1:-1] > q[:-2]) & (q[1:-1] > q[2:])]
 
 
-@pytest.mark.slow  # about 3 minutes: the diagram (6 values, 500 s of ROM time each) and the Period2 branch
+@pytest.mark.slow  # 6 minutes at load 11: the diagram (6 values, 500 s of ROM time each) and the Period2 branch
 def test_period2_window_of_the_attractor_diagram_has_the_continued_cycles_maxima(tmp_path):
     """Simulated attractor (transient from the previous value's attractor) against continuation:
     the Period2 branch from PD5, with a UZ point at the diagram's Omega, integrated over its period."""
@@ -108,7 +108,8 @@ def test_period2_window_of_the_attractor_diagram_has_the_continued_cycles_maxima
     expected = _cycle_maxima(field, np.asarray(uz.u[: field.dim]), np.array([omega, uz.params["eps"]]),
                              uz.params["T"], component=1)
     distance = np.abs(simulated[:, None] - expected[None, :])
-    # every recorded maximum is one of the cycle's, and every one of the cycle's is recorded
+    # every recorded maximum is one of the cycle's, and every one of the cycle's is recorded;
+    # measured: 4 maxima, both ways within 1.1e-8
     assert np.max(np.min(distance, axis=1)) < 1e-5
     assert np.max(np.min(distance, axis=0)) < 1e-5
 
@@ -118,12 +119,12 @@ def chaos_z1(tmp_path_factory):
     return run("fig_chaos_z1", tmp_path_factory.mktemp("chaos_z1"))
 
 
-@pytest.mark.slow  # about 3 minutes: ROM, 1000 s of variational equations, 3 periods of the full model
+@pytest.mark.slow  # 4.5 minutes at load 11: ROM, 1000 s of variational equations, 3 periods of the full model
 def test_full_shell_returns_land_on_the_predicted_chaotic_attractor(chaos_z1):
     """The full model, started on the ROM's section, returns onto the ROM's section cloud."""
     gaps = chaos_z1["full_gap_to_rom_cloud"]
     assert gaps[0] < 1e-12  # the start is a point of the cloud
-    # measured: GAP_MEASURED of the cloud's diameter (about 1 mm) after 3 periods
+    # measured: 5.2e-4 of the cloud's diameter (0.90 mm) after 3 periods
     assert gaps.max() < 0.02
     assert chaos_z1["lyapunov"] > 0.0
 
@@ -131,7 +132,8 @@ def test_full_shell_returns_land_on_the_predicted_chaotic_attractor(chaos_z1):
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason=(
     "this O(5) ROM's attractor at Omega = 149.41 has a maximum exponent of 0.0208 1/s (4000 s "
-    "average, running-estimate spread 0.0026 over its last half), 2.6x below the paper's 0.0534; "
+    "average, running-estimate spread 0.0026 over its last half; quick 1000 s: 0.0146), 2.6x "
+    "below the paper's 0.0534; "
     "its cascade sits about 1e-3 rad/s above the paper's (period-4 branch from 149.4042, paper "
     "D = 149.403 already period-4), so 149.41 is nearer the onset of chaos here"))
 def test_lyapunov_of_the_chaotic_attractor_is_the_papers(chaos_z1):
@@ -139,7 +141,7 @@ def test_lyapunov_of_the_chaotic_attractor_is_the_papers(chaos_z1):
     assert chaos_z1["lyapunov"] == pytest.approx(0.0534, rel=0.3)
 
 
-@pytest.mark.slow  # about 5 minutes: ROM, FRC-QO, cascade (40 steps), 4 tori x 3 periods of the full model
+@pytest.mark.slow  # 6 minutes at load 11: ROM, FRC-QO, cascade (40 steps), 4 tori x 3 periods of the full model
 def test_full_shell_returns_stay_on_the_predicted_torus_sections(tmp_path):
     """The full 1320-DOF model, marched from each predicted torus A-D, returns onto its predicted
     section curve (distance relative to the curve's diameter in the output plane)."""
@@ -147,7 +149,7 @@ def test_full_shell_returns_stay_on_the_predicted_torus_sections(tmp_path):
     tori = result["tori"]
     assert all(t["n_unstable"] == 0 for t in tori.values())
     assert tori["C"]["T"] == pytest.approx(2 * result["T_at_PD5"], rel=0.2)  # a Period2 torus
-    # measured after 3 periods: A OFF_A, B OFF_B, C OFF_C, D OFF_D; over 163 periods torus A
-    # stays within 1.3e-2 (docs/problems/shell.md), the bound for all four
+    # measured after 3 periods: A 1.6e-4, B 1.2e-3, C 8.8e-4, D 8.8e-4 (after 40 periods:
+    # 6.9e-3, 9.9e-3, 7.1e-3, 5.2e-3; torus A stays within 1.3e-2 over 163, docs/problems/shell.md)
     for name, torus in tori.items():
-        assert torus["off_curve"] < 1.3e-2, name
+        assert torus["off_curve"] < 5e-3, name
