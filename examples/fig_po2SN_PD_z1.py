@@ -8,9 +8,11 @@ label usually crosses eps = 0.03 again at another PD label, so labels already on
 curve (within 1e-3 rad/s of one of its eps = 0.03 crossings) are skipped. Upper panels:
 projection onto (Omega, eps, ||z_out1||_inf); lower panels: top views (Omega, eps).
 
-Run ``python examples/fig_po2SN_PD_z1.py --out figures`` (10-20 minutes on 2 cores: every
-distinct curve, up to 400 steps per direction); ``--quick`` continues only the curves through
-the first PD and the first SN point, 120 steps per direction (about 2 minutes).
+Run ``python examples/fig_po2SN_PD_z1.py --out figures`` (every distinct curve, up to 400
+steps per direction: 6 PD curves, through labels 4-5, 6-7, 8-9, 10-11, 12-13, 16-17, and 3 SN
+curves, through 2-3, 14-15, 18-19; 31 minutes on the shared 2-core machine at load 10-12);
+``--quick`` continues only the curves through the first PD and the first SN point, 120 steps
+per direction (7 minutes at load 11, about 2 on an idle machine).
 """
 
 from __future__ import annotations
