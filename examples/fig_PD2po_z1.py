@@ -8,9 +8,10 @@ Omega with T free ("Period2", red); at the first PD point of that branch the nex
 starts ("Period4", black). Diamonds mark PD points; the vertical axis is
 ``||z_out1||_inf`` over the torus.
 
-Run ``python examples/fig_PD2po_z1.py --out figures`` (about 1.5 minutes on 2 cores: ROM 8 s,
-FRC-PO 3 s, FRC-QO 20 s, cascade 20 s); ``--quick`` stops each doubled branch after 40
-continuation steps (its first PD points are found within them).
+Run ``python examples/fig_PD2po_z1.py --out figures`` (on an idle 2-core machine about 1 minute:
+ROM 8 s, FRC-PO 3 s, FRC-QO 20 s, cascade 20 s; 3.5 minutes at load 8); ``--quick`` stops each
+doubled branch after 40 continuation steps (its first PD points are found within them; 4
+minutes at load 11).
 """
 
 from __future__ import annotations

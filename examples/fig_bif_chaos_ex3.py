@@ -13,7 +13,7 @@ PD at 149.4042) and is always included.
 
 Run ``python examples/fig_bif_chaos_ex3.py --out figures`` (41 values, transient 400 s and
 record 300 s of ROM time, up and down on a pool of 2 processes, 10-30 minutes on 2 cores);
-``--quick`` takes 6 values, sweep up only, transient 300 s, record 200 s (1-3 minutes).
+``--quick`` takes 6 values, sweep up only, transient 300 s, record 200 s (4 minutes at load 10).
 """
 
 from __future__ import annotations

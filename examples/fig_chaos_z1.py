@@ -12,7 +12,8 @@ the running maximum Lyapunov exponent of the reduced model (variational equation
 
 Run ``python examples/fig_chaos_z1.py --out figures`` (Lyapunov over 4000 s, 4000 ROM section
 points, 40 full-model periods: about 15 minutes on 2 cores); ``--quick`` averages the exponent
-over 1000 s, records 1000 ROM periods and marches the full model for 3 periods (2-3 minutes).
+over 1000 s, records 1000 ROM periods and marches the full model for 3 periods (4 minutes
+at load 11).
 """
 
 from __future__ import annotations
