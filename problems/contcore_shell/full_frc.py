@@ -25,7 +25,7 @@ from contcore_shell.shooting_continuation import shell_shooting_problem
 
 log = logging.getLogger(__name__)
 
-#: The paper's maximal step 0.5 (arclength in (state / 1 mm, Omega)); GMRES to 1e-5.
+#: The paper's maximal step 0.5 (arclength in (state / ``length``, Omega)); GMRES to 1e-5.
 SHOOTING_SETTINGS = Settings(h0=0.1, hmin=1e-6, hmax=0.5, max_steps=400, newton_tol=1e-9, krylov_rtol=1e-5,
                              max_krylov=60)
 
@@ -39,7 +39,7 @@ def linear_response_state(system, Omega: float, eps: float) -> np.ndarray:
 
 
 def frc_po_shooting(study: Study, system, omega_range, *, eps: float | None = None, name: str = "frc_po_full",
-                    steps_per_period: int = 200, length: float = 1e-3, n_floquet_modes: int = 4,
+                    steps_per_period: int = 200, length: float = 2e-2, n_floquet_modes: int = 4,
                     settings: Settings | None = None, ends: tuple = ("lo",)) -> list:
     """Periodic orbits of ``system`` over ``Omega in omega_range`` by shooting (module docstring).
 
@@ -54,7 +54,9 @@ def frc_po_shooting(study: Study, system, omega_range, *, eps: float | None = No
     steps_per_period : int
         Newmark steps per forcing period (paper: 200).
     length : float
-        ``L`` [m] of the state scaling: arclength steps are in units of ``L``.
+        ``L`` [m] of the state scaling: arclength steps are in units of ``L``. The Euclidean
+        norm of the shell's state is about 40 times the amplitude of ``z_out1``, so the
+        default 2 cm weighs a 1 mm amplitude change like a 2 rad/s frequency change.
     n_floquet_modes : int
         Modes of the Floquet Ritz subspace.
     settings : Settings or None
