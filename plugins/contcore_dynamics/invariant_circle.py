@@ -39,15 +39,10 @@ import scipy.sparse as sp
 from attrs import field, frozen
 from scipy.integrate import solve_ivp
 
+from contcore.arrays import readonly_float
 from contcore.errors import ConvergenceError, ProblemSpecError
 
 logger = logging.getLogger(__name__)
-
-
-def _readonly(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 def fourier_basis(theta, n_modes: int) -> np.ndarray:
@@ -113,10 +108,10 @@ class InvariantCircle:
         Parameters of the map, if it carries them.
     """
 
-    coefficients: np.ndarray = field(converter=_readonly)
+    coefficients: np.ndarray = field(converter=readonly_float)
     rho: float
     residual_history: tuple = field(converter=tuple)
-    points: np.ndarray = field(converter=_readonly)
+    points: np.ndarray = field(converter=readonly_float)
     Omega: float | None = None
     eps: float | None = None
 
@@ -188,7 +183,7 @@ class StroboscopicMap:
     """
 
     field: object
-    p: np.ndarray = field(converter=_readonly)
+    p: np.ndarray = field(converter=readonly_float)
     rtol: float = 1e-10
     atol: float = 1e-12
     method: str = "DOP853"
