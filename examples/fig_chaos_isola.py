@@ -88,12 +88,14 @@ def main(out_dir, quick: bool = False) -> dict:
         result["chaos"].append(chaos)
         left, right = axes[row]
         left.plot(torus["rom"][Q2], torus["rom"][DQ2], "b-", linewidth=1.0, label="SSM-based ROM")
-        left.plot(torus["full"][Q2], torus["full"][DQ2], "o", color="r", markerfacecolor="none", markersize=4,
-                  label="full system")
+        every = max(1, torus["full"].shape[1] // 300)  # a few hundred circles keep the blue curve visible
+        left.plot(torus["full"][Q2, ::every], torus["full"][DQ2, ::every], "o", color="r", markerfacecolor="none",
+                  markersize=4, label="full system")
         left.set_title(rf"quasi-periodic (point {point}), $\Omega$ = {omega}")
         right.plot(chaos["rom"][Q2], chaos["rom"][DQ2], ".", color="b", markersize=1.0, label="SSM-based ROM")
-        right.plot(chaos["full"][Q2], chaos["full"][DQ2], "o", color="r", markerfacecolor="none", markersize=4,
-                   label="full system")
+        every = max(1, chaos["full"].shape[1] // 300)
+        right.plot(chaos["full"][Q2, ::every], chaos["full"][DQ2, ::every], "o", color="r", markerfacecolor="none",
+                   markersize=4, label="full system")
         right.set_title(rf"chaotic, $\Omega$ = {omega}, max. Lyapunov exponent {chaos['lyapunov']:.2e}")
         for ax in (left, right):
             ax.set_xlabel(r"$q_2$")
