@@ -12,7 +12,7 @@ The value 149.398 lies in the window of the stable Period2 branch (PD5 149.3888 
 PD at 149.4042) and is always included.
 
 Run ``python examples/fig_bif_chaos_ex3.py --out figures`` (41 values, transient 400 s and
-record 300 s of ROM time, up and down on a pool of 2 processes, 10-30 minutes on 2 cores);
+record 300 s of ROM time, up and down on a pool of 2 processes: 16 minutes at load 7-8);
 ``--quick`` takes 6 values, sweep up only, transient 300 s, record 200 s (4 minutes at load 10).
 """
 

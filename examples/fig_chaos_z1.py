@@ -11,7 +11,8 @@ the running maximum Lyapunov exponent of the reduced model (variational equation
 1 s of ROM time, exponent in 1/s); the paper reports 0.0534 and gives no full-system value.
 
 Run ``python examples/fig_chaos_z1.py --out figures`` (Lyapunov over 4000 s, 4000 ROM section
-points, 40 full-model periods: about 15 minutes on 2 cores); ``--quick`` averages the exponent
+points, 40 full-model periods: 15 minutes on the shared 2-core machine at load 7-8; measured
+exponent 0.0192 1/s, the full model's returns within 4.7e-3 of the section's 0.9 mm); ``--quick`` averages the exponent
 over 1000 s, records 1000 ROM periods and marches the full model for 3 periods (4 minutes
 at load 11).
 """

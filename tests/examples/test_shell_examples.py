@@ -131,9 +131,9 @@ def test_full_shell_returns_land_on_the_predicted_chaotic_attractor(chaos_z1):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason=(
-    "this O(5) ROM's attractor at Omega = 149.41 has a maximum exponent of 0.0208 1/s (4000 s "
-    "average, running-estimate spread 0.0026 over its last half; quick 1000 s: 0.0146), 2.6x "
-    "below the paper's 0.0534; "
+    "this O(5) ROM's attractor at Omega = 149.41 has a maximum exponent of 0.019-0.021 1/s (the "
+    "example's full run, 4000 s: 0.0192, spread 0.004 over its last half; quick 1000 s: 0.0146), "
+    "2.6-2.8x below the paper's 0.0534; "
     "its cascade sits about 1e-3 rad/s above the paper's (period-4 branch from 149.4042, paper "
     "D = 149.403 already period-4), so 149.41 is nearer the onset of chaos here"))
 def test_lyapunov_of_the_chaotic_attractor_is_the_papers(chaos_z1):
