@@ -287,8 +287,9 @@ class Continuation:
             row[problem.dim] = 1.0
         res = bordered_newton(system, U0, row, row @ U0, self.counters,
                               tol=self.settings.newton_tol, max_iter=max(self.settings.max_newton, 20))
-        if not res.converged and res.message == "singular Jacobian":
-            # the start lies at a fold of the first active parameter: any hyperplane through
+        if not res.converged and self.start_tangent is None:
+            # the start lies at (or just past) a fold of the first active parameter, where
+            # its hyperplane is tangent to the curve or misses it: any hyperplane through
             # U0 that the curve crosses transversally fixes the point as well
             row = _generic_row(U0.size)
             res = bordered_newton(system, U0, row, row @ U0, self.counters,

@@ -142,6 +142,21 @@ def test_start_exactly_at_a_fold_is_accepted():
     np.testing.assert_allclose(p, x ** 2, atol=1e-9)
 
 
+def test_start_just_past_a_fold_is_accepted():
+    # p = -1e-3 has no solution of p = x^2: Newton on the start hyperplane of p wanders
+    from contcore.problem import ProblemBuilder
+    b = ProblemBuilder("past-fold-start")
+    ix = b.add_unknowns("x", [0.3])
+    ip = b.add_unknowns("p", [-1e-3])
+    b.add_zero("f", lambda v, d: [v[1] - v[0] ** 2], np.r_[ix, ip], dim=1,
+               jac=lambda v, d: np.array([[-2 * v[0], 1.0]]))
+    b.add_parameters(["p"], ip)
+    br = continuation(b.build(), ["p"], bounds={"p": (-1, 1)}, settings=Settings(h0=0.1, hmax=0.1))
+    x, p = np.array(br.solutions).T
+    assert x.min() < -0.9 and x.max() > 0.9
+    np.testing.assert_allclose(p, x ** 2, atol=1e-9)
+
+
 def test_failing_adapter_ends_the_run_with_mx(fold):
     from contcore.errors import ConvergenceError
     from contcore.problem import ProblemBuilder

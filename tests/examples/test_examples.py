@@ -32,6 +32,31 @@ def run(name: str, folder: Path) -> dict:
     return result
 
 
+#: every \label{fig:...} of the paper and its script (`&`, `-`, spaces -> `_`)
+PAPER_FIGURES = {
+    "FulltoROM": "fig_FulltoROM", "ep_x1_X2": "fig_ep_x1_X2", "HB2po_x1": "fig_HB2po_x1",
+    "po2PD_x1": "fig_po2PD_x1", "homo_x1": "fig_homo_x1", "homo_saddle": "fig_homo_saddle",
+    "saddle&period": "fig_saddle_period", "poTinf_x2": "fig_poTinf_x2", "L3_x2": "fig_L3_x2",
+    "bif-chaos-ex1": "fig_bif_chaos_ex1", "chaos_x2": "fig_chaos_x2", "beam": "fig_beam",
+    "ep_q1_q2": "fig_ep_q1_q2", "HB2po_q1_q2": "fig_HB2po_q1_q2", "isola_q2&L3": "fig_isola_q2_L3",
+    "chaos&isola": "fig_chaos_isola", "bif-chaos-ex2": "fig_bif_chaos_ex2", "isolapo2SN": "fig_isolapo2SN",
+    "isolapo2SN_3D": "fig_isolapo2SN_3D", "system3": "fig_system3", "ep_z1_z2": "fig_ep_z1_z2",
+    "HB2po_z1_z2": "fig_HB2po_z1_z2", "po2SN&PD_z1": "fig_po2SN_PD_z1", "PD2po_z1": "fig_PD2po_z1",
+    "bif-chaos-ex3": "fig_bif_chaos_ex3", "chaos_z1": "fig_chaos_z1", "verify_L2_stable": "fig_verify_L2_stable",
+    "PSD-qusia": "fig_PSD_qusia", "verify PO_q1q2": "fig_verify_PO_q1q2", "verify QO_q1q2": "fig_verify_QO_q1q2",
+    "verify Tor_q1q2": "fig_verify_Tor_q1q2", "verify stability_q1q2": "fig_verify_stability_q1q2",
+    "verify L2&3 of system2": "fig_verify_L2_3_system2", "lyapuv-ex2-chaos": "fig_lyapuv_ex2_chaos",
+    "verify PO_z1z2": "fig_verify_PO_z1z2", "verify QO-z1z2": "fig_verify_QO_z1z2",
+}
+
+
+def test_every_paper_figure_has_an_example():
+    assert len(PAPER_FIGURES) == 36
+    missing = [label for label, script in PAPER_FIGURES.items() if not (EXAMPLES / f"{script}.py").is_file()]
+    assert not missing
+    assert len(list(EXAMPLES.glob("fig_*.py"))) == len(PAPER_FIGURES)
+
+
 def test_every_example_has_main_and_a_command_line():
     for script in sorted(EXAMPLES.glob("fig_*.py")):
         text = script.read_text()
