@@ -40,6 +40,7 @@ def test_beam_schematic_modes_have_the_rom_spectrum_frequencies(tmp_path):
     assert np.max(np.abs(result["mode_shapes"][0] - exact)) < 1e-12
 
 
+@pytest.mark.slow  # about 30 s quiet, 56 s on a loaded machine: four full-system runs and Lyapunov exponents
 def test_coexisting_attractors_full_system_stays_on_the_rom_sections(tmp_path):
     result = run("fig_chaos_isola", tmp_path)
     for torus, chaos, published in zip(result["torus"], result["chaos"], (0.0038, 0.0041)):
