@@ -34,6 +34,25 @@ OUTPUTS = ("z_out1", "z_out2")
 LABELS = {"z_out1": r"$\Vert z_{out,1} \Vert_\infty$ [m]", "z_out2": r"$\Vert z_{out,2} \Vert_\infty$ [m]"}
 
 
+def draw(out: Path, po, full) -> list:
+    """One PNG per output: the ROM's FRC-PO (lines) and the full system's orbits (markers)."""
+    figures = []
+    stable = full.column("n_unstable") == 0
+    for output in OUTPUTS:
+        ax = plot_branch(po, "Omega", f"amp.{output}", color="b", label="SSM O(5)", markers=False)
+        omega, amp = full.column("Omega"), full.column(f"amp.{output}")
+        ax.plot(omega[stable], amp[stable], "o", mfc="none", color="k", ms=5, label="shooting, stable")
+        ax.plot(omega[~stable], amp[~stable], "s", mfc="none", color="r", ms=5, label="shooting, unstable")
+        ax.set_xlabel(r"$\Omega$ [rad/s]")
+        ax.set_ylabel(LABELS[output])
+        ax.set_title("FRC-PO of the shell: SSM O(5) vs full-system shooting")
+        ax.legend(loc="best", fontsize=8)
+        path = out / f"verify_PO_z1z2_{output}.png"
+        save_figure(ax, path)
+        figures.append(path)
+    return figures
+
+
 def main(out_dir, quick: bool = False) -> dict:
     """Write ``verify_PO_z1z2_<output>.png``; return the full points, their gaps to the ROM and timings."""
     out = Path(out_dir)
@@ -50,20 +69,7 @@ def main(out_dir, quick: bool = False) -> dict:
     runs = frc_po_shooting(study, system, window, steps_per_period=200, settings=settings)
     shooting_seconds = time.perf_counter() - started
     full = study.load(runs[0])
-    figures = []
-    for output in OUTPUTS:
-        ax = plot_branch(po, "Omega", f"amp.{output}", color="b", label="SSM O(5)")
-        stable = full.column("n_unstable") == 0
-        omega, amp = full.column("Omega"), full.column(f"amp.{output}")
-        ax.plot(omega[stable], amp[stable], "o", mfc="none", color="k", ms=5, label="shooting, stable")
-        ax.plot(omega[~stable], amp[~stable], "s", mfc="none", color="r", ms=5, label="shooting, unstable")
-        ax.set_xlabel(r"$\Omega$ [rad/s]")
-        ax.set_ylabel(LABELS[output])
-        ax.set_title("FRC-PO of the shell: SSM O(5) vs full-system shooting")
-        ax.legend(loc="best", fontsize=8)
-        path = out / f"verify_PO_z1z2_{output}.png"
-        save_figure(ax, path)
-        figures.append(path)
+    figures = draw(out, po, full)
     gaps = [frc_gap(po, "amp.z_out1", w, a) for w, a in zip(full.column("Omega"), full.column("amp.z_out1"))]
     return {"figures": figures, "Omega": full.column("Omega"), "gaps": np.array(gaps),
             "full_stable": full.column("n_unstable") == 0, "rom": po, "full": full,
