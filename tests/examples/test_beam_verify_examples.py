@@ -6,22 +6,9 @@ period-2 pi / Omega map (:mod:`contcore_dynamics.invariant_circle`), full-system
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
 
 import pytest
-
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-
-
-def run(name: str, folder: Path) -> dict:
-    spec = importlib.util.spec_from_file_location(f"example_{name}", EXAMPLES / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    result = module.main(folder, quick=True)
-    for path in result["figures"]:
-        assert Path(path).is_file() and Path(path).stat().st_size > 1000, path
-    return result
+from tests.examples.runner import run
 
 
 def test_rom_sn_and_hb_points_are_full_system_folds_and_ns_points(tmp_path):

@@ -8,28 +8,12 @@ system integrated from the SSM prediction.
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
+from tests.examples.runner import EXAMPLES, run
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 FULL_NS_TWO_DOF = (0.987743, 1.009667)  # full-system collocation, Neimark-Sacker points
-
-
-def load(name: str):
-    spec = importlib.util.spec_from_file_location(f"example_{name}", EXAMPLES / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def run(name: str, folder: Path) -> dict:
-    result = load(name).main(folder, quick=True)
-    for path in result["figures"]:
-        assert Path(path).is_file() and Path(path).stat().st_size > 1000, path
-    return result
 
 
 #: every \label{fig:...} of the paper and its script (`&`, `-`, spaces -> `_`)

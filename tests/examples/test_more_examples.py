@@ -7,23 +7,10 @@ FRC-PO, and the full system integrated from the SSM prediction.
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
-
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-
-
-def run(name: str, folder: Path) -> dict:
-    spec = importlib.util.spec_from_file_location(f"example_{name}", EXAMPLES / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    result = module.main(folder, quick=True)
-    for path in result["figures"]:
-        assert Path(path).is_file() and Path(path).stat().st_size > 1000, path
-    return result
+from tests.examples.runner import run
 
 
 def test_frc_po_shell_brackets_the_linear_natural_frequency(tmp_path):

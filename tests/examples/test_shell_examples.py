@@ -10,23 +10,10 @@ mesh test are ``slow`` (durations measured on the shared 2-core machine).
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
-
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-
-
-def run(name: str, folder: Path) -> dict:
-    spec = importlib.util.spec_from_file_location(f"example_{name}", EXAMPLES / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    result = module.main(folder, quick=True)
-    for path in result["figures"]:
-        assert Path(path).is_file() and Path(path).stat().st_size > 1000, path
-    return result
+from tests.examples.runner import run
 
 
 def test_shell_schematic_is_the_papers_mesh(tmp_path):

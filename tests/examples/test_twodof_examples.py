@@ -8,27 +8,10 @@ the import system (the chart's function names).
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
-
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-
-
-def load(name: str):
-    spec = importlib.util.spec_from_file_location(f"example_{name}", EXAMPLES / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def run(name: str, folder: Path) -> dict:
-    result = load(name).main(folder, quick=True)
-    for path in result["figures"]:
-        assert Path(path).is_file() and Path(path).stat().st_size > 1000, path
-    return result
+from tests.examples.runner import run, load
 
 
 def test_framework_chart_names_only_functions_that_exist(tmp_path):
