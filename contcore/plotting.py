@@ -68,10 +68,11 @@ def _extend(mask: np.ndarray) -> np.ndarray:
 
 
 def save_figure(ax, path) -> None:
-    """Save the figure of ``ax`` as PNG (tight layout) and close it."""
+    """Save ``ax``'s figure (or ``ax`` itself, a Figure) as PNG (tight layout, 130 dpi) and close it."""
     import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
-    fig = ax.figure
+    fig = ax if isinstance(ax, Figure) else ax.figure
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)

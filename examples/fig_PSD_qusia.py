@@ -23,6 +23,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_dynamics import integrate, power_spectral_density, stroboscopic_section  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_ssm import reduce  # noqa: E402
@@ -69,10 +70,8 @@ def main(out_dir, quick: bool = False) -> dict:
     axes[1].set_xlabel("frequency (cycles per forcing period)")
     axes[1].set_ylabel(r"PSD of $x_2$ on the section")
     axes[1].legend(fontsize=8)
-    fig.tight_layout()
     path = out / "PSD_qusia.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {
         "figures": [path],
         "rom_points": rom_points,

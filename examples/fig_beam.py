@@ -24,6 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import scipy.linalg  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_beam import BeamParameters, galerkin  # noqa: E402
 
 N_XI = 401
@@ -83,10 +84,8 @@ def main(out_dir, quick: bool = False) -> dict:
     bottom.set_ylim(-1.3, 1.6)
     bottom.legend(loc="upper right", fontsize=8)
     bottom.set_title(rf"$\omega_2/\omega_1$ = {omega[1] / omega[0]:.6f}, $n$ = {params.n} sine modes")
-    fig.tight_layout()
     path = out / "beam.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {"figures": [path], "omega": omega[:2].copy(), "xi": xi, "mode_shapes": shapes,
             "mode_vectors": vectors[:, :2].copy(), "a0": params.a0}
 

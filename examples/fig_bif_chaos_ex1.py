@@ -22,6 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_dynamics import Observable, attractor_diagram  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_ssm import reduce  # noqa: E402
@@ -62,10 +63,8 @@ def main(out_dir, quick: bool = False) -> dict:
     ax.set_xlabel(r"$\Omega$")
     ax.set_ylabel(r"max $\rho_1 \cos\theta_1$ on the attractor")
     ax.set_title("ROM attractors, two-dof, eps = 0.01, O(3)")
-    fig.tight_layout()
     path = out / "bif_chaos_ex1.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     distinct = {}
     for branch in diagram.branches:
         for sample in branch.samples:

@@ -21,6 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_beam import beam  # noqa: E402
 from contcore_dynamics import Observable, attractor_diagram  # noqa: E402
 from contcore_ssm import reduce  # noqa: E402
@@ -65,10 +66,8 @@ def main(out_dir, quick: bool = False) -> dict:
         ax.set_xlabel(r"$\Omega$")
         ax.set_ylabel(label)
     axes[0].set_title("ROM attractors, curved beam, eps = 0.01, O(3)")
-    fig.tight_layout()
     path = out / "bif_chaos_ex2.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {"figures": [path], "n_distinct": distinct}
 
 

@@ -27,6 +27,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_dynamics import Observable, attractor_diagram, process_pool  # noqa: E402
 from contcore_shell import shell  # noqa: E402
 from contcore_ssm import reduce  # noqa: E402
@@ -77,10 +78,8 @@ def main(out_dir, quick: bool = False) -> dict:
     ax.set_xlabel(r"$\Omega$ [rad/s]")
     ax.set_ylabel(r"max $\rho_1 \sin\theta_1$")
     ax.set_title("ROM attractors, shallow shell, eps = 0.03, O(5) (blue up, red down)", fontsize=9)
-    fig.tight_layout()
     path = out / "bif_chaos_ex3.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {"figures": [path], "points": points, "n_distinct": distinct, "period2_omega": PERIOD2_OMEGA}
 
 

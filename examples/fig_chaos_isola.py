@@ -29,6 +29,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_beam import beam  # noqa: E402
 from contcore_beam.coexisting_attractors import EPS, OMEGA_E, OMEGA_F, attractor_start  # noqa: E402
 from contcore_dynamics import integrate, lyapunov_spectrum  # noqa: E402
@@ -102,10 +103,8 @@ def main(out_dir, quick: bool = False) -> dict:
             ax.set_ylabel(r"$\dot q_2$")
             ax.legend(loc="best", fontsize=8)
     fig.suptitle(r"curved beam, period-$2\pi/\Omega$ map, $\epsilon$ = 0.01, O(3) ROM vs full system")
-    fig.tight_layout()
     path = out / "chaos_isola.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     result["figures"].append(path)
     return result
 

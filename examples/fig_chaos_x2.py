@@ -24,6 +24,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_dynamics import integrate, lyapunov_spectrum, power_spectral_density, stroboscopic_section  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_ssm import reduce  # noqa: E402
@@ -82,10 +83,8 @@ def main(out_dir, quick: bool = False) -> dict:
     axes[2].set_xlabel("forcing periods after the transient")
     axes[2].set_ylabel("maximum Lyapunov exponent")
     axes[2].set_title(f"final estimate {lyap.maximum:.2e}")
-    fig.tight_layout()
     path = out / "chaos_x2.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {
         "figures": [path],
         "lyapunov": lyap.maximum,

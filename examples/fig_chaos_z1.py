@@ -28,6 +28,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_dynamics import integrate, lyapunov_spectrum, power_spectral_density  # noqa: E402
 from contcore_recipes.torus_comparison import full_run, section_curve  # noqa: E402
 from contcore_shell import shell  # noqa: E402
@@ -95,10 +96,8 @@ def main(out_dir, quick: bool = False) -> dict:
     axes[2].set_ylabel("maximum Lyapunov exponent [1/s]")
     axes[2].set_title(f"final estimate {lyap.maximum:.4f}", fontsize=9)
     axes[2].legend(fontsize=7)
-    fig.tight_layout()
     path = out / "chaos_z1.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {"figures": [path], "lyapunov": float(lyap.maximum), "lyapunov_spread": float(lyap.spread()),
             "lyapunov_times": lyap.times, "lyapunov_running": lyap.running[:, 0],
             "rom_section": rom_section, "full_returns": full.returns,

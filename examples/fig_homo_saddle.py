@@ -29,6 +29,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
 from contcore_recipes.homoclinic_tori import (  # noqa: E402
@@ -89,10 +90,8 @@ def main(out_dir, quick: bool = False) -> dict:
         zoom.tick_params(labelsize=6)
     axes[0].legend(fontsize=6.5, loc="lower left")
     axes[0].set_title(rf"period-$2\pi/\Omega$ map, $\epsilon$ = {EPS}, O(3): $\Omega \to \Omega_A$", fontsize=10)
-    fig.tight_layout()
     path = out / "homo_saddle.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {"figures": [path], "Omega": omegas, "T": periods, "Omega_homo": omega_homo,
             "saddle": saddle, "saddle_section": saddle_section, "distance_to_saddle": distances,
             "curve_size": float(np.ptp(curves[-1], axis=1).max()), "curves": curves,

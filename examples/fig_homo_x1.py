@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 
 from contcore import Study  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
-from contcore.plotting import plot_branch  # noqa: E402
+from contcore.plotting import plot_branch, save_figure  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_po import cycles_from_hopf  # noqa: E402
 from contcore_ep import equilibrium_problem  # noqa: E402
@@ -86,10 +86,8 @@ def main(out_dir, quick: bool = False) -> dict:
     lower.set_yscale("log")
     lower.set_xlabel(r"$\Omega$")
     lower.set_ylabel(r"period $T_s$ of the ROM cycle")
-    fig.tight_layout()
     path = out / "homo_x1.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {
         "figures": [path],
         "HB": [hb.params["Omega"] for hb in hbs],

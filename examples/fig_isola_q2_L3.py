@@ -28,7 +28,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from contcore.plotting import plot_branch  # noqa: E402
+from contcore.plotting import plot_branch, save_figure  # noqa: E402
 from contcore_beam import beam  # noqa: E402
 from contcore_beam.coexisting_attractors import EPS, OMEGA_E, OMEGA_F, attractor_start  # noqa: E402
 from contcore_recipes import add_torus_amplitudes, frc_po, frc_qo, period_doubling_cascade  # noqa: E402
@@ -103,10 +103,8 @@ def main(out_dir, quick: bool = False) -> dict:
         ax.set_ylabel(r"$\Vert q_2 \Vert_\infty$")
         ax.legend(loc="best", fontsize=8)
     axes[0].set_title(r"tori of the curved beam, $\epsilon$ = 0.01, O(3)" + (" (quick: isolas only)" if quick else ""))
-    fig.tight_layout()
     path = out / "isola_q2_L3.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
 
     def points(b, kind):
         return [] if b is None else sorted(p.params["Omega"] for p in b.special(kind))

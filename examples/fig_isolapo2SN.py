@@ -26,6 +26,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_beam import beam  # noqa: E402
 from contcore_beam.coexisting_attractors import EPS, OMEGA_E, OMEGA_F, attractor_start  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
@@ -107,10 +108,8 @@ def main(out_dir, quick: bool = False) -> dict:
             "end": {"Omega": float(curve.column("Omega")[-1]), "eps": float(curve.column("eps")[-1]),
                     "T": float(curve.column("T")[-1]), "x0": np.array(curve.solutions[-1][: rom.cartesian.dim])},
         })
-    fig.tight_layout()
     path = out / "isolapo2SN.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     result["figures"].append(path)
     return result
 

@@ -27,7 +27,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from contcore.plotting import MARKERS  # noqa: E402
+from contcore.plotting import MARKERS, save_figure  # noqa: E402
 from contcore_beam import beam  # noqa: E402
 from contcore_beam.coexisting_attractors import EPS, OMEGA_E, OMEGA_F, attractor_start  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
@@ -107,10 +107,8 @@ def main(out_dir, quick: bool = False) -> dict:
                                  "isola_SN": sorted(p.params["Omega"] for p in item["isola"].special("SN")),
                                  "crossings": {lev: [p.params["Omega"] for p in curve.special("UZ")
                                                      if abs(p.params["eps"] - lev) < 1e-9] for lev in LEVELS}})
-    fig.tight_layout()
     path = out / "isolapo2SN_3D.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     result["figures"].append(path)
     return result
 

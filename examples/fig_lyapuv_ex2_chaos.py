@@ -22,6 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_beam import beam  # noqa: E402
 from contcore_dynamics import lyapunov_spectrum  # noqa: E402
 from contcore_ssm import reduce  # noqa: E402
@@ -49,10 +50,8 @@ def main(out_dir, quick: bool = False) -> dict:
     ax.set_ylabel("maximum Lyapunov exponent")
     ax.set_title(rf"curved beam, $\Omega$ = {OMEGA}: final estimate {lyap.maximum:.2e}")
     ax.legend(fontsize=8)
-    fig.tight_layout()
     path = out / "lyapuv_ex2_chaos.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {"figures": [path], "lyapunov": lyap.maximum, "lyapunov_spread": lyap.spread(),
             "times": lyap.times, "running": lyap.running[:, 0]}
 

@@ -27,6 +27,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore import Settings, Study  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_po import cycle_fold_curve, pd_curve  # noqa: E402
@@ -77,10 +78,8 @@ def main(out_dir, quick: bool = False) -> dict:
         plane.axhline(0.01, color="0.6", linewidth=0.6)
         plane.set_xlabel(r"$\Omega$")
         plane.set_ylabel(r"$\epsilon$")
-    fig.tight_layout()
     path = out / "po2PD_x1.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {
         "figures": [path],
         "start_omega": {kind: [float(b.column("Omega")[0]) for b in curves[kind]] for kind in curves},

@@ -27,7 +27,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from contcore.plotting import MARKERS  # noqa: E402
+from contcore.plotting import MARKERS, save_figure  # noqa: E402
 from contcore_recipes.curves import CURVE_SETTINGS, bifurcation_curves, level_crossings  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
 from contcore_recipes.frc import frc_po, frc_qo  # noqa: E402
@@ -115,10 +115,8 @@ def main(out_dir, quick: bool = False) -> dict:
     fig = plt.figure(figsize=(12, 9))
     for col, kind in enumerate(("PD", "SN")):
         _panel_pair(fig, col, qo, [study.load(c[2]) for c in curves[kind]], kind)
-    fig.tight_layout()
     path = out / "po2SN_PD_z1.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {
         "figures": [path],
         "qo_PD": {p.label: p.params["Omega"] for p in qo.special("PD")},

@@ -29,7 +29,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from contcore.plotting import plot_branch  # noqa: E402
+from contcore.plotting import plot_branch, save_figure  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
 from contcore_recipes.homoclinic_tori import (  # noqa: E402
@@ -93,10 +93,8 @@ def main(out_dir, quick: bool = False) -> dict:
     lower.set_yscale("log")
     lower.set_xlabel(r"$\Omega$")
     lower.set_ylabel(r"period $T_s$ of the ROM cycle")
-    fig.tight_layout()
     path = out / "poTinf_x2.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {"figures": [path], "Omega_A": omega_a, "Omega_C_from_HB2": omega_c_qo,
             "Tinf_crossings_at_eps": crossings, "eps_crit": eps_crit, "eps_lowest": eps_lowest,
             "Omega_at_lowest": float(w[lowest]),

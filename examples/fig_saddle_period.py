@@ -29,6 +29,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_dynamics import OdeShooting, integrate, shoot  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
@@ -99,10 +100,8 @@ def main(out_dir, quick: bool = False) -> dict:
         ax.set_xlabel(r"$x_1$")
         ax.set_ylabel(r"$x_2$")
         ax.set_zlabel(r"$\dot x_2$")
-    fig.tight_layout()
     path = out / "saddle_period.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {"figures": [path], "Omega": omega, "T_s": float(end.params["T"]), "saddle": saddle,
             "orbit_rom": orbit.z, "orbit_full": full_orbit, "distance": distance,
             "full_multipliers": full.multipliers, "rom_multipliers": predicted,

@@ -23,6 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_shell import shell  # noqa: E402
 
 DOFS_PER_NODE = 6
@@ -89,10 +90,8 @@ def main(out_dir, quick: bool = False) -> dict:
     ax.set_ylabel("X [m] (across H)")
     ax.set_title(f"plan; rise w = {system.parameters['rise']} m")
     ax.legend(fontsize=7, loc="upper right", bbox_to_anchor=(1.0, 1.35), ncol=2)
-    fig.tight_layout()
     path = out / "system3.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {"figures": [path], "n_nodes": mesh.n_nodes, "n_elements": mesh.n_elements, "n_dof": system.n,
             "n_supported_nodes": int(supported.size),
             "marked": {name: tuple(float(c) for c in xyz[node]) for name, node in marks.items()}}

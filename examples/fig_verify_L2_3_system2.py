@@ -28,6 +28,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_beam import beam  # noqa: E402
 from contcore_dynamics.dense_simulation import DenseFirstOrder  # noqa: E402
 from contcore_recipes import frc_po, frc_qo, period_doubling_cascade  # noqa: E402
@@ -118,10 +119,8 @@ def main(out_dir, quick: bool = False) -> dict:
         result[name] = {"run": run, "index": index, "Omega": omega, "T_s": period, "rom_curve": curve,
                         "full_points": full, "distance": distance / diameter}
     fig.suptitle("Period-$2\\pi/\\Omega$ map sections of tori A-D, curved beam, eps = 0.01, O(3)")
-    fig.tight_layout()
     path = out / "verify_L2_3_system2.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     result["figures"].append(path)
     return result
 

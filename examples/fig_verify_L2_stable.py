@@ -24,6 +24,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_dynamics import stroboscopic_section  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_po import doubled_cycles  # noqa: E402
@@ -77,10 +78,8 @@ def main(out_dir, quick: bool = False) -> dict:
     ax.set_ylabel(r"$\dot x_2$")
     ax.legend(fontsize=8)
     ax.set_title(rf"Period2 torus, period-$2\pi/\Omega$ map, $\Omega$ = {omega:.5f}")
-    fig.tight_layout()
     path = out / "verify_L2_stable.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     return {"figures": [path], "Omega": omega, "Omega_PD9": omega_pd9, "rom_curve": curve,
             "full_points": full, "distance": distance}
 

@@ -26,6 +26,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore.plotting import save_figure  # noqa: E402
 from contcore_beam import beam  # noqa: E402
 from contcore_dynamics.dense_simulation import DenseFirstOrder  # noqa: E402
 from contcore_recipes import frc_po, frc_qo  # noqa: E402
@@ -94,10 +95,8 @@ def main(out_dir, quick: bool = False) -> dict:
     history.set_ylabel("section distance to the full invariant circle / diameter")
     history.legend(fontsize=8)
     history.set_title("full-system trajectories started on the ROM tori", fontsize=9)
-    fig.tight_layout()
     path = out / "verify_stability_q1q2.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path)
     result["figures"].append(path)
     return result
 
