@@ -110,8 +110,14 @@ def parametrisation_coordinates(z: np.ndarray, resonance, phase: np.ndarray) -> 
     return p
 
 
-def full_state(ssm, x0: np.ndarray, eps: float, p: np.ndarray, phase: np.ndarray) -> np.ndarray:
-    """``W(p) + eps (x0 e^{i phase} + c.c.)`` for ``p`` of shape ``(l, s)`` and ``phase`` ``(s,)``."""
+def full_state(ssm, x0: np.ndarray, eps: float, p: np.ndarray, phase: np.ndarray, forced=None) -> np.ndarray:
+    """``W(p) + eps (x0 e^{i phase} + c.c.)`` for ``p`` of shape ``(l, s)`` and ``phase`` ``(s,)``.
+
+    With a :class:`~contcore_ssm.forced_ssm.ForcedSSM` the forced part is ``eps X(p, phase)`` of
+    all its orders, ``x0`` replacing its ``m = 0`` coefficient.
+    """
+    if forced is not None:
+        return ssm.evaluate(p) + eps * forced.evaluate(p, phase, x0)
     return ssm.evaluate(p) + 2 * eps * (np.multiply.outer(x0, np.exp(1j * phase))).real
 
 

@@ -2,8 +2,13 @@ r"""Reduced dynamics on the forced SSM in rotating coordinates (spec ssm.md §4;
 
 In the frame ``q_i = z_i e^{i m_i Omega t}`` the normal-form reduced dynamics is autonomous:
 
-.. math:: \dot z_i = (\lambda_i - i m_i \Omega) z_i + N_i(z, \bar z) + \epsilon r_i,
-          \qquad N_i = \sum_{k \in K_i} \beta_{i,k} \prod_j z_j^{l_j} \bar z_j^{j_j}.
+.. math:: \dot z_i = (\lambda_i - i m_i \Omega) z_i + N_i(z, \bar z) + \epsilon\,(r_i + P_i(z, \bar z)),
+          \qquad N_i = \sum_{k \in K_i} \beta_{i,k} \prod_j z_j^{l_j} \bar z_j^{j_j},
+          \qquad P_i = \sum_{k \in L_i} \sigma_{i,k} \prod_j z_j^{l_j} \bar z_j^{j_j}.
+
+``r`` is the leading-order modal force (paper eq. (7)); ``P_i`` are the state-dependent forced
+terms ``eps q^k`` of the time-periodic SSM beyond leading order (:mod:`contcore_ssm.forced_ssm`;
+empty at the paper's leading order, which this then reproduces exactly).
 
 *Cartesian* state ``(Re z_1, Im z_1, Re z_2, Im z_2, ...)`` (smooth everywhere, used for limit
 cycles); *polar* state ``(rho_1, theta_1, rho_2, theta_2, ...)`` with ``z_i = rho_i e^{i theta_i}``:
@@ -22,6 +27,7 @@ import numpy as np
 from attrs import field, frozen
 
 from contcore.arrays import readonly
+from contcore.errors import ProblemSpecError
 from contcore_ep.vector_field import VectorField
 
 PARAMETERS = ("Omega", "eps")
@@ -45,6 +51,12 @@ class ReducedDynamics:
         Coefficients ``beta_{i,k}``.
     r : (M,) complex
         Modal forcing ``r_i`` (zero for unforced modes).
+    forced_exponents : (T', 2M) int
+        Exponents of the state-dependent forced terms (orders >= 1; none by default).
+    forced_mode : (T',) int
+        Equation of each forced term.
+    sigma : (T',) complex
+        Coefficients ``sigma_{i,k}`` per unit ``eps``.
     """
 
     lam: np.ndarray = field(converter=lambda a: readonly(a, complex))
@@ -53,19 +65,45 @@ class ReducedDynamics:
     mode: np.ndarray = field(converter=lambda a: readonly(a, np.int64))
     beta: np.ndarray = field(converter=lambda a: readonly(a, complex))
     r: np.ndarray = field(converter=lambda a: readonly(a, complex))
+    forced_exponents: np.ndarray = field(default=None)
+    forced_mode: np.ndarray = field(default=None)
+    sigma: np.ndarray = field(default=None)
     _groups: tuple = field(init=False, repr=False)
+    _forced_groups: tuple = field(init=False, repr=False)
 
     def __attrs_post_init__(self):
-        # per equation: (term indices, beta column); plain reductions instead of an (M, T)
+        l = 2 * self.lam.size
+        given = [a is not None for a in (self.forced_exponents, self.forced_mode, self.sigma)]
+        if any(given) and not all(given):
+            raise ProblemSpecError(
+                "ReducedDynamics: give all of `forced_exponents`, `forced_mode` and `sigma`, or none"
+            )
+        if not any(given):
+            object.__setattr__(self, "forced_exponents", np.zeros((0, l), dtype=np.int64))
+            object.__setattr__(self, "forced_mode", np.zeros(0, dtype=np.int64))
+            object.__setattr__(self, "sigma", np.zeros(0, dtype=complex))
+        object.__setattr__(self, "forced_exponents", readonly(np.reshape(self.forced_exponents, (-1, l)), np.int64))
+        object.__setattr__(self, "forced_mode", readonly(self.forced_mode, np.int64))
+        object.__setattr__(self, "sigma", readonly(self.sigma, complex))
+        if not (self.forced_exponents.shape[0] == self.forced_mode.size == self.sigma.size):
+            raise ProblemSpecError(
+                f"ReducedDynamics: {self.forced_exponents.shape[0]} forced exponents, "
+                f"{self.forced_mode.size} modes and {self.sigma.size} coefficients: one of each per term"
+            )
+        # per equation: (term indices, coefficient column); plain reductions instead of an (M, T)
         # matrix product, whose BLAS threading overhead dominates at these sizes
-        groups = tuple(
-            (np.flatnonzero(self.mode == i), self.beta[self.mode == i][:, None]) for i in range(self.lam.size)
-        )
-        object.__setattr__(self, "_groups", groups)
+        object.__setattr__(self, "_groups", _grouped(self.mode, self.beta, self.lam.size))
+        object.__setattr__(self, "_forced_groups", _grouped(self.forced_mode, self.sigma, self.lam.size))
 
-    def _sum_terms(self, values: np.ndarray) -> np.ndarray:
+    def _sum_terms(self, values: np.ndarray, groups=None) -> np.ndarray:
         """``sum_k beta_{i,k} values_k`` per equation ``i``; ``values`` of shape ``(T, s)``."""
-        return np.stack([(b * values[idx]).sum(axis=0) for idx, b in self._groups])
+        groups = self._groups if groups is None else groups
+        return np.stack([(b * values[idx]).sum(axis=0) for idx, b in groups])
+
+    @property
+    def forcing_order(self) -> int:
+        """Highest order of the state-dependent forced terms (0: leading order only)."""
+        return int(self.forced_exponents.sum(axis=1).max(initial=0))
 
     @property
     def n_modes(self) -> int:
@@ -78,33 +116,59 @@ class ReducedDynamics:
         With ``derivatives=False`` the Jacobians are returned as ``None``.
         """
         M = self.n_modes
-        s = z.shape[1]
-        l = 2 * M
-        p = np.empty((l, s), dtype=complex)
-        p[0::2], p[1::2] = z, np.conj(z)
-        top = int(self.exponents.max(initial=1))
-        powers = np.empty((top + 1, l, s), dtype=complex)
-        powers[0] = 1.0
-        for e in range(1, top + 1):
-            powers[e] = powers[e - 1] * p
-        cols = np.arange(l)[None, :]
-        factors = powers[self.exponents, cols]  # (T, l, s)
+        powers = self._powers(z)
         detune = self.lam[:, None] - 1j * self.resonance[:, None] * Omega  # (M, s)
-        zdot = self._sum_terms(factors.prod(axis=1)) + detune * z + eps * self.r[:, None]
+        zdot = self._polynomial(powers, self.exponents, self._groups) + detune * z + eps * self.r[:, None]
+        forced = self.sigma.size > 0
+        if forced:
+            zdot = zdot + eps * self._polynomial(powers, self.forced_exponents, self._forced_groups)
         if not derivatives:
             return zdot, None, None
-        dfac = self.exponents[:, :, None] * powers[np.maximum(self.exponents - 1, 0), cols]
-        # product of all factors but the a-th, from prefix and suffix products (no division by 0)
-        ones = np.ones_like(factors[:, :1])
-        prefix = np.concatenate([ones, np.cumprod(factors[:, :-1], axis=1)], axis=1)
-        suffix = np.concatenate([np.cumprod(factors[:, :0:-1], axis=1)[:, ::-1], ones], axis=1)
-        T = factors.shape[0]
-        dN = self._sum_terms((dfac * prefix * suffix).reshape(T, l * s)).reshape(M, l, s)
+        dN = self._polynomial_derivative(powers, self.exponents, self._groups)
+        if forced:
+            dN = dN + eps * self._polynomial_derivative(powers, self.forced_exponents, self._forced_groups)
         Dz = dN[:, 0::2].copy()
         Dzb = dN[:, 1::2].copy()
         idx = np.arange(M)
         Dz[idx, idx] += detune
         return zdot, Dz, Dzb
+
+    def forcing(self, z: np.ndarray) -> np.ndarray:
+        """``d zdot / d eps = r_i + P_i(z)`` for ``z`` of shape ``(M, s)``."""
+        out = np.broadcast_to(self.r[:, None], z.shape).astype(complex)
+        if self.sigma.size:
+            out = out + self._polynomial(self._powers(z), self.forced_exponents, self._forced_groups)
+        return out
+
+    def _powers(self, z: np.ndarray) -> np.ndarray:
+        """``powers[e, a] = p_a^e`` with ``p = (z_1, conj z_1, ...)``, ``e = 0..`` highest exponent."""
+        l, s = 2 * self.n_modes, z.shape[1]
+        p = np.empty((l, s), dtype=complex)
+        p[0::2], p[1::2] = z, np.conj(z)
+        top = int(max(self.exponents.max(initial=1), self.forced_exponents.max(initial=1)))
+        powers = np.empty((top + 1, l, s), dtype=complex)
+        powers[0] = 1.0
+        for e in range(1, top + 1):
+            powers[e] = powers[e - 1] * p
+        return powers
+
+    def _polynomial(self, powers, exponents, groups) -> np.ndarray:
+        """``sum_k c_{i,k} p^{exponents_k}`` per equation, shape ``(M, s)``."""
+        cols = np.arange(powers.shape[1])[None, :]
+        return self._sum_terms(powers[exponents, cols].prod(axis=1), groups)
+
+    def _polynomial_derivative(self, powers, exponents, groups) -> np.ndarray:
+        """``d/dp_a`` of :meth:`_polynomial`, shape ``(M, l, s)``."""
+        l, s = powers.shape[1], powers.shape[2]
+        cols = np.arange(l)[None, :]
+        factors = powers[exponents, cols]  # (T, l, s)
+        dfac = exponents[:, :, None] * powers[np.maximum(exponents - 1, 0), cols]
+        # product of all factors but the a-th, from prefix and suffix products (no division by 0)
+        ones = np.ones_like(factors[:, :1])
+        prefix = np.concatenate([ones, np.cumprod(factors[:, :-1], axis=1)], axis=1)
+        suffix = np.concatenate([np.cumprod(factors[:, :0:-1], axis=1)[:, ::-1], ones], axis=1)
+        T = factors.shape[0]
+        return self._sum_terms((dfac * prefix * suffix).reshape(T, l * s), groups).reshape(self.n_modes, l, s)
 
     # --- Cartesian -------------------------------------------------------------------------
 
@@ -130,7 +194,7 @@ class ReducedDynamics:
         X, P, single = _as_columns(x, p)
         z = X[0::2] + 1j * X[1::2]
         dOmega = -1j * self.resonance[:, None] * z
-        deps = np.broadcast_to(self.r[:, None], z.shape)
+        deps = self.forcing(z)
         return _out(np.stack([_interleave(dOmega), _interleave(deps)], axis=1), single)
 
     # --- polar -----------------------------------------------------------------------------
@@ -174,7 +238,7 @@ class ReducedDynamics:
         M = self.n_modes
         out = np.zeros((2 * M, 2, s))
         out[1::2, 0] = -self.resonance[:, None]
-        deps = np.exp(-1j * th) * self.r[:, None]
+        deps = np.exp(-1j * th) * self.forcing(rho * np.exp(1j * th))
         out[0::2, 1], out[1::2, 1] = deps.real, deps.imag / rho
         return _out(out, single)
 
@@ -194,6 +258,11 @@ class ReducedDynamics:
             name=f"{name} ROM (Cartesian)",
         )
         return polar, cartesian
+
+
+def _grouped(mode: np.ndarray, coefficients: np.ndarray, n_modes: int) -> tuple:
+    """Per equation ``i``: (indices of its terms, their coefficients as a column)."""
+    return tuple((np.flatnonzero(mode == i), coefficients[mode == i][:, None]) for i in range(n_modes))
 
 
 def _as_columns(x, p):

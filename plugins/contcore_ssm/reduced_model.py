@@ -16,6 +16,7 @@ from attrs import frozen
 from contcore.errors import ConvergenceError, ProblemSpecError, ResonanceError
 from contcore_ep.vector_field import VectorField
 from contcore_ssm.autonomous_ssm import AutonomousSSM, compute_autonomous_ssm, master_coordinates
+from contcore_ssm.forced_ssm import ForcedSSM, compute_forced_ssm
 from contcore_ssm.invariance import invariance_residual
 from contcore_ssm.non_autonomous import forced_response_coefficient, modal_force
 from contcore_ssm.physical_response import (
@@ -57,6 +58,9 @@ class ReducedModel:
         Forcing amplitude of ``system`` (default ``eps`` of the maps).
     base_frequency : float
         ``Omega_0`` with ``omega_i ~ m_i Omega_0`` (the forcing resonance is at ``Omega ~ Omega_0``).
+    forced : ForcedSSM or None
+        Forced terms ``eps p^m`` (``1 <= |m| <= forcing_order``) of the time-periodic SSM and of the
+        reduced dynamics, computed at ``Omega_ref = base_frequency``; ``None`` at leading order.
     """
 
     system: object
@@ -69,11 +73,17 @@ class ReducedModel:
     cartesian: VectorField
     eps: float
     base_frequency: float
+    forced: ForcedSSM | None = None
 
     @property
     def order(self) -> int:
         """Expansion order."""
         return self.ssm.order
+
+    @property
+    def forcing_order(self) -> int:
+        """Order ``k`` of the forced terms ``eps q^k`` (0: the paper's leading order)."""
+        return 0 if self.forced is None else self.forced.order
 
     @property
     def master_eigenvalues(self) -> np.ndarray:
@@ -101,6 +111,18 @@ class ReducedModel:
                 f"  q{term.mode + 1}' : order {term.order}  exponents {term.exponents}  "
                 f"beta = {term.coefficient.real:+.8e} {term.coefficient.imag:+.8e}i"
             )
+        if self.forced is None:
+            return "\n".join(lines)
+        lines.append(f"forcing order {self.forcing_order}: eps terms (per unit eps, rotating frame)")
+        for i, r in enumerate(self.dynamics.r):
+            if r != 0:
+                lines.append(f"  q{i + 1}' : order 0  modal force r = {r.real:+.8e} {r.imag:+.8e}i")
+        d = self.dynamics
+        for i, exps, c in zip(d.forced_mode, d.forced_exponents, d.sigma):
+            lines.append(
+                f"  q{i + 1}' : order {int(exps.sum())}  exponents {tuple(int(e) for e in exps)}  "
+                f"sigma = {c.real:+.8e} {c.imag:+.8e}i"
+            )
         return "\n".join(lines)
 
     def _eps(self, eps) -> float:
@@ -127,7 +149,7 @@ class ReducedModel:
         """
         eps = self._eps(eps)
         t, p, phase = self._orbit_grid(state, Omega, n_samples, coordinates)
-        zt = full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, phase)
+        zt = full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, phase, self.forced)
         return PeriodicResponse(t, zt, float(Omega), eps)
 
     def _orbit_grid(self, state, Omega, n_samples, coordinates):
@@ -157,7 +179,7 @@ class ReducedModel:
         """
         eps = self._eps(eps)
         s, t, Ts, p, phase = self._torus_grid(times, states, Omega, period, n_phase, coordinates)
-        zt = full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, phase)
+        zt = full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, phase, self.forced)
         return TorusResponse(s, t, zt.reshape(zt.shape[0], s.size, t.size), float(Omega), eps, Ts)
 
     def _torus_grid(self, times, states, Omega, period, n_phase, coordinates):
@@ -177,10 +199,12 @@ class ReducedModel:
         n = self.system.n
         x0 = (self.forced_response_coefficient(Omega) if x0 is None else np.asarray(x0))[:n]
         monomials = self.ssm.basis.evaluate(p)
+        forced = None if self.forced is None else self.forced.monomials(p)[1:]
         result = {}
         for name in outputs:
             w = self.system.output_weights(name)
-            result[name] = ((w @ self.ssm.W[:n]) @ monomials).real + 2 * eps * ((w @ x0) * np.exp(1j * phase)).real
+            harmonic = (w @ x0) if forced is None else (w @ x0) + (w @ self.forced.X[:n, 1:]) @ forced
+            result[name] = ((w @ self.ssm.W[:n]) @ monomials).real + 2 * eps * (harmonic * np.exp(1j * phase)).real
         return result
 
     def _output_amplitudes(self, outputs, p, phase, Omega, eps) -> dict:
@@ -243,7 +267,7 @@ class ReducedModel:
         z = to_complex(np.asarray(states).reshape(np.shape(states)[0], -1), coordinates)
         phase = np.zeros(z.shape[1])
         p = parametrisation_coordinates(z, self.resonance, phase)
-        return full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, phase)
+        return full_state(self.ssm, self.forced_response_coefficient(Omega), eps, p, phase, self.forced)
 
     def amplitude(self, output: str, response) -> float:
         """``max |w . x|`` over all samples of a :class:`PeriodicResponse` or :class:`TorusResponse`.
@@ -321,7 +345,7 @@ def _backtrack(field, p, x, step, norm0):
 
 def reduce(system, master, order: int, resonance=None, *, formulation: str = "second", reltol: float = 0.5,
            frequency_tol: float = 0.05, spectrum: LinearSpectrum | None = None,
-           spectral_method: str = "auto", use_symmetry: bool = True) -> ReducedModel:
+           spectral_method: str = "auto", use_symmetry: bool = True, forcing_order: int = 0) -> ReducedModel:
     """SSM reduction of a forced mechanical system over ``master`` modes.
 
     Parameters
@@ -346,6 +370,10 @@ def reduce(system, master, order: int, resonance=None, *, formulation: str = "se
         ``method`` of :func:`linear_spectrum`.
     use_symmetry : bool
         Exploit conjugate symmetry (half the solves).
+    forcing_order : int
+        Order ``k`` in ``p`` of the forced part ``eps X(p, Omega t)``, ``eps S(p, Omega t)``
+        (:mod:`contcore_ssm.forced_ssm`); ``0`` is the paper's leading order (constant modal force),
+        at most ``order - 1``.
 
     Returns
     -------
@@ -356,6 +384,11 @@ def reduce(system, master, order: int, resonance=None, *, formulation: str = "se
         raise ProblemSpecError(f"reduce: `master` = {master} must be distinct non-negative mode numbers")
     if int(order) != order or order < 1:
         raise ProblemSpecError(f"reduce: `order` = {order!r} must be an integer >= 1")
+    if int(forcing_order) != forcing_order or not 0 <= forcing_order <= order - 1:
+        raise ProblemSpecError(
+            f"reduce: `forcing_order` = {forcing_order!r} must be an integer in [0, order - 1] = "
+            f"[0, {order - 1}]: the forced terms of order k meet W of order k + 1"
+        )
     if formulation not in ("second", "first"):
         raise ProblemSpecError(f"reduce: `formulation` = {formulation!r}; use 'second' or 'first'")
     resonance = tuple(int(m) for m in (resonance if resonance is not None else (1,) * len(master)))
@@ -376,12 +409,16 @@ def reduce(system, master, order: int, resonance=None, *, formulation: str = "se
     ssm = compute_autonomous_ssm(system, spectrum, master, resonance, int(order), formulation=formulation,
                                  use_symmetry=use_symmetry, reltol=reltol)
     _, theta, _ = master_coordinates(spectrum, master)
+    forced = None
+    if forcing_order != 0:
+        forced = compute_forced_ssm(system, spectrum, master, ssm, int(forcing_order), base, formulation=formulation)
     dynamics = _reduced_dynamics(ssm, spectrum.eigenvalues[list(master)], resonance,
-                                 modal_force(system, theta, resonance))
+                                 modal_force(system, theta, resonance), forced)
     polar, cartesian = dynamics.vector_fields(system.name)
-    logger.info("reduced %s over modes %s to order %d", system.name, master, order)
+    logger.info("reduced %s over modes %s to order %d (forcing order %d)", system.name, master, order,
+                forcing_order)
     return ReducedModel(system, spectrum, master, resonance, ssm, dynamics, polar, cartesian,
-                        float(system.eps), base)
+                        float(system.eps), base, forced)
 
 
 def _check_stable_origin(eigenvalues, master) -> None:
@@ -402,8 +439,8 @@ def _check_stable_origin(eigenvalues, master) -> None:
         )
 
 
-def _reduced_dynamics(ssm: AutonomousSSM, lam, resonance, r) -> ReducedDynamics:
-    """Collect the resonant terms of the ``q_i`` rows of ``R`` (orders >= 2)."""
+def _reduced_dynamics(ssm: AutonomousSSM, lam, resonance, r, forced=None) -> ReducedDynamics:
+    """Collect the resonant terms of the ``q_i`` rows of ``R`` (orders >= 2) and the forced terms."""
     basis = ssm.basis
     mode, exps, beta = [], [], []
     for i in range(len(resonance)):
@@ -413,4 +450,7 @@ def _reduced_dynamics(ssm: AutonomousSSM, lam, resonance, r) -> ReducedDynamics:
                 exps.append(basis.indices[col])
                 beta.append(ssm.R[2 * i, col])
     exps = np.asarray(exps, dtype=np.int64).reshape(-1, basis.l)
-    return ReducedDynamics(lam, resonance, exps, mode, beta, r)
+    if forced is None:
+        return ReducedDynamics(lam, resonance, exps, mode, beta, r)
+    forced_mode, forced_exps, sigma = forced.rotating_terms()
+    return ReducedDynamics(lam, resonance, exps, mode, beta, r, forced_exps, forced_mode, sigma)

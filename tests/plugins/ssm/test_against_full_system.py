@@ -85,3 +85,22 @@ def test_rom_amplitudes_converge_to_full_system_periodic_orbits(two_dof, two_dof
         assert np.all(errors[Omega, 7] <= errors[Omega, 5]) and np.all(errors[Omega, 5] < errors[Omega, 3])
     # the floor left at O(5)-O(7) is the leading-order non-autonomous truncation (spec §8.7)
     assert max(np.max(errors[Omega, 7]) for Omega in OMEGAS) < 0.02
+
+
+def test_forced_terms_remove_the_leading_order_amplitude_floor(two_dof):
+    # O(5) at Omega = 1.02 (same branch as above): ~1 % error at leading order, ~1e-4 with eps q^2 terms
+    field = two_dof.first_order_field()
+    errors = {}
+    for k in (0, 2):
+        rom = reduce(two_dof, master=(0, 1), order=5, resonance=(1, 2), forcing_order=k)
+        x = None
+        for Omega in (1.0, 1.01, 1.02):
+            x = rom.initial_fixed_point(Omega, guess=x)
+        po = rom.periodic_orbit(x, 1.02, n_samples=513)
+        if k == 0:
+            reference = _shoot(field, po.initial_state, 1.02, 0.01)
+        amp = np.array([rom.amplitude("x1", po), rom.amplitude("x2", po)])
+        errors[k] = np.max(np.abs(amp - reference) / reference)
+        logger.info("O(5), forcing order %d: largest relative amplitude error %.3e", k, errors[k])
+    assert errors[0] > 5e-3
+    assert errors[2] < 2e-4
