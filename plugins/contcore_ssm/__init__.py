@@ -10,10 +10,11 @@ Public API
     Underdamped modes sorted by frequency (dense QZ, proportional-damping shortcut, or sparse
     shift-invert), gauge ``||v|| = 1``, largest displacement entry real positive, ``u^* B v = 1``.
 ``reduce(system, master, order, resonance=None, *, formulation="second", reltol=0.5, frequency_tol=0.05,
-         spectrum=None, spectral_method="auto", use_symmetry=True) -> ReducedModel``
+         spectrum=None, spectral_method="auto", use_symmetry=True, forcing_order=0) -> ReducedModel``
     The SSM over the master modes with the declared internal resonance ``(m_1, ..., m_M)``
     (``ResonanceError`` if the spectrum contradicts it), normal-form reduced dynamics, and the
-    leading-order forced part.
+    forced part: leading order (``forcing_order=0``, the paper's) or the terms ``eps q^k`` up to
+    ``k = forcing_order <= order - 1`` (:mod:`contcore_ssm.forced_ssm`).
 
 ``ReducedModel`` (frozen):
 
@@ -30,7 +31,8 @@ Public API
 * ``.amplitude(output, response)``: ``max |x_output|`` over the samples;
   ``.fixed_point_amplitudes(outputs, state, Omega)`` and ``.torus_amplitudes(outputs, times, states, Omega)``
   give the same numbers for many outputs without forming the full state (large models);
-* ``.forced_response_coefficient(Omega)``: ``x_0(Omega)``;
+* ``.forced_response_coefficient(Omega)``: ``x_0(Omega)``; ``.forcing_order`` and ``.forced``
+  (``ForcedSSM``: ``X_{m,+1}``, ``S_{m,+1}``; ``None`` at leading order);
 * ``.invariance_residual(radius)``: relative residual of the invariance equation.
 
 Responses carry ``.initial_state`` for full-system simulations.
