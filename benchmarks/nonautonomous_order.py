@@ -16,6 +16,8 @@ what it has).  Run::
         --forcing 0,1,2 --gauges normal-form --out nonauto.json
 
 The tinf part takes a few minutes per (gauge, q, k) on 2 cores; the rest seconds.
+``python benchmarks/nonautonomous_order.py --table a.json [b.json ...]`` prints the markdown tables
+of ``docs/fidelity_nonautonomous.md``.
 """
 
 import os
@@ -25,6 +27,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import argparse  # noqa: E402
 import inspect  # noqa: E402
 import json  # noqa: E402
+import sys  # noqa: E402
 import logging  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
@@ -121,7 +124,42 @@ def tinf(gauge, q, k, folder, period):
             "message": curve.message}
 
 
+def tables(paths) -> str:
+    """Markdown tables of the records in the JSON files ``paths``."""
+    records = [r for p in paths for r in json.loads(Path(p).read_text())]
+    full = next((r["value"] for r in records if r["part"] == "sn-full"), None)
+    lines = []
+    amp = [r for r in records if r["part"] == "amplitudes"]
+    if amp:
+        lines += ["| gauge | O(q) | k | largest rel. amplitude error (x1, x2; Omega = 1.01-1.03) |", "|---|---|---|---|"]
+        for r in amp:
+            lines.append(f"| {r['gauge']} | {r['q']} | {r['k']} | {max(max(v) for v in r['value'].values()):.1e} |")
+        lines.append("")
+    sn_rows = [r for r in records if r["part"] == "sn"]
+    if sn_rows:
+        head = "| gauge | O(q) | k | SN Omegas (eps = 0.01) |"
+        lines += [head + (" outer SN - full |" if full else ""), "|---|---|---|---|" + ("---|" if full else "")]
+        for r in sn_rows:
+            row = f"| {r['gauge']} | {r['q']} | {r['k']} | {', '.join(f'{w:.6f}' for w in r['value'])} |"
+            if full:
+                row += f" {max(r['value']) - max(full):+.1e} |"
+            lines.append(row)
+        if full:
+            lines.append(f"| full system | - | - | {', '.join(f'{w:.6f}' for w in full)} | 0 |")
+        lines.append("")
+    tinf_rows = [r for r in records if r["part"] == "tinf"]
+    if tinf_rows:
+        lines += ["| gauge | O(q) | k | Tinf critical eps | Omega at T (eps = 0.03) |", "|---|---|---|---|---|"]
+        for r in tinf_rows:
+            v = r["value"]
+            lines.append(f"| {r['gauge']} | {r['q']} | {r['k']} | {v['eps_crit']:.5f} | {v['Omega_at_T']:.6f} |")
+    return "\n".join(lines)
+
+
 def main():
+    if len(sys.argv) > 2 and sys.argv[1] == "--table":
+        print(tables(sys.argv[2:]))
+        return
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--parts", default="amplitudes,sn,tinf")
     ap.add_argument("--gauges", default="normal-form")

@@ -53,3 +53,12 @@ def test_full_system_recipe_uses_the_problems_own_method(tmp_path):
     entry = {e.name: e for e in recipe_entries(defaults)}["frc-po-full"]
     assert entry.run(Study(tmp_path), Omega=(1.0, 1.1)) == ["by_shooting"]
     assert calls == [(two_dof().name, (1.0, 1.1))]
+
+
+def test_forcing_order_setting_reaches_the_reduced_model(entries, tmp_path):
+    # the near fold of the FRC-PO at eps = 0.01: full system 0.957465 (forced collocation),
+    # O(5) ROM 0.957942 at leading order and 0.957481 with the eps q^2 terms
+    study = Study(tmp_path, save_every=1000)
+    entries["frc-po"].run(study, order=5, forcing_order=2, Omega=(0.94, 0.97))
+    folds = [p.params["Omega"] for p in study.load("frc_po").special("SN")]
+    assert len(folds) == 1 and folds[0] == pytest.approx(0.957465, abs=5e-5)
