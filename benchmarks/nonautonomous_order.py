@@ -7,7 +7,10 @@ For each gauge of the autonomous solves, SSM order ``q`` and forcing order ``k``
 * ``sn``: the four SN of the FRC-PO at eps = 0.01 over Omega in [0.7, 1.1], and once the full
   system's folds by forced collocation (``frc_po_full``);
 * ``tinf``: the critical eps of the fixed-period (T) family from HB1 at eps = 0.03 (the
-  homoclinic limit of paper Fig. poTinf_x2).
+  homoclinic limit of paper Fig. poTinf_x2);
+* ``circle``: the slow period of the tori from HB1 near their homoclinic end at eps = 0.03,
+  each model's against the full system's invariant circles (computed at the samples of the
+  last model of the list).
 
 Results are appended to a JSON file (one record per computation, so an interrupted run keeps
 what it has).  Run::
@@ -124,35 +127,76 @@ def tinf(gauge, q, k, folder, period):
             "message": curve.message}
 
 
+def circles(models, folder, period=1000.0, sample_periods=(300.0, 450.0, 700.0), n_modes=40):
+    """Slow period ``T_s`` of the tori from HB1 at eps = 0.03 near the homoclinic end A: ROMs vs full system.
+
+    Each model's cycles are continued from HB1 up to ``T = period``; the full system's invariant
+    circles of the period map (Fourier collocation + Newton, independent of the SSM) are computed
+    at the ``UZ`` samples of the last model, giving ``T_full = 2 pi (2 pi / Omega) / rho``.  Every
+    model's ``T_s`` at those ``Omega`` is read off its final approach (``None`` where its family
+    has already ended, i.e. past its own point A).
+    """
+    from contcore_recipes.homoclinic_tori import full_system_circle, homoclinic_approach
+
+    approaches = {}
+    for gauge, q, k in models:
+        rom = rom_of(two_dof(eps=0.03), q, k, gauge)
+        study = Study(folder / f"circle_{gauge}_{q}_{k}", save_every=100000)
+        ap = homoclinic_approach(study, rom, period=period, sample_periods=sample_periods)
+        T, W = ap.cycles.column("T"), ap.cycles.column("Omega")
+        turns = np.flatnonzero(np.diff(np.sign(np.diff(T))) < 0) + 1
+        first = int(turns.max()) if turns.size else 0
+        approaches[(gauge, q, k)] = (rom, ap, W[first:], T[first:])
+    rom, ap, _, _ = approaches[tuple(models[-1])]
+    rows = []
+    for point in ap.samples[:-1]:
+        circle, _ = full_system_circle(rom, point, n_modes=n_modes)
+        omega = point.params["Omega"]
+        row = {"Omega": omega, "T_full": 2 * np.pi * (2 * np.pi / omega) / circle.rho}
+        for key, (_, _, w, t) in approaches.items():
+            order = np.argsort(w)
+            inside = w.min() <= omega <= w.max()
+            row["/".join(map(str, key))] = float(np.interp(omega, w[order], t[order])) if inside else None
+        rows.append(row)
+        log.info("%s", row)
+    return {"rows": rows, "Omega_A": {"/".join(map(str, key)): float(a[2][-1]) for key, a in approaches.items()}}
+
+
 def tables(paths) -> str:
     """Markdown tables of the records in the JSON files ``paths``."""
     records = [r for p in paths for r in json.loads(Path(p).read_text())]
     full = next((r["value"] for r in records if r["part"] == "sn-full"), None)
     lines = []
-    amp = [r for r in records if r["part"] == "amplitudes"]
-    if amp:
-        lines += ["| gauge | O(q) | k | largest rel. amplitude error (x1, x2; Omega = 1.01-1.03) |", "|---|---|---|---|"]
-        for r in amp:
-            lines.append(f"| {r['gauge']} | {r['q']} | {r['k']} | {max(max(v) for v in r['value'].values()):.1e} |")
-        lines.append("")
-    sn_rows = [r for r in records if r["part"] == "sn"]
-    if sn_rows:
-        head = "| gauge | O(q) | k | SN Omegas (eps = 0.01) |"
-        lines += [head + (" outer SN - full |" if full else ""), "|---|---|---|---|" + ("---|" if full else "")]
-        for r in sn_rows:
-            row = f"| {r['gauge']} | {r['q']} | {r['k']} | {', '.join(f'{w:.6f}' for w in r['value'])} |"
-            if full:
-                row += f" {max(r['value']) - max(full):+.1e} |"
-            lines.append(row)
-        if full:
-            lines.append(f"| full system | - | - | {', '.join(f'{w:.6f}' for w in full)} | 0 |")
-        lines.append("")
-    tinf_rows = [r for r in records if r["part"] == "tinf"]
-    if tinf_rows:
-        lines += ["| gauge | O(q) | k | Tinf critical eps | Omega at T (eps = 0.03) |", "|---|---|---|---|---|"]
-        for r in tinf_rows:
-            v = r["value"]
-            lines.append(f"| {r['gauge']} | {r['q']} | {r['k']} | {v['eps_crit']:.5f} | {v['Omega_at_T']:.6f} |")
+    def paired(part, value, fmt, label, reference=None):
+        rows = [r for r in records if r["part"] == part]
+        if not rows:
+            return []
+        gauges = sorted({r["gauge"] for r in rows})
+        keys = sorted({(r["q"], r["k"]) for r in rows})
+        by = {(r["gauge"], r["q"], r["k"]): value(r) for r in rows}
+        head = "| O(q) | k | " + " | ".join(f"{label}, {g}" for g in gauges)
+        head += " | gauge difference |" if len(gauges) == 2 else " |"
+        if reference is not None:
+            head += " full system |"
+        out = [head, "|" + "---|" * (head.count("|") - 1)]
+        for q, k in keys:
+            vals = [by.get((g, q, k)) for g in gauges]
+            cells = [fmt.format(v) if v is not None else "-" for v in vals]
+            row = f"| {q} | {k} | " + " | ".join(cells)
+            if len(gauges) == 2:
+                row += f" | {abs(vals[0] - vals[1]):.1e}" if None not in vals else " | -"
+            row += " |"
+            if reference is not None:
+                row += f" {reference:.6f} |"
+            out.append(row)
+        return out + [""]
+
+    lines += paired("amplitudes", lambda r: max(max(v) for v in r["value"].values()), "{:.1e}",
+                    "largest rel. amplitude error x1, x2 (eps = 0.01, Omega = 1.01-1.03)")
+    lines += paired("sn", lambda r: max(r["value"]), "{:.6f}", "outer SN Omega (eps = 0.01)",
+                    max(full) if full else None)
+    lines += paired("tinf", lambda r: r["value"]["eps_crit"], "{:.5f}", "Tinf critical eps")
+    lines += paired("tinf", lambda r: r["value"]["Omega_at_T"], "{:.6f}", "Omega at T (eps = 0.03)")
     return "\n".join(lines)
 
 
@@ -183,6 +227,12 @@ def main():
     parts = args.parts.split(",")
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
+        if "circle" in parts:
+            models = [(g, q, k) for g in args.gauges.split(",") for q in map(int, args.orders.split(","))
+                      for k in map(int, args.forcing.split(",")) if k <= q - 1]
+            t0 = time.perf_counter()
+            save({"part": "circle", "gauge": args.gauges, "q": 0, "k": 0, "value": circles(models, folder, args.period),
+                  "seconds": time.perf_counter() - t0})
         if "sn" in parts and ("sn-full", "-", 0, 0) not in done:
             t0 = time.perf_counter()
             save({"part": "sn-full", "gauge": "-", "q": 0, "k": 0, "value": sn_full(folder),
@@ -194,6 +244,8 @@ def main():
                         if k > q - 1 or (part, gauge, q, k) in done:
                             continue
                         t0 = time.perf_counter()
+                        if part == "circle":
+                            continue
                         if part == "amplitudes":
                             value = amplitudes(gauge, q, k, cache)
                         elif part == "sn":
