@@ -40,6 +40,7 @@ import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
 from contcore import Study  # noqa: E402
+from contcore.errors import ConvergenceError  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_recipes import frc_po  # noqa: E402
 from contcore_recipes.full_system import frc_po_full  # noqa: E402
@@ -127,7 +128,7 @@ def tinf(gauge, q, k, folder, period):
             "message": curve.message}
 
 
-def circles(models, folder, period=1000.0, sample_periods=(300.0, 450.0, 700.0), n_modes=40):
+def circles(models, folder, period=1000.0, sample_periods=(250.0, 300.0, 350.0, 400.0, 500.0), n_modes=40):
     """Slow period ``T_s`` of the tori from HB1 at eps = 0.03 near the homoclinic end A: ROMs vs full system.
 
     Each model's cycles are continued from HB1 up to ``T = period``; the full system's invariant
@@ -150,8 +151,13 @@ def circles(models, folder, period=1000.0, sample_periods=(300.0, 450.0, 700.0),
     rom, ap, _, _ = approaches[tuple(models[-1])]
     rows = []
     for point in ap.samples[:-1]:
-        circle, _ = full_system_circle(rom, point, n_modes=n_modes)
         omega = point.params["Omega"]
+        try:
+            circle, _ = full_system_circle(rom, point, n_modes=n_modes)
+        except ConvergenceError as exc:  # near the saddle the ROM guess can be outside Newton's basin
+            rows.append({"Omega": omega, "T_full": None, "failed": str(exc)[:200]})
+            log.info("%s", rows[-1])
+            continue
         row = {"Omega": omega, "T_full": 2 * np.pi * (2 * np.pi / omega) / circle.rho}
         for key, (_, _, w, t) in approaches.items():
             order = np.argsort(w)
