@@ -118,15 +118,14 @@ class ReducedDynamics:
         M = self.n_modes
         powers = self._powers(z)
         detune = self.lam[:, None] - 1j * self.resonance[:, None] * Omega  # (M, s)
-        zdot = self._polynomial(powers, self.exponents, self._groups) + detune * z + eps * self.r[:, None]
-        forced = self.sigma.size > 0
-        if forced:
-            zdot = zdot + eps * self._polynomial(powers, self.forced_exponents, self._forced_groups)
+        N, dN = self._polynomial(powers, self.exponents, self._groups, derivatives)
+        zdot = N + detune * z + eps * self.r[:, None]
+        if self.sigma.size:
+            P, dP = self._polynomial(powers, self.forced_exponents, self._forced_groups, derivatives)
+            zdot = zdot + eps * P
+            dN = dN + eps * dP if derivatives else None
         if not derivatives:
             return zdot, None, None
-        dN = self._polynomial_derivative(powers, self.exponents, self._groups)
-        if forced:
-            dN = dN + eps * self._polynomial_derivative(powers, self.forced_exponents, self._forced_groups)
         Dz = dN[:, 0::2].copy()
         Dzb = dN[:, 1::2].copy()
         idx = np.arange(M)
@@ -137,7 +136,7 @@ class ReducedDynamics:
         """``d zdot / d eps = r_i + P_i(z)`` for ``z`` of shape ``(M, s)``."""
         out = np.broadcast_to(self.r[:, None], z.shape).astype(complex)
         if self.sigma.size:
-            out = out + self._polynomial(self._powers(z), self.forced_exponents, self._forced_groups)
+            out = out + self._polynomial(self._powers(z), self.forced_exponents, self._forced_groups, False)[0]
         return out
 
     def _powers(self, z: np.ndarray) -> np.ndarray:
@@ -152,23 +151,25 @@ class ReducedDynamics:
             powers[e] = powers[e - 1] * p
         return powers
 
-    def _polynomial(self, powers, exponents, groups) -> np.ndarray:
-        """``sum_k c_{i,k} p^{exponents_k}`` per equation, shape ``(M, s)``."""
-        cols = np.arange(powers.shape[1])[None, :]
-        return self._sum_terms(powers[exponents, cols].prod(axis=1), groups)
+    def _polynomial(self, powers, exponents, groups, derivatives: bool):
+        """Values ``sum_k c_{i,k} p^{exponents_k}`` per equation, ``(M, s)``, and their ``d/dp_a``, ``(M, l, s)``.
 
-    def _polynomial_derivative(self, powers, exponents, groups) -> np.ndarray:
-        """``d/dp_a`` of :meth:`_polynomial`, shape ``(M, l, s)``."""
+        The derivative is ``None`` without ``derivatives``.
+        """
         l, s = powers.shape[1], powers.shape[2]
         cols = np.arange(l)[None, :]
         factors = powers[exponents, cols]  # (T, l, s)
+        values = self._sum_terms(factors.prod(axis=1), groups)
+        if not derivatives:
+            return values, None
         dfac = exponents[:, :, None] * powers[np.maximum(exponents - 1, 0), cols]
         # product of all factors but the a-th, from prefix and suffix products (no division by 0)
         ones = np.ones_like(factors[:, :1])
         prefix = np.concatenate([ones, np.cumprod(factors[:, :-1], axis=1)], axis=1)
         suffix = np.concatenate([np.cumprod(factors[:, :0:-1], axis=1)[:, ::-1], ones], axis=1)
         T = factors.shape[0]
-        return self._sum_terms((dfac * prefix * suffix).reshape(T, l * s), groups).reshape(self.n_modes, l, s)
+        deriv = self._sum_terms((dfac * prefix * suffix).reshape(T, l * s), groups).reshape(self.n_modes, l, s)
+        return values, deriv
 
     # --- Cartesian -------------------------------------------------------------------------
 
