@@ -96,3 +96,21 @@ def test_beam_rom_amplitude_matches_full_system_periodic_orbit():
 @pytest.mark.parametrize("path", PATHS)
 def test_beam_rom_amplitudes_match_full_system_along_both_branches(path):
     _compare_along(path, (3, 5), check=path)
+
+
+def test_beam_forced_terms_remove_the_floor_of_the_unforced_mode():
+    # O(3), Omega = 39.3: q1 (driven only through the resonance) has 0.43 % error at leading order,
+    # 9e-6 with the eps q terms (docs/fidelity_nonautonomous.md)
+    system = curved_beam()
+    errors = {}
+    for k in (0, 1):
+        rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2), forcing_order=k)
+        x = None
+        for Omega in (39.2, 39.25, 39.3):
+            x = rom.initial_fixed_point(Omega, guess=x)
+        po = rom.periodic_orbit(x, 39.3, n_samples=513)
+        if k == 0:
+            reference = _shoot(system.first_order_field(), po.initial_state, 39.3, 0.01)
+        errors[k] = np.abs([rom.amplitude("q1", po), rom.amplitude("q2", po)] - reference) / reference
+    assert errors[0][0] > 2e-3
+    assert errors[1][0] < 1e-4 and errors[1][1] < 5e-5
