@@ -44,7 +44,13 @@ from contcore.errors import ConvergenceError  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_recipes import frc_po  # noqa: E402
 from contcore_recipes.full_system import frc_po_full  # noqa: E402
-from contcore_recipes.homoclinic import TINF_ADAPTATION, critical_eps, frc_po_from_above, large_period_cycles, tinf_curve  # noqa: E402,E501
+from contcore_recipes.homoclinic import (  # noqa: E402
+    TINF_ADAPTATION,
+    critical_eps,
+    frc_po_from_above,
+    large_period_cycles,
+    tinf_curve,
+)
 from contcore_ssm import reduce  # noqa: E402
 
 log = logging.getLogger("nonautonomous_order")

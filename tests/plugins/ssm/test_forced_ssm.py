@@ -35,7 +35,7 @@ def _points(radius, n=8, seed=3):
 
 
 def _first_order_error(system, rom, radius, eps=1e-3):
-    """``max ||E_1||`` at ``|q_i| = radius``: the eps-linear part by a central difference (exact for E_1 + eps^2 E_3)."""
+    """``max ||E_1||`` at ``|q_i| = radius``: the eps-linear part by a central difference (``E_1 + eps^2 E_3``)."""
     p, phase = _points(radius)
     Om = rom.base_frequency
     # forcing order 0 keeps no ForcedSSM in the model (the leading order of the paper): build it here
