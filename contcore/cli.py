@@ -1,30 +1,43 @@
-"""The ``contcore`` command: list, run, demo, show, plot, resume.
+"""The ``contcore`` command: list, run, demo, show, plot, report, resume.
 
 Problems and recipes come from the plugin manager (entry-point group ``contcore``); this
-module knows none of them by import.
+module knows none of them by import.  Every setting is checked against the recipe's
+declared options before a study folder is created; a bad one is reported in one line with
+exit status 2.  The numerics, matplotlib and networkx are imported only by the commands
+that need them, so ``contcore --help`` stays fast.
 """
 
 from __future__ import annotations
 
 import argparse
+import difflib
 import json
 import logging
+import shutil
 import sys
 from pathlib import Path
 
-import numpy as np
-
-from contcore import __version__
 from contcore.errors import ContcoreError, ProblemSpecError
-from contcore.plotting import plot_branch, save_figure
-from contcore.plugin_manager import executors, get_plugin_manager, problems, recipes, toolboxes
-from contcore.study import Study
 
 DEMO = ("two-dof", "frc-qo")
 
 
+class UsageError(ProblemSpecError):
+    """A command-line argument that argparse refused (reported like every other bad input)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, reporting a bad argument in one line (exit status 2, no usage block)."""
+
+    def error(self, message):
+        raise UsageError(f"{message} (see `{self.prog} --help`)")
+
+
 def parse_value(text: str):
-    """``"0.7:1.1"`` -> (0.7, 1.1); numbers -> int/float; ``true``/``false``; else the string."""
+    """``"0.7:1.1"`` -> (0.7, 1.1); numbers -> int/float; ``true``/``false``; else the string.
+
+    Used for recipes of third-party packages that declare no option types.
+    """
     if ":" in text:
         return tuple(parse_value(part) for part in text.split(":"))
     for cast in (int, float):
@@ -36,119 +49,70 @@ def parse_value(text: str):
 
 
 def parse_settings(items) -> dict:
-    """``["eps=0.03", "Omega=0.7:1.1"]`` -> ``{"eps": 0.03, "Omega": (0.7, 1.1)}``."""
+    """``["eps=0.03", "Omega=0.7:1.1"]`` -> ``{"eps": "0.03", "Omega": "0.7:1.1"}`` (text, typed later)."""
     out = {}
     for item in items or ():
         name, sep, value = item.partition("=")
-        if not sep or not name:
-            raise ProblemSpecError(f"--set expects name=value, got {item!r}")
-        out[name.strip()] = parse_value(value.strip())
+        if not sep or not name.strip():
+            raise ProblemSpecError(f"--set expects name=value (e.g. --set eps=0.02), got {item!r}")
+        out[name.strip()] = value.strip()
     return out
 
 
-class Progress:
-    """One status line on an interactive terminal; silent otherwise."""
-
-    def __init__(self, stream=sys.stderr):
-        self.stream = stream
-        self.enabled = stream.isatty()
-
-    def __call__(self, run, point):
-        if not self.enabled:
-            return
-        params = ", ".join(f"{k}={v:.6g}" for k, v in point.params.items())
-        found = ", ".join(f"{s.kind}{s.label}" for s in run._specials[-6:])
-        self.stream.write(f"\r{run.name}: {len(run.points())} points  {params}  [{found}]\x1b[K")
-        self.stream.flush()
-
-    def done(self):
-        if self.enabled:
-            self.stream.write("\n")
+def _suggest(name: str, known) -> str:
+    close = difflib.get_close_matches(name, list(known), n=3, cutoff=0.5)
+    return f"did you mean {' or '.join(repr(c) for c in close)}? " if close else ""
 
 
-def _table(study: Study, run: str, outputs=()) -> list:
-    branch = study.load(run)
-    rows = []
-    for sp_ in branch.special_points:
-        row = {"run": run, "label": sp_.label, "type": sp_.kind,
-               **{k: round(float(v), 8) for k, v in sp_.params.items()}}
-        for key, col in branch.columns.items():
-            if key.startswith("amp.") and key[4:] in outputs:
-                row[f"||{key[4:]}||inf"] = float(col[sp_.index])
-        if "n_unstable" in branch.columns:
-            row["stable"] = bool(branch.columns["n_unstable"][sp_.index] == 0)
-        rows.append(row)
-    return rows
+def _plugin_manager():
+    """The plugin manager; each package that failed to load is reported once on stderr."""
+    from contcore.plugin_manager import get_plugin_manager, skipped_plugins
+
+    pm = get_plugin_manager()
+    for name, reason in skipped_plugins(pm):
+        print(f"contcore: warning: plugin {name!r} skipped: {reason}", file=sys.stderr)
+    return pm
 
 
-def _format(rows) -> str:
-    if not rows:
-        return "(no special points)"
-    keys = []
-    for r in rows:
-        keys += [k for k in r if k not in keys]
-    cells = [[f"{r[k]:.6g}" if isinstance(r.get(k), float) else str(r.get(k, "")) for k in keys] for r in rows]
-    widths = [max(len(k), *(len(c[i]) for c in cells)) for i, k in enumerate(keys)]
-    head = "  ".join(k.ljust(w) for k, w in zip(keys, widths))
-    return "\n".join([head, "-" * len(head)] + ["  ".join(c[i].ljust(widths[i]) for i in range(len(keys))) for c in cells])
+def _lookup(pm, problem: str, recipe: str | None):
+    """The problem entry and (if ``recipe``) the recipe entry; unknown names get suggestions."""
+    from contcore.plugin_manager import problems, recipes
+
+    known = problems(pm)
+    if problem not in known:
+        raise ProblemSpecError(f"no problem {problem!r}; {_suggest(problem, known)}installed problems: "
+                               f"{', '.join(sorted(known))}")
+    if recipe is None:
+        return known[problem], None
+    own = {r: e for (p, r), e in recipes(pm).items() if p == problem}
+    if recipe not in own:
+        raise ProblemSpecError(f"no recipe {recipe!r} for problem {problem!r}; {_suggest(recipe, own)}"
+                               f"its recipes: {', '.join(sorted(own))}")
+    return known[problem], own[recipe]
 
 
-def _figures(study: Study, runs, outputs, x="Omega") -> list:
-    """One PNG per output overlaying every run (solid stable, dashed unstable)."""
-    written = []
-    folder = study.folder / "figures"
-    folder.mkdir(exist_ok=True)
-    colors = {0: "C0", 1: "m", 2: "r", 3: "k"}
-    for out in outputs:
-        ax = None
-        for k, run in enumerate(runs):
-            branch = study.load(run)
-            if f"amp.{out}" not in branch.columns or x not in branch.columns:
-                continue
-            ax = plot_branch(branch, x, f"amp.{out}", ax=ax, color=colors.get(k, f"C{k}"), label=run)
-        if ax is None:
-            continue
-        ax.set_ylabel(f"||{out}||_inf")
-        ax.legend(loc="best", fontsize=8)
-        path = folder / f"{x}_{out}.png"
-        zoom = _zoom_window(study, runs, x)
-        save_figure(ax, path)
-        written.append(path)
-        if zoom is not None:
-            ax, inside = None, []
-            for k, run in enumerate(runs):
-                branch = study.load(run)
-                ax = plot_branch(branch, x, f"amp.{out}", ax=ax, color=colors.get(k, f"C{k}"), label=run)
-                xs = branch.columns[x]
-                inside.append(branch.columns[f"amp.{out}"][(xs >= zoom[0]) & (xs <= zoom[1])])
-            values = np.concatenate(inside)
-            margin = 0.05 * (values.max() - values.min() + 1e-12)
-            ax.set_xlim(*zoom)
-            ax.set_ylim(values.min() - margin, values.max() + margin)
-            ax.set_ylabel(f"||{out}||_inf")
-            ax.legend(loc="best", fontsize=8)
-            path = folder / f"{x}_{out}_zoom.png"
-            save_figure(ax, path)
-            written.append(path)
-    return written
+def _is_study(path: Path) -> bool:
+    return (path / "study.json").exists()
 
 
-def _zoom_window(study: Study, runs, x):
-    """The x-range of the narrowest run when it covers under half of the widest (e.g. FRC-QO)."""
-    spans = [(float(np.min(c)), float(np.max(c))) for c in
-             (study.load(r).columns.get(x) for r in runs) if c is not None and c.size]
-    if len(spans) < 2:
-        return None
-    widest = max(hi - lo for lo, hi in spans)
-    lo, hi = min(spans, key=lambda s: s[1] - s[0])
-    if hi - lo >= 0.5 * widest or hi <= lo:
-        return None
-    pad = 0.1 * (hi - lo)
-    return lo - pad, hi + pad
+def _prepare_folder(out: Path, overwrite: bool) -> bool:
+    """Check that ``out`` may receive a new study; return whether it has to be created."""
+    if out.exists() and not out.is_dir():
+        raise ProblemSpecError(f"--out {out}: is a file; give a folder")
+    if out.is_dir() and any(out.iterdir()):
+        if not _is_study(out):
+            raise ProblemSpecError(f"--out {out}: folder is not empty and not a study; give a new folder")
+        if not overwrite:
+            raise ProblemSpecError(f"--out {out}: a study is already there; give another folder or pass "
+                                   "--overwrite to replace it")
+        shutil.rmtree(out)
+    return not out.exists()
 
 
 def cmd_list(args) -> int:
-    pm = get_plugin_manager()
+    from contcore.plugin_manager import executors, problems, recipes, toolboxes
+
+    pm = _plugin_manager()
     print("toolboxes:")
     for name, entry in sorted(toolboxes(pm).items()):
         print(f"  {name:10s} {entry.description}")
@@ -156,7 +120,7 @@ def cmd_list(args) -> int:
     for name, entry in sorted(problems(pm).items()):
         params = ", ".join(f"{k}={v}" for k, v in entry.parameters.items())
         print(f"  {name:10s} {entry.description}\n             parameters: {params}\n             outputs: {', '.join(entry.outputs)}")
-    print("recipes:")
+    print("recipes (contcore run PROBLEM RECIPE --help lists their options):")
     for (prob, name), entry in sorted(recipes(pm).items()):
         print(f"  {prob} {name:12s} {entry.description}")
     ex = executors(pm)
@@ -167,139 +131,300 @@ def cmd_list(args) -> int:
     return 0
 
 
-def _run_recipe(problem: str, recipe: str, settings: dict, out: Path, workers: int) -> int:
-    pm = get_plugin_manager()
-    known = recipes(pm)
-    if (problem, recipe) not in known:
-        names = ", ".join(f"{p} {r}" for p, r in sorted(known))
-        raise ProblemSpecError(f"no recipe {recipe!r} for problem {problem!r}; installed: {names}")
-    entry = known[(problem, recipe)]
-    progress = Progress()
+def run_help(problem_entry, recipe_entry) -> str:
+    """The text of ``contcore run PROBLEM RECIPE --help``."""
+    lines = [f"contcore run {problem_entry.name} {recipe_entry.name}: {recipe_entry.description}", ""]
+    if recipe_entry.help:
+        lines.append(recipe_entry.help)
+    else:
+        lines.append("problem parameters (--set name=value):")
+        lines += [f"  {k} = {v}" for k, v in problem_entry.parameters.items()]
+        lines.append("recipe options: not declared by its package")
+    lines += ["", f"outputs: {', '.join(problem_entry.outputs)}",
+              "other arguments: --out FOLDER, --overwrite, --workers N, --progress-every SECONDS"]
+    return "\n".join(lines)
+
+
+def _run_recipe(problem: str, recipe: str, settings: dict, out: Path, overwrite: bool = False,
+                every: float = 10.0) -> int:
+    pm = _plugin_manager()
+    problem_entry, entry = _lookup(pm, problem, recipe)
+    if entry.check is not None:
+        checked = entry.check(settings)
+    else:
+        checked = {k: parse_value(v) if isinstance(v, str) else v for k, v in settings.items()}
+    created = _prepare_folder(out, overwrite)
+
+    from contcore.progress import Progress
+    from contcore.study import Study
+
+    progress = Progress(every=every)
     study = Study(out, progress=progress)
-    if workers != 1:
-        settings = {**settings, "workers": workers}
-    runs = entry.run(study, **settings)
+    try:
+        runs = entry.run(study, **checked)
+    except BaseException:
+        progress.done()
+        if created and not study.runs:
+            shutil.rmtree(out, ignore_errors=True)  # a run that wrote nothing leaves no folder
+        raise
     progress.done()
-    outputs = problems(pm)[problem].outputs
-    rows = [row for run in runs for row in _table(study, run, outputs)]
-    print(_format(rows))
-    for path in _figures(study, runs, outputs):
-        print(f"figure: {path}")
-    print(f"study: {study.folder}")
+    _report_runs(study, runs, problem_entry, recipe, checked)
     return 0
 
 
+def _report_runs(study, runs, problem_entry, recipe, settings) -> None:
+    from contcore.tables import format_rows, run_rows, write_tables
+
+    branches = [study.load(r) for r in runs]
+    print(format_rows([row for b in branches for row in run_rows(b)]))
+    for path in write_tables(study, runs):
+        print(f"table: {path}")
+    for path in study_figures(study, branches, problem_entry.outputs, problem_entry.name, recipe,
+                              units=problem_entry.units, order=settings.get("order")):
+        print(f"figure: {path}")
+    print(f"study: {study.folder}")
+
+
+def _curve_kinds(study, branches) -> dict:
+    """Run name -> kind of the labelled point it started from (``PD``, ``SN``, ...)."""
+    kinds = {}
+    for b in branches:
+        if b.parent is None:
+            continue
+        try:
+            kinds[b.name] = study.load(b.parent[0]).point(int(b.parent[1])).kind
+        except ContcoreError:
+            continue
+    return kinds
+
+
+def study_figures(study, branches, outputs, problem: str, recipe: str | None, units=None, order=None,
+                  x: str = "Omega") -> list:
+    """The study's PNGs: one per output over every one-parameter run (and a zoom on the
+    narrowest run), and the two-parameter curves in ``(Omega, eps)``."""
+    from contcore.plotting import curves_figure, fixed_parameters, frc_figure, save_figure, solution_kind, title_for
+
+    folder = study.folder / "figures"
+    folder.mkdir(exist_ok=True)
+    written = []
+    lines = [b for b in branches if solution_kind(b) != "curve"]
+    curves = [b for b in branches if solution_kind(b) == "curve"]
+    head = problem + (f" O({order})" if order else "")
+    title = title_for(head, recipe, fixed_parameters(lines))
+    zoom = _zoom_window(lines, x)
+    for out in outputs:
+        for suffix, window in (("", None), ("_zoom", zoom)):
+            if suffix and window is None:
+                continue
+            fig = frc_figure(lines, x, f"amp.{out}", title=title, units=units, window=window)
+            if fig is None:
+                continue
+            path = folder / f"{x}_{out}{suffix}.png"
+            save_figure(fig, path)
+            written.append(path)
+    if curves:
+        fig = curves_figure(curves, _curve_kinds(study, curves), x, "eps",
+                            title=title_for(head, recipe, fixed_parameters(curves)), units=units)
+        if fig is not None:
+            path = folder / f"{x}_eps.png"
+            save_figure(fig, path)
+            written.append(path)
+    return written
+
+
+def _zoom_window(branches, x):
+    """The x-range of the narrowest run when it covers under half of the widest (e.g. FRC-QO)."""
+    import numpy as np
+
+    spans = [(float(np.nanmin(c)), float(np.nanmax(c))) for c in
+             (b.columns.get(x) for b in branches) if c is not None and c.size]
+    if len(spans) < 2:
+        return None
+    widest = max(hi - lo for lo, hi in spans)
+    lo, hi = min(spans, key=lambda s: s[1] - s[0])
+    if hi - lo >= 0.5 * widest or hi <= lo:
+        return None
+    pad = 0.1 * (hi - lo)
+    return lo - pad, hi + pad
+
+
 def cmd_run(args) -> int:
-    return _run_recipe(args.problem, args.recipe, parse_settings(args.set), Path(args.out), args.workers)
+    if args.help or args.problem is None or args.recipe is None:
+        if args.problem is None:
+            build_parser()._subparsers_by_name["run"].print_help()
+            return 0 if args.help else _missing("PROBLEM and RECIPE")
+        pm = _plugin_manager()
+        if args.recipe is None:
+            from contcore.plugin_manager import recipes
+
+            problem_entry, _ = _lookup(pm, args.problem, None)
+            print(f"recipes of {args.problem}: " + ", ".join(sorted(r for p, r in recipes(pm) if p == args.problem)))
+            return 0 if args.help else _missing("RECIPE")
+        print(run_help(*_lookup(pm, args.problem, args.recipe)))
+        return 0
+    settings = parse_settings(args.set)
+    if args.workers is not None:
+        settings["workers"] = args.workers
+    return _run_recipe(args.problem, args.recipe, settings, Path(args.out), args.overwrite, args.progress_every)
+
+
+def _missing(what: str) -> int:
+    raise UsageError(f"run needs {what} (see `contcore run --help`)")
 
 
 def cmd_demo(args) -> int:
-    return _run_recipe(*DEMO, {}, Path(args.out), 1)
+    return _run_recipe(*DEMO, {}, Path(args.out), args.overwrite, args.progress_every)
 
 
 def _split_target(target: str):
+    from contcore.study import Study
+
     path = Path(target)
-    if (path / "study.json").exists():
+    if _is_study(path):
         return Study(path), None
-    if (path.parent / "study.json").exists():
+    if _is_study(path.parent):
         return Study(path.parent), path.name
     raise ProblemSpecError(f"{target!r} is neither a study folder nor STUDY/RUN (no study.json found)")
 
 
 def cmd_show(args) -> int:
+    from contcore.tables import format_rows, run_rows
+
     study, run = _split_target(args.target)
     runs = [run] if run else study.runs
     if args.json:
-        out = {r: {**{k: v for k, v in study.manifest(r).items() if k != "settings"}} for r in runs}
+        out = {r: {k: v for k, v in study.manifest(r).items() if k != "settings"} for r in runs}
         print(json.dumps(out, indent=2))
         return 0
     for r in runs:
         m = study.manifest(r)
         parent = f" from {m['parent'][0]}:{m['parent'][1]}" if m.get("parent") else ""
         print(f"run {r} ({m['problem']}{parent}): {m['status']}, {m['n_points']} points — {m['message']}")
-        print(_format(_table(study, r, tuple(k[4:] for k in study.load(r).columns if k.startswith("amp.")))))
+        print(format_rows(run_rows(study.load(r))))
         print()
     return 0
 
 
 def cmd_plot(args) -> int:
+    from contcore.plotting import fixed_parameters, frc_figure, save_figure, title_for
+
     study, run = _split_target(args.target)
-    runs = [run] if run else study.runs
-    ax = None
-    for k, r in enumerate(runs):
-        branch = study.load(r)
-        y = args.y or next((c for c in branch.columns if c.startswith("amp.")), None)
-        if y is None or args.x not in branch.columns or y not in branch.columns:
-            continue
-        ax = plot_branch(branch, args.x, y, ax=ax, color=f"C{k}", label=r)
-    if ax is None:
-        raise ProblemSpecError(f"no run of {args.target!r} has columns {args.x!r} and {args.y!r}")
-    ax.legend(loc="best", fontsize=8)
-    out = Path(args.out or study.folder / "figures" / f"{args.x}_{(args.y or 'amp').replace(' ', '_')}.png")
+    branches = [study.load(r) for r in ([run] if run else study.runs)]
+    y = args.y or next((c for b in branches for c in b.columns if c.startswith("amp.")), None)
+    problem = branches[0].problem.split(":")[0] if branches else "?"
+    fig = None if y is None else frc_figure(branches, args.x, y, title=title_for(problem, None, fixed_parameters(branches)))
+    if fig is None:
+        raise ProblemSpecError(f"no run of {args.target!r} has columns {args.x!r} and {y!r}")
+    out = Path(args.out or study.folder / "figures" / f"{args.x}_{y.replace('amp.', '').replace(' ', '_')}.png")
     out.parent.mkdir(parents=True, exist_ok=True)
-    save_figure(ax, out)
+    save_figure(fig, out)
     print(f"figure: {out}")
     return 0
 
 
+def cmd_report(args) -> int:
+    from contcore.report import write_report
+
+    study, run = _split_target(args.target)
+    if run is not None:
+        raise ProblemSpecError("report needs a STUDY folder, not STUDY/RUN")
+    print(f"report: {write_report(study, args.out)}")
+    return 0
+
+
 def cmd_resume(args) -> int:
+    from contcore.progress import Progress
+    from contcore.tables import format_rows, run_rows
+
     study, run = _split_target(args.target)
     if run is None:
         raise ProblemSpecError("resume needs STUDY/RUN")
     branch = study.load(run)
     label = args.label if args.label is not None else branch.special_points[-1].label
-    progress = Progress()
+    progress = Progress(every=args.progress_every)
     study.progress = progress
     new = study.resume(run, label, new_name=args.name)
     progress.done()
     print(f"resumed {run} from label {label} as {new.name}: {new.status}, {new.n_points} points — {new.message}")
-    print(_format(_table(study, new.name)))
+    print(format_rows(run_rows(new)))
     return 0
 
 
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a positive number of seconds")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="contcore", description=__doc__.splitlines()[0])
+    from contcore import __version__
+
+    parser = _Parser(prog="contcore", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"contcore {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress of the numerics")
-    sub = parser.add_subparsers(dest="command", required=True)
-    sub.add_parser("list", help="installed toolboxes, problems, recipes and executors").set_defaults(func=cmd_list)
-    demo = sub.add_parser("demo", help="the main job: SSM reduction, FRC-PO and FRC-QO of the two-dof system")
-    demo.add_argument("--out", default="contcore-demo", help="study folder (default: contcore-demo)")
-    demo.set_defaults(func=cmd_demo)
-    run = sub.add_parser("run", help="run a recipe of a problem into a study")
-    run.add_argument("problem")
-    run.add_argument("recipe")
-    run.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter, order=5, Omega=lo:hi")
-    run.add_argument("--out", default="contcore-study")
-    run.add_argument("--workers", type=int, default=1)
-    run.set_defaults(func=cmd_run)
-    show = sub.add_parser("show", help="tables of runs and special points")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    parser._subparsers_by_name = {}
+
+    def add(name, help_text, func, **kwargs):
+        p = sub.add_parser(name, help=help_text, **kwargs)
+        p.set_defaults(func=func)
+        parser._subparsers_by_name[name] = p
+        return p
+
+    add("list", "installed toolboxes, problems, recipes and executors", cmd_list)
+    for name, text, func in (("demo", "the main job: SSM reduction, FRC-PO and FRC-QO of the two-dof system", cmd_demo),
+                             ("run", "run a recipe of a problem into a study", cmd_run)):
+        p = add(name, text, func, add_help=name != "run")
+        if name == "run":
+            p.add_argument("-h", "--help", action="store_true",
+                           help="show this help; with PROBLEM RECIPE: its parameters and options")
+            p.add_argument("problem", nargs="?", help="problem name (contcore list)")
+            p.add_argument("recipe", nargs="?", help="recipe name (contcore list)")
+            p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                           help="problem parameter or recipe option, e.g. eps=0.02, order=5, Omega=0.9:1.05")
+            p.add_argument("--workers", default=None,
+                           help="parallel workers of sweep recipes (an integer >= 1, checked with the options)")
+        p.add_argument("--out", default=f"contcore-{name if name == 'demo' else 'study'}",
+                       help="study folder (created; must be new unless --overwrite)")
+        p.add_argument("--overwrite", action="store_true", help="replace an existing study in --out")
+        p.add_argument("--progress-every", type=_seconds, default=10.0, metavar="SECONDS",
+                       help="seconds between progress lines when stderr is not a terminal (default 10)")
+    show = add("show", "tables of runs and special points", cmd_show)
     show.add_argument("target", help="STUDY or STUDY/RUN")
     show.add_argument("--json", action="store_true")
-    show.set_defaults(func=cmd_show)
-    plot = sub.add_parser("plot", help="plot a column against another")
+    plot = add("plot", "plot a column against another", cmd_plot)
     plot.add_argument("target", help="STUDY or STUDY/RUN")
     plot.add_argument("--x", default="Omega")
     plot.add_argument("--y", default=None, help="column, e.g. amp.x1 (default: first amp.* column)")
     plot.add_argument("--out", default=None)
-    plot.set_defaults(func=cmd_plot)
-    resume = sub.add_parser("resume", help="continue a run from a labelled point")
+    report = add("report", "one self-contained HTML page of a study (figures, tables, branch graph)", cmd_report)
+    report.add_argument("target", help="STUDY")
+    report.add_argument("--out", default=None, help="HTML file (default STUDY/report.html)")
+    resume = add("resume", "continue a run from a labelled point", cmd_resume)
     resume.add_argument("target", help="STUDY/RUN")
     resume.add_argument("--label", type=int, default=None, help="default: the last label")
     resume.add_argument("--name", default=None)
-    resume.set_defaults(func=cmd_resume)
+    resume.add_argument("--progress-every", type=_seconds, default=10.0, metavar="SECONDS")
     return parser
 
 
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
-    logging.basicConfig(level=logging.INFO if args.verbose else logging.ERROR,
-                        format="%(levelname)s %(name)s: %(message)s")
     try:
+        args = build_parser().parse_args(argv)
+        logging.basicConfig(level=logging.INFO if args.verbose else logging.ERROR,
+                            format="%(levelname)s %(name)s: %(message)s")
         return args.func(args)
     except ContcoreError as exc:
         print(f"contcore: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:
+        print(f"contcore: error: {exc.strerror or exc} ({exc.filename or 'no file'}); every point "
+              "computed before is saved", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("\ncontcore: interrupted; every computed point is saved in the study", file=sys.stderr)
         return 130

@@ -1,17 +1,99 @@
-"""Branch plots in the paper's conventions.
+r"""Branch figures in the paper's style, one style for the CLI, ``contcore plot``, the demo and the examples.
 
-Solid lines are stable parts (column ``n_unstable`` zero), dashed lines unstable parts;
-special points are marked: circles SN, squares HB, diamonds PD, triangles NS, crosses BP,
-stars Tinf.
+* Colours: periodic orbits blue, quasi-periodic orbits (limit cycles of a reduced model,
+  period ``T`` free) magenta; two-parameter curves one colour per kind (PD black, SN red,
+  as in the paper), other runs from :data:`OTHERS`.
+* Solid where the curve is stable, dashed where it is unstable (:mod:`contcore.stability`).
+* Special points: circles SN, squares HB, diamonds PD, triangles NS, crosses BP, stars
+  Tinf.  Markers are placed when the figure is finished (:func:`finish_figure`, called by
+  :func:`save_figure`), in display coordinates of the final axes: a marker closer than its
+  own size to one already drawn is left out (HB, BP, NS, Tinf before PD and SN), so dense
+  families of points never pile into a blob; the legend says how many of each kind are
+  drawn.
+* Curves are drawn through the computed points with a shape-preserving cubic interpolant
+  (PCHIP) in normalised chord length, so coarse steps do not show as straight kinks; the
+  interpolant passes through every computed point and adds no extrema between them.
+* Labels in mathtext (:func:`axis_label`), a title naming problem, recipe and fixed
+  parameters (:func:`title_for`), a legend explaining runs, line styles and markers.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from contcore.branch import Branch
+from contcore.stability import segment_stable
 
 MARKERS = {"SN": "o", "HB": "s", "PD": "D", "NS": "^", "BP": "x", "Tinf": "*", "UZ": "v", "EX": "P"}
+KIND_NAMES = {"SN": "SN (fold)", "HB": "HB (Hopf)", "PD": "PD (period doubling)", "NS": "NS (torus)",
+              "BP": "BP (branch point)", "Tinf": "Tinf (large period)", "UZ": "UZ (user value)",
+              "EX": "EX (parameter extremum)"}
+#: Markers kept first when two would overlap.
+PRIORITY = ("HB", "BP", "NS", "Tinf", "PD", "SN", "UZ", "EX")
+PERIODIC, QUASI_PERIODIC = "b", "m"
+CURVE_COLOURS = {"PD": "k", "SN": "r", "HB": "g", "Tinf": "c", "NS": "tab:orange"}
+OTHERS = ("tab:green", "tab:orange", "tab:brown", "tab:cyan", "tab:olive", "tab:purple", "tab:gray")
+MARKER_SIZE = 6.0  # points
+_SYMBOLS = {"Omega": r"\Omega", "eps": r"\epsilon", "T": "T", "mu": r"\mu", "kappa": r"\kappa"}
+_PENDING = "_contcore_special_points"
+
+
+def axis_label(column: str, units: dict | None = None) -> str:
+    r"""Mathtext label of a column: ``Omega`` -> :math:`\Omega`, ``amp.x1`` -> :math:`\Vert x_1 \Vert_\infty`.
+
+    ``units`` maps column or output names to a unit appended in brackets (``{"w": "m"}``).
+    """
+    units = units or {}
+    if column.startswith("amp."):
+        output = column[4:]
+        base, sep, sub = output.partition("_")
+        if not sep:
+            base, sub = output[0], output[1:]
+        symbol = rf"\Vert {base}_{{\mathrm{{{sub}}}}} \Vert_\infty" if sub else rf"\Vert {base} \Vert_\infty"
+        unit = units.get(column, units.get(output))
+    else:
+        name = _SYMBOLS.get(column)
+        symbol = name if name is not None else rf"\mathrm{{{column.replace('_', '-')}}}"
+        unit = units.get(column)
+    return f"${symbol}$" + (f" [{unit}]" if unit else "")
+
+
+def solution_kind(branch) -> str:
+    """``"curve"`` (two parameters besides ``T`` active: a bifurcation curve), ``"quasi-periodic"``
+    (period ``T`` active: limit cycles of a reduced model, tori of the full system) or
+    ``"periodic"``."""
+    active = tuple(branch.active)
+    if len([a for a in active if a != "T"]) >= 2:
+        return "curve"
+    if "T" in active:
+        return "quasi-periodic"
+    return "periodic"
+
+
+def branch_colour(branch, index: int = 0, curve_kind: str | None = None) -> str:
+    """The palette colour of a run (``index`` picks among :data:`OTHERS` for unknown kinds)."""
+    kind = solution_kind(branch)
+    if kind == "curve":
+        return CURVE_COLOURS.get(curve_kind, OTHERS[index % len(OTHERS)])
+    return QUASI_PERIODIC if kind == "quasi-periodic" else PERIODIC
+
+
+def fixed_parameters(branches) -> dict:
+    """Parameters constant over every special point of ``branches`` and not active in any."""
+    active = {a for b in branches for a in b.active}
+    values = {}
+    for b in branches:
+        for sp_ in b.special_points:
+            for k, v in sp_.params.items():
+                if k not in active:
+                    values.setdefault(k, set()).add(round(float(v), 12))
+    return {k: next(iter(v)) for k, v in values.items() if len(v) == 1}
+
+
+def title_for(problem: str, recipe: str | None, fixed: dict) -> str:
+    """``"two-dof, frc-qo: $\\epsilon$ = 0.01"``."""
+    head = problem + (f", {recipe}" if recipe else "")
+    params = ", ".join(f"{axis_label(k)} = {v:g}" for k, v in sorted(fixed.items()))
+    return head + (f": {params}" if params else "")
 
 
 def _axes(ax):
@@ -22,12 +104,48 @@ def _axes(ax):
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
-    return plt.figure(figsize=(6, 4)).add_subplot(1, 1, 1)
+    return plt.figure(figsize=(6.4, 4.4)).add_subplot(1, 1, 1)
 
 
-def plot_branch(branch: Branch, x: str, y: str, ax=None, color="C0", label=None,
-                stability: str = "n_unstable", markers: bool = True):
-    """Plot column ``y`` against column ``x`` of ``branch``; return the axes.
+def dense_curve(xs: np.ndarray, ys: np.ndarray, per_interval: int = 8):
+    """Points along the PCHIP interpolant through ``(xs, ys)`` in normalised chord length.
+
+    Non-finite points split the curve (NaN rows in the result); at most ~20000 points.
+    """
+    from scipy.interpolate import PchipInterpolator
+
+    xs, ys = np.asarray(xs, float), np.asarray(ys, float)
+    good = np.isfinite(xs) & np.isfinite(ys)
+    if xs.size < 3 or not good.any():
+        return xs, ys
+    per_interval = int(max(1, min(per_interval, 20000 // max(xs.size, 1))))
+    sx = np.ptp(xs[good]) or 1.0
+    sy = np.ptp(ys[good]) or 1.0
+    out_x, out_y = [], []
+    for piece in np.split(np.arange(xs.size), np.flatnonzero(~good)):
+        piece = piece[good[piece]]
+        if piece.size < 2:
+            continue
+        px, py = xs[piece], ys[piece]
+        chord = np.hypot(np.diff(px) / sx, np.diff(py) / sy)
+        keep = np.concatenate([[True], chord > 0])
+        px, py = px[keep], py[keep]
+        s = np.concatenate([[0.0], np.cumsum(chord[chord > 0])])
+        if s.size < 3:
+            out_x += [px, [np.nan]]
+            out_y += [py, [np.nan]]
+            continue
+        fine = np.concatenate([np.linspace(a, b, per_interval, endpoint=False) for a, b in zip(s[:-1], s[1:])] + [s[-1:]])
+        out_x += [PchipInterpolator(s, px)(fine), [np.nan]]
+        out_y += [PchipInterpolator(s, py)(fine), [np.nan]]
+    if not out_x:
+        return xs, ys
+    return np.concatenate(out_x[:-1]), np.concatenate(out_y[:-1])
+
+
+def plot_branch(branch, x: str, y: str, ax=None, color=None, label=None, stability: str = "n_unstable",
+                markers: bool = True, dense: bool = True, units: dict | None = None):
+    """Draw column ``y`` against column ``x`` of ``branch``; return the axes.
 
     Parameters
     ----------
@@ -35,44 +153,181 @@ def plot_branch(branch: Branch, x: str, y: str, ax=None, color="C0", label=None,
         The run to draw.
     x, y : str
         Column names (parameters, monitors, test columns such as ``amp.x1``).
+    color : str or None
+        Line colour (default :func:`branch_colour`).
+    label : str or None
+        Legend entry of the run.
     stability : str
-        Column counting unstable eigenvalues/multipliers; solid where it is zero.
+        Column counting unstable eigenvalues/multipliers: solid where it is zero on both
+        ends of a piece, dashed elsewhere.
+    markers : bool
+        Mark the special points (placed by :func:`finish_figure`).
+    dense : bool
+        Draw through the points with the PCHIP interpolant of :func:`dense_curve`.
+    units : dict or None
+        Units of columns/outputs for the axis labels.
     """
     ax = _axes(ax)
-    xs, ys = branch.column(x), branch.column(y)
-    stable = branch.columns.get(stability, np.zeros(xs.size)) == 0
+    color = color or branch_colour(branch)
+    xs, ys = np.asarray(branch.column(x), float), np.asarray(branch.column(y), float)
+    pieces = segment_stable(branch, stability)
+    if pieces is None:
+        pieces = np.ones(max(xs.size - 1, 0), dtype=bool)
     first = True
-    for flag in (True, False):
-        masked = np.where(_extend(stable if flag else ~stable), ys, np.nan)
-        ax.plot(xs, masked, color=color, linestyle="-" if flag else "--",
-                label=label if first else None, linewidth=1.4)
+    for start, stop, stable in _runs(pieces):
+        px, py = xs[start:stop + 1], ys[start:stop + 1]
+        if dense:
+            px, py = dense_curve(px, py)
+        ax.plot(px, py, color=color, linestyle="-" if stable else "--", linewidth=1.4,
+                label=label if first else None)
         first = False
+    if xs.size == 1:
+        ax.plot(xs, ys, color=color, marker=".", linestyle="none", label=label)
     if markers:
-        for sp_ in branch.special_points:
-            marker = MARKERS.get(sp_.kind)
-            if marker is None:
-                continue
-            ax.plot(xs[sp_.index], ys[sp_.index], marker=marker, color="k", markersize=6,
-                    markerfacecolor="none", linestyle="none")
-    ax.set_xlabel(x)
-    ax.set_ylabel(y)
+        pending = getattr(ax, _PENDING, [])
+        pending += [(sp_.kind, float(xs[sp_.index]), float(ys[sp_.index])) for sp_ in branch.special_points
+                    if sp_.kind in MARKERS and 0 <= sp_.index < xs.size]
+        setattr(ax, _PENDING, pending)
+    ax.set_xlabel(axis_label(x, units))
+    ax.set_ylabel(axis_label(y, units))
     return ax
 
 
-def _extend(mask: np.ndarray) -> np.ndarray:
-    """Grow a mask by one point at each end of its runs so line pieces join up."""
-    grown = mask.copy()
-    grown[1:] |= mask[:-1]
-    grown[:-1] |= mask[1:]
-    return grown
+def _runs(flags: np.ndarray):
+    """``(first point, last point, flag)`` of each maximal run of equal piece flags."""
+    if flags.size == 0:
+        return []
+    edges = np.flatnonzero(np.diff(flags.astype(np.int8))) + 1
+    starts = np.concatenate([[0], edges])
+    stops = np.concatenate([edges, [flags.size]])
+    return [(int(a), int(b), bool(flags[a])) for a, b in zip(starts, stops)]
+
+
+def place_markers(ax) -> dict:
+    """Draw the pending special points of ``ax`` without overlaps; return ``{kind: (drawn, total)}``.
+
+    Works in display coordinates of the axes as they are now (call after limits and layout
+    are final): a marker whose centre is closer than one marker size to a drawn one, or
+    that lies outside the axes, is left out.
+    """
+    pending = getattr(ax, _PENDING, [])
+    setattr(ax, _PENDING, [])
+    size_px = MARKER_SIZE * ax.figure.dpi / 72.0
+    order = sorted(pending, key=lambda p: PRIORITY.index(p[0]) if p[0] in PRIORITY else len(PRIORITY))
+    (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
+    drawn, counts = [], {}
+    for kind, x, y in order:
+        total = counts.setdefault(kind, [0, 0])
+        total[1] += 1
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
+            continue
+        here = ax.transData.transform((x, y))
+        if any(np.hypot(*(here - other)) < size_px for other in drawn):
+            continue
+        drawn.append(here)
+        total[0] += 1
+        ax.plot(x, y, marker=MARKERS[kind], color="k", markersize=MARKER_SIZE, markerfacecolor="none",
+                linestyle="none", zorder=5, gid=f"special:{kind}")
+    return {k: tuple(v) for k, v in counts.items()}
+
+
+def _legend(ax, counts: dict) -> None:
+    from matplotlib.lines import Line2D
+
+    handles, labels = ax.get_legend_handles_labels()
+    styles = {ln.get_linestyle() for ln in ax.get_lines() if ln.get_gid() is None}
+    if "--" in styles:
+        handles += [Line2D([], [], color="0.3", linestyle="-"), Line2D([], [], color="0.3", linestyle="--")]
+        labels += ["stable", "unstable"]
+    for kind in PRIORITY:
+        if kind in counts:
+            drawn, total = counts[kind]
+            handles.append(Line2D([], [], marker=MARKERS[kind], color="k", markerfacecolor="none", linestyle="none"))
+            labels.append(f"{KIND_NAMES[kind]}: {total}" + (f" ({drawn} drawn)" if drawn < total else ""))
+    if handles:
+        ax.legend(handles, labels, loc="best", fontsize=7, framealpha=0.85)
+
+
+def finish_figure(fig) -> None:
+    """Lay out ``fig``, place every axes' special points without overlap, add the legends.
+
+    Axes that had special points or labelled runs get the legend explaining runs, line
+    styles and markers.  Calling it again does nothing new.
+    """
+    fig.tight_layout()
+    for ax in fig.axes:
+        if getattr(ax, _PENDING, None) is None:
+            continue
+        counts = place_markers(ax)
+        _legend(ax, counts)
+        setattr(ax, _PENDING, None)
 
 
 def save_figure(ax, path) -> None:
-    """Save ``ax``'s figure (or ``ax`` itself, a Figure) as PNG (tight layout, 130 dpi) and close it."""
+    """Finish ``ax``'s figure (or ``ax`` itself, a Figure), save it as PNG (130 dpi) and close it."""
     import matplotlib.pyplot as plt
     from matplotlib.figure import Figure
 
     fig = ax if isinstance(ax, Figure) else ax.figure
-    fig.tight_layout()
+    finish_figure(fig)
     fig.savefig(path, dpi=130)
     plt.close(fig)
+
+
+def frc_figure(branches, x: str, y: str, title: str = "", units: dict | None = None, window=None):
+    """One axes with every branch that has columns ``x`` and ``y``; ``None`` if none has.
+
+    ``window`` = ``(lo, hi)`` zooms the x axis and fits the y axis to what lies inside.
+    """
+    ax = None
+    inside = []
+    for branch in branches:
+        if x not in branch.columns or y not in branch.columns:
+            continue
+        ax = plot_branch(branch, x, y, ax=ax, label=_run_label(branch), units=units)
+        if window is not None:
+            xs = branch.columns[x]
+            inside.append(branch.columns[y][(xs >= window[0]) & (xs <= window[1])])
+    if ax is None:
+        return None
+    if window is not None:
+        values = np.concatenate(inside) if inside else np.zeros(0)
+        values = values[np.isfinite(values)]
+        ax.set_xlim(*window)
+        if values.size:
+            margin = 0.05 * (values.max() - values.min() + 1e-12)
+            ax.set_ylim(values.min() - margin, values.max() + margin)
+    if title:
+        ax.set_title(title, fontsize=10)
+    return ax.figure
+
+
+def _run_label(branch) -> str:
+    kind = solution_kind(branch)
+    return f"{branch.name} ({kind})" if kind != "curve" else branch.name
+
+
+def curves_figure(branches, kinds: dict, x: str = "Omega", y: str = "eps", title: str = "",
+                  units: dict | None = None):
+    """Two-parameter curves in the ``(x, y)`` plane, one colour and one legend entry per kind.
+
+    ``kinds`` maps a run name to the kind of the point it started from (``"PD"``, ``"SN"``);
+    special points along the curves are not marked (they would hide the curves).
+    """
+    drawable = [b for b in branches if x in b.columns and y in b.columns]
+    totals = {}
+    for branch in drawable:
+        totals[kinds.get(branch.name)] = totals.get(kinds.get(branch.name), 0) + 1
+    ax, seen = None, set()
+    for k, branch in enumerate(drawable):
+        kind = kinds.get(branch.name)
+        label = None if kind in seen else f"{kind or 'other'} curves ({totals[kind]})"
+        seen.add(kind)
+        ax = plot_branch(branch, x, y, ax=ax, color=branch_colour(branch, k, kind), markers=False,
+                         label=label, units=units)
+    if ax is None:
+        return None
+    setattr(ax, _PENDING, [])
+    if title:
+        ax.set_title(title, fontsize=10)
+    return ax.figure

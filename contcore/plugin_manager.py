@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import logging
+from importlib import metadata
+
 import pluggy
 
 from contcore import hookspecs
 from contcore.errors import PluginError
+
+log = logging.getLogger(__name__)
 
 
 def get_plugin_manager(load_entry_points: bool = True, plugins=()) -> pluggy.PluginManager:
@@ -15,7 +20,9 @@ def get_plugin_manager(load_entry_points: bool = True, plugins=()) -> pluggy.Plu
     ----------
     load_entry_points : bool
         Load every package registered in the entry-point group ``contcore`` (the built-in
-        plugins and problems are registered there too).
+        plugins and problems are registered there too).  A package that fails to import
+        is logged, skipped and listed by :func:`skipped_plugins`: one broken third-party
+        plugin must not take the others down.
     plugins : iterable
         Extra plugin objects or modules to register (tests pass fakes here).
     """
@@ -23,15 +30,24 @@ def get_plugin_manager(load_entry_points: bool = True, plugins=()) -> pluggy.Plu
     pm.add_hookspecs(hookspecs)
     for plugin in plugins:
         pm.register(plugin)
+    pm.contcore_skipped = []
     if load_entry_points:
-        try:
-            pm.load_setuptools_entrypoints(hookspecs.PROJECT)
-        except Exception as exc:  # an installed package broke on import
-            raise PluginError(
-                f"loading the entry points of group 'contcore' failed: {exc!r}; "
-                "reinstall the offending package or uninstall it"
-            ) from exc
+        for ep in metadata.entry_points(group=hookspecs.PROJECT):
+            if pm.get_plugin(ep.name) is not None or pm.is_blocked(ep.name):
+                continue
+            try:
+                pm.register(ep.load(), name=ep.name)
+            except Exception as exc:  # an installed package broke on import or registration
+                reason = (f"{ep.value}: {type(exc).__name__}: {exc}; reinstall or uninstall the "
+                          "package that provides it")
+                log.warning("plugin %r skipped: %s", ep.name, reason)
+                pm.contcore_skipped.append((ep.name, reason))
     return pm
+
+
+def skipped_plugins(pm: pluggy.PluginManager) -> list:
+    """``(entry-point name, reason)`` of each package :func:`get_plugin_manager` could not load."""
+    return list(getattr(pm, "contcore_skipped", ()))
 
 
 def _collect(results, kind: str) -> dict:

@@ -42,6 +42,9 @@ class ProblemEntry:
         Default values of every parameter ``build`` accepts.
     outputs : tuple of str
         Named outputs (e.g. ``("x1", "x2")``).
+    units : dict
+        Units of parameters and outputs shown on figure axes (``{"w": "m"}``); names
+        without an entry are dimensionless or in the problem's own scaling.
     """
 
     name: str
@@ -49,6 +52,7 @@ class ProblemEntry:
     description: str = ""
     parameters: dict[str, Any] = field(factory=dict)
     outputs: tuple[str, ...] = ()
+    units: dict[str, str] = field(factory=dict)
 
 
 @frozen(kw_only=True)
@@ -56,12 +60,18 @@ class RecipeEntry:
     """A named analysis of one problem.
 
     ``run(study, **settings)`` writes its runs into ``study`` and returns them.
+    ``check(settings)`` (if given) returns the settings converted to their declared types, or raises
+    :class:`~contcore.errors.ProblemSpecError` naming the bad one, without computing
+    anything (the command line calls it before it creates a study folder); ``help`` lists
+    the problem's parameters and the recipe's options for ``run PROBLEM RECIPE --help``.
     """
 
     problem: str
     name: str
     run: Callable[..., Any]
     description: str = ""
+    check: Callable[[dict], dict] | None = None
+    help: str = ""
 
 
 @frozen(kw_only=True)

@@ -32,6 +32,7 @@ from contcore_recipes.full_system import frc_po_full
 from contcore_recipes.homoclinic import (FAMILY_SETTINGS, TINF_ADAPTATION, frc_po_from_above, large_period_cycles,
                                         tinf_curve)
 from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
+from contcore_recipes.options import RECIPES, check_settings, describe, recipe_options
 from contcore_recipes.validation import validate
 from contcore_ssm import reduce
 
@@ -77,24 +78,9 @@ class ProblemDefaults:
 
 RECIPE_KEYS = {"order", "Omega", "ntst", "workers"}  # workers: used by sweep recipes
 
-#: Options of individual recipes (``--set name=value``), with what they mean.
-RECIPE_OPTIONS = {
-    "pd-curves": {"labels": "PD labels of frc_qo (4 or 4:7; default all)", "eps_max": "upper eps bound (0.03)",
-                  "steps": "max steps per direction (400)"},
-    "sn-curves": {"labels": "SN labels of frc_qo (default all)", "eps_max": "upper eps bound (0.03)",
-                  "steps": "max steps per direction (400)"},
-    "cascade": {"label": "PD label of frc_qo to start at (default: the first)", "depth": "doublings (2)",
-                "steps": "max steps per branch (400)"},
-    "tinf": {"period": "fixed period of the cycles (5000)", "hb": "HB point (0 = lowest Omega)",
-             "eps_max": "upper eps bound (0.05)", "steps": "max steps per direction (400)"},
-    "isolas": {"at": "Omega value(s) to simulate at (a:b:c)", "transient": "ROM time discarded (4000)",
-               "steps": "max steps per direction (2000)"},
-    "attractors": {"n_values": "number of Omega values (41)", "transient": "ROM time discarded (3000)",
-                   "record": "ROM time recorded (1500)"},
-    "frc-po-full": {},
-    "validate": {"index": "frc_qo point of the torus check (default: the largest stable torus)",
-                 "periods": "simulated forcing periods (200)"},
-}
+#: Options of individual recipes (``--set name=value``), with what they mean; their types and
+#: ranges are declared in :data:`contcore_recipes.options.RECIPES`.
+RECIPE_OPTIONS = {name: {o.name: o.help for o in options} for name, options in RECIPES.items()}
 
 
 def split_settings(defaults: ProblemDefaults, settings: dict, options=()):
@@ -232,7 +218,7 @@ def run_isolas(defaults: ProblemDefaults, study: Study, **settings) -> list:
     rom, omega = _frc(defaults, study, settings, "isolas")
     at = _as_tuple(recipe_option(settings, "at", None))
     if at is None:
-        raise ProblemSpecError("isolas: give the Omega value(s) to simulate at, e.g. --set at=0.9884")
+        raise ProblemSpecError(f"isolas: give the Omega value(s) to simulate at, inside {omega}")
     po = study.load("frc_po")
     dim = rom.cartesian.dim
     names = ["frc_po", "frc_qo"]
@@ -306,9 +292,15 @@ _RECIPES = (
 
 
 def recipe_entries(defaults: ProblemDefaults) -> list:
-    """The registered recipes of one problem."""
-    def bind(fn):
-        return lambda study, **settings: fn(defaults, study, **settings)
+    """The registered recipes of one problem; their settings are checked before any work."""
+    def entry(name, fn, text):
+        options = recipe_options(name, defaults.parameters, defaults.order, defaults.omega_range,
+                                 ntst=40 if name == "frc-po-full" else None)
 
-    return [RecipeEntry(problem=defaults.problem, name=name, run=bind(fn), description=text)
-            for name, fn, text in _RECIPES]
+        def check(settings):
+            return check_settings(options, settings, f"{defaults.problem} {name}")
+
+        return RecipeEntry(problem=defaults.problem, name=name, description=text, check=check,
+                           help=describe(options), run=lambda study, **settings: fn(defaults, study, **check(settings)))
+
+    return [entry(name, fn, text) for name, fn, text in _RECIPES]

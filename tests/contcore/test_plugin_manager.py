@@ -68,3 +68,32 @@ def test_managers_are_independent():
     a = get_plugin_manager(load_entry_points=False, plugins=[_fake_plugin("a")])
     b = get_plugin_manager(load_entry_points=False)
     assert problems(b) == {} and list(problems(a)) == ["a-problem"]
+
+
+def _with_broken_entry_point(monkeypatch):
+    from importlib import metadata
+
+    import contcore.plugin_manager as manager
+
+    real = metadata.entry_points(group="contcore")
+    broken = metadata.EntryPoint(name="broken", value="contcore_no_such_package.plugin", group="contcore")
+    monkeypatch.setattr(manager.metadata, "entry_points", lambda group: [*real, broken])
+
+
+def test_a_broken_plugin_is_skipped_and_named(monkeypatch):
+    from contcore.plugin_manager import skipped_plugins
+
+    _with_broken_entry_point(monkeypatch)
+    pm = get_plugin_manager()
+    assert "two-dof" in problems(pm)
+    (name, reason), = skipped_plugins(pm)
+    assert name == "broken" and "contcore_no_such_package" in reason and "ModuleNotFoundError" in reason
+
+
+def test_the_command_line_reports_a_broken_plugin_once_and_works(monkeypatch, capsys):
+    from contcore.cli import main
+
+    _with_broken_entry_point(monkeypatch)
+    assert main(["list"]) == 0
+    captured = capsys.readouterr()
+    assert captured.err.count("plugin 'broken' skipped") == 1 and "two-dof" in captured.out

@@ -7,7 +7,7 @@ import sys
 import pytest
 
 from contcore import __version__
-from contcore.cli import main, parse_settings
+from contcore.cli import main, parse_settings, parse_value
 
 
 def run_cli(*args):
@@ -26,9 +26,72 @@ def test_list_shows_built_in_plugins_problems_and_recipes(capsys):
         assert name in text
 
 
-def test_settings_parse_numbers_and_ranges():
+def test_settings_are_split_into_names_and_texts():
     assert parse_settings(["eps=0.03", "order=5", "Omega=0.7:1.1", "name=x"]) == {
-        "eps": 0.03, "order": 5, "Omega": (0.7, 1.1), "name": "x"}
+        "eps": "0.03", "order": "5", "Omega": "0.7:1.1", "name": "x"}
+
+
+def test_untyped_values_parse_as_numbers_and_ranges():
+    assert [parse_value(t) for t in ("0.03", "5", "0.7:1.1", "x")] == [0.03, 5, (0.7, 1.1), "x"]
+
+
+BAD_INPUTS = [
+    (["two-dof", "frc-po", "--set", "order=abc"], "`order` = 'abc'"),
+    (["two-dof", "frc-po", "--set", "order=inf"], "`order` = 'inf'"),
+    (["two-dof", "frc-po", "--set", "order=1.5"], "`order` = '1.5'"),
+    (["two-dof", "frc-po", "--set", "order=100"], "an integer in [1, 15]"),
+    (["two-dof", "frc-po", "--set", "Omega=0.9"], "a range lo:hi"),
+    (["two-dof", "frc-po", "--set", "Omega=a:b"], "`Omega` = 'a:b'"),
+    (["two-dof", "frc-po", "--set", "Omega=1.1:0.7"], "lo < hi"),
+    (["two-dof", "frc-qo", "--set", "ntst=abc"], "`ntst` = 'abc'"),
+    (["two-dof", "frc-po", "--set", "eps=abc"], "`eps` = 'abc'"),
+    (["two-dof", "frc-po", "--set", "eps"], "name=value"),
+    (["two-dof", "attractors", "--workers", "0"], "`workers` = '0'"),
+    (["two-dof", "attractors", "--workers", "-3"], "`workers` = '-3'"),
+    (["two-dof", "isolas"], "setting `at` is required"),
+    (["beam", "isolas", "--set", "at=0.9884"], "lies outside Omega = 39.2:39.7"),
+    (["two-dof", "isolas", "--set", "at=0.98", "--set", "steps=0"], "`steps` = '0'"),
+    (["two-dof", "pd-curves", "--set", "labels=4:x"], "`labels` = '4:x'"),
+    (["two-dof", "sn-curves", "--set", "labels=0"], "`labels` = '0'"),
+    (["two-dof", "cascade", "--set", "label=1.5"], "`label` = '1.5'"),
+    (["two-dof", "cascade", "--set", "depth=many"], "`depth` = 'many'"),
+    (["two-dof", "tinf", "--set", "period=-5"], "`period` = '-5'"),
+    (["two-dof", "validate", "--set", "index=-1"], "`index` = '-1'"),
+    (["two-dof", "frc-po", "--set", "epsilon=0.1"], "did you mean 'eps'"),
+    (["two-dof", "frc-p"], "did you mean 'frc-po'"),
+    (["two-do", "frc-po"], "did you mean 'two-dof'"),
+    (["two-dof", "frc-po", "--progress-every", "0"], "positive number of seconds"),
+]
+
+
+@pytest.mark.parametrize("args, expected", BAD_INPUTS, ids=[" ".join(a) for a, _ in BAD_INPUTS])
+def test_bad_input_is_refused_in_one_line_before_any_work(args, expected, capsys, tmp_path):
+    out = tmp_path / "study"
+    assert main(["run", *args, "--out", str(out)]) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("contcore: error: ") and expected in lines[0], captured.err
+    assert "Traceback" not in captured.err and captured.out == ""
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_bad_input_from_the_shell_prints_no_traceback(tmp_path):
+    out = run_cli("run", "two-dof", "frc-po", "--set", "order=inf", "--out", str(tmp_path / "s"))
+    assert out.returncode == 2 and out.stderr.count("\n") == 1 and "Traceback" not in out.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_an_existing_study_is_kept_unless_overwrite(study, capsys):
+    assert main(["run", "two-dof", "frc-po", "--out", str(study)]) == 2
+    assert "--overwrite" in capsys.readouterr().err
+    assert (study / "frc_po" / "run.json").exists()
+
+
+def test_run_help_lists_problem_parameters_and_recipe_options(capsys):
+    assert main(["run", "beam", "isolas", "--help"]) == 0
+    text = capsys.readouterr().out
+    assert "kappa = 1" in text and "eps = 0.01" in text
+    assert "at: " in text and "required" in text and "order: " in text and "default 3" in text
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +125,8 @@ def test_plot_writes_the_requested_columns(study, tmp_path):
 
 def test_unknown_recipe_is_a_clear_error(capsys, tmp_path):
     assert main(["run", "two-dof", "nope", "--out", str(tmp_path / "s")]) == 2
-    assert "no recipe 'nope' for problem 'two-dof'" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "no recipe 'nope' for problem 'two-dof'" in err and "did you mean" not in err
 
 
 def test_unknown_setting_names_the_valid_ones(capsys, tmp_path):
