@@ -62,6 +62,11 @@ class SpecialPoint:
             "columns": {k: _jsonable(v) for k, v in self.columns.items()},
         }
 
+    def _repr_html_(self) -> str:
+        from contcore.report import point_html
+
+        return point_html(self)
+
 
 def _jsonable(value):
     arr = np.asarray(value)
@@ -142,6 +147,11 @@ class Branch:
     def table(self) -> list:
         """One JSON-ready row per special point."""
         return [sp.summary() for sp in self.special_points]
+
+    def _repr_html_(self) -> str:
+        from contcore.report import branch_html
+
+        return branch_html(self)
 
 
 def stack_columns(dicts: list) -> dict:

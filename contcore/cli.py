@@ -185,67 +185,18 @@ def _report_runs(study, runs, problem_entry, recipe, settings) -> None:
     print(f"study: {study.folder}")
 
 
-def _curve_kinds(study, branches) -> dict:
-    """Run name -> kind of the labelled point it started from (``PD``, ``SN``, ...)."""
-    kinds = {}
-    for b in branches:
-        if b.parent is None:
-            continue
-        try:
-            kinds[b.name] = study.load(b.parent[0]).point(int(b.parent[1])).kind
-        except ContcoreError:
-            continue
-    return kinds
-
-
-def study_figures(study, branches, outputs, problem: str, recipe: str | None, units=None, order=None,
-                  x: str = "Omega") -> list:
-    """The study's PNGs: one per output over every one-parameter run (and a zoom on the
-    narrowest run), and the two-parameter curves in ``(Omega, eps)``."""
-    from contcore.plotting import curves_figure, fixed_parameters, frc_figure, save_figure, solution_kind, title_for
+def study_figures(study, branches, outputs, problem: str, recipe: str | None, units=None, order=None) -> list:
+    """Write the study's figures (:func:`contcore.plotting.study_figures`) to ``STUDY/figures``."""
+    from contcore.plotting import parent_kinds, save_figure
+    from contcore.plotting import study_figures as figures
 
     folder = study.folder / "figures"
     folder.mkdir(exist_ok=True)
     written = []
-    lines = [b for b in branches if solution_kind(b) != "curve"]
-    curves = [b for b in branches if solution_kind(b) == "curve"]
-    head = problem + (f" O({order})" if order else "")
-    title = title_for(head, recipe, fixed_parameters(lines))
-    zoom = _zoom_window(lines, x)
-    for out in outputs:
-        for suffix, window in (("", None), ("_zoom", zoom)):
-            if suffix and window is None:
-                continue
-            fig = frc_figure(lines, x, f"amp.{out}", title=title, units=units, window=window)
-            if fig is None:
-                continue
-            path = folder / f"{x}_{out}{suffix}.png"
-            save_figure(fig, path)
-            written.append(path)
-    if curves:
-        fig = curves_figure(curves, _curve_kinds(study, curves), x, "eps",
-                            title=title_for(head, recipe, fixed_parameters(curves)), units=units)
-        if fig is not None:
-            path = folder / f"{x}_eps.png"
-            save_figure(fig, path)
-            written.append(path)
+    for name, fig in figures(branches, outputs, problem, recipe, parent_kinds(study, branches), units, order):
+        save_figure(fig, folder / name)
+        written.append(folder / name)
     return written
-
-
-def _zoom_window(branches, x):
-    """The x-range of the narrowest run when it covers under half of the widest (e.g. FRC-QO)."""
-    import numpy as np
-
-    spans = [(float(np.nanmin(c)), float(np.nanmax(c))) for c in
-             (b.columns.get(x) for b in branches) if c is not None and c.size]
-    if len(spans) < 2:
-        return None
-    widest = max(hi - lo for lo, hi in spans)
-    lo, hi = min(spans, key=lambda s: s[1] - s[0])
-    if hi - lo >= 0.5 * widest or hi <= lo:
-        return None
-    pad = 0.1 * (hi - lo)
-    return lo - pad, hi + pad
 
 
 def cmd_run(args) -> int:

@@ -235,6 +235,8 @@ def _legend(ax, counts: dict) -> None:
     from matplotlib.lines import Line2D
 
     handles, labels = ax.get_legend_handles_labels()
+    # a run's entry shows its colour; the line styles have entries of their own
+    handles = [Line2D([], [], color=h.get_color(), linestyle="-") if isinstance(h, Line2D) else h for h in handles]
     styles = {ln.get_linestyle() for ln in ax.get_lines() if ln.get_gid() is None}
     if "--" in styles:
         handles += [Line2D([], [], color="0.3", linestyle="-"), Line2D([], [], color="0.3", linestyle="--")]
@@ -331,3 +333,63 @@ def curves_figure(branches, kinds: dict, x: str = "Omega", y: str = "eps", title
     if title:
         ax.set_title(title, fontsize=10)
     return ax.figure
+
+
+def parent_kinds(study, branches) -> dict:
+    """Run name -> kind of the labelled point it started from (``PD``, ``SN``, ...)."""
+    from contcore.errors import ContcoreError
+
+    kinds = {}
+    for b in branches:
+        if b.parent is None:
+            continue
+        try:
+            kinds[b.name] = study.load(b.parent[0]).point(int(b.parent[1])).kind
+        except ContcoreError:
+            continue
+    return kinds
+
+
+def zoom_window(branches, x: str):
+    """The x-range of the narrowest run when it covers under half of the widest (e.g. FRC-QO)."""
+    spans = [(float(np.nanmin(c)), float(np.nanmax(c))) for c in
+             (b.columns.get(x) for b in branches) if c is not None and c.size]
+    if len(spans) < 2:
+        return None
+    widest = max(hi - lo for lo, hi in spans)
+    lo, hi = min(spans, key=lambda s: s[1] - s[0])
+    if hi - lo >= 0.5 * widest or hi <= lo:
+        return None
+    pad = 0.1 * (hi - lo)
+    return lo - pad, hi + pad
+
+
+def study_figures(branches, outputs, problem: str, recipe: str | None = None, kinds=None, units=None,
+                  order=None, x: str = "Omega") -> list:
+    """``(file name, Figure)`` of a study: one per output over every one-parameter run, a zoom
+    on the narrowest run when it is much narrower (the FRC-QO), and the two-parameter curves
+    in ``(Omega, eps)`` (``kinds``: run -> kind of its start point, :func:`parent_kinds`).
+
+    ``outputs`` ``None`` takes every ``amp.*`` column of the runs.
+    """
+    lines = [b for b in branches if solution_kind(b) != "curve"]
+    curves = [b for b in branches if solution_kind(b) == "curve"]
+    if outputs is None:
+        outputs = list(dict.fromkeys(c[4:] for b in lines for c in b.columns if c.startswith("amp.")))
+    head = problem + (f" O({order})" if order else "")
+    title = title_for(head, recipe, fixed_parameters(lines))
+    zoom = zoom_window(lines, x)
+    out = []
+    for output in outputs:
+        for suffix, window in (("", None), ("_zoom", zoom)):
+            if suffix and window is None:
+                continue
+            fig = frc_figure(lines, x, f"amp.{output}", title=title, units=units, window=window)
+            if fig is not None:
+                out.append((f"{x}_{output}{suffix}.png", fig))
+    if curves:
+        fig = curves_figure(curves, kinds or {}, x, "eps", title=title_for(head, recipe, fixed_parameters(curves)),
+                            units=units)
+        if fig is not None:
+            out.append((f"{x}_eps.png", fig))
+    return out

@@ -4,8 +4,9 @@ On an interactive terminal one line is redrawn after every accepted point; other
 log file, a pipe, a batch job) one line is written every ``every`` seconds, so a long run
 shows it is alive.  Each line names the run, the step, the active parameters, the step size
 ``ds`` and the special points found so far; when the first active parameter has a bound it
-is heading for (``Omega`` of an FRC, a known window), the line adds an estimate of the time
-left to reach it, extrapolated linearly from the parameter's progress so far.
+is heading for (a run started at one end of its window, such as the ``Omega`` window of an
+FRC-PO), the line adds an estimate of the time left to reach the other end, extrapolated
+linearly from the parameter's progress so far.
 """
 
 from __future__ import annotations
@@ -75,8 +76,11 @@ class Progress:
         name = active[0]
         start, value = self._start["params"][name], point.params[name]
         lo, hi = bounds[name]
-        target = hi if value >= start else lo
-        if target == start:
+        # a known window: the run starts at one end and ends at the other (an FRC-PO); a run
+        # started inside (an FRC-QO from HB1) ends where it ends, so no estimate is given
+        tol = 1e-9 * max(abs(hi - lo), 1e-300)
+        target = hi if abs(start - lo) <= tol else lo if abs(start - hi) <= tol else None
+        if target is None or target == start:
             return ""
         fraction = (value - start) / (target - start)
         elapsed = now - self._start["time"]

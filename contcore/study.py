@@ -241,6 +241,11 @@ class Study:
             raise StorageError(f"cannot import {spec['function']!r} to rebuild the problem ({exc})") from None
         return builder(point=point, **spec.get("kwargs", {}))
 
+    def _repr_html_(self) -> str:
+        from contcore.report import study_html
+
+        return study_html(self)
+
 
 def save_branch(folder: Path, branch: Branch, problem: Problem | None = None, rebuild=None,
                 parameters=None) -> None:
