@@ -176,8 +176,9 @@ def _report_runs(study, runs, problem_entry, recipe, settings) -> None:
     from contcore.tables import format_rows, run_rows, write_tables
 
     branches = [study.load(r) for r in runs]
-    print(format_rows([row for b in branches for row in run_rows(b)]))
-    for path in write_tables(study, runs):
+    outputs = problem_entry.outputs or None
+    print(format_rows([row for b in branches for row in run_rows(b, outputs)]))
+    for path in write_tables(study, runs, outputs):
         print(f"table: {path}")
     for path in study_figures(study, branches, problem_entry.outputs, problem_entry.name, recipe,
                               units=problem_entry.units, order=settings.get("order")):

@@ -7,7 +7,7 @@ r"""Branch figures in the paper's style, one style for the CLI, ``contcore plot`
 * Special points: circles SN, squares HB, diamonds PD, triangles NS, crosses BP, stars
   Tinf.  Markers are placed when the figure is finished (:func:`finish_figure`, called by
   :func:`save_figure`), in display coordinates of the final axes: a marker closer than its
-  own size to one already drawn is left out (HB, BP, NS, Tinf before PD and SN), so dense
+  size and a half to one already drawn is left out (HB, BP, NS, Tinf before PD and SN), so dense
   families of points never pile into a blob; the legend says how many of each kind are
   drawn.
 * Curves are drawn through the computed points with a shape-preserving cubic interpolant
@@ -33,6 +33,9 @@ PERIODIC, QUASI_PERIODIC = "b", "m"
 CURVE_COLOURS = {"PD": "k", "SN": "r", "HB": "g", "Tinf": "c", "NS": "tab:orange"}
 OTHERS = ("tab:green", "tab:orange", "tab:brown", "tab:cyan", "tab:olive", "tab:purple", "tab:gray")
 MARKER_SIZE = 6.0  # points
+#: Smallest distance between drawn markers' centres, in marker sizes: 1.5 leaves half a
+#: marker of the curve visible between two neighbours.
+MARKER_SPACING = 1.5
 _SYMBOLS = {"Omega": r"\Omega", "eps": r"\epsilon", "T": "T", "mu": r"\mu", "kappa": r"\kappa"}
 _PENDING = "_contcore_special_points"
 
@@ -207,8 +210,8 @@ def place_markers(ax) -> dict:
     """Draw the pending special points of ``ax`` without overlaps; return ``{kind: (drawn, total)}``.
 
     Works in display coordinates of the axes as they are now (call after limits and layout
-    are final): a marker whose centre is closer than one marker size to a drawn one, or
-    that lies outside the axes, is left out.
+    are final): a marker whose centre is closer than :data:`MARKER_SPACING` marker sizes to
+    a drawn one, or that lies outside the axes, is left out.
     """
     pending = getattr(ax, _PENDING, [])
     setattr(ax, _PENDING, [])
@@ -222,7 +225,7 @@ def place_markers(ax) -> dict:
         if not (x0 <= x <= x1 and y0 <= y <= y1):
             continue
         here = ax.transData.transform((x, y))
-        if any(np.hypot(*(here - other)) < size_px for other in drawn):
+        if any(np.hypot(*(here - other)) < MARKER_SPACING * size_px for other in drawn):
             continue
         drawn.append(here)
         total[0] += 1
@@ -234,9 +237,14 @@ def place_markers(ax) -> dict:
 def _legend(ax, counts: dict) -> None:
     from matplotlib.lines import Line2D
 
-    handles, labels = ax.get_legend_handles_labels()
+    existing = ax.get_legend()
+    if existing is not None:  # a legend the caller made: keep its entries, add the style's
+        handles, labels = list(existing.legend_handles), [t.get_text() for t in existing.get_texts()]
+    else:
+        handles, labels = ax.get_legend_handles_labels()
     # a run's entry shows its colour; the line styles have entries of their own
-    handles = [Line2D([], [], color=h.get_color(), linestyle="-") if isinstance(h, Line2D) else h for h in handles]
+    handles = [Line2D([], [], color=h.get_color(), linestyle="-") if isinstance(h, Line2D) and h.get_marker() in
+               ("None", None, "") else h for h in handles]
     styles = {ln.get_linestyle() for ln in ax.get_lines() if ln.get_gid() is None}
     if "--" in styles:
         handles += [Line2D([], [], color="0.3", linestyle="-"), Line2D([], [], color="0.3", linestyle="--")]

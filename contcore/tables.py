@@ -34,9 +34,12 @@ def _meaning(column: str) -> str:
     return MEANING.get(column, "parameter of the run")
 
 
-def run_rows(branch) -> list:
-    """One dict per special point of ``branch`` (columns in a fixed order)."""
-    amps = [k for k in branch.columns if k.startswith("amp.")]
+def run_rows(branch, outputs=None) -> list:
+    """One dict per special point of ``branch`` (columns in a fixed order).
+
+    ``outputs`` limits the ``amp.<output>`` columns to those outputs (default: all).
+    """
+    amps = [k for k in branch.columns if k.startswith("amp.") and (outputs is None or k[4:] in outputs)]
     rows = []
     for sp_ in branch.special_points:
         row = {"run": branch.name, "label": sp_.label, "type": sp_.kind}
@@ -72,15 +75,15 @@ def format_rows(rows) -> str:
     return "\n".join([head, "-" * len(head), *body])
 
 
-def write_tables(study, runs=None) -> list:
+def write_tables(study, runs=None, outputs=None) -> list:
     """Write ``special_points.csv`` and ``summary.md`` into the study folder; return their paths.
 
-    ``runs`` defaults to every run of the study.
+    ``runs`` defaults to every run of the study, ``outputs`` to every ``amp.*`` column.
     """
     folder = Path(study.folder)
     runs = list(study.runs if runs is None else runs)
     branches = [study.load(r) for r in runs]
-    rows = [row for b in branches for row in run_rows(b)]
+    rows = [row for b in branches for row in run_rows(b, outputs)]
     keys = columns_of(rows)
     csv_path = folder / "special_points.csv"
     with open(csv_path, "w", newline="") as handle:

@@ -28,6 +28,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from contcore.plotting import save_figure  # noqa: E402
+from contcore_recipes.figures import fresh_study  # noqa: E402
 from contcore import Settings, Study  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_po import cycle_fold_curve, pd_curve  # noqa: E402

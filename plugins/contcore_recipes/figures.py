@@ -1,7 +1,9 @@
 """The paper's FRC figures, shared by the example scripts of every problem.
 
-Conventions of the paper: blue periodic orbits, magenta quasi-periodic orbits, solid stable,
-dashed unstable, circles SN, squares HB, diamonds PD (:func:`contcore.plotting.plot_branch`).
+They use the one figure style of :mod:`contcore.plotting` (also that of the command line):
+blue periodic orbits, magenta quasi-periodic orbits, solid stable, dashed unstable, circles
+SN, squares HB, diamonds PD, mathtext labels, markers that never pile up, a legend that
+explains line styles and markers.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ from pathlib import Path
 import attrs
 
 from contcore import Study
-from contcore.plotting import plot_branch, save_figure
+from contcore.plotting import PERIODIC, QUASI_PERIODIC, plot_branch, save_figure
 from contcore_recipes.frc import PO_SETTINGS, QO_SETTINGS, frc_po, frc_qo
 
 
@@ -20,14 +22,6 @@ def fresh_study(folder: Path) -> Study:
     """An empty study in ``folder`` (a previous run of the same script is replaced)."""
     shutil.rmtree(folder, ignore_errors=True)
     return Study(folder)
-
-
-def _label(output: str) -> str:
-    """``x1`` -> ||x_1||_inf, ``z_out1`` -> ||z_out1||_inf (subscript after the first letter or ``_``)."""
-    base, sep, sub = output.partition("_")
-    if not sep:
-        base, sub = output[0], output[1:]
-    return rf"$\Vert {base}_{{\mathrm{{{sub}}}}} \Vert_\infty$"
 
 
 def frc_po_figures(rom, omega_range, outputs, out_dir, prefix: str, title: str, quick_hmax=None) -> dict:
@@ -43,9 +37,7 @@ def frc_po_figures(rom, omega_range, outputs, out_dir, prefix: str, title: str, 
     po = frc_po(study, rom, omega_range, settings=settings, name="frc_po", outputs=outputs)
     figures = []
     for output in outputs:
-        ax = plot_branch(po, "Omega", f"amp.{output}", color="b")
-        ax.set_xlabel(r"$\Omega$")
-        ax.set_ylabel(_label(output))
+        ax = plot_branch(po, "Omega", f"amp.{output}", color=PERIODIC, label="periodic")
         ax.set_title(title)
         path = out / f"{prefix}_{output}.png"
         save_figure(ax, path)
@@ -77,13 +69,10 @@ def frc_qo_figures(rom, omega_range, window, outputs, out_dir, prefix: str, titl
     qo = frc_qo(study, rom, "frc_po", hb=0, settings=settings, ntst=40 if quick else 60, outputs=outputs)
     figures = []
     for output in outputs:
-        ax = plot_branch(po, "Omega", f"amp.{output}", color="b", label="periodic")
-        plot_branch(qo, "Omega", f"amp.{output}", ax=ax, color="m", label="quasi-periodic")
+        ax = plot_branch(po, "Omega", f"amp.{output}", color=PERIODIC, label="periodic")
+        plot_branch(qo, "Omega", f"amp.{output}", ax=ax, color=QUASI_PERIODIC, label="quasi-periodic")
         ax.set_xlim(*window)
         ax.set_ylim(0.0, 1.1 * window_maximum((po, qo), f"amp.{output}", window))
-        ax.set_xlabel(r"$\Omega$")
-        ax.set_ylabel(_label(output))
-        ax.legend(loc="best", fontsize=8)
         ax.set_title(title)
         path = out / f"{prefix}_{output}.png"
         save_figure(ax, path)

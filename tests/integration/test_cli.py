@@ -146,3 +146,52 @@ def test_demo_writes_frc_po_and_frc_qo(tmp_path):
     assert out.returncode == 0, out.stderr
     assert out.stdout.count(" PD ") == 20 and "frc_qo" in out.stdout
     assert (tmp_path / "demo" / "figures" / "Omega_x2.png").exists()
+
+
+def test_a_run_that_fails_before_writing_leaves_no_folder(capsys, tmp_path):
+    out = tmp_path / "s"
+    assert main(["run", "two-dof", "frc-po", "--set", "c1=-1", "--out", str(out)]) == 2
+    assert "c1" in capsys.readouterr().err and not out.exists()
+
+
+def test_run_writes_the_tables_with_column_headers(study):
+    text = (study / "special_points.csv").read_text()
+    assert "# stable: " in text and "# amp.x1: " in text
+    assert text.count("\nfrc_po,") == 8
+    assert "| frc_po | " in (study / "summary.md").read_text()
+
+
+def test_the_figures_of_a_real_run_are_labelled_and_uncluttered(study):
+    import itertools
+
+    import numpy as np
+
+    from contcore import Study
+    from contcore.plotting import finish_figure, study_figures
+
+    s = Study(study)
+    figures = dict(study_figures([s.load("frc_po")], ("x1", "x2"), "two-dof", "frc-po"))
+    assert sorted(figures) == ["Omega_x1.png", "Omega_x2.png"]
+    for name, fig in figures.items():
+        finish_figure(fig)
+        ax, = fig.axes
+        assert ax.get_title() == r"two-dof, frc-po: $\epsilon$ = 0.01" and ax.get_xlabel() == r"$\Omega$"
+        assert [t.get_text() for t in ax.get_legend().get_texts()] == [
+            "frc_po (periodic)", "stable", "unstable", "HB (Hopf): 2", "SN (fold): 4"]
+        centres = [ax.transData.transform(np.ravel(ln.get_data())) for ln in ax.get_lines()
+                   if (ln.get_gid() or "").startswith("special:")]
+        size = 6.0 * fig.dpi / 72
+        assert len(centres) == 6
+        assert all(np.hypot(*(a - b)) >= size / 2 for a, b in itertools.combinations(centres, 2))
+
+
+def test_report_command_writes_one_html_file(study, capsys):
+    assert main(["report", str(study)]) == 0
+    assert capsys.readouterr().out.strip() == f"report: {study / 'report.html'}"
+    assert (study / "report.html").read_text().count('<section id="run-') == 1
+
+
+def test_the_command_line_imports_no_plotting_library_until_it_draws():
+    code = "import sys, contcore.cli as c; c.build_parser(); print('matplotlib' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.stdout.strip() == "False", out.stderr
