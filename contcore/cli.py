@@ -258,12 +258,12 @@ def cmd_show(args) -> int:
 
 
 def cmd_plot(args) -> int:
-    from contcore.plotting import fixed_parameters, frc_figure, save_figure, title_for
+    from contcore.plotting import fixed_parameters, frc_figure, root_problem, save_figure, title_for
 
     study, run = _split_target(args.target)
     branches = [study.load(r) for r in ([run] if run else study.runs)]
     y = args.y or next((c for b in branches for c in b.columns if c.startswith("amp.")), None)
-    problem = branches[0].problem.split(":")[0] if branches else "?"
+    problem = root_problem(study, branches[0]) if branches else "?"
     fig = None if y is None else frc_figure(branches, args.x, y, title=title_for(problem, None, fixed_parameters(branches)))
     if fig is None:
         raise ProblemSpecError(f"no run of {args.target!r} has columns {args.x!r} and {y!r}")

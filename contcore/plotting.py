@@ -401,3 +401,18 @@ def study_figures(branches, outputs, problem: str, recipe: str | None = None, ki
         if fig is not None:
             out.append((f"{x}_eps.png", fig))
     return out
+
+
+def root_problem(study, branch) -> str:
+    """The problem name (before any ``:``) of the run ``branch`` descends from: a run
+    started from a labelled point is often named after its toolbox (``po``)."""
+    from contcore.errors import ContcoreError
+
+    seen = set()
+    while branch.parent is not None and branch.parent[0] not in seen:
+        seen.add(branch.name)
+        try:
+            branch = study.load(branch.parent[0])
+        except ContcoreError:
+            break
+    return branch.problem.split(":")[0]

@@ -128,7 +128,9 @@ def graph_svg(branches) -> str:
         ax, ay, bx, by = x0 + width, y0 + height / 2, x1, y1 + height / 2
         parts.append(f'<line class="edge" x1="{ax}" y1="{ay}" x2="{bx}" y2="{by}" stroke="#555" '
                      'marker-end="url(#arrow)"/>')
-        parts.append(f'<text x="{(ax + bx) / 2}" y="{(ay + by) / 2 - 3}" font-size="10" text-anchor="middle" '
+        # the label near the child's end, where fanned-out edges are apart
+        parts.append(f'<text x="{ax + 0.7 * (bx - ax):.1f}" y="{ay + 0.7 * (by - ay) - 3:.1f}" font-size="10" '
+                     'text-anchor="middle" '
                      f'fill="#333">{_e(kind)}{_e(b.parent[1])}</text>')
     for b in branches:
         x, y = pos[b.name]
@@ -155,10 +157,10 @@ def _png(fig) -> str:
 
 def report_html(study) -> str:
     """The whole report page of ``study`` as a string."""
-    from contcore.plotting import parent_kinds, study_figures
+    from contcore.plotting import parent_kinds, root_problem, study_figures
 
     branches = [study.load(r) for r in study.runs]
-    problem = branches[0].problem.split(":")[0] if branches else ""
+    problem = root_problem(study, branches[0]) if branches else ""
     title = f"contcore study {Path(study.folder).name}"
     parts = [f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>{_e(title)}</title>'
              f"<style>{_STYLE}</style></head><body><h1>{_e(title)}</h1>",

@@ -160,3 +160,13 @@ def test_axis_labels_take_units_when_declared():
     assert axis_label("amp.w", {"w": "m"}) == r"$\Vert w \Vert_\infty$ [m]"
     assert axis_label("amp.z_out1") == r"$\Vert z_{\mathrm{out1}} \Vert_\infty$"
     assert axis_label("kappa") == r"$\kappa$"
+
+
+def test_runs_without_the_drawn_columns_are_left_out_not_fatal():
+    import matplotlib.pyplot as plt
+
+    tinf = make_branch("tinf", np.linspace(0.9, 1.0, 5), np.zeros(5), np.zeros(5), active=("Omega", "eps"))
+    del tinf.columns["amp.x1"]
+    names = [n for n, _ in study_figures([frc_po(), tinf], ("x1", "x2"), "two-dof", "tinf")]
+    assert names == ["Omega_x1.png", "Omega_eps.png"]  # no x2 column anywhere, no amp column on tinf
+    plt.close("all")
