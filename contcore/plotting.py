@@ -207,7 +207,8 @@ def _runs(flags: np.ndarray):
 
 
 def place_markers(ax) -> dict:
-    """Draw the pending special points of ``ax`` without overlaps; return ``{kind: (drawn, total)}``.
+    """Draw the pending special points of ``ax`` without overlaps; return ``{kind: (drawn, inside)}``
+    (``inside``: the points of that kind within the axes limits).
 
     Works in display coordinates of the axes as they are now (call after limits and layout
     are final): a marker whose centre is closer than :data:`MARKER_SPACING` marker sizes to
@@ -220,10 +221,10 @@ def place_markers(ax) -> dict:
     (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
     drawn, counts = [], {}
     for kind, x, y in order:
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
+            continue  # outside the axes (a zoom): neither drawn nor counted
         total = counts.setdefault(kind, [0, 0])
         total[1] += 1
-        if not (x0 <= x <= x1 and y0 <= y <= y1):
-            continue
         here = ax.transData.transform((x, y))
         if any(np.hypot(*(here - other)) < MARKER_SPACING * size_px for other in drawn):
             continue

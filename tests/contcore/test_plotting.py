@@ -170,3 +170,11 @@ def test_runs_without_the_drawn_columns_are_left_out_not_fatal():
     names = [n for n, _ in study_figures([frc_po(), tinf], ("x1", "x2"), "two-dof", "tinf")]
     assert names == ["Omega_x1.png", "Omega_eps.png"]  # no x2 column anywhere, no amp column on tinf
     plt.close("all")
+
+
+def test_the_legend_counts_only_the_points_inside_a_zoom(figures):
+    fig = figures["Omega_x1_zoom.png"]
+    finish_figure(fig)
+    texts = legend_texts(fig.axes[0])
+    # frc_po: HB at Omega = 0.971 (outside) and 0.995 (inside), SN at 0.80 (outside); frc_qo: 20 SN inside
+    assert "HB (Hopf): 1" in texts and any(t.startswith("SN (fold): 20") for t in texts)
