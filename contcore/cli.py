@@ -201,27 +201,28 @@ def study_figures(study, branches, outputs, problem: str, recipe: str | None, un
 
 
 def cmd_run(args) -> int:
-    if args.help or args.problem is None or args.recipe is None:
-        if args.problem is None:
-            build_parser()._subparsers_by_name["run"].print_help()
-            return 0 if args.help else _missing("PROBLEM and RECIPE")
+    if args.problem is None:
+        if not args.help:
+            raise UsageError("run needs PROBLEM and RECIPE (see `contcore list` and `contcore run --help`)")
+        build_parser()._subparsers_by_name["run"].print_help()
+        return 0
+    if args.recipe is None or args.help:
         pm = _plugin_manager()
         if args.recipe is None:
             from contcore.plugin_manager import recipes
 
-            problem_entry, _ = _lookup(pm, args.problem, None)
-            print(f"recipes of {args.problem}: " + ", ".join(sorted(r for p, r in recipes(pm) if p == args.problem)))
-            return 0 if args.help else _missing("RECIPE")
+            _lookup(pm, args.problem, None)
+            names = ", ".join(sorted(r for p, r in recipes(pm) if p == args.problem))
+            if not args.help:
+                raise UsageError(f"run needs a RECIPE for {args.problem}: {names}")
+            print(f"recipes of {args.problem}: {names}")
+            return 0
         print(run_help(*_lookup(pm, args.problem, args.recipe)))
         return 0
     settings = parse_settings(args.set)
     if args.workers is not None:
         settings["workers"] = args.workers
     return _run_recipe(args.problem, args.recipe, settings, Path(args.out), args.overwrite, args.progress_every)
-
-
-def _missing(what: str) -> int:
-    raise UsageError(f"run needs {what} (see `contcore run --help`)")
 
 
 def cmd_demo(args) -> int:

@@ -117,7 +117,7 @@ def _chromium():
     pytest.skip("no chromium on PATH (apt-get install chromium); under CI=true this test must run")
 
 
-def test_report_loads_in_headless_chromium_without_errors(study, tmp_path):
+def test_report_loads_in_headless_chromium_without_errors(study, tmp_path, record_property):
     browser = _chromium()
     page = tmp_path / "checked.html"
     page.write_text(write_report(study).read_text().replace("</body>", CHECK + "</body>"))
@@ -139,4 +139,5 @@ def test_report_loads_in_headless_chromium_without_errors(study, tmp_path):
     subprocess.run([*common, "--window-size=1200,1600", f"--screenshot={shot}", write_report(study).as_uri()],
                    capture_output=True, timeout=120, check=True)
     assert shot.stat().st_size > 20_000
+    record_property("report_screenshot", str(shot))  # kept in the pytest tmp dir (and junit xml)
     print(f"report screenshot: {shot}")

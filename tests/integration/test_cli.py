@@ -61,6 +61,8 @@ BAD_INPUTS = [
     (["two-dof", "frc-p"], "did you mean 'frc-po'"),
     (["two-do", "frc-po"], "did you mean 'two-dof'"),
     (["two-dof", "frc-po", "--progress-every", "0"], "positive number of seconds"),
+    (["two-dof"], "run needs a RECIPE for two-dof: attractors"),
+    ([], "run needs PROBLEM and RECIPE"),
 ]
 
 
