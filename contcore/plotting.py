@@ -107,7 +107,7 @@ def _axes(ax):
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
-    return plt.figure(figsize=(6.4, 4.4)).add_subplot(1, 1, 1)
+    return plt.figure(figsize=(8.0, 4.4)).add_subplot(1, 1, 1)
 
 
 def dense_curve(xs: np.ndarray, ys: np.ndarray, per_interval: int = 8):
@@ -211,11 +211,12 @@ def place_markers(ax) -> dict:
     (``inside``: the points of that kind within the axes limits).
 
     Works in display coordinates of the axes as they are now (call after limits and layout
-    are final): a marker whose centre is closer than :data:`MARKER_SPACING` marker sizes to
+    are final; calling it again redraws them): a marker whose centre is closer than :data:`MARKER_SPACING` marker sizes to
     a drawn one, or that lies outside the axes, is left out.
     """
-    pending = getattr(ax, _PENDING, [])
-    setattr(ax, _PENDING, [])
+    pending = getattr(ax, _PENDING, None) or []
+    for line in [ln for ln in ax.get_lines() if (ln.get_gid() or "").startswith("special:")]:
+        line.remove()  # a second placement (after the layout changed) starts afresh
     size_px = MARKER_SIZE * ax.figure.dpi / 72.0
     order = sorted(pending, key=lambda p: PRIORITY.index(p[0]) if p[0] in PRIORITY else len(PRIORITY))
     (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
@@ -235,14 +236,12 @@ def place_markers(ax) -> dict:
     return {k: tuple(v) for k, v in counts.items()}
 
 
-def _legend(ax, counts: dict) -> None:
+def _legend(ax, counts: dict, entries=None):
+    """Legend of runs, line styles and markers, outside the axes on the right (it never
+    hides a curve); ``entries`` are the caller's own ``(handles, labels)`` to keep."""
     from matplotlib.lines import Line2D
 
-    existing = ax.get_legend()
-    if existing is not None:  # a legend the caller made: keep its entries, add the style's
-        handles, labels = list(existing.legend_handles), [t.get_text() for t in existing.get_texts()]
-    else:
-        handles, labels = ax.get_legend_handles_labels()
+    handles, labels = entries if entries is not None else ax.get_legend_handles_labels()
     # a run's entry shows its colour; the line styles have entries of their own
     handles = [Line2D([], [], color=h.get_color(), linestyle="-") if isinstance(h, Line2D) and h.get_marker() in
                ("None", None, "") else h for h in handles]
@@ -256,21 +255,32 @@ def _legend(ax, counts: dict) -> None:
             handles.append(Line2D([], [], marker=MARKERS[kind], color="k", markerfacecolor="none", linestyle="none"))
             labels.append(f"{KIND_NAMES[kind]}: {total}" + (f" ({drawn} drawn)" if drawn < total else ""))
     if handles:
-        ax.legend(handles, labels, loc="best", fontsize=7, framealpha=0.85)
+        ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0,
+                  fontsize=7, frameon=False)
 
 
 def finish_figure(fig) -> None:
     """Lay out ``fig``, place every axes' special points without overlap, add the legends.
 
     Axes that had special points or labelled runs get the legend explaining runs, line
-    styles and markers.  Calling it again does nothing new.
+    styles and markers, beside the axes.  The markers are placed twice: once to know what
+    the legend says, again after the layout made room for the legend (display coordinates
+    changed).  Calling it again does nothing new.
     """
+    todo = [ax for ax in fig.axes if getattr(ax, _PENDING, None) is not None]
+    kept = {}
+    for ax in todo:
+        existing = ax.get_legend()
+        if existing is not None:  # a legend the caller made: keep its entries
+            kept[ax] = (list(existing.legend_handles), [t.get_text() for t in existing.get_texts()])
+        else:
+            kept[ax] = ax.get_legend_handles_labels()
     fig.tight_layout()
-    for ax in fig.axes:
-        if getattr(ax, _PENDING, None) is None:
-            continue
-        counts = place_markers(ax)
-        _legend(ax, counts)
+    for ax in todo:
+        _legend(ax, place_markers(ax), (list(kept[ax][0]), list(kept[ax][1])))
+    fig.tight_layout()
+    for ax in todo:
+        _legend(ax, place_markers(ax), (list(kept[ax][0]), list(kept[ax][1])))
         setattr(ax, _PENDING, None)
 
 

@@ -134,7 +134,7 @@ def graph_svg(branches) -> str:
                      f'fill="#333">{_e(kind)}{_e(b.parent[1])}</text>')
     for b in branches:
         x, y = pos[b.name]
-        colour = {"ok": "#e8f5e8", "stopped": "#fff4d8"}.get(b.status, "#fde4e4")
+        colour = {"ok": "#e8f5e8", "stopped": "#fff4d8", "running": "#e4eefd"}.get(b.status, "#fde4e4")
         parts.append(f'<a class="node" href="#{_e(anchor(b.name))}"><rect x="{x}" y="{y}" width="{width}" '
                      f'height="{height}" rx="5" fill="{colour}" stroke="#447"/><text x="{x + width / 2}" '
                      f'y="{y + height / 2 + 4}" font-size="12" text-anchor="middle">{_e(b.name)} '
