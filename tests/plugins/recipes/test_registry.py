@@ -62,3 +62,10 @@ def test_forcing_order_setting_reaches_the_reduced_model(entries, tmp_path):
     entries["frc-po"].run(study, order=5, forcing_order=2, Omega=(0.94, 0.97))
     folds = [p.params["Omega"] for p in study.load("frc_po").special("SN")]
     assert len(folds) == 1 and folds[0] == pytest.approx(0.957465, abs=5e-5)
+
+
+def test_forcing_order_above_the_ssm_order_is_refused_before_any_work(entries, tmp_path):
+    study = Study(tmp_path)
+    with pytest.raises(ProblemSpecError, match="forcing_order"):
+        entries["frc-po"].run(study, order=3, forcing_order=3)
+    assert not study.runs
