@@ -58,8 +58,11 @@ log = logging.getLogger("nonautonomous_order")
 
 def rom_of(system, q, k, gauge):
     kwargs = {"forcing_order": k}
-    if gauge != "normal-form" or "gauge" in inspect.signature(reduce).parameters:
+    if "gauge" in inspect.signature(reduce).parameters:
         kwargs["gauge"] = gauge
+    elif gauge != "normal-form":
+        raise SystemExit(f"--gauges {gauge}: this checkout's reduce() has no `gauge` option (issue 14's "
+                         "gauge work); use --gauges normal-form")
     return reduce(system, master=(0, 1), order=q, resonance=(1, 2), **kwargs)
 
 
