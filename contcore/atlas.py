@@ -126,11 +126,29 @@ class ExtendedSystem:
 
     def bordered_jacobian(self, U, row, res=None) -> sp.csc_matrix:
         """``[[H_U], [row^T]]`` assembled once from COO triplets (no intermediate stacking)."""
+        rows, cols, vals = self.bordered_triplets(U, row, res)
+        return sp.csc_matrix((vals, (rows, cols)), shape=(self.problem.n_equations + len(self.names) + 1, U.size))
+
+    def bordered_triplets(self, U, row, res=None, skip=()):
+        """COO triplets of ``[[H_U], [row^T]]`` without the rows of the zero functions in ``skip``.
+
+        Rows keep their numbers in the full matrix (a problem's own linear solver assembles
+        what it does not treat itself, :mod:`contcore.linear_solver`).
+        """
         u, _ = self.split(U)
         problem = self.problem
         n_eq, n_par, dim = problem.n_equations, len(self.names), problem.dim
-        f_res = None if res is None else res[:n_eq]
-        r1, c1, v1 = triplets(problem.zeros, u, f_res)
+        if skip:
+            parts, offset = [], 0
+            for f in problem.zeros:
+                if not any(f is g for g in skip):
+                    f_res = None if res is None else res[offset : offset + f.dim]
+                    parts.append(triplets((f,), u, f_res, row_offset=offset))
+                offset += f.dim
+            r1, c1, v1 = (np.concatenate([p[k] for p in parts]) if parts else np.zeros(0)
+                          for k in range(3))
+        else:
+            r1, c1, v1 = triplets(problem.zeros, u, None if res is None else res[:n_eq])
         r2, c2, v2 = triplets(problem.monitors, u, None, row_offset=n_eq)
         n_act = len(self.active)
         r3 = n_eq + self.active_pos
@@ -138,16 +156,20 @@ class ExtendedSystem:
         last = n_eq + n_par
         r4 = np.full(U.size, last)
         c4 = np.arange(U.size)
-        rows = np.concatenate([r1, r2, r3, r4])
-        cols = np.concatenate([c1, c2, c3, c4])
+        rows = np.concatenate([r1, r2, r3, r4]).astype(np.int64)
+        cols = np.concatenate([c1, c2, c3, c4]).astype(np.int64)
         vals = np.concatenate([v1, v2, -np.ones(n_act), row])
-        return sp.csc_matrix((vals, (rows, cols)), shape=(last + 1, U.size))
+        return rows, cols, vals
 
     def bordered_solver(self, U, row, res=None):
         """Something with ``solve(rhs)`` for ``[[H_U], [row^T]]``: its sparse LU (``None`` if
-        exactly singular) or, for a matrix-free problem, a preconditioned GMRES solver."""
+        exactly singular), the problem's own solver (:mod:`contcore.linear_solver`) or, for a
+        matrix-free problem, a preconditioned GMRES solver."""
         if self.problem.matrix_free:
             return BorderedKrylovSolver(self, U, row, res, *self.krylov)
+        if self.problem.linear_solver is not None:
+            self.counters.factorizations += 1
+            return self.problem.linear_solver(self, U, row, res)
         return factorize(self.bordered_jacobian(U, row, res), self.counters, self.ordering)
 
     def params(self, U) -> dict:
@@ -271,7 +293,7 @@ class Continuation:
         problem = self.problem0
         values = problem.parameter_values(problem.u0)
         U0 = np.concatenate([problem.u0, [values[a] for a in self.active]])
-        if not problem.matrix_free:
+        if not problem.matrix_free and problem.linear_solver is None:
             probe = ExtendedSystem(problem, self.active, values, self.counters)
             self.ordering = sparsest_ordering(probe.bordered_jacobian(U0, np.ones(U0.size)))
         system = self._system(problem, values)

@@ -116,6 +116,8 @@ class Problem:
     """A frozen composition of zero, monitor and test functions over ``u``.
 
     The continuation parameters are the outputs of the monitor functions, in order.
+    ``linear_solver`` is the problem's own factorisation of the bordered Jacobian
+    (:mod:`contcore.linear_solver`), ``None`` for the kernel's sparse LU.
     """
 
     name: str
@@ -127,6 +129,7 @@ class Problem:
     metadata: Mapping[str, np.ndarray] = field(factory=dict)
     slices: Mapping[str, np.ndarray] = field(factory=dict)
     rebuild: Any = None
+    linear_solver: Any = None
 
     @property
     def dim(self) -> int:
@@ -255,6 +258,7 @@ class ProblemBuilder:
         self._adapters: list[Adapter] = []
         self._metadata: dict[str, np.ndarray] = {}
         self._rebuild = None
+        self._linear_solver = None
 
     @classmethod
     def extend(cls, problem: Problem) -> "ProblemBuilder":
@@ -273,6 +277,7 @@ class ProblemBuilder:
         b._adapters = list(problem.adapters)
         b._metadata = dict(problem.metadata)
         b._rebuild = problem.rebuild
+        b._linear_solver = problem.linear_solver
         return b
 
     def add_unknowns(self, name: str, u0) -> np.ndarray:
@@ -386,6 +391,14 @@ class ProblemBuilder:
         """How to rebuild this problem from a saved point, ``("module:function", kwargs)``."""
         self._rebuild = spec
 
+    def set_linear_solver(self, factory):
+        """Solve the bordered Jacobian with ``factory`` instead of sparse LU.
+
+        ``factory`` follows the checklist of :mod:`contcore.linear_solver`; it must handle every
+        function of the built problem, also those added later through :meth:`extend`.
+        """
+        self._linear_solver = factory
+
     def build(self) -> Problem:
         """The frozen problem."""
         u0 = np.concatenate(self._u0) if self._u0 else np.zeros(0)
@@ -400,6 +413,7 @@ class ProblemBuilder:
             metadata=dict(self._metadata),
             slices=dict(self._slices),
             rebuild=self._rebuild,
+            linear_solver=self._linear_solver,
         )
 
 

@@ -196,6 +196,14 @@ class CollocationSegment:
         g = self.field.rhs(xm, p, tm) + tm[None, :] * ft
         return g.T.reshape(self.mesh.ntst, self.mesh.ncol, self.dim)
 
+    def jacobian_blocks(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Dense Jacobian blocks per interval: states ``(ntst, ncol dim, (ncol + 1) dim)`` and
+        ``(T, p)`` columns ``(ntst, ncol dim, n_period + npar)``."""
+        x, T, p = self.split(v)
+        ntst, nd = self.mesh.ntst, self.mesh.ncol * self.dim
+        state = self._state_values(x, T, p).reshape(ntst, nd, -1)
+        return state, self._tail_values(x, T, p).reshape(ntst, nd, -1)
+
     def jacobian(self, v: np.ndarray) -> sp.csr_matrix:
         """Sparse ``d r / d v`` of shape ``(n_equations, n_unknowns)`` on the fixed pattern."""
         x, T, p = self.split(v)

@@ -37,6 +37,7 @@ from attrs import frozen
 
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.problem import Problem, ProblemBuilder, TestResult
+from contcore_coll.condensed_solver import CondensedSolverFactory
 from contcore_coll.mesh import Mesh
 from contcore_coll.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
 from contcore_coll.segment import CollocationSegment
@@ -239,6 +240,7 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
     if spec.adaptation is not None:
         b.add_adapter(lambda problem, u, tu: _remesh(spec, segment, problem, u, tu),
                       every=spec.adaptation.every)
+    b.set_linear_solver(CondensedSolverFactory(segment, "coll.collocation", iall))
     b.set_metadata("coll.mesh", mesh.breaks)
     b.set_metadata("coll.ncol", mesh.ncol)
     b.set_metadata("po.periods", spec.periods)

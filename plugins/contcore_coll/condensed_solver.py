@@ -1,0 +1,174 @@
+r"""The bordered linear solver of problems with a collocation segment, by condensation.
+
+Implements :class:`contcore.linear_solver.BorderedSolverFactory` for any problem holding one
+:class:`~contcore_coll.segment.CollocationSegment` zero function.  Of the bordered Jacobian
+
+.. math:: A = \begin{pmatrix} C_I & C_E \\ B_I & B_E \end{pmatrix}
+
+(collocation rows ``C``, every other row ``B``: periodicity, phase and integral conditions,
+monitors, the arclength row; columns: the interior unknowns ``I`` of the mesh intervals, all
+others ``E``) the interior unknowns are eliminated interval by interval
+(:mod:`contcore_coll.condensation`, ``y_I = G (r_C - C_E y_E)``), which leaves the
+condensed system
+
+.. math:: \begin{pmatrix} Q_2^T C_E \\ B_E - B_I G C_E \end{pmatrix} y_E =
+          \begin{pmatrix} Q_2^T r_C \\ r_B - B_I G r_C \end{pmatrix}
+
+of ``(ntst + 1) dim`` mesh-point states plus the parameters: a chain of ``dim x dim``
+blocks ``A_i y_i + B_i y_{i+1}`` with a few free columns and dense border rows.  The chain
+is reduced by stable block cyclic reduction (:class:`~contcore_coll.condensation.ChainReduction`)
+to one ``(dim + m) x (2 dim + n_F)`` dense system in ``y_0``, ``y_ntst`` and the ``n_F``
+free unknowns, factorised by LU with partial pivoting.  No sparse matrix is formed: the
+index maps are computed once per problem and ``U`` size, and each factorisation is a fixed
+sequence of stacked dense operations, ``O(log2 ntst)`` numpy calls.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import lapack
+
+from contcore.errors import ProblemSpecError
+from contcore_coll.condensation import ChainReduction, interval_inverses
+from contcore_coll.segment import CollocationSegment
+
+
+class CondensedSolverFactory:
+    """Factorises bordered Jacobians of problems built around ``segment``.
+
+    Parameters
+    ----------
+    segment : CollocationSegment
+        The segment of the collocation zero function.
+    function : str
+        Name of that zero function in the problem.
+    positions : (n,) int array
+        Indices of the segment's unknowns ``v = (x, [T], p)`` in ``u``.
+
+    The index maps depend only on the mesh and on the sizes of ``U`` and of the bordered
+    matrix; they are kept in a per-factory memo keyed by those sizes.
+    """
+
+    def __init__(self, segment: CollocationSegment, function: str, positions):
+        self.segment = segment
+        self.function = function
+        self.positions = np.asarray(positions, dtype=np.int64)
+        mesh, dim = segment.mesh, segment.dim
+        ntst, ncol = mesh.ntst, mesh.ncol
+        states = self.positions[: segment.n_states].reshape(mesh.npoints, dim)
+        interior = np.arange(mesh.npoints) % ncol != 0
+        self.interior = states[interior].reshape(ntst, (ncol - 1) * dim)
+        self.mesh_points = states[::ncol]  # (ntst + 1, dim)
+        self.tail = self.positions[segment.n_states :]
+        # the columns each interval's interior unknowns depend on: its first mesh point, T, p
+        self.local = np.concatenate(
+            [self.mesh_points[:-1], np.broadcast_to(self.tail, (ntst, self.tail.size))], axis=1)
+        self._layouts: dict = {}
+
+    def _layout(self, size: int, n_rows: int, coll_rows: np.ndarray) -> dict:
+        key = (size, n_rows)
+        if key in self._layouts:
+            return self._layouts[key]
+        ntst, dim = self.segment.mesh.ntst, self.segment.dim
+        is_interior = np.zeros(size, dtype=bool)
+        is_interior[self.interior.ravel()] = True
+        exterior = np.flatnonzero(~is_interior)
+        e_index = np.full(size, -1, dtype=np.int64)
+        e_index[exterior] = np.arange(exterior.size)
+        is_mesh = np.zeros(size, dtype=bool)
+        is_mesh[self.mesh_points.ravel()] = True
+        free = np.flatnonzero(~is_interior & ~is_mesh)  # T, p, active parameters, others
+        f_index = np.full(size, -1, dtype=np.int64)
+        f_index[free] = np.arange(free.size)
+        border_rows = np.setdiff1d(np.arange(n_rows), coll_rows)
+        b_index = np.full(n_rows, -1, dtype=np.int64)
+        b_index[border_rows] = np.arange(border_rows.size)
+        m = border_rows.size
+        if dim + m != 2 * dim + free.size:
+            raise ProblemSpecError(
+                f"condensed collocation system is not square ({dim + m} rows for "
+                f"{2 * dim + free.size} end-point and free unknowns): the problem is not a "
+                "bordered continuation system")
+        local = e_index[self.local]
+        layout = {
+            "exterior": exterior,
+            "mesh": e_index[self.mesh_points],
+            "free": e_index[free],
+            "tail": f_index[self.tail],
+            "local": local,
+            "border_rows": border_rows,
+            "b_index": b_index,
+            "scatter": (np.arange(m)[:, None, None] * exterior.size + local[None]).ravel(),
+        }
+        self._layouts[key] = layout
+        return layout
+
+    def __call__(self, system, U, row, residual=None):
+        problem = system.problem
+        offset, coll = 0, None
+        for f in problem.zeros:
+            if f.name == self.function:
+                coll = f
+                break
+            offset += f.dim
+        if coll is None or not np.array_equal(coll.idx, self.positions):
+            raise ProblemSpecError(
+                f"problem {problem.name!r} has no zero function {self.function!r} on the unknowns "
+                "of its collocation segment; its condensed linear solver does not apply")
+        seg = self.segment
+        dim, ncol, ntst = seg.dim, seg.mesh.ncol, seg.mesh.ntst
+        n_rows = problem.n_equations + len(system.names) + 1
+        coll_rows = offset + np.arange(seg.n_equations)
+        lay = self._layout(U.size, n_rows, coll_rows)
+        state, tail = seg.jacobian_blocks(U[: problem.dim][self.positions])
+        rows, cols, vals = system.bordered_triplets(U, row, residual, skip=(coll,))
+        m = lay["border_rows"].size
+        dense = np.bincount(lay["b_index"][rows] * U.size + cols, weights=vals,
+                            minlength=m * U.size).reshape(m, U.size)
+        try:
+            inverse = interval_inverses(state, dim)
+            first = inverse @ np.concatenate([state[:, :, :dim], tail], axis=2)
+            b_i = dense[:, self.interior.ravel()].reshape(m, ntst, -1)
+            n_e = lay["exterior"].size
+            b_e = dense[:, lay["exterior"]] - np.bincount(
+                lay["scatter"], weights=np.einsum("mip,ipq->miq", b_i, first[:, :-dim]).ravel(),
+                minlength=m * n_e).reshape(m, n_e)
+            t = np.zeros((ntst, dim, lay["free"].size))
+            t[:, :, lay["tail"]] = first[:, -dim:, dim:]
+            chain = ChainReduction.reduce(first[:, -dim:, :dim], np.broadcast_to(np.eye(dim), (ntst, dim, dim)),
+                                          t, b_e[:, lay["mesh"]], b_e[:, lay["free"]])
+        except np.linalg.LinAlgError:  # a singular interval or pivot block
+            return None
+        last = np.block([[chain.a, chain.b, chain.t], [chain.w0, chain.wk, chain.v]])
+        lu, piv, info = lapack.dgetrf(last)
+        if info != 0 or not np.all(np.isfinite(lu)):
+            return None
+        return CondensedSolver(lu=(lu, piv), chain=chain, inverse=inverse, first=first[:, :-dim],
+                               b_i=b_i, coll_rows=coll_rows, layout=lay, interior=self.interior,
+                               size=U.size)
+
+
+class CondensedSolver:
+    """``solve(rhs)`` with a condensed factorisation (see the module docstring)."""
+
+    def __init__(self, lu, chain, inverse, first, b_i, coll_rows, layout, interior, size):
+        self.lu, self.chain, self.inverse, self.first, self.b_i = lu, chain, inverse, first, b_i
+        self.coll_rows, self.layout, self.interior, self.size = coll_rows, layout, interior, size
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """``A^{-1} rhs``: condensation, cyclic reduction, the last LU, back substitution."""
+        rhs = np.asarray(rhs, dtype=float)
+        lay, dim = self.layout, self.chain.a.shape[0]
+        r_c = rhs[self.coll_rows].reshape(self.inverse.shape[0], -1)
+        h_r = np.einsum("ipq,iq->ip", self.inverse, r_c)
+        r_b = rhs[lay["border_rows"]] - np.einsum("mip,ip->m", self.b_i, h_r[:, :-dim])
+        z, r_b, pivots = self.chain.forward(h_r[:, -dim:], r_b)
+        ends, _ = lapack.dgetrs(self.lu[0], self.lu[1], np.concatenate([z, r_b]))
+        free = ends[2 * dim :]
+        y_e = np.empty(lay["exterior"].size)
+        y_e[lay["mesh"]] = self.chain.back(ends[:dim], ends[dim : 2 * dim], free, pivots)
+        y_e[lay["free"]] = free
+        y = np.empty(self.size)
+        y[lay["exterior"]] = y_e
+        y[self.interior] = h_r[:, :-dim] - np.einsum("ipq,iq->ip", self.first, y_e[lay["local"]])
+        return y
