@@ -6,7 +6,13 @@ or a branch switch (:func:`cycles_from_hopf`, :func:`doubled_cycles`,
 (``contcore.atlas.Continuation``).
 """
 
-from contcore_po.floquet import FloquetMultipliers, bifurcation_tests, floquet_multipliers, monodromy
+from contcore_po.floquet import (
+    FloquetMultipliers,
+    bifurcation_tests,
+    floquet_multipliers,
+    monodromy,
+    periodic_multipliers,
+)
 from contcore_po.periodic_orbit import (
     PERIOD,
     OrbitSpec,
@@ -37,6 +43,7 @@ __all__ = [
     "multipliers_at",
     "orbit_problem",
     "pd_curve",
+    "periodic_multipliers",
     "periodic_orbit",
     "periodic_orbit_at",
     "segment_of",

@@ -1,29 +1,44 @@
-"""Floquet multipliers of a collocated periodic orbit by condensation of the collocation Jacobian.
+r"""Floquet multipliers of a collocated periodic orbit from the condensed collocation Jacobian.
 
 On interval ``i`` the linearised collocation equations read ``C_i [y_{i0}; y_{i,1..ncol}] = 0``
 with ``C_i = d r_i / d x`` the ``(ncol dim) x ((ncol + 1) dim)`` state block of the
 collocation Jacobian.  Splitting off the first base point, ``C_i = [A_i  B_i]`` with square
 ``B_i``, the interior and end values follow from ``y_{i0}`` alone:
 
-.. math:: [y_{i,1}; \\dots; y_{i,ncol}] = -B_i^{-1} A_i \\, y_{i0},
+.. math:: [y_{i,1}; \dots; y_{i,ncol}] = -B_i^{-1} A_i \, y_{i0},
 
-so the last ``dim`` rows give the interval transfer matrix ``Phi_i`` and the discrete
-monodromy matrix is ``M = Phi_{ntst-1} \\cdots Phi_0`` (condensation of parameters, as in
-AUTO; no eigenproblem of the whole collocation system is ever formed).
+so the last ``dim`` rows give the interval transfer matrix ``Phi_i`` (condensation of
+parameters, :mod:`contcore_coll.condensation`; the corrector's solver uses the same blocks)
+and the multipliers are the eigenvalues of ``M = Phi_{ntst-1} \cdots Phi_0``.
 
-For an autonomous orbit ``M f(x(0)) = f(x(0))`` up to the discretisation error: the trivial
-multiplier is removed exactly by restricting ``M`` to the orthogonal complement of
-``q = f(x(0)) / |f(x(0))|``, i.e. the multipliers are the eigenvalues of ``Q_2^T M Q_2``
-with ``[q, Q_2]`` orthogonal.  This stays well conditioned at a fold of cycles, where the
-multiplier 1 becomes double with a Jordan block, and ``|M q - q|`` is reported as the
-accuracy indicator of the trivial multiplier.
+``M`` is never formed.  On long-period cycles (near homoclinic orbits) the product
+overflows, and even where it does not, its small eigenvalues drown in the rounding errors of
+the large ones.  Instead the chain ``-Phi_i y_i + y_{i+1} = 0`` with ``y_ntst = mu y_0`` is
+reduced by orthogonal block cyclic reduction
+(:class:`~contcore_coll.condensation.ChainReduction`) to one pencil ``P y_0 + R y_ntst = 0``,
+whose generalized eigenvalues ``mu = alpha / beta`` (QZ) are the multipliers: a product-free,
+backward stable method in the spirit of AUTO's (Fairgrieve & Jepson 1991), accurate for
+every multiplier relative to its own size.
+
+For an autonomous orbit ``Phi_i f(x_i) = s_i f(x_{i+1})`` up to the discretisation error:
+the trivial multiplier ``prod s_i = 1`` is removed exactly by writing each ``y_i`` in an
+orthonormal basis ``[q_i, Z_i]`` with ``q_i = f(x_i) / |f(x_i)|`` and keeping the equations
+of the quotient by the flow direction (the last ``dim - 1`` rows after a Householder
+reflection that makes the flow column of ``Phi_i``'s pencil upper triangular).  This stays
+well conditioned at a fold of cycles, where the multiplier 1 becomes double with a Jordan
+block.  The accuracy indicator of the trivial multiplier is AUTO's: the distance from 1 of
+the multiplier closest to 1 of the chain without deflation (computed in the same product-free
+way, so that it does not grow with the other multipliers as ``|M q - q|`` does).
 """
 
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg as sla
 from attrs import field, frozen
+
 from contcore.arrays import readonly
+from contcore_coll.condensation import ChainReduction
 
 
 def interval_propagators(blocks: np.ndarray, dim: int) -> np.ndarray:
@@ -36,9 +51,15 @@ def interval_propagators(blocks: np.ndarray, dim: int) -> np.ndarray:
 
 
 def monodromy(blocks: np.ndarray, dim: int) -> np.ndarray:
-    """The discrete monodromy matrix ``M = Phi_{ntst-1} ... Phi_0`` (``dim x dim``)."""
-    phi = interval_propagators(blocks, dim)[:, -dim:, :]
-    m = np.eye(dim)
+    """The discrete monodromy matrix ``M = Phi_{ntst-1} ... Phi_0`` (``dim x dim``).
+
+    Overflows on long-period cycles; the multipliers come from :func:`periodic_multipliers`.
+    """
+    return _product(interval_propagators(blocks, dim)[:, -dim:, :])
+
+
+def _product(phi: np.ndarray) -> np.ndarray:
+    m = np.eye(phi.shape[1])
     for p in phi:
         m = p @ m
     return m
@@ -67,28 +88,35 @@ class FloquetMultipliers:
     Attributes
     ----------
     multipliers : (k,) complex array
-        Eigenvalues of the monodromy matrix (the trivial one excluded for autonomous
-        orbits), sorted by decreasing modulus.
+        The multipliers (the trivial one excluded for autonomous orbits), sorted by
+        decreasing modulus; ``inf`` where ``|mu|`` exceeds the floating-point range.
+    log_moduli : (k,) array
+        ``log |mu|`` of each multiplier, finite also where ``|mu|`` over- or underflows.
     trivial_error : float
-        ``|M q - q|`` for the unit flow direction ``q`` (autonomous), ``nan`` for forced orbits.
-    monodromy : (dim, dim) array
-        The discrete monodromy matrix.
-    basis : (dim, k) array
-        Orthonormal basis in which ``multipliers`` are the eigenvalues of ``basis^T M basis``.
+        ``|mu_1 - 1|`` for the multiplier ``mu_1`` closest to 1 of the undeflated problem
+        (module docstring), ``nan`` for forced orbits.
+    transfers : (n, dim, dim) array
+        The interval transfer matrices ``Phi_i`` (one matrix, ``M`` itself, when the
+        multipliers were computed from a given monodromy).
     """
 
     multipliers: np.ndarray = field(converter=lambda a: readonly(a, complex))
+    log_moduli: np.ndarray = field(converter=readonly)
     trivial_error: float
-    monodromy: np.ndarray = field(converter=readonly)
-    basis: np.ndarray = field(converter=readonly)
+    transfers: np.ndarray = field(converter=readonly)
+
+    @property
+    def monodromy(self) -> np.ndarray:
+        """The product ``M = Phi_{n-1} ... Phi_0``; it overflows on long-period cycles."""
+        return _product(self.transfers)
 
     def count_unstable(self, tol: float = 1e-6) -> int:
         """Number of multipliers with ``|mu| > 1 + tol``."""
-        return int(np.sum(np.abs(self.multipliers) > 1.0 + tol))
+        return int(np.sum(self.log_moduli > np.log1p(tol)))
 
 
 def floquet_multipliers(m: np.ndarray, flow_direction: np.ndarray | None = None) -> FloquetMultipliers:
-    """Multipliers of the monodromy ``m``, deflating the trivial one along ``flow_direction``.
+    """Multipliers of a given monodromy ``m``, deflating the trivial one along ``flow_direction``.
 
     Parameters
     ----------
@@ -97,18 +125,109 @@ def floquet_multipliers(m: np.ndarray, flow_direction: np.ndarray | None = None)
     flow_direction : (dim,) array or None
         ``f(x(0))`` for an autonomous orbit; ``None`` for a forced orbit (no trivial multiplier).
     """
-    dim = m.shape[0]
-    if flow_direction is None:
-        basis = np.eye(dim)
-        trivial = float("nan")
-    else:
-        q = np.asarray(flow_direction, float) / np.linalg.norm(flow_direction)
-        full, _ = np.linalg.qr(np.column_stack([q, np.eye(dim)]), mode="complete")
-        basis = full[:, 1:dim]
-        trivial = float(np.linalg.norm(m @ q - q))
-    mu = np.linalg.eigvals(basis.T @ m @ basis)
-    mu = mu[np.argsort(-np.abs(mu), kind="stable")]
-    return FloquetMultipliers(multipliers=mu, trivial_error=trivial, monodromy=m, basis=basis)
+    m = np.asarray(m, float)
+    flows = None if flow_direction is None else np.asarray(flow_direction, float)[None, :]
+    return periodic_multipliers(-m[None], np.eye(m.shape[0])[None], flows)
+
+
+def periodic_multipliers(a: np.ndarray, b: np.ndarray, flows: np.ndarray | None = None) -> FloquetMultipliers:
+    """Multipliers of the periodic chain ``a_i y_i + b_i y_{i+1} = 0``, ``y_n = mu y_0``.
+
+    Parameters
+    ----------
+    a, b : (n, dim, dim) arrays
+        Condensed blocks between mesh points ``i`` and ``i + 1`` (``b_i`` invertible; the
+        transfer matrices are ``Phi_i = -b_i^{-1} a_i``).
+    flows : (n, dim) array or None
+        ``f(x_i)`` at the mesh points ``0 .. n - 1`` of an autonomous orbit (the trivial
+        multiplier is deflated); ``None`` for a forced orbit.
+    """
+    transfers = np.linalg.solve(b, -a)
+    trivial = float("nan")
+    if flows is not None:
+        q = flows / np.linalg.norm(flows, axis=1)[:, None]
+        basis = np.linalg.qr(q[:, :, None], mode="complete")[0]  # first column +-q_i
+        a_t = a @ basis
+        b_t = b @ np.roll(basis, -1, axis=0)
+        house = np.swapaxes(np.linalg.qr(b_t[:, :, :1], mode="complete")[0], 1, 2)
+        a_h, b_h = house @ a_t, house @ b_t  # b_h[:, 1:, 0] = 0
+        all_mu = _chain_multipliers(a, b)[0]
+        trivial = float(np.min(np.abs(all_mu - 1.0)))
+        a, b = a_h[:, 1:, 1:], b_h[:, 1:, 1:]
+    mu, logs = _chain_multipliers(a, b)
+    return FloquetMultipliers(multipliers=mu, log_moduli=logs, trivial_error=trivial,
+                              transfers=transfers)
+
+
+# log-modulus range of a spectrum up to which the pencil's multipliers are accurate to about
+# 1e-10 relative; wider spectra (long periods) go to the orthogonal iteration
+PENCIL_SPREAD = 30.0
+# log-modulus gap that one sweep of orthogonal iteration closes to below rounding (e^-36)
+CLUSTER_GAP = 36.0
+
+
+def _chain_multipliers(a: np.ndarray, b: np.ndarray):
+    """``(mu, log|mu|)`` of the chain ``a_i y_i + b_i y_{i+1} = 0``, ``y_n = mu y_0``, by decreasing modulus."""
+    if a.shape[1] == 0:
+        return np.zeros(0, complex), np.zeros(0)
+    mu, logs = _pencil_multipliers(a, b)
+    if np.all(np.isfinite(logs)) and logs[0] - logs[-1] <= PENCIL_SPREAD:
+        return mu, logs
+    return _iterated_multipliers(np.linalg.solve(b, -a))
+
+
+def _pencil_multipliers(a: np.ndarray, b: np.ndarray):
+    """Multipliers as the generalized eigenvalues of the pencil left by cyclic reduction."""
+    chain = ChainReduction.reduce(a, b)
+    alpha, beta = sla.eigvals(chain.a, -chain.b, homogeneous_eigvals=True)
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        logs = np.log(np.abs(alpha)) - np.log(np.abs(beta))
+        mu = alpha / beta
+    order = np.argsort(-logs, kind="stable")
+    return mu[order], logs[order]
+
+
+def _iterated_multipliers(phi: np.ndarray):
+    r"""Multipliers of ``M = Phi_{n-1} ... Phi_0`` by orthogonal iteration, each to its own relative accuracy.
+
+    A sweep ``Phi_i Q_i = Q_{i+1} R_i`` (QR of every factor in turn, Q_0 given) gives
+    ``M Q_0 = Q_n R_{n-1} \cdots R_0``: the diagonal of the triangular product, summed as
+    logarithms, never over- or underflows.  The first sweep (from ``Q_0 = I``) turns ``Q``
+    towards the Schur vectors of ``M``; its log-diagonal splits the spectrum into clusters
+    separated by more than :data:`CLUSTER_GAP`, which one more sweep separates to rounding.
+    The second sweep, from the first one's ``Q_n``, accumulates the product of each
+    cluster's diagonal blocks (rescaled at every step); with ``Z = Q_0^T Q_n`` block
+    diagonal, the multipliers of a cluster are the eigenvalues of ``Z_cc \prod (R_i)_cc``.
+    """
+    k = phi.shape[1]
+    q, logs = np.eye(k), np.zeros(k)
+    with np.errstate(divide="ignore"):
+        for p in phi:
+            q, r = np.linalg.qr(p @ q)
+            logs += np.log(np.abs(np.diagonal(r)))
+    cuts = [j + 1 for j in range(k - 1) if np.min(logs[: j + 1]) - np.max(logs[j + 1 :]) > CLUSTER_GAP]
+    blocks = [slice(lo, hi) for lo, hi in zip([0] + cuts, cuts + [k])]
+    q0 = q
+    products = [np.eye(c.stop - c.start) for c in blocks]
+    scales = np.zeros(len(blocks))
+    for p in phi:
+        q, r = np.linalg.qr(p @ q)
+        for c, block in enumerate(blocks):
+            prod = r[block, block] @ products[c]
+            norm = np.linalg.norm(prod)
+            products[c] = prod / norm
+            scales[c] += np.log(norm)
+    z = q0.T @ q
+    mu, out = [], []
+    for c, block in enumerate(blocks):
+        lam = np.linalg.eigvals(z[block, block] @ products[c])
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+            log_c = scales[c] + np.log(np.abs(lam))
+            mu.append(np.exp(log_c) * (lam / np.abs(lam)))
+        out.append(log_c)
+    mu, logs = np.concatenate(mu), np.concatenate(out)
+    order = np.argsort(-logs, kind="stable")
+    return mu[order], logs[order]
 
 
 def bifurcation_tests(mu: np.ndarray) -> dict:
@@ -122,15 +241,28 @@ def bifurcation_tests(mu: np.ndarray) -> dict:
     * ``NS = Re prod_{i<j} (mu_i mu_j - 1) / s(mu_i mu_j)``: a pair with product 1, i.e. a
       complex pair on the unit circle (Neimark-Sacker) or a real neutral saddle.
 
-    These are COCO's ``po`` tests (Dankowicz & Schilder 2013, Sect. 18) with the scaling added.
+    These are COCO's ``po`` tests (Dankowicz & Schilder 2013, Sect. 18) with the scaling added;
+    a multiplier beyond the floating-point range contributes its limit ``mu / |mu|``.
     """
     mu = np.asarray(mu, complex)
-    pd = np.real(np.prod((mu + 1.0) / (1.0 + np.abs(mu))))
-    sn = np.real(np.prod((mu - 1.0) / (1.0 + np.abs(mu))))
+    pd = np.real(np.prod(_scaled(mu, 1.0)))
+    sn = np.real(np.prod(_scaled(mu, -1.0)))
     i, j = np.triu_indices(mu.size, k=1)
-    pairs = mu[i] * mu[j]
-    ns = np.real(np.prod((pairs - 1.0) / (1.0 + np.abs(pairs))))
+    with np.errstate(over="ignore", invalid="ignore"):
+        pairs = mu[i] * mu[j]
+    ns = np.real(np.prod(_scaled(pairs, -1.0, np.angle(mu[i]) + np.angle(mu[j]))))
     return {"PD": float(pd), "SN": float(sn), "NS": float(ns)}
+
+
+def _scaled(z: np.ndarray, shift: float, phase: np.ndarray | None = None) -> np.ndarray:
+    """``(z + shift) / (1 + |z|)``, with its limit ``e^{i phase}`` where ``|z|`` overflowed
+    (``phase`` defaults to the argument of ``z``)."""
+    phase = np.angle(z) if phase is None else phase
+    huge = np.isinf(z)
+    with np.errstate(invalid="ignore"):
+        out = (z + shift) / (1.0 + np.abs(z))
+    out[huge] = np.exp(1j * phase[huge])
+    return out
 
 
 def is_neimark_sacker(mu: np.ndarray, imag_tol: float = 1e-6) -> bool:

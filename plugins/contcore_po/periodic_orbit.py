@@ -37,12 +37,13 @@ from attrs import frozen
 
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.problem import Problem, ProblemBuilder, TestResult
+from contcore_coll.condensation import interval_inverses
 from contcore_coll.condensed_solver import CondensedSolverFactory
 from contcore_coll.mesh import Mesh
 from contcore_coll.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
 from contcore_coll.segment import CollocationSegment
 from contcore_ep.vector_field import VectorField
-from contcore_po.floquet import bifurcation_tests, floquet_multipliers, is_neimark_sacker, monodromy
+from contcore_po.floquet import bifurcation_tests, is_neimark_sacker, periodic_multipliers
 from contcore_po.phase_condition import PhaseCondition
 
 PERIOD = "T"
@@ -288,13 +289,20 @@ def segment_of(field: VectorField, metadata: Mapping) -> CollocationSegment:
 
 
 def multipliers_at(segment: CollocationSegment, v: np.ndarray):
-    """:class:`~contcore_po.floquet.FloquetMultipliers` of the orbit ``v = (x, [T], p)``."""
+    """:class:`~contcore_po.floquet.FloquetMultipliers` of the orbit ``v = (x, [T], p)``.
+
+    From the condensed blocks of the collocation Jacobian (the transfer matrices of the
+    intervals, never multiplied out; :func:`~contcore_po.floquet.periodic_multipliers`).
+    """
     x, period, p = segment.split(v)
-    m = monodromy(segment.state_blocks(v), segment.dim)
-    flow = None
+    dim, mesh = segment.dim, segment.mesh
+    state = segment.state_blocks(v)
+    condensed = (interval_inverses(state, dim) @ state[:, :, :dim])[:, -dim:, :]
+    flows = None
     if segment.field.autonomous:
-        flow = segment.field.rhs(x[0], p)
-    return floquet_multipliers(m, flow)
+        xm = x[:-1 : mesh.ncol]  # mesh points 0 .. ntst - 1
+        flows = segment.field.rhs(xm.T, p, period * mesh.breaks[:-1]).T
+    return periodic_multipliers(condensed, np.broadcast_to(np.eye(dim), condensed.shape), flows)
 
 
 def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray) -> TestResult:

@@ -102,3 +102,62 @@ def test_inaccurate_multipliers_pause_the_bifurcation_tests():
     result = coarse.test_results(coarse.u0)[0]
     assert result.columns["floquet.trivial_error"] > 0.05
     assert np.all(np.isnan(result.values)) and np.all(np.isfinite(unguarded.test_results(unguarded.u0)[0].values))
+
+
+def _tilted_circle():
+    """``r' = (a sin(theta) + c) r (1 - r^2)``, ``theta' = w``: the unit circle is a cycle of
+    period ``2 pi / w`` with the nontrivial multiplier ``exp(-2 c T)``; along it the radial
+    perturbations grow by ``exp(4 a / w)`` over the half period from ``theta = pi``."""
+    def f(x, p):
+        a, c, w = p
+        r2 = x[0] ** 2 + x[1] ** 2
+        g = a * x[1] / np.sqrt(r2) + c
+        return np.array([g * x[0] * (1 - r2) - w * x[1], g * x[1] * (1 - r2) + w * x[0]])
+
+    def dfdx(x, p):
+        a, c, w = p
+        X, Y = x[0], x[1]
+        r2 = X ** 2 + Y ** 2
+        r = np.sqrt(r2)
+        g, s = a * Y / r + c, 1 - r2
+        gx, gy = -a * X * Y / r ** 3, a * X ** 2 / r ** 3
+        return np.array([[gx * X * s + g * s - 2 * g * X ** 2, gy * X * s - 2 * g * X * Y - w],
+                         [gx * Y * s - 2 * g * X * Y + w, gy * Y * s + g * s - 2 * g * Y ** 2]])
+
+    return VectorField(dim=2, parameters=("a", "c", "w"), f=f, dfdx=dfdx)
+
+
+def test_multiplier_of_a_1000_period_cycle_is_the_closed_form():
+    # the explicit monodromy product reaches 1e137 and gives 1e122 for the multiplier 3.7e-44
+    from contcore_po import multipliers_at
+
+    period, a, c = 1000.0, 0.63, 0.05
+    segment = CollocationSegment(_tilted_circle(), Mesh.uniform(1000, 7))
+    theta = np.pi + 2 * np.pi * segment.mesh.base_times
+    x = np.stack([np.cos(theta), np.sin(theta)], axis=1)
+    res = multipliers_at(segment, np.concatenate([x.ravel(), [period, a, c, 2 * np.pi / period]]))
+    assert res.multipliers.size == 1 and np.isfinite(res.multipliers[0])
+    assert res.log_moduli[0] == pytest.approx(-2 * c * period, rel=1e-10)  # 4.5e-14 measured
+    assert res.multipliers[0].real > 0 and res.multipliers[0].imag == 0
+    assert res.trivial_error < 1e-8 and res.count_unstable() == 0
+
+
+@pytest.mark.parametrize("rates", [(0.01, -0.02), (0.3, -0.5), (0.8, -0.8)])
+def test_multipliers_of_long_products_of_conjugated_maps(rates):
+    # Phi_i = G_{i+1} diag(e^l1, e^l2) G_i^{-1}: M = G_0 diag(e^{n l1}, e^{n l2}) G_0^{-1}; at
+    # n l = +-800 the product overflows, the log-moduli stay exact
+    from contcore_po.floquet import periodic_multipliers
+
+    n = 1000
+    g = np.random.default_rng(0).standard_normal((n, 2, 2)) + 2 * np.eye(2)
+    phi = np.roll(g, -1, axis=0) @ np.diag(np.exp(rates)) @ np.linalg.inv(g)
+    res = periodic_multipliers(-phi, np.broadcast_to(np.eye(2), phi.shape))
+    assert np.allclose(res.log_moduli, n * np.array(rates), rtol=1e-10, atol=0)
+    assert np.all(res.multipliers.imag == 0) and np.all(res.multipliers.real >= 0)
+    assert res.count_unstable() == 1
+
+
+def test_bifurcation_tests_of_multipliers_beyond_the_float_range():
+    tests = bifurcation_tests(np.array([np.inf, 0.5]))
+    assert all(np.isfinite(v) for v in tests.values())
+    assert np.sign(tests["PD"]) == 1 and np.sign(tests["SN"]) == -1 and np.sign(tests["NS"]) == 1
