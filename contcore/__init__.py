@@ -5,23 +5,32 @@ The kernel: problems of zero, monitor and test functions (:mod:`contcore.problem
 studies on disk with their branch graph (:mod:`contcore.study`), and the plugin manager.
 """
 
-from contcore.atlas import Continuation, Settings, continuation
-from contcore.branch import Branch, Point, SpecialPoint
-from contcore.errors import (
-    ContcoreError,
-    ConvergenceError,
-    PluginError,
-    ProblemSpecError,
-    StartPointError,
-    StorageError,
-)
-from contcore.hookspecs import hookimpl
-from contcore.plugin_manager import get_plugin_manager
-from contcore.problem import Problem, ProblemBuilder, TestResult
-from contcore.special_points import PointType
-from contcore.study import Study, load_branch
+from contcore.lazy_exports import lazy_exports
 
 __version__ = "0.1.0"
+
+_EXPORTS = {
+    "Continuation": "contcore.atlas",
+    "Settings": "contcore.atlas",
+    "continuation": "contcore.atlas",
+    "Branch": "contcore.branch",
+    "Point": "contcore.branch",
+    "SpecialPoint": "contcore.branch",
+    "ContcoreError": "contcore.errors",
+    "ConvergenceError": "contcore.errors",
+    "PluginError": "contcore.errors",
+    "ProblemSpecError": "contcore.errors",
+    "StartPointError": "contcore.errors",
+    "StorageError": "contcore.errors",
+    "hookimpl": "contcore.hookspecs",
+    "get_plugin_manager": "contcore.plugin_manager",
+    "Problem": "contcore.problem",
+    "ProblemBuilder": "contcore.problem",
+    "TestResult": "contcore.problem",
+    "PointType": "contcore.special_points",
+    "Study": "contcore.study",
+    "load_branch": "contcore.study",
+}
 
 __all__ = [
     "Branch", "ContcoreError", "Continuation", "ConvergenceError", "PluginError", "Point",
@@ -29,3 +38,5 @@ __all__ = [
     "StartPointError", "StorageError", "Study", "TestResult", "__version__", "continuation",
     "get_plugin_manager", "hookimpl", "load_branch",
 ]
+
+__getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

@@ -6,10 +6,17 @@ rescaled time ``tau in [0, 1]``, collocated at Gauss-Legendre nodes (superconver
 mesh adaptation.
 """
 
-from contcore_coll.basis import CollocationBasis
-from contcore_coll.mesh import Mesh
-from contcore_coll.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
-from contcore_coll.segment import CollocationSegment
+from contcore.lazy_exports import lazy_exports
+
+_EXPORTS = {
+    "CollocationBasis": "contcore_coll.basis",
+    "Mesh": "contcore_coll.mesh",
+    "MeshAdaptation": "contcore_coll.mesh_adaptation",
+    "adapted_mesh": "contcore_coll.mesh_adaptation",
+    "error_estimate": "contcore_coll.mesh_adaptation",
+    "transfer": "contcore_coll.mesh_adaptation",
+    "CollocationSegment": "contcore_coll.segment",
+}
 
 __all__ = [
     "CollocationBasis",
@@ -20,3 +27,5 @@ __all__ = [
     "error_estimate",
     "transfer",
 ]
+
+__getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

@@ -7,12 +7,20 @@ reports SN (fold), HB (Hopf, with frequency) and BP (branch point) events.
 ``fold_curve`` and ``hopf_curve`` continue SN and HB points in two parameters (CP, BT, GH).
 """
 
-from contcore_ep.equilibrium import equilibrium_problem, equilibrium_state
-from contcore_ep.fold_curve import fold_curve
-from contcore_ep.hopf import HopfData, hopf_data
-from contcore_ep.hopf_curve import hopf_curve
-from contcore_ep.two_parameter_start import CurveStart
-from contcore_ep.vector_field import VectorField
+from contcore.lazy_exports import lazy_exports
+
+_EXPORTS = {
+    "equilibrium_problem": "contcore_ep.equilibrium",
+    "equilibrium_state": "contcore_ep.equilibrium",
+    "fold_curve": "contcore_ep.fold_curve",
+    "HopfData": "contcore_ep.hopf",
+    "hopf_data": "contcore_ep.hopf",
+    "hopf_curve": "contcore_ep.hopf_curve",
+    "CurveStart": "contcore_ep.two_parameter_start",
+    "VectorField": "contcore_ep.vector_field",
+}
 
 __all__ = ["CurveStart", "HopfData", "VectorField", "equilibrium_problem", "equilibrium_state",
            "fold_curve", "hopf_curve", "hopf_data"]
+
+__getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

@@ -6,25 +6,30 @@ or a branch switch (:func:`cycles_from_hopf`, :func:`doubled_cycles`,
 (``contcore.atlas.Continuation``).
 """
 
-from contcore_po.floquet import (
-    FloquetMultipliers,
-    bifurcation_tests,
-    floquet_multipliers,
-    monodromy,
-    periodic_multipliers,
-)
-from contcore_po.periodic_orbit import (
-    PERIOD,
-    OrbitSpec,
-    forced_periodic_orbit,
-    multipliers_at,
-    orbit_problem,
-    periodic_orbit,
-    periodic_orbit_at,
-    segment_of,
-)
-from contcore_po.codim2 import cycle_fold_curve, fixed_period_family, pd_curve
-from contcore_po.switching import BranchStart, cycles_from_branch_point, cycles_from_hopf, doubled_cycles
+from contcore.lazy_exports import lazy_exports
+
+_EXPORTS = {
+    "FloquetMultipliers": "contcore_po.floquet",
+    "bifurcation_tests": "contcore_po.floquet",
+    "floquet_multipliers": "contcore_po.floquet",
+    "monodromy": "contcore_po.floquet",
+    "periodic_multipliers": "contcore_po.floquet",
+    "PERIOD": "contcore_po.periodic_orbit",
+    "OrbitSpec": "contcore_po.periodic_orbit",
+    "forced_periodic_orbit": "contcore_po.periodic_orbit",
+    "multipliers_at": "contcore_po.periodic_orbit",
+    "orbit_problem": "contcore_po.periodic_orbit",
+    "periodic_orbit": "contcore_po.periodic_orbit",
+    "periodic_orbit_at": "contcore_po.periodic_orbit",
+    "segment_of": "contcore_po.periodic_orbit",
+    "cycle_fold_curve": "contcore_po.codim2",
+    "fixed_period_family": "contcore_po.codim2",
+    "pd_curve": "contcore_po.codim2",
+    "BranchStart": "contcore_po.switching",
+    "cycles_from_branch_point": "contcore_po.switching",
+    "cycles_from_hopf": "contcore_po.switching",
+    "doubled_cycles": "contcore_po.switching",
+}
 
 __all__ = [
     "PERIOD",
@@ -48,3 +53,5 @@ __all__ = [
     "periodic_orbit_at",
     "segment_of",
 ]
+
+__getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

@@ -34,7 +34,7 @@ way, so that it does not grow with the other multipliers as ``|M q - q|`` does).
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg as sla
+from scipy.linalg import lapack
 from attrs import field, frozen
 
 from contcore.arrays import readonly
@@ -179,10 +179,16 @@ def _chain_multipliers(a: np.ndarray, b: np.ndarray):
 def _pencil_multipliers(a: np.ndarray, b: np.ndarray):
     """Multipliers as the generalized eigenvalues of the pencil left by cyclic reduction."""
     chain = ChainReduction.reduce(a, b)
-    alpha, beta = sla.eigvals(chain.a, -chain.b, homogeneous_eigvals=True)
+    alphar, alphai, beta, *_, info = lapack.dggev(chain.a, -chain.b, compute_vl=0, compute_vr=0)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"QZ iteration of the Floquet pencil failed (LAPACK info {info})")
+    alpha = alphar + 1j * alphai
     with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
         logs = np.log(np.abs(alpha)) - np.log(np.abs(beta))
         mu = alpha / beta
+    # a complex pair (alphai > 0 then < 0) is one conjugate pair exactly, as for a real matrix
+    pair = np.flatnonzero(alphai > 0)
+    mu[pair + 1], logs[pair + 1] = np.conj(mu[pair]), logs[pair]
     order = np.argsort(-logs, kind="stable")
     return mu[order], logs[order]
 
