@@ -1,0 +1,161 @@
+"""Benchmark: AUTO-07p demo analyses with contcore, checked against AUTO's published output.
+
+Each demo reproduces the analysis of one of AUTO-07p's demo scripts (equations, parameter
+values, NTST/NCOL and step limits from its ``<demo>.f90`` and ``c.<demo>.*`` files; the
+code here is our own) and checks the special points against the values AUTO prints in its
+test log (``test/hyper.all`` of AUTO-07p, 6 significant digits).  Printed per demo: wall
+and CPU seconds, points, Newton iterations and factorisations, and every checked value with
+its relative difference from AUTO's.
+
+Implemented: ``lor`` (Lorenz cycles from r = 280 down to r = 200 with the period-doubling
+cascade on NTST 20 / 40 / 80; AUTO uses 20 / 40 / 60) and ``chu`` (Chua's circuit: HB of
+the nontrivial equilibria, cycles from it to their PD).  AUTO's IAD = 3 adapts the mesh
+at fixed NTST; the runs here use AUTO's NTST on a fixed uniform mesh.
+
+Run: ``python benchmarks/bench_auto_demos.py [demo ...]``.  ``CONTCORE_TREE=/path`` imports
+contcore from another checkout (same-process before/after comparisons of two versions).
+"""
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+ROOT = Path(os.environ.get("CONTCORE_TREE", Path(__file__).resolve().parents[1]))
+sys.path[:0] = [str(ROOT), str(ROOT / "plugins")]
+
+import numpy as np  # noqa: E402
+from scipy.integrate import solve_ivp  # noqa: E402
+
+from contcore.atlas import Continuation, Settings, continuation  # noqa: E402
+from contcore_ep import equilibrium_problem  # noqa: E402
+from contcore_ep.vector_field import VectorField  # noqa: E402
+from contcore_po import cycles_from_hopf, doubled_cycles, periodic_orbit  # noqa: E402
+
+# AUTO-07p's published values (test/hyper.all): (what, AUTO value)
+AUTO_LOR = [("PD1 r", 229.407), ("PD1 T", 0.480867), ("PD2 r", 218.210), ("PD2 T", 0.987949),
+            ("PD3 r", 215.966), ("PD3 T", 1.98675)]
+AUTO_CHU = [("HB alpha", 6.80443), ("PD alpha", 8.19600), ("PD T", 2.28355)]
+
+
+def _lorenz(x, p):
+    r, b, s = p
+    return np.array([s * (x[1] - x[0]), r * x[0] - x[1] - x[0] * x[2], x[0] * x[1] - b * x[2]])
+
+
+def _lorenz_dfdx(x, p):
+    r, b, s = p
+    zero, one = np.zeros_like(x[0]), np.ones_like(x[0])
+    return np.array([[-s * one, s * one, zero], [r - x[2], -one, -x[0]], [x[1], x[0], -b * one]])
+
+
+LORENZ = VectorField(dim=3, parameters=("r", "b", "s"), f=_lorenz, dfdx=_lorenz_dfdx, name="lor")
+
+
+def _section(t, x):
+    return x[0]
+
+
+_section.direction = 1.0
+
+
+def lor():
+    """AUTO demo lor: cycles from r = 280 (DS < 0) to the UZ stop r = 200, PD twice doubled."""
+    p = np.array([280.0, 8.0 / 3.0, 10.0])
+    sol = solve_ivp(lambda t, x: _lorenz(x, p), (0, 30), [1.0, 1.0, 250.0], method="DOP853",
+                    rtol=1e-11, atol=1e-10, dense_output=True, events=_section)
+    t0, t1 = sol.t_events[0][-2], sol.t_events[0][-1]
+    t = np.linspace(t0, t1, 400)
+    settings = Settings(h0=0.5, hmax=25.0, hmin=1e-4, max_steps=50, directions=(-1,))
+    bounds = {"r": (200.0, 281.0)}
+    first = continuation(periodic_orbit(LORENZ, t, sol.sol(t), p, ntst=20, ncol=4),
+                         active=("r", "T"), bounds=bounds, settings=settings, name="lor1")
+    runs, found = [first], []
+    for k in range(2):
+        pd = runs[-1].special("PD")[0]
+        found.append(pd)
+        start = doubled_cycles(LORENZ, pd, amplitude=1e-2)
+        run = Continuation(start.problem, active=("r", "T"), bounds=bounds, name=f"lor{k + 2}",
+                           settings=Settings(h0=0.1, hmax=25.0, hmin=1e-4, max_steps=50),
+                           start_tangent=start.start_tangent(("r", "T")))
+        for _ in run:
+            pass
+        runs.append(run.branch())
+        if k == 1:
+            found.append(runs[-1].special("PD")[0])
+    values = []
+    for pt in found:
+        values += [pt.params["r"], pt.params["T"]]
+    return runs, values
+
+
+def _chua_h(x, p):
+    _, _, k, a0, a1 = p
+    ab = lambda y: 2 * y * np.arctan(k * y) / np.pi  # noqa: E731
+    return a1 * x + 0.5 * (a0 - a1) * (ab(x + 1) - ab(x - 1))
+
+
+def _chua(x, p):
+    alpha, beta = p[0], p[1]
+    return np.array([alpha * (x[1] - _chua_h(x[0], p)), x[0] - x[1] + x[2], -beta * x[1]])
+
+
+def _chua_dfdx(x, p):
+    alpha, beta, k, a0, a1 = p
+    dab = lambda y: 2 / np.pi * (np.arctan(k * y) + k * y / (1 + (k * y) ** 2))  # noqa: E731
+    dh = a1 + 0.5 * (a0 - a1) * (dab(x[0] + 1) - dab(x[0] - 1))
+    zero, one = np.zeros_like(x[0]), np.ones_like(x[0])
+    return np.array([[-alpha * dh, alpha * one, zero], [one, -one, one], [zero, -beta * one, zero]])
+
+
+CHUA = VectorField(dim=3, parameters=("alpha", "beta", "K", "a0", "a1"), f=_chua,
+                   dfdx=_chua_dfdx, name="chu")
+
+
+def chu():
+    """AUTO demo chu: HB on the nontrivial equilibria, cycles (100 steps) to their PD."""
+    p = np.array([1.0, 14.3, 10.0, -1.0 / 7.0, 2.0 / 7.0])
+    x = 1.5  # h(x) = 0 near 1.4994: equilibria (x, 0, -x) for every alpha
+    for _ in range(20):
+        x -= _chua_h(x, p) / (_chua_dfdx(np.array([x, 0.0, -x]), p)[0, 0] / -p[0])
+    eq = continuation(equilibrium_problem(CHUA, np.array([x, 0.0, -x]), p), active=("alpha",),
+                      bounds={"alpha": (0.5, 9.5)}, name="chu1",
+                      settings=Settings(h0=0.01, hmax=0.1, hmin=1e-4, max_steps=100, directions=(1,)))
+    hb = eq.special("HB")[0]
+    start = cycles_from_hopf(CHUA, hb, amplitude=1e-3, ntst=25, ncol=4)
+    run = Continuation(start.problem, active=("alpha", "T"), name="chu2",
+                       settings=Settings(h0=0.01, hmax=0.5, hmin=1e-4, max_steps=100, directions=(1,)),
+                       start_tangent=start.start_tangent(("alpha", "T")))
+    for _ in run:
+        pass
+    cycles = run.branch()
+    pd = cycles.special("PD")[0]
+    return [eq, cycles], [hb.params["alpha"], pd.params["alpha"], pd.params["T"]]
+
+
+DEMOS = {"lor": (lor, AUTO_LOR), "chu": (chu, AUTO_CHU)}
+
+
+def main(names):
+    print(f"contcore from {ROOT}")
+    print(f"{'demo':6s} {'wall [s]':>9s} {'CPU [s]':>8s} {'points':>7s} {'Newton':>7s} {'LU':>6s}  checks")
+    for name in names:
+        fn, reference = DEMOS[name]
+        wall, cpu = time.perf_counter(), time.process_time()
+        runs, values = fn()
+        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        points = sum(br.n_points for br in runs)
+        work = [br.settings["work"] for br in runs]
+        newton = sum(w["newton_iterations"] for w in work)
+        lus = sum(w["factorizations"] for w in work)
+        checks = "; ".join(f"{what} {got:.6g} (AUTO {ref:.6g}, {abs(got / ref - 1):.1e})"
+                           for (what, ref), got in zip(reference, values))
+        print(f"{name:6s} {wall:9.2f} {cpu:8.2f} {points:7d} {newton:7d} {lus:6d}  {checks}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:] or list(DEMOS))
