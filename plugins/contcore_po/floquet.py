@@ -162,8 +162,10 @@ def periodic_multipliers(a: np.ndarray, b: np.ndarray, flows: np.ndarray | None 
 # log-modulus range of a spectrum up to which the pencil's multipliers are accurate to about
 # 1e-10 relative; wider spectra (long periods) go to the orthogonal iteration
 PENCIL_SPREAD = 30.0
-# log-modulus gap that one sweep of orthogonal iteration closes to below rounding (e^-36)
-CLUSTER_GAP = 36.0
+# orthogonal iteration: sweeps that align Q with the Schur vectors before the measured one, and
+# the log-modulus gap they close to below rounding (e^-36) between clusters of multipliers
+BURN_IN_SWEEPS = 3
+CLUSTER_GAP = 12.0
 
 
 def _chain_multipliers(a: np.ndarray, b: np.ndarray):
@@ -196,44 +198,55 @@ def _pencil_multipliers(a: np.ndarray, b: np.ndarray):
 def _iterated_multipliers(phi: np.ndarray):
     r"""Multipliers of ``M = Phi_{n-1} ... Phi_0`` by orthogonal iteration, each to its own relative accuracy.
 
-    A sweep ``Phi_i Q_i = Q_{i+1} R_i`` (QR of every factor in turn, Q_0 given) gives
-    ``M Q_0 = Q_n R_{n-1} \cdots R_0``: the diagonal of the triangular product, summed as
-    logarithms, never over- or underflows.  The first sweep (from ``Q_0 = I``) turns ``Q``
-    towards the Schur vectors of ``M``; its log-diagonal splits the spectrum into clusters
-    separated by more than :data:`CLUSTER_GAP`, which one more sweep separates to rounding.
-    The second sweep, from the first one's ``Q_n``, accumulates the product of each
-    cluster's diagonal blocks (rescaled at every step); with ``Z = Q_0^T Q_n`` block
-    diagonal, the multipliers of a cluster are the eigenvalues of ``Z_cc \prod (R_i)_cc``.
+    A sweep ``Phi_i Q_i = Q_{i+1} R_i`` (QR of every factor in turn) gives
+    ``M Q_0 = Q_n R_{n-1} \cdots R_0``; the diagonal of the triangular product, summed as
+    logarithms, never over- or underflows.  :data:`BURN_IN_SWEEPS` sweeps from ``Q = I`` turn
+    ``Q`` towards the Schur vectors of ``M`` and split the spectrum by the log-diagonal into
+    clusters more than :data:`CLUSTER_GAP` apart, which they separate below rounding.  Over
+    one more sweep from the aligned ``Q_0``, ``Z = Q_0^T Q_n`` is block diagonal, so the
+    multipliers of a cluster are those of the chain of its diagonal blocks
+    ``Z_cc (R_{n-1})_cc, ..., (R_0)_cc``, whose spread is small: the pencil of its cyclic
+    reduction gives them accurately.
     """
     k = phi.shape[1]
-    q, logs = np.eye(k), np.zeros(k)
+    q = np.eye(k)
     with np.errstate(divide="ignore"):
-        for p in phi:
-            q, r = np.linalg.qr(p @ q)
-            logs += np.log(np.abs(np.diagonal(r)))
+        for _ in range(BURN_IN_SWEEPS):
+            logs = np.zeros(k)
+            for p in phi:
+                q, r = np.linalg.qr(p @ q)
+                logs += np.log(np.abs(np.diagonal(r)))
     cuts = [j + 1 for j in range(k - 1) if np.min(logs[: j + 1]) - np.max(logs[j + 1 :]) > CLUSTER_GAP]
     blocks = [slice(lo, hi) for lo, hi in zip([0] + cuts, cuts + [k])]
     q0 = q
-    products = [np.eye(c.stop - c.start) for c in blocks]
-    scales = np.zeros(len(blocks))
-    for p in phi:
-        q, r = np.linalg.qr(p @ q)
-        for c, block in enumerate(blocks):
-            prod = r[block, block] @ products[c]
-            norm = np.linalg.norm(prod)
-            products[c] = prod / norm
-            scales[c] += np.log(norm)
+    factors = np.empty_like(phi)
+    for i, p in enumerate(phi):
+        q, factors[i] = np.linalg.qr(p @ q)
     z = q0.T @ q
     mu, out = [], []
-    for c, block in enumerate(blocks):
-        lam = np.linalg.eigvals(z[block, block] @ products[c])
-        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-            log_c = scales[c] + np.log(np.abs(lam))
-            mu.append(np.exp(log_c) * (lam / np.abs(lam)))
-        out.append(log_c)
+    for block in blocks:
+        chain = factors[:, block, block].copy()
+        chain[-1] = z[block, block] @ chain[-1]
+        # the cluster's common scale, factored out interval by interval
+        scale = np.linalg.norm(chain, axis=(1, 2))
+        chain = chain / scale[:, None, None]
+        mu_c, logs_c = _pencil_multipliers(-chain, np.broadcast_to(np.eye(chain.shape[1]), chain.shape))
+        log_scale = float(np.sum(np.log(scale)))
+        mu.append(_polar(logs_c + log_scale, mu_c / np.abs(mu_c)))
+        out.append(logs_c + log_scale)
     mu, logs = np.concatenate(mu), np.concatenate(out)
     order = np.argsort(-logs, kind="stable")
     return mu[order], logs[order]
+
+
+def _polar(logs: np.ndarray, phase: np.ndarray) -> np.ndarray:
+    """``exp(logs) phase`` part by part, so that an overflow gives ``inf`` without a NaN part."""
+    out = np.zeros(logs.shape, complex)
+    with np.errstate(over="ignore", invalid="ignore"):
+        magnitude = np.exp(logs)
+        out.real = np.where(phase.real == 0, 0.0, magnitude * phase.real)
+        out.imag = np.where(phase.imag == 0, 0.0, magnitude * phase.imag)
+    return out
 
 
 def bifurcation_tests(mu: np.ndarray) -> dict:
