@@ -1,26 +1,24 @@
 r"""The bordered linear solver of problems with a collocation segment, by condensation.
 
 Implements :class:`contcore.linear_solver.BorderedSolverFactory` for any problem holding one
-:class:`~contcore_coll.segment.CollocationSegment` zero function.  Of the bordered Jacobian
+:class:`~contcore_coll.segment.CollocationSegment` zero function.  The bordered Jacobian has
+the collocation rows ``C`` (``ncol dim`` per interval) and every other row ``B``
+(periodicity, phase and integral conditions, monitors, the arclength row, rows of functions
+added by :meth:`~contcore.problem.ProblemBuilder.extend`).  Interval by interval
+(:mod:`contcore_coll.condensation`) the collocation rows give the interior unknowns and the
+next mesh point from the first mesh point and the parameters,
 
-.. math:: A = \begin{pmatrix} C_I & C_E \\ B_I & B_E \end{pmatrix}
+.. math:: [y_I; y_{i+1}] = C_S^{-1} (r_C - C_0 y_i - C_P t),
 
-(collocation rows ``C``, every other row ``B``: periodicity, phase and integral conditions,
-monitors, the arclength row; columns: the interior unknowns ``I`` of the mesh intervals, all
-others ``E``) the interior unknowns are eliminated interval by interval
-(:mod:`contcore_coll.condensation`, ``y_I = G (r_C - C_E y_E)``), which leaves the
-condensed system
-
-.. math:: \begin{pmatrix} Q_2^T C_E \\ B_E - B_I G C_E \end{pmatrix} y_E =
-          \begin{pmatrix} Q_2^T r_C \\ r_B - B_I G r_C \end{pmatrix}
-
-of ``(ntst + 1) dim`` mesh-point states plus the parameters: a chain of ``dim x dim``
-blocks ``A_i y_i + B_i y_{i+1}`` with a few free columns and dense border rows.  The chain
-is reduced by stable block cyclic reduction (:class:`~contcore_coll.condensation.ChainReduction`)
-to one ``(dim + m) x (2 dim + n_F)`` dense system in ``y_0``, ``y_ntst`` and the ``n_F``
-free unknowns, factorised by LU with partial pivoting.  No sparse matrix is formed: the
-index maps are computed once per problem and ``U`` size, and each factorisation is a fixed
-sequence of stacked dense operations, ``O(log2 ntst)`` numpy calls.
+so the interior unknowns leave the border rows (``B_I`` times the expression above) and
+what remains is a chain ``-\Phi_i y_i + y_{i+1} + \Psi_i t = z_i`` over the ``ntst + 1``
+mesh points with ``m`` dense border rows.  The chain is reduced by stable block cyclic
+reduction (:class:`~contcore_coll.condensation.ChainReduction`) to one
+``(dim + m) x (2 dim + n_F)`` dense system in ``y_0``, ``y_ntst`` and the ``n_F`` free
+unknowns (``T``, ``p``, the active parameters, any others), factorised by LU with partial
+pivoting.  No sparse matrix is formed: the index maps are computed once per problem and
+``U`` size, and each factorisation is a fixed sequence of stacked dense operations,
+``O(log2 ntst)`` numpy calls.
 """
 
 from __future__ import annotations

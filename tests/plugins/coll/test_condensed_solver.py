@@ -1,0 +1,100 @@
+"""The condensed collocation solver against sparse LU of the assembled bordered Jacobian."""
+
+import numpy as np
+import pytest
+
+from contcore.atlas import ExtendedSystem
+from contcore.errors import ProblemSpecError
+from contcore.newton import WorkCounters, factorize
+from contcore.problem import ProblemBuilder
+from contcore_coll.condensation import ChainReduction
+from contcore_ep.vector_field import VectorField
+from contcore_po import forced_periodic_orbit, periodic_orbit
+
+
+def _vdp(x, p):
+    return np.array([x[1], p[0] * (1 - x[0] ** 2) * x[1] - x[0]])
+
+
+def _forced(t, x, p):
+    return np.array([x[1], -0.1 * x[1] - x[0] - x[0] ** 3 + p[1] * np.cos(p[0] * t)])
+
+
+VDP = VectorField(dim=2, parameters=("mu",), f=_vdp)
+FORCED = VectorField(dim=2, parameters=("Omega", "F"), f=_forced, autonomous=False,
+                     period_parameter="Omega")
+
+
+def _vdp_problem(ntst, ncol):
+    t = np.linspace(0.0, 2 * np.pi, 50)
+    return periodic_orbit(VDP, t, 2 * np.stack([np.cos(t), -np.sin(t)]), [1.0], ntst=ntst, ncol=ncol)
+
+
+def _forced_problem(ntst, ncol):
+    t = np.arange(40) * 2 * np.pi / 40
+    return forced_periodic_orbit(FORCED, 0.5 * np.stack([np.cos(t), -np.sin(t)]), [1.2, 0.3],
+                                 ntst=ntst, ncol=ncol)
+
+
+def _extended(ntst, ncol):
+    """A po problem with one more zero function (x_0(0) = c, c a new unknown) and a monitor."""
+    base = _vdp_problem(ntst, ncol)
+    b = ProblemBuilder.extend(base)
+    ic = b.add_unknowns("c", [2.0])
+    ix = base.slices["po.x"]
+    b.add_zero("pin", lambda v, d: v[:1] - v[1:], np.array([ix[0], ic[0]]), dim=1)
+    b.add_monitor("mean", lambda v, d: np.array([np.mean(v)]), ix, ("mean",))
+    return b.build()
+
+
+CASES = [
+    (lambda: _vdp_problem(20, 4), ("mu", "T")),
+    (lambda: _vdp_problem(7, 3), ("mu", "T")),  # odd ntst: a point waits for the next level
+    (lambda: _vdp_problem(5, 1), ("mu", "T")),  # ncol = 1: no interior unknowns
+    (lambda: _forced_problem(16, 4), ("Omega",)),
+    (lambda: _extended(12, 4), ("mu", "T", "mean")),
+]
+
+
+@pytest.mark.parametrize("case", range(len(CASES)))
+def test_solves_and_tangents_equal_sparse_lu(case):
+    build, active = CASES[case]
+    problem = build()
+    values = problem.parameter_values(problem.u0)
+    system = ExtendedSystem(problem, active, values, WorkCounters())
+    U = np.concatenate([problem.u0, [values[a] for a in active]])
+    rng = np.random.default_rng(case)
+    row = rng.standard_normal(U.size)
+    lu = factorize(system.bordered_jacobian(U, row), WorkCounters())
+    condensed = problem.linear_solver(system, U, row, None)
+    for rhs in (rng.standard_normal(U.size), np.eye(U.size)[-1]):
+        expected = lu.solve(rhs)
+        assert np.max(np.abs(condensed.solve(rhs) - expected)) < 1e-10 * np.max(np.abs(expected))
+
+
+def test_a_problem_without_its_segment_is_refused():
+    problem = _vdp_problem(10, 4)
+    other = ProblemBuilder("other")
+    other.add_unknowns("x", problem.u0)
+    other.set_linear_solver(problem.linear_solver)
+    other.add_zero("coll.collocation", lambda v, d: v[:1], [0], dim=1)
+    other.add_parameters(("a",), [1])
+    stranger = other.build()
+    system = ExtendedSystem(stranger, ("a",), stranger.parameter_values(stranger.u0), WorkCounters())
+    with pytest.raises(ProblemSpecError, match="condensed linear solver does not apply"):
+        stranger.linear_solver(system, np.append(stranger.u0, stranger.u0[1]), np.ones(stranger.dim + 1), None)
+
+
+def test_chain_reduction_is_stable_where_forward_substitution_is_not():
+    # y_{k+1} = 3 y_k + z_k (growth 3^200 ~ 1e95) with y_0 + y_K = 1 closing the chain
+    k, d = 200, 1
+    a = np.full((k, d, d), -3.0)
+    b = np.ones((k, d, d))
+    z = np.random.default_rng(0).standard_normal((k, d))
+    chain = ChainReduction.reduce(a, b, w=np.zeros((1, k + 1, d)))
+    z_last, _, pivots = chain.forward(z, np.zeros(1))
+    # the last equation a y_0 + b y_K = z_last with y_0 + y_K = 1
+    ends = np.linalg.solve(np.array([[chain.a[0, 0], chain.b[0, 0]], [1.0, 1.0]]), [z_last[0], 1.0])
+    y = chain.back(ends[:1], ends[1:], np.zeros(0), pivots)[:, 0]
+    residual = np.abs(-3.0 * y[:-1] + y[1:] - z[:, 0])
+    assert np.max(residual / (1 + np.abs(y[1:]))) < 1e-12 and abs(y[0] + y[-1] - 1) < 1e-12
