@@ -125,9 +125,10 @@ class ExtendedSystem:
         return sp.csr_array(sp.vstack([top, sp.hstack([gu, sel])]))
 
     def bordered_jacobian(self, U, row, res=None) -> sp.csc_matrix:
-        """``[[H_U], [row^T]]`` assembled once from COO triplets (no intermediate stacking)."""
+        """``[[H_U], [row^T]]`` from COO triplets on the problem's cached pattern (no stacking)."""
         rows, cols, vals = self.bordered_triplets(U, row, res)
-        return sp.csc_matrix((vals, (rows, cols)), shape=(self.problem.n_equations + len(self.names) + 1, U.size))
+        shape = (self.problem.n_equations + len(self.names) + 1, U.size)
+        return self.problem.assembly.csc(rows, cols, vals, shape)
 
     def bordered_triplets(self, U, row, res=None, skip=()):
         """COO triplets of ``[[H_U], [row^T]]`` without the rows of the zero functions in ``skip``.

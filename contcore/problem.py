@@ -16,6 +16,7 @@ import numpy as np
 import scipy.sparse as sp
 from attrs import field, frozen
 
+from contcore.assembly import CscAssembly
 from contcore.colouring import GroupedDifferences
 from contcore.errors import ProblemSpecError
 from contcore.special_points import point_type
@@ -117,7 +118,9 @@ class Problem:
 
     The continuation parameters are the outputs of the monitor functions, in order.
     ``linear_solver`` is the problem's own factorisation of the bordered Jacobian
-    (:mod:`contcore.linear_solver`), ``None`` for the kernel's sparse LU.
+    (:mod:`contcore.linear_solver`), ``None`` for the kernel's sparse LU; ``assembly`` keeps the
+    triplet pattern of that Jacobian (:mod:`contcore.assembly`), shared by the copies that
+    :meth:`updated` makes along a run.
     """
 
     name: str
@@ -130,6 +133,7 @@ class Problem:
     slices: Mapping[str, np.ndarray] = field(factory=dict)
     rebuild: Any = None
     linear_solver: Any = None
+    assembly: CscAssembly = field(factory=CscAssembly, repr=False)
 
     @property
     def dim(self) -> int:
