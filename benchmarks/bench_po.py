@@ -8,11 +8,11 @@ condensation and the PD/SN/NS test functions and amplitude columns.
 
 Run: ``python benchmarks/bench_po.py``; prints time per step, per Newton iteration and the
 cost of the pieces (collocation Jacobian, Floquet test, one sparse LU) measured in isolation.
-The LU is timed with the kernel's ordering (SuperLU's default COLAMD) and with
+The corrector uses the condensed collocation solver (:mod:`contcore_coll.condensed_solver`);
+the whole run is repeated with it removed from the problem (the kernel's assembled sparse
+LU, ordering chosen by fill) for comparison.  The isolated LU is timed with COLAMD and with
 ``MMD_AT_PLUS_A``: the dense phase-condition and arclength rows make COLAMD (an ordering for
-``A^T A``) fill in heavily, a minimum-degree ordering of ``A + A^T`` does not.  The whole run
-is repeated with the kernel's ``factorize`` swapped for one using ``MMD_AT_PLUS_A`` (inside
-this script only) to show what that kernel change would give.
+``A^T A``) fill in heavily, a minimum-degree ordering of ``A + A^T`` does not.
 """
 
 import os
@@ -25,6 +25,7 @@ import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
+import attrs  # noqa: E402
 import numpy as np  # noqa: E402
 import scipy.sparse.linalg as spla  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
@@ -93,31 +94,15 @@ def timed_run(problem, steps):
     return run.branch(), time.perf_counter() - t0, run.counters.as_dict(), len(points) - 1
 
 
-def _factorize_mmd(matrix, counters):
-    counters.factorizations += 1
-    try:
-        return spla.splu(matrix.tocsc(), permc_spec="MMD_AT_PLUS_A")
-    except RuntimeError:
-        return None
-
-
-def with_mmd_ordering(problem, steps):
-    """:func:`timed_run` with the kernel's LU ordering swapped for MMD_AT_PLUS_A."""
-    import contcore.atlas
-    import contcore.newton
-
-    saved = contcore.newton.factorize, contcore.atlas.factorize
-    contcore.newton.factorize = contcore.atlas.factorize = _factorize_mmd
-    try:
-        return timed_run(problem, steps)
-    finally:
-        contcore.newton.factorize, contcore.atlas.factorize = saved
+def with_sparse_lu(problem, steps):
+    """:func:`timed_run` with the kernel's assembled sparse LU instead of the condensed solver."""
+    return timed_run(attrs.evolve(problem, linear_solver=None), steps)
 
 
 def main(steps=100):
     field, problem = start_problem()
     branch, elapsed, work, n_steps = timed_run(problem, steps)
-    _, elapsed_mmd, work_mmd, steps_mmd = with_mmd_ordering(problem, steps)
+    _, elapsed_lu, work_lu, steps_lu = with_sparse_lu(problem, steps)
 
     u = np.array(branch.solutions[-1])
     coll = problem.zeros[0]
@@ -155,9 +140,9 @@ def main(steps=100):
     print(f"{'Newton iterations':44s} {work['newton_iterations']:12d}")
     print(f"{'time per Newton iteration [ms]':44s} {1e3 * elapsed / work['newton_iterations']:12.2f}")
     print(f"{'LU factorisations':44s} {work['factorizations']:12d}")
-    print(f"{'with MMD_AT_PLUS_A LU: time per step [ms]':44s} {1e3 * elapsed_mmd / steps_mmd:12.2f}")
-    print(f"{'with MMD_AT_PLUS_A LU: per Newton iter. [ms]':44s} "
-          f"{1e3 * elapsed_mmd / work_mmd['newton_iterations']:12.2f}")
+    print(f"{'assembled sparse LU: time per step [ms]':44s} {1e3 * elapsed_lu / steps_lu:12.2f}")
+    print(f"{'assembled sparse LU: per Newton iter. [ms]':44s} "
+          f"{1e3 * elapsed_lu / work_lu['newton_iterations']:12.2f}")
     print(f"{'collocation Jacobian alone [ms]':44s} {1e3 * t_jac:12.2f}")
     print(f"{'assembled problem Jacobian [ms]':44s} {1e3 * t_full:12.2f}")
     print(f"{'Floquet test + columns [ms]':44s} {1e3 * t_test:12.2f}")
