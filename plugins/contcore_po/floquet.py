@@ -214,14 +214,15 @@ def _iterated_multipliers(phi: np.ndarray):
         for _ in range(BURN_IN_SWEEPS):
             logs = np.zeros(k)
             for p in phi:
-                q, r = np.linalg.qr(p @ q)
+                q, r = _qr(p @ q)
                 logs += np.log(np.abs(np.diagonal(r)))
     cuts = [j + 1 for j in range(k - 1) if np.min(logs[: j + 1]) - np.max(logs[j + 1 :]) > CLUSTER_GAP]
     blocks = [slice(lo, hi) for lo, hi in zip([0] + cuts, cuts + [k])]
     q0 = q
     factors = np.empty_like(phi)
     for i, p in enumerate(phi):
-        q, factors[i] = np.linalg.qr(p @ q)
+        q, r = _qr(p @ q)
+        factors[i] = np.triu(r)
     z = q0.T @ q
     mu, out = [], []
     for block in blocks:
@@ -237,6 +238,15 @@ def _iterated_multipliers(phi: np.ndarray):
     mu, logs = np.concatenate(mu), np.concatenate(out)
     order = np.argsort(-logs, kind="stable")
     return mu[order], logs[order]
+
+
+def _qr(m: np.ndarray):
+    """``(Q, packed R)`` of a square matrix by LAPACK directly (``numpy.linalg.qr`` calls the
+    same routines, with a Python overhead that dominates in the sweeps over small factors);
+    the upper triangle of the second result is ``R``."""
+    packed, tau, _, _ = lapack.dgeqrf(m)
+    q, _, _ = lapack.dorgqr(packed, tau)
+    return q, packed
 
 
 def _polar(logs: np.ndarray, phase: np.ndarray) -> np.ndarray:
