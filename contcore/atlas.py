@@ -208,7 +208,8 @@ class Continuation:
         self.counters = WorkCounters()
         self._current = None  # (direction, system) of the sweep in progress
         self.ordering = "COLAMD"
-        self.status = "ok"
+        self.status = "running"
+        self.ends: list = []  # how the run ended, one keyword per event (see END_STATUS)
         self.message = ""
         self._points = {d: [] for d in (1, -1)}
         self._specials: list = []
@@ -357,6 +358,16 @@ class Continuation:
 
     # -- the iterator ---------------------------------------------------------------------
     def __iter__(self):
+        try:
+            yield from self._iterate()
+        except Exception as exc:
+            # an error in a test function, monitor, adapter or vector field ends the run as
+            # failed (never "ok"), its accepted points kept; the caller sees the exception
+            self.error(exc)
+            raise
+        self.status = _status(self.ends)
+
+    def _iterate(self):
         system0, U0, t0 = self._start()
         problem0 = system0.problem.updated(U0[: system0.problem.dim])
         system0 = self._system(problem0, system0.params(U0))
@@ -416,12 +427,14 @@ class Continuation:
                 if ev.kind == PointType.EP.value and ev.s == 0.0:  # the start point is on a bound
                     self._label_point(PointType.EP, self._last_point(direction), system)
                     stop = "the run leaves the parameter bounds at its start point"
+                    self.ends.append("bound")
                     break
                 pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s)
                 if ev.kind == PointType.EP.value:
                     self._label_point(PointType.EP, pt, system)
                     stop = (f"{ev.source} at {pt.params}" if ev.source
                             else f"parameter bound reached at {pt.params}")
+                    self.ends.append("terminal-event" if ev.source else "bound")
                     break
                 cls = self._classify(system, ev)
                 if cls is not None:
@@ -439,12 +452,14 @@ class Continuation:
             if s.close_loops and step >= 3 and self._closes(U, U_new, U_start, t_start, h):
                 self._label_point(PointType.EP, pt, system)
                 self.message = self._join("closed loop: the curve returned to its start point")
+                self.ends.append("closed-loop")
                 return True
             U, tangent, tests, bp_sign = U_new, t_new, tests_new, bp_new
             h = self._next_step(h, res.iterations)
         last = self._points[direction][-1]
         self._label_point(PointType.EP, last, system)
         self.message = self._join(f"maximum number of steps ({s.max_steps}) reached in direction {direction:+d}")
+        self.ends.append("max-steps")
         return False
 
     def _adapt(self, system, U, tangent, step):
@@ -485,6 +500,7 @@ class Continuation:
         last = self._last_point(direction)
         self._label_point(PointType.MX, last, system)
         self.status = "failed"
+        self.ends.append("adaptation" if reason.startswith("adaptation") else "corrector")
         what = (f"corrector failed in direction {direction:+d} at step size {h:.2e} <= hmin ({reason})"
                 if not reason.startswith("adaptation") else f"direction {direction:+d}: {reason}")
         self.message = self._join(f"{what} near {last.params}")
@@ -620,31 +636,66 @@ class Continuation:
                          metadata=sp_.metadata, direction=sp_.direction, step=sp_.step)
             for sp_ in self._specials
         )
-        columns = {}
-        if ordered:
-            names = list(ordered[0].params)
-            for name in names:
-                columns[name] = np.array([p.params[name] for p in ordered])
-            columns["arclength"] = np.array([p.direction * p.arclength for p in ordered])
-            columns["direction"] = np.array([p.direction for p in ordered])
-            columns["step"] = np.array([p.step for p in ordered])
-            columns.update(stack_columns([dict(p.columns) for p in ordered]))
         return Branch(name=self.name, problem=self.problem0.name, active=self.active,
-                      columns=columns, solutions=tuple(p.u for p in ordered),
+                      columns=point_columns(ordered), solutions=tuple(p.u for p in ordered),
                       special_points=specials, status=self.status,
                       message=self.message or "finished", parent=self.parent,
-                      settings=_settings_dict(self))
+                      settings=self.settings_record(), ends=tuple(self.ends))
 
-    def interrupted(self, reason: str) -> None:
-        """Mark the run as interrupted and label its last accepted point (EP) for resuming."""
-        self.status = "interrupted"
+    def settings_record(self) -> dict:
+        """The settings as saved in a manifest: fields, bounds, uz and the work counters."""
+        return _settings_dict(self)
+
+    def interrupted(self, reason: str, signal: str = "SIGINT") -> None:
+        """Mark the run as stopped by ``signal`` (``"SIGINT"``, ``"SIGTERM"``) and label its
+        last accepted point (EP) for resuming."""
+        self.ends.append(signal)
+        self.status = _status(self.ends)
         self.message = self._join(reason)
-        if self._current is not None:
-            direction, system = self._current
-            last = self._last_point(direction)
-            if not self._specials or self._specials[-1].index != last.index \
-                    or self._specials[-1].direction != last.direction:
-                self._label_point(PointType.EP, last, system)
+        self._label_last()
+
+    def error(self, exc: BaseException) -> None:
+        """Mark the run as failed by the exception ``exc`` (user code, storage) and label its
+        last accepted point (MX) so that it can be resumed from there."""
+        self.ends.append("error")
+        self.status = "failed"
+        self.message = self._join(f"stopped by {type(exc).__name__}: {exc}")
+        self._label_last(PointType.MX)
+
+    def _label_last(self, kind=PointType.EP):
+        if self._current is None:
+            return
+        direction, system = self._current
+        last = self._last_point(direction)
+        if not self._specials or self._specials[-1].index != last.index \
+                or self._specials[-1].direction != last.direction:
+            self._label_point(kind, last, system)
+
+
+#: run status from the keywords of :attr:`Continuation.ends`: any failure makes it "failed",
+#: else a run cut short (step limit, signal) is "stopped"; bounds, terminal events and closed
+#: loops end a run "ok"
+END_STATUS = {"bound": "ok", "terminal-event": "ok", "closed-loop": "ok", "max-steps": "stopped",
+              "SIGINT": "stopped", "SIGTERM": "stopped", "corrector": "failed",
+              "adaptation": "failed", "error": "failed"}
+
+
+def _status(ends) -> str:
+    found = {END_STATUS[e] for e in ends}
+    return next((s for s in ("failed", "stopped") if s in found), "ok")
+
+def point_columns(points) -> dict:
+    """Per-point columns of ``points`` (in that order): parameters, signed ``arclength``,
+    ``direction``, ``step`` and the test columns (ragged vectors padded with NaN)."""
+    columns = {}
+    if points:
+        for name in points[0].params:
+            columns[name] = np.array([p.params[name] for p in points])
+        columns["arclength"] = np.array([p.direction * p.arclength for p in points])
+        columns["direction"] = np.array([p.direction for p in points])
+        columns["step"] = np.array([p.step for p in points])
+        columns.update(stack_columns([dict(p.columns) for p in points]))
+    return columns
 
 
 def _generic_row(size: int) -> np.ndarray:

@@ -90,7 +90,14 @@ class Branch:
     special_points : tuple of SpecialPoint
         Labelled points in label order.
     status : str
-        ``"ok"``, ``"failed"`` (ended with MX) or ``"interrupted"``.
+        ``"running"`` (not finished: still running, or its process died), ``"ok"`` (every
+        direction ended at a bound, a terminal event or a closed loop), ``"stopped"`` (cut
+        short: step limit or signal) or ``"failed"`` (a corrector or adapter failure, MX, or
+        an exception).
+    ends : tuple of str
+        How it ended, one keyword per event: ``bound``, ``terminal-event``, ``closed-loop``,
+        ``max-steps``, ``SIGINT``, ``SIGTERM``, ``corrector``, ``adaptation``, ``error``
+        (:data:`contcore.atlas.END_STATUS` maps each to its status).
     message : str
         Why the run ended.
     parent : tuple or None
@@ -107,6 +114,7 @@ class Branch:
     message: str
     parent: tuple | None = None
     settings: Mapping[str, Any] = field(factory=dict)
+    ends: tuple = field(default=(), converter=tuple)
 
     @property
     def n_points(self) -> int:

@@ -49,3 +49,7 @@ class StorageError(ContcoreError):
 
 class ResonanceError(ProblemSpecError):
     """Master modes or forcing are not in the resonance the user declared."""
+
+
+class StudyLockedError(StorageError):
+    """Another process is writing the study (its pid and host are in the message)."""

@@ -31,7 +31,7 @@ def test_manifest_lists_special_points(tmp_path, fold):
     study = Study(tmp_path / "s")
     study.run("a", fold, ["p"], bounds={"p": (-1, 2)}, settings=SETTINGS)
     manifest = json.loads((tmp_path / "s" / "a" / "run.json").read_text())
-    assert manifest["schema"] == 1 and manifest["status"] == "ok"
+    assert manifest["schema"] == 2 and manifest["status"] == "ok" and manifest["ends"] == ["bound", "bound"]
     kinds = [(s["label"], s["type"]) for s in manifest["special_points"]]
     assert (3, "SN") in kinds or any(k == "SN" for _, k in kinds)
     assert all("p" in s["params"] for s in manifest["special_points"])
@@ -71,8 +71,9 @@ def test_corrupt_files_raise_storage_error_naming_the_file(tmp_path, fold, damag
     study = Study(tmp_path / "s")
     study.run("a", fold, ["p"], bounds={"p": (-1, 2)}, settings=SETTINGS)
     run = tmp_path / "s" / "a"
+    data = run / json.loads((run / "run.json").read_text())["data"]
     if damage == "truncate-npz":
-        target = run / "branch.npz"
+        target = data / "chunk-000001.npz"
         target.write_bytes(target.read_bytes()[:100])
     elif damage == "edit-json":
         target = run / "run.json"
@@ -83,7 +84,7 @@ def test_corrupt_files_raise_storage_error_naming_the_file(tmp_path, fold, damag
         manifest["schema"] = 99
         target.write_text(json.dumps(manifest))
     else:
-        target = run / "points" / "2.npz"
+        target = data / "points" / "2.npz"
         target.unlink()
     with pytest.raises(StorageError, match=str(target.name)):
         Study(tmp_path / "s").load("a")
@@ -92,9 +93,11 @@ def test_corrupt_files_raise_storage_error_naming_the_file(tmp_path, fold, damag
 def test_pickled_array_is_refused(tmp_path, fold):
     study = Study(tmp_path / "s")
     study.run("a", fold, ["p"], bounds={"p": (-1, 2)}, settings=SETTINGS)
-    np.savez(tmp_path / "s" / "a" / "branch.npz", offsets=np.array([0]),
+    run = tmp_path / "s" / "a"
+    chunk = run / json.loads((run / "run.json").read_text())["data"] / "chunk-000001.npz"
+    np.savez(chunk, offsets=np.array([0]), order=np.array([0]),
              solutions=np.array([object()], dtype=object))
-    with pytest.raises(StorageError, match="branch.npz"):
+    with pytest.raises(StorageError, match="chunk-000001.npz"):
         Study(tmp_path / "s").load("a")
 
 
@@ -132,7 +135,7 @@ def test_killed_run_leaves_a_consistent_resumable_study(tmp_path, sig, fold):
     proc.wait(timeout=30)
     study = Study(tmp_path / "s")
     br = study.load("slow")
-    assert br.status == "interrupted"
+    assert br.status == "stopped" and br.ends[-1] == sig.name
     assert br.n_points > 10
     x, p = np.array(br.solutions).T
     np.testing.assert_allclose(p, x ** 2, atol=1e-9)
