@@ -597,9 +597,13 @@ def _load(folder: Path, manifest: dict) -> Branch:
         if offsets.ndim != 1 or offsets.size != count + 1 or offsets[-1] != flat.size or order.shape != (count,):
             raise StorageError(f"{path}: holds {offsets.size - 1} points with {flat.size} values, "
                                f"the manifest says {count} points; the files do not belong together")
+        columns = {k[4:]: v for k, v in arrays.items() if k.startswith("col:")}
+        for name, col in columns.items():
+            if col.shape[:1] != (count,):
+                raise StorageError(f"{path}: column {name!r} has {col.shape[:1]} rows for {count} points")
         solutions.extend(flat[a:b] for a, b in zip(offsets[:-1], offsets[1:]))
         orders.append(order)
-        parts.append(({k[4:]: v for k, v in arrays.items() if k.startswith("col:")}, count))
+        parts.append((columns, count))
     perm = np.argsort(np.concatenate(orders), kind="stable") if orders else np.zeros(0, dtype=int)
     solutions = tuple(solutions[k] for k in perm)
     columns = {k: v[perm] for k, v in _concatenate_columns(parts).items()}

@@ -180,5 +180,5 @@ def test_interrupted_run_labels_its_last_point(fold):
             break
     run.interrupted("stopped by the test")
     br = run.branch()
-    assert br.status == "interrupted"
+    assert br.status == "stopped" and br.ends == ("SIGINT",)
     assert br.special_points[-1].kind == "EP" and br.special_points[-1].index == br.n_points - 1

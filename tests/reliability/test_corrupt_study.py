@@ -49,6 +49,12 @@ def _edit_manifest(run, change):
     path.write_text(json.dumps(manifest))
 
 
+def _data(study):
+    """The data folder of run ``a`` (named in its manifest)."""
+    run = study.folder / "a"
+    return run / json.loads((run / "run.json").read_text())["data"]
+
+
 def _set(key, value):
     return lambda m: m.__setitem__(key, value)
 
@@ -58,12 +64,12 @@ def _first_special(key, value):
 
 
 MANIFEST_EDITS = {
-    "n_points": (_set("n_points", 3), r"run\.json: says n_points = 3 but .*branch\.npz holds \d+ solutions"),
+    "n_points": (_set("n_points", 3), r"run\.json: says n_points = 3 but the chunks of data-[0-9a-f]+ hold \d+ solutions"),
     "index": (_first_special("index", 10_000), r"run\.json: special point .* has index 10000 outside"),
     "missing-status": (lambda m: m.pop("status"), r"run\.json: missing field 'status'"),
     "active-type": (_set("active", "p"), r"run\.json: field 'active' = 'p' is not a list"),
     "label-type": (_first_special("label", "one"), r"run\.json: malformed special point"),
-    "newer-schema": (_set("schema", 99), r"run\.json: written with schema version 99, this contcore reads up to 1"),
+    "newer-schema": (_set("schema", 99), r"run\.json: written with schema version 99, this contcore reads up to 2"),
     "foreign-json": (lambda m: m.pop("schema"), r"run\.json: no integer 'schema' field; not a contcore file"),
 }
 
@@ -76,9 +82,9 @@ def test_edited_manifest_is_refused(study, edit):
         Study(study.folder).load("a")
 
 
-@pytest.mark.parametrize("target", ["branch.npz", "points/2.npz"])
+@pytest.mark.parametrize("target", ["chunk-000001.npz", "points/2.npz"])
 def test_truncated_npz_is_refused(study, target):
-    path = study.folder / "a" / target
+    path = _data(study) / target
     path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
     with pytest.raises(StorageError, match=rf"{target}: corrupt or not an npz archive"):
         Study(study.folder).load("a")
@@ -92,25 +98,25 @@ def test_truncated_manifest_is_refused(study):
 
 
 def test_missing_point_file_is_named(study):
-    (study.folder / "a" / "points" / "2.npz").unlink()
+    (_data(study) / "points" / "2.npz").unlink()
     with pytest.raises(StorageError, match=r"points/2\.npz: file is missing"):
         Study(study.folder).load("a")
 
 
 def test_column_of_wrong_length_is_refused(study):
-    path = study.folder / "a" / "branch.npz"
+    path = _data(study) / "chunk-000001.npz"
     with np.load(path) as data:
         arrays = {k: data[k] for k in data.files}
     arrays["col:p"] = arrays["col:p"][:-1]
     np.savez(path, **arrays)
-    with pytest.raises(StorageError, match=r"branch\.npz: column 'p' has \(\d+,\) rows for \d+ points"):
+    with pytest.raises(StorageError, match=r"chunk-000001\.npz: column 'p' has \(\d+,\) rows for \d+ points"):
         Study(study.folder).load("a")
 
 
 def test_newer_study_schema_is_refused(study):
     path = study.folder / "study.json"
-    path.write_text(json.dumps({"schema": 2, "runs": ["a"]}))
-    with pytest.raises(StorageError, match=r"study\.json: written with schema version 2"):
+    path.write_text(json.dumps({"schema": 3, "runs": ["a"]}))
+    with pytest.raises(StorageError, match=r"study\.json: written with schema version 3"):
         Study(study.folder)
 
 
@@ -122,8 +128,8 @@ def test_foreign_graph_is_refused(study):
 
 def test_raw_pickle_is_refused_and_not_executed(study, tmp_path):
     marker = tmp_path / "executed"
-    (study.folder / "a" / "branch.npz").write_bytes(pickle.dumps(_Payload(marker)))
-    with pytest.raises(StorageError, match=r"branch\.npz: corrupt or not an npz archive"):
+    (_data(study) / "chunk-000001.npz").write_bytes(pickle.dumps(_Payload(marker)))
+    with pytest.raises(StorageError, match=r"chunk-000001\.npz: corrupt or not an npz archive"):
         Study(study.folder).load("a")
     assert not marker.exists()
 
@@ -132,7 +138,7 @@ def test_pickle_inside_npz_is_refused_and_not_executed(study, tmp_path):
     marker = tmp_path / "executed"
     payload = np.empty(1, dtype=object)
     payload[0] = _Payload(marker)
-    np.savez(study.folder / "a" / "points" / "2.npz", u=payload, tangent=np.zeros(2))
+    np.savez(_data(study) / "points" / "2.npz", u=payload, tangent=np.zeros(2))
     with pytest.raises(StorageError, match=r"2\.npz: corrupt or not an npz archive .*allow_pickle"):
         Study(study.folder).load("a")
     assert not marker.exists()

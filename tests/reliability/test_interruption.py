@@ -75,9 +75,10 @@ def interrupted(request, tmp_path_factory):
 def test_signal_is_recorded_as_the_reason(interrupted):
     sig, study, branch = interrupted
     reason = "terminated by SIGTERM" if sig == signal.SIGTERM else "interrupted by the user (Ctrl-C)"
-    assert branch.status == "interrupted"
+    assert branch.status == "stopped" and branch.ends == (sig.name,)
     assert branch.message.endswith(reason)
-    assert study.graph.nodes["cycles"]["status"] == "interrupted"
+    assert study.graph.nodes["cycles"]["status"] == "stopped"
+    assert study.status_text("cycles") == f"stopped ({sig.name})"
 
 
 def test_saved_points_are_the_exact_cycles(interrupted):
@@ -92,8 +93,10 @@ def test_labelled_points_have_their_files(interrupted):
     _, study, branch = interrupted
     kinds = [s.kind for s in branch.special_points]
     assert kinds[0] == "EP" and kinds.count("UZ") >= 1
+    data = study.folder / "cycles" / study.manifest("cycles")["data"]
+    assert len(branch.special_points) >= 2
     for s in branch.special_points:
-        assert (study.folder / "cycles" / "points" / f"{s.label}.npz").exists()
+        assert (data / "points" / f"{s.label}.npz").exists()
         np.testing.assert_array_equal(s.u, branch.solutions[s.index])
 
 
@@ -101,7 +104,7 @@ def test_resume_from_the_last_label_continues_the_family(interrupted):
     _, study, branch = interrupted
     last = branch.special_points[-1]
     resumed = study.resume("cycles", last.label, problem=lambda pt: periodic_orbit_at(HOPF, pt), max_steps=5)
-    assert resumed.status == "ok" and resumed.parent == ("cycles", last.label)
+    assert resumed.status == "stopped" and resumed.ends == ("max-steps",) and resumed.parent == ("cycles", last.label)
     # the start point and 5 steps, plus the UZ points located on the way
     assert resumed.n_points == 6 + len(resumed.special("UZ"))
     mu = resumed.columns["mu"]
