@@ -14,7 +14,7 @@ from typing import Mapping
 import attrs
 import numpy as np
 import scipy.sparse as sp
-from attrs import asdict, field, frozen, validators
+from attrs import asdict, field, frozen
 
 from contcore.branch import Branch, Point, SpecialPoint, stack_columns
 from contcore.errors import ConvergenceError, ProblemSpecError, StartPointError
@@ -24,6 +24,32 @@ from contcore.problem import Problem, triplets
 from contcore.special_points import PointType
 
 log = logging.getLogger(__name__)
+
+
+def _positive(instance, attribute, value):
+    """A finite real number > 0 (NaN, inf, strings and booleans are refused)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) \
+            or not np.isfinite(value) or value <= 0:
+        raise ProblemSpecError(f"Settings: `{attribute.name}` = {value!r} must be a finite number > 0")
+
+
+def _integer_at_least(low: int):
+    def check(instance, attribute, value):
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < low:
+            raise ProblemSpecError(f"Settings: `{attribute.name}` = {value!r} must be an integer >= {low}")
+    return check
+
+
+def _boolean(instance, attribute, value):
+    if not isinstance(value, (bool, np.bool_)):
+        raise ProblemSpecError(f"Settings: `{attribute.name}` = {value!r} must be True or False")
+
+
+def _as_tuple(value):
+    try:
+        return tuple(value)
+    except TypeError:
+        raise ProblemSpecError(f"`directions` must be a tuple of +1/-1, got {value!r}") from None
 
 
 @frozen(kw_only=True)
@@ -57,19 +83,19 @@ class Settings:
         Jacobian-vector products allowed per GMRES solve.
     """
 
-    h0: float = field(default=1e-2, validator=validators.gt(0))
-    hmin: float = field(default=1e-8, validator=validators.gt(0))
-    hmax: float = field(default=1e-1, validator=validators.gt(0))
-    max_steps: int = field(default=500, validator=validators.ge(0))
-    directions: tuple = field(default=(1, -1), converter=tuple)
-    newton_tol: float = field(default=1e-10, validator=validators.gt(0))
-    max_newton: int = field(default=10, validator=validators.ge(1))
-    max_angle: float = field(default=0.3, validator=validators.gt(0))
-    event_tol: float = field(default=1e-9, validator=validators.gt(0))
-    detect_bp: bool = False
-    close_loops: bool = True
-    krylov_rtol: float = field(default=1e-8, validator=validators.gt(0))
-    max_krylov: int = field(default=60, validator=validators.ge(1))
+    h0: float = field(default=1e-2, validator=_positive)
+    hmin: float = field(default=1e-8, validator=_positive)
+    hmax: float = field(default=1e-1, validator=_positive)
+    max_steps: int = field(default=500, validator=_integer_at_least(0))
+    directions: tuple = field(default=(1, -1), converter=_as_tuple)
+    newton_tol: float = field(default=1e-10, validator=_positive)
+    max_newton: int = field(default=10, validator=_integer_at_least(1))
+    max_angle: float = field(default=0.3, validator=_positive)
+    event_tol: float = field(default=1e-9, validator=_positive)
+    detect_bp: bool = field(default=False, validator=_boolean)
+    close_loops: bool = field(default=True, validator=_boolean)
+    krylov_rtol: float = field(default=1e-8, validator=_positive)
+    max_krylov: int = field(default=60, validator=_integer_at_least(1))
 
     def __attrs_post_init__(self):
         if not self.hmin <= self.h0 <= self.hmax:

@@ -111,7 +111,7 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10):
         lu = system.bordered_solver(x, row, res)
         if lu is None:
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
-                                message="singular Jacobian", lu=None)
+                                message=_singular_reason(system, x, row, res), lu=None)
         rhs = -np.concatenate([res, [row @ x - target]])
         dx = lu.solve(rhs)
         counters.newton_iterations += 1
@@ -124,6 +124,15 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10):
                                 message="converged", lu=lu)
     return NewtonResult(converged=False, x=x, iterations=max_iter, history=tuple(history),
                         message=f"no convergence in {max_iter} iterations", lu=lu)
+
+
+def _singular_reason(system, x, row, res) -> str:
+    """Why the bordered Jacobian could not be factorised: NaN/inf entries (the field left its
+    domain, e.g. a derivative by finite differences across it) or true singularity."""
+    assemble = getattr(system, "bordered_jacobian", None)
+    if assemble is not None and not np.all(np.isfinite(assemble(x, row, res).data)):
+        return "Jacobian is NaN or inf"
+    return "singular Jacobian"
 
 
 def permutation_sign(perm: np.ndarray) -> int:

@@ -68,7 +68,13 @@ class Function:
 
     def value(self, u: np.ndarray) -> np.ndarray:
         """Evaluation as a checked float vector of length ``dim``."""
-        out = np.asarray(self.evaluate(u), dtype=float).reshape(-1)
+        out = np.asarray(self.evaluate(u))
+        if out.dtype.kind not in "biuf":
+            # casting would drop an imaginary part silently (or fail on objects)
+            raise ProblemSpecError(
+                f"function {self.name!r} returned dtype {out.dtype}; functions of a continuation "
+                "problem return real values (split a complex equation into real and imaginary parts)")
+        out = out.astype(float).reshape(-1)
         if out.shape[0] != self.dim:
             raise ProblemSpecError(
                 f"function {self.name!r} returned {out.shape[0]} values, declared dim={self.dim}"
@@ -85,6 +91,8 @@ class Function:
         if self.jac is not None:
             jac = self.jac(v, self.data)
             jac = sp.csr_array(jac) if sp.issparse(jac) else sp.csr_array(np.atleast_2d(jac))
+            if jac.dtype.kind not in "biuf":
+                raise ProblemSpecError(f"Jacobian of {self.name!r} has dtype {jac.dtype}; pass a real matrix")
             if jac.shape != (self.dim, self.idx.size):
                 raise ProblemSpecError(
                     f"Jacobian of {self.name!r} has shape {jac.shape}, expected "

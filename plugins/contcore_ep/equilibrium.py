@@ -15,7 +15,7 @@ from attrs import frozen
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
 from contcore_ep.stability import classify_hopf, dense_tests, sparse_tests
-from contcore_ep.vector_field import VectorField
+from contcore_ep.vector_field import VectorField, real_vector
 
 
 @frozen(kw_only=True, eq=False)
@@ -92,7 +92,7 @@ def equilibrium_problem(field: VectorField, x0, p0, name: str = "ep", stability:
     """
     if not field.autonomous:
         raise ProblemSpecError(f"{field.name} is non-autonomous; equilibria need x' = f(x, p)")
-    x0 = np.asarray(x0, dtype=float).reshape(-1)
+    x0 = real_vector(x0, "x0")
     if isinstance(p0, dict):
         missing = [k for k in field.parameters if k not in p0]
         if missing:
@@ -103,7 +103,7 @@ def equilibrium_problem(field: VectorField, x0, p0, name: str = "ep", stability:
                 f"`p0` names unknown parameters {unknown}; {field.name} has parameters {field.parameters}"
             )
         p0 = [p0[k] for k in field.parameters]
-    p0 = np.asarray(p0, dtype=float).reshape(-1)
+    p0 = real_vector(p0, "p0")
     if x0.shape != (field.dim,):
         raise ProblemSpecError(f"`x0` has shape {x0.shape}, expected ({field.dim},) for {field.name}")
     if p0.shape != (field.npar,):

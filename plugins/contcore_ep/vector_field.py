@@ -61,8 +61,16 @@ class VectorField:
     name: str = "vector field"
 
     def __attrs_post_init__(self):
+        if isinstance(self.dim, (bool, np.bool_)) or not isinstance(self.dim, (int, np.integer)):
+            raise ProblemSpecError(f"VectorField: `dim` = {self.dim!r} must be an integer >= 1")
         if self.dim < 1:
             raise ProblemSpecError(f"VectorField: `dim` = {self.dim} must be >= 1")
+        if not all(isinstance(name, str) for name in self.parameters):
+            raise ProblemSpecError(f"VectorField: `parameters` = {self.parameters!r} must be names (str)")
+        for label in ("f", "dfdx", "dfdp"):
+            value = getattr(self, label)
+            if not callable(value) and (label == "f" or value is not None):
+                raise ProblemSpecError(f"VectorField: `{label}` = {value!r} is not callable")
         if not self.state_names:
             object.__setattr__(self, "state_names", tuple(f"x{i}" for i in range(self.dim)))
         if len(self.state_names) != self.dim:
@@ -95,22 +103,59 @@ class VectorField:
         return (x, p) if self.autonomous else (t, x, p)
 
     def rhs(self, x, p, t=0.0) -> np.ndarray:
-        """``f`` at (t, x, p), whatever the autonomy of the field."""
-        return np.asarray(self.f(*self._args(t, x, p)))
+        """``f`` at (t, x, p), whatever the autonomy of the field; a complex value or one of
+        another shape than ``x`` raises (its imaginary part is never dropped)."""
+        out = self._checked("f", self.f(*self._args(t, x, p)))
+        if out.shape != np.shape(x) and out.size == np.size(x) and np.ndim(x) == 1:
+            out = out.reshape(np.shape(x))  # e.g. a scalar returned by a 1-D field
+        if out.shape != np.shape(x):
+            raise ProblemSpecError(f"VectorField {self.name!r}: `f` returned shape {out.shape} for a state "
+                                   f"of shape {np.shape(x)}")
+        return out
+
+    def _checked(self, label: str, value) -> np.ndarray:
+        out = np.asarray(value)
+        if out.dtype.kind not in "biuf":
+            raise ProblemSpecError(
+                f"VectorField {self.name!r}: `{label}` returned dtype {out.dtype}; a real vector field "
+                "must return real numbers (write a complex field as its real and imaginary parts)")
+        return out
+
+    def _check_shape(self, label: str, jac, x, columns: int):
+        expected = (self.dim, columns) + np.shape(x)[1:]
+        if jac.shape != expected:
+            raise ProblemSpecError(f"VectorField {self.name!r}: `{label}` returned shape {jac.shape}, "
+                                   f"expected {expected}")
+        return jac
 
     def jacobian_x(self, x, p, t=0.0) -> np.ndarray:
         """``df/dx``, analytic if provided (sparse matrices stay sparse), else central
         differences (vectorized)."""
         if self.dfdx is not None:
             jac = self.dfdx(*self._args(t, x, p))
-            return jac if sp.issparse(jac) else np.asarray(jac)
+            jac = jac if sp.issparse(jac) else self._checked("dfdx", jac)
+            if sp.issparse(jac) and jac.dtype.kind not in "biuf":
+                raise ProblemSpecError(f"VectorField {self.name!r}: `dfdx` returned dtype {jac.dtype}; "
+                                       "pass a real Jacobian")
+            return self._check_shape("dfdx", jac, x, self.dim)
         return _central_difference(lambda xx: self.rhs(xx, p, t), np.asarray(x, float))
 
     def jacobian_p(self, x, p, t=0.0) -> np.ndarray:
         """``df/dp``, analytic if provided, else central differences (vectorized)."""
         if self.dfdp is not None:
-            return np.asarray(self.dfdp(*self._args(t, x, p)))
+            return self._check_shape("dfdp", self._checked("dfdp", self.dfdp(*self._args(t, x, p))), x, self.npar)
         return _central_difference(lambda pp: self.rhs(x, pp, t), np.asarray(p, float))
+
+
+def real_vector(value, label: str) -> np.ndarray:
+    """``value`` as a flat float vector; complex or non-numeric input raises (never cast)."""
+    try:
+        arr = np.asarray(value)
+    except ValueError as exc:
+        raise ProblemSpecError(f"`{label}` is not a numeric vector ({exc})") from None
+    if arr.dtype.kind not in "biuf":
+        raise ProblemSpecError(f"`{label}` has dtype {arr.dtype}; pass real numbers")
+    return arr.astype(float).reshape(-1)
 
 
 def _central_difference(fun, y: np.ndarray) -> np.ndarray:

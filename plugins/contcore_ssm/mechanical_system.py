@@ -26,6 +26,19 @@ def _real(a, label: str) -> np.ndarray:
     return readonly_float(arr)
 
 
+def _finite_real(label: str):
+    """Converter to a finite real float: a string, complex number, NaN or inf raises."""
+
+    def convert(value):
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise ProblemSpecError(f"MechanicalSystem: `{label}` = {value!r} must be a real number")
+        if not np.isfinite(value):
+            raise ProblemSpecError(f"MechanicalSystem: `{label}` = {value!r} must be finite")
+        return float(value)
+
+    return convert
+
+
 def _indices(a, label: str) -> np.ndarray:
     """Read-only int64 copy of ``a``; fractional or non-numeric indices raise (no truncation)."""
     arr = np.asarray(a)
@@ -198,6 +211,9 @@ class HarmonicForcing:
             object.__setattr__(self, "amplitude_sin", readonly_float(np.zeros_like(self.amplitude_cos)))
         else:
             object.__setattr__(self, "amplitude_sin", _real(self.amplitude_sin, "HarmonicForcing: `amplitude_sin`"))
+        for label, amplitude in (("amplitude_cos", self.amplitude_cos), ("amplitude_sin", self.amplitude_sin)):
+            if not np.all(np.isfinite(amplitude)):
+                raise ProblemSpecError(f"HarmonicForcing: `{label}` contains NaN or inf")
         if self.amplitude_sin.shape != self.amplitude_cos.shape or self.amplitude_cos.ndim != 1:
             raise ProblemSpecError(
                 "HarmonicForcing: `amplitude_cos` and `amplitude_sin` must be vectors of one length"
@@ -243,12 +259,16 @@ class MechanicalSystem:
     K: object = field(converter=_matrix("K"))
     nonlinearity: tuple = field(converter=tuple, default=())
     forcing: HarmonicForcing = field(default=None)
-    eps: float = field(default=0.0, converter=float)
+    eps: float = field(default=0.0, converter=_finite_real("eps"))
     outputs: Mapping = field(factory=dict, converter=dict)
     name: str = "system"
     parameters: Mapping = field(factory=dict, converter=dict)
 
     def __attrs_post_init__(self):
+        if self.M.ndim != 2 or self.M.shape[0] < 1:
+            raise ProblemSpecError(
+                f"MechanicalSystem: `M` has shape {self.M.shape}; pass an (n, n) mass matrix with n >= 1"
+            )
         n = self.M.shape[0]
         for label, mat in (("M", self.M), ("C", self.C), ("K", self.K)):
             if mat.ndim != 2 or mat.shape != (n, n):
@@ -280,16 +300,28 @@ class MechanicalSystem:
                 )
         if self.forcing is None:
             object.__setattr__(self, "forcing", HarmonicForcing(amplitude_cos=np.zeros(n)))
+        if not isinstance(self.forcing, HarmonicForcing):
+            raise ProblemSpecError(
+                f"MechanicalSystem: `forcing` is {type(self.forcing).__name__}, expected HarmonicForcing"
+            )
         if self.forcing.amplitude_cos.shape != (n,):
             raise ProblemSpecError(
                 f"MechanicalSystem: forcing has length {self.forcing.amplitude_cos.shape[0]}, "
                 f"expected {n}"
             )
         for key, out in self.outputs.items():
-            w = np.asarray(out)
+            try:
+                w = np.asarray(out)
+            except ValueError as exc:
+                raise ProblemSpecError(f"MechanicalSystem: output {key!r} is not a DOF index or weights ({exc})") from None
+            if w.dtype.kind not in "biuf":
+                raise ProblemSpecError(f"MechanicalSystem: output {key!r} has dtype {w.dtype}; "
+                                       "pass a DOF index or real weights")
+            if not np.all(np.isfinite(w)):
+                raise ProblemSpecError(f"MechanicalSystem: output {key!r} contains NaN or inf")
             if w.ndim == 0:
-                if not 0 <= int(w) < n:
-                    raise ProblemSpecError(f"MechanicalSystem: output {key!r} = {int(w)} is not a DOF index in [0, {n})")
+                if w.dtype.kind not in "iu" or not 0 <= int(w) < n:
+                    raise ProblemSpecError(f"MechanicalSystem: output {key!r} = {w.item()!r} is not a DOF index in [0, {n})")
             elif w.shape != (n,):
                 raise ProblemSpecError(f"MechanicalSystem: output {key!r} has shape {w.shape}, expected ({n},)")
 
