@@ -254,9 +254,11 @@ class Study:
         ``failed`` over the points of the last save, and the error is raised.
         """
         with _deferred_signals() as received:
+            error = None
             try:
                 writer.save()
             except StorageError as exc:
+                error = exc
                 if "error" not in writer.run.ends:
                     writer.run.error(exc)
                 try:
@@ -264,15 +266,14 @@ class Study:
                 except StorageError:
                     log.error("run %s: not even its manifest can be written (%s); the last save "
                               "on disk says 'running'", writer.run.name, exc)
-                if not stopping:
-                    raise
             try:
                 self._set_status(writer.run)
             except StorageError as exc:
-                if not stopping:
-                    raise
                 log.error("study %s: the index cannot be written (%s)", self.folder, exc)
+                error = error or exc
         if not stopping:
+            if error is not None:
+                raise error
             _raise_deferred(received)
 
     def _set_status(self, run):

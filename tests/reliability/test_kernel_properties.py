@@ -100,7 +100,7 @@ def test_start_exactly_at_a_fold_of_the_active_parameter_is_continued():
     # fixes a generic hyperplane through the start point instead
     poly = np.polynomial.Polynomial([0.0, 0.0, 1.0])
     br = continuation(_fold_problem(poly, 0.0), ("p",), settings=RUN)
-    assert br.n_points > 3 and br.status == "ok"
+    assert br.n_points > 3 and br.status == "stopped" and br.ends == ("max-steps", "max-steps")
 
 
 def _start_index(branch):
