@@ -4,13 +4,20 @@ Each case is a row of docs/errors.md: the call, the exception class and a patter
 message (the argument and, where there is one, the offending value).
 """
 
+import json
+import os
+import re
+import shutil
+import tempfile
+from pathlib import Path
+
 import numpy as np
 import pytest
 import scipy.sparse as sp
 
 from contcore import Settings, Study
 from contcore.atlas import Continuation
-from contcore.errors import ProblemSpecError, ResonanceError, StartPointError
+from contcore.errors import ProblemSpecError, ResonanceError, StartPointError, StorageError
 from contcore.problem import ProblemBuilder
 from contcore_beam import beam
 from contcore_dynamics import process_pool, run_batch
@@ -58,6 +65,16 @@ MECHANICAL = {
     "forcing-complex": (lambda: _system(forcing=HarmonicForcing(amplitude_cos=[1j, 0.0])),
                         r"HarmonicForcing: `amplitude_cos` has dtype complex128"),
     "output-index": (lambda: _system(outputs={"x9": 9}), r"output 'x9' = 9 is not a DOF index"),
+    "output-index-fraction": (lambda: _system(outputs={"x": 1.5}), r"output 'x' = 1\.5 is not a DOF index in \[0, 2\)"),
+    "output-weights-nan": (lambda: _system(outputs={"w": [np.nan, 1.0]}), r"output 'w' contains NaN or inf"),
+    "M-empty": (lambda: _system(M=np.zeros((0, 0)), C=np.zeros((0, 0)), K=np.zeros((0, 0))),
+                r"`M` has shape \(0, 0\); pass an \(n, n\) mass matrix with n >= 1"),
+    "C-scalar": (lambda: _system(C=0), r"`C` has shape \(\), expected \(2, 2\) like `M`"),
+    "eps-string": (lambda: _system(eps="abc"), r"`eps` = 'abc' must be a real number"),
+    "eps-nan": (lambda: _system(eps=np.nan), r"`eps` = nan must be finite"),
+    "forcing-nan": (lambda: _system(forcing=HarmonicForcing(amplitude_cos=[np.nan, 0.0])),
+                    r"HarmonicForcing: `amplitude_cos` contains NaN or inf"),
+    "forcing-not-harmonic": (lambda: _system(forcing=np.ones(2)), r"`forcing` is ndarray, expected HarmonicForcing"),
 }
 
 TENSORS = {
@@ -174,7 +191,13 @@ def test_continuation_rejects(case):
 @pytest.mark.parametrize("kwargs, pattern", [
     (dict(h0=1.0, hmax=0.1), r"hmin <= h0 <= hmax; got hmin=1e-08, h0=1.0, hmax=0.1"),
     (dict(directions=(2,)), r"`directions` must be a tuple of \+1/-1, got \(2,\)"),
-], ids=["steps", "directions"])
+    (dict(hmax=float("nan")), r"Settings: `hmax` = nan must be a finite number > 0"),
+    (dict(h0="abc"), r"Settings: `h0` = 'abc' must be a finite number > 0"),
+    (dict(max_steps=1.5), r"Settings: `max_steps` = 1\.5 must be an integer >= 0"),
+    (dict(detect_bp="yes"), r"Settings: `detect_bp` = 'yes' must be True or False"),
+    (dict(directions=1), r"`directions` must be a tuple of \+1/-1, got 1"),
+], ids=["steps", "directions", "hmax-nan", "h0-string", "max-steps-fraction", "detect-bp-string",
+        "directions-scalar"])
 def test_settings_reject(kwargs, pattern):
     with pytest.raises(ProblemSpecError, match=pattern):
         Settings(**kwargs)
@@ -233,22 +256,112 @@ def test_study_rejects(tmp_path, call, pattern):
         call(study)
 
 
+def _zero(x, p):
+    return 0.0 * x
+
+
+def _field(f=_zero, **kwargs):
+    return VectorField(dim=1, parameters=("p",), f=f, name="bad", **kwargs)
+
+
 @pytest.mark.parametrize("call, pattern", [
-    (lambda: VectorField(dim=0, parameters=(), f=None), r"`dim` = 0 must be >= 1"),
-    (lambda: VectorField(dim=1, parameters=("a", "a"), f=None), r"duplicate parameter names in \('a', 'a'\)"),
-    (lambda: equilibrium_problem(VectorField(dim=2, parameters=("p",), f=None), [0.0], [0.0]),
+    (lambda: VectorField(dim=1.5, parameters=("p",), f=_zero), r"VectorField: `dim` = 1\.5 must be an integer >= 1"),
+    (lambda: VectorField(dim=1, parameters=("p",), f="x**2"), r"VectorField: `f` = 'x\*\*2' is not callable"),
+    (lambda: VectorField(dim=1, parameters=(1,), f=_zero), r"VectorField: `parameters` = \(1,\) must be names"),
+    (lambda: equilibrium_problem(_field(), [1j], [0.0]), r"`x0` has dtype complex128; pass real numbers"),
+    (lambda: Continuation(equilibrium_problem(_field(f=lambda x, p: x - p + 0j), [0.0], [0.0]), ("p",)),
+     r"VectorField 'bad': `f` returned dtype complex128; a real vector field must return real numbers"),
+    (lambda: next(iter(Continuation(equilibrium_problem(_field(dfdx=lambda x, p: np.ones(3)), [0.0], [0.0]), ("p",)))),
+     r"VectorField 'bad': `dfdx` returned shape \(3,\), expected \(1, 1\)"),
+    (lambda: VectorField(dim=0, parameters=(), f=_zero), r"`dim` = 0 must be >= 1"),
+    (lambda: VectorField(dim=1, parameters=("a", "a"), f=_zero), r"duplicate parameter names in \('a', 'a'\)"),
+    (lambda: equilibrium_problem(VectorField(dim=2, parameters=("p",), f=_zero), [0.0], [0.0]),
      r"`x0` has shape \(1,\), expected \(2,\)"),
-    (lambda: equilibrium_problem(VectorField(dim=1, parameters=("p",), f=None), [0.0], {"p": 0.0, "q": 1.0}),
+    (lambda: equilibrium_problem(VectorField(dim=1, parameters=("p",), f=_zero), [0.0], {"p": 0.0, "q": 1.0}),
      r"`p0` names unknown parameters \['q'\]; vector field has parameters \('p',\)"),
-    (lambda: periodic_orbit(VectorField(dim=2, parameters=("p",), f=None), [0, 1, 2], np.zeros((2, 4)), [0.0]),
+    (lambda: periodic_orbit(VectorField(dim=2, parameters=("p",), f=_zero), [0, 1, 2], np.zeros((2, 4)), [0.0]),
      r"`x` must have shape \(dim, len\(t\)\) = \(2, 3\)"),
-    (lambda: periodic_orbit(VectorField(dim=1, parameters=("p",), f=None), [0, 2, 1], np.zeros((1, 3)), [0.0]),
+    (lambda: periodic_orbit(VectorField(dim=1, parameters=("p",), f=_zero), [0, 2, 1], np.zeros((1, 3)), [0.0]),
      r"`t` must increase strictly"),
-], ids=["field-dim", "field-duplicate-parameters", "equilibrium-x0-shape", "equilibrium-unknown-parameter",
+], ids=["field-dim-fraction", "field-f-not-callable", "field-parameter-not-a-name", "equilibrium-x0-complex",
+        "field-complex-values", "field-jacobian-shape", "field-dim", "field-duplicate-parameters", "equilibrium-x0-shape", "equilibrium-unknown-parameter",
         "orbit-x-shape", "orbit-t-order"])
 def test_vector_field_problems_reject(call, pattern):
     with pytest.raises(ProblemSpecError, match=pattern):
         call()
+
+
+def test_complex_values_from_a_field_mid_run_are_refused(tmp_path):
+    field = _field(f=lambda x, p: x - p + (1e-3j if p[0] > 0.3 else 0.0))
+    study = Study(tmp_path / "s")
+    with pytest.raises(ProblemSpecError, match=r"`f` returned dtype complex128"):
+        study.run("r", equilibrium_problem(field, [0.0], [0.0]), ("p",), bounds={"p": (-1, 1)},
+                  settings=Settings(h0=0.1, hmax=0.1, directions=(1,)))
+    branch = Study(tmp_path / "s").load("r")
+    assert branch.status == "failed" and branch.ends == ("error",) and branch.n_points >= 3
+    assert np.all(branch.columns["p"] <= 0.3)
+
+
+@pytest.mark.parametrize("call, error, pattern", [
+    (lambda tmp: Study(tmp / "file.txt"), StorageError, r"file\.txt: is a file, not a study folder"),
+    (lambda tmp: Study(tmp / "s", save_every=0), ProblemSpecError, r"Study: `save_every` = 0 must be an integer >= 1"),
+    (lambda tmp: Study(42), ProblemSpecError, r"Study: `folder` = 42 must be a path"),
+], ids=["existing-file", "save-every", "folder-type"])
+def test_study_folder_rejects(tmp_path, call, error, pattern):
+    (tmp_path / "file.txt").write_text("x")
+    with pytest.raises(error, match=pattern):
+        call(tmp_path)
+
+
+READ_ONLY = {
+    "read-only-parent": (lambda base: Study(base / "read-only" / "s"),
+                         r"read-only/s: cannot be written \(Permission denied\); the folder is not writable"),
+    "read-only-study": (lambda base: Study(base / "study").run("r", fold_problem(), ("p",)),
+                        r"study\.lock: cannot be written \(Permission denied\); the folder is not writable"),
+}
+
+
+def test_read_only_folders_are_a_named_error():
+    """Writing where the user may not: a StorageError saying so (as root the writes are tried
+    by a child process that drops to the user ``nobody``)."""
+    base = Path(tempfile.mkdtemp())
+    try:
+        base.chmod(0o755)
+        Study(base / "study")
+        os.remove(base / "study" / "study.lock")
+        (base / "read-only").mkdir()
+        for folder in (base / "read-only", base / "study"):
+            folder.chmod(0o555)
+        read_end, write_end = os.pipe()
+        pid = os.fork()
+        if pid == 0:
+            messages = {}
+            try:
+                if os.geteuid() == 0:
+                    os.setuid(65534)
+                for case, (call, _) in READ_ONLY.items():
+                    try:
+                        call(base)
+                        messages[case] = "no error"
+                    except StorageError as exc:
+                        messages[case] = f"StorageError: {exc}"
+                    except Exception as exc:  # noqa: BLE001 - reported to the parent
+                        messages[case] = f"{type(exc).__name__}: {exc}"
+                os.write(write_end, json.dumps(messages).encode())
+            finally:
+                os._exit(0)
+        os.close(write_end)
+        with os.fdopen(read_end) as pipe:
+            messages = json.loads(pipe.read() or "{}")
+        os.waitpid(pid, 0)
+        assert sorted(messages) == sorted(READ_ONLY)
+        for case, (_, pattern) in READ_ONLY.items():
+            assert messages[case].startswith("StorageError: ") and re.search(pattern, messages[case]), messages[case]
+    finally:
+        for folder in (base / "read-only", base / "study"):
+            if folder.exists():
+                folder.chmod(0o755)
+        shutil.rmtree(base)
 
 
 def test_executor_worker_count_is_checked():

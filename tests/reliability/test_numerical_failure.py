@@ -33,13 +33,20 @@ def _problem(kind):
     b = ProblemBuilder(kind)
     ix = b.add_unknowns("x", [0.5])
     ip = b.add_unknowns("p", [0.5])
-    b.add_zero("f", lambda v, d: [_broken_line(v[0], v[1], kind)], np.r_[ix, ip], dim=1)
+    if kind == "nan-jacobian":
+        # the residual stays finite, its (analytic) derivative is NaN beyond p = 1: a field
+        # that leaves its domain in a derivative must not read as "singular"
+        b.add_zero("f", lambda v, d: [v[0] - v[1]], np.r_[ix, ip], dim=1,
+                   jac=lambda v, d: np.array([[1.0, -1.0]]) if v[1] <= 1.0 else np.full((1, 2), np.nan))
+    else:
+        b.add_zero("f", lambda v, d: [_broken_line(v[0], v[1], kind)], np.r_[ix, ip], dim=1)
     b.add_parameters(["p"], ip)
     return b.build()
 
 
 REASONS = {
     "nan": "residual is NaN or inf",
+    "nan-jacobian": "Jacobian is NaN or inf",
     "singular": "singular Jacobian",
     "diverging": "Newton diverged",
     "slow": "no convergence in 10 iterations",
