@@ -216,7 +216,7 @@ def cmd_show(args) -> int:
     for r in runs:
         m = study.manifest(r)
         parent = f" from {m['parent'][0]}:{m['parent'][1]}" if m.get("parent") else ""
-        print(f"run {r} ({m['problem']}{parent}): {m['status']}, {m['n_points']} points — {m['message']}")
+        print(f"run {r} ({m['problem']}{parent}): {study.status_text(r)}, {m['n_points']} points — {m['message']}")
         print(_format(_table(study, r, tuple(k[4:] for k in study.load(r).columns if k.startswith("amp.")))))
         print()
     return 0

@@ -450,7 +450,7 @@ class RunWriter:
             if sp_.label in self.labels and sp_.index < self.saved[sp_.direction]
         ]
         status = run.status
-        message = run.message or ("in progress" if status == "running" else "finished")
+        message = run.message or ("not finished at this save" if status == "running" else "finished")
         write_json(self.folder / "run.json", _manifest(
             name=run.name, problem=run.problem0.name, active=run.active, parameters=self.parameters,
             status=status, ends=run.ends, message=message, parent=run.parent,
