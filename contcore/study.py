@@ -284,6 +284,8 @@ class Study:
     # -- reading ------------------------------------------------------------------------
     def load(self, name: str) -> Branch:
         """Load run ``name`` from disk (its last committed save)."""
+        if name not in self.graph and not self.lock.held:
+            self._read_index()  # a run another process added since this study was opened
         if name not in self.graph:
             raise StorageError(f"study {self.folder} has no run {name!r}; runs: {self.runs}")
         return load_branch(self._run_dir(name))

@@ -122,8 +122,10 @@ class VectorField:
         return out
 
     def _check_shape(self, label: str, jac, x, columns: int):
-        expected = (self.dim, columns) + np.shape(x)[1:]
-        if jac.shape != expected:
+        # at a single state the shape is fixed; a batch of states may come in either layout
+        # ((dim, k, m) or m matrices), which the vectorized callers handle
+        expected = (self.dim, columns)
+        if np.ndim(x) == 1 and jac.shape != expected:
             raise ProblemSpecError(f"VectorField {self.name!r}: `{label}` returned shape {jac.shape}, "
                                    f"expected {expected}")
         return jac

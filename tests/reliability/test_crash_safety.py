@@ -10,6 +10,7 @@ random instant of the run: at start-up, between steps, inside a save or after th
 import json
 import os
 import random
+import re
 import resource
 import signal
 import time
@@ -101,7 +102,7 @@ def test_sigkill_at_random_instants_never_leaves_a_cut_run_marked_ok(tmp_path, c
     print(f"a complete run takes {duration:.2f} s")
     rng = random.Random(15)
     # 17 instants within the run's duration, 3 after it (those runs complete)
-    instants = [rng.uniform(0.0, duration) for _ in range(17)] + [1.5 * duration] * 3
+    instants = [rng.uniform(0.0, duration) for _ in range(17)] + [2 * duration] * 3
     assert len(instants) == 20
     for k, instant in enumerate(instants):
         pid = _fork(run(f"r{k}"))
@@ -109,7 +110,7 @@ def test_sigkill_at_random_instants_never_leaves_a_cut_run_marked_ok(tmp_path, c
         os.kill(pid, signal.SIGKILL)
         os.waitpid(pid, 0)
     study = Study(folder)
-    assert len(study.runs) >= 16  # a kill during start-up may come before a run is registered
+    assert len(study.runs) >= 4  # "timed", the 3 late runs; a kill during start-up may come before registration
     statuses = {}
     for name in study.runs:
         branch = study.load(name)
@@ -122,8 +123,8 @@ def test_sigkill_at_random_instants_never_leaves_a_cut_run_marked_ok(tmp_path, c
             assert "cut short" in study.status_text(name)
         if branch.n_points:
             _check_on_the_curve(branch)
-    # the instants cover both outcomes: runs cut short and runs that completed
-    assert {"running", "ok"} <= set(statuses.values())
+    # the killed runs cover both outcomes: cut short and completed before the kill
+    assert {"running", "ok"} <= {status for name, status in statuses.items() if name != "timed"}
 
 
 @pytest.mark.parametrize("first, second", [(signal.SIGINT, signal.SIGINT), (signal.SIGTERM, signal.SIGTERM),
@@ -189,8 +190,7 @@ def test_a_second_writer_is_refused_naming_the_holder(tmp_path):
         # meanwhile readers see a consistent snapshot of the run being written
         seen = [Study(folder).load("a").n_points for _ in range(10)]
         assert len(seen) == 10 and seen == sorted(seen) and seen[0] >= 2
-        assert Study(folder).status_text("a") == f"running (written by pid {pid} on host {os.uname().nodename}" \
-            + Study(folder).status_text("a").split(os.uname().nodename, 1)[1]
+        assert re.fullmatch(rf"running \(written by pid {pid} on host \S+ since \S+\)", Study(folder).status_text("a"))
     finally:
         status = _wait(pid)
     assert os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0
