@@ -14,6 +14,7 @@ from contcore.errors import (
     ProblemSpecError,
     StartPointError,
     StorageError,
+    StudyLockedError,
 )
 from contcore.hookspecs import hookimpl
 from contcore.plugin_manager import get_plugin_manager
@@ -26,6 +27,6 @@ __version__ = "0.1.0"
 __all__ = [
     "Branch", "ContcoreError", "Continuation", "ConvergenceError", "PluginError", "Point",
     "PointType", "Problem", "ProblemBuilder", "ProblemSpecError", "Settings", "SpecialPoint",
-    "StartPointError", "StorageError", "Study", "TestResult", "__version__", "continuation",
+    "StartPointError", "StorageError", "Study", "StudyLockedError", "TestResult", "__version__", "continuation",
     "get_plugin_manager", "hookimpl", "load_branch",
 ]

@@ -30,7 +30,11 @@ def _finite_real(label: str):
     """Converter to a finite real float: a string, complex number, NaN or inf raises."""
 
     def convert(value):
-        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        try:
+            kind, ndim = np.asarray(value).dtype.kind, np.ndim(value)
+        except ValueError:
+            kind, ndim = "O", -1
+        if kind not in "iuf" or ndim != 0:
             raise ProblemSpecError(f"MechanicalSystem: `{label}` = {value!r} must be a real number")
         if not np.isfinite(value):
             raise ProblemSpecError(f"MechanicalSystem: `{label}` = {value!r} must be finite")
