@@ -389,6 +389,11 @@ class Study:
             raise StorageError(f"cannot import {spec['function']!r} to rebuild the problem ({exc})") from None
         return builder(point=point, **spec.get("kwargs", {}))
 
+    def _repr_html_(self) -> str:
+        from contcore.report import study_html
+
+        return study_html(self)
+
 
 def _valid_name(name) -> bool:
     return (isinstance(name, str) and _NAME.fullmatch(name) is not None
