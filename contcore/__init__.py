@@ -22,6 +22,7 @@ _EXPORTS = {
     "ProblemSpecError": "contcore.errors",
     "StartPointError": "contcore.errors",
     "StorageError": "contcore.errors",
+    "StudyLockedError": "contcore.errors",
     "hookimpl": "contcore.hookspecs",
     "get_plugin_manager": "contcore.plugin_manager",
     "Problem": "contcore.problem",
@@ -35,7 +36,7 @@ _EXPORTS = {
 __all__ = [
     "Branch", "ContcoreError", "Continuation", "ConvergenceError", "PluginError", "Point",
     "PointType", "Problem", "ProblemBuilder", "ProblemSpecError", "Settings", "SpecialPoint",
-    "StartPointError", "StorageError", "Study", "TestResult", "__version__", "continuation",
+    "StartPointError", "StorageError", "Study", "StudyLockedError", "TestResult", "__version__", "continuation",
     "get_plugin_manager", "hookimpl", "load_branch",
 ]
 
