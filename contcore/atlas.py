@@ -14,7 +14,7 @@ from typing import Mapping
 import attrs
 import numpy as np
 import scipy.sparse as sp
-from attrs import asdict, field, frozen, validators
+from attrs import asdict, field, frozen
 
 from contcore.branch import Branch, Point, SpecialPoint, stack_columns
 from contcore.errors import ConvergenceError, ProblemSpecError, StartPointError
@@ -24,6 +24,32 @@ from contcore.problem import Problem, triplets
 from contcore.special_points import PointType
 
 log = logging.getLogger(__name__)
+
+
+def _positive(instance, attribute, value):
+    """A finite real number > 0 (NaN, inf, strings and booleans are refused)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) \
+            or not np.isfinite(value) or value <= 0:
+        raise ProblemSpecError(f"Settings: `{attribute.name}` = {value!r} must be a finite number > 0")
+
+
+def _integer_at_least(low: int):
+    def check(instance, attribute, value):
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < low:
+            raise ProblemSpecError(f"Settings: `{attribute.name}` = {value!r} must be an integer >= {low}")
+    return check
+
+
+def _boolean(instance, attribute, value):
+    if not isinstance(value, (bool, np.bool_)):
+        raise ProblemSpecError(f"Settings: `{attribute.name}` = {value!r} must be True or False")
+
+
+def _as_tuple(value):
+    try:
+        return tuple(value)
+    except TypeError:
+        raise ProblemSpecError(f"`directions` must be a tuple of +1/-1, got {value!r}") from None
 
 
 @frozen(kw_only=True)
@@ -57,19 +83,19 @@ class Settings:
         Jacobian-vector products allowed per GMRES solve.
     """
 
-    h0: float = field(default=1e-2, validator=validators.gt(0))
-    hmin: float = field(default=1e-8, validator=validators.gt(0))
-    hmax: float = field(default=1e-1, validator=validators.gt(0))
-    max_steps: int = field(default=500, validator=validators.ge(0))
-    directions: tuple = field(default=(1, -1), converter=tuple)
-    newton_tol: float = field(default=1e-10, validator=validators.gt(0))
-    max_newton: int = field(default=10, validator=validators.ge(1))
-    max_angle: float = field(default=0.3, validator=validators.gt(0))
-    event_tol: float = field(default=1e-9, validator=validators.gt(0))
-    detect_bp: bool = False
-    close_loops: bool = True
-    krylov_rtol: float = field(default=1e-8, validator=validators.gt(0))
-    max_krylov: int = field(default=60, validator=validators.ge(1))
+    h0: float = field(default=1e-2, validator=_positive)
+    hmin: float = field(default=1e-8, validator=_positive)
+    hmax: float = field(default=1e-1, validator=_positive)
+    max_steps: int = field(default=500, validator=_integer_at_least(0))
+    directions: tuple = field(default=(1, -1), converter=_as_tuple)
+    newton_tol: float = field(default=1e-10, validator=_positive)
+    max_newton: int = field(default=10, validator=_integer_at_least(1))
+    max_angle: float = field(default=0.3, validator=_positive)
+    event_tol: float = field(default=1e-9, validator=_positive)
+    detect_bp: bool = field(default=False, validator=_boolean)
+    close_loops: bool = field(default=True, validator=_boolean)
+    krylov_rtol: float = field(default=1e-8, validator=_positive)
+    max_krylov: int = field(default=60, validator=_integer_at_least(1))
 
     def __attrs_post_init__(self):
         if not self.hmin <= self.h0 <= self.hmax:
@@ -125,12 +151,31 @@ class ExtendedSystem:
         return sp.csr_array(sp.vstack([top, sp.hstack([gu, sel])]))
 
     def bordered_jacobian(self, U, row, res=None) -> sp.csc_matrix:
-        """``[[H_U], [row^T]]`` assembled once from COO triplets (no intermediate stacking)."""
+        """``[[H_U], [row^T]]`` from COO triplets on the problem's cached pattern (no stacking)."""
+        rows, cols, vals = self.bordered_triplets(U, row, res)
+        shape = (self.problem.n_equations + len(self.names) + 1, U.size)
+        return self.problem.assembly.csc(rows, cols, vals, shape)
+
+    def bordered_triplets(self, U, row, res=None, skip=()):
+        """COO triplets of ``[[H_U], [row^T]]`` without the rows of the zero functions in ``skip``.
+
+        Rows keep their numbers in the full matrix (a problem's own linear solver assembles
+        what it does not treat itself, :mod:`contcore.linear_solver`).
+        """
         u, _ = self.split(U)
         problem = self.problem
         n_eq, n_par, dim = problem.n_equations, len(self.names), problem.dim
-        f_res = None if res is None else res[:n_eq]
-        r1, c1, v1 = triplets(problem.zeros, u, f_res)
+        if skip:
+            parts, offset = [], 0
+            for f in problem.zeros:
+                if not any(f is g for g in skip):
+                    f_res = None if res is None else res[offset : offset + f.dim]
+                    parts.append(triplets((f,), u, f_res, row_offset=offset))
+                offset += f.dim
+            r1, c1, v1 = (np.concatenate([p[k] for p in parts]) if parts else np.zeros(0)
+                          for k in range(3))
+        else:
+            r1, c1, v1 = triplets(problem.zeros, u, None if res is None else res[:n_eq])
         r2, c2, v2 = triplets(problem.monitors, u, None, row_offset=n_eq)
         n_act = len(self.active)
         r3 = n_eq + self.active_pos
@@ -138,16 +183,20 @@ class ExtendedSystem:
         last = n_eq + n_par
         r4 = np.full(U.size, last)
         c4 = np.arange(U.size)
-        rows = np.concatenate([r1, r2, r3, r4])
-        cols = np.concatenate([c1, c2, c3, c4])
+        rows = np.concatenate([r1, r2, r3, r4]).astype(np.int64)
+        cols = np.concatenate([c1, c2, c3, c4]).astype(np.int64)
         vals = np.concatenate([v1, v2, -np.ones(n_act), row])
-        return sp.csc_matrix((vals, (rows, cols)), shape=(last + 1, U.size))
+        return rows, cols, vals
 
     def bordered_solver(self, U, row, res=None):
         """Something with ``solve(rhs)`` for ``[[H_U], [row^T]]``: its sparse LU (``None`` if
-        exactly singular) or, for a matrix-free problem, a preconditioned GMRES solver."""
+        exactly singular), the problem's own solver (:mod:`contcore.linear_solver`) or, for a
+        matrix-free problem, a preconditioned GMRES solver."""
         if self.problem.matrix_free:
             return BorderedKrylovSolver(self, U, row, res, *self.krylov)
+        if self.problem.linear_solver is not None:
+            self.counters.factorizations += 1
+            return self.problem.linear_solver(self, U, row, res)
         return factorize(self.bordered_jacobian(U, row, res), self.counters, self.ordering)
 
     def params(self, U) -> dict:
@@ -208,7 +257,8 @@ class Continuation:
         self.counters = WorkCounters()
         self._current = None  # (direction, system) of the sweep in progress
         self.ordering = "COLAMD"
-        self.status = "ok"
+        self.status = "running"
+        self.ends: list = []  # how the run ended, one keyword per event (see END_STATUS)
         self.message = ""
         self._points = {d: [] for d in (1, -1)}
         self._specials: list = []
@@ -271,7 +321,7 @@ class Continuation:
         problem = self.problem0
         values = problem.parameter_values(problem.u0)
         U0 = np.concatenate([problem.u0, [values[a] for a in self.active]])
-        if not problem.matrix_free:
+        if not problem.matrix_free and problem.linear_solver is None:
             probe = ExtendedSystem(problem, self.active, values, self.counters)
             self.ordering = sparsest_ordering(probe.bordered_jacobian(U0, np.ones(U0.size)))
         system = self._system(problem, values)
@@ -357,6 +407,16 @@ class Continuation:
 
     # -- the iterator ---------------------------------------------------------------------
     def __iter__(self):
+        try:
+            yield from self._iterate()
+        except Exception as exc:
+            # an error in a test function, monitor, adapter or vector field ends the run as
+            # failed (never "ok"), its accepted points kept; the caller sees the exception
+            self.error(exc)
+            raise
+        self.status = _status(self.ends)
+
+    def _iterate(self):
         system0, U0, t0 = self._start()
         problem0 = system0.problem.updated(U0[: system0.problem.dim])
         system0 = self._system(problem0, system0.params(U0))
@@ -416,12 +476,14 @@ class Continuation:
                 if ev.kind == PointType.EP.value and ev.s == 0.0:  # the start point is on a bound
                     self._label_point(PointType.EP, self._last_point(direction), system)
                     stop = "the run leaves the parameter bounds at its start point"
+                    self.ends.append("bound")
                     break
                 pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s)
                 if ev.kind == PointType.EP.value:
                     self._label_point(PointType.EP, pt, system)
                     stop = (f"{ev.source} at {pt.params}" if ev.source
                             else f"parameter bound reached at {pt.params}")
+                    self.ends.append("terminal-event" if ev.source else "bound")
                     break
                 cls = self._classify(system, ev)
                 if cls is not None:
@@ -439,12 +501,14 @@ class Continuation:
             if s.close_loops and step >= 3 and self._closes(U, U_new, U_start, t_start, h):
                 self._label_point(PointType.EP, pt, system)
                 self.message = self._join("closed loop: the curve returned to its start point")
+                self.ends.append("closed-loop")
                 return True
             U, tangent, tests, bp_sign = U_new, t_new, tests_new, bp_new
             h = self._next_step(h, res.iterations)
         last = self._points[direction][-1]
         self._label_point(PointType.EP, last, system)
         self.message = self._join(f"maximum number of steps ({s.max_steps}) reached in direction {direction:+d}")
+        self.ends.append("max-steps")
         return False
 
     def _adapt(self, system, U, tangent, step):
@@ -485,6 +549,7 @@ class Continuation:
         last = self._last_point(direction)
         self._label_point(PointType.MX, last, system)
         self.status = "failed"
+        self.ends.append("adaptation" if reason.startswith("adaptation") else "corrector")
         what = (f"corrector failed in direction {direction:+d} at step size {h:.2e} <= hmin ({reason})"
                 if not reason.startswith("adaptation") else f"direction {direction:+d}: {reason}")
         self.message = self._join(f"{what} near {last.params}")
@@ -620,31 +685,66 @@ class Continuation:
                          metadata=sp_.metadata, direction=sp_.direction, step=sp_.step)
             for sp_ in self._specials
         )
-        columns = {}
-        if ordered:
-            names = list(ordered[0].params)
-            for name in names:
-                columns[name] = np.array([p.params[name] for p in ordered])
-            columns["arclength"] = np.array([p.direction * p.arclength for p in ordered])
-            columns["direction"] = np.array([p.direction for p in ordered])
-            columns["step"] = np.array([p.step for p in ordered])
-            columns.update(stack_columns([dict(p.columns) for p in ordered]))
         return Branch(name=self.name, problem=self.problem0.name, active=self.active,
-                      columns=columns, solutions=tuple(p.u for p in ordered),
+                      columns=point_columns(ordered), solutions=tuple(p.u for p in ordered),
                       special_points=specials, status=self.status,
                       message=self.message or "finished", parent=self.parent,
-                      settings=_settings_dict(self))
+                      settings=self.settings_record(), ends=tuple(self.ends))
 
-    def interrupted(self, reason: str) -> None:
-        """Mark the run as interrupted and label its last accepted point (EP) for resuming."""
-        self.status = "interrupted"
+    def settings_record(self) -> dict:
+        """The settings as saved in a manifest: fields, bounds, uz and the work counters."""
+        return _settings_dict(self)
+
+    def interrupted(self, reason: str, signal: str = "SIGINT") -> None:
+        """Mark the run as stopped by ``signal`` (``"SIGINT"``, ``"SIGTERM"``) and label its
+        last accepted point (EP) for resuming."""
+        self.ends.append(signal)
+        self.status = _status(self.ends)
         self.message = self._join(reason)
-        if self._current is not None:
-            direction, system = self._current
-            last = self._last_point(direction)
-            if not self._specials or self._specials[-1].index != last.index \
-                    or self._specials[-1].direction != last.direction:
-                self._label_point(PointType.EP, last, system)
+        self._label_last()
+
+    def error(self, exc: BaseException) -> None:
+        """Mark the run as failed by the exception ``exc`` (user code, storage) and label its
+        last accepted point (MX) so that it can be resumed from there."""
+        self.ends.append("error")
+        self.status = "failed"
+        self.message = self._join(f"stopped by {type(exc).__name__}: {exc}")
+        self._label_last(PointType.MX)
+
+    def _label_last(self, kind=PointType.EP):
+        if self._current is None:
+            return
+        direction, system = self._current
+        last = self._last_point(direction)
+        if not self._specials or self._specials[-1].index != last.index \
+                or self._specials[-1].direction != last.direction:
+            self._label_point(kind, last, system)
+
+
+#: run status from the keywords of :attr:`Continuation.ends`: any failure makes it "failed",
+#: else a run cut short (step limit, signal) is "stopped"; bounds, terminal events and closed
+#: loops end a run "ok"
+END_STATUS = {"bound": "ok", "terminal-event": "ok", "closed-loop": "ok", "max-steps": "stopped",
+              "SIGINT": "stopped", "SIGTERM": "stopped", "corrector": "failed",
+              "adaptation": "failed", "error": "failed"}
+
+
+def _status(ends) -> str:
+    found = {END_STATUS[e] for e in ends}
+    return next((s for s in ("failed", "stopped") if s in found), "ok")
+
+def point_columns(points) -> dict:
+    """Per-point columns of ``points`` (in that order): parameters, signed ``arclength``,
+    ``direction``, ``step`` and the test columns (ragged vectors padded with NaN)."""
+    columns = {}
+    if points:
+        for name in points[0].params:
+            columns[name] = np.array([p.params[name] for p in points])
+        columns["arclength"] = np.array([p.direction * p.arclength for p in points])
+        columns["direction"] = np.array([p.direction for p in points])
+        columns["step"] = np.array([p.step for p in points])
+        columns.update(stack_columns([dict(p.columns) for p in points]))
+    return columns
 
 
 def _generic_row(size: int) -> np.ndarray:

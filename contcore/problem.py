@@ -16,6 +16,7 @@ import numpy as np
 import scipy.sparse as sp
 from attrs import field, frozen
 
+from contcore.assembly import CscAssembly
 from contcore.colouring import GroupedDifferences
 from contcore.errors import ProblemSpecError
 from contcore.special_points import point_type
@@ -68,7 +69,13 @@ class Function:
 
     def value(self, u: np.ndarray) -> np.ndarray:
         """Evaluation as a checked float vector of length ``dim``."""
-        out = np.asarray(self.evaluate(u), dtype=float).reshape(-1)
+        out = np.asarray(self.evaluate(u))
+        if out.dtype.kind not in "biuf":
+            # casting would drop an imaginary part silently (or fail on objects)
+            raise ProblemSpecError(
+                f"function {self.name!r} returned dtype {out.dtype}; functions of a continuation "
+                "problem return real values (split a complex equation into real and imaginary parts)")
+        out = out.astype(float).reshape(-1)
         if out.shape[0] != self.dim:
             raise ProblemSpecError(
                 f"function {self.name!r} returned {out.shape[0]} values, declared dim={self.dim}"
@@ -85,6 +92,8 @@ class Function:
         if self.jac is not None:
             jac = self.jac(v, self.data)
             jac = sp.csr_array(jac) if sp.issparse(jac) else sp.csr_array(np.atleast_2d(jac))
+            if jac.dtype.kind not in "biuf":
+                raise ProblemSpecError(f"Jacobian of {self.name!r} has dtype {jac.dtype}; pass a real matrix")
             if jac.shape != (self.dim, self.idx.size):
                 raise ProblemSpecError(
                     f"Jacobian of {self.name!r} has shape {jac.shape}, expected "
@@ -116,6 +125,10 @@ class Problem:
     """A frozen composition of zero, monitor and test functions over ``u``.
 
     The continuation parameters are the outputs of the monitor functions, in order.
+    ``linear_solver`` is the problem's own factorisation of the bordered Jacobian
+    (:mod:`contcore.linear_solver`), ``None`` for the kernel's sparse LU; ``assembly`` keeps the
+    triplet pattern of that Jacobian (:mod:`contcore.assembly`), shared by the copies that
+    :meth:`updated` makes along a run.
     """
 
     name: str
@@ -127,6 +140,8 @@ class Problem:
     metadata: Mapping[str, np.ndarray] = field(factory=dict)
     slices: Mapping[str, np.ndarray] = field(factory=dict)
     rebuild: Any = None
+    linear_solver: Any = None
+    assembly: CscAssembly = field(factory=CscAssembly, repr=False)
 
     @property
     def dim(self) -> int:
@@ -255,6 +270,7 @@ class ProblemBuilder:
         self._adapters: list[Adapter] = []
         self._metadata: dict[str, np.ndarray] = {}
         self._rebuild = None
+        self._linear_solver = None
 
     @classmethod
     def extend(cls, problem: Problem) -> "ProblemBuilder":
@@ -273,6 +289,7 @@ class ProblemBuilder:
         b._adapters = list(problem.adapters)
         b._metadata = dict(problem.metadata)
         b._rebuild = problem.rebuild
+        b._linear_solver = problem.linear_solver
         return b
 
     def add_unknowns(self, name: str, u0) -> np.ndarray:
@@ -386,6 +403,14 @@ class ProblemBuilder:
         """How to rebuild this problem from a saved point, ``("module:function", kwargs)``."""
         self._rebuild = spec
 
+    def set_linear_solver(self, factory):
+        """Solve the bordered Jacobian with ``factory`` instead of sparse LU.
+
+        ``factory`` follows the checklist of :mod:`contcore.linear_solver`; it must handle every
+        function of the built problem, also those added later through :meth:`extend`.
+        """
+        self._linear_solver = factory
+
     def build(self) -> Problem:
         """The frozen problem."""
         u0 = np.concatenate(self._u0) if self._u0 else np.zeros(0)
@@ -400,6 +425,7 @@ class ProblemBuilder:
             metadata=dict(self._metadata),
             slices=dict(self._slices),
             rebuild=self._rebuild,
+            linear_solver=self._linear_solver,
         )
 
 
