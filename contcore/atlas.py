@@ -25,6 +25,11 @@ from contcore.special_points import PointType
 
 log = logging.getLogger(__name__)
 
+# an event within this relative distance of the last label of its type is that label again
+# (events are located to ``event_tol`` in arclength; 1e-6 leaves room for two test functions
+# locating one zero from different sides)
+REPEAT_TOL = 1e-6
+
 
 @frozen(kw_only=True)
 class Settings:
@@ -177,6 +182,10 @@ class Continuation:
         ``{name: (low, high)}``: the run ends with an ``EP`` point at a bound.
     uz : dict
         ``{name: values}``: ``UZ`` points where a parameter takes one of the values.
+    stop : dict
+        ``{name: values}``: the run ends with an ``EP`` point where a parameter takes one of
+        the values, on either side of the start (AUTO's ``UZSTOP``; unlike ``bounds`` the
+        start need not lie between them).
     settings : Settings
         Step sizes, tolerances, directions.
     name : str
@@ -194,7 +203,7 @@ class Continuation:
     """
 
     def __init__(self, problem, active, bounds=None, uz=None, settings=None, name="run",
-                 parent=None, start_tangent=None, start_step=None, extrema=()):
+                 parent=None, start_tangent=None, start_step=None, extrema=(), stop=None):
         self.settings = settings or Settings()
         self.name = name
         self.parent = tuple(parent) if parent is not None else None
@@ -202,6 +211,7 @@ class Continuation:
         self.active = tuple(active) if not isinstance(active, str) else (active,)
         self.bounds = {k: (float(v[0]), float(v[1])) for k, v in (bounds or {}).items()}
         self.uz = {k: tuple(float(x) for x in np.atleast_1d(v)) for k, v in (uz or {}).items()}
+        self.stop = {k: tuple(float(x) for x in np.atleast_1d(v)) for k, v in (stop or {}).items()}
         self.start_tangent = None if start_tangent is None else np.asarray(start_tangent, float)
         self.start_step = start_step
         self.extrema = tuple(extrema)
@@ -225,7 +235,7 @@ class Continuation:
         for k in self.extrema:
             if k not in self.active:
                 raise ProblemSpecError(f"`extrema` names {k!r}, which is not an active parameter {self.active}")
-        for label, mapping in (("bounds", self.bounds), ("uz", self.uz)):
+        for label, mapping in (("bounds", self.bounds), ("uz", self.uz), ("stop", self.stop)):
             for k in mapping:
                 if k not in names:
                     raise ProblemSpecError(f"`{label}` names unknown parameter {k!r}; parameters are {names}")
@@ -260,7 +270,8 @@ class Continuation:
             if not lo <= values[k] <= hi:
                 raise ProblemSpecError(
                     f"start value {k} = {values[k]:.6g} lies outside the bounds ({lo}, {hi}); "
-                    "widen the bounds or start elsewhere"
+                    "widen the bounds, start elsewhere, or pass the values as `stop` (AUTO's "
+                    "UZSTOP: the run ends where they are crossed, from either side)"
                 )
 
     def _system(self, problem, values) -> ExtendedSystem:
@@ -347,6 +358,22 @@ class Continuation:
         log.info("run %s: %s%d at %s", self.name, kind, self._label, point.params)
         return sp_
 
+    def _located_before(self, kind, u) -> bool:
+        """Whether the last label of type ``kind`` lies at ``u`` already (to ``REPEAT_TOL``).
+
+        Two test functions with a common zero (the determinant test and a plugin's BP test)
+        locate one point twice on a step, and a run crawling at ``hmin`` past a singular
+        point sees a tangent component flip sign on every step: the point is labelled once.
+        """
+        for sp_ in reversed(self._specials):
+            if sp_.kind != kind:
+                continue
+            if sp_.u.shape != u.shape:
+                return False
+            scale = 1.0 + float(np.linalg.norm(u))
+            return float(np.linalg.norm(sp_.u - u)) <= REPEAT_TOL * scale
+        return False
+
     def _evaluate_tests(self, problem, u):
         results = problem.test_results(u)
         values = np.concatenate([r.values for r in results]) if results else np.zeros(0)
@@ -370,7 +397,8 @@ class Continuation:
         for direction in self.settings.directions:
             if closed:
                 break
-            closed = yield from self._sweep(direction, system0, U0, direction * t0, tests0, bp0)
+            # the bordered determinant is linear in its last row: reversing the tangent flips it
+            closed = yield from self._sweep(direction, system0, U0, direction * t0, tests0, direction * bp0)
 
     def _sweep(self, direction, system, U, tangent, tests, bp_sign):
         s = self.settings
@@ -411,19 +439,29 @@ class Continuation:
             events = self._events(system, U, tangent, U_new, t_new, tests, tests_new, bp_sign, bp_new)
             arc0 = arclength
             stop = None
+            on_step = {}
             for ev in events:
                 tests_ev, columns_ev = self._evaluate_tests(system.problem, ev.U[: system.problem.dim])
                 if ev.kind == PointType.EP.value and ev.s == 0.0:  # the start point is on a bound
                     self._label_point(PointType.EP, self._last_point(direction), system)
                     stop = "the run leaves the parameter bounds at its start point"
                     break
-                pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s)
                 if ev.kind == PointType.EP.value:
+                    pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s)
                     self._label_point(PointType.EP, pt, system)
                     stop = (f"{ev.source} at {pt.params}" if ev.source
                             else f"parameter bound reached at {pt.params}")
                     break
                 cls = self._classify(system, ev)
+                if cls is not None:
+                    cls = str(cls)
+                    # one zero located twice on this step, once only roughly (a corrector
+                    # near a branch point is ill-conditioned), or already labelled
+                    if (cls in on_step and not (ev.located and on_step[cls])) \
+                            or self._located_before(cls, ev.U[: system.problem.dim]):
+                        continue
+                    on_step[cls] = ev.located
+                pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s)
                 if cls is not None:
                     self._label_point(cls, pt, system)
                 yield pt
@@ -517,12 +555,15 @@ class Continuation:
                     j = names.index(k)
                     g = lambda U, j=j, b=bound: system.problem.monitor_values(system.split(U)[0])[j] - b
                     found.append(self._locate(system, U0, t0, s_end, g, PointType.EP.value))
-        for k, vals in self.uz.items():
-            j = names.index(k)
-            for val in vals:
-                if (params0[k] - val) * (params1[k] - val) < 0:
-                    g = lambda U, j=j, v=val: system.problem.monitor_values(system.split(U)[0])[j] - v
-                    found.append(self._locate(system, U0, t0, s_end, g, PointType.UZ.value))
+        for kind, values in ((PointType.UZ.value, self.uz), (PointType.EP.value, self.stop)):
+            for k, vals in values.items():
+                j = names.index(k)
+                for val in vals:
+                    if (params0[k] - val) * (params1[k] - val) < 0:
+                        g = lambda U, j=j, v=val: system.problem.monitor_values(system.split(U)[0])[j] - v
+                        ev = self._locate(system, U0, t0, s_end, g, kind)
+                        found.append(ev if kind == PointType.UZ.value
+                                     else attrs.evolve(ev, source=f"stop value {k} = {val:g}"))
         sources = [t.name for t in system.problem.tests for _ in t.events]
         for j, kind in enumerate(system.problem.events):
             a, b = tests0[j], tests1[j]
@@ -539,8 +580,25 @@ class Continuation:
         if bp0 and bp1 and bp0 != bp1:
             g = lambda U: float(self._bp_sign(system, U, t0))
             found.append(self._locate(system, U0, t0, s_end, g, PointType.BP.value, ga=bp0, gb=bp1))
+        found = [self._along_step(ev, t0, t1, s_end) for ev in found]
         found.sort(key=lambda ev: ev.s)
         return found
+
+    def _along_step(self, ev, t0, t1, s_end):
+        """The event with a tangent of the curve being followed.
+
+        At a branch point ``[H_U; t0^T]`` is singular with the *other* branch's direction
+        as its null vector, so the tangent solved there points along the crossing branch.
+        The curve's own tangent at the event is close to the tangents at the step's ends
+        (the step was accepted with their angle below ``max_angle``); when the solved one is
+        not, their interpolation is recorded instead (branch switching relies on it).
+        """
+        theta = ev.s / s_end if s_end else 0.0
+        ref = (1.0 - theta) * t0 + theta * t1
+        ref = ref / np.linalg.norm(ref)
+        if float(ev.tangent @ ref) >= np.cos(self.settings.max_angle):
+            return ev
+        return attrs.evolve(ev, tangent=ref)
 
     def _point_at(self, system, U0, t0, s):
         res = bordered_newton(system, U0 + s * t0, t0, t0 @ U0 + s, self.counters,
@@ -601,17 +659,25 @@ class Continuation:
 
     # -- results ----------------------------------------------------------------------
     def points(self) -> list:
-        """Accepted points ordered along the curve (backward sweep reversed, then forward)."""
-        back = self._points[-1][::-1]
-        return back + self._points[1]
+        """Accepted points ordered along the curve.
+
+        A run in both directions: the backward sweep reversed, then the start and the
+        forward sweep.  A run in direction ``-1`` only: the start, then the points in the
+        order they were computed (AUTO's order; ``columns[-1]`` is where the run ended).
+        """
+        if 1 not in self.settings.directions:
+            return self._points[1] + self._points[-1]
+        return self._points[-1][::-1] + self._points[1]
 
     def branch(self) -> Branch:
         """The run's :class:`Branch` so far (also after an interruption)."""
-        back = self._points[-1]
-        n_back = len(back)
+        n_back, n_forward = len(self._points[-1]), len(self._points[1])
         ordered = self.points()
+        backward_only = 1 not in self.settings.directions
 
         def position(sp_):
+            if backward_only:
+                return n_forward + sp_.index if sp_.direction == -1 else sp_.index
             return n_back - 1 - sp_.index if sp_.direction == -1 else n_back + sp_.index
 
         specials = tuple(
@@ -666,6 +732,7 @@ def _settings_dict(run: Continuation) -> dict:
     d["directions"] = list(d["directions"])
     d["bounds"] = {k: list(v) for k, v in run.bounds.items()}
     d["uz"] = {k: list(v) for k, v in run.uz.items()}
+    d["stop"] = {k: list(v) for k, v in run.stop.items()}
     d["work"] = run.counters.as_dict()
     return d
 

@@ -186,7 +186,7 @@ class Study:
             or ``problem(point) -> Problem``; ``None`` rebuilds it from the run's saved
             ``rebuild`` specification.
         overrides : dict
-            Replace settings fields (``max_steps``, ``hmax``, ...) or ``bounds``/``uz``.
+            Replace settings fields (``max_steps``, ``hmax``, ...) or ``bounds``/``uz``/``stop``.
         """
         branch = self.load(name)
         point = branch.point(int(label))
@@ -195,19 +195,20 @@ class Study:
         saved = dict(manifest["settings"])
         bounds = overrides.pop("bounds", saved.pop("bounds", {}))
         uz = overrides.pop("uz", saved.pop("uz", {}))
+        stop = overrides.pop("stop", saved.pop("stop", {}))
         saved.pop("work", None)
         step = point.step if np.isfinite(point.step) and point.step > 0 else float(saved.get("h0", 1e-2))
         fields = {f.name for f in attrs.fields(Settings)}
         unknown = sorted(set(overrides) - fields)
         if unknown:
             raise ProblemSpecError(
-                f"resume: unknown setting(s) {unknown}; overrides are `bounds`, `uz` or fields of "
+                f"resume: unknown setting(s) {unknown}; overrides are `bounds`, `uz`, `stop` or fields of "
                 f"Settings: {sorted(fields)}"
             )
         settings = Settings(**{**{k: v for k, v in saved.items() if k in fields},
                                "directions": (1,), **overrides})
         return self.run(new_name or f"{name}-from{label}", problem, tuple(manifest["active"]),
-                        bounds=bounds, uz=uz, settings=settings, parent=(name, int(label)),
+                        bounds=bounds, uz=uz, stop=stop, settings=settings, parent=(name, int(label)),
                         start_tangent=point.tangent, start_step=min(max(step, settings.hmin), settings.hmax),
                         overwrite=True)
 

@@ -18,6 +18,13 @@ from contcore_ep.stability import classify_hopf, dense_tests, sparse_tests
 from contcore_ep.vector_field import VectorField
 
 
+# rank loss of [f_x  f_p] is judged scale-free, smallest singular value against the next one:
+# an SN zero located next to a branch point (where the corrector is ill-conditioned, so the
+# location is only accurate to ~1e-5) still counts as that branch point, while at a fold the
+# parameter columns keep the matrix of full rank with a ratio of order one
+BP_RANK_TOL = 1e-3
+
+
 @frozen(kw_only=True, eq=False)
 class EquilibriumData:
     """What the equilibrium functions need: the field and the split of ``u``."""
@@ -69,7 +76,7 @@ def _classify(v, data, event):
     if event == "SN" and data.dim <= data.dense_limit:
         full = np.asarray(_jacobian(v, data).toarray() if sp.issparse(_jacobian(v, data)) else _jacobian(v, data))
         sv = np.linalg.svd(full, compute_uv=False)
-        return "BP" if sv[-1] < 1e-6 * max(1.0, sv[0]) else "SN"
+        return "BP" if sv[-1] < BP_RANK_TOL * sv[-2] else "SN"
     return event
 
 
