@@ -9,6 +9,7 @@ from contcore.study import Study
 from contcore_ep.equilibrium import equilibrium_problem
 from contcore_ep.vector_field import VectorField
 from contcore_po import cycles_from_branch_point, cycles_from_hopf, periodic_orbit
+from tests.plugins.po.auto_demos import TOR_START, tor
 
 
 def _run(start, active, bounds, **settings):
@@ -114,3 +115,23 @@ def test_switches_are_edges_of_the_study_graph(sl_field, tmp_path):
     assert study.graph.edges["ep", "cycles"]["kind"] == "HB"
     loaded = study.load("cycles")
     assert np.array_equal(loaded.columns["multipliers"], cycles.columns["multipliers"])
+
+
+def test_tor_branch_point_switches_onto_the_secondary_family():
+    # AUTO demo tor: cycles from the Hopf point have a BP at nu = -0.587029; the secondary
+    # family through it has TR (NS) at nu = -0.591650 and PD at -0.614955 (AUTO-07p's values)
+    field = tor()
+    ep = continuation(equilibrium_problem(field, np.zeros(3), TOR_START), ("nu",), name="ep",
+                      bounds={"nu": (-0.9, -0.4)}, settings=Settings(h0=0.01, hmax=0.05, directions=(1,)))
+    hb = ep.special("HB")[0]
+    primary = _run(cycles_from_hopf(field, hb, amplitude=1e-3, ntst=25), ("nu", "T"),
+                   {"nu": (-0.9, -0.4)}, h0=0.01, hmax=0.1, max_steps=40, detect_bp=True)
+    bp = primary.special("BP")
+    assert len(bp) == 1  # the kernel's determinant and the multiplier test: one label
+    assert bp[0].params["nu"] == pytest.approx(-0.587029, abs=1e-6)
+    start = cycles_from_branch_point(field, bp[0], ("nu", "T"), amplitude=1e-2)
+    secondary = _run(start, ("nu", "T"), {"nu": (-0.62, -0.4)}, h0=0.01, hmax=0.1, max_steps=60)
+    assert secondary.status == "ok" and "bound" in secondary.message
+    assert [s.kind for s in secondary.special_points if s.kind in ("NS", "PD", "BP", "SN")] == ["NS", "PD"]
+    assert secondary.special("NS")[0].params["nu"] == pytest.approx(-0.591650, abs=1e-6)
+    assert secondary.special("PD")[0].params["nu"] == pytest.approx(-0.614955, abs=1e-6)
