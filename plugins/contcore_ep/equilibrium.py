@@ -76,6 +76,8 @@ def _classify(v, data, event):
     if event == "SN" and data.dim <= data.dense_limit:
         full = np.asarray(_jacobian(v, data).toarray() if sp.issparse(_jacobian(v, data)) else _jacobian(v, data))
         sv = np.linalg.svd(full, compute_uv=False)
+        if sv.size == 1:  # one equation: rank loss means the whole row vanishes
+            return "BP" if sv[0] < 1e-6 else "SN"
         return "BP" if sv[-1] < BP_RANK_TOL * sv[-2] else "SN"
     return event
 

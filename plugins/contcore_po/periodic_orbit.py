@@ -18,7 +18,8 @@ the time origin, and there is no phase condition and no ``"T"`` parameter; ``u =
 
 At every point the test function ``po.floquet`` computes the Floquet multipliers by
 condensation of the collocation Jacobian (:mod:`contcore_po.floquet`) and records the columns
-``n_unstable``, ``multipliers``, ``floquet.trivial_error``, ``period``, ``coll.err``, and per
+``n_unstable``, ``multipliers``, ``floquet.trivial_error``, ``floquet.error``
+(:func:`multiplier_error`), ``period``, ``coll.err``, and per
 state component ``amp.<name>`` (``max |x_i|`` over the mesh) and ``ptp.<name>``
 (``max x_i - min x_i``).  Its events are PD, SN (a multiplier through +1: fold or branch
 point of cycles), NS (classified against neutral saddles) and, when a period threshold is
@@ -45,6 +46,10 @@ from contcore_po.floquet import bifurcation_tests, floquet_multipliers, is_neima
 from contcore_po.phase_condition import PhaseCondition
 
 PERIOD = "T"
+# multipliers of a monodromy matrix of norm ~ max |mu| are computed with absolute errors of
+# about eps max |mu| kappa, kappa their condition numbers, which are large for the strongly
+# non-normal monodromy of a cycle near a homoclinic orbit; this allows kappa up to 1e3
+CONDITION_ALLOWANCE = 1e3
 # an orbit solved on ntst_max intervals whose error estimate stays this far above the
 # tolerance cannot be resolved by equidistribution: the remesher gives up (the run ends MX)
 UNREACHABLE_TOLERANCE_FACTOR = 10.0
@@ -70,9 +75,11 @@ class OrbitSpec:
     unstable_tol : float
         A multiplier counts as unstable if ``|mu| > 1 + unstable_tol``.
     trivial_tol : float
-        Autonomous orbits: while ``|M q - q|`` (the trivial multiplier's error) exceeds this,
-        the multipliers are too inaccurate for bifurcation tests and the PD/SN/NS values are
-        NaN, which the kernel skips (AUTO's "multiplier inaccurate" safeguard).
+        While the multipliers' error estimate (:func:`multiplier_error`: the trivial
+        multiplier's error ``|M q - q|`` and the rounding noise of multipliers of a
+        monodromy matrix of large norm) exceeds this, the multipliers are too inaccurate
+        for bifurcation tests: the PD/SN/NS values are NaN, which the kernel skips, and
+        events located there are discarded (AUTO's "multiplier inaccurate" safeguard).
     name : str
         Problem name.
     """
@@ -201,11 +208,15 @@ def forced_periodic_orbit(field: VectorField, x_samples, p, *, periods: int = 1,
     return periodic_orbit(field, t, x, pvec, **options)
 
 
-def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: np.ndarray) -> Problem:
+def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: np.ndarray,
+                  reliable: bool | None = None) -> Problem:
     """Build the periodic-orbit problem on ``mesh`` from base-point states ``x`` (N, dim).
 
     ``period`` is ignored for forced fields (it follows from ``Omega``).  This is also the
-    constructor used after remeshing and by the branch-switching functions.
+    constructor used after remeshing and by the branch-switching functions.  ``reliable``
+    is whether the multipliers were accurate at the last accepted point (``None``: not
+    known yet); a remeshed problem carries it on, so a pause of the bifurcation tests is
+    reported once, where it begins, and not at every step.
     """
     field = spec.field
     if field.autonomous and PERIOD in field.parameters:
@@ -235,7 +246,8 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
     b.add_parameters(field.parameters, ip)
     events = ("PD", "SN", "NS") + (("Tinf",) if spec.period_threshold is not None else ())
     b.add_test("po.floquet", lambda v, d: _stability(spec, segment, v), iall, events=events,
-               classify=lambda v, d, event: _classify(segment, v, event))
+               classify=lambda v, d, event: _classify(spec, segment, v, event),
+               data=reliable, update=lambda v, d: _report_reliability(spec, segment, v, d))
     if spec.adaptation is not None:
         b.add_adapter(lambda problem, u, tu: _remesh(spec, segment, problem, u, tu),
                       every=spec.adaptation.every)
@@ -295,14 +307,29 @@ def multipliers_at(segment: CollocationSegment, v: np.ndarray):
     return floquet_multipliers(m, flow)
 
 
+def multiplier_error(floquet) -> float:
+    """Error estimate of the nontrivial multipliers of ``floquet``.
+
+    The larger of the trivial multiplier's error ``|M q - q|`` (the discretisation error;
+    NaN for forced orbits, then ignored) and the rounding noise ``CONDITION_ALLOWANCE eps
+    max |mu|`` of eigenvalues of a matrix of that norm: near a homoclinic orbit the
+    multipliers reach 1e12-1e16 and the small ones are noise, whatever the mesh.
+    """
+    mu = np.abs(floquet.multipliers)
+    noise = CONDITION_ALLOWANCE * np.finfo(float).eps * (float(np.max(mu)) if mu.size else 0.0)
+    trivial = floquet.trivial_error
+    if not np.isfinite(noise):
+        return float("inf")
+    return noise if np.isnan(trivial) else max(float(trivial), noise)
+
+
 def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray) -> TestResult:
     x, period, _ = segment.split(v)
     floquet = multipliers_at(segment, v)
     tests = bifurcation_tests(floquet.multipliers)
     values = [tests["PD"], tests["SN"], tests["NS"]]
-    if floquet.trivial_error > spec.trivial_tol:
-        log.warning("po %s: trivial multiplier off by %.3g > %.3g; PD/SN/NS detection paused "
-                    "(refine the mesh)", spec.name, floquet.trivial_error, spec.trivial_tol)
+    error = multiplier_error(floquet)
+    if not error <= spec.trivial_tol:
         values = [np.nan, np.nan, np.nan]
     if spec.period_threshold is not None:
         values.append(period - spec.period_threshold)
@@ -310,6 +337,7 @@ def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray) -> T
         "n_unstable": floquet.count_unstable(spec.unstable_tol),
         "multipliers": floquet.multipliers,
         "floquet.trivial_error": floquet.trivial_error,
+        "floquet.error": error,
         "period": period,
         "coll.err": float(np.max(error_estimate(segment.mesh, x))),
     }
@@ -319,10 +347,32 @@ def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray) -> T
     return TestResult(values=np.array(values), columns=columns)
 
 
-def _classify(segment: CollocationSegment, v: np.ndarray, event: str) -> str | None:
+def _report_reliability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray,
+                        before: bool | None) -> bool:
+    """Test data update at an accepted point: log where the multipliers become unreliable
+    (the tests pause) or reliable again, once per change."""
+    error = multiplier_error(multipliers_at(segment, v))
+    reliable = bool(error <= spec.trivial_tol)
+    if not reliable and before is not False:
+        log.warning("po %s: multiplier error estimate %.3g > trivial_tol = %.3g (trivial multiplier "
+                    "or rounding at |mu| up to %.3g); PD/SN/NS detection paused until it falls "
+                    "(refine the mesh; near a homoclinic orbit it does not)", spec.name, error,
+                    spec.trivial_tol, float(np.max(np.abs(multipliers_at(segment, v).multipliers))))
+    elif reliable and before is False:
+        log.info("po %s: multipliers accurate again (error estimate %.3g); PD/SN/NS detection "
+                 "resumed", spec.name, error)
+    return reliable
+
+
+def _classify(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray, event: str) -> str | None:
+    if event in ("PD", "SN", "NS"):
+        floquet = multipliers_at(segment, v)
+        # the end points of the step had accurate multipliers; a located point between
+        # them may not (the trivial error is not monotone along the curve)
+        if not multiplier_error(floquet) <= spec.trivial_tol:
+            return None
     if event == "NS":
-        mu = multipliers_at(segment, v).multipliers
-        return "NS" if is_neimark_sacker(mu) else None
+        return "NS" if is_neimark_sacker(floquet.multipliers) else None
     if event == "SN" and is_branch_point(segment, v):
         return "BP"
     return event
@@ -374,7 +424,10 @@ def _remesh(spec: OrbitSpec, segment: CollocationSegment, problem: Problem, u: n
     mesh = segment.mesh
     n = segment.n_states
     x = u[:n].reshape(-1, segment.dim)
-    if mesh.ntst >= spec.adaptation.ntst_max:
+    fixed = spec.adaptation.ntst_min == spec.adaptation.ntst_max
+    # with ntst_min = ntst_max the mesh is only redistributed (AUTO's IAD at a fixed NTST): the
+    # user chose the number of intervals, so an error above tol is no reason to stop
+    if mesh.ntst >= spec.adaptation.ntst_max and not fixed:
         err = float(np.max(error_estimate(mesh, x)))
         if err > UNREACHABLE_TOLERANCE_FACTOR * spec.adaptation.tol:
             raise ConvergenceError(
@@ -390,6 +443,7 @@ def _remesh(spec: OrbitSpec, segment: CollocationSegment, problem: Problem, u: n
     rest, trest = u[n:], tu[n:]
     period = float(rest[0]) if spec.field.autonomous else 0.0
     p = rest[segment.n_period :]
-    new_problem = orbit_problem(spec, new, x_new, period, p)
+    floquet_test = next(t for t in problem.tests if t.name == "po.floquet")
+    new_problem = orbit_problem(spec, new, x_new, period, p, reliable=floquet_test.data)
     return new_problem, np.concatenate([x_new.ravel(), rest]), np.concatenate([tx_new.ravel(), trest])
 

@@ -29,6 +29,7 @@ from contcore.errors import ProblemSpecError
 from contcore.newton import WorkCounters, bordered
 from contcore.problem import Problem
 from contcore_coll.mesh import Mesh
+from contcore_coll.mesh_adaptation import equidistributed_mesh, transfer
 from contcore_ep.hopf import hopf_data
 from contcore_ep.vector_field import VectorField
 from contcore_po.floquet import variational_solution
@@ -161,8 +162,8 @@ def cycles_from_hopf(field: VectorField, point=None, *, x=None, p=None, omega=No
     return BranchStart(problem=problem, direction=direction, parent=parent)
 
 
-def doubled_cycles(field: VectorField, point, *, amplitude: float = 1e-2, parent=None,
-                   **options) -> BranchStart:
+def doubled_cycles(field: VectorField, point, *, amplitude: float = 1e-2, ntst: int | None = None,
+                   parent=None, **options) -> BranchStart:
     """Start the period-doubled family at a ``PD`` point of a ``contcore_po`` run.
 
     Parameters
@@ -173,11 +174,17 @@ def doubled_cycles(field: VectorField, point, *, amplitude: float = 1e-2, parent
         A PD point (its ``u``, ``params`` and ``coll.*``/``po.*`` metadata are used).
     amplitude : float
         ``max_tau |psi(tau)|`` of the perturbation along the Floquet eigenfunction.
+    ntst : int, optional
+        Mesh intervals of the doubled orbit (AUTO's NTST of the new run).  By default the
+        point's mesh traversed twice, ``2 ntst`` intervals; otherwise the doubled orbit is
+        moved onto ``ntst`` intervals equidistributing its collocation error.
     parent : tuple, optional
         ``(run, label)`` for provenance.
     **options
         Further :class:`~contcore_po.periodic_orbit.OrbitSpec` fields of the new problem.
     """
+    if ntst is not None and (int(ntst) != ntst or ntst < 1):
+        raise ProblemSpecError(f"doubled_cycles: `ntst` must be a positive integer, got {ntst!r}")
     segment = segment_of(field, point.metadata)
     v = np.asarray(point.u, float)
     x, period, p = segment.split(v)
@@ -198,6 +205,10 @@ def doubled_cycles(field: VectorField, point, *, amplitude: float = 1e-2, parent
     shape = np.concatenate([psi[:-1], np.real(mu) * psi])
     shape = shape / np.max(np.abs(shape))
     x2 = np.concatenate([x[:-1], x]) + amplitude * shape
+    if ntst is not None:
+        moved = equidistributed_mesh(doubled, x2, int(ntst))
+        x2, shape = transfer(doubled, moved, x2), transfer(doubled, moved, shape)
+        doubled = moved
     periods = 2 * segment.periods if not field.autonomous else 1
     spec = _spec(field, mesh.ncol, options, periods=periods)
     problem = orbit_problem(spec, doubled, x2, 2.0 * period, p)

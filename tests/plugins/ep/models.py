@@ -68,3 +68,18 @@ def brusselator_with_slaved_chain(n):
                                             [coupling, sp.diags(decay)]]))
 
     return VectorField(dim=2 + n, parameters=("A", "B"), f=f, dfdx=dfdx, name=f"brusselator+{n}")
+
+
+def predator_prey():
+    """AUTO's ``pp2`` demo: fish ``u1`` and sharks ``u2`` with a harvesting ``quota``,
+    ``u1' = a u1 (1 - u1) - u1 u2 - quota (1 - exp(-c u1))``, ``u2' = -u2 + d u1 u2``.
+
+    With ``(a, c, d) = (3, 5, 3)`` the trivial state is a transcritical branch point at
+    ``quota = a / c = 0.6`` (AUTO-07p: BP at 0.6000003).
+    """
+    def f(x, p):
+        q, a, c, d = p
+        return np.array([a * x[0] * (1 - x[0]) - x[0] * x[1] - q * (1 - np.exp(-c * x[0])),
+                         -x[1] + d * x[0] * x[1]])
+
+    return VectorField(dim=2, parameters=("quota", "a", "c", "d"), f=f, name="pp2")

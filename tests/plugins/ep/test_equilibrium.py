@@ -5,7 +5,7 @@ from contcore import ProblemSpecError, Settings, continuation
 from contcore.switching import switch_at_branch_point
 from contcore_ep import equilibrium_problem, hopf_data
 
-from tests.plugins.ep.models import FOLD, ISOLA, PITCHFORK, TRANSCRITICAL, brusselator
+from tests.plugins.ep.models import FOLD, ISOLA, PITCHFORK, TRANSCRITICAL, brusselator, predator_prey
 
 S = Settings(h0=0.05, hmax=0.1)
 
@@ -60,3 +60,23 @@ def test_wrong_start_shapes_are_reported():
         equilibrium_problem(brusselator(), [1.0], [1.0, 2.0])
     with pytest.raises(ProblemSpecError, match="missing for \\['B'\\]"):
         equilibrium_problem(brusselator(), [1.0, 2.0], {"A": 1.0})
+
+
+@pytest.mark.parametrize("detect_bp", [False, True])
+def test_transcritical_point_of_pp2_is_one_bp_on_both_branches(detect_bp):
+    # along the fish branch the SN test vanishes at the crossing with the trivial branch too;
+    # the corrector is ill-conditioned there, so the zero is located to ~1e-5 only and an
+    # absolute rank test called it a fold
+    field = predator_prey()
+    settings = Settings(h0=0.02, hmin=0.01, hmax=0.06, max_steps=100, detect_bp=detect_bp)
+    trivial = continuation(equilibrium_problem(field, np.zeros(2), [0.0, 3.0, 5.0, 3.0]), ("quota",),
+                           bounds={"quota": (0.0, 1.0)}, settings=settings, name="trivial")
+    bp = trivial.special("BP")
+    assert len(bp) == 1 and bp[0].params["quota"] == pytest.approx(0.6, abs=1e-8)
+    problem, tangent = switch_at_branch_point(equilibrium_problem(field, np.zeros(2), [0.0, 3.0, 5.0, 3.0]),
+                                              bp[0], ("quota",), step=0.02)
+    fish = continuation(problem, ("quota",), bounds={"quota": (0.0, 1.0)}, start_tangent=tangent,
+                        settings=settings, name="fish")
+    near = [s for s in fish.special_points if abs(s.params["quota"] - 0.6) < 1e-3 and s.kind != "EP"]
+    assert [s.kind for s in near] == ["BP"]
+    assert not [s for s in fish.special("SN") if s.params["quota"] < 0.8]

@@ -128,3 +128,19 @@ def test_simulation_shows_period_one_then_period_two(cascade):
     (below_1, below_2), (above_1, above_2) = spread
     assert below_1 < 1e-4 and below_2 < 1e-4
     assert above_1 > 1e-1 and above_2 < 1e-4
+
+
+def test_doubled_branch_on_a_chosen_number_of_intervals(cascade):
+    # AUTO restarts at a PD point with the run's NTST; the default here is the point's mesh
+    # traversed twice (50 intervals)
+    pd = cascade[0].special("PD")[0]
+    start = doubled_cycles(FIELD, pd, amplitude=1e-2, ntst=40)
+    assert len(start.problem.metadata["coll.mesh"]) == 41
+    run = start.continuation(("c", "T"), bounds={"c": (2.5, 4.0)},
+                             settings=Settings(h0=0.05, hmax=0.5, directions=(1,), max_steps=5))
+    for _ in run:
+        pass
+    doubled = run.branch()
+    assert doubled.status == "ok"
+    assert abs(doubled.columns["c"][0] - pd.params["c"]) < 1e-4
+    assert abs(doubled.columns["T"][0] - 2 * pd.params["T"]) < 1e-3

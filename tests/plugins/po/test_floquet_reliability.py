@@ -1,0 +1,57 @@
+"""Bifurcation tests of cycles pause where the multipliers are unreliable: a large trivial-
+multiplier error, or multipliers so large that the small ones are rounding noise (cycles
+near a homoclinic orbit, AUTO demo lor at r = 13.926557)."""
+
+import logging
+
+import numpy as np
+import pytest
+
+from contcore import Settings, continuation
+from contcore_po import periodic_orbit
+
+# Stuart-Landau cycle r = sqrt(mu), T = 2 pi; the decoupled w' = -lam w has the multiplier
+# exp(-2 pi lam): 3.6e9 at lam = -3.5, 1.9e12 at lam = -4.5.  The rounding noise 1e3 eps |mu|
+# reaches trivial_tol = 0.05 at |mu| = 2.25e11, lam = -4.16.
+P = {"mu": 0.5, "omega": 1.0, "beta": 0.0, "lam": -3.5}
+LAM_LIMIT = -np.log(0.05 / (1e3 * np.finfo(float).eps)) / (2 * np.pi)
+
+
+@pytest.fixture(scope="module")
+def run(sl_field, sl_samples):
+    t, x = sl_samples(0.5, 1.0, 0.0)
+    problem = periodic_orbit(sl_field, t, x, P, ntst=20, ncol=4)
+    records = []
+    handler = logging.Handler()
+    handler.emit = records.append
+    logger = logging.getLogger("contcore_po.periodic_orbit")
+    logger.addHandler(handler)
+    try:
+        br = continuation(problem, ("lam", "T"), bounds={"lam": (-4.5, -3.5)}, name="sl",
+                          settings=Settings(h0=0.05, hmax=0.05, directions=(-1,)))
+    finally:
+        logger.removeHandler(handler)
+    return problem, br, records
+
+
+def test_large_multipliers_pause_the_tests(run):
+    _, br, _ = run
+    lam, error = br.columns["lam"], br.columns["floquet.error"]
+    assert np.all(br.columns["floquet.trivial_error"] < 1e-8)  # the mesh is not the reason
+    assert np.all((error > 0.05) == (lam < LAM_LIMIT))
+
+
+def test_pause_is_logged_once(run):
+    _, br, records = run
+    assert int(np.sum(br.columns["lam"] < LAM_LIMIT)) > 5
+    paused = [r for r in records if "detection paused" in r.getMessage()]
+    assert len(paused) == 1
+
+
+def test_unreliable_test_values_are_nan_and_events_there_discarded(run):
+    problem, br, _ = run
+    test = next(t for t in problem.tests if t.name == "po.floquet")
+    for u, lam in zip(br.solutions, br.columns["lam"]):
+        values = problem.test_results(u)[0].values[:3]
+        assert np.all(np.isnan(values)) == (lam < LAM_LIMIT)
+        assert (test.classify(u[test.idx], test.data, "PD") is None) == (lam < LAM_LIMIT)
