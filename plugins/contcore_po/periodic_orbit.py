@@ -3,7 +3,9 @@
 Autonomous field ``x' = f(x, p)``: unknowns ``u = (x at the N base points, T, p)``, equations
 
 * collocation ``x' = T f(x, p)`` on ``tau in [0, 1]`` (:mod:`contcore_coll.segment`),
-* periodicity ``x(1) - x(0) = 0``,
+* periodicity ``x(1) - x(0) = 2 pi k`` (``k = 0`` but for rotations: angles that gain
+  ``2 pi k_i`` per period, e.g. a driven pendulum going over the top; the field is
+  ``2 pi``-periodic in them, so ``x'``, the phase condition and the monodromy are periodic),
 * the integral phase condition against the previous accepted point
   (:mod:`contcore_po.phase_condition`, refreshed by the kernel's ``update``),
 
@@ -34,6 +36,7 @@ from typing import Mapping
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+import attrs
 from attrs import frozen
 
 from contcore.errors import ConvergenceError, ProblemSpecError
@@ -46,6 +49,8 @@ from contcore_po.floquet import bifurcation_tests, floquet_multipliers, is_neima
 from contcore_po.phase_condition import PhaseCondition
 
 PERIOD = "T"
+# samples of one period may miss closing by this many turns (a sampled trajectory's drift)
+ROTATION_CLOSURE = 0.1
 # multipliers of a monodromy matrix of norm ~ max |mu| are computed with absolute errors of
 # about eps max |mu| kappa, kappa their condition numbers, which are large for the strongly
 # non-normal monodromy of a cycle near a homoclinic orbit; this allows kappa up to 1e3
@@ -74,6 +79,8 @@ class OrbitSpec:
         Mesh adaptation between steps (``None``: fixed mesh).
     unstable_tol : float
         A multiplier counts as unstable if ``|mu| > 1 + unstable_tol``.
+    rotations : tuple of int
+        Windings ``k_i`` per state component (empty: none): ``x_i(1) = x_i(0) + 2 pi k_i``.
     trivial_tol : float
         While the multipliers' error estimate (:func:`multiplier_error`: the trivial
         multiplier's error ``|M q - q|`` and the rounding noise of multipliers of a
@@ -91,7 +98,14 @@ class OrbitSpec:
     adaptation: MeshAdaptation | None = None
     unstable_tol: float = 1e-6
     trivial_tol: float = 0.05
+    rotations: tuple = attrs.field(default=(), converter=tuple)
     name: str = "po"
+
+    @property
+    def jump(self) -> np.ndarray:
+        """``x(1) - x(0)``: ``2 pi k_i`` for the rotations, zero for the other components."""
+        k = np.zeros(self.field.dim) if not self.rotations else np.asarray(self.rotations, float)
+        return 2.0 * np.pi * k
 
 
 def parameter_vector(field: VectorField, p) -> np.ndarray:
@@ -111,7 +125,8 @@ def parameter_vector(field: VectorField, p) -> np.ndarray:
 
 def periodic_orbit(field: VectorField, t, x, p, *, ntst: int = 40, ncol: int = 4,
                    period_threshold: float | None = None, adaptation: MeshAdaptation | None = None,
-                   unstable_tol: float = 1e-6, trivial_tol: float = 0.05, name: str = "po") -> Problem:
+                   unstable_tol: float = 1e-6, trivial_tol: float = 0.05, rotations=None,
+                   name: str = "po") -> Problem:
     """A periodic-orbit problem from one period of a trajectory.
 
     Parameters
@@ -136,6 +151,10 @@ def periodic_orbit(field: VectorField, t, x, p, *, ntst: int = 40, ncol: int = 4
         Tolerance on ``|mu| - 1`` in the count ``n_unstable``.
     trivial_tol : float
         Largest error of the trivial multiplier at which PD/SN/NS are still detected.
+    rotations : mapping or sequence of int, optional
+        Rotations (AUTO's automatically detected "rotations"): ``{state: k}`` or ``k`` per
+        component, the orbit satisfies ``x_i(T) = x_i(0) + 2 pi k_i`` (the field must be
+        ``2 pi``-periodic in those components).  The samples must gain ``2 pi k_i``.
     name : str
         Problem name.
 
@@ -164,14 +183,58 @@ def periodic_orbit(field: VectorField, t, x, p, *, ntst: int = 40, ncol: int = 4
                 f"periodic_orbit: the samples span T = {period:.8g}, not a whole number of forcing "
                 f"periods 2 pi / {field.period_parameter} = {forcing:.8g}"
             )
+    windings = rotation_windings(field, rotations)
+    gain = (x[:, -1] - x[:, 0]) / (2.0 * np.pi)
+    # a component that drifts by a whole number of turns (its drift is its whole range) is a
+    # rotation; closing it as a libration would fail to converge
+    drifting = (np.abs(gain * 2.0 * np.pi) >= 0.9 * np.ptp(x, axis=1)) & (np.round(gain) != 0) \
+        & (np.abs(gain - np.round(gain)) <= ROTATION_CLOSURE)
+    missed = np.flatnonzero((windings != 0) & (np.abs(gain - windings) > ROTATION_CLOSURE)
+                            | (windings == 0) & drifting)
+    if missed.size:
+        names = [field.state_names[i] for i in missed]
+        raise ProblemSpecError(
+            f"periodic_orbit: over the samples the states {names} gain {np.round(gain[missed], 3)} "
+            f"x 2 pi, but the orbit is to close with windings {windings[missed].astype(int)}; for a "
+            "rotation pass rotations={state: k}, otherwise give exactly one period")
     spec = OrbitSpec(field=field, ncol=ncol, periods=periods, period_threshold=period_threshold,
                      adaptation=adaptation, unstable_tol=unstable_tol, trivial_tol=trivial_tol,
-                     name=name)
+                     rotations=tuple(windings.astype(int)) if np.any(windings) else (), name=name)
     mesh = Mesh.uniform(ntst, ncol)
     tau = (t - t[0]) / period
     xb = np.stack([np.interp(mesh.base_times, tau, xi) for xi in x], axis=1)
-    xb[-1] = xb[0]
+    xb[-1] = xb[0] + spec.jump
     return orbit_problem(spec, mesh, xb, period, pvec)
+
+
+def rotation_windings(field: VectorField, rotations) -> np.ndarray:
+    """Windings ``k`` per state component from ``{state: k}``, a sequence, or ``None``."""
+    k = np.zeros(field.dim)
+    if rotations is None:
+        return k
+    if isinstance(rotations, Mapping):
+        for key, value in rotations.items():
+            if isinstance(key, str):
+                if key not in field.state_names:
+                    raise ProblemSpecError(
+                        f"`rotations` names {key!r}, not a state of {field.name!r} {field.state_names}")
+                key = field.state_names.index(key)
+            if not 0 <= int(key) < field.dim:
+                raise ProblemSpecError(f"`rotations` index {key} outside 0..{field.dim - 1}")
+            k[int(key)] = value
+    else:
+        k = np.asarray(rotations, float).reshape(-1)
+        if k.size != field.dim:
+            raise ProblemSpecError(f"`rotations` has {k.size} windings, expected one per state ({field.dim})")
+    if np.any(k != np.round(k)):
+        raise ProblemSpecError(f"`rotations` must be whole numbers of turns, got {k}")
+    return k
+
+
+def rotations_of(metadata: Mapping) -> tuple:
+    """The windings saved with a point (``po.rotations``; none for points of older runs)."""
+    value = metadata.get("po.rotations")
+    return () if value is None else tuple(int(k) for k in np.asarray(value).reshape(-1))
 
 
 def forced_periodic_orbit(field: VectorField, x_samples, p, *, periods: int = 1, **options) -> Problem:
@@ -235,7 +298,8 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
     dim = field.dim
     ends = np.concatenate([ix[:dim], ix[-dim:]])
     periodicity = sp.csr_matrix(np.hstack([-np.eye(dim), np.eye(dim)]))
-    b.add_zero("po.periodicity", lambda v, d: v[dim:] - v[:dim], ends, dim=dim,
+    jump = spec.jump
+    b.add_zero("po.periodicity", lambda v, d: v[dim:] - v[:dim] - jump, ends, dim=dim,
                jac=lambda v, d: periodicity)
     if field.autonomous:
         phase = PhaseCondition.from_orbit(mesh, x)
@@ -256,6 +320,8 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
     b.set_metadata("po.periods", spec.periods)
     b.set_metadata("po.dim", dim)
     b.set_metadata("po.autonomous", field.autonomous)
+    if spec.rotations:
+        b.set_metadata("po.rotations", np.asarray(spec.rotations, dtype=np.int64))
     return b.build()
 
 
@@ -279,6 +345,7 @@ def periodic_orbit_at(field: VectorField, point, **options) -> Problem:
     """
     segment = segment_of(field, point.metadata)
     x, period, p = segment.split(np.asarray(point.u, float))
+    options.setdefault("rotations", rotations_of(point.metadata))
     spec = OrbitSpec(field=field, ncol=segment.mesh.ncol, periods=segment.periods, **options)
     return orbit_problem(spec, segment.mesh, x, period, p)
 

@@ -38,6 +38,7 @@ from contcore_po.periodic_orbit import (
     multipliers_at,
     orbit_problem,
     parameter_vector,
+    rotations_of,
     segment_of,
 )
 
@@ -204,7 +205,10 @@ def doubled_cycles(field: VectorField, point, *, amplitude: float = 1e-2, ntst: 
     doubled = Mesh(breaks, mesh.basis)
     shape = np.concatenate([psi[:-1], np.real(mu) * psi])
     shape = shape / np.max(np.abs(shape))
-    x2 = np.concatenate([x[:-1], x]) + amplitude * shape
+    # a rotation traversed twice gains twice its turns
+    windings = np.asarray(rotations_of(point.metadata) or np.zeros(field.dim, dtype=int))
+    x2 = np.concatenate([x[:-1], x + 2.0 * np.pi * windings]) + amplitude * shape
+    options.setdefault("rotations", tuple(2 * windings) if np.any(windings) else ())
     if ntst is not None:
         moved = equidistributed_mesh(doubled, x2, int(ntst))
         x2, shape = transfer(doubled, moved, x2), transfer(doubled, moved, shape)
@@ -245,6 +249,7 @@ def cycles_from_branch_point(field: VectorField, point, active, *, amplitude: fl
     segment = segment_of(field, point.metadata)
     v = np.asarray(point.u, float)
     x, period, p = segment.split(v)
+    options.setdefault("rotations", rotations_of(point.metadata))
     spec = _spec(field, segment.mesh.ncol, options, periods=segment.periods)
     problem = orbit_problem(spec, segment.mesh, x, period, p)
     system = ExtendedSystem(problem, active, dict(point.params), WorkCounters())

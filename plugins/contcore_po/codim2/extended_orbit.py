@@ -20,7 +20,8 @@ from contcore_ep.fold_curve import check_curve_parameters
 from contcore_ep.two_parameter_start import CurveStart
 from contcore_ep.vector_field import VectorField
 from contcore_po.codim2.eigenfunction import EigenfunctionEquations
-from contcore_po.periodic_orbit import PERIOD, OrbitSpec, multipliers_at, orbit_problem, segment_of
+from contcore_po.periodic_orbit import (PERIOD, OrbitSpec, multipliers_at, orbit_problem, rotations_of,
+                                        segment_of)
 from contcore_po.phase_condition import PhaseCondition
 
 #: largest distance of the critical multiplier from +-1 accepted at a start point
@@ -88,7 +89,8 @@ def eigenfunction_curve(field: VectorField, point, params, sign: float, *, name:
             f"{gap:.3g}); start from a {'PD' if sign < 0 else 'SN'} point"
         )
     x, period, p = segment.split(v)
-    spec = OrbitSpec(field=field, ncol=segment.mesh.ncol, periods=segment.periods, name=name)
+    spec = OrbitSpec(field=field, ncol=segment.mesh.ncol, periods=segment.periods, name=name,
+                     rotations=rotations_of(point.metadata))
     base = orbit_problem(spec, segment.mesh, x, period, p)
     with_period = field.autonomous and sign > 0
     equations = EigenfunctionEquations(segment=segment, sign=float(sign), with_period=with_period)

@@ -19,7 +19,7 @@ from contcore_ep.fold_curve import check_curve_parameters
 from contcore_ep.two_parameter_start import CurveStart
 from contcore_ep.vector_field import VectorField
 from contcore_po.codim2.extended_orbit import orbit_unknowns
-from contcore_po.periodic_orbit import OrbitSpec, orbit_problem
+from contcore_po.periodic_orbit import OrbitSpec, orbit_problem, rotations_of
 
 
 def fixed_period_family(field: VectorField, point, params, *, name: str = "fixed_period",
@@ -56,6 +56,7 @@ def fixed_period_family(field: VectorField, point, params, *, name: str = "fixed
     params = check_curve_parameters(field, params)
     segment, v = orbit_unknowns(field, point)
     x, period, p = segment.split(v)
+    options.setdefault("rotations", rotations_of(point.metadata))
     spec = OrbitSpec(field=field, ncol=segment.mesh.ncol, periods=1, name=name, **options)
     problem = orbit_problem(spec, segment.mesh, x, period, p)
     return CurveStart(problem=problem, active=params, curve_parameters=params, parent=parent)
