@@ -17,7 +17,7 @@ from contcore_po.periodic_orbit import (
     periodic_orbit_at,
     segment_of,
 )
-from contcore_po.codim2 import cycle_fold_curve, fixed_period_family, pd_curve
+from contcore_po.codim2 import cycle_fold_curve, fixed_period_family, ns_curve, pd_curve
 from contcore_po.switching import BranchStart, cycles_from_branch_point, cycles_from_hopf, doubled_cycles
 
 __all__ = [
@@ -35,6 +35,7 @@ __all__ = [
     "forced_periodic_orbit",
     "monodromy",
     "multipliers_at",
+    "ns_curve",
     "orbit_problem",
     "pd_curve",
     "periodic_orbit",

@@ -1,4 +1,4 @@
-"""Two-parameter continuation of cycles: PD curves, fold-of-cycle curves, fixed-period families.
+"""Two-parameter continuation of cycles: PD, fold-of-cycle and Neimark-Sacker curves, fixed-period families.
 
 Each constructor takes the vector field, a labelled point of a :mod:`contcore_po` run and the
 two parameters, and returns a :class:`~contcore_ep.two_parameter_start.CurveStart` whose
@@ -8,6 +8,7 @@ parameters, ``EX`` events for both parameters and the parent label.
 
 from contcore_po.codim2.fixed_period import fixed_period_family
 from contcore_po.codim2.fold_curve import cycle_fold_curve
+from contcore_po.codim2.ns_curve import ns_curve
 from contcore_po.codim2.pd_curve import pd_curve
 
-__all__ = ["cycle_fold_curve", "fixed_period_family", "pd_curve"]
+__all__ = ["cycle_fold_curve", "fixed_period_family", "ns_curve", "pd_curve"]

@@ -28,7 +28,8 @@ from contcore_po.phase_condition import PhaseCondition
 START_TOLERANCE = 0.1
 
 
-def _copy_orbit(builder: ProblemBuilder, base: Problem) -> None:
+def copy_orbit(builder: ProblemBuilder, base: Problem) -> None:
+    """Add the unknowns, zero and monitor functions and metadata of the orbit problem ``base``."""
     for name in ("po.x", "po.T", "po.p"):
         if name in base.slices:
             builder.add_unknowns(name, base.u0[base.slices[name]])
@@ -43,12 +44,13 @@ def _copy_orbit(builder: ProblemBuilder, base: Problem) -> None:
 def orbit_unknowns(field: VectorField, point):
     """``(segment, v)``: the collocation segment of ``point`` and its orbit unknowns ``(x, [T], p)``.
 
-    A point of a PD or fold curve (metadata ``codim2.sign``) carries the eigenfunction after
-    the orbit; it is dropped, so such points restart curves and families too.
+    A point of a PD, fold or NS curve (metadata ``codim2.sign`` or ``codim2.ns``) carries the
+    eigenfunction after the orbit; it is dropped, so such points restart curves and families too.
     """
     segment = segment_of(field, point.metadata)
     v = np.asarray(point.u, float)
-    if "codim2.sign" in point.metadata and v.size > segment.n_unknowns:
+    extended = "codim2.sign" in point.metadata or "codim2.ns" in point.metadata
+    if extended and v.size > segment.n_unknowns:
         v = v[: segment.n_unknowns]
     if v.size != segment.n_unknowns:
         raise ProblemSpecError(
@@ -99,7 +101,7 @@ def eigenfunction_curve(field: VectorField, point, params, sign: float, *, name:
     extra0 = equations.null_vector(v, phase)
 
     b = ProblemBuilder(name=name)
-    _copy_orbit(b, base)
+    copy_orbit(b, base)
     iv = np.concatenate([base.slices[k] for k in ("po.x", "po.T", "po.p") if k in base.slices])
     iw = b.add_unknowns("eig.w", extra0[:nx])
     iz = [iv, iw]
