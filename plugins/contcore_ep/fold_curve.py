@@ -17,6 +17,9 @@ Test functions along the curve (at ``g = 0``, ``v`` and ``w`` are the right and 
 vectors, normalised continuously by the borders):
 
 * ``CP`` (cusp): ``w^T f_xx(v, v) / (|w| |v|^2)``, the quadratic normal-form coefficient;
+* ``ZH`` (zero-Hopf, fold-Hopf): with the zero eigenvalue removed, a zero of the pairwise
+  sums of the others (dense eigenproblem, ``dim <= dense_limit``): an imaginary pair
+  ``+- i omega`` (neutral saddles discarded);
 * ``BT`` (Bogdanov-Takens): ``w^T v / (|w| |v|)``, zero when the zero eigenvalue becomes
   a double, non-semisimple one.
 """
@@ -32,6 +35,7 @@ from contcore.arrays import readonly_float
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
 from contcore_ep.directional_derivatives import hessian_form, hessian_x_along, mixed_along
+from contcore_ep.stability import classify_hopf, signed_min
 from contcore_ep.two_parameter_start import CurveStart
 from contcore_ep.vector_field import VectorField
 
@@ -128,10 +132,26 @@ def _normal_form_tests(v, data) -> TestResult:
     cusp = float(left @ hessian_form(data.field, x, p, right)) / (nl * nr * nr)
     bt = float(left @ right) / (nl * nr)
     columns = {"fold.cusp": cusp, "fold.bt": bt, "fold.g": g}
+    zero_hopf = float("nan")
     if data.dim <= data.dense_limit:
         dense = A.toarray() if sp.issparse(A) else np.asarray(A)
-        columns["eigenvalues"] = np.sort_complex(np.linalg.eigvals(dense))
-    return TestResult(values=[cusp, bt], columns=columns)
+        lam = np.sort_complex(np.linalg.eigvals(dense))
+        columns["eigenvalues"] = lam
+        rest = np.delete(lam, int(np.argmin(np.abs(lam))))
+        iu = np.triu_indices(rest.size, k=1)
+        zero_hopf = signed_min(rest[iu[0]] + rest[iu[1]]) if rest.size > 1 else 1.0
+    return TestResult(values=[cusp, bt, zero_hopf], columns=columns)
+
+
+def _classify(v, data, event):
+    """``ZH`` only where the pair whose sum vanishes is imaginary (not a neutral saddle)."""
+    if event != "ZH":
+        return event
+    x, p = _split(v, data)
+    A = data.field.jacobian_x(x, p)
+    lam = np.linalg.eigvals(A.toarray() if sp.issparse(A) else np.asarray(A))
+    rest = np.delete(lam, int(np.argmin(np.abs(lam))))
+    return "ZH" if rest.size > 1 and classify_hopf(rest)[0] == "HB" else None
 
 
 def initial_borders(A) -> FoldBorders:
@@ -220,6 +240,6 @@ def fold_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=N
     b.add_zero("fold.g", _singularity, iv, dim=1, jac=_singularity_jacobian, data=data,
                update=_borders_at)
     b.add_parameters(field.parameters, ip)
-    b.add_test("fold.tests", _normal_form_tests, iv, events=("CP", "BT"), data=data,
-               update=_borders_at)
+    b.add_test("fold.tests", _normal_form_tests, iv, events=("CP", "BT", "ZH"), data=data,
+               update=_borders_at, classify=_classify)
     return CurveStart(problem=b.build(), active=params, curve_parameters=params, parent=parent)

@@ -13,7 +13,10 @@ goes on as a curve of neutral saddles (real eigenvalues ``+- sqrt(-kappa)``): ``
 the event ``kappa = 0``.  ``GH`` (generalised Hopf, Bautin) is the event ``l_1 = 0`` of the
 first Lyapunov coefficient (:mod:`contcore_ep.lyapunov_coefficient`), evaluated with
 ``q = A v + i omega v`` (an eigenvector: ``A q = i omega q`` as ``A^2 v = -omega^2 v``);
-it is undefined (NaN, no event) on neutral saddles.  Only ``dim + 1`` unknowns are added,
+it is undefined (NaN, no event) on neutral saddles.  With the eigenvalues of the
+curve's pair removed (dense eigenproblem, ``dim <= dense_limit``), ``ZH`` (zero-Hopf, fold-
+Hopf) is a zero of their product (a real eigenvalue through 0) and ``HH`` (Hopf-Hopf, double
+Hopf) a zero of their pairwise sums (a second imaginary pair; neutral saddles discarded).  Only ``dim + 1`` unknowns are added,
 sparse Jacobians stay sparse, and the frequency comes out directly (``omega = sqrt(kappa)``).
 
 Jacobian: ``d[(A^2 + kappa) v]/dz = A_z (A v) + A (A_z v)`` with ``A_z u`` from
@@ -33,6 +36,7 @@ from contcore_ep.directional_derivatives import hessian_x_along, mixed_along
 from contcore_ep.fold_curve import check_curve_parameters, point_state
 from contcore_ep.hopf import hopf_data
 from contcore_ep.lyapunov_coefficient import first_lyapunov_coefficient
+from contcore_ep.stability import classify_hopf, signed_min
 from contcore_ep.two_parameter_start import CurveStart
 from contcore_ep.vector_field import VectorField
 
@@ -140,12 +144,43 @@ def _tests(v, data):
     if kappa > 0:
         omega = float(np.sqrt(kappa))
         q = np.asarray(A @ vec).reshape(-1) + 1j * omega * vec
-        l1 = first_lyapunov_coefficient(data.field, x, p, omega, q)
+        try:
+            l1 = first_lyapunov_coefficient(data.field, x, p, omega, q)
+        except (np.linalg.LinAlgError, RuntimeError):
+            # A itself is singular: a zero-Hopf point, where l_1 (which needs A^-1) is
+            # undefined, as on neutral saddles
+            l1 = float("nan")
     columns = {"kappa": kappa, "omega": omega, "hopf.l1": l1}
+    zero_hopf = hopf_hopf = float("nan")
     if data.dim <= data.dense_limit:
         dense = A.toarray() if sp.issparse(A) else np.asarray(A)
-        columns["eigenvalues"] = np.sort_complex(np.linalg.eigvals(dense))
-    return TestResult(values=[kappa, l1], columns=columns)
+        lam = np.sort_complex(np.linalg.eigvals(dense))
+        columns["eigenvalues"] = lam
+        rest = remaining_eigenvalues(lam, kappa)
+        zero_hopf = signed_min(rest)
+        iu = np.triu_indices(rest.size, k=1)
+        hopf_hopf = signed_min(rest[iu[0]] + rest[iu[1]]) if rest.size > 1 else 1.0
+    return TestResult(values=[kappa, l1, zero_hopf, hopf_hopf], columns=columns)
+
+
+def remaining_eigenvalues(lam: np.ndarray, kappa: float) -> np.ndarray:
+    """The eigenvalues other than the curve's pair ``+- i sqrt(kappa)`` (or ``+- sqrt(-kappa)``
+    on neutral saddles): the two roots of ``lambda^2 + kappa`` nearest in ``lam`` removed."""
+    critical = np.abs(lam * lam + kappa)
+    keep = np.ones(lam.size, dtype=bool)
+    keep[np.argsort(critical, kind="stable")[:2]] = False
+    return lam[keep]
+
+
+def _classify(v, data, event):
+    """``HH`` only where the second pair crossing is imaginary (not a neutral saddle)."""
+    if event != "HH":
+        return event
+    x, p, _, kappa = _split(v, data)
+    A = data.field.jacobian_x(x, p)
+    dense = A.toarray() if sp.issparse(A) else np.asarray(A)
+    rest = remaining_eigenvalues(np.linalg.eigvals(dense), kappa)
+    return "HH" if kappa > 0 and rest.size > 1 and classify_hopf(rest)[0] == "HB" else None
 
 
 def hopf_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=None,
@@ -173,7 +208,8 @@ def hopf_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=N
     -------
     CurveStart
         The augmented problem of the module docstring, unknown slices ``ep.x``, ``ep.p``,
-        ``hopf.v``, ``hopf.kappa``; tests ``BT`` (``kappa = 0``) and ``GH`` (``l_1 = 0``);
+        ``hopf.v``, ``hopf.kappa``; tests ``BT`` (``kappa = 0``), ``GH`` (``l_1 = 0``), ``ZH``
+        and ``HH`` (``dim <= dense_limit``);
         columns ``kappa``, ``omega``, ``hopf.l1``, ``eigenvalues`` (``dim <= dense_limit``).
     """
     if not field.autonomous:
@@ -197,5 +233,6 @@ def hopf_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=N
     b.add_zero("hopf.norm", _normalisation, iall, dim=2, jac=_normalisation_jacobian, data=data,
                update=_updated)
     b.add_parameters(field.parameters, ip)
-    b.add_test("hopf.tests", _tests, iall, events=("BT", "GH"), data=data, update=_updated)
+    b.add_test("hopf.tests", _tests, iall, events=("BT", "GH", "ZH", "HH"), data=data,
+               update=_updated, classify=_classify)
     return CurveStart(problem=b.build(), active=params, curve_parameters=params, parent=parent)
