@@ -4,15 +4,17 @@
 reports SN (fold), HB (Hopf, with frequency) and BP (branch point) events.
 ``hopf_data(field, x, p)`` gives the frequency and eigenvector at a Hopf point;
 ``contcore.switching.switch_at_branch_point`` starts the crossing branch at a BP.
-``fold_curve`` and ``hopf_curve`` continue SN and HB points in two parameters (CP, BT, GH).
+``fold_curve`` and ``hopf_curve`` continue SN and HB points in two parameters (CP, BT, GH, ZH,
+HH); ``hopf_curve_from_bt`` starts the Hopf curve at a BT point; ``contcore_ep.normal_forms``
+gives cusp and Bogdanov-Takens normal-form coefficients.
 """
 
 from contcore_ep.equilibrium import equilibrium_problem, equilibrium_state
 from contcore_ep.fold_curve import fold_curve
 from contcore_ep.hopf import HopfData, hopf_data
-from contcore_ep.hopf_curve import hopf_curve
+from contcore_ep.hopf_curve import hopf_curve, hopf_curve_from_bt
 from contcore_ep.two_parameter_start import CurveStart
 from contcore_ep.vector_field import VectorField
 
 __all__ = ["CurveStart", "HopfData", "VectorField", "equilibrium_problem", "equilibrium_state",
-           "fold_curve", "hopf_curve", "hopf_data"]
+           "fold_curve", "hopf_curve", "hopf_curve_from_bt", "hopf_data"]

@@ -16,8 +16,9 @@ first Lyapunov coefficient (:mod:`contcore_ep.lyapunov_coefficient`), evaluated 
 it is undefined (NaN, no event) on neutral saddles.  With the eigenvalues of the
 curve's pair removed (dense eigenproblem, ``dim <= dense_limit``), ``ZH`` (zero-Hopf, fold-
 Hopf) is a zero of their product (a real eigenvalue through 0) and ``HH`` (Hopf-Hopf, double
-Hopf) a zero of their pairwise sums (a second imaginary pair; neutral saddles discarded).  Only ``dim + 1`` unknowns are added,
-sparse Jacobians stay sparse, and the frequency comes out directly (``omega = sqrt(kappa)``).
+Hopf) a zero of their pairwise sums (a second imaginary pair; neutral saddles discarded).
+Only ``dim + 1`` unknowns are added, sparse Jacobians stay sparse, and the frequency comes
+out directly (``omega = sqrt(kappa)``).
 
 Jacobian: ``d[(A^2 + kappa) v]/dz = A_z (A v) + A (A_z v)`` with ``A_z u`` from
 :mod:`contcore_ep.directional_derivatives`, ``d/dv = A^2 + kappa I``, ``d/dkappa = v``.
@@ -25,17 +26,22 @@ Jacobian: ``d[(A^2 + kappa) v]/dz = A_z (A v) + A (A_z v)`` with ``A_z u`` from
 
 from __future__ import annotations
 
+import attrs
 import numpy as np
 import scipy.sparse as sp
 from attrs import field, frozen
 
 from contcore.arrays import readonly_float
-from contcore.errors import ProblemSpecError
+from contcore.atlas import ExtendedSystem
+from contcore.errors import ConvergenceError, ProblemSpecError
+from contcore.newton import WorkCounters, bordered_newton
+from contcore.switching import null_space_at
 from contcore.problem import ProblemBuilder, TestResult
 from contcore_ep.directional_derivatives import hessian_x_along, mixed_along
 from contcore_ep.fold_curve import check_curve_parameters, point_state
 from contcore_ep.hopf import hopf_data
 from contcore_ep.lyapunov_coefficient import first_lyapunov_coefficient
+from contcore_ep.normal_forms import jordan_chain
 from contcore_ep.stability import classify_hopf, signed_min
 from contcore_ep.two_parameter_start import CurveStart
 from contcore_ep.vector_field import VectorField
@@ -220,13 +226,57 @@ def hopf_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=N
     A = field.jacobian_x(x0, p0)
     vec = np.real(hopf.vector)
     q1, q2 = normalisation_pair(A, vec)
+    return _curve(field, x0, p0, vec, hopf.omega ** 2, q1, q2, params, name, parent, dense_limit)
+
+
+def hopf_curve_from_bt(field: VectorField, point=None, params=("a", "b"), *, x=None, p=None,
+                       step: float = 1e-3, name: str = "hopf_curve", parent=None,
+                       dense_limit: int = 200) -> CurveStart:
+    """The Hopf curve emanating from a Bogdanov-Takens point (a ``BT`` label of a fold curve).
+
+    At the BT point ``kappa = 0`` and the plane of the curve's pair is the generalised kernel
+    ``span(q_0, q_1)`` of the Jordan chain ``A q_0 = 0``, ``A q_1 = q_0``
+    (:func:`contcore_ep.normal_forms.jordan_chain`), where ``A^2 v = 0``: the augmented
+    system of :func:`hopf_curve` is regular there and starts with ``v = q_0``.  A run in both
+    directions gives the Hopf branch (``kappa > 0``) on one side and the neutral saddles
+    (``kappa < 0``) on the other (BifurcationKit's and MATCONT's BT -> Hopf switch).
+    Parameters as in :func:`hopf_curve`.
+    """
+    if not field.autonomous:
+        raise ProblemSpecError(f"hopf_curve_from_bt: {field.name!r} is forced")
+    params = check_curve_parameters(field, params)
+    x0, p0 = point_state(field, point, x, p)
+    A = field.jacobian_x(x0, p0)
+    q0, chain, _ = jordan_chain(A.toarray() if sp.issparse(A) else np.asarray(A, float),
+                                "hopf_curve_from_bt")
+    q1, q2 = normalisation_pair(A, q0, chain)
+    start = _curve(field, x0, p0, q0, 0.0, q1, q2, params, name, parent, dense_limit)
+    # the fold curve with kappa = 0, v = q_0 solves the augmented system too: the BT point is
+    # a branch point of it, and the Hopf curve leaves along the null vector with a kappa part
+    problem = start.problem
+    system = ExtendedSystem(problem, start.active, problem.parameter_values(problem.u0), WorkCounters())
+    U = np.concatenate([problem.u0, [problem.parameter_values(problem.u0)[a] for a in start.active]])
+    basis = null_space_at(system, U)
+    kappa_row = basis[problem.slices["hopf.kappa"][0]]
+    tangent = basis @ kappa_row
+    tangent = tangent / np.linalg.norm(tangent)
+    # the kernel's start corrector is singular at a branch point: start one step along it
+    res = bordered_newton(system, U + step * tangent, tangent, tangent @ U + step, WorkCounters(),
+                          max_iter=20)
+    if not res.converged:
+        raise ConvergenceError(f"hopf_curve_from_bt: no Hopf curve found at distance {step:g} from "
+                               f"the BT point ({res.message}); try another `step`", history=res.history)
+    return attrs.evolve(start, problem=attrs.evolve(problem, u0=res.x[: problem.dim]), tangent=tangent)
+
+
+def _curve(field, x0, p0, vec, kappa, q1, q2, params, name, parent, dense_limit) -> CurveStart:
     data = HopfCurveData(field=field, q1=q1, q2=q2, dense_limit=dense_limit)
     n = field.dim
     b = ProblemBuilder(name=name)
     ix = b.add_unknowns("ep.x", x0)
     ip = b.add_unknowns("ep.p", p0)
     iv = b.add_unknowns("hopf.v", vec / (q1 @ vec))
-    ik = b.add_unknowns("hopf.kappa", [hopf.omega ** 2])
+    ik = b.add_unknowns("hopf.kappa", [kappa])
     iall = np.concatenate([ix, ip, iv, ik])
     b.add_zero("ep.f+hopf.eig", lambda v, d: np.concatenate([_rhs(v, d), _eigen(v, d)]), iall,
                dim=2 * n, jac=_jacobian, data=data, update=_updated)

@@ -82,21 +82,26 @@ def cusp_coefficient(field: VectorField, x, p) -> float:
     return float(adj @ (third_along(field, x, p, q, q) + 3.0 * bilinear(field, x, p, q, h2)) / 6.0)
 
 
+def jordan_chain(A: np.ndarray, what: str = "jordan_chain"):
+    """``(q_0, q_1, p_1)`` at a Bogdanov-Takens point: ``A q_0 = 0`` (unit, largest component
+    positive), ``A q_1 = q_0`` with ``<q_0, q_1> = 0``, ``A^T p_1 = 0`` with ``<p_1, q_1> = 1``."""
+    q0 = _null_vector(A, what)
+    q0 = q0 * np.sign(q0[int(np.argmax(np.abs(q0)))])  # (a, b) and (-a, -b) differ by q0 -> -q0
+    p1 = _null_vector(A.T, what)
+    if abs(p1 @ q0) > 1e-6:
+        raise ProblemSpecError(
+            f"{what}: the zero eigenvalue is simple here (<p, q> = {p1 @ q0:.3g} != 0); pass a BT point")
+    # borders: a column outside the range (range A = p1^perp, range A^T = q0^perp) and a
+    # row not orthogonal to the null space keep the bordered matrices regular
+    q1 = _bordered_solve(A, q0, p1, q0)          # A q1 = q0, <q0, q1> = 0
+    return q0, q1, p1 / (p1 @ q1)                # <p1, q1> = 1
+
+
 def bogdanov_takens_coefficients(field: VectorField, x, p) -> BogdanovTakens:
     """``(a, b)`` of the module docstring at a Bogdanov-Takens point ``(x, p)``."""
     x, p = np.asarray(x, float), np.asarray(p, float)
     A = _dense_jacobian(field, x, p)
-    q0 = _null_vector(A, "bogdanov_takens_coefficients")
-    q0 = q0 * np.sign(q0[int(np.argmax(np.abs(q0)))])  # (a, b) and (-a, -b) differ by q0 -> -q0
-    p1 = _null_vector(A.T, "bogdanov_takens_coefficients")
-    if abs(p1 @ q0) > 1e-6:
-        raise ProblemSpecError(
-            "bogdanov_takens_coefficients: the zero eigenvalue is simple here (<p, q> = "
-            f"{p1 @ q0:.3g} != 0); pass a BT point")
-    # borders: a column outside the range (range A = p1^perp, range A^T = q0^perp) and a
-    # row not orthogonal to the null space keep the bordered matrices regular
-    q1 = _bordered_solve(A, q0, p1, q0)          # A q1 = q0, <q0, q1> = 0
-    p1 = p1 / (p1 @ q1)                          # <p1, q1> = 1
+    q0, q1, p1 = jordan_chain(A, "bogdanov_takens_coefficients")
     p0 = _bordered_solve(A.T, p1, q0, q1)        # A^T p0 = p1, <p0, q1> = 0
     # then <p0, q0> = <p0, A q1> = <p1, q1> = 1 and <p1, q0> = <p1, A q1> = 0
     b00 = bilinear(field, x, p, q0, q0)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 from attrs import field, frozen
 
 from contcore.atlas import Continuation
@@ -24,12 +25,17 @@ class CurveStart:
         The two parameters spanning the curve; ``EX`` events are requested for both.
     parent : tuple or None
         ``(run, label)`` of the point the curve starts from (branch-graph edge).
+    tangent : array or None
+        Start direction over ``(u, active)`` where the start is a branch point of the
+        augmented system (the Hopf curve at a BT point, which also contains the fold curve);
+        passed as the kernel's ``start_tangent``.
     """
 
     problem: Problem
     active: tuple = field(converter=tuple)
     curve_parameters: tuple = field(converter=tuple)
     parent: tuple | None = None
+    tangent: np.ndarray | None = None
 
     def continuation(self, **kwargs) -> Continuation:
         """A :class:`Continuation` of the curve with ``active``, ``parent`` and ``extrema`` set.
@@ -39,8 +45,13 @@ class CurveStart:
         """
         kwargs.setdefault("extrema", self.curve_parameters)
         kwargs.setdefault("parent", self.parent)
+        if self.tangent is not None:
+            kwargs.setdefault("start_tangent", self.tangent)
         return Continuation(self.problem, active=self.active, **kwargs)
 
     def study_arguments(self) -> dict:
         """Keyword arguments for ``Study.run(name, problem, **arguments)``."""
-        return {"active": self.active, "extrema": self.curve_parameters, "parent": self.parent}
+        arguments = {"active": self.active, "extrema": self.curve_parameters, "parent": self.parent}
+        if self.tangent is not None:
+            arguments["start_tangent"] = self.tangent
+        return arguments

@@ -7,7 +7,7 @@ import pytest
 from contcore import ProblemSpecError, Settings
 from contcore_ep import VectorField
 from contcore_ep.fold_curve import fold_curve
-from contcore_ep.hopf_curve import hopf_curve
+from contcore_ep.hopf_curve import hopf_curve, hopf_curve_from_bt
 from contcore_ep.normal_forms import bogdanov_takens_coefficients, cusp_coefficient
 
 
@@ -88,3 +88,26 @@ def test_bogdanov_takens_coefficients(a, b, c):
 def test_normal_forms_refuse_a_regular_point():
     with pytest.raises(ProblemSpecError, match="not singular"):
         cusp_coefficient(FOLD_HOPF, [0.0, 0.0, 1.0], [0.5, -1.0])
+
+
+def _bt_normal_form(x, p):
+    """``x' = y, y' = b1 + b2 x + x^2 + x y``: folds on ``b1 = b2^2 / 4``, BT at the origin,
+    Hopf points on ``b1 = 0, b2 < 0`` with ``omega^2 = -b2`` (neutral saddles for ``b2 > 0``)."""
+    return np.array([x[1], p[0] + p[1] * x[0] + x[0] ** 2 + x[0] * x[1]])
+
+
+def test_hopf_curve_from_the_bt_point_of_a_fold_curve():
+    field = VectorField(dim=2, parameters=("b1", "b2"), f=_bt_normal_form)
+    folds = _run(fold_curve(field, x=[0.5, 0.0], p=[0.25, -1.0], params=("b2", "b1")),
+                 {"b2": (-1.0, 1.0)}, h0=0.05, hmax=0.1)
+    bt = folds.special("BT")
+    assert len(bt) == 1
+    run = hopf_curve_from_bt(field, bt[0], ("b2", "b1")).continuation(
+        bounds={"b2": (-0.5, 0.5)}, settings=Settings(h0=0.02, hmax=0.05), name="hopf")
+    for _ in run:
+        pass
+    hopf = run.branch()
+    b2, kappa = hopf.columns["b2"], hopf.columns["kappa"]
+    assert hopf.status == "ok" and b2.min() == pytest.approx(-0.5) and b2.max() == pytest.approx(0.5)
+    assert np.max(np.abs(hopf.columns["b1"])) < 1e-9
+    np.testing.assert_allclose(kappa, -b2, atol=1e-9)
