@@ -574,7 +574,11 @@ class Continuation:
                              if kind == PointType.EP.value else ev)
         for k in self.extrema:
             j = system.problem.dim + self.active.index(k)
-            if t0[j] * t1[j] < 0:
+            # where the parameter moves by less than the corrector's tolerance over the step
+            # (a crawl at hmin past a singular point), the sign of d mu / ds is noise
+            moved = max(abs(t0[j]), abs(t1[j])) * abs(s_end)
+            resolved = moved > self.settings.newton_tol * (1.0 + abs(params1[k]))
+            if t0[j] * t1[j] < 0 and resolved:
                 g = lambda U, j=j: self._tangent(system, U, t0)[j]
                 found.append(self._locate(system, U0, t0, s_end, g, PointType.EX.value, ga=t0[j], gb=t1[j]))
         if bp0 and bp1 and bp0 != bp1:

@@ -77,3 +77,23 @@ def test_stop_value_below_the_start_ends_the_run():
 def test_start_outside_bounds_points_to_stop_values():
     with pytest.raises(ProblemSpecError, match="`stop`"):
         continuation(_transcritical(), ["p"], bounds={"p": (0.6, 1.0)})
+
+
+def test_extremum_needs_the_parameter_to_move_beyond_the_corrector_tolerance():
+    # p = g(x) + 1e-13 sin(60 x), g = (x - 0.5)^3 (1.5 - x) for x > 0.5, else 0: one maximum
+    # of p at x = 1.25; on the flat stretch d p / ds flips sign with the ripple, while p moves
+    # by less than newton_tol over a step
+    def g(x):
+        return np.where(x > 0.5, (x - 0.5) ** 3 * (1.5 - x), 0.0)
+
+    b = ProblemBuilder("ripple")
+    ix = b.add_unknowns("x", [0.0])
+    ip = b.add_unknowns("p", [0.0])
+    b.add_zero("f", lambda v, d: [v[1] - g(v[0]) - 1e-13 * np.sin(60 * v[0])], np.r_[ix, ip], dim=1)
+    b.add_parameters(["p"], ip)
+    br = continuation(b.build(), ["p"], bounds={"p": (-1.0, 1.0)}, extrema=("p",),
+                      start_tangent=[1.0, 0.0, 0.0],
+                      settings=Settings(h0=0.05, hmax=0.05, directions=(1,), max_steps=32))
+    assert br.solutions[-1][0] > 1.5
+    ex = br.special("EX")
+    assert len(ex) == 1 and ex[0].u[0] == pytest.approx(1.25, abs=1e-6)
