@@ -55,3 +55,32 @@ def test_unreliable_test_values_are_nan_and_events_there_discarded(run):
         values = problem.test_results(u)[0].values[:3]
         assert np.all(np.isnan(values)) == (lam < LAM_LIMIT)
         assert (test.classify(u[test.idx], test.data, "PD") is None) == (lam < LAM_LIMIT)
+
+
+@pytest.mark.slow
+def test_lorenz_cycles_reach_the_homoclinic_orbit_without_spurious_labels():
+    # AUTO demo lor: the cycles born at the Hopf point r = 24.7368 end at the homoclinic orbit
+    # r = 13.926557, where their multipliers reach 1e13 and the small ones are rounding noise
+    from contcore_coll import MeshAdaptation
+    from contcore_ep import equilibrium_problem
+    from contcore_po import cycles_from_hopf
+    from tests.plugins.po.auto_demos import lorenz
+
+    field, b = lorenz(), 8.0 / 3.0
+    c = np.sqrt(b * 19.0)
+    ep = continuation(equilibrium_problem(field, [c, c, 19.0], [20.0, b, 10.0]), ("r",),
+                      bounds={"r": (15.0, 30.0)}, settings=Settings(h0=0.5, hmax=1.0, directions=(1,)))
+    hb = ep.special("HB")[0]
+    assert hb.params["r"] == pytest.approx(10 * (10 + b + 3) / (10 - b - 1), abs=1e-8)
+    start = cycles_from_hopf(field, hb, amplitude=0.1, ntst=60,
+                             adaptation=MeshAdaptation(tol=1e-6, ntst_min=20, ntst_max=150))
+    run = start.continuation(("r", "T"), bounds={"r": (10.0, 30.0), "T": (0.0, 60.0)},
+                             settings=Settings(h0=0.1, hmax=2.0, max_steps=300, directions=(1,)))
+    for _ in run:
+        pass
+    cycles = run.branch()
+    assert cycles.columns["T"][-1] > 20.0
+    assert cycles.columns["r"][-1] == pytest.approx(13.926557, abs=1e-6)
+    assert not [s for s in cycles.special_points if s.kind in ("PD", "SN", "NS", "BP")]
+    assert np.max(np.abs(cycles.columns["multipliers"][-1])) > 1e12
+    assert cycles.columns["floquet.error"][-1] > 0.05
