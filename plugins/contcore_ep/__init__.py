@@ -4,12 +4,15 @@
 reports SN (fold), HB (Hopf, with frequency) and BP (branch point) events.
 ``hopf_data(field, x, p)`` gives the frequency and eigenvector at a Hopf point;
 ``contcore.switching.switch_at_branch_point`` starts the crossing branch at a BP.
-``fold_curve`` and ``hopf_curve`` continue SN and HB points in two parameters (CP, BT, GH).
+``fold_curve`` and ``hopf_curve`` continue SN and HB points in two parameters (CP, BT, GH, ZH,
+HH); ``hopf_curve_from_bt`` starts the Hopf curve at a BT point; ``contcore_ep.normal_forms``
+gives cusp and Bogdanov-Takens normal-form coefficients.
 """
 
 from contcore.lazy_exports import lazy_exports
 
 _EXPORTS = {
+    "hopf_curve_from_bt": "contcore_ep.hopf_curve",
     "equilibrium_problem": "contcore_ep.equilibrium",
     "equilibrium_state": "contcore_ep.equilibrium",
     "fold_curve": "contcore_ep.fold_curve",
@@ -21,6 +24,6 @@ _EXPORTS = {
 }
 
 __all__ = ["CurveStart", "HopfData", "VectorField", "equilibrium_problem", "equilibrium_state",
-           "fold_curve", "hopf_curve", "hopf_data"]
+           "fold_curve", "hopf_curve", "hopf_curve_from_bt", "hopf_data"]
 
 __getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

@@ -9,6 +9,7 @@ or a branch switch (:func:`cycles_from_hopf`, :func:`doubled_cycles`,
 from contcore.lazy_exports import lazy_exports
 
 _EXPORTS = {
+    "ns_curve": "contcore_po.codim2",
     "FloquetMultipliers": "contcore_po.floquet",
     "bifurcation_tests": "contcore_po.floquet",
     "floquet_multipliers": "contcore_po.floquet",
@@ -46,6 +47,7 @@ __all__ = [
     "forced_periodic_orbit",
     "monodromy",
     "multipliers_at",
+    "ns_curve",
     "orbit_problem",
     "pd_curve",
     "periodic_multipliers",
