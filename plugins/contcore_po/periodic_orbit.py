@@ -3,7 +3,9 @@
 Autonomous field ``x' = f(x, p)``: unknowns ``u = (x at the N base points, T, p)``, equations
 
 * collocation ``x' = T f(x, p)`` on ``tau in [0, 1]`` (:mod:`contcore_coll.segment`),
-* periodicity ``x(1) - x(0) = 0``,
+* periodicity ``x(1) - x(0) = 2 pi k`` (``k = 0`` but for rotations: angles that gain
+  ``2 pi k_i`` per period, e.g. a driven pendulum going over the top; the field is
+  ``2 pi``-periodic in them, so ``x'``, the phase condition and the monodromy are periodic),
 * the integral phase condition against the previous accepted point
   (:mod:`contcore_po.phase_condition`, refreshed by the kernel's ``update``),
 
@@ -18,7 +20,8 @@ the time origin, and there is no phase condition and no ``"T"`` parameter; ``u =
 
 At every point the test function ``po.floquet`` computes the Floquet multipliers by
 condensation of the collocation Jacobian (:mod:`contcore_po.floquet`) and records the columns
-``n_unstable``, ``multipliers``, ``floquet.trivial_error``, ``period``, ``coll.err``, and per
+``n_unstable``, ``multipliers``, ``floquet.trivial_error``, ``floquet.error``
+(:func:`multiplier_error`), ``period``, ``coll.err``, and per
 state component ``amp.<name>`` (``max |x_i|`` over the mesh) and ``ptp.<name>``
 (``max x_i - min x_i``).  Its events are PD, SN (a multiplier through +1: fold or branch
 point of cycles), NS (classified against neutral saddles) and, when a period threshold is
@@ -33,6 +36,7 @@ from typing import Mapping
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+import attrs
 from attrs import frozen
 
 from contcore.errors import ConvergenceError, ProblemSpecError
@@ -47,6 +51,12 @@ from contcore_po.floquet import bifurcation_tests, is_neimark_sacker, periodic_m
 from contcore_po.phase_condition import PhaseCondition
 
 PERIOD = "T"
+# samples of one period may miss closing by this many turns (a sampled trajectory's drift)
+ROTATION_CLOSURE = 0.1
+# multipliers of a monodromy matrix of norm ~ max |mu| are computed with absolute errors of
+# about eps max |mu| kappa, kappa their condition numbers, which are large for the strongly
+# non-normal monodromy of a cycle near a homoclinic orbit; this allows kappa up to 1e3
+CONDITION_ALLOWANCE = 1e3
 # an orbit solved on ntst_max intervals whose error estimate stays this far above the
 # tolerance cannot be resolved by equidistribution: the remesher gives up (the run ends MX)
 UNREACHABLE_TOLERANCE_FACTOR = 10.0
@@ -71,10 +81,14 @@ class OrbitSpec:
         Mesh adaptation between steps (``None``: fixed mesh).
     unstable_tol : float
         A multiplier counts as unstable if ``|mu| > 1 + unstable_tol``.
+    rotations : tuple of int
+        Windings ``k_i`` per state component (empty: none): ``x_i(1) = x_i(0) + 2 pi k_i``.
     trivial_tol : float
-        Autonomous orbits: while ``|M q - q|`` (the trivial multiplier's error) exceeds this,
-        the multipliers are too inaccurate for bifurcation tests and the PD/SN/NS values are
-        NaN, which the kernel skips (AUTO's "multiplier inaccurate" safeguard).
+        While the multipliers' error estimate (:func:`multiplier_error`: the trivial
+        multiplier's error ``|M q - q|`` and the rounding noise of multipliers of a
+        monodromy matrix of large norm) exceeds this, the multipliers are too inaccurate
+        for bifurcation tests: the PD/SN/NS values are NaN, which the kernel skips, and
+        events located there are discarded (AUTO's "multiplier inaccurate" safeguard).
     name : str
         Problem name.
     """
@@ -86,7 +100,14 @@ class OrbitSpec:
     adaptation: MeshAdaptation | None = None
     unstable_tol: float = 1e-6
     trivial_tol: float = 0.05
+    rotations: tuple = attrs.field(default=(), converter=tuple)
     name: str = "po"
+
+    @property
+    def jump(self) -> np.ndarray:
+        """``x(1) - x(0)``: ``2 pi k_i`` for the rotations, zero for the other components."""
+        k = np.zeros(self.field.dim) if not self.rotations else np.asarray(self.rotations, float)
+        return 2.0 * np.pi * k
 
 
 def parameter_vector(field: VectorField, p) -> np.ndarray:
@@ -106,7 +127,8 @@ def parameter_vector(field: VectorField, p) -> np.ndarray:
 
 def periodic_orbit(field: VectorField, t, x, p, *, ntst: int = 40, ncol: int = 4,
                    period_threshold: float | None = None, adaptation: MeshAdaptation | None = None,
-                   unstable_tol: float = 1e-6, trivial_tol: float = 0.05, name: str = "po") -> Problem:
+                   unstable_tol: float = 1e-6, trivial_tol: float = 0.05, rotations=None,
+                   name: str = "po") -> Problem:
     """A periodic-orbit problem from one period of a trajectory.
 
     Parameters
@@ -131,6 +153,10 @@ def periodic_orbit(field: VectorField, t, x, p, *, ntst: int = 40, ncol: int = 4
         Tolerance on ``|mu| - 1`` in the count ``n_unstable``.
     trivial_tol : float
         Largest error of the trivial multiplier at which PD/SN/NS are still detected.
+    rotations : mapping or sequence of int, optional
+        Rotations (AUTO's automatically detected "rotations"): ``{state: k}`` or ``k`` per
+        component, the orbit satisfies ``x_i(T) = x_i(0) + 2 pi k_i`` (the field must be
+        ``2 pi``-periodic in those components).  The samples must gain ``2 pi k_i``.
     name : str
         Problem name.
 
@@ -159,14 +185,58 @@ def periodic_orbit(field: VectorField, t, x, p, *, ntst: int = 40, ncol: int = 4
                 f"periodic_orbit: the samples span T = {period:.8g}, not a whole number of forcing "
                 f"periods 2 pi / {field.period_parameter} = {forcing:.8g}"
             )
+    windings = rotation_windings(field, rotations)
+    gain = (x[:, -1] - x[:, 0]) / (2.0 * np.pi)
+    # a component that drifts by a whole number of turns (its drift is its whole range) is a
+    # rotation; closing it as a libration would fail to converge
+    drifting = (np.abs(gain * 2.0 * np.pi) >= 0.9 * np.ptp(x, axis=1)) & (np.round(gain) != 0) \
+        & (np.abs(gain - np.round(gain)) <= ROTATION_CLOSURE)
+    missed = np.flatnonzero((windings != 0) & (np.abs(gain - windings) > ROTATION_CLOSURE)
+                            | (windings == 0) & drifting)
+    if missed.size:
+        names = [field.state_names[i] for i in missed]
+        raise ProblemSpecError(
+            f"periodic_orbit: over the samples the states {names} gain {np.round(gain[missed], 3)} "
+            f"x 2 pi, but the orbit is to close with windings {windings[missed].astype(int)}; for a "
+            "rotation pass rotations={state: k}, otherwise give exactly one period")
     spec = OrbitSpec(field=field, ncol=ncol, periods=periods, period_threshold=period_threshold,
                      adaptation=adaptation, unstable_tol=unstable_tol, trivial_tol=trivial_tol,
-                     name=name)
+                     rotations=tuple(windings.astype(int)) if np.any(windings) else (), name=name)
     mesh = Mesh.uniform(ntst, ncol)
     tau = (t - t[0]) / period
     xb = np.stack([np.interp(mesh.base_times, tau, xi) for xi in x], axis=1)
-    xb[-1] = xb[0]
+    xb[-1] = xb[0] + spec.jump
     return orbit_problem(spec, mesh, xb, period, pvec)
+
+
+def rotation_windings(field: VectorField, rotations) -> np.ndarray:
+    """Windings ``k`` per state component from ``{state: k}``, a sequence, or ``None``."""
+    k = np.zeros(field.dim)
+    if rotations is None:
+        return k
+    if isinstance(rotations, Mapping):
+        for key, value in rotations.items():
+            if isinstance(key, str):
+                if key not in field.state_names:
+                    raise ProblemSpecError(
+                        f"`rotations` names {key!r}, not a state of {field.name!r} {field.state_names}")
+                key = field.state_names.index(key)
+            if not 0 <= int(key) < field.dim:
+                raise ProblemSpecError(f"`rotations` index {key} outside 0..{field.dim - 1}")
+            k[int(key)] = value
+    else:
+        k = np.asarray(rotations, float).reshape(-1)
+        if k.size != field.dim:
+            raise ProblemSpecError(f"`rotations` has {k.size} windings, expected one per state ({field.dim})")
+    if np.any(k != np.round(k)):
+        raise ProblemSpecError(f"`rotations` must be whole numbers of turns, got {k}")
+    return k
+
+
+def rotations_of(metadata: Mapping) -> tuple:
+    """The windings saved with a point (``po.rotations``; none for points of older runs)."""
+    value = metadata.get("po.rotations")
+    return () if value is None else tuple(int(k) for k in np.asarray(value).reshape(-1))
 
 
 def forced_periodic_orbit(field: VectorField, x_samples, p, *, periods: int = 1, **options) -> Problem:
@@ -203,11 +273,15 @@ def forced_periodic_orbit(field: VectorField, x_samples, p, *, periods: int = 1,
     return periodic_orbit(field, t, x, pvec, **options)
 
 
-def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: np.ndarray) -> Problem:
+def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: np.ndarray,
+                  reliable: bool | None = None) -> Problem:
     """Build the periodic-orbit problem on ``mesh`` from base-point states ``x`` (N, dim).
 
     ``period`` is ignored for forced fields (it follows from ``Omega``).  This is also the
-    constructor used after remeshing and by the branch-switching functions.
+    constructor used after remeshing and by the branch-switching functions.  ``reliable``
+    is whether the multipliers were accurate at the last accepted point (``None``: not
+    known yet); a remeshed problem carries it on, so a pause of the bifurcation tests is
+    reported once, where it begins, and not at every step.
     """
     field = spec.field
     if field.autonomous and PERIOD in field.parameters:
@@ -226,7 +300,8 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
     dim = field.dim
     ends = np.concatenate([ix[:dim], ix[-dim:]])
     periodicity = sp.csr_matrix(np.hstack([-np.eye(dim), np.eye(dim)]))
-    b.add_zero("po.periodicity", lambda v, d: v[dim:] - v[:dim], ends, dim=dim,
+    jump = spec.jump
+    b.add_zero("po.periodicity", lambda v, d: v[dim:] - v[:dim] - jump, ends, dim=dim,
                jac=lambda v, d: periodicity)
     if field.autonomous:
         phase = PhaseCondition.from_orbit(mesh, x)
@@ -237,7 +312,8 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
     b.add_parameters(field.parameters, ip)
     events = ("PD", "SN", "NS") + (("Tinf",) if spec.period_threshold is not None else ())
     b.add_test("po.floquet", lambda v, d: _stability(spec, segment, v), iall, events=events,
-               classify=lambda v, d, event: _classify(segment, v, event))
+               classify=lambda v, d, event: _classify(spec, segment, v, event),
+               data=reliable, update=lambda v, d: _report_reliability(spec, segment, v, d))
     if spec.adaptation is not None:
         b.add_adapter(lambda problem, u, tu: _remesh(spec, segment, problem, u, tu),
                       every=spec.adaptation.every)
@@ -247,6 +323,8 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
     b.set_metadata("po.periods", spec.periods)
     b.set_metadata("po.dim", dim)
     b.set_metadata("po.autonomous", field.autonomous)
+    if spec.rotations:
+        b.set_metadata("po.rotations", np.asarray(spec.rotations, dtype=np.int64))
     return b.build()
 
 
@@ -270,6 +348,7 @@ def periodic_orbit_at(field: VectorField, point, **options) -> Problem:
     """
     segment = segment_of(field, point.metadata)
     x, period, p = segment.split(np.asarray(point.u, float))
+    options.setdefault("rotations", rotations_of(point.metadata))
     spec = OrbitSpec(field=field, ncol=segment.mesh.ncol, periods=segment.periods, **options)
     return orbit_problem(spec, segment.mesh, x, period, p)
 
@@ -305,14 +384,29 @@ def multipliers_at(segment: CollocationSegment, v: np.ndarray):
     return periodic_multipliers(condensed, np.broadcast_to(np.eye(dim), condensed.shape), flows)
 
 
+def multiplier_error(floquet) -> float:
+    """Error estimate of the nontrivial multipliers of ``floquet``.
+
+    The larger of the trivial multiplier's error ``|M q - q|`` (the discretisation error;
+    NaN for forced orbits, then ignored) and the rounding noise ``CONDITION_ALLOWANCE eps
+    max |mu|`` of eigenvalues of a matrix of that norm: near a homoclinic orbit the
+    multipliers reach 1e12-1e16 and the small ones are noise, whatever the mesh.
+    """
+    mu = np.abs(floquet.multipliers)
+    noise = CONDITION_ALLOWANCE * np.finfo(float).eps * (float(np.max(mu)) if mu.size else 0.0)
+    trivial = floquet.trivial_error
+    if not np.isfinite(noise):
+        return float("inf")
+    return noise if np.isnan(trivial) else max(float(trivial), noise)
+
+
 def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray) -> TestResult:
     x, period, _ = segment.split(v)
     floquet = multipliers_at(segment, v)
     tests = bifurcation_tests(floquet.multipliers)
     values = [tests["PD"], tests["SN"], tests["NS"]]
-    if floquet.trivial_error > spec.trivial_tol:
-        log.warning("po %s: trivial multiplier off by %.3g > %.3g; PD/SN/NS detection paused "
-                    "(refine the mesh)", spec.name, floquet.trivial_error, spec.trivial_tol)
+    error = multiplier_error(floquet)
+    if not error <= spec.trivial_tol:
         values = [np.nan, np.nan, np.nan]
     if spec.period_threshold is not None:
         values.append(period - spec.period_threshold)
@@ -320,6 +414,7 @@ def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray) -> T
         "n_unstable": floquet.count_unstable(spec.unstable_tol),
         "multipliers": floquet.multipliers,
         "floquet.trivial_error": floquet.trivial_error,
+        "floquet.error": error,
         "period": period,
         "coll.err": float(np.max(error_estimate(segment.mesh, x))),
     }
@@ -329,10 +424,32 @@ def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray) -> T
     return TestResult(values=np.array(values), columns=columns)
 
 
-def _classify(segment: CollocationSegment, v: np.ndarray, event: str) -> str | None:
+def _report_reliability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray,
+                        before: bool | None) -> bool:
+    """Test data update at an accepted point: log where the multipliers become unreliable
+    (the tests pause) or reliable again, once per change."""
+    error = multiplier_error(multipliers_at(segment, v))
+    reliable = bool(error <= spec.trivial_tol)
+    if not reliable and before is not False:
+        log.warning("po %s: multiplier error estimate %.3g > trivial_tol = %.3g (trivial multiplier "
+                    "or rounding at |mu| up to %.3g); PD/SN/NS detection paused until it falls "
+                    "(refine the mesh; near a homoclinic orbit it does not)", spec.name, error,
+                    spec.trivial_tol, float(np.max(np.abs(multipliers_at(segment, v).multipliers))))
+    elif reliable and before is False:
+        log.info("po %s: multipliers accurate again (error estimate %.3g); PD/SN/NS detection "
+                 "resumed", spec.name, error)
+    return reliable
+
+
+def _classify(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray, event: str) -> str | None:
+    if event in ("PD", "SN", "NS"):
+        floquet = multipliers_at(segment, v)
+        # the end points of the step had accurate multipliers; a located point between
+        # them may not (the trivial error is not monotone along the curve)
+        if not multiplier_error(floquet) <= spec.trivial_tol:
+            return None
     if event == "NS":
-        mu = multipliers_at(segment, v).multipliers
-        return "NS" if is_neimark_sacker(mu) else None
+        return "NS" if is_neimark_sacker(floquet.multipliers) else None
     if event == "SN" and is_branch_point(segment, v):
         return "BP"
     return event
@@ -384,7 +501,10 @@ def _remesh(spec: OrbitSpec, segment: CollocationSegment, problem: Problem, u: n
     mesh = segment.mesh
     n = segment.n_states
     x = u[:n].reshape(-1, segment.dim)
-    if mesh.ntst >= spec.adaptation.ntst_max:
+    fixed = spec.adaptation.ntst_min == spec.adaptation.ntst_max
+    # with ntst_min = ntst_max the mesh is only redistributed (AUTO's IAD at a fixed NTST): the
+    # user chose the number of intervals, so an error above tol is no reason to stop
+    if mesh.ntst >= spec.adaptation.ntst_max and not fixed:
         err = float(np.max(error_estimate(mesh, x)))
         if err > UNREACHABLE_TOLERANCE_FACTOR * spec.adaptation.tol:
             raise ConvergenceError(
@@ -400,6 +520,7 @@ def _remesh(spec: OrbitSpec, segment: CollocationSegment, problem: Problem, u: n
     rest, trest = u[n:], tu[n:]
     period = float(rest[0]) if spec.field.autonomous else 0.0
     p = rest[segment.n_period :]
-    new_problem = orbit_problem(spec, new, x_new, period, p)
+    floquet_test = next(t for t in problem.tests if t.name == "po.floquet")
+    new_problem = orbit_problem(spec, new, x_new, period, p, reliable=floquet_test.data)
     return new_problem, np.concatenate([x_new.ravel(), rest]), np.concatenate([tx_new.ravel(), trest])
 
