@@ -1,0 +1,207 @@
+r"""The continuation problem of a forced periodic orbit by harmonic balance.
+
+Unknowns ``u = (X / L, Omega, eps)``: the Fourier coefficients of :mod:`contcore_hb.fourier`
+divided by a length scale ``L`` (so that arclength steps weigh amplitude and frequency
+comparably, spec harmonic_balance.md §1 "Continuation"), and the parameters ``Omega``,
+``eps``.  The zero function ``hb.balance`` is the residual of
+:class:`~contcore_hb.balance.HarmonicBalance` divided by ``L k_ref`` (``k_ref`` the largest
+diagonal entry of ``K``: the equations become dimensionless, of the size of ``X / L``) with
+its analytic sparse Jacobian.  The forcing fixes the phase, so there is no phase condition.
+
+The test function ``hb.stability`` computes the Floquet exponents by Hill's method
+(:mod:`contcore_hb.hill`) and records per point
+
+* ``n_unstable``, ``multipliers`` (``2 n`` when complete, else ``n_eigs`` padded with NaN),
+  ``hill.residual`` (largest eigenpair residual), ``hill.complete``;
+* ``hb.top``: the relative size of the highest harmonic, ``|(c_H, s_H)| / |X|`` (the
+  convergence indicator in ``H``);
+* ``amp.<output>``: ``max_t |w . x(t)|`` for every output of the system.
+
+Events: PD, SN, NS.  With all ``2 n`` multipliers the tests are those of collocation
+(:func:`contcore_po.bifurcation_tests`); with the exponents near the shift only, the largest
+real part of each kind (:func:`contcore_hb.hill.crossing_tests`), and a located event is kept
+only if an exponent of its kind lies on the imaginary axis there.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from attrs import frozen
+
+from contcore.errors import ProblemSpecError
+from contcore.problem import Problem, ProblemBuilder, TestResult
+from contcore_hb.balance import HarmonicBalance
+from contcore_hb.fourier import peak
+from contcore_hb.hill import crossing_kinds, crossing_tests, hill_exponents
+from contcore_po.floquet import bifurcation_tests, is_neimark_sacker
+
+#: A partial-spectrum event is kept if an exponent of its kind has ``|Re lambda| / Omega`` below this.
+ON_AXIS_TOL = 1e-5
+
+
+@frozen(kw_only=True, eq=False)
+class BalanceSpec:
+    """Everything but the solution that defines a harmonic-balance orbit problem.
+
+    Parameters
+    ----------
+    balance : HarmonicBalance
+        System and Fourier basis.
+    length : float
+        Scale ``L`` of the coefficients (units of ``x``).
+    unstable_tol : float
+        A multiplier counts as unstable if ``|mu| > 1 + unstable_tol``.
+    n_eigs, shift : int, float
+        Shift-invert Hill eigenvalues of large models (:func:`contcore_hb.hill.hill_exponents`).
+    name : str
+        Problem name.
+    """
+
+    balance: HarmonicBalance
+    length: float = 1.0
+    unstable_tol: float = 1e-6
+    n_eigs: int = 12
+    shift: float = 0.0
+    name: str = "hb"
+
+    @property
+    def force_scale(self) -> float:
+        """``L k_ref``: the residual's divisor."""
+        K = self.balance.system.K
+        diag = K.diagonal() if sp.issparse(K) else np.diag(K)
+        return self.length * float(np.max(np.abs(diag)))
+
+    def split(self, v: np.ndarray):
+        """``(X, Omega, eps)`` of ``v = (X / L, Omega, eps)``."""
+        return self.balance.coefficients(v[:-2]) * self.length, float(v[-2]), float(v[-1])
+
+
+def linear_coefficients(system, omega: float, eps: float) -> np.ndarray:
+    """First-harmonic coefficients of the linear forced response, ``(3, n)`` (``c_0 = 0``).
+
+    ``(K - Omega^2 M + i Omega C) Z = eps (a_c - i a_s)`` and
+    ``x = Re(Z e^{i tau}) = Re Z cos tau - Im Z sin tau``.
+    """
+    M, C, K = (sp.csc_matrix(a) for a in (system.M, system.C, system.K))
+    Z = spla.spsolve(sp.csc_matrix(K - omega**2 * M + 1j * omega * C), eps * system.forcing.complex_amplitude())
+    return np.stack([np.zeros(system.n), Z.real, -Z.imag])
+
+
+def harmonic_balance_orbit(system, omega: float, eps: float | None = None, *, harmonics: int = 7,
+                           samples: int | None = None, coefficients: np.ndarray | None = None,
+                           length: float = 1.0, unstable_tol: float = 1e-6, n_eigs: int = 12,
+                           shift: float = 0.0, name: str = "hb") -> Problem:
+    """The harmonic-balance problem of a forced orbit of ``system`` at ``Omega = omega``.
+
+    Parameters
+    ----------
+    system : MechanicalSystem
+        The forced system (second-order form).
+    omega : float
+        Start frequency ``Omega``.
+    eps : float or None
+        Forcing amplitude (default ``system.eps``).
+    harmonics, samples : int
+        ``H`` and ``N`` (default alias-free ``N = (d + 1) H + 1`` for degree ``d``).
+    coefficients : (m', n) array or None
+        Start coefficients in the layout of :mod:`contcore_hb.fourier` with any number of
+        harmonics (truncated or zero-padded to ``H``); default the linear forced response.
+    length : float
+        Scale ``L`` of the coefficients in the unknowns.
+    unstable_tol, n_eigs, shift, name
+        See :class:`BalanceSpec`.
+    """
+    eps = float(system.eps if eps is None else eps)
+    if not omega > 0 or not np.isfinite(omega):
+        raise ProblemSpecError(f"harmonic_balance_orbit: `omega` = {omega!r} must be positive")
+    if not length > 0:
+        raise ProblemSpecError(f"harmonic_balance_orbit: `length` = {length!r} must be positive")
+    balance = HarmonicBalance.of(system, harmonics, samples)
+    m = balance.basis.size
+    start = linear_coefficients(system, omega, eps) if coefficients is None else np.asarray(coefficients, float)
+    if start.ndim != 2 or start.shape[1] != system.n or start.shape[0] % 2 != 1:
+        raise ProblemSpecError(
+            f"harmonic_balance_orbit: `coefficients` must have shape (2 H' + 1, n = {system.n}), got {start.shape}")
+    X = np.zeros((m, system.n))
+    X[: min(m, start.shape[0])] = start[:m]
+    spec = BalanceSpec(balance=balance, length=float(length), unstable_tol=unstable_tol, n_eigs=int(n_eigs),
+                       shift=float(shift), name=name)
+    return balance_problem(spec, X, omega, eps)
+
+
+def balance_problem(spec: BalanceSpec, X: np.ndarray, omega: float, eps: float) -> Problem:
+    """Build the problem of the module docstring from coefficients ``X`` ``(m, n)``."""
+    balance = spec.balance
+    scale = spec.force_scale
+    b = ProblemBuilder(name=spec.name)
+    ix = b.add_unknowns("hb.X", np.asarray(X, float).ravel() / spec.length)
+    ip = b.add_unknowns("hb.p", [omega, eps])
+    iall = np.concatenate([ix, ip])
+
+    def residual(v, d):
+        Xv, w, e = spec.split(v)
+        return balance.residual(Xv, w, e).ravel() / scale
+
+    def jacobian(v, d):
+        Xv, w, e = spec.split(v)
+        jx, d_omega, d_eps = balance.jacobian(Xv, w, e)
+        return sp.hstack([jx * (spec.length / scale), sp.csr_array(np.column_stack([d_omega, d_eps]) / scale)],
+                         format="csr")
+
+    b.add_zero("hb.balance", residual, iall, dim=balance.size, jac=jacobian)
+    b.add_parameters(("Omega", "eps"), ip)
+    b.add_test("hb.stability", lambda v, d: _stability(spec, v), iall, events=("PD", "SN", "NS"),
+               classify=lambda v, d, event: _classify(spec, v, event))
+    b.set_metadata("hb.harmonics", balance.basis.harmonics)
+    b.set_metadata("hb.samples", balance.basis.samples)
+    b.set_metadata("hb.length", spec.length)
+    b.set_metadata("hb.n", balance.n)
+    return b.build()
+
+
+def exponents_at(spec: BalanceSpec, v: np.ndarray):
+    """:class:`~contcore_hb.hill.HillExponents` of the orbit ``v = (X / L, Omega, eps)``."""
+    X, omega, _ = spec.split(v)
+    d2, d1, d0 = spec.balance.hill_matrices(X, omega)
+    return hill_exponents(d2, d1, d0, omega, spec.balance.basis.size, spec.balance.n, n_eigs=spec.n_eigs,
+                          shift=spec.shift)
+
+
+def top_harmonic(X: np.ndarray) -> float:
+    """``|(c_H, s_H)| / |X|``: the convergence indicator in the number of harmonics."""
+    total = np.linalg.norm(X)
+    return float(np.linalg.norm(X[-2:]) / total) if total > 0 else 0.0
+
+
+def _stability(spec: BalanceSpec, v: np.ndarray) -> TestResult:
+    X, omega, _ = spec.split(v)
+    hill = exponents_at(spec, v)
+    if hill.complete:
+        tests = bifurcation_tests(hill.multipliers)
+        size = 2 * spec.balance.n
+    else:
+        tests = crossing_tests(hill.exponents, omega)
+        size = spec.n_eigs
+    mu = np.full(size, np.nan + 0j)
+    mu[: min(size, hill.multipliers.size)] = hill.multipliers[:size]
+    columns = {"n_unstable": hill.count_unstable(spec.unstable_tol), "multipliers": mu,
+               "hill.residual": float(np.max(hill.residuals)), "hill.complete": hill.complete,
+               "hb.top": top_harmonic(X)}
+    system = spec.balance.system
+    for out in system.outputs:
+        columns[f"amp.{out}"] = peak(X @ system.output_weights(out))
+    return TestResult(values=np.array([tests["PD"], tests["SN"], tests["NS"]]), columns=columns)
+
+
+def _classify(spec: BalanceSpec, v: np.ndarray, event: str) -> str | None:
+    hill = exponents_at(spec, v)
+    omega = spec.split(v)[1]
+    if hill.complete:
+        if event == "NS":
+            return "NS" if is_neimark_sacker(hill.multipliers) else None
+        return event
+    kinds = crossing_kinds(hill.exponents, omega)
+    on_axis = np.abs(hill.exponents.real) / omega < ON_AXIS_TOL
+    return event if np.any(on_axis & (kinds == event)) else None
