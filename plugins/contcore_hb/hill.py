@@ -12,8 +12,8 @@ family is the copy whose eigenvector is centred on the zeroth harmonic, so
 * **dense** (small ``n (2 H + 1)``): all eigenvalues, and the ``2 n`` of smallest ``|kappa|``
   are the exponents (symmetric sorting);
 * **shift-invert** (large models): the ``k`` eigenvalues nearest the real shift ``sigma``
-  (``scipy.sparse.linalg.eigs`` on ``(A - sigma B)^{-1} B``, one sparse complex-free real LU
-  of the ``n (2 H + 1)`` matrix ``Delta_0 + sigma Delta_1 + sigma^2 Delta_2``), copies with
+  (``scipy.sparse.linalg.eigs`` on ``(A - sigma B)^{-1} B``, one real sparse LU of the
+  ``n (2 H + 1)`` matrix ``Delta_0 + sigma Delta_1 + sigma^2 Delta_2``), copies with
   the same multiplier reduced to the one of smallest ``|kappa|``.  Near resonance the exponents
   that can cross the imaginary axis are those of the resonant modes, whose representatives lie
   near ``0``; the others are not computed.
@@ -97,7 +97,7 @@ def _residuals(delta2, delta1, delta0, lam, vectors):
 
 
 def hill_exponents(delta2, delta1, delta0, omega: float, m: int, n: int, *, n_eigs: int = 12,
-                   shift: float = 0.0) -> HillExponents:
+                   shift: float = 0.0, dense: bool | None = None) -> HillExponents:
     """Floquet exponents of the Hill problem (module docstring).
 
     Parameters
@@ -112,9 +112,12 @@ def hill_exponents(delta2, delta1, delta0, omega: float, m: int, n: int, *, n_ei
         Shift-invert path: eigenvalues computed near ``shift``.
     shift : float
         Real shift of the shift-invert path.
+    dense : bool or None
+        Force the dense (``True``) or shift-invert (``False``) path; default dense up to
+        :data:`DENSE_LIMIT` unknowns.
     """
     size = m * n
-    if size <= DENSE_LIMIT:
+    if (size <= DENSE_LIMIT) if dense is None else dense:
         lam, vectors = _dense(delta2, delta1, delta0, size)
         centres = harmonic_centres(vectors, m, n)
         keep = np.argsort(np.abs(centres), kind="stable")[: 2 * n]
