@@ -33,6 +33,7 @@ from contcore_recipes.homoclinic import (FAMILY_SETTINGS, TINF_ADAPTATION, frc_p
                                         tinf_curve)
 from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
 from contcore_recipes.validation import validate
+from contcore_hb import frc_po_hb
 from contcore_ssm import reduce
 
 log = logging.getLogger(__name__)
@@ -91,9 +92,12 @@ RECIPE_OPTIONS = {
                "steps": "max steps per direction (2000)"},
     "attractors": {"n_values": "number of Omega values (41)", "transient": "ROM time discarded (3000)",
                    "record": "ROM time recorded (1500)"},
-    "frc-po-full": {},
+    "frc-po-full": {"method": "hb for harmonic balance (default: collocation, or the problem's own method)",
+                    "harmonics": "harmonics of method=hb (7)"},
     "validate": {"index": "frc_qo point of the torus check (default: the largest stable torus)",
-                 "periods": "simulated forcing periods (200)"},
+                 "periods": "simulated forcing periods (200)",
+                 "method": "full-system FRC-PO: hb for harmonic balance (default: as frc-po-full)",
+                 "harmonics": "harmonics of method=hb (7)"},
 }
 
 
@@ -271,20 +275,33 @@ def run_attractors(defaults: ProblemDefaults, study: Study, **settings) -> list:
     return ["frc_po"]
 
 
-def run_frc_po_full(defaults: ProblemDefaults, study: Study, **settings) -> list:
-    """The full system's periodic orbits over ``Omega``: forced collocation from both ends, or
-    the problem's own method (``ProblemDefaults.full_frc``, e.g. shooting for FE models)."""
-    params, _, omega, _ = split_settings(defaults, settings, RECIPE_OPTIONS["frc-po-full"])
-    system = defaults.build(**params)
+def _full_method(defaults: ProblemDefaults, settings: dict) -> Callable:
+    """``full(study, system, omega_range) -> runs``: ``method=hb`` (harmonic balance with
+    ``harmonics`` harmonics) or the default, the problem's own method or forced collocation."""
+    method = settings.get("method", "default")
+    if method == "hb":
+        harmonics = recipe_option(settings, "harmonics", 7, int)
+        return lambda study, system, omega: frc_po_hb(study, system, omega, harmonics=harmonics)
+    if method != "default":
+        raise ProblemSpecError(f"setting `method` = {method!r} is not known; use method=hb or leave it out")
     if defaults.full_frc is not None:
-        return defaults.full_frc(study, system, omega)
-    return frc_po_full(study, system, omega, ntst=recipe_option(settings, "ntst", 40, int))
+        return defaults.full_frc
+    ntst = recipe_option(settings, "ntst", 40, int)
+    return lambda study, system, omega: frc_po_full(study, system, omega, ntst=ntst)
+
+
+def run_frc_po_full(defaults: ProblemDefaults, study: Study, **settings) -> list:
+    """The full system's periodic orbits over ``Omega``: forced collocation from both ends, the
+    problem's own method (``ProblemDefaults.full_frc``, e.g. shooting for FE models), or
+    harmonic balance (``method=hb``)."""
+    params, _, omega, _ = split_settings(defaults, settings, RECIPE_OPTIONS["frc-po-full"])
+    return _full_method(defaults, settings)(study, defaults.build(**params), omega)
 
 
 def run_validate(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """FRC-PO, FRC-QO, full-system FRC-PO; torus and HB/NS, SN/SN checks written to validation.json."""
     rom, omega = _frc(defaults, study, settings, "validate")
-    full = (defaults.full_frc or frc_po_full)(study, rom.system, omega)
+    full = _full_method(defaults, {k: v for k, v in settings.items() if k != "ntst"})(study, rom.system, omega)
     index = recipe_option(settings, "index", None, int)
     validate(study, rom, qo_run="frc_qo", index=index, po_run="frc_po", full_runs=full,
              n_periods=recipe_option(settings, "periods", 200, int))
@@ -300,7 +317,8 @@ _RECIPES = (
     ("tinf", run_tinf, "cycles of a fixed large period in (Omega, eps): homoclinic curve, critical eps"),
     ("isolas", run_isolas, "branches from ROM cycles found by simulation: isolas or connected"),
     ("attractors", run_attractors, "ROM attractor bifurcation diagram over Omega (max Re z1, stroboscopic outputs)"),
-    ("frc-po-full", run_frc_po_full, "full-system periodic orbits by forced collocation, or shooting for FE models (NS ~ ROM HB)"),
+    ("frc-po-full", run_frc_po_full,
+     "full-system periodic orbits by forced collocation, shooting for FE models, or method=hb (NS ~ ROM HB)"),
     ("validate", run_validate, "full-system checks: simulated torus vs ROM Poincare curve, HB/NS and SN distances"),
 )
 

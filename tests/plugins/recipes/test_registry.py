@@ -1,5 +1,6 @@
 """The recipes registered for a problem and their settings."""
 
+import numpy as np
 import pytest
 
 from contcore import Study
@@ -53,3 +54,19 @@ def test_full_system_recipe_uses_the_problems_own_method(tmp_path):
     entry = {e.name: e for e in recipe_entries(defaults)}["frc-po-full"]
     assert entry.run(Study(tmp_path), Omega=(1.0, 1.1)) == ["by_shooting"]
     assert calls == [(two_dof().name, (1.0, 1.1))]
+
+
+def test_full_system_recipe_by_harmonic_balance_matches_collocation(entries, tmp_path):
+    """``method=hb``: the right fold pair of the two-dof FRC, as collocation finds it (to 1e-7)."""
+    study = Study(tmp_path, save_every=1000)
+    hb_runs = entries["frc-po-full"].run(study, Omega=(1.02, 1.1), method="hb", harmonics="7")
+    assert hb_runs == ["frc_po_hb.up", "frc_po_hb.down"]
+    coll_runs = entries["frc-po-full"].run(study, Omega=(1.02, 1.1), ntst=30)
+    folds = {r: sorted(p.params["Omega"] for p in study.load(r).special("SN")) for r in hb_runs + coll_runs}
+    assert len(folds["frc_po_hb.down"]) == 2 == len(folds["frc_po_full.down"])
+    assert np.allclose(folds["frc_po_hb.down"], folds["frc_po_full.down"], rtol=1e-7, atol=0)
+
+
+def test_unknown_full_system_method_is_named(entries, tmp_path):
+    with pytest.raises(ProblemSpecError, match="`method`"):
+        entries["frc-po-full"].run(Study(tmp_path), Omega=(1.02, 1.1), method="magic")
