@@ -136,9 +136,38 @@ class HarmonicBalance:
         F[2] = eps * self.system.forcing.amplitude_sin
         return F
 
-    def _linear(self, X, omega):
+    @property
+    def M(self) -> sp.csr_array:
+        """Mass matrix (sparse)."""
+        return self._M
+
+    @property
+    def C(self) -> sp.csr_array:
+        """Damping matrix (sparse)."""
+        return self._C
+
+    @property
+    def K(self) -> sp.csr_array:
+        """Stiffness matrix (sparse)."""
+        return self._K
+
+    @property
+    def velocity_dependent(self) -> bool:
+        """Whether the nonlinear force reads velocities."""
+        return self._velocity
+
+    def mass_product(self, X: np.ndarray) -> np.ndarray:
+        """``X M^T`` (the mass applied to every harmonic)."""
+        return (self._M @ X.T).T
+
+    def damping_product(self, X: np.ndarray) -> np.ndarray:
+        """``X C^T``."""
+        return (self._C @ X.T).T
+
+    def linear_part(self, X: np.ndarray, omega: float) -> np.ndarray:
+        """``Omega^2 D^2 X M^T + Omega D X C^T + X K^T``."""
         D = self.basis.derivative
-        return (omega**2 * (D @ D @ (self._M @ X.T).T) + omega * (D @ (self._C @ X.T).T)
+        return (omega**2 * (D @ D @ self.mass_product(X)) + omega * (D @ self.damping_product(X))
                 + (self._K @ X.T).T)
 
     def samples(self, X: np.ndarray, omega: float):
@@ -149,7 +178,7 @@ class HarmonicBalance:
         """``R(X, Omega, eps)`` as ``(m, n)`` coefficients (module docstring)."""
         x, v = self.samples(X, omega)
         force = np.asarray(self.system.internal_force(x.T, v.T), float).T
-        return self._linear(X, omega) + self.basis.to_coefficients(force) - self.external(eps)
+        return self.linear_part(X, omega) + self.basis.to_coefficients(force) - self.external(eps)
 
     def linear_jacobian(self, omega: float) -> sp.csr_array:
         """``Omega^2 D^2 (x) M + Omega D (x) C + I (x) K``, the Jacobian at zero amplitude."""
@@ -220,7 +249,7 @@ class HarmonicBalance:
         jac = self.linear_jacobian(omega) + kt_h
         if dt_h is not None:
             jac = jac + omega * (dt_h @ sp.kron(sp.csr_array(D), sp.identity(self.n, format="csr")))
-        d_omega = (2 * omega * (D @ D @ (self._M @ X.T).T) + D @ (self._C @ X.T).T + dt_xtau)
+        d_omega = 2 * omega * (D @ D @ self.mass_product(X)) + D @ self.damping_product(X) + dt_xtau
         d_eps = -self.external(1.0)
         return sp.csr_array(jac), d_omega.ravel(), d_eps.ravel()
 

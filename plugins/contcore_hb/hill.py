@@ -21,7 +21,7 @@ family is the copy whose eigenvector is centred on the zeroth harmonic, so
 Multipliers are ``mu = exp(2 pi lambda / Omega)``.  Each exponent is classed by its
 imaginary part reduced to the fundamental strip ``(-Omega/2, Omega/2]``: real (a crossing is a
 fold, SN), ``Omega/2`` (PD) or complex (NS).  The residual
-``|Q(lambda) P| / (|Delta_0| + |lambda| |Delta_1| + |lambda|^2 |Delta_2|) |P|`` of each pair
+``|Q(lambda) P| / (|Delta_0 P| + |lambda| |Delta_1 P| + |lambda|^2 |Delta_2 P|)`` of each pair
 is reported.
 """
 
@@ -87,12 +87,16 @@ def _reduce_to_strip(lam: np.ndarray, omega: float) -> np.ndarray:
     return lam.real + 1j * imag
 
 
-def _residuals(delta2, delta1, delta0, lam, vectors):
-    norms = [spla.norm(d, 1) for d in (delta0, delta1, delta2)]
+def _residuals(products, lam, vectors):
+    """``|Q(lambda) p| / (|Delta_0 p| + |lambda| |Delta_1 p| + |lambda|^2 |Delta_2 p|)`` per pair.
+
+    ``products(p)`` returns ``(Delta_0 p, Delta_1 p, Delta_2 p)``.
+    """
     out = np.empty(lam.size)
     for i, (l, p) in enumerate(zip(lam, vectors.T)):
-        r = delta0 @ p + l * (delta1 @ p) + l**2 * (delta2 @ p)
-        out[i] = np.linalg.norm(r) / ((norms[0] + abs(l) * norms[1] + abs(l) ** 2 * norms[2]) * np.linalg.norm(p))
+        d0, d1, d2 = products(p)
+        scale = np.linalg.norm(d0) + abs(l) * np.linalg.norm(d1) + abs(l) ** 2 * np.linalg.norm(d2)
+        out[i] = np.linalg.norm(d0 + l * d1 + l**2 * d2) / scale
     return out
 
 
@@ -119,16 +123,55 @@ def hill_exponents(delta2, delta1, delta0, omega: float, m: int, n: int, *, n_ei
     size = m * n
     if (size <= DENSE_LIMIT) if dense is None else dense:
         lam, vectors = _dense(delta2, delta1, delta0, size)
-        centres = harmonic_centres(vectors, m, n)
-        keep = np.argsort(np.abs(centres), kind="stable")[: 2 * n]
         complete = True
     else:
-        lam, vectors = _shift_invert(delta2, delta1, delta0, size, n_eigs, shift)
-        centres = harmonic_centres(vectors, m, n)
-        keep = _one_per_family(lam, centres, omega)
+        q = sp.csc_matrix(delta0 + shift * delta1 + shift**2 * delta2)
+        lu = spla.splu(q, permc_spec="COLAMD")
+        shifted = sp.csr_array(delta1 + shift * delta2)
+        lam, vectors = _shift_invert(lu.solve, lambda y: shifted @ y, lambda y: delta2 @ y, size, n_eigs, shift)
         complete = False
+    return _exponents(lam, vectors, lambda p: (delta0 @ p, delta1 @ p, delta2 @ p), omega, m, n, complete)
+
+
+def hill_exponents_matrix_free(linearisation, omega: float, m: int, n: int, *, n_eigs: int = 12,
+                               shift: float = 0.0, rtol: float = 1e-10) -> HillExponents:
+    """The exponents nearest ``shift`` from the products of a :class:`~contcore_hb.linearisation.Linearisation`.
+
+    ``Q(shift)`` is inverted by preconditioned GMRES to ``rtol``; ``Delta_1``, ``Delta_2`` are
+    applied as products.
+    """
+    shape = (m, n)
+
+    def solve(r):
+        return linearisation.solve(r.reshape(shape), shift, rtol=rtol).ravel()
+
+    def shifted(p):
+        return delta1(p) + shift * delta2(p)
+
+    def delta1(p):
+        return linearisation.hill_damping(p.reshape(shape)).ravel()
+
+    def delta2(p):
+        return linearisation.balance.mass_product(p.reshape(shape)).ravel()
+
+    def products(p):
+        if np.iscomplexobj(p):
+            parts = [products(p.real), products(p.imag)]
+            return tuple(a + 1j * b for a, b in zip(*parts))
+        return linearisation.apply(p.reshape(shape)).ravel(), delta1(p), delta2(p)
+
+    lam, vectors = _shift_invert(solve, shifted, delta2, m * n, n_eigs, shift)
+    return _exponents(lam, vectors, products, omega, m, n, complete=False)
+
+
+def _exponents(lam, vectors, products, omega, m, n, complete) -> HillExponents:
+    centres = harmonic_centres(vectors, m, n)
+    if complete:
+        keep = np.argsort(np.abs(centres), kind="stable")[: 2 * n]
+    else:
+        keep = _one_per_family(lam, centres, omega)
     lam, vectors, centres = lam[keep], vectors[:, keep], centres[keep]
-    residuals = _residuals(delta2, delta1, delta0, lam, vectors)
+    residuals = _residuals(products, lam, vectors)
     lam = _reduce_to_strip(lam, omega)
     order = np.argsort(-lam.real, kind="stable")
     lam = lam[order]
@@ -144,19 +187,16 @@ def _dense(delta2, delta1, delta0, size):
     return lam, vectors[:size]
 
 
-def _shift_invert(delta2, delta1, delta0, size, n_eigs, sigma):
+def _shift_invert(solve, shifted, delta2, size, n_eigs, sigma):
     """``n_eigs`` eigenvalues nearest ``sigma`` by Arnoldi on ``(A - sigma B)^{-1} B``.
 
     ``(A - sigma B) (y1, y2) = (b1, b2)`` reduces to
-    ``Q(sigma) y1 = -(b2 + (Delta_1 + sigma Delta_2) b1)``, ``y2 = sigma y1 + b1``.
+    ``Q(sigma) y1 = -(b2 + (Delta_1 + sigma Delta_2) b1)``, ``y2 = sigma y1 + b1``; ``solve``
+    applies ``Q(sigma)^{-1}``, ``shifted`` the product with ``Delta_1 + sigma Delta_2``.
     """
-    q = sp.csc_matrix(delta0 + sigma * delta1 + sigma**2 * delta2)
-    lu = spla.splu(q, permc_spec="COLAMD")
-    shifted = sp.csr_array(delta1 + sigma * delta2)
-
     def apply(y):
-        b1, b2 = y[:size], delta2 @ y[size:]
-        y1 = -lu.solve(b2 + shifted @ b1)
+        b1, b2 = y[:size], delta2(y[size:])
+        y1 = -solve(b2 + shifted(b1))
         return np.concatenate([y1, sigma * y1 + b1])
 
     op = spla.LinearOperator((2 * size, 2 * size), matvec=apply, dtype=float)

@@ -6,7 +6,8 @@ comparably, spec harmonic_balance.md §1 "Continuation"), and the parameters ``O
 ``eps``.  The zero function ``hb.balance`` is the residual of
 :class:`~contcore_hb.balance.HarmonicBalance` divided by ``L k_ref`` (``k_ref`` the largest
 diagonal entry of ``K``: the equations become dimensionless, of the size of ``X / L``) with
-its analytic sparse Jacobian.  The forcing fixes the phase, so there is no phase condition.
+its analytic sparse Jacobian, or for large models its products and a mean-tangent
+preconditioner (:mod:`contcore_hb.linearisation`; the atlas then corrects by GMRES).  The forcing fixes the phase, so there is no phase condition.
 
 The test function ``hb.stability`` computes the Floquet exponents by Hill's method
 (:mod:`contcore_hb.hill`) and records per point
@@ -34,9 +35,12 @@ from contcore.errors import ProblemSpecError
 from contcore.problem import Problem, ProblemBuilder, TestResult
 from contcore_hb.balance import HarmonicBalance
 from contcore_hb.fourier import peak
-from contcore_hb.hill import crossing_kinds, crossing_tests, hill_exponents
+from contcore_hb.hill import crossing_kinds, crossing_tests, hill_exponents, hill_exponents_matrix_free
+from contcore_hb.linearisation import Linearisation
 from contcore_po.floquet import bifurcation_tests, is_neimark_sacker
 
+#: Larger problems (``n (2 H + 1)`` unknowns) are matrix-free by default.
+MATRIX_FREE_LIMIT = 5000
 #: A partial-spectrum event is kept if an exponent of its kind has ``|Re lambda| / Omega`` below this.
 ON_AXIS_TOL = 1e-5
 
@@ -54,7 +58,12 @@ class BalanceSpec:
     unstable_tol : float
         A multiplier counts as unstable if ``|mu| > 1 + unstable_tol``.
     n_eigs, shift : int, float
-        Shift-invert Hill eigenvalues of large models (:func:`contcore_hb.hill.hill_exponents`).
+        Shift-invert Hill eigenvalues of large models: the ``n_eigs`` nearest ``shift Omega``
+        (:func:`contcore_hb.hill.hill_exponents`).  The shift is off 0, where ``Q(0) = J_X`` is
+        singular at every fold.
+    matrix_free : bool
+        Products and the mean-tangent preconditioner instead of the assembled Jacobian
+        (:mod:`contcore_hb.linearisation`).
     name : str
         Problem name.
     """
@@ -63,7 +72,8 @@ class BalanceSpec:
     length: float = 1.0
     unstable_tol: float = 1e-6
     n_eigs: int = 12
-    shift: float = 0.0
+    shift: float = 1e-3
+    matrix_free: bool = False
     name: str = "hb"
 
     @property
@@ -92,7 +102,7 @@ def linear_coefficients(system, omega: float, eps: float) -> np.ndarray:
 def harmonic_balance_orbit(system, omega: float, eps: float | None = None, *, harmonics: int = 7,
                            samples: int | None = None, coefficients: np.ndarray | None = None,
                            length: float = 1.0, unstable_tol: float = 1e-6, n_eigs: int = 12,
-                           shift: float = 0.0, name: str = "hb") -> Problem:
+                           shift: float = 1e-3, matrix_free: bool | None = None, name: str = "hb") -> Problem:
     """The harmonic-balance problem of a forced orbit of ``system`` at ``Omega = omega``.
 
     Parameters
@@ -110,6 +120,8 @@ def harmonic_balance_orbit(system, omega: float, eps: float | None = None, *, ha
         harmonics (truncated or zero-padded to ``H``); default the linear forced response.
     length : float
         Scale ``L`` of the coefficients in the unknowns.
+    matrix_free : bool or None
+        Default: above :data:`MATRIX_FREE_LIMIT` unknowns.
     unstable_tol, n_eigs, shift, name
         See :class:`BalanceSpec`.
     """
@@ -126,8 +138,9 @@ def harmonic_balance_orbit(system, omega: float, eps: float | None = None, *, ha
             f"harmonic_balance_orbit: `coefficients` must have shape (2 H' + 1, n = {system.n}), got {start.shape}")
     X = np.zeros((m, system.n))
     X[: min(m, start.shape[0])] = start[:m]
+    matrix_free = balance.size > MATRIX_FREE_LIMIT if matrix_free is None else bool(matrix_free)
     spec = BalanceSpec(balance=balance, length=float(length), unstable_tol=unstable_tol, n_eigs=int(n_eigs),
-                       shift=float(shift), name=name)
+                       shift=float(shift), matrix_free=matrix_free, name=name)
     return balance_problem(spec, X, omega, eps)
 
 
@@ -150,7 +163,23 @@ def balance_problem(spec: BalanceSpec, X: np.ndarray, omega: float, eps: float) 
         return sp.hstack([jx * (spec.length / scale), sp.csr_array(np.column_stack([d_omega, d_eps]) / scale)],
                          format="csr")
 
-    b.add_zero("hb.balance", residual, iall, dim=balance.size, jac=jacobian)
+    if spec.matrix_free:
+        linearised = _LastLinearisation(spec)
+
+        def jvp(v, w, d):
+            lin, X = linearised.at(v)
+            out = (lin.apply(balance.coefficients(w[:-2]) * spec.length) + lin.d_omega(X) * w[-2]
+                   - balance.external(1.0) * w[-1])
+            return out.ravel() / scale
+
+        def preconditioner(v, d):
+            lin, _ = linearised.at(v)
+            return np.arange(balance.size), lambda r: (lin.precondition(balance.coefficients(r) * scale)
+                                                       / spec.length).ravel()
+
+        b.add_zero("hb.balance", residual, iall, dim=balance.size, jvp=jvp, preconditioner=preconditioner)
+    else:
+        b.add_zero("hb.balance", residual, iall, dim=balance.size, jac=jacobian)
     b.add_parameters(("Omega", "eps"), ip)
     b.add_test("hb.stability", lambda v, d: _stability(spec, v), iall, events=("PD", "SN", "NS"),
                classify=lambda v, d, event: _classify(spec, v, event))
@@ -161,12 +190,29 @@ def balance_problem(spec: BalanceSpec, X: np.ndarray, omega: float, eps: float) 
     return b.build()
 
 
+class _LastLinearisation:
+    """The :class:`Linearisation` at the last ``v`` asked for (the corrector asks many times per point)."""
+
+    def __init__(self, spec: BalanceSpec):
+        self.spec, self.key, self.value = spec, None, None
+
+    def at(self, v: np.ndarray):
+        key = np.asarray(v, float).tobytes()
+        if key != self.key:
+            X, omega, _ = self.spec.split(v)
+            self.key, self.value = key, (Linearisation(self.spec.balance, X, omega), X)
+        return self.value
+
+
 def exponents_at(spec: BalanceSpec, v: np.ndarray):
     """:class:`~contcore_hb.hill.HillExponents` of the orbit ``v = (X / L, Omega, eps)``."""
     X, omega, _ = spec.split(v)
+    if spec.matrix_free:
+        return hill_exponents_matrix_free(Linearisation(spec.balance, X, omega), omega, spec.balance.basis.size,
+                                          spec.balance.n, n_eigs=spec.n_eigs, shift=spec.shift * omega)
     d2, d1, d0 = spec.balance.hill_matrices(X, omega)
     return hill_exponents(d2, d1, d0, omega, spec.balance.basis.size, spec.balance.n, n_eigs=spec.n_eigs,
-                          shift=spec.shift)
+                          shift=spec.shift * omega)
 
 
 def top_harmonic(X: np.ndarray) -> float:
