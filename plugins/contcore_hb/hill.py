@@ -134,7 +134,7 @@ def hill_exponents(delta2, delta1, delta0, omega: float, m: int, n: int, *, n_ei
 
 
 def hill_exponents_matrix_free(linearisation, omega: float, m: int, n: int, *, n_eigs: int = 12,
-                               shift: float = 0.0, rtol: float = 1e-10) -> HillExponents:
+                               shift: float = 0.0, rtol: float = 1e-8) -> HillExponents:
     """The exponents nearest ``shift`` from the products of a :class:`~contcore_hb.linearisation.Linearisation`.
 
     ``Q(shift)`` is inverted by preconditioned GMRES to ``rtol``; ``Delta_1``, ``Delta_2`` are
