@@ -50,3 +50,19 @@ def test_matrix_free_exponents_are_the_assembled_shift_invert_exponents(state):
     assert free.multipliers.size == assembled.multipliers.size >= 2
     assert np.allclose(free.exponents, assembled.exponents, atol=1e-8)
     assert np.max(free.residuals) < 1e-9
+
+
+def test_matrix_free_continuation_follows_the_assembled_one():
+    """Two-dof from Omega = 1.1, five equal steps: the same orbits and stability either way."""
+    from contcore.atlas import Settings, continuation
+    from contcore_hb.orbit import harmonic_balance_orbit
+    from contcore_oscillators.two_dof import two_dof
+
+    settings = Settings(h0=0.02, hmin=0.02, hmax=0.02, max_steps=5, directions=(-1,), krylov_rtol=1e-11,
+                        max_krylov=60)
+    runs = [continuation(harmonic_balance_orbit(two_dof(), 1.1, harmonics=5, matrix_free=free, n_eigs=8),
+                         ("Omega",), settings=settings) for free in (False, True)]
+    assembled, free = runs
+    assert free.n_points == assembled.n_points == 6
+    assert np.allclose(np.array(free.solutions), np.array(assembled.solutions), atol=1e-8)
+    assert np.array_equal(free.column("n_unstable"), assembled.column("n_unstable"))
