@@ -15,7 +15,14 @@ from attrs import frozen
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
 from contcore_ep.stability import classify_hopf, dense_tests, sparse_tests
-from contcore_ep.vector_field import VectorField
+from contcore_ep.vector_field import VectorField, real_vector
+
+
+# rank loss of [f_x  f_p] is judged scale-free, smallest singular value against the next one:
+# an SN zero located next to a branch point (where the corrector is ill-conditioned, so the
+# location is only accurate to ~1e-5) still counts as that branch point, while at a fold the
+# parameter columns keep the matrix of full rank with a ratio of order one
+BP_RANK_TOL = 1e-3
 
 
 @frozen(kw_only=True, eq=False)
@@ -69,7 +76,9 @@ def _classify(v, data, event):
     if event == "SN" and data.dim <= data.dense_limit:
         full = np.asarray(_jacobian(v, data).toarray() if sp.issparse(_jacobian(v, data)) else _jacobian(v, data))
         sv = np.linalg.svd(full, compute_uv=False)
-        return "BP" if sv[-1] < 1e-6 * max(1.0, sv[0]) else "SN"
+        if sv.size == 1:  # one equation: rank loss means the whole row vanishes
+            return "BP" if sv[0] < 1e-6 else "SN"
+        return "BP" if sv[-1] < BP_RANK_TOL * sv[-2] else "SN"
     return event
 
 
@@ -92,7 +101,7 @@ def equilibrium_problem(field: VectorField, x0, p0, name: str = "ep", stability:
     """
     if not field.autonomous:
         raise ProblemSpecError(f"{field.name} is non-autonomous; equilibria need x' = f(x, p)")
-    x0 = np.asarray(x0, dtype=float).reshape(-1)
+    x0 = real_vector(x0, "x0")
     if isinstance(p0, dict):
         missing = [k for k in field.parameters if k not in p0]
         if missing:
@@ -103,7 +112,7 @@ def equilibrium_problem(field: VectorField, x0, p0, name: str = "ep", stability:
                 f"`p0` names unknown parameters {unknown}; {field.name} has parameters {field.parameters}"
             )
         p0 = [p0[k] for k in field.parameters]
-    p0 = np.asarray(p0, dtype=float).reshape(-1)
+    p0 = real_vector(p0, "p0")
     if x0.shape != (field.dim,):
         raise ProblemSpecError(f"`x0` has shape {x0.shape}, expected ({field.dim},) for {field.name}")
     if p0.shape != (field.npar,):

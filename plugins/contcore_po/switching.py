@@ -29,6 +29,7 @@ from contcore.errors import ProblemSpecError
 from contcore.newton import WorkCounters, bordered
 from contcore.problem import Problem
 from contcore_coll.mesh import Mesh
+from contcore_coll.mesh_adaptation import equidistributed_mesh, transfer
 from contcore_ep.hopf import hopf_data
 from contcore_ep.vector_field import VectorField
 from contcore_po.floquet import variational_solution
@@ -37,6 +38,7 @@ from contcore_po.periodic_orbit import (
     multipliers_at,
     orbit_problem,
     parameter_vector,
+    rotations_of,
     segment_of,
 )
 
@@ -161,8 +163,8 @@ def cycles_from_hopf(field: VectorField, point=None, *, x=None, p=None, omega=No
     return BranchStart(problem=problem, direction=direction, parent=parent)
 
 
-def doubled_cycles(field: VectorField, point, *, amplitude: float = 1e-2, parent=None,
-                   **options) -> BranchStart:
+def doubled_cycles(field: VectorField, point, *, amplitude: float = 1e-2, ntst: int | None = None,
+                   parent=None, **options) -> BranchStart:
     """Start the period-doubled family at a ``PD`` point of a ``contcore_po`` run.
 
     Parameters
@@ -173,11 +175,17 @@ def doubled_cycles(field: VectorField, point, *, amplitude: float = 1e-2, parent
         A PD point (its ``u``, ``params`` and ``coll.*``/``po.*`` metadata are used).
     amplitude : float
         ``max_tau |psi(tau)|`` of the perturbation along the Floquet eigenfunction.
+    ntst : int, optional
+        Mesh intervals of the doubled orbit (AUTO's NTST of the new run).  By default the
+        point's mesh traversed twice, ``2 ntst`` intervals; otherwise the doubled orbit is
+        moved onto ``ntst`` intervals equidistributing its collocation error.
     parent : tuple, optional
         ``(run, label)`` for provenance.
     **options
         Further :class:`~contcore_po.periodic_orbit.OrbitSpec` fields of the new problem.
     """
+    if ntst is not None and (int(ntst) != ntst or ntst < 1):
+        raise ProblemSpecError(f"doubled_cycles: `ntst` must be a positive integer, got {ntst!r}")
     segment = segment_of(field, point.metadata)
     v = np.asarray(point.u, float)
     x, period, p = segment.split(v)
@@ -197,7 +205,14 @@ def doubled_cycles(field: VectorField, point, *, amplitude: float = 1e-2, parent
     doubled = Mesh(breaks, mesh.basis)
     shape = np.concatenate([psi[:-1], np.real(mu) * psi])
     shape = shape / np.max(np.abs(shape))
-    x2 = np.concatenate([x[:-1], x]) + amplitude * shape
+    # a rotation traversed twice gains twice its turns
+    windings = np.asarray(rotations_of(point.metadata) or np.zeros(field.dim, dtype=int))
+    x2 = np.concatenate([x[:-1], x + 2.0 * np.pi * windings]) + amplitude * shape
+    options.setdefault("rotations", tuple(2 * windings) if np.any(windings) else ())
+    if ntst is not None:
+        moved = equidistributed_mesh(doubled, x2, int(ntst))
+        x2, shape = transfer(doubled, moved, x2), transfer(doubled, moved, shape)
+        doubled = moved
     periods = 2 * segment.periods if not field.autonomous else 1
     spec = _spec(field, mesh.ncol, options, periods=periods)
     problem = orbit_problem(spec, doubled, x2, 2.0 * period, p)
@@ -234,6 +249,7 @@ def cycles_from_branch_point(field: VectorField, point, active, *, amplitude: fl
     segment = segment_of(field, point.metadata)
     v = np.asarray(point.u, float)
     x, period, p = segment.split(v)
+    options.setdefault("rotations", rotations_of(point.metadata))
     spec = _spec(field, segment.mesh.ncol, options, periods=segment.periods)
     problem = orbit_problem(spec, segment.mesh, x, period, p)
     system = ExtendedSystem(problem, active, dict(point.params), WorkCounters())
