@@ -46,7 +46,7 @@ def test_gmres_solve_inverts_the_jacobian(state):
 def test_matrix_free_exponents_are_the_assembled_shift_invert_exponents(state):
     balance, X, lin = state
     assembled = hill_exponents(*balance.hill_matrices(X, 0.9), 0.9, 7, 2, n_eigs=8, shift=1e-3, dense=False)
-    free = hill_exponents_matrix_free(lin, 0.9, 7, 2, n_eigs=8, shift=1e-3)
+    free = hill_exponents_matrix_free(lin, 0.9, 7, 2, n_eigs=8, shift=1e-3, rtol=1e-10)
     assert free.multipliers.size == assembled.multipliers.size >= 2
     assert np.allclose(free.exponents, assembled.exponents, atol=1e-8)
     assert np.max(free.residuals) < 1e-9
