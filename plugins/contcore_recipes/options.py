@@ -186,6 +186,11 @@ def common_options(order: int, omega_range: tuple) -> tuple:
 
 _QO_STEPS = Option(name="qo_steps", kind="int", default=None, minimum=1,
                    help="maximum number of steps of the FRC-QO (default: that of QO_SETTINGS)")
+_METHOD = Option(name="method", kind="str",
+                 help="full-system FRC-PO method: hb for harmonic balance (default: forced collocation, "
+                      "or the problem's own method, e.g. shooting for the shell)")
+_HARMONICS = Option(name="harmonics", kind="int", default=7, minimum=1, maximum=200,
+                    help="harmonics of method=hb")
 _STEPS = {n: Option(name="steps", kind="int", default=n, minimum=1, help="maximum steps per direction")
           for n in (400, 2000)}
 
@@ -226,8 +231,9 @@ RECIPES = {
         Option(name="record", kind="float", default=1500.0, minimum=0.0,
                help="simulated time of the reduced model recorded at each Omega"),
     ),
-    "frc-po-full": (),
+    "frc-po-full": (_METHOD, _HARMONICS),
     "validate": (
+        _METHOD, _HARMONICS,
         Option(name="index", kind="int", minimum=0,
                help="frc_qo point of the torus check (default: the largest stable torus)"),
         Option(name="periods", kind="int", default=200, minimum=1, help="simulated forcing periods"),
