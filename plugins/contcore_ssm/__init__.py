@@ -10,10 +10,12 @@ Public API
     Underdamped modes sorted by frequency (dense QZ, proportional-damping shortcut, or sparse
     shift-invert), gauge ``||v|| = 1``, largest displacement entry real positive, ``u^* B v = 1``.
 ``reduce(system, master, order, resonance=None, *, formulation="second", reltol=0.5, frequency_tol=0.05,
-         spectrum=None, spectral_method="auto", use_symmetry=True) -> ReducedModel``
+         spectrum=None, spectral_method="auto", use_symmetry=True, gauge="normal-form") -> ReducedModel``
     The SSM over the master modes with the declared internal resonance ``(m_1, ..., m_M)``
-    (``ResonanceError`` if the spectrum contradicts it), normal-form reduced dynamics, and the
-    leading-order forced part.
+    (``ResonanceError`` if the spectrum contradicts it), normal-form-style reduced dynamics, and the
+    leading-order forced part.  ``gauge="ssmtool"`` takes SSMTool's (the paper's) minimum-norm
+    solutions at exact resonances, ``"normal-form"`` the bordered ``u_i^* B W_m = 0`` ones
+    (:mod:`contcore_ssm.homological`).
 
 ``ReducedModel`` (frozen):
 

@@ -14,14 +14,23 @@ gauge-fixed by :mod:`contcore_ssm.homological`.  Conjugate symmetry of a real sy
 from __future__ import annotations
 
 import logging
+import warnings
 
 import numpy as np
 import scipy.sparse as sp
 from attrs import field, frozen
 
 from contcore.arrays import readonly
+from contcore.errors import ProblemSpecError
 from contcore_ssm.composition import NonlinearComposition
-from contcore_ssm.homological import FirstOrderSolver, SecondOrderSolver
+from contcore_ssm.homological import (
+    EXACT_RESONANCE_TOL,
+    GAUGES,
+    NEAR_EXACT_FACTOR,
+    FirstOrderSolver,
+    NearExactResonanceWarning,
+    SecondOrderSolver,
+)
 from contcore_ssm.multi_index import MonomialBasis
 from contcore_ssm.resonance import check_inner_resonances, coordinate_frequencies, resonant_coordinates
 
@@ -44,6 +53,8 @@ class AutonomousSSM:
         Coordinate eigenvalues ``(lambda_1, conj lambda_1, ...)``.
     nu : (l,) int
         Coordinate frequencies ``(m_1, -m_1, ...)`` of the declared resonance.
+    gauge : str
+        Gauge of the resonant solves (:mod:`contcore_ssm.homological`).
     """
 
     basis: MonomialBasis
@@ -51,6 +62,7 @@ class AutonomousSSM:
     R: np.ndarray = field(converter=readonly)
     lam: np.ndarray = field(converter=readonly)
     nu: np.ndarray = field(converter=readonly)
+    gauge: str = "normal-form"
 
     @property
     def order(self) -> int:
@@ -96,6 +108,25 @@ def _mixed_term_matrix(basis: MonomialBasis, R: np.ndarray, k: int, targets: np.
     )
 
 
+def _warn_near_exact(basis: MonomialBasis, nu: np.ndarray, lam: np.ndarray) -> None:
+    """Warn where a resonant solve's detuning is just above :data:`EXACT_RESONANCE_TOL`."""
+    for col in np.flatnonzero(basis.orders >= 2):
+        m = basis.indices[col]
+        for a in resonant_coordinates(m, nu):
+            detuning = abs(m @ lam - lam[a]) / abs(lam[a])
+            if EXACT_RESONANCE_TOL < detuning <= NEAR_EXACT_FACTOR * EXACT_RESONANCE_TOL:
+                warnings.warn(
+                    f"monomial {tuple(m.tolist())} in the equation of coordinate {a} has relative detuning "
+                    f"{detuning:.3g}, just above EXACT_RESONANCE_TOL = {EXACT_RESONANCE_TOL:g}: the 'ssmtool' "
+                    "gauge solves it as regular (normal-form gauge), and its coefficients jump to the "
+                    "minimum-norm ones if the detuning drops below the tolerance; compare with "
+                    "gauge='normal-form' to see how much the predictions depend on it",
+                    NearExactResonanceWarning,
+                    stacklevel=3,
+                )
+                return
+
+
 def _swap_pairs(R: np.ndarray) -> np.ndarray:
     """``P R``: swap the rows of each conjugate pair."""
     l = R.shape[0]
@@ -104,7 +135,8 @@ def _swap_pairs(R: np.ndarray) -> np.ndarray:
 
 
 def compute_autonomous_ssm(system, spectrum, master, resonance, order: int, *, formulation: str = "second",
-                           use_symmetry: bool = True, reltol: float = 0.5) -> AutonomousSSM:
+                           use_symmetry: bool = True, reltol: float = 0.5,
+                           gauge: str = "normal-form") -> AutonomousSSM:
     """Solve the homological equations of orders ``2..order``.
 
     Parameters
@@ -123,7 +155,11 @@ def compute_autonomous_ssm(system, spectrum, master, resonance, order: int, *, f
         Solve only one multi-index per conjugate pair (``False`` solves all, for checking).
     reltol : float
         Near-resonance tolerance of the undeclared-resonance check (spec §2.3, 0.5).
+    gauge : {"normal-form", "ssmtool"}
+        Gauge of the resonant solves (:mod:`contcore_ssm.homological`, spec §2.4).
     """
+    if gauge not in GAUGES:
+        raise ProblemSpecError(f"`gauge` = {gauge!r}; use one of {GAUGES}")
     phi, theta, lam = master_coordinates(spectrum, master)
     nu = coordinate_frequencies(resonance)
     l = lam.size
@@ -138,8 +174,10 @@ def compute_autonomous_ssm(system, spectrum, master, resonance, order: int, *, f
         R[a, col] = lam[a]
     if order >= 2:
         check_inner_resonances(basis.indices[basis.orders >= 2], nu, lam, reltol)
+        if gauge == "ssmtool":
+            _warn_near_exact(basis, nu, lam)
     solver_cls = {"second": SecondOrderSolver, "first": FirstOrderSolver}[formulation]
-    solver = solver_cls(system, phi, theta, lam)
+    solver = solver_cls(system, phi, theta, lam, gauge)
     composition = NonlinearComposition(system, basis)
     for k in range(2, order + 1):
         targets = basis.representatives(k) if use_symmetry else basis.of_order(k)
@@ -154,4 +192,4 @@ def compute_autonomous_ssm(system, spectrum, master, resonance, order: int, *, f
             W[:, conj] = np.conj(W[:, targets])
             R[:, conj] = _swap_pairs(np.conj(R[:, targets]))
         logger.info("SSM order %d: %d multi-indices solved", k, targets.size)
-    return AutonomousSSM(basis, W, R, lam, nu)
+    return AutonomousSSM(basis, W, R, lam, nu, gauge)

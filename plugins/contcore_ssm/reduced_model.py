@@ -95,7 +95,8 @@ class ReducedModel:
 
     def resonance_report(self) -> str:
         """Human-readable table of the resonant monomials and their coefficients."""
-        lines = [f"resonance {self.resonance}, master modes {self.master}, order {self.order}"]
+        lines = [f"resonance {self.resonance}, master modes {self.master}, order {self.order}, "
+                 f"gauge {self.ssm.gauge}"]
         for term in self.resonant_monomials:
             lines.append(
                 f"  q{term.mode + 1}' : order {term.order}  exponents {term.exponents}  "
@@ -321,7 +322,7 @@ def _backtrack(field, p, x, step, norm0):
 
 def reduce(system, master, order: int, resonance=None, *, formulation: str = "second", reltol: float = 0.5,
            frequency_tol: float = 0.05, spectrum: LinearSpectrum | None = None,
-           spectral_method: str = "auto", use_symmetry: bool = True) -> ReducedModel:
+           spectral_method: str = "auto", use_symmetry: bool = True, gauge: str = "normal-form") -> ReducedModel:
     """SSM reduction of a forced mechanical system over ``master`` modes.
 
     Parameters
@@ -346,6 +347,11 @@ def reduce(system, master, order: int, resonance=None, *, formulation: str = "se
         ``method`` of :func:`linear_spectrum`.
     use_symmetry : bool
         Exploit conjugate symmetry (half the solves).
+    gauge : {"normal-form", "ssmtool"}
+        Gauge of the resonant homological solves (spec §2.4, :mod:`contcore_ssm.homological`):
+        ``"normal-form"`` (``u_i^* B W_m = 0``) or ``"ssmtool"`` (SSMTool's, hence the paper's:
+        Euclidean minimum-norm ``W_m`` at exact resonance).  The gauge changes the coefficients
+        from order 3 on, and the predictions by the truncation error.
 
     Returns
     -------
@@ -374,7 +380,7 @@ def reduce(system, master, order: int, resonance=None, *, formulation: str = "se
     _check_stable_origin(spectrum.eigenvalues, master)
     base = check_resonance(spectrum.frequencies[list(master)], resonance, frequency_tol)
     ssm = compute_autonomous_ssm(system, spectrum, master, resonance, int(order), formulation=formulation,
-                                 use_symmetry=use_symmetry, reltol=reltol)
+                                 use_symmetry=use_symmetry, reltol=reltol, gauge=gauge)
     _, theta, _ = master_coordinates(spectrum, master)
     dynamics = _reduced_dynamics(ssm, spectrum.eigenvalues[list(master)], resonance,
                                  modal_force(system, theta, resonance))
