@@ -25,7 +25,7 @@ def main(out_dir, quick: bool = False) -> dict:
     Returns the figure paths, the HB frequencies of the FRC-PO, the first Omega of the
     FRC-QO and the PD and SN frequencies found on it.
     """
-    rom = reduce(beam(eps=0.01), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(beam(eps=0.01), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     return frc_qo_figures(rom, (39.2, 39.7), (39.44, 39.52), ("q1", "q2"), out_dir, "HB2po_q1_q2",
                           "FRC-PO and FRC-QO, curved beam, eps = 0.01, O(3)", quick=quick)
 

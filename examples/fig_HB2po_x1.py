@@ -25,7 +25,7 @@ def main(out_dir, quick: bool = False) -> dict:
     Returns the figure paths, the HB frequencies of the FRC-PO, the first Omega of the
     FRC-QO and the PD and SN frequencies found on it.
     """
-    rom = reduce(two_dof(eps=0.01), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(two_dof(eps=0.01), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     return frc_qo_figures(rom, (0.7, 1.1), (0.975, 1.022), ("x1", "x2"), out_dir, "HB2po_x1",
                           "FRC-PO and FRC-QO, two-dof, eps = 0.01, O(3)", quick=quick)
 

@@ -53,7 +53,7 @@ def main(out_dir, quick: bool = False) -> dict:
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    rom = reduce(shell(), master=(0, 1), order=5, resonance=(1, 2))
+    rom = reduce(shell(), master=(0, 1), order=5, resonance=(1, 2), gauge="ssmtool")
     study = fresh_study(out / "study_HB2po_z1_z2")
     po = frc_po(study, rom, OMEGA_RANGE, outputs=OUTPUTS)
     settings = attrs.evolve(QO_SETTINGS, max_steps=60) if quick else QO_SETTINGS

@@ -48,7 +48,7 @@ def main(out_dir, quick: bool = False) -> dict:
     """Write ``L3_x2.png``; return it with the PD frequencies of each level of the cascade."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    rom = reduce(two_dof(eps=0.01), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(two_dof(eps=0.01), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     study = fresh_study(out / "study_L3_x2")
     frc_po(study, rom, OMEGA_RANGE)
     frc_qo(study, rom, "frc_po", hb=0)

@@ -64,7 +64,7 @@ def main(out_dir, quick: bool = False) -> dict:
     """Write ``PD2po_z1.png``; return it with the PD frequencies and periods of each level."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    rom = reduce(shell(), master=(0, 1), order=5, resonance=(1, 2))
+    rom = reduce(shell(), master=(0, 1), order=5, resonance=(1, 2), gauge="ssmtool")
     study = fresh_study(out / "study_PD2po_z1")
     frc_po(study, rom, OMEGA_RANGE, outputs=OUTPUTS)
     qo = frc_qo(study, rom, "frc_po", hb=0, outputs=OUTPUTS)

@@ -50,7 +50,7 @@ def main(out_dir, quick: bool = False) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     n_record = 256 if quick else 1024
     system = two_dof(eps=EPS)
-    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     rom_points = reduced_section(rom, n_record)
     full_points = stroboscopic_section(system.first_order_field(), rom_points[:, 0], [OMEGA, EPS],
                                        n_periods=n_record, rtol=1e-9, atol=1e-11).states

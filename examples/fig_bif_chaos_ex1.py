@@ -46,7 +46,7 @@ def main(out_dir, quick: bool = False) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     sweep = _sweep(quick)
-    rom = reduce(two_dof(eps=EPS), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(two_dof(eps=EPS), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     field = rom.cartesian
     diagram = attractor_diagram(
         field, [OMEGA_RANGE[0], EPS], "Omega", sweep["values"], [START],

@@ -42,7 +42,7 @@ def main(out_dir, quick: bool = False) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     sweep = _sweep(quick)
-    rom = reduce(beam(eps=EPS), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(beam(eps=EPS), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     field = rom.cartesian
     fig, axes = plt.subplots(2, 1, figsize=(6, 7))
     distinct = []

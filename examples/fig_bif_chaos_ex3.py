@@ -51,7 +51,7 @@ def main(out_dir, quick: bool = False) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     sweep = _sweep(quick)
-    rom = reduce(shell(), master=(0, 1), order=5, resonance=(1, 2))
+    rom = reduce(shell(), master=(0, 1), order=5, resonance=(1, 2), gauge="ssmtool")
     field = rom.cartesian
     start = rom.initial_fixed_point(WINDOW[0], EPS)
     start = start + 1e-2 * np.max(np.abs(start)) * np.ones(start.size)  # off the unstable orbit

@@ -79,7 +79,7 @@ def main(out_dir, quick: bool = False) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     n = _settings(quick)
-    rom = reduce(beam(eps=EPS), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(beam(eps=EPS), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     fig, axes = plt.subplots(2, 2, figsize=(11, 8))
     result = {"figures": [], "Omega": (OMEGA_E, OMEGA_F), "torus": [], "chaos": []}
     for row, (omega, point) in enumerate(((OMEGA_E, "E"), (OMEGA_F, "F"))):

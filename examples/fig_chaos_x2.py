@@ -55,7 +55,7 @@ def main(out_dir, quick: bool = False) -> dict:
     n = _durations(quick)
     period = 2 * np.pi / OMEGA
     system = two_dof(eps=EPS)
-    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     rom_points = reduced_section(rom, n, period)
     full = stroboscopic_section(system.first_order_field(), rom_points[:, -1], [OMEGA, EPS],
                                 n_periods=n["full_record"], n_transient=0)

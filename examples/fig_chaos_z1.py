@@ -52,7 +52,7 @@ def main(out_dir, quick: bool = False) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     n = _durations(quick)
-    rom = reduce(shell(), master=(0, 1), order=5, resonance=(1, 2))
+    rom = reduce(shell(), master=(0, 1), order=5, resonance=(1, 2), gauge="ssmtool")
     p = np.array([OMEGA, EPS])
     period = 2 * np.pi / OMEGA
     start = rom.initial_fixed_point(OMEGA, EPS)

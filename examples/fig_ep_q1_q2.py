@@ -24,7 +24,7 @@ def main(out_dir, quick: bool = False) -> dict:
     ``quick`` takes longer steps (same curve, coarser drawing). Returns the figure paths and
     the frequencies of the SN and HB points.
     """
-    rom = reduce(beam(eps=0.01), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(beam(eps=0.01), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     return frc_po_figures(rom, (39.2, 39.7), ("q1", "q2"), out_dir, "ep_q1_q2",
                           "FRC-PO, curved beam, eps = 0.01, O(3)", quick_hmax=0.2 if quick else None)
 

@@ -23,7 +23,7 @@ def main(out_dir, quick: bool = False) -> dict:
     ``quick`` takes longer steps (same curve, coarser drawing). Returns the figure paths and
     the frequencies of the SN and HB points.
     """
-    rom = reduce(two_dof(eps=0.01), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(two_dof(eps=0.01), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     return frc_po_figures(rom, (0.7, 1.1), ("x1", "x2"), out_dir, "ep_x1_X2",
                           "FRC-PO, two-dof, eps = 0.01, O(3)", quick_hmax=0.1 if quick else None)
 

@@ -39,7 +39,7 @@ def main(out_dir, quick: bool = False) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     system = shell()
-    rom = reduce(system, master=(0, 1), order=5, resonance=(1, 2))
+    rom = reduce(system, master=(0, 1), order=5, resonance=(1, 2), gauge="ssmtool")
     settings = attrs.evolve(PO_SETTINGS, hmax=1.0) if quick else PO_SETTINGS
     po = frc_po(fresh_study(out / "study_ep_z1_z2"), rom, (144.0, 153.0), settings=settings,
                 name="frc_po", outputs=OUTPUTS)

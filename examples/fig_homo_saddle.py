@@ -50,7 +50,7 @@ def main(out_dir, quick: bool = False) -> dict:
     """Write ``homo_saddle.png``; return it with the sampled Omega, T_s and curve-to-saddle distances."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    rom = reduce(two_dof(eps=EPS), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(two_dof(eps=EPS), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     period = 1000.0 if quick else 5000.0
     approach = homoclinic_approach(fresh_study(out / "study_homo_saddle"), rom, period=period,
                                    sample_periods=[t for t in SAMPLE_PERIODS if t < period])

@@ -62,7 +62,7 @@ def main(out_dir, quick: bool = False) -> dict:
     """Write ``homo_x1.png``; return it with the Omega and period where each FRC-QO ends."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    rom = reduce(two_dof(eps=EPS), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(two_dof(eps=EPS), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     study = fresh_study(out / "study_homo_x1")
     po = periodic_orbits(study, rom)
     settings = attrs.evolve(QO_SETTINGS, max_steps=80 if quick else 3000)

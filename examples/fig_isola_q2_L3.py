@@ -59,7 +59,7 @@ def main(out_dir, quick: bool = False) -> dict:
     """Write ``isola_q2_L3.png``; return it with the isolas' SN/PD points, closure and checks."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    rom = reduce(beam(eps=EPS), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(beam(eps=EPS), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     study = fresh_study(out / "study_isola_q2_L3")
     qo, cascades, pds = None, {}, []
     if not quick:

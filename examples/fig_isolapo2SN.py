@@ -47,7 +47,7 @@ def curve_settings(quick: bool):
 
 def compute(out: Path, quick: bool, level_runs=None):
     """The study with the isolas, their fold curves and (full mode) the level runs; the per-isola dicts."""
-    rom = reduce(beam(eps=EPS), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(beam(eps=EPS), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     study = fresh_study(out)
     starts = [(omega, attractor_start(omega, "quasi-periodic"), window)
               for omega, window in zip((OMEGA_E, OMEGA_F), WINDOWS)]

@@ -60,7 +60,7 @@ def main(out_dir, quick: bool = False) -> dict:
     """Write ``isolapo2SN_3D.png``; return it with eps_SBA / eps_SBB, the EX points and the level SN points."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    rom = reduce(beam(eps=EPS), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(beam(eps=EPS), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     study = fresh_study(out / "study_isolapo2SN_3D")
     starts = [(omega, attractor_start(omega, "quasi-periodic"), window)
               for omega, window in zip((OMEGA_E, OMEGA_F), WINDOWS)]

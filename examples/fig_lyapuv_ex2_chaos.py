@@ -39,7 +39,7 @@ def main(out_dir, quick: bool = False) -> dict:
     """Write ``lyapuv_ex2_chaos.png``; return it with the running estimate and its final value."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    rom = reduce(beam(eps=EPS), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(beam(eps=EPS), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     lyap = lyapunov_spectrum(rom.cartesian, START, [OMEGA, EPS], t_total=5000.0 if quick else 20000.0,
                              t_transient=TRANSIENT, dt=5.0, rtol=1e-8, atol=1e-10)
     fig, ax = plt.subplots(figsize=(6, 4))

@@ -55,7 +55,7 @@ def main(out_dir, quick: bool = False) -> dict:
     """Write ``po2PD_x1.png``; return it and the smallest eps reached by each curve."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    rom = reduce(two_dof(eps=0.01), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(two_dof(eps=0.01), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     study = fresh_study(out / "study_po2PD_x1")
     frc_po(study, rom, OMEGA_RANGE)
     qo = frc_qo(study, rom, "frc_po", hb=0)

@@ -49,7 +49,7 @@ def main(out_dir, quick: bool = False) -> dict:
     """Write ``poTinf_x2.png``; return it with Omega at A and C, the Tinf curve's crossings and eps_crit."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    rom = reduce(two_dof(eps=EPS), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(two_dof(eps=EPS), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     study = fresh_study(out / "study_poTinf_x2")
     period = 1000.0 if quick else 5000.0
     from_hb1 = homoclinic_approach(study, rom, period=period, sample_periods=(), hb=0, name="qo_hb1")

@@ -51,7 +51,7 @@ def main(out_dir, quick: bool = False) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     system = two_dof(eps=EPS)
-    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     approach = homoclinic_approach(fresh_study(out / "study_saddle_period"), rom,
                                    period=1000.0 if quick else 5000.0, sample_periods=())
     end = approach.samples[-1]

@@ -64,7 +64,7 @@ def main(out_dir, quick: bool = False) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     system = two_dof(eps=EPS)
-    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     states, omega, omega_pd9 = period2_cycle(fresh_study(out / "study_verify_L2_stable"), rom)
     curve = rom.poincare_points(states, omega, EPS)
     full = stroboscopic_section(system.first_order_field(), curve[:, 0], [omega, EPS],

@@ -50,7 +50,7 @@ def main(out_dir, quick: bool = False) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     system = beam(eps=EPS)
-    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     study = fresh_study(out / "study_verify_PO_q1q2")
     po = frc_po(study, rom, OMEGA_RANGE, outputs=OUTPUTS)
     # one run from the linear response at 39.2 covers the whole curve (docs/problems/beam.md)

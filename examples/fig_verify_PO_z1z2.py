@@ -61,7 +61,7 @@ def main(out_dir, quick: bool = False) -> dict:
     system = shell()
     study = fresh_study(out / "study_verify_PO_z1z2")
     started = time.perf_counter()
-    rom = reduce(system, master=(0, 1), order=5, resonance=(1, 2))
+    rom = reduce(system, master=(0, 1), order=5, resonance=(1, 2), gauge="ssmtool")
     po = frc_po(study, rom, (144.0, 153.0), settings=PO_SETTINGS, name="frc_po", outputs=OUTPUTS)
     ssm_seconds = time.perf_counter() - started
     started = time.perf_counter()

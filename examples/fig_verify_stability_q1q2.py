@@ -55,7 +55,7 @@ def main(out_dir, quick: bool = False) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     system = beam(eps=EPS)
-    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     study = fresh_study(out / "study_verify_stability_q1q2")
     frc_po(study, rom, OMEGA_RANGE)
     settings = attrs.evolve(QO_SETTINGS, max_steps=480) if quick else QO_SETTINGS

@@ -4,7 +4,7 @@
 problem package returns from ``contcore_register_recipes``: ``frc-po``, ``frc-qo``,
 ``pd-curves``, ``sn-curves``, ``cascade``, ``tinf``, ``isolas``, ``attractors``,
 ``frc-po-full`` and ``validate``.  Every recipe accepts ``settings``: the problem's
-parameters (``eps=0.03``), ``order`` of the SSM, ranges such as ``Omega=(0.7, 1.1)``,
+parameters (``eps=0.03``), ``order`` and ``gauge`` of the SSM, ranges such as ``Omega=(0.7, 1.1)``,
 ``ntst``, ``workers``, and its own options listed in :data:`RECIPE_OPTIONS`; the recipes
 that start from the FRC-QO also take ``qo_steps`` (its maximum number of steps).  Each returns
 the names of the runs it wrote (the diagram of ``attractors`` is not a run:
@@ -62,6 +62,9 @@ class ProblemDefaults:
         ``full_frc(study, system, omega_range) -> run names``: how ``frc-po-full`` and
         ``validate`` compute the full system's periodic orbits (default forced collocation,
         :func:`contcore_recipes.full_system.frc_po_full`; finite-element models pass shooting).
+    gauge : str
+        Default ``gauge`` of :func:`contcore_ssm.reduce`: ``"ssmtool"``, the paper's (SSMTool's);
+        ``--set gauge=normal-form`` selects the other.
     """
 
     problem: str
@@ -73,9 +76,10 @@ class ProblemDefaults:
     omega_range: tuple = (0.7, 1.1)
     outputs: tuple = ()
     full_frc: Callable | None = None
+    gauge: str = "ssmtool"
 
 
-RECIPE_KEYS = {"order", "Omega", "ntst", "workers"}  # workers: used by sweep recipes
+RECIPE_KEYS = {"order", "Omega", "ntst", "workers", "gauge"}  # workers: used by sweep recipes
 
 #: Options of individual recipes (``--set name=value``), with what they mean.
 RECIPE_OPTIONS = {
@@ -136,9 +140,10 @@ def _as_tuple(value):
     return value if isinstance(value, tuple) or value is None else (value,)
 
 
-def _rom(defaults, params, order):
+def _rom(defaults, params, order, settings):
     system = defaults.build(**params)
-    return reduce(system, master=defaults.master, order=order, resonance=defaults.resonance)
+    return reduce(system, master=defaults.master, order=order, resonance=defaults.resonance,
+                  gauge=str(settings.get("gauge", defaults.gauge)))
 
 
 def _steps(settings, base: Settings) -> Settings:
@@ -148,7 +153,7 @@ def _steps(settings, base: Settings) -> Settings:
 def _frc(defaults, study, settings, name):
     """Reduction, FRC-PO and FRC-QO from HB1 (the runs most recipes start from)."""
     params, order, omega, ntst = split_settings(defaults, settings, set(RECIPE_OPTIONS[name]) | {"qo_steps"})
-    rom = _rom(defaults, params, order)
+    rom = _rom(defaults, params, order, settings)
     frc_po(study, rom, omega, outputs=defaults.outputs)
     qo = attrs.evolve(QO_SETTINGS, max_steps=recipe_option(settings, "qo_steps", QO_SETTINGS.max_steps, int))
     frc_qo(study, rom, "frc_po", hb=0, ntst=ntst, settings=qo, outputs=defaults.outputs)
@@ -158,7 +163,7 @@ def _frc(defaults, study, settings, name):
 def run_frc_po(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """SSM reduction and the FRC of periodic orbits."""
     params, order, omega, _ = split_settings(defaults, settings)
-    rom = _rom(defaults, params, order)
+    rom = _rom(defaults, params, order, settings)
     frc_po(study, rom, omega, outputs=defaults.outputs)
     return ["frc_po"]
 
@@ -166,7 +171,7 @@ def run_frc_po(defaults: ProblemDefaults, study: Study, **settings) -> list:
 def run_frc_qo(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """SSM reduction, FRC-PO, and the FRC of quasi-periodic orbits from HB1."""
     params, order, omega, ntst = split_settings(defaults, settings)
-    rom = _rom(defaults, params, order)
+    rom = _rom(defaults, params, order, settings)
     frc_po(study, rom, omega, outputs=defaults.outputs)
     frc_qo(study, rom, "frc_po", hb=0, ntst=ntst, outputs=defaults.outputs)
     return ["frc_po", "frc_qo"]
@@ -206,7 +211,7 @@ def run_cascade(defaults: ProblemDefaults, study: Study, **settings) -> list:
 def run_tinf(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """FRC-PO from above, cycles from an HB point up to the fixed period, then the fixed-period family."""
     params, order, omega, ntst = split_settings(defaults, settings, RECIPE_OPTIONS["tinf"])
-    rom = _rom(defaults, params, order)
+    rom = _rom(defaults, params, order, settings)
     po = frc_po_from_above(study, rom, omega, outputs=defaults.outputs)
     by_omega = sorted(range(len(po.special("HB"))), key=lambda i: po.special("HB")[i].params["Omega"])
     hb = recipe_option(settings, "hb", 0, int)
@@ -256,7 +261,7 @@ def run_attractors(defaults: ProblemDefaults, study: Study, **settings) -> list:
     by 1 % (unstable ones spiral onto the attractors around them).
     """
     params, order, omega, _ = split_settings(defaults, settings, RECIPE_OPTIONS["attractors"])
-    rom = _rom(defaults, params, order)
+    rom = _rom(defaults, params, order, settings)
     po = frc_po(study, rom, defaults.omega_range, outputs=defaults.outputs)
     starts = [1.01 * u[: rom.cartesian.dim] for u in _fixed_points_near(po, omega[0])]
     if not starts:

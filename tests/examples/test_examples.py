@@ -111,7 +111,7 @@ def test_homoclinic_example_first_cycles_have_the_hopf_period(tmp_path):
 
     result = run("fig_homo_x1", tmp_path)
     assert len(result["HB"]) == 2
-    rom = reduce(two_dof(eps=0.03), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(two_dof(eps=0.03), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     for omega, x, period in zip(result["HB"], result["hb_states"], result["start_T"]):
         eigenvalues = np.linalg.eigvals(rom.cartesian.jacobian_x(x, np.array([omega, 0.03])))
         hopf = eigenvalues[np.argmin(np.abs(eigenvalues.real))]

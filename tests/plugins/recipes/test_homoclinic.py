@@ -50,27 +50,24 @@ def test_period_below_the_hopf_period_is_named(qo_study, rom3):
         large_period_cycles(qo_study, rom3, "frc_po", period=10.0, name="tinf_bad")
 
 
-@pytest.mark.slow  # about 5 minutes: two approaches and families on adapted meshes
-def test_critical_eps_of_the_homoclinic_limit_does_not_depend_on_the_fixed_period(tmp_path):
-    """Paper Fig. poTinf_x2: below eps_crit no cycle of a large fixed period exists (O(3)).
+@pytest.mark.slow  # about 5 minutes on 2 busy cores: the approach to T = 5000 and its family, adapted meshes
+def test_homoclinic_limit_has_the_papers_omega_and_critical_eps_in_the_papers_gauge(tmp_path):
+    """Paper Fig. poTinf_x2 / homo_x1 (O(3), eps = 0.03, T = 5000): Omega_homo = 0.9963, eps_crit = 0.0232.
 
-    Near a homoclinic orbit the period grows without bound, so the family of cycles of period
-    T has an eps minimum that converges as T grows. Measured on the adapted mesh: 0.02785
-    at T = 1000 and 2000 (the paper reports 0.0232; not explained).
+    Both are sensitive to the gauge of the resonant solves (normal-form gauge: 0.99733 and
+    0.02785, docs/fidelity.md); the paper's numbers are SSMTool's, i.e. gauge "ssmtool".
+    Near a homoclinic orbit the period grows without bound, so the family of cycles of one
+    large period has an eps minimum, the critical eps.  Measured: 0.996399 and 0.023246.
     """
-    rom = reduce(two_dof(eps=0.03), master=(0, 1), order=3, resonance=(1, 2))
+    rom = reduce(two_dof(eps=0.03), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
     study = Study(tmp_path, save_every=1000)
     po = frc_po_from_above(study, rom, (0.8, 1.3))
     hb1 = int(np.argmin([p.params["Omega"] for p in po.special("HB")]))
-    found = []
-    for period in (1000.0, 2000.0):
-        large_period_cycles(study, rom, "frc_po", hb=hb1, period=period, ntst=60, adaptation=TINF_ADAPTATION,
-                            name=f"approach_{period:.0f}")
-        curve = tinf_curve(study, rom, f"approach_{period:.0f}", adaptation=TINF_ADAPTATION,
-                           name=f"tinf_{period:.0f}")
-        found.append(min(critical_eps(curve)))
-    assert found[1] == pytest.approx(found[0], abs=5e-4)
-    assert 0.02 < found[1] < 0.03
+    approach = large_period_cycles(study, rom, "frc_po", hb=hb1, period=5000.0, ntst=80,
+                                   adaptation=TINF_ADAPTATION)
+    assert approach.special_points[-1].params["Omega"] == pytest.approx(0.9963, abs=2e-4)
+    curve = tinf_curve(study, rom, "tinf_approach", adaptation=TINF_ADAPTATION)
+    assert min(critical_eps(curve)) == pytest.approx(0.0232, abs=5e-4)
 
 
 def test_torus_amplitudes_refuse_a_run_that_adapted_its_mesh(qo_study, rom3):

@@ -53,3 +53,28 @@ def test_full_system_recipe_uses_the_problems_own_method(tmp_path):
     entry = {e.name: e for e in recipe_entries(defaults)}["frc-po-full"]
     assert entry.run(Study(tmp_path), Omega=(1.0, 1.1)) == ["by_shooting"]
     assert calls == [(two_dof().name, (1.0, 1.1))]
+
+
+class _Reduced(Exception):
+    """Raised by the spy once ``reduce`` was called (nothing after it matters here)."""
+
+
+@pytest.mark.parametrize(("settings", "gauge"), [({}, "ssmtool"), ({"gauge": "normal-form"}, "normal-form")])
+def test_recipes_reduce_in_the_papers_gauge_unless_told(entries, tmp_path, monkeypatch, settings, gauge):
+    import contcore_recipes.registry as registry
+
+    real = registry.reduce
+
+    def spy(*args, **kwargs):
+        rom = real(*args, **kwargs)
+        raise _Reduced(rom.ssm.gauge)
+
+    monkeypatch.setattr(registry, "reduce", spy)
+    for name in ("frc-po", "frc-qo", "pd-curves", "sn-curves", "tinf"):
+        with pytest.raises(_Reduced, match=f"^{gauge}$"):
+            entries[name].run(Study(tmp_path / name), **settings)
+
+
+def test_unknown_gauge_setting_is_refused(entries, tmp_path):
+    with pytest.raises(ProblemSpecError, match="gauge"):
+        entries["frc-po"].run(Study(tmp_path), gauge="minimum")
