@@ -55,6 +55,11 @@ class Settings:
         Relative residual of the GMRES solves of matrix-free problems (corrector and tangent).
     max_krylov : int
         Jacobian-vector products allowed per GMRES solve.
+    guard_folds : bool
+        Refuse (halve) a step across which the first active parameter probably turns twice:
+        two folds inside one step leave no sign change of any fold test, and the pair would
+        be lost.  The check (:func:`turns_twice`) is the cubic Hermite interpolant of that
+        parameter through the step's ends and tangents, whose slope changes sign twice.
     """
 
     h0: float = field(default=1e-2, validator=validators.gt(0))
@@ -70,6 +75,7 @@ class Settings:
     close_loops: bool = True
     krylov_rtol: float = field(default=1e-8, validator=validators.gt(0))
     max_krylov: int = field(default=60, validator=validators.ge(1))
+    guard_folds: bool = True
 
     def __attrs_post_init__(self):
         if not self.hmin <= self.h0 <= self.hmax:
@@ -394,10 +400,12 @@ class Continuation:
                     if t_new @ tangent < 0:
                         t_new = -t_new
                     angle = float(np.arccos(np.clip(t_new @ tangent, -1.0, 1.0)))
-                    if angle <= s.max_angle or h <= s.hmin:
+                    hidden_folds = s.guard_folds and turns_twice(U, tangent, res.x, t_new, system.problem.dim)
+                    if (angle <= s.max_angle and not hidden_folds) or h <= s.hmin:
                         accepted = (res, t_new)
                         break
-                    reason = f"angle between tangents {angle:.3f} > max_angle"
+                    reason = (f"angle between tangents {angle:.3f} > max_angle" if angle > s.max_angle
+                              else "the first active parameter turns twice inside the step")
                 else:
                     reason = res.message
                 if h <= s.hmin:
@@ -645,6 +653,33 @@ class Continuation:
             if not self._specials or self._specials[-1].index != last.index \
                     or self._specials[-1].direction != last.direction:
                 self._label_point(PointType.EP, last, system)
+
+
+def turns_twice(U0, t0, U1, t1, j: int) -> bool:
+    r"""Whether component ``j`` probably has two turning points between two curve points.
+
+    With the chord length ``h = ||U1 - U0||`` and ``tau = s / h``, the cubic Hermite
+    interpolant of ``U_j`` through the ends and their unit tangents has the slope
+
+    .. math:: g(\tau) = d_0 + (6m - 4d_0 - 2d_1)\tau + 3(d_0 + d_1 - 2m)\tau^2,
+              \qquad d_k = t_{k,j}, \quad m = (U_{1,j} - U_{0,j}) / h .
+
+    If ``d_0, d_1`` have the same sign (no single fold, which the tests see) but ``g`` takes
+    the other sign at its extremum inside ``(0, 1)``, the step probably holds a pair of folds:
+    for ``d_0 = d_1 = d`` that is a net change ``m < d / 3``, a third of what the tangents
+    predict.  Halving such steps costs a few steps near a fold pair; far from one ``m ~ d``.
+    """
+    d0, d1 = float(t0[j]), float(t1[j])
+    h = float(np.linalg.norm(U1 - U0))
+    if h == 0.0 or d0 * d1 <= 0.0:
+        return False
+    m = (float(U1[j]) - float(U0[j])) / h
+    b = 6.0 * m - 4.0 * d0 - 2.0 * d1
+    c = 3.0 * (d0 + d1 - 2.0 * m)
+    if c == 0.0:
+        return False
+    tau = -b / (2.0 * c)
+    return 0.0 < tau < 1.0 and (d0 + b * tau + c * tau * tau) * d0 < 0.0
 
 
 def _generic_row(size: int) -> np.ndarray:

@@ -182,3 +182,37 @@ def test_interrupted_run_labels_its_last_point(fold):
     br = run.branch()
     assert br.status == "interrupted"
     assert br.special_points[-1].kind == "EP" and br.special_points[-1].index == br.n_points - 1
+
+
+def _close_folds(a):
+    """``p = x^3 - a x``: two folds at ``x = -+sqrt(a / 3)``, ``Delta p = 4 (a / 3)^{3/2}`` apart."""
+    b = ProblemBuilder("close folds")
+    ix = b.add_unknowns("x", [-0.2])
+    ip = b.add_unknowns("p", [-0.008 + 0.2 * a])
+    b.add_zero("f", lambda v, d: [v[1] - v[0] ** 3 + a * v[0]], np.r_[ix, ip], dim=1,
+               jac=lambda v, d: np.array([[-3 * v[0] ** 2 + a, 1.0]]))
+    b.add_parameters(["p"], ip)
+    b.add_test("fold", lambda v, d: [3 * v[0] ** 2 - a], ix, events=["SN"])
+    return b.build()
+
+
+@pytest.mark.parametrize("guard", [True, False])
+def test_a_fold_pair_inside_one_step_is_found_only_with_the_guard(guard):
+    a = 0.02
+    br = continuation(_close_folds(a), ["p"], bounds={"p": (-1.0, 1.0)},
+                      settings=Settings(h0=0.3, hmax=0.5, directions=(1,), guard_folds=guard))
+    folds = sorted(s.u[0] for s in br.special("SN"))
+    x = np.array(br.solutions)[:, 0]
+    if guard:
+        np.testing.assert_allclose(folds, [-np.sqrt(a / 3), np.sqrt(a / 3)], atol=1e-8)
+    else:  # the failure mode the guard exists for: one step straddles both folds
+        assert folds == [] and np.any((x[:-1] < -np.sqrt(a / 3)) & (x[1:] > np.sqrt(a / 3)))
+
+
+def test_turns_twice_sees_a_dip_of_the_parameter_and_not_a_straight_step():
+    from contcore.atlas import turns_twice
+
+    t = np.array([0.6, 0.8])
+    assert not turns_twice(np.zeros(2), t, np.array([0.6, 0.8]), t, 1)  # straight line
+    assert turns_twice(np.zeros(2), t, np.array([1.0, 0.05]), t, 1)  # net change << tangents
+    assert not turns_twice(np.zeros(2), t, np.array([1.0, 0.05]), -t, 1)  # one sign change: a test's job
