@@ -1,0 +1,186 @@
+"""Order convergence of the paper's headline numbers in both gauges (``docs/fidelity.md``).
+
+For each quantity the script computes its value from the SSM-reduced model at the requested
+orders (default O(3), O(5), O(7)) in the gauges ``"ssmtool"`` (the paper's) and
+``"normal-form"`` (see ``contcore_ssm.homological``), and, where the codebase can, the value of
+the full system; it prints one markdown row per quantity: ``quantity | paper | full system |
+<gauge> O(q) ... | k`` (the last column, the order of the non-autonomous part, is the
+leading order ``k = 0`` until the forced terms of higher order exist).
+
+Two-dof rows (``--problem two-dof``, all computed):
+
+* ``hb``: the HB points of the FRC-PO at eps = 0.01, run from both ends of [0.7, 1.1] (full
+  system: NS points of the forced collocation FRC, ``frc_po_full``);
+* ``sn``: its four SN points (full system: SN/BP points of the same runs; the far-left fold lies
+  outside the window and is left out);
+* ``qo``: PD / SN counts of the FRC-QO from HB1 at eps = 0.005, 0.01, 0.0135 (paper, O(7):
+  10 / 20 / 22 of each);
+* ``tinf``: at eps = 0.03, Omega where the cycles from HB1 reach T = 5000 (Omega_homo, paper
+  0.9963) and the smallest eps of the T = 5000 family (eps_crit, paper 0.0232);
+* ``cascade``: the two PDs of the period-2 branch from the FRC-QO's PD nearest Omega = 1.0005
+  (paper: about 1.0025 and 1.003);
+* ``mle``: the maximum Lyapunov exponent at Omega = 1.0027, eps = 0.01 (paper 0.001), from the
+  state of ``examples/fig_chaos_x2.py``, 5000 forcing periods after 1500.
+
+Beam rows (``--problem beam``, O(3)/O(5)/O(7); the gauges coincide on the beam because its 1:2
+resonance is detuned by 1.3e-4, above ``EXACT_RESONANCE_TOL``): ``hb``, ``sn`` (FRC-PO over
+[39.2, 39.7]) and ``qo`` (PD/SN counts of the FRC-QO, ``amplitude=3e-3, collapse=4e-3``).
+
+Run: ``nice python benchmarks/fidelity_table.py --problem two-dof [--orders 3 5 7]
+[--gauges ssmtool normal-form] [--rows hb sn qo tinf cascade mle] [--full]`` (two-dof, all rows,
+three orders, two gauges: about an hour on 2 cores; ``--full`` adds the full system's FRC).
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import logging  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from contcore import Study  # noqa: E402
+from contcore_recipes import frc_po, frc_qo, period_doubling_cascade  # noqa: E402
+from contcore_recipes.full_system import frc_po_full  # noqa: E402
+from contcore_recipes.homoclinic import (TINF_ADAPTATION, critical_eps, frc_po_from_above,  # noqa: E402
+                                         large_period_cycles, tinf_curve)
+from contcore_ssm import reduce  # noqa: E402
+
+PAPER = {
+    "two-dof": {"hb": "two (figure only)", "sn": "four (figure only)",
+                "qo": "10 / 20 / 22 PD and SN (O(7))", "Omega_homo": "0.9963", "eps_crit": "0.0232",
+                "cascade": "~1.0025, ~1.003", "mle": "0.001"},
+    "beam": {"hb": "two (figure: in [39.44, 39.52])", "sn": "four (figure only)", "qo": "20 PD, 20 SN"},
+}
+QO_EPS = (0.005, 0.01, 0.0135)
+
+
+def _study():
+    return Study(tempfile.mkdtemp(prefix="fidelity_"), save_every=100000)
+
+
+def _omegas(branch, kinds):
+    return sorted(p.params["Omega"] for k in kinds for p in branch.special(k))
+
+
+def _build(problem, eps):
+    if problem == "two-dof":
+        from contcore_oscillators.two_dof import two_dof
+        return two_dof(eps=eps), (0.7, 1.1)
+    from contcore_beam import beam
+    return beam(eps=eps), (39.2, 39.7)
+
+
+def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS):
+    """``{quantity: value}`` of the reduced model at one order and gauge (FRC-QO at ``qo_eps``)."""
+    out = {}
+    system, window = _build(problem, 0.01)
+    rom = reduce(system, master=(0, 1), order=order, resonance=(1, 2), gauge=gauge)
+    study = _study()
+    po = frc_po(study, rom, window)
+    # at O(5)/O(7) the branch from the lower end can fold back to it: run from the upper end too
+    above = frc_po_from_above(study, rom, window, name="frc_po_above")
+    for kind in ("HB", "SN"):
+        out[kind.lower()] = sorted({round(w, 6) for b in (po, above) for w in _omegas(b, (kind,))})
+    qo_options = {"amplitude": 3e-3, "collapse": 4e-3} if problem == "beam" else {}
+    if "qo" in rows:
+        counts = []
+        for eps in (qo_eps if problem == "two-dof" else (0.01,)):
+            s = _study()
+            frc_po(s, rom, window, eps=eps)
+            qo = frc_qo(s, rom, "frc_po", **qo_options)
+            counts.append((eps, len(qo.special("PD")), len(qo.special("SN"))))
+        out["qo"] = counts
+    if problem != "two-dof":
+        return out
+    if "cascade" in rows:
+        qo = frc_qo(study, rom, "frc_po")
+        pds = qo.special("PD")
+        start = min(pds, key=lambda p: abs(p.params["Omega"] - 1.0005))
+        runs = period_doubling_cascade(study, rom, "frc_qo", start.label, depth=1)
+        out["cascade"] = (start.params["Omega"], _omegas(study.load(runs[0]), ("PD",)))
+    if "tinf" in rows:
+        rom03 = reduce(_build(problem, 0.03)[0], master=(0, 1), order=order, resonance=(1, 2), gauge=gauge)
+        s = _study()
+        po03 = frc_po_from_above(s, rom03, (0.8, 1.3))
+        hb1 = int(np.argmin([p.params["Omega"] for p in po03.special("HB")]))
+        approach = large_period_cycles(s, rom03, "frc_po", hb=hb1, period=5000.0, ntst=80,
+                                       adaptation=TINF_ADAPTATION)
+        out["Omega_homo"] = approach.special_points[-1].params["Omega"]
+        out["eps_crit"] = min(critical_eps(tinf_curve(s, rom03, "tinf_approach", adaptation=TINF_ADAPTATION)))
+    if "mle" in rows:
+        from contcore_dynamics import lyapunov_spectrum
+        period = 2 * np.pi / 1.0027
+        lyap = lyapunov_spectrum(rom.cartesian, np.array([0.01, 0.0, 0.0, 0.0]), [1.0027, 0.01],
+                                 t_total=5000 * period, t_transient=1500 * period, dt=10 * period,
+                                 rtol=1e-8, atol=1e-10)
+        out["mle"] = lyap.maximum
+    return out
+
+
+def full_rows(problem):
+    """``{"hb": NS points, "sn": folds}`` of the full system's FRC-PO at eps = 0.01."""
+    system, window = _build(problem, 0.01)
+    study = _study()
+    runs = [study.load(r) for r in frc_po_full(study, system, window)]
+    ns = sorted({round(w, 6) for b in runs for w in _omegas(b, ("NS",))})
+    sn = sorted({round(w, 5) for b in runs for w in _omegas(b, ("SN", "BP"))})
+    return {"hb": ns, "sn": sn}
+
+
+def _fmt(value):
+    if value is None:
+        return "-"
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, list) and value and isinstance(value[0], tuple):
+        return " / ".join(f"{pd} PD, {sn} SN" for _, pd, sn in value)
+    if isinstance(value, tuple):
+        return f"from {value[0]:.6f}: " + ", ".join(f"{w:.6f}" for w in value[1])
+    if isinstance(value, list):
+        return ", ".join(f"{w:.5f}" for w in value)
+    return str(value)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--problem", default="two-dof", choices=("two-dof", "beam"))
+    parser.add_argument("--orders", type=int, nargs="+", default=[3, 5, 7])
+    parser.add_argument("--gauges", nargs="+", default=["ssmtool", "normal-form"])
+    parser.add_argument("--rows", nargs="+", default=["hb", "sn", "qo", "tinf", "cascade", "mle"])
+    parser.add_argument("--qo-eps", type=float, nargs="+", default=list(QO_EPS), help="eps levels of the qo row")
+    parser.add_argument("--full", action="store_true", help="also the full system's FRC-PO (forced collocation)")
+    parser.add_argument("--json", default=None, help="write the values here as well")
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.ERROR)
+    results, timing = {}, {}
+    for gauge in args.gauges:
+        for order in args.orders:
+            t0 = time.perf_counter()
+            results[f"{gauge} O({order})"] = rom_rows(args.problem, order, gauge, set(args.rows), tuple(args.qo_eps))
+            timing[f"{gauge} O({order})"] = time.perf_counter() - t0
+            print(f"# {gauge} O({order}) done in {timing[f'{gauge} O({order})']:.0f} s", file=sys.stderr, flush=True)
+    full = full_rows(args.problem) if args.full else {}
+    columns = list(results)
+    quantities = [q for q in ("hb", "sn", "qo", "Omega_homo", "eps_crit", "cascade", "mle")
+                  if any(q in r for r in results.values())]
+    print("| quantity | paper | full system | " + " | ".join(columns) + " | non-autonomous k |")
+    print("|---" * (len(columns) + 4) + "|")
+    for q in quantities:
+        cells = [_fmt(results[c].get(q)) for c in columns]
+        print(f"| {q} | {PAPER[args.problem].get(q, '-')} | {_fmt(full.get(q))} | " + " | ".join(cells) + " | 0 |")
+    if args.json:
+        Path(args.json).write_text(json.dumps({"rom": results, "full": full, "seconds": timing}, indent=1,
+                                              default=lambda o: o.tolist() if hasattr(o, "tolist") else str(o)))
+
+
+if __name__ == "__main__":
+    main()
