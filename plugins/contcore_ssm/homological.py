@@ -62,7 +62,7 @@ EXACT_RESONANCE_TOL = 1e-8
 #: are regular but close to the switch: there the ``"ssmtool"`` coefficients jump (by ``O(1)``,
 #: from the minimum-norm to the normal-form gauge) as the detuning crosses the tolerance, and
 #: :class:`NearExactResonanceWarning` says so.
-NEAR_EXACT_FACTOR = 1e4
+NEAR_EXACT_FACTOR = 1e3
 
 
 class NearExactResonanceWarning(UserWarning):
