@@ -54,8 +54,9 @@ GAUGES = ("normal-form", "ssmtool")
 
 #: Relative spectral detuning ``|Lambda_m - lambda_i| / |lambda_i|`` at or below which a resonant
 #: solve counts as exactly resonant (``Lambda_m B - A`` singular) in the ``"ssmtool"`` gauge.  Exact
-#: resonances of proportionally damped systems (the two-dof oscillators, the shell) hold to round-off
-#: (``~1e-15``); ``1e-8 ~ sqrt(machine eps)`` separates them from any physical detuning.
+#: resonances built into a model (the two-dof oscillators: ``K = diag(1, 4)``, ``c2 = 2 c1``) hold to
+#: round-off (``~1e-15``); ``1e-8 ~ sqrt(machine eps)`` separates them from physical detunings (the
+#: beam: 1.3e-4, the shell: 1.1e-3).
 EXACT_RESONANCE_TOL = 1e-8
 
 #: Resonant solves with detuning in ``(EXACT_RESONANCE_TOL, NEAR_EXACT_FACTOR * EXACT_RESONANCE_TOL]``
