@@ -14,7 +14,7 @@ from typing import Mapping
 import attrs
 import numpy as np
 import scipy.sparse as sp
-from attrs import asdict, field, frozen, validators
+from attrs import asdict, field, frozen
 
 from contcore.branch import Branch, Point, SpecialPoint, stack_columns
 from contcore.errors import ConvergenceError, ProblemSpecError, StartPointError
@@ -24,6 +24,37 @@ from contcore.problem import Problem, triplets
 from contcore.special_points import PointType
 
 log = logging.getLogger(__name__)
+
+# an event within this relative distance of the last label of its type is that label again
+# (events are located to ``event_tol`` in arclength; 1e-6 leaves room for two test functions
+# locating one zero from different sides)
+REPEAT_TOL = 1e-6
+
+
+def _positive(instance, attribute, value):
+    """A finite real number > 0 (NaN, inf, strings and booleans are refused)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) \
+            or not np.isfinite(value) or value <= 0:
+        raise ProblemSpecError(f"Settings: `{attribute.name}` = {value!r} must be a finite number > 0")
+
+
+def _integer_at_least(low: int):
+    def check(instance, attribute, value):
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < low:
+            raise ProblemSpecError(f"Settings: `{attribute.name}` = {value!r} must be an integer >= {low}")
+    return check
+
+
+def _boolean(instance, attribute, value):
+    if not isinstance(value, (bool, np.bool_)):
+        raise ProblemSpecError(f"Settings: `{attribute.name}` = {value!r} must be True or False")
+
+
+def _as_tuple(value):
+    try:
+        return tuple(value)
+    except TypeError:
+        raise ProblemSpecError(f"`directions` must be a tuple of +1/-1, got {value!r}") from None
 
 
 @frozen(kw_only=True)
@@ -62,20 +93,20 @@ class Settings:
         parameter through the step's ends and tangents, whose slope changes sign twice.
     """
 
-    h0: float = field(default=1e-2, validator=validators.gt(0))
-    hmin: float = field(default=1e-8, validator=validators.gt(0))
-    hmax: float = field(default=1e-1, validator=validators.gt(0))
-    max_steps: int = field(default=500, validator=validators.ge(0))
-    directions: tuple = field(default=(1, -1), converter=tuple)
-    newton_tol: float = field(default=1e-10, validator=validators.gt(0))
-    max_newton: int = field(default=10, validator=validators.ge(1))
-    max_angle: float = field(default=0.3, validator=validators.gt(0))
-    event_tol: float = field(default=1e-9, validator=validators.gt(0))
-    detect_bp: bool = False
-    close_loops: bool = True
-    krylov_rtol: float = field(default=1e-8, validator=validators.gt(0))
-    max_krylov: int = field(default=60, validator=validators.ge(1))
-    guard_folds: bool = True
+    h0: float = field(default=1e-2, validator=_positive)
+    hmin: float = field(default=1e-8, validator=_positive)
+    hmax: float = field(default=1e-1, validator=_positive)
+    max_steps: int = field(default=500, validator=_integer_at_least(0))
+    directions: tuple = field(default=(1, -1), converter=_as_tuple)
+    newton_tol: float = field(default=1e-10, validator=_positive)
+    max_newton: int = field(default=10, validator=_integer_at_least(1))
+    max_angle: float = field(default=0.3, validator=_positive)
+    event_tol: float = field(default=1e-9, validator=_positive)
+    detect_bp: bool = field(default=False, validator=_boolean)
+    close_loops: bool = field(default=True, validator=_boolean)
+    krylov_rtol: float = field(default=1e-8, validator=_positive)
+    max_krylov: int = field(default=60, validator=_integer_at_least(1))
+    guard_folds: bool = field(default=True, validator=_boolean)
 
     def __attrs_post_init__(self):
         if not self.hmin <= self.h0 <= self.hmax:
@@ -206,6 +237,10 @@ class Continuation:
         ``{name: (low, high)}``: the run ends with an ``EP`` point at a bound.
     uz : dict
         ``{name: values}``: ``UZ`` points where a parameter takes one of the values.
+    stop : dict
+        ``{name: values}``: the run ends with an ``EP`` point where a parameter takes one of
+        the values, on either side of the start (AUTO's ``UZSTOP``; unlike ``bounds`` the
+        start need not lie between them).
     settings : Settings
         Step sizes, tolerances, directions.
     name : str
@@ -223,7 +258,7 @@ class Continuation:
     """
 
     def __init__(self, problem, active, bounds=None, uz=None, settings=None, name="run",
-                 parent=None, start_tangent=None, start_step=None, extrema=()):
+                 parent=None, start_tangent=None, start_step=None, extrema=(), stop=None):
         self.settings = settings or Settings()
         self.name = name
         self.parent = tuple(parent) if parent is not None else None
@@ -231,13 +266,15 @@ class Continuation:
         self.active = tuple(active) if not isinstance(active, str) else (active,)
         self.bounds = {k: (float(v[0]), float(v[1])) for k, v in (bounds or {}).items()}
         self.uz = {k: tuple(float(x) for x in np.atleast_1d(v)) for k, v in (uz or {}).items()}
+        self.stop = {k: tuple(float(x) for x in np.atleast_1d(v)) for k, v in (stop or {}).items()}
         self.start_tangent = None if start_tangent is None else np.asarray(start_tangent, float)
         self.start_step = start_step
         self.extrema = tuple(extrema)
         self.counters = WorkCounters()
         self._current = None  # (direction, system) of the sweep in progress
         self.ordering = "COLAMD"
-        self.status = "ok"
+        self.status = "running"
+        self.ends: list = []  # how the run ended, one keyword per event (see END_STATUS)
         self.message = ""
         self._points = {d: [] for d in (1, -1)}
         self._specials: list = []
@@ -254,7 +291,7 @@ class Continuation:
         for k in self.extrema:
             if k not in self.active:
                 raise ProblemSpecError(f"`extrema` names {k!r}, which is not an active parameter {self.active}")
-        for label, mapping in (("bounds", self.bounds), ("uz", self.uz)):
+        for label, mapping in (("bounds", self.bounds), ("uz", self.uz), ("stop", self.stop)):
             for k in mapping:
                 if k not in names:
                     raise ProblemSpecError(f"`{label}` names unknown parameter {k!r}; parameters are {names}")
@@ -289,7 +326,8 @@ class Continuation:
             if not lo <= values[k] <= hi:
                 raise ProblemSpecError(
                     f"start value {k} = {values[k]:.6g} lies outside the bounds ({lo}, {hi}); "
-                    "widen the bounds or start elsewhere"
+                    "widen the bounds, start elsewhere, or pass the values as `stop` (AUTO's "
+                    "UZSTOP: the run ends where they are crossed, from either side)"
                 )
 
     def _system(self, problem, values) -> ExtendedSystem:
@@ -376,6 +414,22 @@ class Continuation:
         log.info("run %s: %s%d at %s", self.name, kind, self._label, point.params)
         return sp_
 
+    def _located_before(self, kind, u) -> bool:
+        """Whether the last label of type ``kind`` lies at ``u`` already (to ``REPEAT_TOL``).
+
+        Two test functions with a common zero (the determinant test and a plugin's BP test)
+        locate one point twice on a step, and a run crawling at ``hmin`` past a singular
+        point sees a tangent component flip sign on every step: the point is labelled once.
+        """
+        for sp_ in reversed(self._specials):
+            if sp_.kind != kind:
+                continue
+            if sp_.u.shape != u.shape:
+                return False
+            scale = 1.0 + float(np.linalg.norm(u))
+            return float(np.linalg.norm(sp_.u - u)) <= REPEAT_TOL * scale
+        return False
+
     def _evaluate_tests(self, problem, u):
         results = problem.test_results(u)
         values = np.concatenate([r.values for r in results]) if results else np.zeros(0)
@@ -386,6 +440,16 @@ class Continuation:
 
     # -- the iterator ---------------------------------------------------------------------
     def __iter__(self):
+        try:
+            yield from self._iterate()
+        except Exception as exc:
+            # an error in a test function, monitor, adapter or vector field ends the run as
+            # failed (never "ok"), its accepted points kept; the caller sees the exception
+            self.error(exc)
+            raise
+        self.status = _status(self.ends)
+
+    def _iterate(self):
         system0, U0, t0 = self._start()
         problem0 = system0.problem.updated(U0[: system0.problem.dim])
         system0 = self._system(problem0, system0.params(U0))
@@ -399,7 +463,8 @@ class Continuation:
         for direction in self.settings.directions:
             if closed:
                 break
-            closed = yield from self._sweep(direction, system0, U0, direction * t0, tests0, bp0)
+            # the bordered determinant is linear in its last row: reversing the tangent flips it
+            closed = yield from self._sweep(direction, system0, U0, direction * t0, tests0, direction * bp0)
 
     def _sweep(self, direction, system, U, tangent, tests, bp_sign):
         s = self.settings
@@ -442,19 +507,31 @@ class Continuation:
             events = self._events(system, U, tangent, U_new, t_new, tests, tests_new, bp_sign, bp_new)
             arc0 = arclength
             stop = None
+            on_step = {}
             for ev in events:
                 tests_ev, columns_ev = self._evaluate_tests(system.problem, ev.U[: system.problem.dim])
                 if ev.kind == PointType.EP.value and ev.s == 0.0:  # the start point is on a bound
                     self._label_point(PointType.EP, self._last_point(direction), system)
                     stop = "the run leaves the parameter bounds at its start point"
+                    self.ends.append("bound")
                     break
-                pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s)
                 if ev.kind == PointType.EP.value:
+                    pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s)
                     self._label_point(PointType.EP, pt, system)
                     stop = (f"{ev.source} at {pt.params}" if ev.source
                             else f"parameter bound reached at {pt.params}")
+                    self.ends.append("terminal-event" if ev.source else "bound")
                     break
                 cls = self._classify(system, ev)
+                if cls is not None:
+                    cls = str(cls)
+                    # one zero located twice on this step, once only roughly (a corrector
+                    # near a branch point is ill-conditioned), or already labelled
+                    if (cls in on_step and not (ev.located and on_step[cls])) \
+                            or self._located_before(cls, ev.U[: system.problem.dim]):
+                        continue
+                    on_step[cls] = ev.located
+                pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s)
                 if cls is not None:
                     self._label_point(cls, pt, system)
                 yield pt
@@ -470,12 +547,14 @@ class Continuation:
             if s.close_loops and step >= 3 and self._closes(U, U_new, U_start, t_start, h):
                 self._label_point(PointType.EP, pt, system)
                 self.message = self._join("closed loop: the curve returned to its start point")
+                self.ends.append("closed-loop")
                 return True
             U, tangent, tests, bp_sign = U_new, t_new, tests_new, bp_new
             h = self._next_step(h, res.iterations)
         last = self._points[direction][-1]
         self._label_point(PointType.EP, last, system)
         self.message = self._join(f"maximum number of steps ({s.max_steps}) reached in direction {direction:+d}")
+        self.ends.append("max-steps")
         return False
 
     def _adapt(self, system, U, tangent, step):
@@ -516,6 +595,7 @@ class Continuation:
         last = self._last_point(direction)
         self._label_point(PointType.MX, last, system)
         self.status = "failed"
+        self.ends.append("adaptation" if reason.startswith("adaptation") else "corrector")
         what = (f"corrector failed in direction {direction:+d} at step size {h:.2e} <= hmin ({reason})"
                 if not reason.startswith("adaptation") else f"direction {direction:+d}: {reason}")
         self.message = self._join(f"{what} near {last.params}")
@@ -548,12 +628,15 @@ class Continuation:
                     j = names.index(k)
                     g = lambda U, j=j, b=bound: system.problem.monitor_values(system.split(U)[0])[j] - b
                     found.append(self._locate(system, U0, t0, s_end, g, PointType.EP.value))
-        for k, vals in self.uz.items():
-            j = names.index(k)
-            for val in vals:
-                if (params0[k] - val) * (params1[k] - val) < 0:
-                    g = lambda U, j=j, v=val: system.problem.monitor_values(system.split(U)[0])[j] - v
-                    found.append(self._locate(system, U0, t0, s_end, g, PointType.UZ.value))
+        for kind, values in ((PointType.UZ.value, self.uz), (PointType.EP.value, self.stop)):
+            for k, vals in values.items():
+                j = names.index(k)
+                for val in vals:
+                    if (params0[k] - val) * (params1[k] - val) < 0:
+                        g = lambda U, j=j, v=val: system.problem.monitor_values(system.split(U)[0])[j] - v
+                        ev = self._locate(system, U0, t0, s_end, g, kind)
+                        found.append(ev if kind == PointType.UZ.value
+                                     else attrs.evolve(ev, source=f"stop value {k} = {val:g}"))
         sources = [t.name for t in system.problem.tests for _ in t.events]
         for j, kind in enumerate(system.problem.events):
             a, b = tests0[j], tests1[j]
@@ -564,14 +647,35 @@ class Continuation:
                              if kind == PointType.EP.value else ev)
         for k in self.extrema:
             j = system.problem.dim + self.active.index(k)
-            if t0[j] * t1[j] < 0:
+            # where the parameter moves by less than the corrector's tolerance over the step
+            # (a crawl at hmin past a singular point), the sign of d mu / ds is noise
+            moved = max(abs(t0[j]), abs(t1[j])) * abs(s_end)
+            resolved = moved > self.settings.newton_tol * (1.0 + abs(params1[k]))
+            if t0[j] * t1[j] < 0 and resolved:
                 g = lambda U, j=j: self._tangent(system, U, t0)[j]
                 found.append(self._locate(system, U0, t0, s_end, g, PointType.EX.value, ga=t0[j], gb=t1[j]))
         if bp0 and bp1 and bp0 != bp1:
             g = lambda U: float(self._bp_sign(system, U, t0))
             found.append(self._locate(system, U0, t0, s_end, g, PointType.BP.value, ga=bp0, gb=bp1))
+        found = [self._along_step(ev, t0, t1, s_end) for ev in found]
         found.sort(key=lambda ev: ev.s)
         return found
+
+    def _along_step(self, ev, t0, t1, s_end):
+        """The event with a tangent of the curve being followed.
+
+        At a branch point ``[H_U; t0^T]`` is singular with the *other* branch's direction
+        as its null vector, so the tangent solved there points along the crossing branch.
+        The curve's own tangent at the event is close to the tangents at the step's ends
+        (the step was accepted with their angle below ``max_angle``); when the solved one is
+        not, their interpolation is recorded instead (branch switching relies on it).
+        """
+        theta = ev.s / s_end if s_end else 0.0
+        ref = (1.0 - theta) * t0 + theta * t1
+        ref = ref / np.linalg.norm(ref)
+        if float(ev.tangent @ ref) >= np.cos(self.settings.max_angle):
+            return ev
+        return attrs.evolve(ev, tangent=ref)
 
     def _point_at(self, system, U0, t0, s):
         res = bordered_newton(system, U0 + s * t0, t0, t0 @ U0 + s, self.counters,
@@ -632,17 +736,25 @@ class Continuation:
 
     # -- results ----------------------------------------------------------------------
     def points(self) -> list:
-        """Accepted points ordered along the curve (backward sweep reversed, then forward)."""
-        back = self._points[-1][::-1]
-        return back + self._points[1]
+        """Accepted points ordered along the curve.
+
+        A run in both directions: the backward sweep reversed, then the start and the
+        forward sweep.  A run in direction ``-1`` only: the start, then the points in the
+        order they were computed (AUTO's order; ``columns[-1]`` is where the run ended).
+        """
+        if 1 not in self.settings.directions:
+            return self._points[1] + self._points[-1]
+        return self._points[-1][::-1] + self._points[1]
 
     def branch(self) -> Branch:
         """The run's :class:`Branch` so far (also after an interruption)."""
-        back = self._points[-1]
-        n_back = len(back)
+        n_back, n_forward = len(self._points[-1]), len(self._points[1])
         ordered = self.points()
+        backward_only = 1 not in self.settings.directions
 
         def position(sp_):
+            if backward_only:
+                return n_forward + sp_.index if sp_.direction == -1 else sp_.index
             return n_back - 1 - sp_.index if sp_.direction == -1 else n_back + sp_.index
 
         specials = tuple(
@@ -651,31 +763,66 @@ class Continuation:
                          metadata=sp_.metadata, direction=sp_.direction, step=sp_.step)
             for sp_ in self._specials
         )
-        columns = {}
-        if ordered:
-            names = list(ordered[0].params)
-            for name in names:
-                columns[name] = np.array([p.params[name] for p in ordered])
-            columns["arclength"] = np.array([p.direction * p.arclength for p in ordered])
-            columns["direction"] = np.array([p.direction for p in ordered])
-            columns["step"] = np.array([p.step for p in ordered])
-            columns.update(stack_columns([dict(p.columns) for p in ordered]))
         return Branch(name=self.name, problem=self.problem0.name, active=self.active,
-                      columns=columns, solutions=tuple(p.u for p in ordered),
+                      columns=point_columns(ordered), solutions=tuple(p.u for p in ordered),
                       special_points=specials, status=self.status,
                       message=self.message or "finished", parent=self.parent,
-                      settings=_settings_dict(self))
+                      settings=self.settings_record(), ends=tuple(self.ends))
 
-    def interrupted(self, reason: str) -> None:
-        """Mark the run as interrupted and label its last accepted point (EP) for resuming."""
-        self.status = "interrupted"
+    def settings_record(self) -> dict:
+        """The settings as saved in a manifest: fields, bounds, uz and the work counters."""
+        return _settings_dict(self)
+
+    def interrupted(self, reason: str, signal: str = "SIGINT") -> None:
+        """Mark the run as stopped by ``signal`` (``"SIGINT"``, ``"SIGTERM"``) and label its
+        last accepted point (EP) for resuming."""
+        self.ends.append(signal)
+        self.status = _status(self.ends)
         self.message = self._join(reason)
-        if self._current is not None:
-            direction, system = self._current
-            last = self._last_point(direction)
-            if not self._specials or self._specials[-1].index != last.index \
-                    or self._specials[-1].direction != last.direction:
-                self._label_point(PointType.EP, last, system)
+        self._label_last()
+
+    def error(self, exc: BaseException) -> None:
+        """Mark the run as failed by the exception ``exc`` (user code, storage) and label its
+        last accepted point (MX) so that it can be resumed from there."""
+        self.ends.append("error")
+        self.status = "failed"
+        self.message = self._join(f"stopped by {type(exc).__name__}: {exc}")
+        self._label_last(PointType.MX)
+
+    def _label_last(self, kind=PointType.EP):
+        if self._current is None:
+            return
+        direction, system = self._current
+        last = self._last_point(direction)
+        if not self._specials or self._specials[-1].index != last.index \
+                or self._specials[-1].direction != last.direction:
+            self._label_point(kind, last, system)
+
+
+#: run status from the keywords of :attr:`Continuation.ends`: any failure makes it "failed",
+#: else a run cut short (step limit, signal) is "stopped"; bounds, terminal events and closed
+#: loops end a run "ok"
+END_STATUS = {"bound": "ok", "terminal-event": "ok", "closed-loop": "ok", "max-steps": "stopped",
+              "SIGINT": "stopped", "SIGTERM": "stopped", "corrector": "failed",
+              "adaptation": "failed", "error": "failed"}
+
+
+def _status(ends) -> str:
+    found = {END_STATUS[e] for e in ends}
+    return next((s for s in ("failed", "stopped") if s in found), "ok")
+
+def point_columns(points) -> dict:
+    """Per-point columns of ``points`` (in that order): parameters, signed ``arclength``,
+    ``direction``, ``step`` and the test columns (ragged vectors padded with NaN)."""
+    columns = {}
+    if points:
+        for name in points[0].params:
+            columns[name] = np.array([p.params[name] for p in points])
+        columns["arclength"] = np.array([p.direction * p.arclength for p in points])
+        columns["direction"] = np.array([p.direction for p in points])
+        columns["step"] = np.array([p.step for p in points])
+        columns.update(stack_columns([dict(p.columns) for p in points]))
+    return columns
 
 
 def turns_twice(U0, t0, U1, t1, j: int) -> bool:
@@ -724,6 +871,7 @@ def _settings_dict(run: Continuation) -> dict:
     d["directions"] = list(d["directions"])
     d["bounds"] = {k: list(v) for k, v in run.bounds.items()}
     d["uz"] = {k: list(v) for k, v in run.uz.items()}
+    d["stop"] = {k: list(v) for k, v in run.stop.items()}
     d["work"] = run.counters.as_dict()
     return d
 

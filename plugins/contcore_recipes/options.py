@@ -179,6 +179,8 @@ def common_options(order: int, omega_range: tuple) -> tuple:
     return (
         Option(name="order", kind="int", default=order, minimum=1, maximum=MAX_ORDER,
                help="order of the SSM expansion"),
+        Option(name="forcing_order", kind="int", default=0, minimum=0, maximum=MAX_ORDER - 1,
+               help="order k of the forced terms eps q^k of the ROM (0: the paper's leading order; <= order - 1)"),
         Option(name="Omega", kind="range", default=tuple(omega_range), minimum=0.0,
                help="window of the forcing frequency Omega (rad per time unit of the problem)"),
         Option(name="ntst", kind="int", default=60, minimum=4, maximum=2000,
@@ -297,6 +299,12 @@ def check_settings(options: tuple, settings: dict, context: str) -> dict:
             if outside:
                 raise ProblemSpecError(f"{context}: setting `{o.name}` = {_show(tuple(outside))} lies outside "
                                        f"{o.within} = {_show(window)}; give values{where}")
+    if "forcing_order" in out and "order" in by_name:
+        order = out.get("order", by_name["order"].default)
+        if out["forcing_order"] > order - 1:
+            # the forced terms of order k meet the SSM coefficients of order k + 1 (contcore_ssm.forced_ssm)
+            raise ProblemSpecError(f"{context}: setting `forcing_order` = {out['forcing_order']} must be at most "
+                                   f"order - 1 = {order - 1}; raise `order` or lower `forcing_order`")
     return out
 
 

@@ -4,7 +4,7 @@
 problem package returns from ``contcore_register_recipes``: ``frc-po``, ``frc-qo``,
 ``pd-curves``, ``sn-curves``, ``cascade``, ``tinf``, ``isolas``, ``attractors``,
 ``frc-po-full`` and ``validate``.  Every recipe accepts ``settings``: the problem's
-parameters (``eps=0.03``), ``order`` and ``gauge`` of the SSM, ranges such as ``Omega=(0.7, 1.1)``,
+parameters (``eps=0.03``), ``order`` and ``gauge`` of the SSM, ``forcing_order`` of its forced part, ranges such as ``Omega=(0.7, 1.1)``,
 ``ntst``, ``workers``, and its own options listed in :data:`RECIPE_OPTIONS`; the recipes
 that start from the FRC-QO also take ``qo_steps`` (its maximum number of steps).  Each returns
 the names of the runs it wrote (the diagram of ``attractors`` is not a run:
@@ -80,7 +80,8 @@ class ProblemDefaults:
     gauge: str = "ssmtool"
 
 
-RECIPE_KEYS = {"order", "Omega", "ntst", "workers", "gauge"}  # workers: used by sweep recipes
+#: ``forcing_order``: order ``k`` of the forced terms ``eps q^k`` of the ROM (0: the paper's leading order)
+RECIPE_KEYS = {"order", "forcing_order", "Omega", "ntst", "workers", "gauge"}  # workers: used by sweep recipes
 
 #: Options of individual recipes (``--set name=value``), with what they mean; their types and
 #: ranges are declared in :data:`contcore_recipes.options.RECIPES`.
@@ -129,6 +130,7 @@ def _as_tuple(value):
 def _rom(defaults, params, order, settings):
     system = defaults.build(**params)
     return reduce(system, master=defaults.master, order=order, resonance=defaults.resonance,
+                  forcing_order=recipe_option(settings, "forcing_order", 0, int),
                   gauge=str(settings.get("gauge", defaults.gauge)))
 
 

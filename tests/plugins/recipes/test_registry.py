@@ -78,3 +78,19 @@ def test_recipes_reduce_in_the_papers_gauge_unless_told(entries, tmp_path, monke
 def test_unknown_gauge_setting_is_refused(entries, tmp_path):
     with pytest.raises(ProblemSpecError, match="gauge"):
         entries["frc-po"].run(Study(tmp_path), gauge="minimum")
+
+
+def test_forcing_order_setting_reaches_the_reduced_model(entries, tmp_path):
+    # the near fold of the FRC-PO at eps = 0.01: full system 0.957465 (forced collocation),
+    # O(5) ROM 0.957942 at leading order and 0.957481 with the eps q^2 terms
+    study = Study(tmp_path, save_every=1000)
+    entries["frc-po"].run(study, order=5, forcing_order=2, Omega=(0.94, 0.97))
+    folds = [p.params["Omega"] for p in study.load("frc_po").special("SN")]
+    assert len(folds) == 1 and folds[0] == pytest.approx(0.957465, abs=5e-5)
+
+
+def test_forcing_order_above_the_ssm_order_is_refused_before_any_work(entries, tmp_path):
+    study = Study(tmp_path)
+    with pytest.raises(ProblemSpecError, match="forcing_order"):
+        entries["frc-po"].run(study, order=3, forcing_order=3)
+    assert not study.runs
