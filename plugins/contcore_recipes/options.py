@@ -1,7 +1,7 @@
 """The options of every recipe, declared once: checked before any work, listed by ``run --help``.
 
 A recipe's settings are the problem's parameters (``eps=0.03``, typed by their defaults),
-the options every recipe takes (:data:`COMMON`: SSM ``order``, the ``Omega`` window,
+the options every recipe takes (:data:`COMMON`: SSM ``order`` and ``gauge``, the ``Omega`` window,
 ``ntst``, ``workers``) and its own (:data:`RECIPES`).  :func:`check_settings` converts each
 value (a ``--set`` string such as ``"0.7:1.1"`` or a Python value) to its declared type and
 range and raises :class:`~contcore.errors.ProblemSpecError` with one line naming the option,
@@ -18,6 +18,7 @@ from typing import Any
 from attrs import frozen
 
 from contcore.errors import ProblemSpecError
+from contcore_ssm.homological import GAUGES
 
 #: What each kind of option accepts, in words (the ``allowed`` part of an error message).
 KINDS = {
@@ -52,6 +53,8 @@ class Option:
         The recipe cannot run without it.
     within : str or None
         Name of a ``range`` option every value must lie in (``at`` inside ``Omega``).
+    choices : tuple of str
+        The admissible words of a ``str`` option (empty: any word).
     group : str
         ``"parameter"`` (a problem parameter) or ``"option"`` (a recipe option).
     """
@@ -64,10 +67,13 @@ class Option:
     maximum: float | None = None
     required: bool = False
     within: str | None = None
+    choices: tuple = ()
     group: str = "option"
 
     def allowed(self) -> str:
         """``"an integer in [1, 15]"``: what the option accepts, in words."""
+        if self.choices:
+            return "one of " + ", ".join(self.choices)
         text = KINDS[self.kind]
         each = ", each" if self.kind in ("range", "floats", "ints") else ""
         if self.minimum is not None and self.maximum is not None:
@@ -97,7 +103,7 @@ class Option:
             elif self.kind == "bool":
                 out = _boolean(value)
             else:
-                if not isinstance(value, str) or not value:
+                if not isinstance(value, str) or not value or (self.choices and value not in self.choices):
                     raise ValueError
                 out = value
         except (TypeError, ValueError, OverflowError):
@@ -181,6 +187,8 @@ def common_options(order: int, omega_range: tuple) -> tuple:
                help="mesh intervals of the collocation of limit cycles (tori)"),
         Option(name="workers", kind="int", default=1, minimum=1, maximum=1024,
                help="parallel worker processes of sweep recipes"),
+        Option(name="gauge", kind="str", default="ssmtool", choices=GAUGES,
+               help="gauge of the SSM's resonant solves: ssmtool (the paper's) or normal-form (docs/ssm.md)"),
     )
 
 

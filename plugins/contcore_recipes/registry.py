@@ -4,7 +4,7 @@
 problem package returns from ``contcore_register_recipes``: ``frc-po``, ``frc-qo``,
 ``pd-curves``, ``sn-curves``, ``cascade``, ``tinf``, ``isolas``, ``attractors``,
 ``frc-po-full`` and ``validate``.  Every recipe accepts ``settings``: the problem's
-parameters (``eps=0.03``), ``order`` of the SSM, ``forcing_order`` of its forced part, ranges such as ``Omega=(0.7, 1.1)``,
+parameters (``eps=0.03``), ``order`` and ``gauge`` of the SSM, ``forcing_order`` of its forced part, ranges such as ``Omega=(0.7, 1.1)``,
 ``ntst``, ``workers``, and its own options listed in :data:`RECIPE_OPTIONS`; the recipes
 that start from the FRC-QO also take ``qo_steps`` (its maximum number of steps).  Each returns
 the names of the runs it wrote (the diagram of ``attractors`` is not a run:
@@ -64,6 +64,9 @@ class ProblemDefaults:
         ``full_frc(study, system, omega_range) -> run names``: how ``frc-po-full`` and
         ``validate`` compute the full system's periodic orbits (default forced collocation,
         :func:`contcore_recipes.full_system.frc_po_full`; finite-element models pass shooting).
+    gauge : str
+        Default ``gauge`` of :func:`contcore_ssm.reduce`: ``"ssmtool"``, the paper's (SSMTool's);
+        ``--set gauge=normal-form`` selects the other.
     """
 
     problem: str
@@ -75,10 +78,11 @@ class ProblemDefaults:
     omega_range: tuple = (0.7, 1.1)
     outputs: tuple = ()
     full_frc: Callable | None = None
+    gauge: str = "ssmtool"
 
 
 #: ``forcing_order``: order ``k`` of the forced terms ``eps q^k`` of the ROM (0: the paper's leading order)
-RECIPE_KEYS = {"order", "forcing_order", "Omega", "ntst", "workers"}  # workers: used by sweep recipes
+RECIPE_KEYS = {"order", "forcing_order", "Omega", "ntst", "workers", "gauge"}  # workers: used by sweep recipes
 
 #: Options of individual recipes (``--set name=value``), with what they mean; their types and
 #: ranges are declared in :data:`contcore_recipes.options.RECIPES`.
@@ -127,7 +131,8 @@ def _as_tuple(value):
 def _rom(defaults, params, order, settings):
     system = defaults.build(**params)
     return reduce(system, master=defaults.master, order=order, resonance=defaults.resonance,
-                  forcing_order=recipe_option(settings, "forcing_order", 0, int))
+                  forcing_order=recipe_option(settings, "forcing_order", 0, int),
+                  gauge=str(settings.get("gauge", defaults.gauge)))
 
 
 def _steps(settings, base: Settings) -> Settings:

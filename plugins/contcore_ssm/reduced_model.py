@@ -105,7 +105,8 @@ class ReducedModel:
 
     def resonance_report(self) -> str:
         """Human-readable table of the resonant monomials and their coefficients."""
-        lines = [f"resonance {self.resonance}, master modes {self.master}, order {self.order}"]
+        lines = [f"resonance {self.resonance}, master modes {self.master}, order {self.order}, "
+                 f"gauge {self.ssm.gauge}"]
         for term in self.resonant_monomials:
             lines.append(
                 f"  q{term.mode + 1}' : order {term.order}  exponents {term.exponents}  "
@@ -345,7 +346,8 @@ def _backtrack(field, p, x, step, norm0):
 
 def reduce(system, master, order: int, resonance=None, *, formulation: str = "second", reltol: float = 0.5,
            frequency_tol: float = 0.05, spectrum: LinearSpectrum | None = None,
-           spectral_method: str = "auto", use_symmetry: bool = True, forcing_order: int = 0) -> ReducedModel:
+           spectral_method: str = "auto", use_symmetry: bool = True, forcing_order: int = 0,
+           gauge: str = "normal-form") -> ReducedModel:
     """SSM reduction of a forced mechanical system over ``master`` modes.
 
     Parameters
@@ -374,6 +376,11 @@ def reduce(system, master, order: int, resonance=None, *, formulation: str = "se
         Order ``k`` in ``p`` of the forced part ``eps X(p, Omega t)``, ``eps S(p, Omega t)``
         (:mod:`contcore_ssm.forced_ssm`); ``0`` is the paper's leading order (constant modal force),
         at most ``order - 1``.
+    gauge : {"normal-form", "ssmtool"}
+        Gauge of the resonant homological solves (spec §2.4, :mod:`contcore_ssm.homological`):
+        ``"normal-form"`` (``u_i^* B W_m = 0``) or ``"ssmtool"`` (SSMTool's, hence the paper's:
+        Euclidean minimum-norm ``W_m`` at exact resonance).  The gauge changes the coefficients
+        from order 3 on, and the predictions by the truncation error.
 
     Returns
     -------
@@ -407,7 +414,7 @@ def reduce(system, master, order: int, resonance=None, *, formulation: str = "se
     _check_stable_origin(spectrum.eigenvalues, master)
     base = check_resonance(spectrum.frequencies[list(master)], resonance, frequency_tol)
     ssm = compute_autonomous_ssm(system, spectrum, master, resonance, int(order), formulation=formulation,
-                                 use_symmetry=use_symmetry, reltol=reltol)
+                                 use_symmetry=use_symmetry, reltol=reltol, gauge=gauge)
     _, theta, _ = master_coordinates(spectrum, master)
     forced = None
     if forcing_order != 0:
