@@ -105,7 +105,14 @@ def _prepare_folder(out: Path, overwrite: bool) -> bool:
         if not overwrite:
             raise ProblemSpecError(f"--out {out}: a study is already there; give another folder or pass "
                                    "--overwrite to replace it")
-        shutil.rmtree(out)
+        from contcore.study_lock import StudyLock
+
+        lock = StudyLock(out)
+        lock.acquire()  # a study another process is writing is never removed under it
+        try:
+            shutil.rmtree(out)
+        finally:
+            lock.release()
     return not out.exists()
 
 
@@ -161,7 +168,9 @@ def _run_recipe(problem: str, recipe: str, settings: dict, out: Path, overwrite:
     progress = Progress(every=every)
     study = Study(out, progress=progress)
     try:
-        runs = entry.run(study, **checked)
+        # one writer for the whole recipe, so no second writer slips in between its runs
+        with study.writing():
+            runs = entry.run(study, **checked)
     except BaseException:
         progress.done()
         if created and not study.runs:

@@ -197,3 +197,32 @@ def test_the_command_line_imports_no_plotting_library_until_it_draws():
     code = "import sys, contcore.cli as c; c.build_parser(); print('matplotlib' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.stdout.strip() == "False", out.stderr
+
+
+HOLD_LOCK = """
+import sys, time
+from contcore.study import Study
+study = Study(sys.argv[1])
+study.lock.acquire()
+print("held", flush=True)
+time.sleep(60)
+"""
+
+
+@pytest.mark.parametrize("extra", [[], ["--overwrite"]])
+def test_a_study_being_written_is_neither_joined_nor_replaced(tmp_path, extra):
+    """A second ``contcore run`` into a study another process writes is refused, files untouched."""
+    out = tmp_path / "s"
+    holder = subprocess.Popen([sys.executable, "-c", HOLD_LOCK, str(out)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        before = sorted(p.name for p in out.iterdir())
+        second = run_cli("run", "two-dof", "frc-po", "--out", str(out), *extra)
+        assert second.returncode == 2
+        lines = second.stderr.strip().splitlines()
+        assert len(lines) == 1 and "Traceback" not in second.stderr
+        assert ("being written by" in lines[0]) if extra else ("--overwrite" in lines[0])
+        assert sorted(p.name for p in out.iterdir()) == before
+    finally:
+        holder.kill()
+        holder.wait(timeout=30)
