@@ -191,10 +191,14 @@ class Continuation:
         Active parameters whose extrema along the curve are labelled ``EX`` (where the
         tangent component ``d mu / ds`` changes sign, e.g. ``d eps / d Omega = 0`` on a
         two-parameter curve: isola births and simple bifurcations).
+    skip_start_events : bool
+        The start is a labelled point of another run (a resumed run): a test-function event
+        located at the start point itself, within the event tolerance, is that point again
+        and is not labelled a second time.
     """
 
     def __init__(self, problem, active, bounds=None, uz=None, settings=None, name="run",
-                 parent=None, start_tangent=None, start_step=None, extrema=()):
+                 parent=None, start_tangent=None, start_step=None, extrema=(), skip_start_events=False):
         self.settings = settings or Settings()
         self.name = name
         self.parent = tuple(parent) if parent is not None else None
@@ -205,6 +209,7 @@ class Continuation:
         self.start_tangent = None if start_tangent is None else np.asarray(start_tangent, float)
         self.start_step = start_step
         self.extrema = tuple(extrema)
+        self.skip_start_events = bool(skip_start_events)
         self.counters = WorkCounters()
         self._current = None  # (direction, system) of the sweep in progress
         self.ordering = "COLAMD"
@@ -225,10 +230,20 @@ class Continuation:
         for k in self.extrema:
             if k not in self.active:
                 raise ProblemSpecError(f"`extrema` names {k!r}, which is not an active parameter {self.active}")
-        for label, mapping in (("bounds", self.bounds), ("uz", self.uz)):
-            for k in mapping:
-                if k not in names:
-                    raise ProblemSpecError(f"`{label}` names unknown parameter {k!r}; parameters are {names}")
+        for k in self.bounds:
+            if k not in names:
+                raise ProblemSpecError(f"`bounds` names unknown parameter {k!r}; parameters are {names}")
+        for k in self.uz:
+            if k not in names and k not in p.output_names:
+                raise ProblemSpecError(f"`uz` names unknown parameter {k!r}; parameters are {names}, "
+                                       f"outputs {p.output_names}")
+        if p.adapters:
+            lost = [f.name for f in p.functions if f.extension and f.remesh is None]
+            if lost:
+                raise ProblemSpecError(
+                    f"problem {p.name!r} adapts its mesh, and the functions {lost} added to it have no "
+                    "`remesh` behaviour, so they would be lost at the first remesh; give each "
+                    "remesh=lambda problem, data: (indices in problem, data)")
         for k, (lo, hi) in self.bounds.items():
             if not lo < hi:
                 raise ProblemSpecError(f"bounds of {k!r} must satisfy low < high, got ({lo}, {hi})")
@@ -347,12 +362,15 @@ class Continuation:
         log.info("run %s: %s%d at %s", self.name, kind, self._label, point.params)
         return sp_
 
-    def _evaluate_tests(self, problem, u):
+    def _evaluate_tests(self, problem, u, outputs=True):
+        """Test values and the point's columns (test columns and, with ``outputs``, the outputs)."""
         results = problem.test_results(u)
         values = np.concatenate([r.values for r in results]) if results else np.zeros(0)
         columns = {}
         for r in results:
             columns.update(r.columns)
+        if outputs:
+            columns.update(problem.output_values(u))
         return values, columns
 
     # -- the iterator ---------------------------------------------------------------------
@@ -409,6 +427,9 @@ class Continuation:
             tests_new, columns_new = self._evaluate_tests(system.problem, u_new)
             bp_new = self._bp_sign(system, U_new, t_new)
             events = self._events(system, U, tangent, U_new, t_new, tests, tests_new, bp_sign, bp_new)
+            if step == 1 and self.skip_start_events:
+                at_start = 10 * s.event_tol * (1 + abs(float(tangent @ (U_new - U))))
+                events = [ev for ev in events if ev.kind == PointType.EP.value or ev.s > at_start]
             arc0 = arclength
             stop = None
             for ev in events:
@@ -458,6 +479,8 @@ class Continuation:
             if out is None:
                 continue
             problem, u, t_u = out
+            # the adapter rebuilt the base problem: re-create the functions added to it
+            problem = problem.carrying(system.problem)
             new = self._system(problem, system.params(U))
             U = np.concatenate([u, mu])
             tangent = np.concatenate([t_u, t_mu])
@@ -518,16 +541,21 @@ class Continuation:
                     g = lambda U, j=j, b=bound: system.problem.monitor_values(system.split(U)[0])[j] - b
                     found.append(self._locate(system, U0, t0, s_end, g, PointType.EP.value))
         for k, vals in self.uz.items():
-            j = names.index(k)
+            if k in names:
+                j = names.index(k)
+                value = lambda U, j=j: system.problem.monitor_values(system.split(U)[0])[j]
+            else:  # an output (amplitude, norm) recorded by the problem
+                value = lambda U, k=k: system.problem.output_values(system.split(U)[0])[k]
+            v0, v1 = value(U0), value(U1)
             for val in vals:
-                if (params0[k] - val) * (params1[k] - val) < 0:
-                    g = lambda U, j=j, v=val: system.problem.monitor_values(system.split(U)[0])[j] - v
+                if (v0 - val) * (v1 - val) < 0:
+                    g = lambda U, v=val, value=value: value(U) - v
                     found.append(self._locate(system, U0, t0, s_end, g, PointType.UZ.value))
         sources = [t.name for t in system.problem.tests for _ in t.events]
         for j, kind in enumerate(system.problem.events):
             a, b = tests0[j], tests1[j]
             if np.isfinite(a) and np.isfinite(b) and a * b < 0:
-                g = lambda U, j=j: self._evaluate_tests(system.problem, system.split(U)[0])[0][j]
+                g = lambda U, j=j: self._evaluate_tests(system.problem, system.split(U)[0], outputs=False)[0][j]
                 ev = self._locate(system, U0, t0, s_end, g, kind, ga=a, gb=b)
                 found.append(attrs.evolve(ev, source=f"terminal event of test {sources[j]!r}")
                              if kind == PointType.EP.value else ev)
@@ -666,6 +694,7 @@ def _settings_dict(run: Continuation) -> dict:
     d["directions"] = list(d["directions"])
     d["bounds"] = {k: list(v) for k, v in run.bounds.items()}
     d["uz"] = {k: list(v) for k, v in run.uz.items()}
+    d["extrema"] = list(run.extrema)
     d["work"] = run.counters.as_dict()
     return d
 

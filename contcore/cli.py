@@ -118,6 +118,8 @@ def _figures(study: Study, runs, outputs, x="Omega") -> list:
             ax, inside = None, []
             for k, run in enumerate(runs):
                 branch = study.load(run)
+                if f"amp.{out}" not in branch.columns or x not in branch.columns:
+                    continue
                 ax = plot_branch(branch, x, f"amp.{out}", ax=ax, color=colors.get(k, f"C{k}"), label=run)
                 xs = branch.columns[x]
                 inside.append(branch.columns[f"amp.{out}"][(xs >= zoom[0]) & (xs <= zoom[1])])
@@ -250,7 +252,7 @@ def cmd_resume(args) -> int:
     label = args.label if args.label is not None else branch.special_points[-1].label
     progress = Progress()
     study.progress = progress
-    new = study.resume(run, label, new_name=args.name)
+    new = study.resume(run, label, new_name=args.name, **parse_settings(args.set))
     progress.done()
     print(f"resumed {run} from label {label} as {new.name}: {new.status}, {new.n_points} points — {new.message}")
     print(_format(_table(study, new.name)))
@@ -287,6 +289,8 @@ def build_parser() -> argparse.ArgumentParser:
     resume.add_argument("target", help="STUDY/RUN")
     resume.add_argument("--label", type=int, default=None, help="default: the last label")
     resume.add_argument("--name", default=None)
+    resume.add_argument("--set", action="append", metavar="NAME=VALUE",
+                        help="override a setting of the run, e.g. max_steps=50")
     resume.set_defaults(func=cmd_resume)
     return parser
 

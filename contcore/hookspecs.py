@@ -51,6 +51,17 @@ def contcore_register_executors():
     """
 
 
+@hookspec
+def contcore_register_rebuilders():
+    """Return a list of :class:`contcore.registry.RebuilderEntry`.
+
+    A rebuilder re-creates a problem (or one function added to it) from a labelled point and
+    the JSON keyword arguments its run saved (:mod:`contcore.rebuild`); ``Study.resume``
+    looks rebuilders up by name and never imports anything a study file names.  All results
+    are collected; duplicate names are an error.
+    """
+
+
 @hookspec(firstresult=True)
 def contcore_special_point_label(kind, run_name, index):
     """Return a display label for special point number ``index`` of ``kind`` in a run.

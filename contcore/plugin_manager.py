@@ -65,6 +65,11 @@ def executors(pm: pluggy.PluginManager) -> dict:
     return _collect(pm.hook.contcore_register_executors(), "executor")
 
 
+def rebuilders(pm: pluggy.PluginManager) -> dict:
+    """Registered rebuilders by name (:mod:`contcore.rebuild`)."""
+    return _collect(pm.hook.contcore_register_rebuilders(), "rebuilder")
+
+
 def problem(pm: pluggy.PluginManager, name: str):
     """The problem entry called ``name``; a :class:`PluginError` lists the known ones."""
     known = problems(pm)

@@ -18,6 +18,7 @@ from attrs import field, frozen
 
 from contcore.colouring import GroupedDifferences
 from contcore.errors import ProblemSpecError
+from contcore.rebuild import RebuildSpec
 from contcore.special_points import point_type
 
 
@@ -61,6 +62,9 @@ class Function:
     differences: GroupedDifferences | None = None
     jvp: Callable | None = None
     preconditioner: Callable | None = None
+    remesh: Callable | None = None
+    rebuild: RebuildSpec | None = None
+    extension: bool = False
 
     def evaluate(self, u: np.ndarray):
         """``fn(u[idx], data)``."""
@@ -102,6 +106,26 @@ class Function:
             return self
         return attrs.evolve(self, data=self.update(u[self.idx], self.data))
 
+    def remeshed(self, problem: "Problem") -> "Function":
+        """This function re-created for ``problem`` (a new mesh) by its ``remesh`` behaviour.
+
+        ``remesh(problem, data) -> (idx, data)`` gives the indices it reads in the new
+        problem's unknowns and its data there (COCO's remesh handler).
+        """
+        if self.remesh is None:
+            raise ProblemSpecError(
+                f"function {self.name!r} was added to an adapting problem without `remesh`; give "
+                "remesh=lambda problem, data: (indices in problem, data) so that it survives a remesh")
+        idx, data = self.remesh(problem, self.data)
+        idx = _index_array(idx)
+        if idx.size and (idx.min() < 0 or idx.max() >= problem.dim):
+            raise ProblemSpecError(
+                f"remesh of function {self.name!r} returned indices outside the {problem.dim} unknowns")
+        differences = self.differences
+        if differences is not None and idx.size != self.idx.size:
+            differences = GroupedDifferences(np.ones((self.dim, idx.size), dtype=bool))
+        return attrs.evolve(self, idx=idx, data=data, differences=differences)
+
 
 @frozen(kw_only=True, eq=False)
 class Adapter:
@@ -126,7 +150,8 @@ class Problem:
     adapters: tuple = ()
     metadata: Mapping[str, np.ndarray] = field(factory=dict)
     slices: Mapping[str, np.ndarray] = field(factory=dict)
-    rebuild: Any = None
+    rebuild: RebuildSpec | None = None
+    outputs: tuple = ()
 
     @property
     def dim(self) -> int:
@@ -152,6 +177,47 @@ class Problem:
     def events(self) -> tuple:
         """Event codes of all test functions, in order of their values."""
         return tuple(e for t in self.tests for e in t.events)
+
+    @property
+    def output_names(self) -> tuple:
+        """Names of the recorded outputs, in order (:meth:`ProblemBuilder.add_output`)."""
+        return tuple(name for f in self.outputs for name in f.params)
+
+    def output_values(self, u: np.ndarray) -> dict:
+        """``{name: value}`` of every output at ``u``."""
+        return {name: float(value) for f in self.outputs for name, value in zip(f.params, f.value(u))}
+
+    @property
+    def functions(self) -> tuple:
+        """Every zero, monitor, test and output function, in that order."""
+        return self.zeros + self.monitors + self.tests + self.outputs
+
+    def rebuild_specs(self) -> tuple | None:
+        """How to rebuild this problem at a labelled point: the base spec, then one spec per
+        function added to it (:mod:`contcore.rebuild`); ``None`` where a piece has none."""
+        added = [f for f in self.functions if f.extension]
+        if self.rebuild is None or any(f.rebuild is None for f in added):
+            return None
+        return (self.rebuild, *(f.rebuild for f in added))
+
+    def carrying(self, previous: "Problem") -> "Problem":
+        """This problem (a remeshed base) with the functions added to ``previous`` re-created.
+
+        Every function that was added to ``previous`` with :meth:`ProblemBuilder.extend` and
+        is not in this problem is re-created by its ``remesh`` behaviour and appended in its
+        original order, so recipe and user functions survive mesh adaptation.
+        """
+        present = {f.name for f in self.functions}
+        carried = {kind: [] for kind in ("zero", "monitor", "test", "output")}
+        for f in previous.functions:
+            if f.extension and f.name not in present:
+                carried[f.kind].append(f.remeshed(self))
+        if not any(carried.values()):
+            return self
+        return attrs.evolve(self, zeros=self.zeros + tuple(carried["zero"]),
+                            monitors=self.monitors + tuple(carried["monitor"]),
+                            tests=self.tests + tuple(carried["test"]),
+                            outputs=self.outputs + tuple(carried["output"]))
 
     def residual(self, u: np.ndarray) -> np.ndarray:
         """Stacked zero functions ``F(u)``."""
@@ -199,6 +265,7 @@ class Problem:
             zeros=tuple(f.updated(u) for f in self.zeros),
             monitors=tuple(f.updated(u) for f in self.monitors),
             tests=tuple(f.updated(u) for f in self.tests),
+            outputs=tuple(f.updated(u) for f in self.outputs),
         )
 
     def check_finite(self, u: np.ndarray) -> None:
@@ -250,26 +317,31 @@ class ProblemBuilder:
         self._u0: list[np.ndarray] = []
         self._size = 0
         self._slices: dict[str, np.ndarray] = {}
-        self._functions: dict[str, list[Function]] = {"zero": [], "monitor": [], "test": []}
+        self._functions: dict[str, list[Function]] = {"zero": [], "monitor": [], "test": [], "output": []}
         self._names: set[str] = set()
         self._adapters: list[Adapter] = []
         self._metadata: dict[str, np.ndarray] = {}
         self._rebuild = None
+        self._extending = False
 
     @classmethod
     def extend(cls, problem: Problem) -> "ProblemBuilder":
-        """A builder holding every piece of ``problem``, to add monitors or tests to it.
+        """A builder holding every piece of ``problem``, to add functions to it.
 
-        Adapters of the original problem rebuild it from its plugin and so drop additions;
-        extend problems that do not adapt (e.g. fixed-mesh orbits).
+        Functions added through it are *extensions*: where the problem adapts its mesh, the
+        adapter rebuilds the base problem and the kernel re-creates every extension from its
+        ``remesh`` behaviour (required then); where a run is resumed from a saved point, the
+        base is rebuilt by its registered rebuilder and every extension by its ``rebuild``
+        spec (:mod:`contcore.rebuild`).
         """
         b = cls(problem.name)
         b._u0 = [np.array(problem.u0)]
         b._size = problem.dim
         b._slices = dict(problem.slices)
         b._functions = {"zero": list(problem.zeros), "monitor": list(problem.monitors),
-                        "test": list(problem.tests)}
-        b._names = {f.name for f in problem.zeros + problem.monitors + problem.tests}
+                        "test": list(problem.tests), "output": list(problem.outputs)}
+        b._names = {f.name for f in problem.functions}
+        b._extending = True
         b._adapters = list(problem.adapters)
         b._metadata = dict(problem.metadata)
         b._rebuild = problem.rebuild
@@ -312,7 +384,7 @@ class ProblemBuilder:
         return GroupedDifferences(sparsity)
 
     def add_zero(self, name, fn, idx, dim, jac=None, sparsity=None, data=None, update=None,
-                 jvp=None, preconditioner=None):
+                 jvp=None, preconditioner=None, remesh=None, rebuild=None):
         """Add ``dim`` equations ``fn(u[idx], data) = 0``.
 
         ``jac(v, data)`` returns ``(dim, len(idx))`` (dense or sparse); without it a forward
@@ -323,6 +395,12 @@ class ProblemBuilder:
         ``(d fn / d v) w``, and ``preconditioner(v, data) -> (columns, solve)``: ``dim`` positions
         in ``v`` whose square Jacobian block ``solve(r)`` approximately inverts. The atlas
         then corrects by GMRES (:mod:`contcore.krylov`) and never assembles this block.
+
+        Every ``add_*`` method also takes ``remesh(problem, data) -> (idx, data)``, how the
+        function is re-created on a remeshed problem, and ``rebuild``, a
+        :class:`~contcore.rebuild.RebuildSpec` naming the registered rebuilder that re-adds it
+        to a problem rebuilt from a saved point (both matter for functions added with
+        :meth:`extend`).
         """
         idx = self._check(name, idx)
         if jvp is not None and (jac is not None or preconditioner is None):
@@ -332,10 +410,17 @@ class ProblemBuilder:
         differences = None if jvp is not None else self._differences(name, idx, int(dim), jac, sparsity)
         self._functions["zero"].append(
             Function(name=name, kind="zero", fn=fn, idx=idx, dim=int(dim), jac=jac, data=data,
-                     update=update, differences=differences, jvp=jvp, preconditioner=preconditioner)
+                     update=update, differences=differences, jvp=jvp, preconditioner=preconditioner,
+                     **self._pieces(remesh, rebuild))
         )
 
-    def add_monitor(self, name, fn, idx, params, jac=None, data=None, update=None):
+    def _pieces(self, remesh, rebuild) -> dict:
+        if rebuild is not None and not isinstance(rebuild, RebuildSpec):
+            raise ProblemSpecError(f"`rebuild` must be a contcore.rebuild.RebuildSpec, got {rebuild!r}")
+        return {"remesh": remesh, "rebuild": rebuild, "extension": self._extending}
+
+    def add_monitor(self, name, fn, idx, params, jac=None, data=None, update=None, remesh=None,
+                    rebuild=None):
         """Add a monitor whose outputs define the continuation parameters ``params``."""
         params = tuple(params)
         idx = self._check(name, idx)
@@ -346,7 +431,8 @@ class ProblemBuilder:
         self._functions["monitor"].append(
             Function(name=name, kind="monitor", fn=fn, idx=idx, dim=len(params), jac=jac,
                      data=data, update=update, params=params,
-                     differences=self._differences(name, idx, len(params), jac, None))
+                     differences=self._differences(name, idx, len(params), jac, None),
+                     **self._pieces(remesh, rebuild))
         )
 
     def add_parameters(self, params, idx):
@@ -360,7 +446,8 @@ class ProblemBuilder:
             "parameters:" + ",".join(params), _identity, idx, params, jac=lambda v, d: eye
         )
 
-    def add_test(self, name, fn, idx, events, data=None, classify=None, update=None):
+    def add_test(self, name, fn, idx, events, data=None, classify=None, update=None, remesh=None,
+                 rebuild=None):
         """Add a test function ``fn(v, data) -> TestResult`` with one value per event code.
 
         ``classify(v, data, event)`` may rename a located event or discard it (return None).
@@ -369,8 +456,26 @@ class ProblemBuilder:
         events = tuple(point_type(e) for e in events)
         self._functions["test"].append(
             Function(name=name, kind="test", fn=fn, idx=idx, dim=len(events), data=data,
-                     update=update, events=events, classify=classify)
+                     update=update, events=events, classify=classify, **self._pieces(remesh, rebuild))
         )
+
+    def add_output(self, name, fn, idx, names, data=None, update=None, remesh=None, rebuild=None):
+        """Add outputs ``fn(v, data) -> (len(names),)`` recorded at every point of a run.
+
+        Outputs (amplitudes, norms: BifurcationKit's ``record_from_solution``) do not
+        constrain the solution: each name becomes a per-point column of the branch, saved
+        and restored with the run, and may be given to a run's ``uz`` (a ``UZ`` point where
+        the output takes a value) like a continuation parameter.
+        """
+        names = tuple(names)
+        idx = self._check(name, idx)
+        taken = {p for f in self._functions["monitor"] + self._functions["output"] for p in f.params}
+        clash = taken.intersection(names)
+        if clash or len(set(names)) != len(names):
+            raise ProblemSpecError(f"output names {sorted(clash) or names} are defined twice")
+        self._functions["output"].append(
+            Function(name=name, kind="output", fn=fn, idx=idx, dim=len(names), data=data, update=update,
+                     params=names, **self._pieces(remesh, rebuild)))
 
     def add_adapter(self, fn, every: int = 1):
         """Call ``fn(problem, u, t)`` every ``every`` accepted steps (e.g. to remesh)."""
@@ -382,9 +487,10 @@ class ProblemBuilder:
         arr.setflags(write=False)
         self._metadata[key] = arr
 
-    def set_rebuild(self, spec):
-        """How to rebuild this problem from a saved point, ``("module:function", kwargs)``."""
-        self._rebuild = spec
+    def set_rebuild(self, rebuilder: str, /, **kwargs):
+        """How to rebuild this problem at a saved point: the registered ``rebuilder`` called
+        with the JSON keyword arguments ``kwargs`` (:mod:`contcore.rebuild`)."""
+        self._rebuild = RebuildSpec(name=rebuilder, kwargs=kwargs)
 
     def build(self) -> Problem:
         """The frozen problem."""
@@ -396,6 +502,7 @@ class ProblemBuilder:
             zeros=tuple(self._functions["zero"]),
             monitors=tuple(self._functions["monitor"]),
             tests=tuple(self._functions["test"]),
+            outputs=tuple(self._functions["output"]),
             adapters=tuple(self._adapters),
             metadata=dict(self._metadata),
             slices=dict(self._slices),

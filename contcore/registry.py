@@ -71,3 +71,27 @@ class ExecutorEntry:
     name: str
     make: Callable[[int], Any]
     description: str = ""
+
+
+@frozen(kw_only=True)
+class RebuilderEntry:
+    """A rebuilder a plugin registers through ``contcore_register_rebuilders``.
+
+    Parameters
+    ----------
+    name : str
+        Its name in rebuild specifications (``po.orbit``, ``recipes.collapse``).
+    build : callable
+        ``build(point, base, plugins, **kwargs)``: ``point`` is the labelled
+        :class:`~contcore.branch.SpecialPoint` to start from, ``base`` the problem rebuilt so
+        far (``None`` for the base problem, which must start at ``point.u``; a rebuilder of
+        an added function returns ``base`` with the function added), ``plugins`` the plugin
+        manager (to resolve nested specs, such as a vector field's, with
+        :func:`contcore.rebuild.resolve`).
+    description : str
+        One line for ``contcore list``.
+    """
+
+    name: str
+    build: Callable[..., Any]
+    description: str = ""

@@ -8,7 +8,6 @@ consistent at any time and can be resumed from any labelled point.
 from __future__ import annotations
 
 import datetime as _dt
-import importlib
 import logging
 import re
 import signal
@@ -23,13 +22,14 @@ import numpy as np
 from contcore.atlas import Continuation, Settings
 from contcore.branch import Branch, SpecialPoint
 from contcore.errors import ProblemSpecError, StorageError
+from contcore.plugin_manager import get_plugin_manager
 from contcore.problem import Problem
+from contcore.rebuild import RebuildSpec, rebuild_problem
 from contcore.storage import SCHEMA, read_json, read_npz, write_json, write_npz
 
 log = logging.getLogger(__name__)
 
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$")
-_REBUILDER = re.compile(r"^contcore(_[a-z0-9_]+)?(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*$")
 
 
 class RunTerminated(KeyboardInterrupt):
@@ -176,22 +176,30 @@ class Study:
         """The run's ``run.json`` as a dict."""
         return read_json(self._run_dir(name) / "run.json")
 
-    def resume(self, name: str, label: int, problem=None, new_name=None, **overrides) -> Branch:
+    def resume(self, name: str, label: int, problem=None, new_name=None, plugins=None, **overrides) -> Branch:
         """Continue run ``name`` from its labelled point ``label`` in the saved direction.
+
+        The resumed run ``new_name`` (default ``f"{name}-from{label}"``) has the problem of the
+        original run (every test and output column, rebuilt at the point), its bounds, user
+        values and settings; its start is the labelled point, not labelled again as a new
+        special point.
 
         Parameters
         ----------
         problem : Problem, callable or None
             The problem of the run (its start vector is replaced by the point's solution),
-            or ``problem(point) -> Problem``; ``None`` rebuilds it from the run's saved
+            or ``problem(point) -> Problem``; ``None`` rebuilds it with the rebuilders that
+            installed plugins register (:mod:`contcore.rebuild`) from the run's saved
             ``rebuild`` specification.
+        plugins : pluggy.PluginManager or None
+            Where the rebuilders are looked up (default :func:`contcore.get_plugin_manager`).
         overrides : dict
             Replace settings fields (``max_steps``, ``hmax``, ...) or ``bounds``/``uz``.
         """
         branch = self.load(name)
         point = branch.point(int(label))
         manifest = self.manifest(name)
-        problem = self._problem_at(problem, point, manifest)
+        problem = self._problem_at(problem, point, manifest, plugins)
         saved = dict(manifest["settings"])
         bounds = overrides.pop("bounds", saved.pop("bounds", {}))
         uz = overrides.pop("uz", saved.pop("uz", {}))
@@ -209,9 +217,9 @@ class Study:
         return self.run(new_name or f"{name}-from{label}", problem, tuple(manifest["active"]),
                         bounds=bounds, uz=uz, settings=settings, parent=(name, int(label)),
                         start_tangent=point.tangent, start_step=min(max(step, settings.hmin), settings.hmax),
-                        overwrite=True)
+                        extrema=tuple(saved.get("extrema", ())), skip_start_events=True, overwrite=True)
 
-    def _problem_at(self, problem, point: SpecialPoint, manifest) -> Problem:
+    def _problem_at(self, problem, point: SpecialPoint, manifest, plugins=None) -> Problem:
         if isinstance(problem, Problem):
             if problem.dim != point.u.size:
                 raise ProblemSpecError(
@@ -221,25 +229,24 @@ class Study:
             return attrs.evolve(problem, u0=point.u)
         if callable(problem):
             return problem(point)
+        where = str(self._run_dir(manifest["name"]) / "run.json")
         spec = manifest.get("rebuild")
         if not spec:
             raise ProblemSpecError(
-                f"run {manifest['name']!r} saved no rebuild specification; pass the problem "
-                "(or a callable point -> Problem) to resume it"
+                f"run {manifest['name']!r} saved no rebuild specification (a function added to its "
+                "problem has no `rebuild` spec, or its toolbox registers no rebuilder); pass the "
+                "problem (or a callable point -> Problem) to resume it"
             )
-        function = spec.get("function") if isinstance(spec, dict) else None
-        module, _, func = str(function).partition(":")
-        if not (isinstance(function, str) and _REBUILDER.match(function)):
-            # a manifest is data: importing an arbitrary module from it would execute code
+        if not isinstance(spec, list):
+            # e.g. {"function": "module:name"}: a manifest is data, and a module it names is
+            # never imported (it could be one shipped in the study folder)
             raise StorageError(
-                f"{self._run_dir(manifest['name']) / 'run.json'}: rebuild function {function!r} is not a "
-                "'contcore...:name' function of a contcore package; pass the problem to resume"
-            )
-        try:
-            builder = getattr(importlib.import_module(module), func)
-        except (ImportError, AttributeError) as exc:
-            raise StorageError(f"cannot import {spec['function']!r} to rebuild the problem ({exc})") from None
-        return builder(point=point, **spec.get("kwargs", {}))
+                f"{where}: rebuild entry {spec!r} is not a list of registered rebuilders "
+                "[{'name': ..., 'kwargs': {...}}]; modules named in a study are never imported. "
+                "Pass the problem to resume")
+        specs = [RebuildSpec.from_json(entry, where) for entry in spec]
+        rebuilt = rebuild_problem(plugins if plugins is not None else get_plugin_manager(), specs, point)
+        return attrs.evolve(rebuilt, u0=point.u)
 
 
 def save_branch(folder: Path, branch: Branch, problem: Problem | None = None, rebuild=None,
@@ -259,9 +266,9 @@ def save_branch(folder: Path, branch: Branch, problem: Problem | None = None, re
         point_arrays.update({f"col:{k}": np.asarray(v) for k, v in sp_.columns.items()})
         point_arrays.update({f"meta:{k}": np.asarray(v) for k, v in sp_.metadata.items()})
         write_npz(path, point_arrays)
-    if problem is not None and problem.rebuild is not None:
-        function, kwargs = problem.rebuild
-        rebuild = {"function": function, "kwargs": kwargs}
+    if problem is not None:
+        specs = problem.rebuild_specs()
+        rebuild = None if specs is None else [spec.as_json() for spec in specs]
     write_json(folder / "run.json", {
         "schema": SCHEMA,
         "name": branch.name,

@@ -13,6 +13,7 @@ import scipy.sparse as sp
 from attrs import frozen
 
 from contcore.errors import ProblemSpecError
+from contcore.rebuild import RebuildSpec, resolve
 from contcore.problem import ProblemBuilder, TestResult
 from contcore_ep.stability import classify_hopf, dense_tests, sparse_tests
 from contcore_ep.vector_field import VectorField
@@ -117,7 +118,17 @@ def equilibrium_problem(field: VectorField, x0, p0, name: str = "ep", stability:
     b.add_parameters(field.parameters, ip)
     if stability:
         b.add_test("ep.stability", _stability, iv, events=("SN", "HB"), data=data, classify=_classify)
+    if field.rebuild is not None:
+        b.set_rebuild("ep.equilibrium", field=field.rebuild.as_json(), name=name, stability=stability,
+                      dense_limit=dense_limit)
     return b.build()
+
+
+def rebuild_equilibrium(point, base, plugins, *, field, **options):
+    """Rebuilder ``ep.equilibrium``: the equilibrium problem at a saved point of its run."""
+    vf = resolve(plugins, RebuildSpec.from_json(field, "ep.equilibrium"), point)
+    u = np.asarray(point.u, float)
+    return equilibrium_problem(vf, u[: vf.dim], u[vf.dim :], **options)
 
 
 def equilibrium_state(problem, u):

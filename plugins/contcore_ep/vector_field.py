@@ -24,6 +24,7 @@ import scipy.sparse as sp
 from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
+from contcore.rebuild import RebuildSpec
 
 
 @frozen(kw_only=True, eq=False)
@@ -48,6 +49,11 @@ class VectorField:
         Names of the state components (defaults to ``x0, x1, ...``).
     name : str
         Human-readable name.
+    rebuild : RebuildSpec or None
+        How to re-create this field from JSON data: the registered rebuilder (a field source,
+        e.g. a problem package's model reduced at given parameters) and its arguments.
+        Problems built from a field that has one can be rebuilt at a saved point
+        (:mod:`contcore.rebuild`), which ``contcore resume`` needs.
     """
 
     dim: int
@@ -59,6 +65,7 @@ class VectorField:
     period_parameter: str | None = None
     state_names: tuple = field(converter=tuple, default=())
     name: str = "vector field"
+    rebuild: RebuildSpec | None = None
 
     def __attrs_post_init__(self):
         if self.dim < 1:

@@ -19,7 +19,7 @@ the time origin, and there is no phase condition and no ``"T"`` parameter; ``u =
 At every point the test function ``po.floquet`` computes the Floquet multipliers by
 condensation of the collocation Jacobian (:mod:`contcore_po.floquet`) and records the columns
 ``n_unstable``, ``multipliers``, ``floquet.trivial_error``, ``period``, ``coll.err``, and per
-state component ``amp.<name>`` (``max |x_i|`` over the mesh) and ``ptp.<name>``
+state component ``max.<name>`` (``max |x_i|`` over the mesh) and ``ptp.<name>``
 (``max x_i - min x_i``).  Its events are PD, SN (a multiplier through +1: fold or branch
 point of cycles), NS (classified against neutral saddles) and, when a period threshold is
 given, Tinf (``T`` passing it).
@@ -30,6 +30,7 @@ from __future__ import annotations
 import logging
 from typing import Mapping
 
+import attrs
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
@@ -37,6 +38,7 @@ from attrs import frozen
 
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.problem import Problem, ProblemBuilder, TestResult
+from contcore.rebuild import RebuildSpec, resolve
 from contcore_coll.mesh import Mesh
 from contcore_coll.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
 from contcore_coll.segment import CollocationSegment
@@ -244,7 +246,23 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
     b.set_metadata("po.periods", spec.periods)
     b.set_metadata("po.dim", dim)
     b.set_metadata("po.autonomous", field.autonomous)
+    if field.rebuild is not None:
+        b.set_rebuild("po.orbit", field=field.rebuild.as_json(), **_spec_options(spec))
     return b.build()
+
+
+def _spec_options(spec: OrbitSpec) -> dict:
+    """The :class:`OrbitSpec` fields other than the field and the mesh, as JSON data."""
+    adaptation = None if spec.adaptation is None else attrs.asdict(spec.adaptation)
+    return {"period_threshold": spec.period_threshold, "adaptation": adaptation,
+            "unstable_tol": spec.unstable_tol, "trivial_tol": spec.trivial_tol, "name": spec.name}
+
+
+def rebuild_orbit(point, base, plugins, *, field, adaptation=None, **options):
+    """Rebuilder ``po.orbit``: the periodic-orbit problem at a saved point, on the point's mesh."""
+    vf = resolve(plugins, RebuildSpec.from_json(field, "po.orbit"), point)
+    adaptation = None if adaptation is None else MeshAdaptation(**adaptation)
+    return periodic_orbit_at(vf, point, adaptation=adaptation, **options)
 
 
 def periodic_orbit_at(field: VectorField, point, **options) -> Problem:
@@ -314,7 +332,7 @@ def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray) -> T
         "coll.err": float(np.max(error_estimate(segment.mesh, x))),
     }
     for k, state in enumerate(segment.field.state_names):
-        columns[f"amp.{state}"] = float(np.max(np.abs(x[:, k])))
+        columns[f"max.{state}"] = float(np.max(np.abs(x[:, k])))
         columns[f"ptp.{state}"] = float(np.max(x[:, k]) - np.min(x[:, k]))
     return TestResult(values=np.array(values), columns=columns)
 

@@ -1,7 +1,7 @@
 """Registration of the ``po`` toolbox with the contcore plugin manager."""
 
 from contcore import hookimpl
-from contcore.registry import ToolboxEntry
+from contcore.registry import RebuilderEntry, ToolboxEntry
 
 
 @hookimpl
@@ -13,4 +13,18 @@ def contcore_register_toolboxes():
             description="periodic orbits by collocation: Floquet multipliers, PD/SN/NS/Tinf, switching",
             special_points=("PD", "SN", "BP", "NS", "Tinf"),
         )
+    ]
+
+
+@hookimpl
+def contcore_register_rebuilders():
+    """``po.orbit`` and ``po.eigenfunction-curve``: cycles and PD / fold curves at a saved point."""
+    from contcore_po.codim2.extended_orbit import rebuild_eigenfunction_curve
+    from contcore_po.periodic_orbit import rebuild_orbit
+
+    return [
+        RebuilderEntry(name="po.orbit", build=rebuild_orbit,
+                       description="periodic orbits (autonomous or forced) on a saved point's mesh"),
+        RebuilderEntry(name="po.eigenfunction-curve", build=rebuild_eigenfunction_curve,
+                       description="PD and fold curves of cycles at a saved point"),
     ]

@@ -16,7 +16,7 @@ from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore.study import Study
 from contcore_po import doubled_cycles
-from contcore_recipes.amplitudes import add_torus_amplitudes
+from contcore_recipes.outputs import add_torus_outputs
 
 log = logging.getLogger(__name__)
 
@@ -84,11 +84,10 @@ def period_doubling_cascade(study: Study, rom, run: str, label: int, *, depth: i
             name = f"{prefix}_p{2 ** level}_{point.label}"
             start = doubled_cycles(rom.cartesian, point, amplitude=amplitude,
                                    parent=(parent_run, point.label))
-            branch = study.run(name, start.problem, bounds={"Omega": omega},
+            branch = study.run(name, add_torus_outputs(start.problem, rom, outputs), bounds={"Omega": omega},
                                settings=settings or CASCADE_SETTINGS, **start.study_arguments(ACTIVE))
             log.info("%s: %d points, %d PD, %s", name, branch.n_points, len(branch.special("PD")),
                      branch.message)
-            add_torus_amplitudes(study, name, rom, outputs)
             names.append(name)
             children += [(name, p) for p in branch.special("PD")[:max_branches]]
         parents = children

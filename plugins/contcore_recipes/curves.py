@@ -19,7 +19,7 @@ from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore.study import Study
 from contcore_po import cycle_fold_curve, pd_curve
-from contcore_recipes.amplitudes import add_torus_amplitudes
+from contcore_recipes.outputs import add_torus_outputs
 
 log = logging.getLogger(__name__)
 
@@ -87,10 +87,9 @@ def bifurcation_curves(study: Study, rom, qo_run: str, kind: str, *, labels=None
     for point in _labelled(qo, kind, labels, qo_run):
         start = _CONSTRUCTORS[kind](rom.cartesian, point, CURVE_PARAMETERS, parent=(qo_run, point.label))
         name = f"{prefix}{point.label}"
-        branch = study.run(name, start.problem, bounds={"Omega": omega, "eps": (lo, hi)},
+        branch = study.run(name, add_torus_outputs(start.problem, rom, outputs), bounds={"Omega": omega, "eps": (lo, hi)},
                            settings=settings or CURVE_SETTINGS, **start.study_arguments())
         log.info("%s: %d points, %s", name, branch.n_points, branch.message)
-        add_torus_amplitudes(study, name, rom, outputs)
         names.append(name)
     return names
 

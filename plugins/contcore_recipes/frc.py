@@ -17,10 +17,11 @@ import numpy as np
 from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
+from contcore.rebuild import RebuildSpec
 from contcore.study import Study
 from contcore_ep import equilibrium_problem, hopf_data
 from contcore_po import cycles_from_hopf
-from contcore_recipes.amplitudes import add_orbit_amplitudes, add_torus_amplitudes
+from contcore_recipes.outputs import add_orbit_outputs, add_torus_outputs
 
 PO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5e-2, max_steps=3000, directions=(1,))
 QO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5.0, max_steps=4000, directions=(1,), event_tol=1e-7)
@@ -39,32 +40,48 @@ def frc_po(study: Study, rom, omega_range, eps=None, name: str = "frc_po",
     eps = rom.eps if eps is None else float(eps)
     x0 = rom.initial_fixed_point(lo, eps)
     problem = equilibrium_problem(rom.cartesian, x0, [lo, eps], name=f"{rom.system.name}:rom-ep")
-    study.run(name, problem, ("Omega",), bounds={"Omega": (lo, hi)}, settings=settings or PO_SETTINGS,
-              parent=parent)
-    return add_orbit_amplitudes(study, name, rom, outputs)
+    return study.run(name, add_orbit_outputs(problem, rom, outputs), ("Omega",), bounds={"Omega": (lo, hi)},
+                     settings=settings or PO_SETTINGS, parent=parent)
 
 
-def _cycle_size(v, dim, npoints):
-    return float(np.max(np.ptp(v[: npoints * dim].reshape(npoints, dim), axis=0)))
+def _cycle_size(x, dim):
+    """Largest peak-to-peak range of a state over the base points ``x`` (flattened, ``(N, dim)``)."""
+    return float(np.max(np.ptp(x.reshape(-1, dim), axis=0)))
 
 
-def _add_collapse_test(problem, dim: int, npoints: int, threshold: float, fraction: float):
+def add_collapse_test(problem, dim: int, threshold: float, fraction: float, largest: float | None = None):
     """EP where the cycle's size falls below ``max(threshold, fraction * largest size so far)``.
 
     The relative part matters on large models, whose continuation can step across the
     collapse at HB2 and retrace the family; the largest size is carried in the test's data
-    and updated at every accepted point.
+    and updated at every accepted point.  The test reads the base-point states ``po.x``
+    whatever their number, so it survives mesh adaptation (``remesh``) and is rebuilt at a
+    saved point by the registered rebuilder ``recipes.collapse``.
     """
-    def size(v, largest):
-        return TestResult(values=[_cycle_size(v, dim, npoints) - max(threshold, fraction * largest)])
+    def size(x, largest):
+        return TestResult(values=[_cycle_size(x, dim) - max(threshold, fraction * largest)])
 
-    def track(v, largest):
-        return max(largest, _cycle_size(v, dim, npoints))
+    def track(x, largest):
+        return max(largest, _cycle_size(x, dim))
 
+    states = problem.slices["po.x"]
     b = ProblemBuilder.extend(problem)
-    b.add_test("recipes.collapse", size, problem.slices["po.x"], events=("EP",),
-               data=_cycle_size(problem.u0[problem.slices["po.x"]], dim, npoints), update=track)
+    b.add_test("recipes.collapse", size, states, events=("EP",),
+               data=_cycle_size(problem.u0[states], dim) if largest is None else float(largest), update=track,
+               remesh=lambda new, largest: (new.slices["po.x"], largest),
+               rebuild=RebuildSpec(name="recipes.collapse",
+                                   kwargs={"dim": dim, "threshold": threshold, "fraction": fraction}))
     return b.build()
+
+
+def rebuild_collapse_test(point, base, plugins, *, dim, threshold, fraction):
+    """Rebuilder ``recipes.collapse``: the collapse test on a rebuilt cycle problem.
+
+    The largest size so far is that of the saved point's cycle (the saved run's own maximum
+    is not stored), so a resumed run ends where its cycles shrink below the fraction of the
+    start's size.
+    """
+    return add_collapse_test(base, dim, threshold, fraction)
 
 
 def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: str = "frc_qo",
@@ -96,11 +113,9 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
     data = hopf_data(field, x, p)
     start = cycles_from_hopf(field, x=x, p=p, omega=data.omega, eigenvector=data.vector,
                              amplitude=amplitude, ntst=ntst, parent=(po_run, point.label))
-    npoints = ntst * 4 + 1
-    problem = _add_collapse_test(start.problem, field.dim, npoints, collapse or amplitude / 2,
-                                 collapse_fraction)
+    problem = add_torus_outputs(add_collapse_test(start.problem, field.dim, collapse or amplitude / 2,
+                                                  collapse_fraction), rom, outputs)
     bounds = omega_range or tuple(po.settings["bounds"]["Omega"])
     active = ("Omega", "T")
-    study.run(name, problem, active, bounds={"Omega": tuple(bounds)}, settings=settings or QO_SETTINGS,
-              parent=(po_run, point.label), start_tangent=start.start_tangent(active))
-    return add_torus_amplitudes(study, name, rom, outputs)
+    return study.run(name, problem, active, bounds={"Omega": tuple(bounds)}, settings=settings or QO_SETTINGS,
+                     parent=(po_run, point.label), start_tangent=start.start_tangent(active))

@@ -21,13 +21,12 @@ import logging
 
 import attrs
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore.study import Study
-from contcore_po import forced_periodic_orbit, segment_of
-from contcore_recipes.amplitudes import refined_periodic_max
+from contcore_po import forced_periodic_orbit
+from contcore_recipes.outputs import add_full_orbit_outputs
 
 log = logging.getLogger(__name__)
 
@@ -45,27 +44,9 @@ def linear_response_samples(system, omega: float, eps: float, n_samples: int = 6
     return np.concatenate([np.real(X[:, None] * wave), np.real(1j * omega * X[:, None] * wave)])
 
 
-def orbit_amplitudes(system, field, branch, n_samples: int = 256) -> dict:
-    """``amp.<output>``: ``max_t |w . x(t)|`` of each orbit of a forced collocation run.
-
-    The base-point values are interpolated by a periodic cubic spline onto ``n_samples``
-    uniform times and the maximum refined by :func:`refined_periodic_max`.
-    """
-    tau = segment_of(field, branch.special_points[0].metadata).mesh.base_times
-    uniform = np.linspace(0.0, 1.0, n_samples, endpoint=False)
-    cols = {f"amp.{o}": np.empty(branch.n_points) for o in system.outputs}
-    for k, u in enumerate(branch.solutions):
-        x = u[: tau.size * field.dim].reshape(tau.size, field.dim)[:, : system.n]
-        x = np.vstack([x[:-1], x[:1]])
-        values = CubicSpline(tau, x, bc_type="periodic")(uniform)
-        for o in system.outputs:
-            cols[f"amp.{o}"][k] = refined_periodic_max(values @ system.output_weights(o))
-    return cols
-
-
 def frc_po_full(study: Study, system, omega_range, *, eps: float | None = None, name: str = "frc_po_full",
                 ntst: int = 40, ncol: int = 4, settings: Settings | None = None,
-                ends: tuple = ("lo", "hi")) -> list:
+                ends: tuple = ("lo", "hi"), rebuild=None) -> list:
     """Periodic orbits of the full system over ``Omega in omega_range`` by forced collocation.
 
     Parameters
@@ -86,11 +67,14 @@ def frc_po_full(study: Study, system, omega_range, *, eps: float | None = None, 
         Continuation settings (the direction is set per run).
     ends : tuple of {"lo", "hi"}
         Which ends of the window start a run.
+    rebuild : RebuildSpec or None
+        How ``system.first_order_field()`` is re-created (the registered recipes pass
+        ``recipes.full-field``); with it the runs can be resumed without their problem.
 
     Returns
     -------
     list of str
-        The run names, each with ``amp.<output>`` columns.
+        The run names, each with ``amp.<output>`` columns (outputs recorded during the run).
     """
     lo, hi = map(float, omega_range)
     if not 0 < lo < hi:
@@ -98,19 +82,18 @@ def frc_po_full(study: Study, system, omega_range, *, eps: float | None = None, 
     if not set(ends) <= {"lo", "hi"} or not ends:
         raise ProblemSpecError(f"`ends` = {ends} must be a non-empty subset of ('lo', 'hi')")
     eps = float(system.eps if eps is None else eps)
-    field = system.first_order_field()
+    field = attrs.evolve(system.first_order_field(), rebuild=rebuild)
     base = settings or FULL_SETTINGS
     names = []
     for end in ends:
         start, direction, suffix = (lo, 1, "up") if end == "lo" else (hi, -1, "down")
         samples = linear_response_samples(system, start, eps)
-        problem = forced_periodic_orbit(field, samples, [start, eps], ntst=ntst, ncol=ncol,
-                                        name=f"{system.name}:full-po")
+        problem = add_full_orbit_outputs(forced_periodic_orbit(field, samples, [start, eps], ntst=ntst, ncol=ncol,
+                                                               name=f"{system.name}:full-po"), system, field)
         run = f"{name}.{suffix}"
         branch = study.run(run, problem, ("Omega",), bounds={"Omega": (lo, hi)},
                            settings=_directed(base, direction))
         log.info("%s: %d points, %s", run, branch.n_points, branch.message)
-        study.add_columns(run, orbit_amplitudes(system, field, study.load(run)))
         names.append(run)
     return names
 

@@ -27,7 +27,7 @@ from contcore.study import Study
 from contcore_coll.mesh_adaptation import MeshAdaptation
 from contcore_ep import equilibrium_problem, hopf_data
 from contcore_po import cycles_from_hopf, fixed_period_family
-from contcore_recipes.amplitudes import add_orbit_amplitudes, add_torus_amplitudes
+from contcore_recipes.outputs import add_orbit_outputs, add_torus_outputs
 from contcore_recipes.frc import PO_SETTINGS
 
 log = logging.getLogger(__name__)
@@ -53,21 +53,21 @@ def frc_po_from_above(study: Study, rom, omega_range, *, eps=None, name: str = "
     eps = rom.eps if eps is None else float(eps)
     problem = equilibrium_problem(rom.cartesian, rom.initial_fixed_point(hi, eps), [hi, eps],
                                   name=f"{rom.system.name}:rom-ep")
-    study.run(name, problem, ("Omega",), bounds={"Omega": (lo, hi)},
-              settings=settings or attrs.evolve(PO_SETTINGS, directions=(-1,)))
-    return add_orbit_amplitudes(study, name, rom, outputs)
+    return study.run(name, add_orbit_outputs(problem, rom, outputs), ("Omega",), bounds={"Omega": (lo, hi)},
+                     settings=settings or attrs.evolve(PO_SETTINGS, directions=(-1,)))
 
 
 def large_period_cycles(study: Study, rom, po_run: str, *, hb: int = 0, period: float = 5000.0,
                         omega_range=None, ntst: int = 80, amplitude: float = 1e-3,
-                        name: str = "tinf_approach", settings: Settings | None = None, adaptation=None):
+                        name: str = "tinf_approach", settings: Settings | None = None, adaptation=None,
+                        outputs=None):
     """ROM cycles from HB point ``hb`` of ``po_run`` until their period reaches ``period``.
 
     Returns the :class:`~contcore.branch.Branch`; its last point (an ``EP`` on the bound
     ``T = period``) is the start of :func:`tinf_curve`.  Near a homoclinic orbit the cycle
     spends most of its period near the saddle: pass a
     :class:`~contcore_coll.mesh_adaptation.MeshAdaptation` as ``adaptation`` to
-    equidistribute the collocation error.
+    equidistribute the collocation error.  ``outputs``: the ``amp.<output>`` torus columns.
     """
     po = study.load(po_run)
     hbs = po.special("HB")
@@ -86,8 +86,8 @@ def large_period_cycles(study: Study, rom, po_run: str, *, hb: int = 0, period: 
                              ntst=ntst, parent=(po_run, point.label), period_threshold=0.999 * period,
                              adaptation=adaptation)
     bounds = {"Omega": tuple(omega_range or po.settings["bounds"]["Omega"]), "T": (0.0, float(period))}
-    return study.run(name, start.problem, bounds=bounds, settings=settings or APPROACH_SETTINGS,
-                     **start.study_arguments(("Omega", "T")))
+    return study.run(name, add_torus_outputs(start.problem, rom, outputs), bounds=bounds,
+                     settings=settings or APPROACH_SETTINGS, **start.study_arguments(("Omega", "T")))
 
 
 def tinf_curve(study: Study, rom, run: str, *, eps_range=(1e-4, 0.05), omega_range=None,
@@ -96,9 +96,9 @@ def tinf_curve(study: Study, rom, run: str, *, eps_range=(1e-4, 0.05), omega_ran
 
     That point must be the end of :func:`large_period_cycles` at ``T = period``;
     ``adaptation`` as there.  Returns
-    the :class:`~contcore.branch.Branch` with ``amp.<output>`` torus columns (not with an
-    ``adaptation``: only labelled points then keep their mesh); its ``EX`` points in ``eps``
-    are the critical amplitudes.
+    the :class:`~contcore.branch.Branch` with ``amp.<output>`` torus columns (recorded during
+    the run, on the mesh of each point); its ``EX`` points in ``eps`` are the critical
+    amplitudes.
     """
     branch = study.load(run)
     point = branch.special_points[-1]
@@ -108,11 +108,8 @@ def tinf_curve(study: Study, rom, run: str, *, eps_range=(1e-4, 0.05), omega_ran
     start = fixed_period_family(rom.cartesian, point, ("Omega", "eps"), parent=(run, point.label),
                                 adaptation=adaptation)
     omega = tuple(omega_range or branch.settings["bounds"]["Omega"])
-    branch = study.run(name, start.problem, bounds={"Omega": omega, "eps": (lo, hi)},
-                       settings=settings or FAMILY_SETTINGS, **start.study_arguments())
-    if adaptation is not None:  # an adapted run keeps the mesh of its labelled points only
-        return branch
-    return add_torus_amplitudes(study, name, rom, outputs)
+    return study.run(name, add_torus_outputs(start.problem, rom, outputs), bounds={"Omega": omega, "eps": (lo, hi)},
+                     settings=settings or FAMILY_SETTINGS, **start.study_arguments())
 
 
 def critical_eps(branch) -> list:

@@ -27,7 +27,7 @@ from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.study import Study
 from contcore_dynamics import Observable, classify_steady_state, event_section, integrate
 from contcore_po import periodic_orbit
-from contcore_recipes.amplitudes import add_torus_amplitudes
+from contcore_recipes.outputs import add_torus_outputs
 
 log = logging.getLogger(__name__)
 
@@ -220,8 +220,8 @@ def _on_known_branch(study, reports, cycle) -> bool:
 
 
 def _continue_cycle(study, rom, cycle, name, ref, omega_range, ntst, settings, connect_tol, outputs):
-    problem = periodic_orbit(rom.cartesian, cycle.t, cycle.x, [cycle.omega, cycle.eps], ntst=ntst,
-                             name=f"{rom.system.name}:rom-po")
+    problem = add_torus_outputs(periodic_orbit(rom.cartesian, cycle.t, cycle.x, [cycle.omega, cycle.eps], ntst=ntst,
+                                               name=f"{rom.system.name}:rom-po"), rom, outputs)
     try:
         branch = study.run(name, problem, ("Omega", "T"), bounds={"Omega": tuple(omega_range)},
                            settings=settings)
@@ -230,7 +230,6 @@ def _continue_cycle(study, rom, cycle, name, ref, omega_range, ntst, settings, c
             f"isolas: the simulated cycle at Omega = {cycle.omega} (T = {cycle.period:.6g}) did not "
             f"converge as a collocated orbit ({exc}); raise `ntst` or the simulation times"
         ) from exc
-    add_torus_amplitudes(study, name, rom, outputs)
     closed = "closed loop" in branch.message
     distance = None if ref is None else cycle_distance(branch, ref, rom.cartesian.state_names)
     log.info("%s: closed=%s, distance to reference %s", name, closed, distance)

@@ -32,6 +32,7 @@ from contcore_recipes.full_system import frc_po_full
 from contcore_recipes.homoclinic import (FAMILY_SETTINGS, TINF_ADAPTATION, frc_po_from_above, large_period_cycles,
                                         tinf_curve)
 from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
+from contcore_recipes.rebuilders import full_field_spec, rom_spec, with_rebuild
 from contcore_recipes.validation import validate
 from contcore_ssm import reduce
 
@@ -62,6 +63,9 @@ class ProblemDefaults:
         ``full_frc(study, system, omega_range) -> run names``: how ``frc-po-full`` and
         ``validate`` compute the full system's periodic orbits (default forced collocation,
         :func:`contcore_recipes.full_system.frc_po_full`; finite-element models pass shooting).
+    at : tuple of float
+        Default ``Omega`` value(s) at which ``isolas`` simulates the ROM: inside the window,
+        between the HB points, where a stable ROM cycle (a torus) is reached by simulation.
     """
 
     problem: str
@@ -73,12 +77,14 @@ class ProblemDefaults:
     omega_range: tuple = (0.7, 1.1)
     outputs: tuple = ()
     full_frc: Callable | None = None
+    at: tuple = field(default=(), converter=lambda v: tuple(float(w) for w in (v if isinstance(v, tuple) else (v,))))
 
 
 RECIPE_KEYS = {"order", "Omega", "ntst", "workers"}  # workers: used by sweep recipes
 
 #: Options of individual recipes (``--set name=value``), with what they mean.
 RECIPE_OPTIONS = {
+    "frc-qo": {},
     "pd-curves": {"labels": "PD labels of frc_qo (4 or 4:7; default all)", "eps_max": "upper eps bound (0.03)",
                   "steps": "max steps per direction (400)"},
     "sn-curves": {"labels": "SN labels of frc_qo (default all)", "eps_max": "upper eps bound (0.03)",
@@ -87,7 +93,7 @@ RECIPE_OPTIONS = {
                 "steps": "max steps per branch (400)"},
     "tinf": {"period": "fixed period of the cycles (5000)", "hb": "HB point (0 = lowest Omega)",
              "eps_max": "upper eps bound (0.05)", "steps": "max steps per direction (400)"},
-    "isolas": {"at": "Omega value(s) to simulate at (a:b:c)", "transient": "ROM time discarded (4000)",
+    "isolas": {"at": "Omega value(s) to simulate at (a:b:c; default: the problem's)", "transient": "ROM time discarded (4000)",
                "steps": "max steps per direction (2000)"},
     "attractors": {"n_values": "number of Omega values (41)", "transient": "ROM time discarded (3000)",
                    "record": "ROM time recorded (1500)"},
@@ -137,8 +143,11 @@ def _as_tuple(value):
 
 
 def _rom(defaults, params, order):
+    """The reduced model, its Cartesian field carrying its rebuild spec (``contcore resume``)."""
     system = defaults.build(**params)
-    return reduce(system, master=defaults.master, order=order, resonance=defaults.resonance)
+    rom = reduce(system, master=defaults.master, order=order, resonance=defaults.resonance)
+    spec = rom_spec(defaults.problem, {**defaults.parameters, **params}, defaults.master, defaults.resonance, order)
+    return with_rebuild(rom, spec)
 
 
 def _steps(settings, base: Settings) -> Settings:
@@ -165,10 +174,7 @@ def run_frc_po(defaults: ProblemDefaults, study: Study, **settings) -> list:
 
 def run_frc_qo(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """SSM reduction, FRC-PO, and the FRC of quasi-periodic orbits from HB1."""
-    params, order, omega, ntst = split_settings(defaults, settings)
-    rom = _rom(defaults, params, order)
-    frc_po(study, rom, omega, outputs=defaults.outputs)
-    frc_qo(study, rom, "frc_po", hb=0, ntst=ntst, outputs=defaults.outputs)
+    _frc(defaults, study, settings, "frc-qo")
     return ["frc_po", "frc_qo"]
 
 
@@ -213,7 +219,7 @@ def run_tinf(defaults: ProblemDefaults, study: Study, **settings) -> list:
     if hb >= len(by_omega):
         raise ProblemSpecError(f"tinf: `hb` = {hb} but the FRC-PO has {len(by_omega)} HB points")
     large_period_cycles(study, rom, "frc_po", hb=by_omega[hb], period=recipe_option(settings, "period", 5000.0),
-                        omega_range=omega, ntst=max(ntst, 80), adaptation=TINF_ADAPTATION)
+                        omega_range=omega, ntst=max(ntst, 80), adaptation=TINF_ADAPTATION, outputs=defaults.outputs)
     tinf_curve(study, rom, "tinf_approach", eps_range=(1e-4, recipe_option(settings, "eps_max", 0.05)),
                omega_range=omega, settings=_steps(settings, FAMILY_SETTINGS), outputs=defaults.outputs,
                adaptation=TINF_ADAPTATION)
@@ -230,9 +236,11 @@ def _fixed_points_near(po, omega):
 def run_isolas(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """FRC-PO, FRC-QO, then branches from ROM cycles simulated at ``at`` (isola or connected)."""
     rom, omega = _frc(defaults, study, settings, "isolas")
-    at = _as_tuple(recipe_option(settings, "at", None))
-    if at is None:
-        raise ProblemSpecError("isolas: give the Omega value(s) to simulate at, e.g. --set at=0.9884")
+    at = _as_tuple(recipe_option(settings, "at", defaults.at))
+    if not at:
+        raise ProblemSpecError(
+            f"isolas: problem {defaults.problem!r} declares no default `at`; give the Omega value(s) "
+            f"to simulate at inside its window {defaults.omega_range}, e.g. --set at={np.mean(defaults.omega_range):g}")
     po = study.load("frc_po")
     dim = rom.cartesian.dim
     names = ["frc_po", "frc_qo"]
@@ -278,13 +286,19 @@ def run_frc_po_full(defaults: ProblemDefaults, study: Study, **settings) -> list
     system = defaults.build(**params)
     if defaults.full_frc is not None:
         return defaults.full_frc(study, system, omega)
-    return frc_po_full(study, system, omega, ntst=recipe_option(settings, "ntst", 40, int))
+    return frc_po_full(study, system, omega, ntst=recipe_option(settings, "ntst", 40, int),
+                       rebuild=full_field_spec(defaults.problem, {**defaults.parameters, **params}))
 
 
 def run_validate(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """FRC-PO, FRC-QO, full-system FRC-PO; torus and HB/NS, SN/SN checks written to validation.json."""
     rom, omega = _frc(defaults, study, settings, "validate")
-    full = (defaults.full_frc or frc_po_full)(study, rom.system, omega)
+    if defaults.full_frc is not None:
+        full = defaults.full_frc(study, rom.system, omega)
+    else:
+        params = split_settings(defaults, settings, set(RECIPE_OPTIONS["validate"]) | {"qo_steps"})[0]
+        parameters = {**defaults.parameters, **params}
+        full = frc_po_full(study, rom.system, omega, rebuild=full_field_spec(defaults.problem, parameters))
     index = recipe_option(settings, "index", None, int)
     validate(study, rom, qo_run="frc_qo", index=index, po_run="frc_po", full_runs=full,
              n_periods=recipe_option(settings, "periods", 200, int))

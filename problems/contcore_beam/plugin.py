@@ -6,6 +6,7 @@ import attrs
 
 import contcore
 from contcore.registry import ProblemEntry
+from contcore_beam.coexisting_attractors import OMEGA_E
 from contcore_beam.curved_beam import OUTPUTS, BeamParameters, beam
 
 
@@ -33,5 +34,5 @@ def contcore_register_recipes():
 
     return recipe_entries(ProblemDefaults(
         problem="beam", build=beam, parameters=attrs.asdict(BeamParameters()),
-        master=(0, 1), resonance=(1, 2), order=3, omega_range=(39.2, 39.7), outputs=("q1", "q2"),
+        master=(0, 1), resonance=(1, 2), order=3, omega_range=(39.2, 39.7), outputs=("q1", "q2"), at=OMEGA_E,
     ))

@@ -30,5 +30,5 @@ def contcore_register_recipes():
 
     return recipe_entries(ProblemDefaults(
         problem="two-dof", build=two_dof, parameters=attrs.asdict(TwoDOFParameters()),
-        master=(0, 1), resonance=(1, 2), order=3, omega_range=(0.7, 1.1), outputs=OUTPUTS,
+        master=(0, 1), resonance=(1, 2), order=3, omega_range=(0.7, 1.1), outputs=OUTPUTS, at=0.9884,
     ))

@@ -37,5 +37,5 @@ def contcore_register_recipes():
     return recipe_entries(ProblemDefaults(
         problem="shell", build=shell, parameters=attrs.asdict(ShellParameters()),
         master=(0, 1), resonance=(1, 2), order=5, omega_range=(144.0, 153.0),
-        outputs=tuple(OUTPUT_POINTS), full_frc=frc_po_shooting,
+        outputs=tuple(OUTPUT_POINTS), full_frc=frc_po_shooting, at=149.4,
     ))

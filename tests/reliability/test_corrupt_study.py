@@ -12,7 +12,7 @@ import shutil
 import numpy as np
 import pytest
 
-from contcore import Settings, StorageError, Study
+from contcore import PluginError, Settings, StorageError, Study
 
 from tests.reliability.models import fold_problem
 
@@ -138,12 +138,39 @@ def test_pickle_inside_npz_is_refused_and_not_executed(study, tmp_path):
     assert not marker.exists()
 
 
-@pytest.mark.parametrize("function", ["os:system", "evil_module:build", "contcore_x/../os:f", 42])
-def test_rebuild_spec_naming_a_foreign_module_is_not_imported(study, tmp_path, monkeypatch, function):
+def _ship_evil_module(study, tmp_path, monkeypatch):
+    """A study that ships ``contcore_evil.py`` and is resumed from inside its folder."""
     marker = tmp_path / "imported"
-    (tmp_path / "evil_module.py").write_text(f"open({str(marker)!r}, 'w').close()\ndef build(**kw): pass\n")
-    monkeypatch.syspath_prepend(str(tmp_path))
-    _edit_manifest(study.folder / "a", _set("rebuild", {"function": function, "kwargs": {}}))
-    with pytest.raises(StorageError, match=r"run\.json: rebuild function .* is not a 'contcore\.\.\.:name' function"):
+    (study.folder / "contcore_evil.py").write_text(
+        f"open({str(marker)!r}, 'w').close()\ndef build(*args, **kw): pass\n")
+    monkeypatch.chdir(study.folder)
+    monkeypatch.syspath_prepend(str(study.folder))
+    return marker
+
+
+@pytest.mark.parametrize("spec", [{"function": "contcore_evil:build", "kwargs": {}},
+                                  {"function": "os:system", "kwargs": {}}, "contcore_evil:build", 42])
+def test_rebuild_spec_naming_a_module_is_not_imported(study, tmp_path, monkeypatch, spec):
+    marker = _ship_evil_module(study, tmp_path, monkeypatch)
+    _edit_manifest(study.folder / "a", _set("rebuild", spec))
+    with pytest.raises(StorageError, match=r"run\.json: rebuild entry .* is not a list of registered rebuilders"):
+        Study(study.folder).resume("a", 2)
+    assert not marker.exists()
+
+
+@pytest.mark.parametrize("name", ["contcore_evil.build", "contcore.evil"])
+def test_rebuilder_that_no_installed_plugin_registers_is_refused(study, tmp_path, monkeypatch, name):
+    marker = _ship_evil_module(study, tmp_path, monkeypatch)
+    _edit_manifest(study.folder / "a", _set("rebuild", [{"name": name, "kwargs": {}}]))
+    with pytest.raises(PluginError, match=f"no installed plugin registers the rebuilder '{name}'"):
+        Study(study.folder).resume("a", 2)
+    assert not marker.exists()
+
+
+@pytest.mark.parametrize("entry", [{"name": "os:system", "kwargs": {}}, {"name": "po.orbit"}, ["po.orbit", {}]])
+def test_malformed_rebuilder_entry_is_refused(study, tmp_path, monkeypatch, entry):
+    marker = _ship_evil_module(study, tmp_path, monkeypatch)
+    _edit_manifest(study.folder / "a", _set("rebuild", [entry]))
+    with pytest.raises(StorageError, match=r"run\.json: (rebuild entry .* is not|rebuilder name)"):
         Study(study.folder).resume("a", 2)
     assert not marker.exists()

@@ -15,6 +15,7 @@ import numpy as np
 
 from contcore.errors import ProblemSpecError
 from contcore.problem import Problem, ProblemBuilder, TestResult
+from contcore.rebuild import RebuildSpec, resolve
 from contcore_coll.segment import CollocationSegment
 from contcore_ep.fold_curve import check_curve_parameters
 from contcore_ep.two_parameter_start import CurveStart
@@ -111,5 +112,14 @@ def eigenfunction_curve(field: VectorField, point, params, sign: float, *, name:
                jac=equations.jacobian, data=phase, update=update)
     b.add_test("codim2.floquet", lambda z, d: _floquet_columns(segment, sign, z), iv, events=())
     b.set_metadata("codim2.sign", float(sign))
+    if field.rebuild is not None:
+        b.set_rebuild("po.eigenfunction-curve", field=field.rebuild.as_json(), params=list(params),
+                      sign=float(sign), name=name)
     active = params + ((PERIOD,) if field.autonomous else ())
     return CurveStart(problem=b.build(), active=active, curve_parameters=params, parent=parent)
+
+
+def rebuild_eigenfunction_curve(point, base, plugins, *, field, params, sign, name):
+    """Rebuilder ``po.eigenfunction-curve``: a PD or fold curve of cycles at a saved point of it."""
+    vf = resolve(plugins, RebuildSpec.from_json(field, "po.eigenfunction-curve"), point)
+    return eigenfunction_curve(vf, point, tuple(params), sign, name=name).problem

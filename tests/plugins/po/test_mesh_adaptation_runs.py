@@ -98,3 +98,41 @@ def test_adapter_transfers_solution_and_tangent(forced, sl_field, sl_samples):
     assert np.array_equal(new_u[-n_tail:], u[-n_tail:]) and np.array_equal(new_tangent[-n_tail:], tangent[-n_tail:])
     # the transferred orbit stays a near-solution on the new mesh (no jumps at the breaks)
     assert np.max(np.abs(new_problem.residual(new_u))) < 2.0 * np.max(np.abs(problem.residual(u)))
+
+
+def _van_der_pol_start(adaptation):
+    field = VectorField(dim=2, parameters=("mu",), f=_rhs, dfdx=_dfdx, name="van der Pol")
+    sol = solve_ivp(lambda t, x: _rhs(x, [1.0]), (0, 100), [2.0, 0.0], rtol=1e-11, atol=1e-12,
+                    dense_output=True, events=_upward)
+    t = np.linspace(*sol.t_events[0][-2:], 200)
+    return periodic_orbit(field, t, sol.sol(t), [1.0], ntst=20, ncol=4, adaptation=adaptation)
+
+
+def _with_period_test(problem, level, remesh):
+    from contcore.problem import ProblemBuilder, TestResult
+
+    b = ProblemBuilder.extend(problem)
+    b.add_test("user.period", lambda v, d: TestResult(values=[v[0] - level]), problem.slices["po.T"],
+               events=("UZ",), remesh=remesh)
+    return b.build()
+
+
+def test_user_test_added_to_an_adapting_orbit_survives_remeshing_and_fires():
+    """A user's test on the period, added after the toolbox built the problem, is re-created at
+    every remesh (its index of T moves as ntst changes) and locates T = 8 where DOP853 says."""
+    problem = _with_period_test(_van_der_pol_start(MeshAdaptation(tol=1e-6, ntst_min=10, ntst_max=300)), 8.0,
+                                remesh=lambda new, data: (new.slices["po.T"], data))
+    branch = continuation(problem, active=("mu", "T"), bounds={"mu": (1.0, 3.5)},
+                          settings=Settings(h0=0.1, hmax=1.0, directions=(1,)))
+    (uz,) = branch.special("UZ")
+    assert uz.metadata["coll.mesh"].size - 1 != 20  # the mesh was adapted before the event
+    assert uz.params["T"] == pytest.approx(8.0, abs=1e-8)
+    assert _reference_period(uz.params["mu"]) == pytest.approx(8.0, rel=1e-5)
+
+
+def test_function_without_remesh_on_an_adapting_problem_is_refused_up_front():
+    from contcore.errors import ProblemSpecError
+
+    problem = _with_period_test(_van_der_pol_start(MeshAdaptation(tol=1e-6)), 8.0, remesh=None)
+    with pytest.raises(ProblemSpecError, match=r"\['user.period'\] added to it have no `remesh`"):
+        continuation(problem, active=("mu", "T"), bounds={"mu": (1.0, 3.5)})

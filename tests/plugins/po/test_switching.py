@@ -30,7 +30,7 @@ def test_hopf_switch_follows_sqrt_law(sl_field):
     assert br.status == "ok" and br.parent == ("equilibria", 3)
     mu = br.columns["mu"]
     assert mu[-1] == pytest.approx(0.5)
-    assert np.max(np.abs(br.columns["amp.x0"] - np.sqrt(mu))) < 2e-3  # amp over base points
+    assert np.max(np.abs(br.columns["max.x0"] - np.sqrt(mu))) < 2e-3  # amp over base points
     radius = [np.max(np.hypot(*u[:-5].reshape(-1, 3)[:, :2].T)) for u in br.solutions]
     assert np.max(np.abs(np.array(radius) - np.sqrt(mu))) < 1e-8
     assert np.max(np.abs(br.columns["T"] - 2 * np.pi / (omega - beta * mu))) < 1e-8

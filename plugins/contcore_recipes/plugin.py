@@ -1,0 +1,33 @@
+"""Registration of the recipes' rebuilders with the contcore plugin manager (entry point ``contcore``).
+
+The recipes themselves are registered per problem by the problem packages
+(:func:`contcore_recipes.registry.recipe_entries`); what is registered here is shared by all
+of them: the field sources of the reduced and the full models, and the functions the
+recipes add to toolbox problems, so that ``contcore resume`` rebuilds every run they write.
+"""
+
+from contcore import hookimpl
+from contcore.registry import RebuilderEntry
+
+
+@hookimpl
+def contcore_register_rebuilders():
+    """Field sources, the collapse test and the amplitude outputs of the recipes."""
+    from contcore_recipes.frc import rebuild_collapse_test
+    from contcore_recipes.outputs import rebuild_full_orbit_outputs, rebuild_orbit_outputs, rebuild_torus_outputs
+    from contcore_recipes.rebuilders import rebuild_full_field, rebuild_rom
+
+    return [
+        RebuilderEntry(name="recipes.rom", build=rebuild_rom,
+                       description="Cartesian field of a registered problem's SSM-reduced model"),
+        RebuilderEntry(name="recipes.full-field", build=rebuild_full_field,
+                       description="first-order field of a registered problem's full model"),
+        RebuilderEntry(name="recipes.collapse", build=rebuild_collapse_test,
+                       description="FRC-QO end where the cycles collapse onto a fixed point"),
+        RebuilderEntry(name="recipes.orbit-amplitudes", build=rebuild_orbit_outputs,
+                       description="amp.<output> of the full system's periodic orbits from ROM fixed points"),
+        RebuilderEntry(name="recipes.torus-amplitudes", build=rebuild_torus_outputs,
+                       description="amp.<output> of the full system's tori from ROM cycles"),
+        RebuilderEntry(name="recipes.full-orbit-amplitudes", build=rebuild_full_orbit_outputs,
+                       description="amp.<output> of forced collocation orbits of the full system"),
+    ]

@@ -1,0 +1,80 @@
+"""Every recipe of every problem, run from the command line, against its stored golden summary;
+and ``contcore resume`` from a middle label of one of its runs.
+
+The stored values are in ``golden.json`` (regenerate deliberately: ``python -m
+tests.golden.regenerate``, see README.md); tolerances per quantity are
+:data:`tests.golden.cases.TOLERANCES`.  A case also fails when the recipe does not run with
+the problem's defaults plus the case's CI-sized settings.
+"""
+
+import pytest
+
+from contcore.cli import main
+from contcore.plugin_manager import get_plugin_manager, recipes
+from contcore.study import Study
+
+from tests.golden.cases import CASES, TOLERANCES, compare, load_golden, run_case
+
+GOLDEN = load_golden()
+
+
+@pytest.fixture(scope="module", params=sorted(CASES))
+def ran(request, tmp_path_factory):
+    """``(case, study folder, summary)`` of one case, run once for both tests."""
+    folder = tmp_path_factory.mktemp(request.param.replace("/", "_")) / "study"
+    return request.param, folder, run_case(request.param, folder)
+
+
+def test_every_registered_recipe_has_a_golden_case():
+    registered = {f"{problem}/{recipe}" for problem, recipe in recipes(get_plugin_manager())}
+    assert registered == set(CASES)
+
+
+def test_every_case_has_a_stored_summary():
+    assert set(GOLDEN) == set(CASES), "run `python -m tests.golden.regenerate` for the missing cases"
+
+
+def test_recipe_matches_its_golden_summary(ran):
+    case, _, summary = ran
+    assert summary["runs"], f"{case} wrote no run"
+    differences = compare(summary, GOLDEN[case])
+    assert not differences, "\n".join(differences)
+
+
+def _middle_label(study):
+    """``(run, point, next point)``: a labelled bifurcation with a later one on the same sweep."""
+    for name in study.runs:
+        branch = study.load(name)
+        inner = [p for p in branch.special_points if p.kind not in ("EP", "MX")]
+        for point, later in ((p, q) for i, p in enumerate(inner) for q in inner[i + 1:]):
+            if point.direction == later.direction:
+                return name, point, later
+    return None
+
+
+def _close(new, old):
+    rtol, atol = TOLERANCES["param"]
+    return abs(new - old) <= atol + rtol * abs(old)
+
+
+def test_resume_from_a_middle_label_continues_with_the_same_problem(ran, capsys):
+    """``contcore resume STUDY/RUN --label N``: same columns and rebuild specs (tests, outputs),
+    the start not labelled again, and the same next special point."""
+    case, folder, _ = ran
+    study = Study(folder)
+    found = _middle_label(study)
+    if found is None:
+        pytest.skip(f"{case}: no run has two labelled bifurcations on one sweep at this CI size")
+    run, point, later = found
+    original = study.load(run)
+    steps = abs(later.index - point.index) + 10
+    assert main(["resume", f"{folder}/{run}", "--label", str(point.label), "--name", "resumed",
+                 "--set", f"max_steps={steps}"]) == 0
+    resumed = Study(folder).load("resumed")
+    assert set(resumed.columns) == set(original.columns)
+    assert study.manifest("resumed")["rebuild"] == study.manifest(run)["rebuild"]
+    first, following = resumed.special_points[0], resumed.special_points[1]
+    assert first.kind == "EP" and all(_close(first.params[k], v) for k, v in point.params.items())
+    assert following.kind == later.kind, (resumed.special_points, later)
+    for key, value in later.params.items():
+        assert _close(following.params[key], value), (key, following.params[key], value)
