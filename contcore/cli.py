@@ -123,7 +123,9 @@ def _figures(study: Study, runs, outputs, x="Omega") -> list:
                 ax = plot_branch(branch, x, f"amp.{out}", ax=ax, color=colors.get(k, f"C{k}"), label=run)
                 xs = branch.columns[x]
                 inside.append(branch.columns[f"amp.{out}"][(xs >= zoom[0]) & (xs <= zoom[1])])
-            values = np.concatenate(inside)
+            values = np.concatenate(inside) if inside else np.zeros(0)
+            if ax is None or values.size == 0:  # no run has points inside the window
+                continue
             margin = 0.05 * (values.max() - values.min() + 1e-12)
             ax.set_xlim(*zoom)
             ax.set_ylim(values.min() - margin, values.max() + margin)

@@ -13,8 +13,8 @@ import scipy.sparse as sp
 from attrs import frozen
 
 from contcore.errors import ProblemSpecError
-from contcore.rebuild import RebuildSpec, resolve
 from contcore.problem import ProblemBuilder, TestResult
+from contcore.rebuild import RebuildSpec, resolve
 from contcore_ep.stability import classify_hopf, dense_tests, sparse_tests
 from contcore_ep.vector_field import VectorField
 

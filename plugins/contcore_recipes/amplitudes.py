@@ -38,20 +38,16 @@ def refined_periodic_max(values: np.ndarray) -> float:
     return float(peak + gain)
 
 
-def forced_response_table(rom, omegas, tol: float = 1e-10, max_nodes: int = 64):
-    """``x_0(Omega)`` for every value of ``omegas``, by Chebyshev interpolation when it pays.
+def forced_response_interpolant(rom, lo: float, hi: float, tol: float = 1e-10, max_nodes: int = 64):
+    """``Omega -> x_0(Omega)`` on ``[lo, hi]`` by Chebyshev interpolation, or ``None``.
 
     ``x_0`` (a sparse solve of size ``2n`` per frequency) is analytic in ``Omega`` away from
-    the non-master eigenfrequencies, so a few Chebyshev nodes on ``[min, max]`` reproduce it;
+    the non-master eigenfrequencies, so a few Chebyshev nodes on ``[lo, hi]`` reproduce it;
     the node count doubles from 8 until the interpolant matches direct solves at the
-    midpoints between nodes to ``tol`` (relative), and the values are solved directly when
-    no interpolant below ``max_nodes`` does.
+    midpoints between nodes to ``tol`` (relative).  ``None`` when no interpolant of at most
+    ``max_nodes`` nodes does (then solve directly).
     """
-    omegas = np.asarray(omegas, dtype=float)
-    lo, hi = float(omegas.min()), float(omegas.max())
     direct = rom.forced_response_coefficient
-    if omegas.size <= 2 * max_nodes or hi <= lo:
-        return [direct(w) for w in omegas]
     n = 8
     while n <= max_nodes:
         nodes = 0.5 * (lo + hi) + 0.5 * (hi - lo) * np.cos(np.pi * (np.arange(n) + 0.5) / n)
@@ -61,9 +57,21 @@ def forced_response_table(rom, omegas, tol: float = 1e-10, max_nodes: int = 64):
         check = np.array([direct(w) for w in mids])
         scale = max(np.max(np.abs(check)), 1e-300)
         if np.max(np.abs(interp(mids) - check)) <= tol * scale:
-            return list(interp(omegas))
+            return interp
         n *= 2
-    return [direct(w) for w in omegas]
+    return None
+
+
+def forced_response_table(rom, omegas, tol: float = 1e-10, max_nodes: int = 64):
+    """``x_0(Omega)`` for every value of ``omegas``, by Chebyshev interpolation when it pays
+    (more than ``2 max_nodes`` values; :func:`forced_response_interpolant`)."""
+    omegas = np.asarray(omegas, dtype=float)
+    lo, hi = float(omegas.min()), float(omegas.max())
+    direct = rom.forced_response_coefficient
+    if omegas.size <= 2 * max_nodes or hi <= lo:
+        return [direct(w) for w in omegas]
+    interp = forced_response_interpolant(rom, lo, hi, tol, max_nodes)
+    return list(interp(omegas)) if interp is not None else [direct(w) for w in omegas]
 
 
 def _barycentric(nodes, values):

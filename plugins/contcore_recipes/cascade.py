@@ -84,7 +84,7 @@ def period_doubling_cascade(study: Study, rom, run: str, label: int, *, depth: i
             name = f"{prefix}_p{2 ** level}_{point.label}"
             start = doubled_cycles(rom.cartesian, point, amplitude=amplitude,
                                    parent=(parent_run, point.label))
-            branch = study.run(name, add_torus_outputs(start.problem, rom, outputs), bounds={"Omega": omega},
+            branch = study.run(name, add_torus_outputs(start.problem, rom, outputs, omega_range=omega), bounds={"Omega": omega},
                                settings=settings or CASCADE_SETTINGS, **start.study_arguments(ACTIVE))
             log.info("%s: %d points, %d PD, %s", name, branch.n_points, len(branch.special("PD")),
                      branch.message)

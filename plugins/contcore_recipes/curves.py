@@ -87,7 +87,7 @@ def bifurcation_curves(study: Study, rom, qo_run: str, kind: str, *, labels=None
     for point in _labelled(qo, kind, labels, qo_run):
         start = _CONSTRUCTORS[kind](rom.cartesian, point, CURVE_PARAMETERS, parent=(qo_run, point.label))
         name = f"{prefix}{point.label}"
-        branch = study.run(name, add_torus_outputs(start.problem, rom, outputs), bounds={"Omega": omega, "eps": (lo, hi)},
+        branch = study.run(name, add_torus_outputs(start.problem, rom, outputs, omega_range=omega), bounds={"Omega": omega, "eps": (lo, hi)},
                            settings=settings or CURVE_SETTINGS, **start.study_arguments())
         log.info("%s: %d points, %s", name, branch.n_points, branch.message)
         names.append(name)

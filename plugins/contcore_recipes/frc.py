@@ -40,7 +40,7 @@ def frc_po(study: Study, rom, omega_range, eps=None, name: str = "frc_po",
     eps = rom.eps if eps is None else float(eps)
     x0 = rom.initial_fixed_point(lo, eps)
     problem = equilibrium_problem(rom.cartesian, x0, [lo, eps], name=f"{rom.system.name}:rom-ep")
-    return study.run(name, add_orbit_outputs(problem, rom, outputs), ("Omega",), bounds={"Omega": (lo, hi)},
+    return study.run(name, add_orbit_outputs(problem, rom, outputs, omega_range=(lo, hi)), ("Omega",), bounds={"Omega": (lo, hi)},
                      settings=settings or PO_SETTINGS, parent=parent)
 
 
@@ -113,9 +113,9 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
     data = hopf_data(field, x, p)
     start = cycles_from_hopf(field, x=x, p=p, omega=data.omega, eigenvector=data.vector,
                              amplitude=amplitude, ntst=ntst, parent=(po_run, point.label))
-    problem = add_torus_outputs(add_collapse_test(start.problem, field.dim, collapse or amplitude / 2,
-                                                  collapse_fraction), rom, outputs)
     bounds = omega_range or tuple(po.settings["bounds"]["Omega"])
+    problem = add_torus_outputs(add_collapse_test(start.problem, field.dim, collapse or amplitude / 2,
+                                                  collapse_fraction), rom, outputs, omega_range=bounds)
     active = ("Omega", "T")
     return study.run(name, problem, active, bounds={"Omega": tuple(bounds)}, settings=settings or QO_SETTINGS,
                      parent=(po_run, point.label), start_tangent=start.start_tangent(active))

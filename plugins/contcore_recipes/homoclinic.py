@@ -53,7 +53,8 @@ def frc_po_from_above(study: Study, rom, omega_range, *, eps=None, name: str = "
     eps = rom.eps if eps is None else float(eps)
     problem = equilibrium_problem(rom.cartesian, rom.initial_fixed_point(hi, eps), [hi, eps],
                                   name=f"{rom.system.name}:rom-ep")
-    return study.run(name, add_orbit_outputs(problem, rom, outputs), ("Omega",), bounds={"Omega": (lo, hi)},
+    return study.run(name, add_orbit_outputs(problem, rom, outputs, omega_range=(lo, hi)), ("Omega",),
+                     bounds={"Omega": (lo, hi)},
                      settings=settings or attrs.evolve(PO_SETTINGS, directions=(-1,)))
 
 
@@ -86,7 +87,7 @@ def large_period_cycles(study: Study, rom, po_run: str, *, hb: int = 0, period: 
                              ntst=ntst, parent=(po_run, point.label), period_threshold=0.999 * period,
                              adaptation=adaptation)
     bounds = {"Omega": tuple(omega_range or po.settings["bounds"]["Omega"]), "T": (0.0, float(period))}
-    return study.run(name, add_torus_outputs(start.problem, rom, outputs), bounds=bounds,
+    return study.run(name, add_torus_outputs(start.problem, rom, outputs, omega_range=bounds["Omega"]), bounds=bounds,
                      settings=settings or APPROACH_SETTINGS, **start.study_arguments(("Omega", "T")))
 
 
@@ -108,7 +109,8 @@ def tinf_curve(study: Study, rom, run: str, *, eps_range=(1e-4, 0.05), omega_ran
     start = fixed_period_family(rom.cartesian, point, ("Omega", "eps"), parent=(run, point.label),
                                 adaptation=adaptation)
     omega = tuple(omega_range or branch.settings["bounds"]["Omega"])
-    return study.run(name, add_torus_outputs(start.problem, rom, outputs), bounds={"Omega": omega, "eps": (lo, hi)},
+    return study.run(name, add_torus_outputs(start.problem, rom, outputs, omega_range=omega),
+                     bounds={"Omega": omega, "eps": (lo, hi)},
                      settings=settings or FAMILY_SETTINGS, **start.study_arguments())
 
 

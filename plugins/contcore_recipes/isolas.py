@@ -221,7 +221,8 @@ def _on_known_branch(study, reports, cycle) -> bool:
 
 def _continue_cycle(study, rom, cycle, name, ref, omega_range, ntst, settings, connect_tol, outputs):
     problem = add_torus_outputs(periodic_orbit(rom.cartesian, cycle.t, cycle.x, [cycle.omega, cycle.eps], ntst=ntst,
-                                               name=f"{rom.system.name}:rom-po"), rom, outputs)
+                                               name=f"{rom.system.name}:rom-po"), rom, outputs,
+                                omega_range=omega_range)
     try:
         branch = study.run(name, problem, ("Omega", "T"), bounds={"Omega": tuple(omega_range)},
                            settings=settings)

@@ -25,7 +25,7 @@ from scipy.interpolate import CubicSpline
 from contcore.problem import ProblemBuilder
 from contcore.rebuild import RebuildSpec
 from contcore_coll.mesh import Mesh
-from contcore_recipes.amplitudes import refined_periodic_max
+from contcore_recipes.amplitudes import forced_response_interpolant, refined_periodic_max
 from contcore_recipes.rebuilders import full_system, reduced_model
 
 
@@ -39,14 +39,41 @@ def _rebuild(name: str, source, **kwargs):
     return None if source is None else RebuildSpec(name=name, kwargs={"source": source.as_json(), **kwargs})
 
 
-def add_orbit_outputs(problem, rom, outputs=None, n_samples: int = 48):
-    """``amp.<output>`` of the periodic orbits of ROM fixed points (an ``ep`` problem of ``rom.cartesian``)."""
+def _forced_response(rom, omega_range):
+    """``Omega -> x_0(Omega)``: interpolated inside ``omega_range`` (a run's window), else solved.
+
+    ``x_0`` is a sparse solve of the full model's size per frequency (21 ms on the shell),
+    which would double the cost of an output evaluated at every point.
+    """
+    interp = None
+    if omega_range is not None and omega_range[0] < omega_range[1]:
+        lo, hi = map(float, omega_range)
+        interp = forced_response_interpolant(rom, lo, hi)
+
+    def x0(omega):
+        if interp is not None and lo <= omega <= hi:
+            return interp(omega)[0]
+        return rom.forced_response_coefficient(omega)
+
+    return x0
+
+
+def _window(omega_range):
+    return None if omega_range is None else [float(w) for w in omega_range]
+
+
+def add_orbit_outputs(problem, rom, outputs=None, n_samples: int = 48, omega_range=None):
+    """``amp.<output>`` of the periodic orbits of ROM fixed points (an ``ep`` problem of ``rom.cartesian``).
+
+    ``omega_range``: the run's ``Omega`` window, where ``x_0(Omega)`` is interpolated.
+    """
     outputs = _outputs(rom, outputs)
     dim = rom.cartesian.dim
+    x0 = _forced_response(rom, omega_range)
 
     def amplitudes(v, data):
         x, (omega, eps) = v[:dim], v[dim:]
-        series = rom.fixed_point_output_series(outputs, x, omega, eps, n_samples=n_samples + 1)
+        series = rom.fixed_point_output_series(outputs, x, omega, eps, n_samples=n_samples + 1, x0=x0(omega))
         return [refined_periodic_max(series[o][:-1]) for o in outputs]
 
     idx = np.concatenate([problem.slices["ep.x"], problem.slices["ep.p"]])
@@ -54,7 +81,7 @@ def add_orbit_outputs(problem, rom, outputs=None, n_samples: int = 48):
     b.add_output("recipes.orbit-amplitudes", amplitudes, idx, [f"amp.{o}" for o in outputs],
                  remesh=lambda new, data: (np.concatenate([new.slices["ep.x"], new.slices["ep.p"]]), data),
                  rebuild=_rebuild("recipes.orbit-amplitudes", rom.cartesian.rebuild, outputs=list(outputs),
-                                  n_samples=n_samples))
+                                  n_samples=n_samples, omega_range=_window(omega_range)))
     return b.build()
 
 
@@ -67,23 +94,24 @@ def _mesh(problem) -> Mesh:
                 Mesh.uniform(1, int(problem.metadata["coll.ncol"])).basis)
 
 
-def add_torus_outputs(problem, rom, outputs=None, n_phase: int = 24, n_cycle: int = 48):
+def add_torus_outputs(problem, rom, outputs=None, n_phase: int = 24, n_cycle: int = 48, omega_range=None):
     """``amp.<output>`` over the invariant tori of ROM cycles (a ``po`` problem of ``rom.cartesian``).
 
     The cycle's base points are interpolated linearly onto ``n_cycle`` uniform times (as
     :func:`contcore_recipes.add_torus_amplitudes` does after a run); the output's data is the
-    mesh, replaced by the new one at a remesh.
+    mesh, replaced by the new one at a remesh.  ``omega_range`` as in :func:`add_orbit_outputs`.
     """
     outputs = _outputs(rom, outputs)
     dim = rom.cartesian.dim
     uniform = np.linspace(0.0, 1.0, n_cycle, endpoint=False)
+    x0 = _forced_response(rom, omega_range)
 
     def amplitudes(v, tau):
         n = tau.size * dim
         x, period, (omega, eps) = v[:n].reshape(tau.size, dim), v[n], v[n + 1:]
         states = np.stack([np.interp(uniform, tau, x[:, i]) for i in range(dim)])
         series = rom.torus_output_series(outputs, uniform * period, states, omega, eps, period=period,
-                                         n_phase=n_phase + 1)
+                                         n_phase=n_phase + 1, x0=x0(omega))
         return [refined_periodic_max(series[o][:, :-1]) for o in outputs]
 
     b = ProblemBuilder.extend(problem)
@@ -91,7 +119,7 @@ def add_torus_outputs(problem, rom, outputs=None, n_phase: int = 24, n_cycle: in
                  data=_mesh(problem).base_times,
                  remesh=lambda new, tau: (_cycle_indices(new), _mesh(new).base_times),
                  rebuild=_rebuild("recipes.torus-amplitudes", rom.cartesian.rebuild, outputs=list(outputs),
-                                  n_phase=n_phase, n_cycle=n_cycle))
+                                  n_phase=n_phase, n_cycle=n_cycle, omega_range=_window(omega_range)))
     return b.build()
 
 
@@ -116,14 +144,14 @@ def add_full_orbit_outputs(problem, system, field, outputs=None, n_samples: int 
     return b.build()
 
 
-def rebuild_orbit_outputs(point, base, plugins, *, source, outputs, n_samples):
+def rebuild_orbit_outputs(point, base, plugins, *, source, outputs, n_samples, omega_range):
     """Rebuilder ``recipes.orbit-amplitudes``."""
-    return add_orbit_outputs(base, reduced_model(plugins, source), outputs, n_samples)
+    return add_orbit_outputs(base, reduced_model(plugins, source), outputs, n_samples, omega_range)
 
 
-def rebuild_torus_outputs(point, base, plugins, *, source, outputs, n_phase, n_cycle):
+def rebuild_torus_outputs(point, base, plugins, *, source, outputs, n_phase, n_cycle, omega_range):
     """Rebuilder ``recipes.torus-amplitudes``."""
-    return add_torus_outputs(base, reduced_model(plugins, source), outputs, n_phase, n_cycle)
+    return add_torus_outputs(base, reduced_model(plugins, source), outputs, n_phase, n_cycle, omega_range)
 
 
 def rebuild_full_orbit_outputs(point, base, plugins, *, source, outputs, n_samples):

@@ -4,8 +4,8 @@ import pytest
 
 import contcore
 from contcore import PluginError, hookspecs
-from contcore.plugin_manager import executors, get_plugin_manager, problem, problems, recipes, toolboxes
-from contcore.registry import ExecutorEntry, ProblemEntry, RecipeEntry, ToolboxEntry
+from contcore.plugin_manager import executors, get_plugin_manager, problem, problems, rebuilders, recipes, toolboxes
+from contcore.registry import ExecutorEntry, ProblemEntry, RebuilderEntry, RecipeEntry, ToolboxEntry
 
 
 def _fake_plugin(name="fake", module="fake"):
@@ -29,11 +29,15 @@ def _fake_plugin(name="fake", module="fake"):
         return [ExecutorEntry(name=f"{name}-exec", make=lambda workers: None)]
 
     @contcore.hookimpl
+    def contcore_register_rebuilders():
+        return [RebuilderEntry(name=f"{name}.orbit", build=lambda point, base, plugins: None)]
+
+    @contcore.hookimpl
     def contcore_special_point_label(kind, run_name, index):
         return f"{kind}-{index}"
 
     for fn in (contcore_register_toolboxes, contcore_register_problems, contcore_register_recipes,
-               contcore_register_executors, contcore_special_point_label):
+               contcore_register_executors, contcore_register_rebuilders, contcore_special_point_label):
         setattr(mod, fn.__name__, fn)
     return mod
 
@@ -49,6 +53,7 @@ def test_fresh_manager_collects_registrations():
     assert list(recipes(pm)) == [("fake-problem", "frc")]
     assert list(toolboxes(pm)) == ["fake-tb"]
     assert list(executors(pm)) == ["fake-exec"]
+    assert list(rebuilders(pm)) == ["fake.orbit"]
     assert pm.hook.contcore_special_point_label(kind="HB", run_name="r", index=1) == "HB-1"
 
 
@@ -56,6 +61,12 @@ def test_duplicate_problem_names_are_an_error():
     pm = get_plugin_manager(load_entry_points=False, plugins=[_fake_plugin(), _fake_plugin(module="other")])
     with pytest.raises(PluginError, match="two packages register the problem"):
         problems(pm)
+
+
+def test_duplicate_rebuilder_names_are_an_error():
+    pm = get_plugin_manager(load_entry_points=False, plugins=[_fake_plugin(), _fake_plugin(module="other")])
+    with pytest.raises(PluginError, match="two packages register the rebuilder 'fake.orbit'"):
+        rebuilders(pm)
 
 
 def test_unknown_problem_lists_known_ones():

@@ -13,12 +13,13 @@ from contcore.cli import main
 from contcore.plugin_manager import get_plugin_manager, recipes
 from contcore.study import Study
 
-from tests.golden.cases import CASES, TOLERANCES, compare, load_golden, run_case
+from tests.golden.cases import CASES, SLOW, TOLERANCES, compare, load_golden, run_case
 
 GOLDEN = load_golden()
 
 
-@pytest.fixture(scope="module", params=sorted(CASES))
+@pytest.fixture(scope="module", params=[pytest.param(c, marks=pytest.mark.slow) if c in SLOW else c
+                                        for c in sorted(CASES)])
 def ran(request, tmp_path_factory):
     """``(case, study folder, summary)`` of one case, run once for both tests."""
     folder = tmp_path_factory.mktemp(request.param.replace("/", "_")) / "study"
@@ -41,14 +42,23 @@ def test_recipe_matches_its_golden_summary(ran):
     assert not differences, "\n".join(differences)
 
 
+def _at_bound(branch, point) -> bool:
+    bounds = branch.settings.get("bounds", {})
+    return any(point.params[k] in (lo, hi) for k, (lo, hi) in bounds.items())
+
+
 def _middle_label(study):
-    """``(run, point, next point)``: a labelled bifurcation with a later one on the same sweep."""
+    """``(run, point, next point)``: a labelled bifurcation followed on the same sweep by another
+    one or by the end at a parameter bound (an end by the step count moves when resumed)."""
     for name in study.runs:
         branch = study.load(name)
-        inner = [p for p in branch.special_points if p.kind not in ("EP", "MX")]
-        for point, later in ((p, q) for i, p in enumerate(inner) for q in inner[i + 1:]):
-            if point.direction == later.direction:
-                return name, point, later
+        labels = branch.special_points
+        for i, point in enumerate(labels):
+            if point.kind in ("EP", "MX"):
+                continue
+            later = [q for q in labels[i + 1:] if q.direction == point.direction]
+            if later and (later[0].kind not in ("EP", "MX") or _at_bound(branch, later[0])):
+                return name, point, later[0]
     return None
 
 

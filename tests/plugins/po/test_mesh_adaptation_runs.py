@@ -11,6 +11,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from contcore.atlas import Settings, continuation
+from contcore.errors import ProblemSpecError
+from contcore.problem import ProblemBuilder
+from contcore.problem import TestResult as Result
 from contcore_coll import MeshAdaptation
 from contcore_ep.vector_field import VectorField
 from contcore_po import periodic_orbit
@@ -109,10 +112,8 @@ def _van_der_pol_start(adaptation):
 
 
 def _with_period_test(problem, level, remesh):
-    from contcore.problem import ProblemBuilder, TestResult
-
     b = ProblemBuilder.extend(problem)
-    b.add_test("user.period", lambda v, d: TestResult(values=[v[0] - level]), problem.slices["po.T"],
+    b.add_test("user.period", lambda v, d: Result(values=[v[0] - level]), problem.slices["po.T"],
                events=("UZ",), remesh=remesh)
     return b.build()
 
@@ -131,8 +132,6 @@ def test_user_test_added_to_an_adapting_orbit_survives_remeshing_and_fires():
 
 
 def test_function_without_remesh_on_an_adapting_problem_is_refused_up_front():
-    from contcore.errors import ProblemSpecError
-
     problem = _with_period_test(_van_der_pol_start(MeshAdaptation(tol=1e-6)), 8.0, remesh=None)
     with pytest.raises(ProblemSpecError, match=r"\['user.period'\] added to it have no `remesh`"):
         continuation(problem, active=("mu", "T"), bounds={"mu": (1.0, 3.5)})
