@@ -72,7 +72,7 @@ CASES = {
     "shell/pd-curves": ("shell", "pd-curves", (*_SHELL, "qo_steps=60", "steps=10")),
     "shell/sn-curves": ("shell", "sn-curves", (*_SHELL, "qo_steps=60", "steps=10")),
     "shell/cascade": ("shell", "cascade", (*_SHELL, "qo_steps=60", "depth=1", "steps=10")),
-    "shell/tinf": ("shell", "tinf", ("order=3", "Omega=148.5:153", "ntst=30", "period=500", "steps=10")),
+    "shell/tinf": ("shell", "tinf", ("order=3", "Omega=148.5:153", "ntst=30", "period=5.5", "steps=10")),
     "shell/isolas": ("shell", "isolas", (*_SHELL, "qo_steps=60", "steps=10", "transient=500")),
     "shell/attractors": ("shell", "attractors", ("order=3", "Omega=149.0:149.1", "n_values=3", "transient=300",
                                                  "record=150")),
@@ -84,9 +84,10 @@ CASES = {
 #: Cases kept out of the default run (``pytest -m slow``): the shell's recipes that start from
 #: its FRC-PO over the fold at 145-147.5 rad/s (540 points of a 1320-DOF model's outputs,
 #: about 15 s each), where no start nearer the HB points converges from the linear response,
+#: the shell's ``frc-po-full`` (Newmark shooting of the FE model, ~45 s even on a coarse mesh)
 #: and the beam's ``validate`` (its full 10-DOF FRC-PO by collocation over the window, ~1 min).
-SLOW = {"beam/validate", "shell/pd-curves", "shell/sn-curves", "shell/cascade", "shell/tinf", "shell/isolas", "shell/attractors",
-        "shell/validate"}
+SLOW = {"beam/validate", "shell/frc-po-full", "shell/pd-curves", "shell/sn-curves", "shell/cascade",
+        "shell/tinf", "shell/isolas", "shell/attractors", "shell/validate"}
 
 
 def cli_arguments(case: str, folder) -> list:

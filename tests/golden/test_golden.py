@@ -31,13 +31,16 @@ def test_every_registered_recipe_has_a_golden_case():
     assert registered == set(CASES)
 
 
-def test_every_case_has_a_stored_summary():
-    assert set(GOLDEN) == set(CASES), "run `python -m tests.golden.regenerate` for the missing cases"
+def test_every_default_case_has_a_stored_summary():
+    missing = sorted(set(CASES) - SLOW - set(GOLDEN))
+    assert not missing, f"run `python -m tests.golden.regenerate {' '.join(missing)}`"
+    assert set(GOLDEN) <= set(CASES)
 
 
 def test_recipe_matches_its_golden_summary(ran):
     case, _, summary = ran
     assert summary["runs"], f"{case} wrote no run"
+    assert case in GOLDEN, f"{case} has no stored summary: run `python -m tests.golden.regenerate {case}`"
     differences = compare(summary, GOLDEN[case])
     assert not differences, "\n".join(differences)
 
