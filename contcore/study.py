@@ -248,6 +248,11 @@ class Study:
         rebuilt = rebuild_problem(plugins if plugins is not None else get_plugin_manager(), specs, point)
         return attrs.evolve(rebuilt, u0=point.u)
 
+    def _repr_html_(self) -> str:
+        from contcore.report import study_html
+
+        return study_html(self)
+
 
 def save_branch(folder: Path, branch: Branch, problem: Problem | None = None, rebuild=None,
                 parameters=None) -> None:

@@ -32,6 +32,7 @@ from contcore_recipes.full_system import frc_po_full
 from contcore_recipes.homoclinic import (FAMILY_SETTINGS, TINF_ADAPTATION, frc_po_from_above, large_period_cycles,
                                         tinf_curve)
 from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
+from contcore_recipes.options import RECIPES, check_settings, describe, recipe_options
 from contcore_recipes.rebuilders import full_field_spec, rom_spec, with_rebuild
 from contcore_recipes.validation import validate
 from contcore_ssm import reduce
@@ -82,25 +83,9 @@ class ProblemDefaults:
 
 RECIPE_KEYS = {"order", "Omega", "ntst", "workers"}  # workers: used by sweep recipes
 
-#: Options of individual recipes (``--set name=value``), with what they mean.
-RECIPE_OPTIONS = {
-    "frc-qo": {},
-    "pd-curves": {"labels": "PD labels of frc_qo (4 or 4:7; default all)", "eps_max": "upper eps bound (0.03)",
-                  "steps": "max steps per direction (400)"},
-    "sn-curves": {"labels": "SN labels of frc_qo (default all)", "eps_max": "upper eps bound (0.03)",
-                  "steps": "max steps per direction (400)"},
-    "cascade": {"label": "PD label of frc_qo to start at (default: the first)", "depth": "doublings (2)",
-                "steps": "max steps per branch (400)"},
-    "tinf": {"period": "fixed period of the cycles (5000)", "hb": "HB point (0 = lowest Omega)",
-             "eps_max": "upper eps bound (0.05)", "steps": "max steps per direction (400)"},
-    "isolas": {"at": "Omega value(s) to simulate at (a:b:c; default: the problem's)", "transient": "ROM time discarded (4000)",
-               "steps": "max steps per direction (2000)"},
-    "attractors": {"n_values": "number of Omega values (41)", "transient": "ROM time discarded (3000)",
-                   "record": "ROM time recorded (1500)"},
-    "frc-po-full": {},
-    "validate": {"index": "frc_qo point of the torus check (default: the largest stable torus)",
-                 "periods": "simulated forcing periods (200)"},
-}
+#: Options of individual recipes (``--set name=value``), with what they mean; their types and
+#: ranges are declared in :data:`contcore_recipes.options.RECIPES`.
+RECIPE_OPTIONS = {name: {o.name: o.help for o in options} for name, options in RECIPES.items()}
 
 
 def split_settings(defaults: ProblemDefaults, settings: dict, options=()):
@@ -237,10 +222,6 @@ def run_isolas(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """FRC-PO, FRC-QO, then branches from ROM cycles simulated at ``at`` (isola or connected)."""
     rom, omega = _frc(defaults, study, settings, "isolas")
     at = _as_tuple(recipe_option(settings, "at", defaults.at))
-    if not at:
-        raise ProblemSpecError(
-            f"isolas: problem {defaults.problem!r} declares no default `at`; give the Omega value(s) "
-            f"to simulate at inside its window {defaults.omega_range}, e.g. --set at={np.mean(defaults.omega_range):g}")
     po = study.load("frc_po")
     dim = rom.cartesian.dim
     names = ["frc_po", "frc_qo"]
@@ -319,10 +300,29 @@ _RECIPES = (
 )
 
 
-def recipe_entries(defaults: ProblemDefaults) -> list:
-    """The registered recipes of one problem."""
-    def bind(fn):
-        return lambda study, **settings: fn(defaults, study, **settings)
+def _check_default_at(defaults: ProblemDefaults, omega) -> None:
+    """``isolas`` without ``at`` simulates at the problem's ``at``, which must lie in the window."""
+    lo, hi = map(float, omega)
+    if not defaults.at or not all(lo <= w <= hi for w in defaults.at):
+        raise ProblemSpecError(
+            f"{defaults.problem} isolas: setting `at` is required here: the problem's default at = "
+            f"{defaults.at or 'none'} is not inside Omega = {lo:g}:{hi:g}; give the Omega value(s) to "
+            f"simulate at (e.g. --set at={0.5 * (lo + hi):g})")
 
-    return [RecipeEntry(problem=defaults.problem, name=name, run=bind(fn), description=text)
-            for name, fn, text in _RECIPES]
+
+def recipe_entries(defaults: ProblemDefaults) -> list:
+    """The registered recipes of one problem; their settings are checked before any work."""
+    def entry(name, fn, text):
+        options = recipe_options(name, defaults.parameters, defaults.order, defaults.omega_range,
+                                 ntst=40 if name == "frc-po-full" else None)
+
+        def check(settings):
+            checked = check_settings(options, settings, f"{defaults.problem} {name}")
+            if name == "isolas" and "at" not in checked:
+                _check_default_at(defaults, checked.get("Omega", defaults.omega_range))
+            return checked
+
+        return RecipeEntry(problem=defaults.problem, name=name, description=text, check=check,
+                           help=describe(options), run=lambda study, **settings: fn(defaults, study, **check(settings)))
+
+    return [entry(name, fn, text) for name, fn, text in _RECIPES]
