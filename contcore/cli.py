@@ -296,7 +296,8 @@ def cmd_resume(args) -> int:
     label = args.label if args.label is not None else branch.special_points[-1].label
     progress = Progress(every=args.progress_every)
     study.progress = progress
-    new = study.resume(run, label, new_name=args.name, **parse_settings(args.set))
+    overrides = {k: parse_value(v) for k, v in parse_settings(args.set).items()}
+    new = study.resume(run, label, new_name=args.name, **overrides)
     progress.done()
     print(f"resumed {run} from label {label} as {new.name}: {new.status}, {new.n_points} points — {new.message}")
     print(format_rows(run_rows(new)))

@@ -93,7 +93,7 @@ def test_run_help_lists_problem_parameters_and_recipe_options(capsys):
     assert main(["run", "beam", "isolas", "--help"]) == 0
     text = capsys.readouterr().out
     assert "kappa = 1" in text and "eps = 0.01" in text
-    assert "at: " in text and "required" in text and "order: " in text and "default 3" in text
+    assert "at: " in text and "default: the problem's" in text and "order: " in text and "default 3" in text
 
 
 @pytest.fixture(scope="module")
