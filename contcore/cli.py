@@ -252,7 +252,7 @@ def cmd_show(args) -> int:
     for r in runs:
         m = study.manifest(r)
         parent = f" from {m['parent'][0]}:{m['parent'][1]}" if m.get("parent") else ""
-        print(f"run {r} ({m['problem']}{parent}): {m['status']}, {m['n_points']} points — {m['message']}")
+        print(f"run {r} ({m['problem']}{parent}): {study.status_text(r)}, {m['n_points']} points — {m['message']}")
         print(format_rows(run_rows(study.load(r))))
         print()
     return 0
