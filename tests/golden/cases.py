@@ -149,6 +149,12 @@ def summarize(study: Study, outputs) -> dict:
     return summary
 
 
+def _finished(status: str) -> str:
+    """A run's status class: ``ok`` and ``stopped`` (ended by a bound or the step count, the
+    vocabulary of issue 15 for what was ``ok`` before) are both a finished run."""
+    return "finished" if status in ("ok", "stopped") else status
+
+
 def _close(new, old, kind) -> bool:
     if old is None or new is None:
         return old is None and new is None
@@ -163,7 +169,7 @@ def compare(new: dict, old: dict) -> list:
         return [f"runs {sorted(new['runs'])} != stored {sorted(old['runs'])}"]
     for name, run in old["runs"].items():
         got = new["runs"][name]
-        if got["status"] != run["status"]:
+        if _finished(got["status"]) != _finished(run["status"]):
             problems_.append(f"{name}: status {got['status']!r} != stored {run['status']!r}")
         kinds = [p["type"] for p in got["special_points"]]
         stored = [p["type"] for p in run["special_points"]]

@@ -165,7 +165,8 @@ def damaged_folder(copy, change):
 
 
 # rows whose messages belong to Study.resume and its rebuilders, checked by their own tests
-NOT_CHECKED_HERE = {"test_rebuild_spec_naming_a_foreign_module_is_not_imported[...]", "test_study_rejects[...]"}
+NOT_CHECKED_HERE = {"test_rebuild_spec_naming_a_module_is_not_imported[...]",
+                    "test_rebuilder_that_no_installed_plugin_registers_is_refused[...]", "test_study_rejects[...]"}
 
 
 def test_study_folder_messages_are_the_documented_ones(tmp_path):
