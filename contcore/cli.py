@@ -305,7 +305,8 @@ def cmd_resume(args) -> int:
     label = args.label if args.label is not None else branch.special_points[-1].label
     progress = Progress(every=args.progress_every)
     study.progress = progress
-    new = study.resume(run, label, new_name=args.name)
+    overrides = {k: parse_value(v) for k, v in parse_settings(args.set).items()}
+    new = study.resume(run, label, new_name=args.name, **overrides)
     progress.done()
     print(f"resumed {run} from label {label} as {new.name}: {new.status}, {new.n_points} points — {new.message}")
     print(format_rows(run_rows(new)))
@@ -370,6 +371,8 @@ def build_parser() -> argparse.ArgumentParser:
     resume.add_argument("target", help="STUDY/RUN")
     resume.add_argument("--label", type=int, default=None, help="default: the last label")
     resume.add_argument("--name", default=None)
+    resume.add_argument("--set", action="append", metavar="NAME=VALUE",
+                        help="override a setting of the run, e.g. max_steps=50")
     resume.add_argument("--progress-every", type=_seconds, default=10.0, metavar="SECONDS")
     return parser
 

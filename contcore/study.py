@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import contextlib
 import datetime as _dt
-import importlib
 import logging
 import os
 import re
@@ -31,7 +30,9 @@ import numpy as np
 from contcore.atlas import Continuation, Settings, point_columns
 from contcore.branch import Branch, SpecialPoint
 from contcore.errors import ProblemSpecError, StorageError
+from contcore.plugin_manager import get_plugin_manager
 from contcore.problem import Problem
+from contcore.rebuild import RebuildSpec, rebuild_problem
 from contcore.storage import SCHEMA, inside, read_json, read_npz, write_error, write_json, write_npz
 from contcore.study_lock import LOCK_NAME, StudyLock
 
@@ -42,7 +43,6 @@ _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.\-]{0,99}")
 RESERVED_NAMES = ("study.json", "graph.json", LOCK_NAME, "figures")
 _DATA = re.compile(r"data-[0-9a-f]{12}")
 _CHUNK = re.compile(r"chunk-[0-9]{6}\.npz")
-_REBUILDER = re.compile(r"^contcore(_[a-z0-9_]+)?(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*$")
 
 
 class RunTerminated(KeyboardInterrupt):
@@ -324,22 +324,30 @@ class Study:
             return f"{status} (schema 1: an older contcore wrote 'ok' from the first step on)"
         return f"{status} ({', '.join(ends)})" if ends else str(status)
 
-    def resume(self, name: str, label: int, problem=None, new_name=None, **overrides) -> Branch:
+    def resume(self, name: str, label: int, problem=None, new_name=None, plugins=None, **overrides) -> Branch:
         """Continue run ``name`` from its labelled point ``label`` in the saved direction.
+
+        The resumed run ``new_name`` (default ``f"{name}-from{label}"``) has the problem of the
+        original run (every test and output column, rebuilt at the point), its bounds, user
+        values and settings; its start is the labelled point, not labelled again as a new
+        special point.
 
         Parameters
         ----------
         problem : Problem, callable or None
             The problem of the run (its start vector is replaced by the point's solution),
-            or ``problem(point) -> Problem``; ``None`` rebuilds it from the run's saved
+            or ``problem(point) -> Problem``; ``None`` rebuilds it with the rebuilders that
+            installed plugins register (:mod:`contcore.rebuild`) from the run's saved
             ``rebuild`` specification.
+        plugins : pluggy.PluginManager or None
+            Where the rebuilders are looked up (default :func:`contcore.get_plugin_manager`).
         overrides : dict
             Replace settings fields (``max_steps``, ``hmax``, ...) or ``bounds``/``uz``/``stop``.
         """
         branch = self.load(name)
         point = branch.point(int(label))
         manifest = self.manifest(name)
-        problem = self._problem_at(problem, point, manifest)
+        problem = self._problem_at(problem, point, manifest, plugins)
         saved = dict(manifest["settings"])
         bounds = overrides.pop("bounds", saved.pop("bounds", {}))
         uz = overrides.pop("uz", saved.pop("uz", {}))
@@ -358,9 +366,9 @@ class Study:
         return self.run(new_name or f"{name}-from{label}", problem, tuple(manifest["active"]),
                         bounds=bounds, uz=uz, stop=stop, settings=settings, parent=(name, int(label)),
                         start_tangent=point.tangent, start_step=min(max(step, settings.hmin), settings.hmax),
-                        overwrite=True)
+                        extrema=tuple(saved.get("extrema", ())), skip_start_events=True, overwrite=True)
 
-    def _problem_at(self, problem, point: SpecialPoint, manifest) -> Problem:
+    def _problem_at(self, problem, point: SpecialPoint, manifest, plugins=None) -> Problem:
         if isinstance(problem, Problem):
             if problem.dim != point.u.size:
                 raise ProblemSpecError(
@@ -370,25 +378,24 @@ class Study:
             return attrs.evolve(problem, u0=point.u)
         if callable(problem):
             return problem(point)
+        where = str(self._run_dir(manifest["name"]) / "run.json")
         spec = manifest.get("rebuild")
         if not spec:
             raise ProblemSpecError(
-                f"run {manifest['name']!r} saved no rebuild specification; pass the problem "
-                "(or a callable point -> Problem) to resume it"
+                f"run {manifest['name']!r} saved no rebuild specification (a function added to its "
+                "problem has no `rebuild` spec, or its toolbox registers no rebuilder); pass the "
+                "problem (or a callable point -> Problem) to resume it"
             )
-        function = spec.get("function") if isinstance(spec, dict) else None
-        module, _, func = str(function).partition(":")
-        if not (isinstance(function, str) and _REBUILDER.match(function)):
-            # a manifest is data: importing an arbitrary module from it would execute code
+        if not isinstance(spec, list):
+            # e.g. {"function": "module:name"}: a manifest is data, and a module it names is
+            # never imported (it could be one shipped in the study folder)
             raise StorageError(
-                f"{self._run_dir(manifest['name']) / 'run.json'}: rebuild function {function!r} is not a "
-                "'contcore...:name' function of a contcore package; pass the problem to resume"
-            )
-        try:
-            builder = getattr(importlib.import_module(module), func)
-        except (ImportError, AttributeError) as exc:
-            raise StorageError(f"cannot import {spec['function']!r} to rebuild the problem ({exc})") from None
-        return builder(point=point, **spec.get("kwargs", {}))
+                f"{where}: rebuild entry {spec!r} is not a list of registered rebuilders "
+                "[{'name': ..., 'kwargs': {...}}]; modules named in a study are never imported. "
+                "Pass the problem to resume")
+        specs = [RebuildSpec.from_json(entry, where) for entry in spec]
+        rebuilt = rebuild_problem(plugins if plugins is not None else get_plugin_manager(), specs, point)
+        return attrs.evolve(rebuilt, u0=point.u)
 
     def _repr_html_(self) -> str:
         from contcore.report import study_html
@@ -504,9 +511,11 @@ def _write_point(data: Path, sp_: SpecialPoint) -> None:
 
 
 def _rebuild_spec(problem, rebuild):
-    if problem is not None and problem.rebuild is not None:
-        function, kwargs = problem.rebuild
-        return {"function": function, "kwargs": kwargs}
+    """The manifest's ``rebuild`` entry: the problem's registered rebuilders (base first, then
+    each added function's), ``None`` where a piece has none; ``rebuild`` for a saved run."""
+    if problem is not None:
+        specs = problem.rebuild_specs()
+        return None if specs is None else [spec.as_json() for spec in specs]
     return rebuild
 
 

@@ -205,7 +205,7 @@ _STEPS = {n: Option(name="steps", kind="int", default=n, minimum=1, help="maximu
 #: Each recipe's own options (beyond :func:`common_options` and the problem's parameters).
 RECIPES = {
     "frc-po": (),
-    "frc-qo": (),
+    "frc-qo": (_QO_STEPS,),
     "pd-curves": (
         Option(name="labels", kind="ints", minimum=1, help="PD labels of frc_qo to start from (default: all)"),
         Option(name="eps_max", kind="float", default=0.03, minimum=0.0, help="upper bound of eps"),
@@ -226,8 +226,8 @@ RECIPES = {
         Option(name="eps_max", kind="float", default=0.05, minimum=0.0, help="upper bound of eps"),
         _STEPS[400]),
     "isolas": (
-        Option(name="at", kind="floats", minimum=0.0, required=True, within="Omega",
-               help="Omega value(s) where the reduced model is simulated"),
+        Option(name="at", kind="floats", minimum=0.0, within="Omega",
+               help="Omega value(s) where the reduced model is simulated (default: the problem's)"),
         Option(name="transient", kind="float", default=4000.0, minimum=0.0,
                help="simulated time of the reduced model discarded as transient"),
         _STEPS[2000], _QO_STEPS),

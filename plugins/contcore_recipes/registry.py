@@ -33,6 +33,7 @@ from contcore_recipes.homoclinic import (FAMILY_SETTINGS, TINF_ADAPTATION, frc_p
                                         tinf_curve)
 from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
 from contcore_recipes.options import RECIPES, check_settings, describe, recipe_options
+from contcore_recipes.rebuilders import full_field_spec, rom_spec, with_rebuild
 from contcore_recipes.validation import validate
 from contcore_hb import frc_po_hb
 from contcore_ssm import reduce
@@ -67,6 +68,9 @@ class ProblemDefaults:
     gauge : str
         Default ``gauge`` of :func:`contcore_ssm.reduce`: ``"ssmtool"``, the paper's (SSMTool's);
         ``--set gauge=normal-form`` selects the other.
+    at : tuple of float
+        Default ``Omega`` value(s) at which ``isolas`` simulates the ROM: inside the window,
+        between the HB points, where a stable ROM cycle (a torus) is reached by simulation.
     """
 
     problem: str
@@ -79,6 +83,7 @@ class ProblemDefaults:
     outputs: tuple = ()
     full_frc: Callable | None = None
     gauge: str = "ssmtool"
+    at: tuple = field(default=(), converter=lambda v: tuple(float(w) for w in (v if isinstance(v, tuple) else (v,))))
 
 
 #: ``forcing_order``: order ``k`` of the forced terms ``eps q^k`` of the ROM (0: the paper's leading order)
@@ -129,10 +134,15 @@ def _as_tuple(value):
 
 
 def _rom(defaults, params, order, settings):
+    """The reduced model, its Cartesian field carrying its rebuild spec (``contcore resume``)."""
     system = defaults.build(**params)
-    return reduce(system, master=defaults.master, order=order, resonance=defaults.resonance,
-                  forcing_order=recipe_option(settings, "forcing_order", 0, int),
-                  gauge=str(settings.get("gauge", defaults.gauge)))
+    forcing_order = recipe_option(settings, "forcing_order", 0, int)
+    gauge = str(settings.get("gauge", defaults.gauge))
+    rom = reduce(system, master=defaults.master, order=order, resonance=defaults.resonance,
+                 forcing_order=forcing_order, gauge=gauge)
+    spec = rom_spec(defaults.problem, {**defaults.parameters, **params}, defaults.master, defaults.resonance,
+                    order, gauge=gauge, forcing_order=forcing_order)
+    return with_rebuild(rom, spec)
 
 
 def _steps(settings, base: Settings) -> Settings:
@@ -159,10 +169,7 @@ def run_frc_po(defaults: ProblemDefaults, study: Study, **settings) -> list:
 
 def run_frc_qo(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """SSM reduction, FRC-PO, and the FRC of quasi-periodic orbits from HB1."""
-    params, order, omega, ntst = split_settings(defaults, settings)
-    rom = _rom(defaults, params, order, settings)
-    frc_po(study, rom, omega, outputs=defaults.outputs)
-    frc_qo(study, rom, "frc_po", hb=0, ntst=ntst, outputs=defaults.outputs)
+    _frc(defaults, study, settings, "frc-qo")
     return ["frc_po", "frc_qo"]
 
 
@@ -207,7 +214,7 @@ def run_tinf(defaults: ProblemDefaults, study: Study, **settings) -> list:
     if hb >= len(by_omega):
         raise ProblemSpecError(f"tinf: `hb` = {hb} but the FRC-PO has {len(by_omega)} HB points")
     large_period_cycles(study, rom, "frc_po", hb=by_omega[hb], period=recipe_option(settings, "period", 5000.0),
-                        omega_range=omega, ntst=max(ntst, 80), adaptation=TINF_ADAPTATION)
+                        omega_range=omega, ntst=max(ntst, 80), adaptation=TINF_ADAPTATION, outputs=defaults.outputs)
     tinf_curve(study, rom, "tinf_approach", eps_range=(1e-4, recipe_option(settings, "eps_max", 0.05)),
                omega_range=omega, settings=_steps(settings, FAMILY_SETTINGS), outputs=defaults.outputs,
                adaptation=TINF_ADAPTATION)
@@ -224,9 +231,7 @@ def _fixed_points_near(po, omega):
 def run_isolas(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """FRC-PO, FRC-QO, then branches from ROM cycles simulated at ``at`` (isola or connected)."""
     rom, omega = _frc(defaults, study, settings, "isolas")
-    at = _as_tuple(recipe_option(settings, "at", None))
-    if at is None:
-        raise ProblemSpecError(f"isolas: give the Omega value(s) to simulate at, inside {omega}")
+    at = _as_tuple(recipe_option(settings, "at", defaults.at))
     po = study.load("frc_po")
     dim = rom.cartesian.dim
     names = ["frc_po", "frc_qo"]
@@ -265,7 +270,7 @@ def run_attractors(defaults: ProblemDefaults, study: Study, **settings) -> list:
     return ["frc_po"]
 
 
-def _full_method(defaults: ProblemDefaults, settings: dict) -> Callable:
+def _full_method(defaults: ProblemDefaults, settings: dict, params: dict) -> Callable:
     """``full(study, system, omega_range) -> runs``: ``method=hb`` (harmonic balance with
     ``harmonics`` harmonics) or the default, the problem's own method or forced collocation."""
     method = settings.get("method", "default")
@@ -277,7 +282,8 @@ def _full_method(defaults: ProblemDefaults, settings: dict) -> Callable:
     if defaults.full_frc is not None:
         return defaults.full_frc
     ntst = recipe_option(settings, "ntst", 40, int)
-    return lambda study, system, omega: frc_po_full(study, system, omega, ntst=ntst)
+    rebuild = full_field_spec(defaults.problem, {**defaults.parameters, **params})
+    return lambda study, system, omega: frc_po_full(study, system, omega, ntst=ntst, rebuild=rebuild)
 
 
 def run_frc_po_full(defaults: ProblemDefaults, study: Study, **settings) -> list:
@@ -285,13 +291,15 @@ def run_frc_po_full(defaults: ProblemDefaults, study: Study, **settings) -> list
     problem's own method (``ProblemDefaults.full_frc``, e.g. shooting for FE models), or
     harmonic balance (``method=hb``)."""
     params, _, omega, _ = split_settings(defaults, settings, RECIPE_OPTIONS["frc-po-full"])
-    return _full_method(defaults, settings)(study, defaults.build(**params), omega)
+    return _full_method(defaults, settings, params)(study, defaults.build(**params), omega)
 
 
 def run_validate(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """FRC-PO, FRC-QO, full-system FRC-PO; torus and HB/NS, SN/SN checks written to validation.json."""
     rom, omega = _frc(defaults, study, settings, "validate")
-    full = _full_method(defaults, {k: v for k, v in settings.items() if k != "ntst"})(study, rom.system, omega)
+    params = split_settings(defaults, settings, set(RECIPE_OPTIONS["validate"]) | {"qo_steps"})[0]
+    full = _full_method(defaults, {k: v for k, v in settings.items() if k != "ntst"}, params)(
+        study, rom.system, omega)
     index = recipe_option(settings, "index", None, int)
     validate(study, rom, qo_run="frc_qo", index=index, po_run="frc_po", full_runs=full,
              n_periods=recipe_option(settings, "periods", 200, int))
@@ -313,6 +321,16 @@ _RECIPES = (
 )
 
 
+def _check_default_at(defaults: ProblemDefaults, omega) -> None:
+    """``isolas`` without ``at`` simulates at the problem's ``at``, which must lie in the window."""
+    lo, hi = map(float, omega)
+    if not defaults.at or not all(lo <= w <= hi for w in defaults.at):
+        raise ProblemSpecError(
+            f"{defaults.problem} isolas: setting `at` is required here: the problem's default at = "
+            f"{defaults.at or 'none'} is not inside Omega = {lo:g}:{hi:g}; give the Omega value(s) to "
+            f"simulate at (e.g. --set at={0.5 * (lo + hi):g})")
+
+
 def recipe_entries(defaults: ProblemDefaults) -> list:
     """The registered recipes of one problem; their settings are checked before any work."""
     def entry(name, fn, text):
@@ -320,7 +338,10 @@ def recipe_entries(defaults: ProblemDefaults) -> list:
                                  ntst=40 if name == "frc-po-full" else None)
 
         def check(settings):
-            return check_settings(options, settings, f"{defaults.problem} {name}")
+            checked = check_settings(options, settings, f"{defaults.problem} {name}")
+            if name == "isolas" and "at" not in checked:
+                _check_default_at(defaults, checked.get("Omega", defaults.omega_range))
+            return checked
 
         return RecipeEntry(problem=defaults.problem, name=name, description=text, check=check,
                            help=describe(options), run=lambda study, **settings: fn(defaults, study, **check(settings)))

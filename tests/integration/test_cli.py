@@ -48,7 +48,7 @@ BAD_INPUTS = [
     (["two-dof", "frc-po", "--set", "eps"], "name=value"),
     (["two-dof", "attractors", "--workers", "0"], "`workers` = '0'"),
     (["two-dof", "attractors", "--workers", "-3"], "`workers` = '-3'"),
-    (["two-dof", "isolas"], "setting `at` is required"),
+    (["two-dof", "isolas", "--set", "Omega=0.7:0.8"], "setting `at` is required here: the problem's default"),
     (["beam", "isolas", "--set", "at=0.9884"], "lies outside Omega = 39.2:39.7"),
     (["two-dof", "isolas", "--set", "at=0.98", "--set", "steps=0"], "`steps` = '0'"),
     (["two-dof", "pd-curves", "--set", "labels=4:x"], "`labels` = '4:x'"),
@@ -93,7 +93,7 @@ def test_run_help_lists_problem_parameters_and_recipe_options(capsys):
     assert main(["run", "beam", "isolas", "--help"]) == 0
     text = capsys.readouterr().out
     assert "kappa = 1" in text and "eps = 0.01" in text
-    assert "at: " in text and "required" in text and "order: " in text and "default 3" in text
+    assert "at: " in text and "default: the problem's" in text and "order: " in text and "default 3" in text
 
 
 @pytest.fixture(scope="module")

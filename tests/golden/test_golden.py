@@ -1,0 +1,93 @@
+"""Every recipe of every problem, run from the command line, against its stored golden summary;
+and ``contcore resume`` from a middle label of one of its runs.
+
+The stored values are in ``golden.json`` (regenerate deliberately: ``python -m
+tests.golden.regenerate``, see README.md); tolerances per quantity are
+:data:`tests.golden.cases.TOLERANCES`.  A case also fails when the recipe does not run with
+the problem's defaults plus the case's CI-sized settings.
+"""
+
+import pytest
+
+from contcore.cli import main
+from contcore.plugin_manager import get_plugin_manager, recipes
+from contcore.study import Study
+
+from tests.golden.cases import CASES, SLOW, TOLERANCES, compare, load_golden, run_case
+
+GOLDEN = load_golden()
+
+
+@pytest.fixture(scope="module", params=[pytest.param(c, marks=pytest.mark.slow) if c in SLOW else c
+                                        for c in sorted(CASES)])
+def ran(request, tmp_path_factory):
+    """``(case, study folder, summary)`` of one case, run once for both tests."""
+    folder = tmp_path_factory.mktemp(request.param.replace("/", "_")) / "study"
+    return request.param, folder, run_case(request.param, folder)
+
+
+def test_every_registered_recipe_has_a_golden_case():
+    registered = {f"{problem}/{recipe}" for problem, recipe in recipes(get_plugin_manager())}
+    assert registered == set(CASES)
+
+
+def test_every_default_case_has_a_stored_summary():
+    missing = sorted(set(CASES) - SLOW - set(GOLDEN))
+    assert not missing, f"run `python -m tests.golden.regenerate {' '.join(missing)}`"
+    assert set(GOLDEN) <= set(CASES)
+
+
+def test_recipe_matches_its_golden_summary(ran):
+    case, _, summary = ran
+    assert summary["runs"], f"{case} wrote no run"
+    assert case in GOLDEN, f"{case} has no stored summary: run `python -m tests.golden.regenerate {case}`"
+    differences = compare(summary, GOLDEN[case])
+    assert not differences, "\n".join(differences)
+
+
+def _at_bound(branch, point) -> bool:
+    bounds = branch.settings.get("bounds", {})
+    return any(point.params[k] in (lo, hi) for k, (lo, hi) in bounds.items())
+
+
+def _middle_label(study):
+    """``(run, point, next point)``: a labelled bifurcation followed on the same sweep by another
+    one or by the end at a parameter bound (an end by the step count moves when resumed)."""
+    for name in study.runs:
+        branch = study.load(name)
+        labels = branch.special_points
+        for i, point in enumerate(labels):
+            if point.kind in ("EP", "MX"):
+                continue
+            later = [q for q in labels[i + 1:] if q.direction == point.direction]
+            if later and (later[0].kind not in ("EP", "MX") or _at_bound(branch, later[0])):
+                return name, point, later[0]
+    return None
+
+
+def _close(new, old):
+    rtol, atol = TOLERANCES["param"]
+    return abs(new - old) <= atol + rtol * abs(old)
+
+
+def test_resume_from_a_middle_label_continues_with_the_same_problem(ran, capsys):
+    """``contcore resume STUDY/RUN --label N``: same columns and rebuild specs (tests, outputs),
+    the start not labelled again, and the same next special point."""
+    case, folder, _ = ran
+    study = Study(folder)
+    found = _middle_label(study)
+    if found is None:
+        pytest.skip(f"{case}: no run has two labelled bifurcations on one sweep at this CI size")
+    run, point, later = found
+    original = study.load(run)
+    steps = abs(later.index - point.index) + 10
+    assert main(["resume", f"{folder}/{run}", "--label", str(point.label), "--name", "resumed",
+                 "--set", f"max_steps={steps}"]) == 0
+    resumed = Study(folder).load("resumed")
+    assert set(resumed.columns) == set(original.columns)
+    assert study.manifest("resumed")["rebuild"] == study.manifest(run)["rebuild"]
+    first, following = resumed.special_points[0], resumed.special_points[1]
+    assert first.kind == "EP" and all(_close(first.params[k], v) for k, v in point.params.items())
+    assert following.kind == later.kind, (resumed.special_points, later)
+    for key, value in later.params.items():
+        assert _close(following.params[key], value), (key, following.params[key], value)
