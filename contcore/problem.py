@@ -97,6 +97,31 @@ class Function:
             lambda w: np.asarray(self.fn(w, self.data), dtype=float).reshape(-1), v.astype(float), f0
         )
 
+    def jacobian_entries(self, u: np.ndarray, f0: np.ndarray | None = None):
+        """``(rows, cols, vals)`` of the nonzero entries of :meth:`jacobian`, row by row.
+
+        A dense Jacobian (the small blocks of boundary, phase and monitor functions) gives its
+        entries directly, the same ones in the same order as through the sparse matrix: two
+        scipy constructors per function and Jacobian are most of the cost of such blocks.
+        """
+        if self.jac is not None and self.jvp is None:
+            jac = self.jac(u[self.idx], self.data)
+            jac = jac if sp.issparse(jac) else np.atleast_2d(np.asarray(jac, dtype=float))
+            if jac.shape != (self.dim, self.idx.size):
+                raise ProblemSpecError(
+                    f"Jacobian of {self.name!r} has shape {jac.shape}, expected "
+                    f"({self.dim}, {self.idx.size})"
+                )
+            if not sp.issparse(jac):
+                rows, cols = np.nonzero(jac)
+                return rows, cols, jac[rows, cols]
+            block = jac if jac.format == "csr" else sp.csr_array(jac)
+        else:
+            block = self.jacobian(u, f0)
+        if not isinstance(block, sp.coo_array):
+            block = block.tocoo()
+        return block.row, block.col, block.data
+
     def updated(self, u: np.ndarray) -> "Function":
         """Copy with ``data = update(u[idx], data)`` (no-op without an update)."""
         if self.update is None:
@@ -227,12 +252,10 @@ def triplets(functions, u, residual=None, row_offset: int = 0):
         f0 = None
         if residual is not None and f.jac is None:
             f0 = residual[offset - row_offset : offset - row_offset + f.dim]
-        block = f.jacobian(u, f0)
-        if not isinstance(block, sp.coo_array):
-            block = block.tocoo()
-        rows.append(block.row + offset)
-        cols.append(f.idx[block.col])
-        vals.append(block.data)
+        r, c, v = f.jacobian_entries(u, f0)
+        rows.append(r + offset)
+        cols.append(f.idx[c])
+        vals.append(v)
         offset += f.dim
     if not functions:
         empty = np.zeros(0, dtype=np.int64)

@@ -211,18 +211,19 @@ def _iterated_multipliers(phi: np.ndarray):
     k = phi.shape[1]
     q = np.eye(k)
     with np.errstate(divide="ignore"):
+        diagonals = np.empty((phi.shape[0], k))
         for _ in range(BURN_IN_SWEEPS):
-            logs = np.zeros(k)
-            for p in phi:
+            for i, p in enumerate(phi):
                 q, r = _qr(p @ q)
-                logs += np.log(np.abs(np.diagonal(r)))
+                diagonals[i] = np.diagonal(r)
+            logs = np.sum(np.log(np.abs(diagonals)), axis=0)
     cuts = [j + 1 for j in range(k - 1) if np.min(logs[: j + 1]) - np.max(logs[j + 1 :]) > CLUSTER_GAP]
     blocks = [slice(lo, hi) for lo, hi in zip([0] + cuts, cuts + [k])]
     q0 = q
     factors = np.empty_like(phi)
     for i, p in enumerate(phi):
-        q, r = _qr(p @ q)
-        factors[i] = np.triu(r)
+        q, factors[i] = _qr(p @ q)
+    factors = np.triu(factors)  # one call on the stack: the packed R's upper triangles
     z = q0.T @ q
     mu, out = [], []
     for block in blocks:

@@ -225,7 +225,7 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
                jac=lambda v, d: segment.jacobian(v))
     dim = field.dim
     ends = np.concatenate([ix[:dim], ix[-dim:]])
-    periodicity = sp.csr_matrix(np.hstack([-np.eye(dim), np.eye(dim)]))
+    periodicity = np.hstack([-np.eye(dim), np.eye(dim)])  # dense: its entries go straight to triplets
     b.add_zero("po.periodicity", lambda v, d: v[dim:] - v[:dim], ends, dim=dim,
                jac=lambda v, d: periodicity)
     if field.autonomous:
