@@ -144,3 +144,24 @@ class ChainReduction:
                 full[-1] = y[-1]
             y = full
         return y
+
+
+def end_pencil(a: np.ndarray, b: np.ndarray):
+    """The last equation ``a y_0 + b y_K = 0`` of the chain ``a_k y_k + b_k y_{k+1} = 0``.
+
+    The same orthogonal eliminations as :meth:`ChainReduction.reduce` (``a, b: (K, d, d)``),
+    keeping only the new equations of every level: without borders, free unknowns and back
+    substitution, each level is one QR and two products (Floquet multipliers need nothing
+    else, :mod:`contcore_po.floquet`).
+    """
+    d = a.shape[1]
+    while a.shape[0] > 1:
+        pairs, odd = a.shape[0] // 2, a.shape[0] % 2
+        end = 2 * pairs
+        q = np.linalg.qr(np.concatenate([b[0:end:2], a[1:end:2]], axis=1), mode="complete")[0]
+        qt = np.swapaxes(q[:, :, d:], 1, 2)  # the rows of Q^T that leave the shared point out
+        new_a, new_b = qt[:, :, :d] @ a[0:end:2], qt[:, :, d:] @ b[1:end:2]
+        if odd:  # the last equation waits for the next level
+            new_a, new_b = np.concatenate([new_a, a[-1:]]), np.concatenate([new_b, b[-1:]])
+        a, b = new_a, new_b
+    return a[0], b[0]

@@ -15,7 +15,7 @@ and the multipliers are the eigenvalues of ``M = Phi_{ntst-1} \cdots Phi_0``.
 overflows, and even where it does not, its small eigenvalues drown in the rounding errors of
 the large ones.  Instead the chain ``-Phi_i y_i + y_{i+1} = 0`` with ``y_ntst = mu y_0`` is
 reduced by orthogonal block cyclic reduction
-(:class:`~contcore_coll.condensation.ChainReduction`) to one pencil ``P y_0 + R y_ntst = 0``,
+(:func:`~contcore_coll.condensation.end_pencil`) to one pencil ``P y_0 + R y_ntst = 0``,
 whose generalized eigenvalues ``mu = alpha / beta`` (QZ) are the multipliers: a product-free,
 backward stable method in the spirit of AUTO's (Fairgrieve & Jepson 1991), accurate for
 every multiplier relative to its own size.
@@ -38,7 +38,7 @@ from scipy.linalg import lapack
 from attrs import field, frozen
 
 from contcore.arrays import readonly
-from contcore_coll.condensation import ChainReduction
+from contcore_coll.condensation import end_pencil
 
 
 def interval_propagators(blocks: np.ndarray, dim: int) -> np.ndarray:
@@ -180,8 +180,8 @@ def _chain_multipliers(a: np.ndarray, b: np.ndarray):
 
 def _pencil_multipliers(a: np.ndarray, b: np.ndarray):
     """Multipliers as the generalized eigenvalues of the pencil left by cyclic reduction."""
-    chain = ChainReduction.reduce(a, b)
-    alphar, alphai, beta, *_, info = lapack.dggev(chain.a, -chain.b, compute_vl=0, compute_vr=0)
+    end_a, end_b = end_pencil(a, b)
+    alphar, alphai, beta, *_, info = lapack.dggev(end_a, -end_b, compute_vl=0, compute_vr=0)
     if info != 0:
         raise np.linalg.LinAlgError(f"QZ iteration of the Floquet pencil failed (LAPACK info {info})")
     alpha = alphar + 1j * alphai

@@ -7,7 +7,7 @@ from contcore.atlas import ExtendedSystem
 from contcore.errors import ProblemSpecError
 from contcore.newton import WorkCounters, factorize
 from contcore.problem import ProblemBuilder
-from contcore_coll.condensation import ChainReduction
+from contcore_coll.condensation import ChainReduction, end_pencil
 from contcore_ep.vector_field import VectorField
 from contcore_po import forced_periodic_orbit, periodic_orbit
 
@@ -98,3 +98,13 @@ def test_chain_reduction_is_stable_where_forward_substitution_is_not():
     y = chain.back(ends[:1], ends[1:], np.zeros(0), pivots)[:, 0]
     residual = np.abs(-3.0 * y[:-1] + y[1:] - z[:, 0])
     assert np.max(residual / (1 + np.abs(y[1:]))) < 1e-12 and abs(y[0] + y[-1] - 1) < 1e-12
+
+
+def test_end_pencil_is_the_last_equation_of_the_chain_reduction():
+    """The border-free reduction ends in the same pencil as the full one (odd levels included)."""
+    rng = np.random.default_rng(7)
+    a, b = rng.standard_normal((13, 3, 3)), rng.standard_normal((13, 3, 3))
+    full = ChainReduction.reduce(a, b)
+    end_a, end_b = end_pencil(a, b)
+    assert np.allclose(end_a, full.a, rtol=0, atol=1e-13 * np.abs(full.a).max())
+    assert np.allclose(end_b, full.b, rtol=0, atol=1e-13 * np.abs(full.b).max())
