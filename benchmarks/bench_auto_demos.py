@@ -4,8 +4,10 @@ Each demo reproduces the analysis of one of AUTO-07p's demo scripts (equations, 
 values, NTST/NCOL and step limits from its ``<demo>.f90`` and ``c.<demo>.*`` files; the
 code here is our own) and checks the special points against the values AUTO prints in its
 test log (``test/hyper.all`` of AUTO-07p, 6 significant digits).  Printed per demo: wall
-and CPU seconds, points, Newton iterations and factorisations, and every checked value with
-its relative difference from AUTO's.
+and CPU seconds of the analysis; apart, the CPU seconds of making its start data (AUTO reads
+them from a file; the Lorenz cycle at r = 280 comes here from a simulation); points, Newton
+iterations and factorisations, and every checked value with its relative difference from
+AUTO's.
 
 Implemented: ``lor`` (Lorenz cycles from r = 280 down to r = 200 with the period-doubling
 cascade on NTST 20 / 40 / 80; AUTO uses 20 / 40 / 60) and ``chu`` (Chua's circuit: HB of
@@ -63,16 +65,22 @@ def _section(t, x):
 _section.direction = 1.0
 
 
-def lor():
-    """AUTO demo lor: cycles from r = 280 (DS < 0) to the UZ stop r = 200, PD twice doubled."""
+def _lor_start():
+    """The stable cycle at r = 280 by simulation (AUTO reads it from its file ``lor.dat``)."""
     p = np.array([280.0, 8.0 / 3.0, 10.0])
     sol = solve_ivp(lambda t, x: _lorenz(x, p), (0, 30), [1.0, 1.0, 250.0], method="DOP853",
                     rtol=1e-11, atol=1e-10, dense_output=True, events=_section)
     t0, t1 = sol.t_events[0][-2], sol.t_events[0][-1]
     t = np.linspace(t0, t1, 400)
+    return p, t, sol.sol(t)
+
+
+def lor(start):
+    """AUTO demo lor: cycles from r = 280 (DS < 0) to the UZ stop r = 200, PD twice doubled."""
+    p, t, x = start
     settings = Settings(h0=0.5, hmax=25.0, hmin=1e-4, max_steps=50, directions=(-1,))
     bounds = {"r": (200.0, 281.0)}
-    first = continuation(periodic_orbit(LORENZ, t, sol.sol(t), p, ntst=20, ncol=4),
+    first = continuation(periodic_orbit(LORENZ, t, x, p, ntst=20, ncol=4),
                          active=("r", "T"), bounds=bounds, settings=settings, name="lor1")
     runs, found = [first], []
     for k in range(2):
@@ -116,8 +124,8 @@ CHUA = VectorField(dim=3, parameters=("alpha", "beta", "K", "a0", "a1"), f=_chua
                    dfdx=_chua_dfdx, name="chu")
 
 
-def chu():
-    """AUTO demo chu: HB on the nontrivial equilibria, cycles (100 steps) to their PD."""
+def chu(start):
+    """AUTO demo chu: HB on the nontrivial equilibria, cycles (100 steps) to their PD (no start data)."""
     p = np.array([1.0, 14.3, 10.0, -1.0 / 7.0, 2.0 / 7.0])
     x = 1.5  # h(x) = 0 near 1.4994: equilibria (x, 0, -x) for every alpha
     for _ in range(20):
@@ -137,16 +145,22 @@ def chu():
     return [eq, cycles], [hb.params["alpha"], pd.params["alpha"], pd.params["T"]]
 
 
-DEMOS = {"lor": (lor, AUTO_LOR), "chu": (chu, AUTO_CHU)}
+# demo: (analysis, its start data (None: none), AUTO's values)
+DEMOS = {"lor": (lor, _lor_start, AUTO_LOR), "chu": (chu, None, AUTO_CHU)}
 
 
 def main(names):
     print(f"contcore from {ROOT}")
-    print(f"{'demo':6s} {'wall [s]':>9s} {'CPU [s]':>8s} {'points':>7s} {'Newton':>7s} {'LU':>6s}  checks")
+    print(f"{'demo':6s} {'wall [s]':>9s} {'CPU [s]':>8s} {'start CPU':>9s} {'points':>7s} "
+          f"{'Newton':>7s} {'LU':>6s}  checks")
     for name in names:
-        fn, reference = DEMOS[name]
+        fn, start_fn, reference = DEMOS[name]
+        # the start data AUTO reads from a file, made here by simulation and timed apart
+        setup = time.process_time()
+        start = start_fn() if start_fn is not None else None
+        setup = time.process_time() - setup
         wall, cpu = time.perf_counter(), time.process_time()
-        runs, values = fn()
+        runs, values = fn(start)
         wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
         points = sum(br.n_points for br in runs)
         work = [br.settings["work"] for br in runs]
@@ -154,7 +168,7 @@ def main(names):
         lus = sum(w["factorizations"] for w in work)
         checks = "; ".join(f"{what} {got:.6g} (AUTO {ref:.6g}, {abs(got / ref - 1):.1e})"
                            for (what, ref), got in zip(reference, values))
-        print(f"{name:6s} {wall:9.2f} {cpu:8.2f} {points:7d} {newton:7d} {lus:6d}  {checks}")
+        print(f"{name:6s} {wall:9.2f} {cpu:8.2f} {setup:9.2f} {points:7d} {newton:7d} {lus:6d}  {checks}")
 
 
 if __name__ == "__main__":
