@@ -105,7 +105,14 @@ def _prepare_folder(out: Path, overwrite: bool) -> bool:
         if not overwrite:
             raise ProblemSpecError(f"--out {out}: a study is already there; give another folder or pass "
                                    "--overwrite to replace it")
-        shutil.rmtree(out)
+        from contcore.study_lock import StudyLock
+
+        lock = StudyLock(out)
+        lock.acquire()  # a study another process is writing is never removed under it
+        try:
+            shutil.rmtree(out)
+        finally:
+            lock.release()
     return not out.exists()
 
 
@@ -161,7 +168,9 @@ def _run_recipe(problem: str, recipe: str, settings: dict, out: Path, overwrite:
     progress = Progress(every=every)
     study = Study(out, progress=progress)
     try:
-        runs = entry.run(study, **checked)
+        # one writer for the whole recipe, so no second writer slips in between its runs
+        with study.writing():
+            runs = entry.run(study, **checked)
     except BaseException:
         progress.done()
         if created and not study.runs:
@@ -252,7 +261,7 @@ def cmd_show(args) -> int:
     for r in runs:
         m = study.manifest(r)
         parent = f" from {m['parent'][0]}:{m['parent'][1]}" if m.get("parent") else ""
-        print(f"run {r} ({m['problem']}{parent}): {m['status']}, {m['n_points']} points — {m['message']}")
+        print(f"run {r} ({m['problem']}{parent}): {study.status_text(r)}, {m['n_points']} points — {m['message']}")
         print(format_rows(run_rows(study.load(r))))
         print()
     return 0

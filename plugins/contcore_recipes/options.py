@@ -1,7 +1,7 @@
 """The options of every recipe, declared once: checked before any work, listed by ``run --help``.
 
 A recipe's settings are the problem's parameters (``eps=0.03``, typed by their defaults),
-the options every recipe takes (:data:`COMMON`: SSM ``order``, the ``Omega`` window,
+the options every recipe takes (:data:`COMMON`: SSM ``order`` and ``gauge``, the ``Omega`` window,
 ``ntst``, ``workers``) and its own (:data:`RECIPES`).  :func:`check_settings` converts each
 value (a ``--set`` string such as ``"0.7:1.1"`` or a Python value) to its declared type and
 range and raises :class:`~contcore.errors.ProblemSpecError` with one line naming the option,
@@ -18,6 +18,7 @@ from typing import Any
 from attrs import frozen
 
 from contcore.errors import ProblemSpecError
+from contcore_ssm.homological import GAUGES
 
 #: What each kind of option accepts, in words (the ``allowed`` part of an error message).
 KINDS = {
@@ -52,6 +53,8 @@ class Option:
         The recipe cannot run without it.
     within : str or None
         Name of a ``range`` option every value must lie in (``at`` inside ``Omega``).
+    choices : tuple of str
+        The admissible words of a ``str`` option (empty: any word).
     group : str
         ``"parameter"`` (a problem parameter) or ``"option"`` (a recipe option).
     """
@@ -64,10 +67,13 @@ class Option:
     maximum: float | None = None
     required: bool = False
     within: str | None = None
+    choices: tuple = ()
     group: str = "option"
 
     def allowed(self) -> str:
         """``"an integer in [1, 15]"``: what the option accepts, in words."""
+        if self.choices:
+            return "one of " + ", ".join(self.choices)
         text = KINDS[self.kind]
         each = ", each" if self.kind in ("range", "floats", "ints") else ""
         if self.minimum is not None and self.maximum is not None:
@@ -97,7 +103,7 @@ class Option:
             elif self.kind == "bool":
                 out = _boolean(value)
             else:
-                if not isinstance(value, str) or not value:
+                if not isinstance(value, str) or not value or (self.choices and value not in self.choices):
                     raise ValueError
                 out = value
         except (TypeError, ValueError, OverflowError):
@@ -173,17 +179,26 @@ def common_options(order: int, omega_range: tuple) -> tuple:
     return (
         Option(name="order", kind="int", default=order, minimum=1, maximum=MAX_ORDER,
                help="order of the SSM expansion"),
+        Option(name="forcing_order", kind="int", default=0, minimum=0, maximum=MAX_ORDER - 1,
+               help="order k of the forced terms eps q^k of the ROM (0: the paper's leading order; <= order - 1)"),
         Option(name="Omega", kind="range", default=tuple(omega_range), minimum=0.0,
                help="window of the forcing frequency Omega (rad per time unit of the problem)"),
         Option(name="ntst", kind="int", default=60, minimum=4, maximum=2000,
                help="mesh intervals of the collocation of limit cycles (tori)"),
         Option(name="workers", kind="int", default=1, minimum=1, maximum=1024,
                help="parallel worker processes of sweep recipes"),
+        Option(name="gauge", kind="str", default="ssmtool", choices=GAUGES,
+               help="gauge of the SSM's resonant solves: ssmtool (the paper's) or normal-form (docs/ssm.md)"),
     )
 
 
 _QO_STEPS = Option(name="qo_steps", kind="int", default=None, minimum=1,
                    help="maximum number of steps of the FRC-QO (default: that of QO_SETTINGS)")
+_METHOD = Option(name="method", kind="str",
+                 help="full-system FRC-PO method: hb for harmonic balance (default: forced collocation, "
+                      "or the problem's own method, e.g. shooting for the shell)")
+_HARMONICS = Option(name="harmonics", kind="int", default=7, minimum=1, maximum=200,
+                    help="harmonics of method=hb")
 _STEPS = {n: Option(name="steps", kind="int", default=n, minimum=1, help="maximum steps per direction")
           for n in (400, 2000)}
 
@@ -224,8 +239,9 @@ RECIPES = {
         Option(name="record", kind="float", default=1500.0, minimum=0.0,
                help="simulated time of the reduced model recorded at each Omega"),
     ),
-    "frc-po-full": (),
+    "frc-po-full": (_METHOD, _HARMONICS),
     "validate": (
+        _METHOD, _HARMONICS,
         Option(name="index", kind="int", minimum=0,
                help="frc_qo point of the torus check (default: the largest stable torus)"),
         Option(name="periods", kind="int", default=200, minimum=1, help="simulated forcing periods"),
@@ -289,6 +305,12 @@ def check_settings(options: tuple, settings: dict, context: str) -> dict:
             if outside:
                 raise ProblemSpecError(f"{context}: setting `{o.name}` = {_show(tuple(outside))} lies outside "
                                        f"{o.within} = {_show(window)}; give values{where}")
+    if "forcing_order" in out and "order" in by_name:
+        order = out.get("order", by_name["order"].default)
+        if out["forcing_order"] > order - 1:
+            # the forced terms of order k meet the SSM coefficients of order k + 1 (contcore_ssm.forced_ssm)
+            raise ProblemSpecError(f"{context}: setting `forcing_order` = {out['forcing_order']} must be at most "
+                                   f"order - 1 = {order - 1}; raise `order` or lower `forcing_order`")
     return out
 
 

@@ -4,7 +4,7 @@
 problem package returns from ``contcore_register_recipes``: ``frc-po``, ``frc-qo``,
 ``pd-curves``, ``sn-curves``, ``cascade``, ``tinf``, ``isolas``, ``attractors``,
 ``frc-po-full`` and ``validate``.  Every recipe accepts ``settings``: the problem's
-parameters (``eps=0.03``), ``order`` of the SSM, ranges such as ``Omega=(0.7, 1.1)``,
+parameters (``eps=0.03``), ``order`` and ``gauge`` of the SSM, ``forcing_order`` of its forced part, ranges such as ``Omega=(0.7, 1.1)``,
 ``ntst``, ``workers``, and its own options listed in :data:`RECIPE_OPTIONS`; the recipes
 that start from the FRC-QO also take ``qo_steps`` (its maximum number of steps).  Each returns
 the names of the runs it wrote (the diagram of ``attractors`` is not a run:
@@ -34,6 +34,7 @@ from contcore_recipes.homoclinic import (FAMILY_SETTINGS, TINF_ADAPTATION, frc_p
 from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
 from contcore_recipes.options import RECIPES, check_settings, describe, recipe_options
 from contcore_recipes.validation import validate
+from contcore_hb import frc_po_hb
 from contcore_ssm import reduce
 
 log = logging.getLogger(__name__)
@@ -63,6 +64,9 @@ class ProblemDefaults:
         ``full_frc(study, system, omega_range) -> run names``: how ``frc-po-full`` and
         ``validate`` compute the full system's periodic orbits (default forced collocation,
         :func:`contcore_recipes.full_system.frc_po_full`; finite-element models pass shooting).
+    gauge : str
+        Default ``gauge`` of :func:`contcore_ssm.reduce`: ``"ssmtool"``, the paper's (SSMTool's);
+        ``--set gauge=normal-form`` selects the other.
     """
 
     problem: str
@@ -74,9 +78,11 @@ class ProblemDefaults:
     omega_range: tuple = (0.7, 1.1)
     outputs: tuple = ()
     full_frc: Callable | None = None
+    gauge: str = "ssmtool"
 
 
-RECIPE_KEYS = {"order", "Omega", "ntst", "workers"}  # workers: used by sweep recipes
+#: ``forcing_order``: order ``k`` of the forced terms ``eps q^k`` of the ROM (0: the paper's leading order)
+RECIPE_KEYS = {"order", "forcing_order", "Omega", "ntst", "workers", "gauge"}  # workers: used by sweep recipes
 
 #: Options of individual recipes (``--set name=value``), with what they mean; their types and
 #: ranges are declared in :data:`contcore_recipes.options.RECIPES`.
@@ -122,9 +128,11 @@ def _as_tuple(value):
     return value if isinstance(value, tuple) or value is None else (value,)
 
 
-def _rom(defaults, params, order):
+def _rom(defaults, params, order, settings):
     system = defaults.build(**params)
-    return reduce(system, master=defaults.master, order=order, resonance=defaults.resonance)
+    return reduce(system, master=defaults.master, order=order, resonance=defaults.resonance,
+                  forcing_order=recipe_option(settings, "forcing_order", 0, int),
+                  gauge=str(settings.get("gauge", defaults.gauge)))
 
 
 def _steps(settings, base: Settings) -> Settings:
@@ -134,7 +142,7 @@ def _steps(settings, base: Settings) -> Settings:
 def _frc(defaults, study, settings, name):
     """Reduction, FRC-PO and FRC-QO from HB1 (the runs most recipes start from)."""
     params, order, omega, ntst = split_settings(defaults, settings, set(RECIPE_OPTIONS[name]) | {"qo_steps"})
-    rom = _rom(defaults, params, order)
+    rom = _rom(defaults, params, order, settings)
     frc_po(study, rom, omega, outputs=defaults.outputs)
     qo = attrs.evolve(QO_SETTINGS, max_steps=recipe_option(settings, "qo_steps", QO_SETTINGS.max_steps, int))
     frc_qo(study, rom, "frc_po", hb=0, ntst=ntst, settings=qo, outputs=defaults.outputs)
@@ -144,7 +152,7 @@ def _frc(defaults, study, settings, name):
 def run_frc_po(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """SSM reduction and the FRC of periodic orbits."""
     params, order, omega, _ = split_settings(defaults, settings)
-    rom = _rom(defaults, params, order)
+    rom = _rom(defaults, params, order, settings)
     frc_po(study, rom, omega, outputs=defaults.outputs)
     return ["frc_po"]
 
@@ -152,7 +160,7 @@ def run_frc_po(defaults: ProblemDefaults, study: Study, **settings) -> list:
 def run_frc_qo(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """SSM reduction, FRC-PO, and the FRC of quasi-periodic orbits from HB1."""
     params, order, omega, ntst = split_settings(defaults, settings)
-    rom = _rom(defaults, params, order)
+    rom = _rom(defaults, params, order, settings)
     frc_po(study, rom, omega, outputs=defaults.outputs)
     frc_qo(study, rom, "frc_po", hb=0, ntst=ntst, outputs=defaults.outputs)
     return ["frc_po", "frc_qo"]
@@ -192,7 +200,7 @@ def run_cascade(defaults: ProblemDefaults, study: Study, **settings) -> list:
 def run_tinf(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """FRC-PO from above, cycles from an HB point up to the fixed period, then the fixed-period family."""
     params, order, omega, ntst = split_settings(defaults, settings, RECIPE_OPTIONS["tinf"])
-    rom = _rom(defaults, params, order)
+    rom = _rom(defaults, params, order, settings)
     po = frc_po_from_above(study, rom, omega, outputs=defaults.outputs)
     by_omega = sorted(range(len(po.special("HB"))), key=lambda i: po.special("HB")[i].params["Omega"])
     hb = recipe_option(settings, "hb", 0, int)
@@ -242,7 +250,7 @@ def run_attractors(defaults: ProblemDefaults, study: Study, **settings) -> list:
     by 1 % (unstable ones spiral onto the attractors around them).
     """
     params, order, omega, _ = split_settings(defaults, settings, RECIPE_OPTIONS["attractors"])
-    rom = _rom(defaults, params, order)
+    rom = _rom(defaults, params, order, settings)
     po = frc_po(study, rom, defaults.omega_range, outputs=defaults.outputs)
     starts = [1.01 * u[: rom.cartesian.dim] for u in _fixed_points_near(po, omega[0])]
     if not starts:
@@ -257,20 +265,33 @@ def run_attractors(defaults: ProblemDefaults, study: Study, **settings) -> list:
     return ["frc_po"]
 
 
-def run_frc_po_full(defaults: ProblemDefaults, study: Study, **settings) -> list:
-    """The full system's periodic orbits over ``Omega``: forced collocation from both ends, or
-    the problem's own method (``ProblemDefaults.full_frc``, e.g. shooting for FE models)."""
-    params, _, omega, _ = split_settings(defaults, settings, RECIPE_OPTIONS["frc-po-full"])
-    system = defaults.build(**params)
+def _full_method(defaults: ProblemDefaults, settings: dict) -> Callable:
+    """``full(study, system, omega_range) -> runs``: ``method=hb`` (harmonic balance with
+    ``harmonics`` harmonics) or the default, the problem's own method or forced collocation."""
+    method = settings.get("method", "default")
+    if method == "hb":
+        harmonics = recipe_option(settings, "harmonics", 7, int)
+        return lambda study, system, omega: frc_po_hb(study, system, omega, harmonics=harmonics)
+    if method != "default":
+        raise ProblemSpecError(f"setting `method` = {method!r} is not known; use method=hb or leave it out")
     if defaults.full_frc is not None:
-        return defaults.full_frc(study, system, omega)
-    return frc_po_full(study, system, omega, ntst=recipe_option(settings, "ntst", 40, int))
+        return defaults.full_frc
+    ntst = recipe_option(settings, "ntst", 40, int)
+    return lambda study, system, omega: frc_po_full(study, system, omega, ntst=ntst)
+
+
+def run_frc_po_full(defaults: ProblemDefaults, study: Study, **settings) -> list:
+    """The full system's periodic orbits over ``Omega``: forced collocation from both ends, the
+    problem's own method (``ProblemDefaults.full_frc``, e.g. shooting for FE models), or
+    harmonic balance (``method=hb``)."""
+    params, _, omega, _ = split_settings(defaults, settings, RECIPE_OPTIONS["frc-po-full"])
+    return _full_method(defaults, settings)(study, defaults.build(**params), omega)
 
 
 def run_validate(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """FRC-PO, FRC-QO, full-system FRC-PO; torus and HB/NS, SN/SN checks written to validation.json."""
     rom, omega = _frc(defaults, study, settings, "validate")
-    full = (defaults.full_frc or frc_po_full)(study, rom.system, omega)
+    full = _full_method(defaults, {k: v for k, v in settings.items() if k != "ntst"})(study, rom.system, omega)
     index = recipe_option(settings, "index", None, int)
     validate(study, rom, qo_run="frc_qo", index=index, po_run="frc_po", full_runs=full,
              n_periods=recipe_option(settings, "periods", 200, int))
@@ -286,7 +307,8 @@ _RECIPES = (
     ("tinf", run_tinf, "cycles of a fixed large period in (Omega, eps): homoclinic curve, critical eps"),
     ("isolas", run_isolas, "branches from ROM cycles found by simulation: isolas or connected"),
     ("attractors", run_attractors, "ROM attractor bifurcation diagram over Omega (max Re z1, stroboscopic outputs)"),
-    ("frc-po-full", run_frc_po_full, "full-system periodic orbits by forced collocation, or shooting for FE models (NS ~ ROM HB)"),
+    ("frc-po-full", run_frc_po_full,
+     "full-system periodic orbits by forced collocation, shooting for FE models, or method=hb (NS ~ ROM HB)"),
     ("validate", run_validate, "full-system checks: simulated torus vs ROM Poincare curve, HB/NS and SN distances"),
 )
 

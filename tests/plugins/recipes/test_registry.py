@@ -1,5 +1,6 @@
 """The recipes registered for a problem and their settings."""
 
+import numpy as np
 import pytest
 
 from contcore import Study
@@ -53,3 +54,60 @@ def test_full_system_recipe_uses_the_problems_own_method(tmp_path):
     entry = {e.name: e for e in recipe_entries(defaults)}["frc-po-full"]
     assert entry.run(Study(tmp_path), Omega=(1.0, 1.1)) == ["by_shooting"]
     assert calls == [(two_dof().name, (1.0, 1.1))]
+
+
+class _Reduced(Exception):
+    """Raised by the spy once ``reduce`` was called (nothing after it matters here)."""
+
+
+@pytest.mark.parametrize(("settings", "gauge"), [({}, "ssmtool"), ({"gauge": "normal-form"}, "normal-form")])
+def test_recipes_reduce_in_the_papers_gauge_unless_told(entries, tmp_path, monkeypatch, settings, gauge):
+    import contcore_recipes.registry as registry
+
+    real = registry.reduce
+
+    def spy(*args, **kwargs):
+        rom = real(*args, **kwargs)
+        raise _Reduced(rom.ssm.gauge)
+
+    monkeypatch.setattr(registry, "reduce", spy)
+    for name in ("frc-po", "frc-qo", "pd-curves", "sn-curves", "tinf"):
+        with pytest.raises(_Reduced, match=f"^{gauge}$"):
+            entries[name].run(Study(tmp_path / name), **settings)
+
+
+def test_unknown_gauge_setting_is_refused(entries, tmp_path):
+    with pytest.raises(ProblemSpecError, match="gauge"):
+        entries["frc-po"].run(Study(tmp_path), gauge="minimum")
+
+
+def test_forcing_order_setting_reaches_the_reduced_model(entries, tmp_path):
+    # the near fold of the FRC-PO at eps = 0.01: full system 0.957465 (forced collocation),
+    # O(5) ROM 0.957942 at leading order and 0.957481 with the eps q^2 terms
+    study = Study(tmp_path, save_every=1000)
+    entries["frc-po"].run(study, order=5, forcing_order=2, Omega=(0.94, 0.97))
+    folds = [p.params["Omega"] for p in study.load("frc_po").special("SN")]
+    assert len(folds) == 1 and folds[0] == pytest.approx(0.957465, abs=5e-5)
+
+
+def test_forcing_order_above_the_ssm_order_is_refused_before_any_work(entries, tmp_path):
+    study = Study(tmp_path)
+    with pytest.raises(ProblemSpecError, match="forcing_order"):
+        entries["frc-po"].run(study, order=3, forcing_order=3)
+    assert not study.runs
+
+
+def test_full_system_recipe_by_harmonic_balance_matches_collocation(entries, tmp_path):
+    """``method=hb``: the right fold pair of the two-dof FRC, as collocation finds it (to 1e-7)."""
+    study = Study(tmp_path, save_every=1000)
+    hb_runs = entries["frc-po-full"].run(study, Omega=(1.02, 1.1), method="hb", harmonics="7")
+    assert hb_runs == ["frc_po_hb.up", "frc_po_hb.down"]
+    coll_runs = entries["frc-po-full"].run(study, Omega=(1.02, 1.1), ntst=30)
+    folds = {r: sorted(p.params["Omega"] for p in study.load(r).special("SN")) for r in hb_runs + coll_runs}
+    assert len(folds["frc_po_hb.down"]) == 2 == len(folds["frc_po_full.down"])
+    assert np.allclose(folds["frc_po_hb.down"], folds["frc_po_full.down"], rtol=1e-7, atol=0)
+
+
+def test_unknown_full_system_method_is_named(entries, tmp_path):
+    with pytest.raises(ProblemSpecError, match="`method`"):
+        entries["frc-po-full"].run(Study(tmp_path), Omega=(1.02, 1.1), method="magic")
