@@ -15,7 +15,7 @@ and the multipliers are the eigenvalues of ``M = Phi_{ntst-1} \cdots Phi_0``.
 overflows, and even where it does not, its small eigenvalues drown in the rounding errors of
 the large ones.  Instead the chain ``-Phi_i y_i + y_{i+1} = 0`` with ``y_ntst = mu y_0`` is
 reduced by orthogonal block cyclic reduction
-(:class:`~contcore_coll.condensation.ChainReduction`) to one pencil ``P y_0 + R y_ntst = 0``,
+(:func:`~contcore_coll.condensation.end_pencil`) to one pencil ``P y_0 + R y_ntst = 0``,
 whose generalized eigenvalues ``mu = alpha / beta`` (QZ) are the multipliers: a product-free,
 backward stable method in the spirit of AUTO's (Fairgrieve & Jepson 1991), accurate for
 every multiplier relative to its own size.
@@ -38,7 +38,7 @@ from scipy.linalg import lapack
 from attrs import field, frozen
 
 from contcore.arrays import readonly
-from contcore_coll.condensation import ChainReduction
+from contcore_coll.condensation import end_pencil
 
 
 def interval_propagators(blocks: np.ndarray, dim: int) -> np.ndarray:
@@ -180,8 +180,8 @@ def _chain_multipliers(a: np.ndarray, b: np.ndarray):
 
 def _pencil_multipliers(a: np.ndarray, b: np.ndarray):
     """Multipliers as the generalized eigenvalues of the pencil left by cyclic reduction."""
-    chain = ChainReduction.reduce(a, b)
-    alphar, alphai, beta, *_, info = lapack.dggev(chain.a, -chain.b, compute_vl=0, compute_vr=0)
+    end_a, end_b = end_pencil(a, b)
+    alphar, alphai, beta, *_, info = lapack.dggev(end_a, -end_b, compute_vl=0, compute_vr=0)
     if info != 0:
         raise np.linalg.LinAlgError(f"QZ iteration of the Floquet pencil failed (LAPACK info {info})")
     alpha = alphar + 1j * alphai
@@ -211,18 +211,19 @@ def _iterated_multipliers(phi: np.ndarray):
     k = phi.shape[1]
     q = np.eye(k)
     with np.errstate(divide="ignore"):
+        diagonals = np.empty((phi.shape[0], k))
         for _ in range(BURN_IN_SWEEPS):
-            logs = np.zeros(k)
-            for p in phi:
+            for i, p in enumerate(phi):
                 q, r = _qr(p @ q)
-                logs += np.log(np.abs(np.diagonal(r)))
+                diagonals[i] = np.diagonal(r)
+            logs = np.sum(np.log(np.abs(diagonals)), axis=0)
     cuts = [j + 1 for j in range(k - 1) if np.min(logs[: j + 1]) - np.max(logs[j + 1 :]) > CLUSTER_GAP]
     blocks = [slice(lo, hi) for lo, hi in zip([0] + cuts, cuts + [k])]
     q0 = q
     factors = np.empty_like(phi)
     for i, p in enumerate(phi):
-        q, r = _qr(p @ q)
-        factors[i] = np.triu(r)
+        q, factors[i] = _qr(p @ q)
+    factors = np.triu(factors)  # one call on the stack: the packed R's upper triangles
     z = q0.T @ q
     mu, out = [], []
     for block in blocks:
