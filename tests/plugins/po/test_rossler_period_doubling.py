@@ -141,6 +141,6 @@ def test_doubled_branch_on_a_chosen_number_of_intervals(cascade):
     for _ in run:
         pass
     doubled = run.branch()
-    assert doubled.status == "ok"
+    assert doubled.status == "stopped" and doubled.ends == ("max-steps",)
     assert abs(doubled.columns["c"][0] - pd.params["c"]) < 1e-4
     assert abs(doubled.columns["T"][0] - 2 * pd.params["T"]) < 1e-3

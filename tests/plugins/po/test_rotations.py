@@ -61,7 +61,8 @@ def test_doubled_rotation_gains_two_turns(rotations):
     for _ in run:
         pass
     doubled = run.branch()
-    assert doubled.status == "ok" and doubled.columns["T"][0] == pytest.approx(2 * pd.params["T"], abs=1e-3)
+    assert doubled.status == "stopped" and doubled.ends == ("max-steps",)
+    assert doubled.columns["T"][0] == pytest.approx(2 * pd.params["T"], abs=1e-3)
     x = doubled.solutions[-1][:-4].reshape(-1, 4)
     np.testing.assert_allclose(x[-1, :2] - x[0, :2], [4 * np.pi, 4 * np.pi], atol=1e-10)
 
