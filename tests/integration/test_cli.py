@@ -1,12 +1,14 @@
 """The ``contcore`` command as a user runs it."""
 
 import json
+import random
 import subprocess
 import sys
+import time
 
 import pytest
 
-from contcore import __version__
+from contcore import Study, __version__
 from contcore.cli import main, parse_settings, parse_value
 
 
@@ -226,3 +228,36 @@ def test_a_study_being_written_is_neither_joined_nor_replaced(tmp_path, extra):
     finally:
         holder.kill()
         holder.wait(timeout=30)
+
+
+def test_a_cli_run_killed_at_random_instants_is_never_reported_complete(tmp_path):
+    """``kill -9`` of ``contcore run`` at random instants: every run left loads, and neither its
+    status nor ``contcore show`` says it completed unless it holds the complete run's points."""
+    started = time.monotonic()
+    assert run_cli("run", "two-dof", "frc-po", "--out", str(tmp_path / "complete")).returncode == 0
+    duration = time.monotonic() - started
+    complete = Study(tmp_path / "complete").load("frc_po")
+    assert complete.status == "ok"
+    rng = random.Random(20261218)
+    cut = 0
+    for k in range(3):
+        out = tmp_path / f"killed{k}"
+        proc = subprocess.Popen([sys.executable, "-m", "contcore.cli", "run", "two-dof", "frc-po", "--out", str(out)],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(rng.uniform(0.4, 0.95) * duration)
+        proc.kill()
+        proc.wait(timeout=30)
+        if not (out / "study.json").exists():
+            continue  # killed before the study was created: nothing to mislead anyone
+        shown = run_cli("show", str(out))
+        assert shown.returncode == 0, shown.stderr
+        study = Study(out)
+        assert study.runs == [] or study.runs == ["frc_po"]
+        for name in study.runs:
+            branch = study.load(name)
+            if branch.status == "ok":
+                assert branch.n_points == complete.n_points
+            else:
+                cut += 1
+                assert branch.status == "running" and "cut short" in shown.stdout
+    assert cut >= 1  # at least one kill landed inside the run (the instants are seeded)
