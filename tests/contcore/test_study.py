@@ -130,12 +130,17 @@ def test_killed_run_leaves_a_consistent_resumable_study(tmp_path, sig, fold):
     script = tmp_path / "slow.py"
     root = Path(__file__).resolve().parents[2]
     script.write_text(SLOW_RUN.format(paths=[str(root), str(root / "plugins")]))
+    # stderr is not piped: an undrained pipe that fills blocks the child's final save
     proc = subprocess.Popen([sys.executable, str(script), str(tmp_path / "s")],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert proc.stdout.readline().strip() == "started"
-    time.sleep(1.5)
-    proc.send_signal(sig)
-    proc.wait(timeout=30)
+                            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    try:
+        assert proc.stdout.readline().strip() == "started"
+        time.sleep(1.5)
+        proc.send_signal(sig)
+        proc.wait(timeout=60)
+    finally:
+        proc.kill()  # never leave the child running when the test fails
+        proc.wait(timeout=30)
     study = Study(tmp_path / "s")
     br = study.load("slow")
     assert br.status == "stopped" and br.ends[-1] == sig.name
