@@ -43,6 +43,7 @@ def test_coexisting_attractors_full_system_stays_on_the_rom_sections(tmp_path):
         assert chaos["lyapunov"] == pytest.approx(published, rel=0.3)
 
 
+@pytest.mark.slow
 def test_isola_torus_at_e_is_where_the_full_system_goes(tmp_path):
     result = run("fig_isola_q2_L3", tmp_path)
     # the full 10-dim Galerkin model, started on the predicted section curve of the stable torus

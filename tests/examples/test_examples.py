@@ -85,6 +85,7 @@ def test_chaos_two_dof_has_the_published_lyapunov_exponent_and_the_full_systems_
                                    [rom[row].min(), rom[row].max()], atol=0.05)
 
 
+@pytest.mark.slow
 def test_attractor_diagram_two_dof_has_a_cycle_past_pd10_and_chaos_inside(tmp_path):
     counts = run("fig_bif_chaos_ex1", tmp_path)["n_distinct"]
     omegas = sorted(counts)
@@ -95,6 +96,7 @@ def test_attractor_diagram_two_dof_has_a_cycle_past_pd10_and_chaos_inside(tmp_pa
     assert min(counts[omegas[2]]) >= 8
 
 
+@pytest.mark.slow
 def test_attractor_diagram_beam_is_chaotic_where_the_paper_finds_a_strange_attractor(tmp_path):
     first, second = run("fig_bif_chaos_ex2", tmp_path)["n_distinct"]
     omegas = sorted(second)

@@ -41,6 +41,7 @@ def test_frc_qo_shell_starts_at_hb1_with_the_hopf_period(tmp_path):
     assert len(result["SN"]) >= 1
 
 
+@pytest.mark.slow
 def test_psd_of_the_quasi_periodic_section_peaks_where_the_full_systems_does(tmp_path):
     result = run("fig_PSD_qusia", tmp_path)
     rom, full = result["dominant_frequency"]

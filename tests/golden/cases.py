@@ -85,8 +85,9 @@ CASES = {
 #: its FRC-PO over the fold at 145-147.5 rad/s (540 points of a 1320-DOF model's outputs,
 #: about 15 s each), where no start nearer the HB points converges from the linear response,
 #: the shell's ``frc-po-full`` (Newmark shooting of the FE model, ~45 s even on a coarse mesh)
-#: and the beam's ``validate`` (its full 10-DOF FRC-PO by collocation over the window, ~1 min).
-SLOW = {"beam/validate", "shell/frc-po-full", "shell/pd-curves", "shell/sn-curves", "shell/cascade",
+#: the beam's ``validate`` (its full 10-DOF FRC-PO by collocation over the window, ~1 min), and
+#: the shell's ``frc-qo`` (about 20 s with its resume; the default run's 10-minute budget).
+SLOW = {"beam/validate", "shell/frc-qo", "shell/frc-po-full", "shell/pd-curves", "shell/sn-curves", "shell/cascade",
         "shell/tinf", "shell/isolas", "shell/attractors", "shell/validate"}
 
 

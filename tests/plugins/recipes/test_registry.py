@@ -34,6 +34,7 @@ def test_bad_option_value_is_named():
         recipe_option({"depth": "two"}, "depth", 2, int)
 
 
+@pytest.mark.slow
 def test_full_system_recipe_runs_through_the_entry(entries, tmp_path):
     study = Study(tmp_path, save_every=1000)
     runs = entries["frc-po-full"].run(study, Omega=(1.02, 1.1), ntst=20)
