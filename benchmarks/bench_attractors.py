@@ -33,7 +33,7 @@ from contcore_dynamics import (  # noqa: E402
     attractor_diagram,
     process_pool,
 )
-from contcore_ep.vector_field import VectorField  # noqa: E402
+from contcore_model.vector_field import VectorField  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_ssm import reduce  # noqa: E402
 

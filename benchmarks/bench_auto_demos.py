@@ -35,7 +35,7 @@ from scipy.integrate import solve_ivp  # noqa: E402
 
 from contcore.atlas import Continuation, Settings, continuation  # noqa: E402
 from contcore_ep import equilibrium_problem  # noqa: E402
-from contcore_ep.vector_field import VectorField  # noqa: E402
+from contcore_model.vector_field import VectorField  # noqa: E402
 from contcore_po import cycles_from_hopf, doubled_cycles, periodic_orbit  # noqa: E402
 
 # AUTO-07p's published values (test/hyper.all): (what, AUTO value)

@@ -27,7 +27,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT), str(ROOT / "plugins")]
 
 from contcore.atlas import Settings, continuation  # noqa: E402
-from contcore_ep import VectorField, equilibrium_problem  # noqa: E402
+from contcore_model import VectorField  # noqa: E402
+from contcore_ep import equilibrium_problem  # noqa: E402
 from contcore_ep.hopf_curve import hopf_curve  # noqa: E402
 from contcore_po import forced_periodic_orbit, periodic_orbit  # noqa: E402
 from contcore_po.codim2 import cycle_fold_curve, pd_curve  # noqa: E402

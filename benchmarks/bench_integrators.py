@@ -28,7 +28,7 @@ from contcore_dynamics import (  # noqa: E402
     integrate_with_sensitivities,
     newmark,
 )
-from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor  # noqa: E402
+from contcore_model import HarmonicForcing, MechanicalSystem, PolynomialTensor  # noqa: E402
 
 
 def spring_chain(n: int, k=1.0e4, kg=1.0e2, k2=2.0e3, k3=5.0e4, eps=1.0) -> MechanicalSystem:

@@ -22,7 +22,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT), str(ROOT / "plugins")]
 
 from contcore import Settings, continuation  # noqa: E402
-from contcore_ep import VectorField, equilibrium_problem  # noqa: E402
+from contcore_model import VectorField  # noqa: E402
+from contcore_ep import equilibrium_problem  # noqa: E402
 
 
 def bratu(n):

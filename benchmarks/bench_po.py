@@ -35,7 +35,7 @@ sys.path[:0] = [str(ROOT), str(ROOT / "plugins")]
 
 from contcore.atlas import Continuation, ExtendedSystem, Settings  # noqa: E402
 from contcore.newton import WorkCounters, bordered  # noqa: E402
-from contcore_ep.vector_field import VectorField  # noqa: E402
+from contcore_model.vector_field import VectorField  # noqa: E402
 from contcore_po import periodic_orbit  # noqa: E402
 
 W2 = np.array([1.0, 1.21])

@@ -22,7 +22,7 @@ import numpy as np  # noqa: E402
 
 from contcore_shell.force_tensors import cubic_tensor, quadratic_tensor  # noqa: E402
 from contcore_shell.shell_model import ShellParameters, shell, shell_fe_model  # noqa: E402
-from contcore_ssm.mechanical_system import MechanicalSystem  # noqa: E402
+from contcore_model.mechanical_system import MechanicalSystem  # noqa: E402
 
 
 def _timed(fn, repeat=1):

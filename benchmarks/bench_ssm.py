@@ -31,7 +31,8 @@ from scipy.optimize import brentq
 ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT), str(ROOT / "plugins"), str(ROOT / "problems")]
 
-from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor, reduce  # noqa: E402
+from contcore_model import HarmonicForcing, MechanicalSystem, PolynomialTensor  # noqa: E402
+from contcore_ssm import reduce  # noqa: E402
 
 REPEAT = 3
 

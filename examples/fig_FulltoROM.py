@@ -27,7 +27,7 @@ import numpy as np  # noqa: E402
 # key: (title, dotted paths of the functions doing the step, (x, y) centre, colour)
 STEPS = {
     "full": ("Full system  $M\\ddot x + C\\dot x + Kx + f(x) = \\epsilon F\\cos\\Omega t$\n(2n-dimensional)",
-             ("contcore_ssm.MechanicalSystem", "contcore_oscillators.two_dof"), (0.27, 0.91), "#dddddd"),
+             ("contcore_model.MechanicalSystem", "contcore_oscillators.two_dof"), (0.27, 0.91), "#dddddd"),
     "ssm": ("SSM reduction: parametrisation method,\n1:2 internal resonance",
             ("contcore_ssm.reduce", "contcore_ssm.linear_spectrum"), (0.75, 0.91), "#cfe2f3"),
     "rom": ("SSM-based ROM (4-dim., polar / Cartesian)",

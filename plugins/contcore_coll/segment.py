@@ -24,7 +24,7 @@ from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
 from contcore_coll.mesh import Mesh
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 
 @frozen(eq=False)

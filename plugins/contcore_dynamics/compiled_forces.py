@@ -1,6 +1,6 @@
 r"""The polynomial internal force ``f(x, v)`` and its sparse Jacobian, prepared for many calls.
 
-:class:`~contcore_ssm.MechanicalSystem` evaluates its tensors generally (scatter-adds, a
+:class:`~contcore_model.MechanicalSystem` evaluates its tensors generally (scatter-adds, a
 sparse matrix built per Jacobian). A time integrator evaluates the same tensors thousands
 of times, so here the index work is done once: the force is ``bincount(rows, v * prod z[cols])``
 and the Jacobian entries ``v_k prod_{b != a} z[c_{k,b}]`` are summed into the data arrays
@@ -107,7 +107,7 @@ class SystemForces:
 def forces_of(system):
     """:class:`SystemForces` if the system's class overrides the tensor force, else
     :class:`CompiledForces`."""
-    from contcore_ssm import MechanicalSystem
+    from contcore_model import MechanicalSystem
 
     overridden = type(system).internal_force is not MechanicalSystem.internal_force
     return SystemForces(system) if overridden else CompiledForces(system)

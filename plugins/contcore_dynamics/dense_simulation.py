@@ -1,4 +1,4 @@
-r"""Fast long simulations of a small polynomial :class:`~contcore_ssm.MechanicalSystem`.
+r"""Fast long simulations of a small polynomial :class:`~contcore_model.MechanicalSystem`.
 
 For a few degrees of freedom the general tensor evaluation of ``system.first_order_field()``
 costs far more in per-call overhead than in arithmetic; a simulation over thousands of forcing
@@ -9,7 +9,7 @@ periods calls it millions of times.  Here each homogeneous degree-``d`` term
 .. math:: \dot x = v,\qquad \dot v = M^{-1}\bigl(\varepsilon(a_c\cos\Omega t + a_s\sin\Omega t)
           - C v - K x - \textstyle\sum_d T_d \cdot z^{\otimes d}\bigr).
 
-The same equations as :func:`contcore_ssm.full_system_field.first_order_field` (the tests
+The same equations as :func:`contcore_model.first_order_field.first_order_field` (the tests
 compare the two), for systems with ``(2n)^d`` small enough to store densely.
 """
 

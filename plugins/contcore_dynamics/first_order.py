@@ -17,7 +17,7 @@ import numpy as np
 import scipy.sparse as sp
 from attrs import field, frozen
 
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 PARAMETERS = ("Omega", "eps")
 

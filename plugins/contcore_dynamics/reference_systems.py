@@ -27,7 +27,7 @@ import numpy as np
 from attrs import frozen
 
 from contcore_dynamics.discrete_map import DiscreteMap
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 
 def _lorenz_f(x, p):

@@ -20,10 +20,9 @@ _EXPORTS = {
     "hopf_data": "contcore_ep.hopf",
     "hopf_curve": "contcore_ep.hopf_curve",
     "CurveStart": "contcore_ep.two_parameter_start",
-    "VectorField": "contcore_ep.vector_field",
 }
 
-__all__ = ["CurveStart", "HopfData", "VectorField", "equilibrium_problem", "equilibrium_state",
+__all__ = ["CurveStart", "HopfData", "equilibrium_problem", "equilibrium_state",
            "fold_curve", "hopf_curve", "hopf_curve_from_bt", "hopf_data"]
 
 __getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 #: relative step of the central differences: the cube root of the machine precision
 RELATIVE_STEP = 6e-6

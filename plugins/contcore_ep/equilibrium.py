@@ -16,7 +16,7 @@ from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
 from contcore.rebuild import RebuildSpec, resolve
 from contcore_ep.stability import classify_hopf, dense_tests, sparse_tests
-from contcore_ep.vector_field import VectorField, real_vector
+from contcore_model.vector_field import VectorField, real_vector
 
 
 # rank loss of [f_x  f_p] is judged scale-free, smallest singular value against the next one:

@@ -37,7 +37,7 @@ from contcore.problem import ProblemBuilder, TestResult
 from contcore_ep.directional_derivatives import hessian_form, hessian_x_along, mixed_along
 from contcore_ep.stability import classify_hopf, signed_min
 from contcore_ep.two_parameter_start import CurveStart
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 
 @frozen(kw_only=True, eq=False)

@@ -6,7 +6,7 @@ import numpy as np
 from attrs import frozen
 
 from contcore.errors import ProblemSpecError
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 
 @frozen(kw_only=True, eq=False)

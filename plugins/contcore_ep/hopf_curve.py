@@ -44,7 +44,7 @@ from contcore_ep.lyapunov_coefficient import first_lyapunov_coefficient
 from contcore_ep.normal_forms import jordan_chain
 from contcore_ep.stability import classify_hopf, signed_min
 from contcore_ep.two_parameter_start import CurveStart
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 #: below this ratio |A v_perp| / (|A| |v|) the previous q_2 is kept (A v almost parallel to v)
 DEGENERATE_RATIO = 1e-8

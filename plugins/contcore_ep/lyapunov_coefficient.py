@@ -23,7 +23,7 @@ import scipy.sparse.linalg as spla
 
 from contcore.errors import ConvergenceError
 from contcore_ep.directional_derivatives import bilinear, third_along
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 
 def _solve(matrix, rhs, transpose=False):

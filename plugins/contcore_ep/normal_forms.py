@@ -34,7 +34,7 @@ from attrs import frozen
 
 from contcore.errors import ProblemSpecError
 from contcore_ep.directional_derivatives import bilinear, third_along
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 #: largest |A q| / |A| accepted for the null vector (a point off the curve is refused)
 NULL_TOLERANCE = 1e-6

@@ -1,4 +1,4 @@
-r"""Harmonic-balance residual and Jacobian of a forced :class:`~contcore_ssm.MechanicalSystem`.
+r"""Harmonic-balance residual and Jacobian of a forced :class:`~contcore_model.MechanicalSystem`.
 
 In the phase ``tau = Omega t`` the system ``M x'' + C x' + K x + f(x, x') = eps f_ext(Omega t)``
 reads ``Omega^2 M x_tautau + Omega C x_tau + K x + f(x, Omega x_tau) = eps f_ext(tau)``.  With
@@ -31,7 +31,7 @@ from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
 from contcore_hb.fourier import FourierBasis, alias_free_samples
-from contcore_ssm.mechanical_system import MechanicalSystem
+from contcore_model.mechanical_system import MechanicalSystem
 
 
 def _sparse(a) -> sp.csr_array:

@@ -48,7 +48,7 @@ from contcore_coll.condensed_solver import CondensedSolverFactory
 from contcore_coll.mesh import Mesh
 from contcore_coll.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
 from contcore_coll.segment import CollocationSegment
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_po.floquet import bifurcation_tests, is_neimark_sacker, periodic_multipliers
 from contcore_po.phase_condition import PhaseCondition
 

@@ -31,7 +31,7 @@ from contcore.problem import Problem
 from contcore_coll.mesh import Mesh
 from contcore_coll.mesh_adaptation import equidistributed_mesh, transfer
 from contcore_ep.hopf import hopf_data
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_po.floquet import variational_solution
 from contcore_po.periodic_orbit import (
     OrbitSpec,

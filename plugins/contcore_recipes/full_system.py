@@ -1,6 +1,6 @@
 r"""FRC of periodic orbits of the full system by forced collocation (the ROM's reference).
 
-The full first-order system ``z' = F(t, z)`` of a :class:`~contcore_ssm.MechanicalSystem`
+The full first-order system ``z' = F(t, z)`` of a :class:`~contcore_model.MechanicalSystem`
 (``system.first_order_field()``) is discretised by :func:`contcore_po.forced_periodic_orbit`
 and continued in ``Omega``, independently of the SSM.  Its folds (SN) correspond to the SN
 points and its Neimark-Sacker points (NS) to the HB points of the ROM's FRC-PO (paper

@@ -5,7 +5,7 @@ full system, ``z(s, t) = W(p(zeta(s + t), Omega t)) + eps X_0(Omega t)``; its se
 period-``2 pi / Omega`` map (forcing phase 0) is the closed curve ``z(s, 0)``, ``s in [0, T_s)``
 (spec ssm.md §5.2-5.3).  The full model is marched from a point of that curve with a fixed
 number of generalized-alpha steps per period
-(:func:`contcore_shell.period_map.march`, any :class:`~contcore_ssm.MechanicalSystem`, one
+(:func:`contcore_shell.period_map.march`, any :class:`~contcore_model.MechanicalSystem`, one
 continuous run) and compared in the plane of outputs and their rates
 ``y = (w_i . x, w_i . x' / Omega)`` (:func:`contcore_shell.torus_reference.output_plane`):
 

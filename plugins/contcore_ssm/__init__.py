@@ -41,18 +41,14 @@ Public API
 Responses carry ``.initial_state`` for full-system simulations.
 """
 
-from contcore_ssm.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
 from contcore_ssm.physical_response import PeriodicResponse, TorusResponse
 from contcore_ssm.reduced_model import ReducedModel, reduce
 from contcore_ssm.resonance import ResonantMonomial
 from contcore_ssm.spectrum import LinearSpectrum, linear_spectrum
 
 __all__ = [
-    "HarmonicForcing",
     "LinearSpectrum",
-    "MechanicalSystem",
     "PeriodicResponse",
-    "PolynomialTensor",
     "ReducedModel",
     "ResonantMonomial",
     "TorusResponse",

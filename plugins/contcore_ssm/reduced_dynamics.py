@@ -28,7 +28,7 @@ from attrs import field, frozen
 
 from contcore.arrays import readonly
 from contcore.errors import ProblemSpecError
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 PARAMETERS = ("Omega", "eps")
 

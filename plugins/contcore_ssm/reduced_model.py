@@ -14,7 +14,7 @@ import numpy as np
 from attrs import frozen
 
 from contcore.errors import ConvergenceError, ProblemSpecError, ResonanceError
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_ssm.autonomous_ssm import AutonomousSSM, compute_autonomous_ssm, master_coordinates
 from contcore_ssm.forced_ssm import ForcedSSM, compute_forced_ssm
 from contcore_ssm.invariance import invariance_residual

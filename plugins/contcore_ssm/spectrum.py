@@ -85,7 +85,7 @@ class LinearSpectrum:
 
 
 def linear_spectrum(system, n_modes: int | None = None, method: str = "auto") -> LinearSpectrum:
-    """Underdamped modes of ``system`` (a :class:`~contcore_ssm.MechanicalSystem`).
+    """Underdamped modes of ``system`` (a :class:`~contcore_model.MechanicalSystem`).
 
     Parameters
     ----------

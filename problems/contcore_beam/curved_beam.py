@@ -24,7 +24,7 @@ from attrs import field, frozen
 
 from contcore_beam import galerkin
 from contcore.parameters import integer, real_number, with_overrides
-from contcore_ssm.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_model.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 OUTPUTS = ("q1", "q2", "w")
 

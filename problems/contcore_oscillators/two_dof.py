@@ -16,7 +16,7 @@ import numpy as np
 from attrs import field, frozen
 
 from contcore.parameters import real_number, with_overrides
-from contcore_ssm.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_model.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 OUTPUTS = ("x1", "x2")
 

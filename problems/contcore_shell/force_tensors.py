@@ -9,7 +9,7 @@ DOFs, see :mod:`contcore_shell.von_karman`),
 so that ``f_nl,i = T2_ijk x_j x_k + T3_ijkl x_j x_k x_l`` equals the element force exactly.
 The terms are scattered to free DOFs (terms touching a constrained DOF vanish), the trailing
 indices are sorted (``j <= k <= l``) and equal terms summed, which is the convention of
-:class:`contcore_ssm.mechanical_system.PolynomialTensor`: its ``rows`` are ``i`` and its
+:class:`contcore_model.mechanical_system.PolynomialTensor`: its ``rows`` are ``i`` and its
 ``cols`` the sorted trailing indices, all indexing displacements ``x``.  Only exact zeros
 are dropped.  ``K_a`` lives on the nine translational element DOFs, which keeps the cubic
 tensor at ``9^4`` terms per element before summation.
@@ -22,7 +22,7 @@ import numpy as np
 from contcore.errors import ProblemSpecError
 from contcore_shell.assembly import ElementAssembler
 from contcore_shell.von_karman import VonKarmanFacets
-from contcore_ssm.mechanical_system import PolynomialTensor
+from contcore_model.mechanical_system import PolynomialTensor
 
 TRANSLATION_POSITIONS = np.array([0, 1, 2, 6, 7, 8, 12, 13, 14])
 

@@ -20,7 +20,7 @@ from contcore_shell.force_tensors import cubic_tensor, quadratic_tensor
 from contcore_shell.mesh import cylindrical_panel
 from contcore_shell.rayleigh_damping import rayleigh_coefficients
 from contcore_shell.shell_section import ShellSection
-from contcore_ssm.mechanical_system import HarmonicForcing, MechanicalSystem
+from contcore_model.mechanical_system import HarmonicForcing, MechanicalSystem
 
 # Output points as fractions of (width, length) in mesh axes (X across, Y along the arc).
 OUTPUT_POINTS = {"z_out1": (0.5, 0.25), "z_out2": (0.5, 0.5)}

@@ -5,7 +5,7 @@ from functools import lru_cache
 import numpy as np
 
 from contcore.problem import ProblemBuilder
-from contcore_ep import VectorField
+from contcore_model import VectorField
 from contcore_oscillators import two_dof
 from contcore_po import periodic_orbit
 from contcore_ssm import reduce

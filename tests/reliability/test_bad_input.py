@@ -21,10 +21,12 @@ from contcore.errors import ProblemSpecError, ResonanceError, StartPointError, S
 from contcore.problem import ProblemBuilder
 from contcore_beam import beam
 from contcore_dynamics import process_pool, run_batch
-from contcore_ep import VectorField, equilibrium_problem
+from contcore_model import VectorField
+from contcore_ep import equilibrium_problem
 from contcore_oscillators import two_dof
 from contcore_po import periodic_orbit
-from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor, reduce
+from contcore_model import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_ssm import reduce
 
 from tests.reliability.models import fold_problem, two_dof_rom
 

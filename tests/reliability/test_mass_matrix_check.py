@@ -5,7 +5,7 @@ import pytest
 import scipy.sparse as sp
 
 from contcore.errors import ProblemSpecError
-from contcore_ssm import MechanicalSystem
+from contcore_model import MechanicalSystem
 
 
 def _random_symmetric(seed):

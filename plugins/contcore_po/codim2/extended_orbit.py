@@ -19,7 +19,7 @@ from contcore.rebuild import RebuildSpec, resolve
 from contcore_coll.segment import CollocationSegment
 from contcore_ep.fold_curve import check_curve_parameters
 from contcore_ep.two_parameter_start import CurveStart
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_po.codim2.eigenfunction import EigenfunctionEquations
 from contcore_po.periodic_orbit import (PERIOD, OrbitSpec, multipliers_at, orbit_problem, rotations_of,
                                         segment_of)

@@ -37,7 +37,7 @@ from contcore.problem import ProblemBuilder, TestResult
 from contcore_coll.segment import CollocationSegment
 from contcore_ep.fold_curve import check_curve_parameters
 from contcore_ep.two_parameter_start import CurveStart
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_po.codim2.eigenfunction import EigenfunctionEquations
 from contcore_po.codim2.extended_orbit import START_TOLERANCE, copy_orbit, orbit_unknowns
 from contcore_po.floquet import variational_solution

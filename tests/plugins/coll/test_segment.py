@@ -6,7 +6,7 @@ import pytest
 from contcore.errors import ProblemSpecError
 from contcore_coll.mesh import Mesh
 from contcore_coll.segment import CollocationSegment
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 
 def _brusselator(x, p):

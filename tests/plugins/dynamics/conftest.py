@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import scipy.linalg as sl
 
-from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_model import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 MASS = np.diag([1.0, 2.0, 1.5])
 STIFFNESS = np.array([[3.0, -1.0, 0.0], [-1.0, 2.5, -1.5], [0.0, -1.5, 1.5]])

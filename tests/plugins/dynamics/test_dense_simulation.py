@@ -7,7 +7,7 @@ from contcore.errors import ProblemSpecError
 from contcore_beam import beam
 from contcore_dynamics import stroboscopic_section
 from contcore_dynamics.dense_simulation import DenseFirstOrder
-from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_model import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 
 def chain():

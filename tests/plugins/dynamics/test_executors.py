@@ -18,7 +18,7 @@ from contcore_dynamics.executors import (
 )
 from contcore_dynamics.observables import Observable
 from contcore_dynamics.reference_systems import duffing
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 HAVE_DASK = importlib.util.find_spec("distributed") is not None
 

@@ -33,7 +33,7 @@ from contcore_dynamics.invariant_circle import (
     invariance_error,
     invariant_circle,
 )
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 ZETA, GAMMA, MU, OMEGA_SL, OMEGA, EPS = 0.05, 0.1, 4.0, 0.6, 1.3, 0.2
 R = np.sqrt(MU)

@@ -14,7 +14,7 @@ from contcore_dynamics.poincare import (
 from contcore_dynamics.reference_systems import duffing as reference_duffing
 from contcore_dynamics.reference_systems import van_der_pol
 from contcore_dynamics.shooting import OdeShooting, StructuralShooting, shoot
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 VDP_PERIOD = 6.6632868593  # mu = 1 (e.g. Strogatz; Grasman 1987)
 VDP_AMPLITUDE = 2.00861986

@@ -10,7 +10,7 @@ from contcore_dynamics.implicit_schemes import generalized_alpha, newmark
 from contcore_dynamics.ode_integration import integrate
 from contcore_dynamics.reference_systems import van_der_pol
 from contcore_dynamics.shooting import OdeShooting, StructuralShooting, shoot
-from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_model import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 C, K, ALPHA = 0.1, 1.0, 1.0
 OMEGA, F = 1.2, 0.02

@@ -3,7 +3,7 @@
 import numpy as np
 import scipy.sparse as sp
 
-from contcore_ep import VectorField
+from contcore_model import VectorField
 
 
 def scalar(f, dfdx, name):

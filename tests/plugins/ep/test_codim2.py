@@ -13,7 +13,8 @@ import pytest
 import scipy.sparse as sp
 
 from contcore import ProblemSpecError, Settings, Study, continuation
-from contcore_ep import VectorField, equilibrium_problem
+from contcore_model import VectorField
+from contcore_ep import equilibrium_problem
 from contcore_ep.fold_curve import fold_curve
 from contcore_ep.hopf_curve import hopf_curve
 

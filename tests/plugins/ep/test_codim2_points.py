@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from contcore import ProblemSpecError, Settings
-from contcore_ep import VectorField
+from contcore_model import VectorField
 from contcore_ep.fold_curve import fold_curve
 from contcore_ep.hopf_curve import hopf_curve, hopf_curve_from_bt
 from contcore_ep.normal_forms import bogdanov_takens_coefficients, cusp_coefficient

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from contcore_ssm.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_model.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 
 def duffing(c=0.02, gamma=0.5, force=1.0, eps=0.05) -> MechanicalSystem:

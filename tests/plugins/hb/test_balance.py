@@ -7,7 +7,7 @@ import scipy.sparse as sp
 
 from contcore_hb.balance import HarmonicBalance
 from contcore_hb.orbit import linear_coefficients
-from contcore_ssm.mechanical_system import MechanicalSystem
+from contcore_model.mechanical_system import MechanicalSystem
 from tests.plugins.hb.systems import duffing, velocity_coupled
 
 

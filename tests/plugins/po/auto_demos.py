@@ -12,7 +12,7 @@ here), with the special values AUTO-07p reports for them.
 
 import numpy as np
 
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 TOR_START = {"nu": -0.9, "beta": 0.5, "gamma": -0.6, "r": 0.6, "a3": 0.328578, "b3": 0.933578}
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 
 def _stuart_landau(x, p):

@@ -16,7 +16,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from contcore.atlas import Settings, continuation
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_po import forced_periodic_orbit, orbit_problem, periodic_orbit, segment_of
 from contcore_po.codim2 import cycle_fold_curve, pd_curve
 from contcore_po.periodic_orbit import OrbitSpec

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from contcore import ProblemSpecError, Settings, continuation
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_po import periodic_orbit
 from contcore_po.codim2 import fixed_period_family
 

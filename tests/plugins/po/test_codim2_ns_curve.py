@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from contcore import Settings, continuation
-from contcore_ep import VectorField, equilibrium_problem
+from contcore_model import VectorField
+from contcore_ep import equilibrium_problem
 from contcore_po import cycles_from_branch_point, cycles_from_hopf, ns_curve, orbit_problem, periodic_orbit
 from contcore_po.codim2.extended_orbit import orbit_unknowns
 from contcore_po.periodic_orbit import OrbitSpec

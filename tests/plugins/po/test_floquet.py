@@ -6,7 +6,7 @@ from scipy.linalg import expm
 
 from contcore_coll.mesh import Mesh
 from contcore_coll.segment import CollocationSegment
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_po.floquet import (
     bifurcation_tests,
     floquet_multipliers,

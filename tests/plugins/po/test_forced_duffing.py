@@ -12,7 +12,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from contcore.atlas import Settings, continuation
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_po import forced_periodic_orbit
 
 C, K, F = 0.1, 1.0, 0.5

@@ -11,7 +11,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from contcore.atlas import Continuation, Settings, continuation
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_po import doubled_cycles, forced_periodic_orbit
 
 OMEGA = 1.2

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from contcore.errors import ProblemSpecError
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_po import doubled_cycles, forced_periodic_orbit, periodic_orbit
 
 

@@ -12,7 +12,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from contcore.atlas import Continuation, Settings, continuation
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_po import doubled_cycles, periodic_orbit
 
 A = B = 0.2

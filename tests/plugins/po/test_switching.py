@@ -7,7 +7,7 @@ from contcore.atlas import Continuation, Settings, continuation
 from contcore.errors import ProblemSpecError
 from contcore.study import Study
 from contcore_ep.equilibrium import equilibrium_problem
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_po import cycles_from_branch_point, cycles_from_hopf, periodic_orbit
 from tests.plugins.po.auto_demos import TOR_START, tor
 

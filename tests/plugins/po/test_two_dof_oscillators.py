@@ -15,7 +15,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from contcore.atlas import Settings, continuation
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 from contcore_po import forced_periodic_orbit
 
 C1, C2, B1, B2, F1, F2 = 0.005, 0.01, 1.0, 1.0, 1.0, 0.0

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_model import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 
 def make_two_dof(c1=0.005, c2=0.01, b1=1.0, b2=1.0, f1=1.0, f2=0.0, eps=0.01):

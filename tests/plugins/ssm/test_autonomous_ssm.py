@@ -85,7 +85,7 @@ def test_physical_response_independent_of_eigenvector_gauge(two_dof, two_dof_rom
 
 
 def test_velocity_dependent_nonlinearity_keeps_the_invariance_rate(two_dof):
-    from contcore_ssm import MechanicalSystem, PolynomialTensor
+    from contcore_model import MechanicalSystem, PolynomialTensor
 
     extra = (
         PolynomialTensor(n=2, rows=[1], cols=[[2, 3]], values=[0.2]),  # 0.2 v1 v2 in row 2
@@ -102,7 +102,7 @@ def test_velocity_dependent_nonlinearity_keeps_the_invariance_rate(two_dof):
 def test_sparse_storage_with_shift_invert_gives_the_dense_reduced_model():
     import scipy.sparse as sp
 
-    from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor
+    from contcore_model import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
     n = 30
     rng = np.random.default_rng(11)

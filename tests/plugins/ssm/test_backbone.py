@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from contcore_ssm import MechanicalSystem, PolynomialTensor, reduce
+from contcore_model import MechanicalSystem, PolynomialTensor
+from contcore_ssm import reduce
 
 W0, K3 = 1.3, 0.8
 

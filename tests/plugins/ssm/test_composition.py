@@ -4,7 +4,7 @@ import itertools
 
 import numpy as np
 
-from contcore_ssm import MechanicalSystem, PolynomialTensor
+from contcore_model import MechanicalSystem, PolynomialTensor
 from contcore_ssm.composition import NonlinearComposition
 from contcore_ssm.multi_index import MonomialBasis
 

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor, linear_spectrum, reduce
+from contcore_model import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_ssm import linear_spectrum, reduce
 
 logger = logging.getLogger(__name__)
 

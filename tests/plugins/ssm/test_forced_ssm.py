@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from contcore.errors import ProblemSpecError
-from contcore_ssm import LinearSpectrum, MechanicalSystem, PolynomialTensor, linear_spectrum, reduce
+from contcore_model import MechanicalSystem, PolynomialTensor
+from contcore_ssm import LinearSpectrum, linear_spectrum, reduce
 from contcore_ssm.forced_invariance import forced_invariance_error
 from contcore_ssm.forced_ssm import compute_forced_ssm
 

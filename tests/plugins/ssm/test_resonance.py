@@ -49,7 +49,7 @@ def test_undeclared_inner_resonance_raises(two_dof):
 
 
 def test_one_to_three_resonance_keeps_its_own_monomials():
-    from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor
+    from contcore_model import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
     cubic = PolynomialTensor(n=2, rows=[0, 0, 1], cols=[[0, 0, 1], [0, 0, 0], [0, 0, 0]], values=[1.0, 0.5, 0.3])
     system = MechanicalSystem(M=np.eye(2), C=np.diag([0.002, 0.006]), K=np.diag([1.0, 9.0]), nonlinearity=(cubic,),

@@ -5,7 +5,8 @@ import pytest
 import scipy.sparse as sp
 
 from contcore.errors import ProblemSpecError
-from contcore_ssm import HarmonicForcing, MechanicalSystem, linear_spectrum
+from contcore_model import HarmonicForcing, MechanicalSystem
+from contcore_ssm import linear_spectrum
 
 
 def _chain(n, sparse, rayleigh=True, seed=0):

@@ -4,7 +4,7 @@ import attrs
 
 from contcore import plugin_manager
 from contcore_beam import BeamParameters, plugin
-from contcore_ssm.mechanical_system import MechanicalSystem
+from contcore_model.mechanical_system import MechanicalSystem
 
 
 def _entry():

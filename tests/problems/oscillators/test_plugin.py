@@ -2,7 +2,7 @@
 
 from contcore import plugin_manager
 from contcore_oscillators import TwoDOFParameters, plugin
-from contcore_ssm.mechanical_system import MechanicalSystem
+from contcore_model.mechanical_system import MechanicalSystem
 
 
 def _entry():

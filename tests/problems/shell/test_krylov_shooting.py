@@ -16,7 +16,7 @@ from contcore_dynamics.structural_integration import NewtonSettings
 from contcore_shell.krylov_shooting import ModalPeriodPreconditioner, shoot_krylov
 from contcore_shell.period_map import StepMarcher, march
 from contcore_shell.shell_model import shell
-from contcore_ssm.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_model.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 M = np.diag([1.0, 2.0])
 K = np.array([[3.0, -1.0], [-1.0, 2.0]])

@@ -7,7 +7,7 @@ from contcore.errors import ProblemSpecError
 from contcore_dynamics.implicit_schemes import generalized_alpha, newmark
 from contcore_dynamics.structural_integration import NewtonSettings, integrate_mechanical
 from contcore_shell.period_map import StepMarcher, march
-from contcore_ssm.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_model.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 M = np.diag([1.0, 2.0])
 K = np.array([[3.0, -1.0], [-1.0, 2.0]])

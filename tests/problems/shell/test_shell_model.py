@@ -6,7 +6,7 @@ import pytest
 
 from contcore.errors import ProblemSpecError
 from contcore_shell.shell_model import ShellParameters, shell
-from contcore_ssm.mechanical_system import MechanicalSystem
+from contcore_model.mechanical_system import MechanicalSystem
 
 
 def test_system_size_and_outputs(paper_system):

@@ -7,7 +7,7 @@ from contcore.errors import ProblemSpecError
 from contcore_dynamics.implicit_schemes import generalized_alpha
 from contcore_dynamics.structural_integration import NewtonSettings, integrate_mechanical
 from contcore_shell.torus_reference import curve_distance, output_plane, stroboscopic_march
-from contcore_ssm.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_model.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 
 def _circle(radius, count, start=0.0, stop=2 * np.pi):

@@ -1,4 +1,4 @@
-r"""The full first-order system as a forced :class:`~contcore_ep.vector_field.VectorField`.
+r"""The full first-order system as a forced :class:`~contcore_model.vector_field.VectorField`.
 
 .. math:: \dot x = v, \qquad
           \dot v = M^{-1}\big(\epsilon\,(a_c \cos\Omega t + a_s \sin\Omega t) - C v - K x - f(x, v)\big),
@@ -25,7 +25,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from contcore_ep.vector_field import VectorField
+from contcore_model.vector_field import VectorField
 
 
 class _MassSolver:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from contcore_ssm import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_model import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 
 def _fd(fun, y, h=1e-7):
@@ -31,7 +31,12 @@ def _system(sparse: bool, lumped: bool):
     )
 
 
-def test_rhs_matches_the_equations_of_motion(two_dof):
+def test_rhs_matches_the_equations_of_motion():
+    quadratic = PolynomialTensor(n=2, rows=[0, 1], cols=[[0, 1], [0, 0]], values=[1.0, 1.0])
+    two_dof = MechanicalSystem(  # paper eq. (system1)
+        M=np.eye(2), C=np.diag([0.005, 0.01]), K=np.diag([1.0, 4.0]), nonlinearity=(quadratic,),
+        forcing=HarmonicForcing(amplitude_cos=[1.0, 0.0]), eps=0.01,
+    )
     field = two_dof.first_order_field()
     z = np.array([0.1, -0.2, 0.3, 0.05])
     t, Omega, eps = 0.7, 1.1, 0.02

@@ -15,7 +15,7 @@ from attrs import field, frozen
 
 from contcore.arrays import readonly, readonly_float
 from contcore.errors import ProblemSpecError
-from contcore_ssm.full_system_field import first_order_field
+from contcore_model.first_order_field import first_order_field
 
 
 def _real(a, label: str) -> np.ndarray:
@@ -380,6 +380,6 @@ class MechanicalSystem:
         """The full system ``z' = (v, M^{-1}(eps f_ext - C v - K x - f))`` as a forced VectorField.
 
         Parameters ``("Omega", "eps")``, ``period_parameter="Omega"``, analytic Jacobians; see
-        :mod:`contcore_ssm.full_system_field`.
+        :mod:`contcore_model.first_order_field`.
         """
         return first_order_field(self)
