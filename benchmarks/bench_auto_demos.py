@@ -33,7 +33,8 @@ sys.path[:0] = [str(ROOT), str(ROOT / "plugins")]
 import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
-from contcore.atlas import Continuation, Settings, continuation  # noqa: E402
+from contcore.atlas import Continuation, continuation  # noqa: E402
+from contcore.settings import Settings  # noqa: E402
 from contcore_ep import equilibrium_problem  # noqa: E402
 from contcore_model.vector_field import VectorField  # noqa: E402
 from contcore_po import cycles_from_hopf, doubled_cycles, periodic_orbit  # noqa: E402

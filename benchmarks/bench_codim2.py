@@ -26,7 +26,8 @@ from scipy.integrate import solve_ivp  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT), str(ROOT / "plugins")]
 
-from contcore.atlas import Settings, continuation  # noqa: E402
+from contcore.atlas import continuation  # noqa: E402
+from contcore.settings import Settings  # noqa: E402
 from contcore_model import VectorField  # noqa: E402
 from contcore_ep import equilibrium_problem  # noqa: E402
 from contcore_ep.hopf_curve import hopf_curve  # noqa: E402

@@ -33,8 +33,10 @@ from scipy.integrate import solve_ivp  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT), str(ROOT / "plugins")]
 
-from contcore.atlas import Continuation, ExtendedSystem, Settings  # noqa: E402
+from contcore.atlas import Continuation  # noqa: E402
+from contcore.extended_system import ExtendedSystem  # noqa: E402
 from contcore.newton import WorkCounters, bordered  # noqa: E402
+from contcore.settings import Settings  # noqa: E402
 from contcore_model.vector_field import VectorField  # noqa: E402
 from contcore_po import periodic_orbit  # noqa: E402
 

@@ -1,8 +1,11 @@
 """contcore: numerical continuation and bifurcation analysis of nonlinear vibrations.
 
 The kernel: problems of zero, monitor and test functions (:mod:`contcore.problem`), the
-1-D atlas (:mod:`contcore.atlas`), branches and labelled points (:mod:`contcore.branch`),
-studies on disk with their branch graph (:mod:`contcore.study`), and the plugin manager.
+1-D atlas (:mod:`contcore.atlas`: a fixed :mod:`~contcore.run_spec`, a mutable
+:mod:`~contcore.atlas_state`, the :mod:`~contcore.extended_system` it continues), branches
+and labelled points (:mod:`contcore.branch`), studies on disk with their branch graph
+(:mod:`contcore.study`), restarts from any label (:mod:`contcore.restart`), and the plugin
+manager.
 """
 
 from contcore.lazy_exports import lazy_exports
@@ -11,7 +14,10 @@ __version__ = "0.1.0"
 
 _EXPORTS = {
     "Continuation": "contcore.atlas",
-    "Settings": "contcore.atlas",
+    "AtlasState": "contcore.atlas_state",
+    "ExtendedSystem": "contcore.extended_system",
+    "RunSpec": "contcore.run_spec",
+    "Settings": "contcore.settings",
     "continuation": "contcore.atlas",
     "Branch": "contcore.branch",
     "Point": "contcore.branch",
@@ -34,8 +40,9 @@ _EXPORTS = {
 }
 
 __all__ = [
-    "Branch", "ContcoreError", "Continuation", "ConvergenceError", "PluginError", "Point",
-    "PointType", "Problem", "ProblemBuilder", "ProblemSpecError", "Settings", "SpecialPoint",
+    "AtlasState", "Branch", "ContcoreError", "Continuation", "ConvergenceError", "ExtendedSystem",
+    "PluginError", "Point", "PointType", "Problem", "ProblemBuilder", "ProblemSpecError", "RunSpec",
+    "Settings", "SpecialPoint",
     "StartPointError", "StorageError", "Study", "StudyLockedError", "TestResult", "__version__", "continuation",
     "get_plugin_manager", "hookimpl", "load_branch",
 ]

@@ -184,3 +184,17 @@ def stack_columns(dicts: list) -> dict:
             arr[i, : flat.size] = flat
         out[name] = arr
     return out
+
+
+def point_columns(points) -> dict:
+    """Per-point columns of ``points`` (in that order): parameters, signed ``arclength``,
+    ``direction``, ``step`` and the test columns (ragged vectors padded with NaN)."""
+    columns = {}
+    if points:
+        for name in points[0].params:
+            columns[name] = np.array([p.params[name] for p in points])
+        columns["arclength"] = np.array([p.direction * p.arclength for p in points])
+        columns["direction"] = np.array([p.direction for p in points])
+        columns["step"] = np.array([p.step for p in points])
+        columns.update(stack_columns([dict(p.columns) for p in points]))
+    return columns

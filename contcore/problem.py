@@ -16,6 +16,7 @@ import numpy as np
 import scipy.sparse as sp
 from attrs import field, frozen
 
+from contcore.adapter import check_adapter
 from contcore.assembly import CscAssembly
 from contcore.colouring import GroupedDifferences
 from contcore.errors import ProblemSpecError
@@ -519,8 +520,9 @@ class ProblemBuilder:
                      params=names, **self._pieces(remesh, rebuild)))
 
     def add_adapter(self, fn, every: int = 1):
-        """Call ``fn(problem, u, t)`` every ``every`` accepted steps (e.g. to remesh)."""
-        self._adapters.append(Adapter(fn=fn, every=max(1, int(every))))
+        """Call ``fn(problem, u, t)`` every ``every`` accepted steps (e.g. to remesh); ``fn``
+        follows the checklist of :mod:`contcore.adapter`."""
+        self._adapters.append(Adapter(fn=check_adapter(fn), every=max(1, int(every))))
 
     def set_metadata(self, key: str, value):
         """Arrays saved with every labelled point (plugins rebuild problems from them)."""

@@ -61,7 +61,7 @@ class Progress:
         """``frc_po: step 120  Omega=0.9312  ds=0.05  [SN 2, HB 1]  ETA 40 s to Omega=1.1``."""
         active = getattr(run, "active", ()) or tuple(point.params)
         params = "  ".join(f"{k}={point.params[k]:.6g}" for k in active if k in point.params)
-        found = Counter(s.kind for s in getattr(run, "_specials", ()))
+        found = Counter(s.kind for s in getattr(run, "special_points", ()))
         specials = ", ".join(f"{k} {n}" for k, n in found.items()) or "none"
         text = f"{run.name}: step {self._steps}  {params}  ds={point.step:.3g}  special points [{specials}]"
         eta = self._eta(run, point, now)

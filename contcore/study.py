@@ -27,12 +27,13 @@ import attrs
 import networkx as nx
 import numpy as np
 
-from contcore.atlas import Continuation, Settings, point_columns
-from contcore.branch import Branch, SpecialPoint
+from contcore.atlas import Continuation
+from contcore.branch import Branch, SpecialPoint, point_columns
 from contcore.errors import ProblemSpecError, StorageError
 from contcore.plugin_manager import get_plugin_manager
 from contcore.problem import Problem
 from contcore.rebuild import RebuildSpec, rebuild_problem
+from contcore.settings import Settings
 from contcore.storage import SCHEMA, inside, read_json, read_npz, write_error, write_json, write_npz
 from contcore.study_lock import LOCK_NAME, StudyLock
 
@@ -220,10 +221,10 @@ class Study:
                 for count, point in enumerate(run, start=1):
                     if progress is not None:
                         progress(run, point)
-                    if (count - saved_at >= self.save_every or len(run._specials) != saved_labels
+                    if (count - saved_at >= self.save_every or len(run.special_points) != saved_labels
                             or time.monotonic() - last_save > 10.0):
                         self._save(writer)
-                        saved_at, saved_labels, last_save = count, len(run._specials), time.monotonic()
+                        saved_at, saved_labels, last_save = count, len(run.special_points), time.monotonic()
             except KeyboardInterrupt as exc:
                 if isinstance(exc, RunTerminated):
                     run.interrupted("terminated by SIGTERM", "SIGTERM")
@@ -441,8 +442,8 @@ class RunWriter:
     def save(self) -> None:
         """Write the new points and labels, then commit the manifest."""
         run = self.run
-        new = {d: run._points[d][self.saved[d]:] for d in (1, -1)}
-        points = new[1] + new[-1]
+        new = {d: run.state.sweep(d)[self.saved[d]:] for d in (1, -1)}
+        points = list(new[1] + new[-1])
         if points:
             name = f"chunk-{len(self.chunks) + 1:06d}.npz"
             write_npz(self.folder / self.data / name, _chunk_arrays(
@@ -450,7 +451,7 @@ class RunWriter:
             self.chunks.append([name, len(points)])
             for d in (1, -1):
                 self.saved[d] += len(new[d])
-        for sp_ in run._specials:
+        for sp_ in run.special_points:
             if sp_.label not in self.labels:
                 _write_point(self.folder / self.data, sp_)
                 self.labels.add(sp_.label)
@@ -461,13 +462,13 @@ class RunWriter:
         run, n_back = self.run, self.saved[-1]
         specials = [
             attrs.evolve(sp_, index=n_back - 1 - sp_.index if sp_.direction == -1 else n_back + sp_.index)
-            for sp_ in run._specials
+            for sp_ in run.special_points
             if sp_.label in self.labels and sp_.index < self.saved[sp_.direction]
         ]
         status = run.status
         message = run.message or ("not finished at this save" if status == "running" else "finished")
         write_json(self.folder / "run.json", _manifest(
-            name=run.name, problem=run.problem0.name, active=run.active, parameters=self.parameters,
+            name=run.name, problem=run.problem.name, active=run.active, parameters=self.parameters,
             status=status, ends=run.ends, message=message, parent=run.parent,
             n_points=n_back + self.saved[1], settings=run.settings_record(), rebuild=self.rebuild,
             data=self.data, chunks=self.chunks, specials=specials))

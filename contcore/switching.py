@@ -12,11 +12,12 @@ import attrs
 import numpy as np
 import scipy.linalg as sla
 
-from contcore.atlas import ExtendedSystem, Settings
 from contcore.branch import SpecialPoint
 from contcore.errors import ConvergenceError, ProblemSpecError
+from contcore.extended_system import ExtendedSystem
 from contcore.newton import WorkCounters, bordered_newton
 from contcore.problem import Problem
+from contcore.settings import Settings
 
 DENSE_LIMIT = 3000
 
@@ -56,10 +57,9 @@ def switch_at_branch_point(problem: Problem, point: SpecialPoint, active, step=1
     """
     settings = settings or Settings()
     active = tuple(active)
-    values = problem.parameter_values(point.u)
     counters = WorkCounters()
-    system = ExtendedSystem(problem, active, values, counters)
-    U = np.concatenate([point.u, [values[a] for a in active]])
+    system = ExtendedSystem(problem, active, problem.parameter_values(point.u), counters)
+    U = system.unknowns(np.asarray(point.u, float))
     basis = null_space_at(system, U)
     t = point.tangent / np.linalg.norm(point.tangent)
     coeffs = basis.T @ t

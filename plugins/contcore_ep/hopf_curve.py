@@ -32,11 +32,11 @@ import scipy.sparse as sp
 from attrs import field, frozen
 
 from contcore.arrays import readonly_float
-from contcore.atlas import ExtendedSystem
 from contcore.errors import ConvergenceError, ProblemSpecError
+from contcore.extended_system import ExtendedSystem
 from contcore.newton import WorkCounters, bordered_newton
-from contcore.switching import null_space_at
 from contcore.problem import ProblemBuilder, TestResult
+from contcore.switching import null_space_at
 from contcore_ep.directional_derivatives import hessian_x_along, mixed_along
 from contcore_ep.fold_curve import check_curve_parameters, point_state
 from contcore_ep.hopf import hopf_data

@@ -14,8 +14,8 @@ import logging
 import attrs
 import numpy as np
 
-from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_hb.orbit import harmonic_balance_orbit, linear_coefficients
 

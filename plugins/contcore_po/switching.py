@@ -24,8 +24,9 @@ import scipy.sparse.linalg as spla
 from attrs import field, frozen
 
 from contcore.arrays import readonly_float
-from contcore.atlas import Continuation, ExtendedSystem
+from contcore.atlas import Continuation
 from contcore.errors import ProblemSpecError
+from contcore.extended_system import ExtendedSystem
 from contcore.newton import WorkCounters, bordered
 from contcore.problem import Problem
 from contcore_coll.mesh import Mesh

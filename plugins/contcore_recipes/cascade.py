@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import logging
 
-from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_po import doubled_cycles
 from contcore_recipes.outputs import add_torus_outputs

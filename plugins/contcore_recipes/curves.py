@@ -15,8 +15,8 @@ import logging
 
 import numpy as np
 
-from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_po import cycle_fold_curve, pd_curve
 from contcore_recipes.outputs import add_torus_outputs

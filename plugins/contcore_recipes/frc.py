@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
 from contcore.rebuild import RebuildSpec
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_ep import equilibrium_problem, hopf_data
 from contcore_po import cycles_from_hopf

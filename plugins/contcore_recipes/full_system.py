@@ -22,8 +22,8 @@ import logging
 import attrs
 import numpy as np
 
-from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_po import forced_periodic_orbit
 from contcore_recipes.outputs import add_full_orbit_outputs

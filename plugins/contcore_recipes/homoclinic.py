@@ -21,8 +21,8 @@ import logging
 import attrs
 import numpy as np
 
-from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_coll.mesh_adaptation import MeshAdaptation
 from contcore_ep import equilibrium_problem, hopf_data

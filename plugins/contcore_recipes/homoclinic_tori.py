@@ -24,9 +24,9 @@ from __future__ import annotations
 import attrs
 import numpy as np
 
-from contcore.atlas import Settings
 from contcore.branch import Branch
 from contcore.errors import ProblemSpecError
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_coll.mesh_adaptation import MeshAdaptation
 from contcore_ep import hopf_data

@@ -24,8 +24,8 @@ import logging
 import attrs
 import numpy as np
 
-from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
+from contcore.settings import Settings
 from contcore_po import cycle_fold_curve, periodic_orbit_at
 from contcore_po.codim2.extended_orbit import orbit_unknowns
 from contcore_recipes.amplitudes import add_torus_amplitudes

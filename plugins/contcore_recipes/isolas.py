@@ -22,8 +22,8 @@ import numpy as np
 from attrs import field, frozen
 
 from contcore.arrays import readonly_float
-from contcore.atlas import Settings
 from contcore.errors import ConvergenceError, ProblemSpecError
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_dynamics import Observable, classify_steady_state, event_section, integrate
 from contcore_po import periodic_orbit

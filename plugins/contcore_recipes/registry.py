@@ -20,9 +20,9 @@ import attrs
 import numpy as np
 from attrs import field, frozen
 
-from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore.registry import RecipeEntry
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_recipes.attractors import attractors
 from contcore_recipes.cascade import CASCADE_SETTINGS, period_doubling_cascade

@@ -17,8 +17,8 @@ import logging
 import attrs
 import numpy as np
 
-from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_shell.krylov_shooting import LinearModes, shoot_krylov
 from contcore_shell.shooting_continuation import shell_shooting_problem

@@ -210,7 +210,7 @@ def test_a_fold_pair_inside_one_step_is_found_only_with_the_guard(guard):
 
 
 def test_turns_twice_sees_a_dip_of_the_parameter_and_not_a_straight_step():
-    from contcore.atlas import turns_twice
+    from contcore.step_control import turns_twice
 
     t = np.array([0.6, 0.8])
     assert not turns_twice(np.zeros(2), t, np.array([0.6, 0.8]), t, 1)  # straight line

@@ -16,7 +16,7 @@ class Clock:
 
 def fake_run(name="frc_po", specials=(), bounds=None):
     return types.SimpleNamespace(name=name, active=("Omega",), bounds=bounds or {"Omega": (0.7, 1.1)},
-                                 _specials=[types.SimpleNamespace(kind=k) for k in specials])
+                                 special_points=[types.SimpleNamespace(kind=k) for k in specials])
 
 
 def point(omega, step=0.05):

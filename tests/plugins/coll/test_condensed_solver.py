@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from contcore.atlas import ExtendedSystem
 from contcore.errors import ProblemSpecError
+from contcore.extended_system import ExtendedSystem
 from contcore.newton import WorkCounters, factorize
 from contcore.problem import ProblemBuilder
 from contcore_coll.condensation import ChainReduction, end_pencil

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from contcore.atlas import Settings, continuation
+from contcore.atlas import continuation
+from contcore.settings import Settings
 from contcore_hb.balance import HarmonicBalance
 from contcore_hb.hill import hill_exponents
 from contcore_hb.orbit import harmonic_balance_orbit

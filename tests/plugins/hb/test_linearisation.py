@@ -54,7 +54,8 @@ def test_matrix_free_exponents_are_the_assembled_shift_invert_exponents(state):
 
 def test_matrix_free_continuation_follows_the_assembled_one():
     """Two-dof from Omega = 1.1, five equal steps: the same orbits and stability either way."""
-    from contcore.atlas import Settings, continuation
+    from contcore.atlas import continuation
+    from contcore.settings import Settings
     from contcore_hb.orbit import harmonic_balance_orbit
     from contcore_oscillators.two_dof import two_dof
 

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 import scipy.sparse.linalg as spla
 
-from contcore.atlas import Settings, continuation
+from contcore.atlas import continuation
+from contcore.settings import Settings
 from contcore_po import periodic_orbit
 
 

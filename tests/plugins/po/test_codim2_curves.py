@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from contcore.atlas import Settings, continuation
+from contcore.atlas import continuation
+from contcore.settings import Settings
 from contcore_model.vector_field import VectorField
 from contcore_po import forced_periodic_orbit, orbit_problem, periodic_orbit, segment_of
 from contcore_po.codim2 import cycle_fold_curve, pd_curve

@@ -13,7 +13,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from contcore import Study
-from contcore.atlas import Settings
+from contcore.settings import Settings
 from contcore_model.vector_field import VectorField
 from contcore_po import forced_periodic_orbit
 from contcore_po.codim2 import pd_curve

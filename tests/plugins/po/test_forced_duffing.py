@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from contcore.atlas import Settings, continuation
+from contcore.atlas import continuation
+from contcore.settings import Settings
 from contcore_model.vector_field import VectorField
 from contcore_po import forced_periodic_orbit
 

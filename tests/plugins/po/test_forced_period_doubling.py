@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from contcore.atlas import Continuation, Settings, continuation
+from contcore.atlas import Continuation, continuation
+from contcore.settings import Settings
 from contcore_model.vector_field import VectorField
 from contcore_po import doubled_cycles, forced_periodic_orbit
 

@@ -10,10 +10,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from contcore.atlas import Settings, continuation
+from contcore.atlas import continuation
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder
 from contcore.problem import TestResult as Result
+from contcore.settings import Settings
 from contcore_coll import MeshAdaptation
 from contcore_model.vector_field import VectorField
 from contcore_po import periodic_orbit

@@ -9,7 +9,8 @@ The Stuart-Landau period is ``T = 2 pi / (omega - beta mu)``: a run at fixed ``T
 import numpy as np
 import pytest
 
-from contcore.atlas import Settings, continuation
+from contcore.atlas import continuation
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_coll import MeshAdaptation
 from contcore_po import periodic_orbit, periodic_orbit_at

@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from contcore.atlas import Continuation, Settings, continuation
+from contcore.atlas import Continuation, continuation
 from contcore.errors import ProblemSpecError
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_ep.equilibrium import equilibrium_problem
 from contcore_model.vector_field import VectorField

@@ -1,0 +1,207 @@
+"""Events on an accepted step of the atlas, located by the Illinois method in arclength.
+
+On the step from ``U0`` (tangent ``t0``) to ``U1`` every *event function* ``g`` whose sign
+differs at the two ends has a zero inside; it is located on the arclength ``s`` of the step,
+each trial point corrected back onto the curve on the hyperplane ``t0 . (U - U0) = s``.
+Event functions are: a parameter minus a bound, a user value or a stop value (``EP``,
+``UZ``); the test functions of the problem (``SN``, ``HB``, ``PD``, ... and terminal
+``EP``); the tangent component ``d mu / ds`` of a parameter whose extrema are requested
+(``EX``); and the sign of the bordered determinant (``BP``, ``Settings.detect_bp``).
+"""
+
+from __future__ import annotations
+
+import attrs
+import numpy as np
+from attrs import frozen
+
+from contcore.newton import determinant_sign, factorize
+from contcore.special_points import PointType
+
+
+@frozen(kw_only=True)
+class Event:
+    """A located event: its type, arclength on the step, point, tangent and whether the
+    location met the tolerance (``source`` names a terminal event's origin)."""
+
+    kind: str
+    s: float
+    U: np.ndarray
+    tangent: np.ndarray
+    located: bool
+    source: str = ""
+
+
+def evaluate_tests(problem, u, outputs=True):
+    """Test values and the point's columns (test columns and, with ``outputs``, the outputs)."""
+    results = problem.test_results(u)
+    values = np.concatenate([r.values for r in results]) if results else np.zeros(0)
+    columns = {}
+    for r in results:
+        columns.update(r.columns)
+    if outputs:
+        columns.update(problem.output_values(u))
+    return values, columns
+
+
+def bp_sign(system, U, tangent, settings, counters) -> int:
+    """Sign of ``det [H_U; t^T]`` (0 when BP detection is off or the matrix is singular)."""
+    if not settings.detect_bp:
+        return 0
+    lu = factorize(system.bordered_jacobian(U, tangent), counters, system.ordering)
+    counters.jacobians += 1
+    return 0 if lu is None else determinant_sign(lu)
+
+
+class EventLocator:
+    """Finds and locates every event of one run's steps.
+
+    Parameters
+    ----------
+    spec : RunSpec
+        The run (bounds, user values, stop values, extrema, settings, corrector).
+    counters : WorkCounters
+        The run's counters.
+    tangent : callable
+        ``tangent(system, U, row, strict=True)``: the atlas's unit tangent at ``U``.
+    """
+
+    def __init__(self, spec, counters, tangent):
+        self.spec = spec
+        self.settings = spec.settings
+        self.counters = counters
+        self.tangent = tangent
+
+    def on_step(self, system, U0, t0, U1, t1, tests0, tests1, bp0, bp1):
+        """Every event on the step from ``U0`` to ``U1``, located and sorted by arclength."""
+        spec = self.spec
+        s_end = float(t0 @ (U1 - U0))
+        found = []
+        names = system.names
+        params0, params1 = system.params(U0), system.params(U1)
+        for k, (lo, hi) in spec.bounds.items():
+            if not lo <= params1[k] <= hi and params0[k] in (lo, hi):
+                found.append(Event(kind=PointType.EP.value, s=0.0, U=U0, tangent=t0, located=True))
+                continue
+            for bound in (lo, hi):
+                if (params0[k] - bound) * (params1[k] - bound) < 0 or (params1[k] == bound != params0[k]):
+                    j = names.index(k)
+                    g = lambda U, j=j, b=bound: system.problem.monitor_values(system.split(U)[0])[j] - b
+                    found.append(self.locate(system, U0, t0, s_end, g, PointType.EP.value))
+        for k, vals in spec.uz.items():
+            if k in names:
+                j = names.index(k)
+                value = lambda U, j=j: system.problem.monitor_values(system.split(U)[0])[j]
+            else:  # an output (amplitude, norm) recorded by the problem
+                value = lambda U, k=k: system.problem.output_values(system.split(U)[0])[k]
+            v0, v1 = value(U0), value(U1)
+            for val in vals:
+                if (v0 - val) * (v1 - val) < 0:
+                    g = lambda U, v=val, value=value: value(U) - v
+                    found.append(self.locate(system, U0, t0, s_end, g, PointType.UZ.value))
+        for k, vals in spec.stop.items():
+            j = names.index(k)
+            for val in vals:
+                if (params0[k] - val) * (params1[k] - val) < 0:
+                    g = lambda U, j=j, v=val: system.problem.monitor_values(system.split(U)[0])[j] - v
+                    ev = self.locate(system, U0, t0, s_end, g, PointType.EP.value)
+                    found.append(attrs.evolve(ev, source=f"stop value {k} = {val:g}"))
+        sources = [t.name for t in system.problem.tests for _ in t.events]
+        for j, kind in enumerate(system.problem.events):
+            a, b = tests0[j], tests1[j]
+            if np.isfinite(a) and np.isfinite(b) and a * b < 0:
+                g = lambda U, j=j: evaluate_tests(system.problem, system.split(U)[0], outputs=False)[0][j]
+                ev = self.locate(system, U0, t0, s_end, g, kind, ga=a, gb=b)
+                found.append(attrs.evolve(ev, source=f"terminal event of test {sources[j]!r}")
+                             if kind == PointType.EP.value else ev)
+        for k in spec.extrema:
+            j = system.problem.dim + spec.active.index(k)
+            # where the parameter moves by less than the corrector's tolerance over the step
+            # (a crawl at hmin past a singular point), the sign of d mu / ds is noise
+            moved = max(abs(t0[j]), abs(t1[j])) * abs(s_end)
+            resolved = moved > self.settings.newton_tol * (1.0 + abs(params1[k]))
+            if t0[j] * t1[j] < 0 and resolved:
+                g = lambda U, j=j: self.tangent(system, U, t0)[j]
+                found.append(self.locate(system, U0, t0, s_end, g, PointType.EX.value, ga=t0[j], gb=t1[j]))
+        if bp0 and bp1 and bp0 != bp1:
+            g = lambda U: float(bp_sign(system, U, t0, self.settings, self.counters))
+            found.append(self.locate(system, U0, t0, s_end, g, PointType.BP.value, ga=bp0, gb=bp1))
+        found = [self.along_step(ev, t0, t1, s_end) for ev in found]
+        found.sort(key=lambda ev: ev.s)
+        return found
+
+    def along_step(self, ev, t0, t1, s_end):
+        """The event with a tangent of the curve being followed.
+
+        At a branch point ``[H_U; t0^T]`` is singular with the *other* branch's direction
+        as its null vector, so the tangent solved there points along the crossing branch.
+        The curve's own tangent at the event is close to the tangents at the step's ends
+        (the step was accepted with their angle below ``max_angle``); when the solved one is
+        not, their interpolation is recorded instead (branch switching relies on it).
+        """
+        theta = ev.s / s_end if s_end else 0.0
+        ref = (1.0 - theta) * t0 + theta * t1
+        ref = ref / np.linalg.norm(ref)
+        if float(ev.tangent @ ref) >= np.cos(self.settings.max_angle):
+            return ev
+        return attrs.evolve(ev, tangent=ref)
+
+    def point_at(self, system, U0, t0, s):
+        """The curve point on the hyperplane ``t0 . (U - U0) = s`` (``None`` if not found)."""
+        res = self.spec.correct(system, U0 + s * t0, t0, t0 @ U0 + s, self.counters)
+        return res.x if res.converged else None
+
+    def locate(self, system, U0, t0, s_end, g, kind, ga=None, gb=None) -> Event:
+        """Illinois (modified regula falsi) on the arclength ``s`` of the step."""
+        a, b = 0.0, s_end
+        ga = g(U0) if ga is None else ga
+        U1 = self.point_at(system, U0, t0, s_end)
+        gb = g(U1) if gb is None else gb
+        Ua, Ub = U0, U1
+        side = 0
+        for _ in range(60):
+            if abs(b - a) <= self.settings.event_tol * (1 + abs(s_end)):
+                break
+            c = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
+            if not min(a, b) < c < max(a, b):
+                c = 0.5 * (a + b)
+            Uc = self.point_at(system, U0, t0, c)
+            if Uc is None:  # exactly singular at c (e.g. a branch point): bisect instead
+                c = 0.5 * (a + b) if c != 0.5 * (a + b) else a + 0.25 * (b - a)
+                Uc = self.point_at(system, U0, t0, c)
+            if Uc is None:
+                break
+            gc = g(Uc)
+            if gc == 0:
+                a = b = c
+                Ua = Ub = Uc
+                break
+            if gc * gb < 0:
+                a, ga, Ua = b, gb, Ub
+                side = 0
+            else:
+                ga = ga * 0.5 if side == 1 else ga
+                side = 1
+            b, gb, Ub = c, gc, Uc
+        located = abs(b - a) <= 10 * self.settings.event_tol * (1 + abs(s_end))
+        U = Ub if abs(gb) <= abs(ga) else Ua
+        s = b if U is Ub else a
+        tangent = self.tangent(system, U, t0, strict=False)
+        if tangent is None:  # exactly at a branch point: the step's secant is the limit tangent
+            secant = U1 - U0 if U1 is not None else t0
+            tangent = secant / np.linalg.norm(secant)
+        if tangent @ t0 < 0:
+            tangent = -tangent
+        return Event(kind=kind, s=float(s), U=U, tangent=tangent, located=bool(located))
+
+    @staticmethod
+    def classify(system, ev):
+        """The label of ``ev``: its kind, or what the problem's test makes of it (``None``: no
+        label, the point is recorded only)."""
+        if ev.kind in (PointType.UZ.value, PointType.BP.value, PointType.EX.value):
+            return ev.kind
+        u = ev.U[: system.problem.dim]
+        for test in system.problem.tests:
+            if ev.kind in test.events and test.classify is not None:
+                return test.classify(u[test.idx], test.data, ev.kind)
+        return ev.kind

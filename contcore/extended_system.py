@@ -1,0 +1,171 @@
+r"""The continuation system of a problem over ``U = (u, mu_active)``: a public building block.
+
+A :class:`~contcore.problem.Problem` has zero functions ``F(u) = 0`` and monitor functions
+``g(u)`` whose values are the continuation parameters ``mu``.  For a choice of *active*
+(free) parameters the atlas continues the solution curve of
+
+.. math:: H(U) = \begin{pmatrix} F(u) \\ g(u) - \mu \end{pmatrix} = 0, \qquad
+          U = (u, \mu_{\mathrm{active}}),
+
+where the inactive ``mu_k`` keep their values.  ``H_U = [[F_u, 0], [g_u, -S]]`` (``S`` selects
+the active parameters) has a one-dimensional null space on a regular curve: the tangent.
+Every corrector step, tangent and event location solves with the bordered Jacobian
+``[[H_U], [r^T]]`` (:mod:`contcore.linear_solver`).
+
+Plugins use an :class:`ExtendedSystem` to work with that same system outside a run, e.g. at
+a labelled point (branch switching needs the null space of ``H_U`` there)::
+
+    system = ExtendedSystem(problem, active, point.params)
+    U = system.unknowns(point.u)
+    basis = null_space(system.jacobian(U).toarray())
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+import scipy.sparse as sp
+
+from contcore.krylov import BorderedKrylovSolver
+from contcore.newton import WorkCounters, factorize
+from contcore.problem import Problem, triplets
+
+
+class ExtendedSystem:
+    """The continuation system ``H(U) = 0`` of ``problem`` with the parameters ``active`` free.
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem (zero functions, monitors).
+    active : sequence of str
+        The active parameters, in the order of ``U``'s tail.
+    values : mapping
+        ``{name: value}`` of every parameter; the inactive ones stay at these values.
+    counters : WorkCounters or None
+        Where residuals, Jacobians and factorisations are counted (a fresh one if ``None``).
+    ordering : str
+        Column ordering of the sparse LU (:data:`contcore.newton.ORDERINGS`).
+    krylov : (float, int)
+        Relative residual and products per GMRES solve of matrix-free problems.
+    """
+
+    def __init__(self, problem: Problem, active, values: Mapping[str, float],
+                 counters: WorkCounters | None = None, ordering: str = "COLAMD",
+                 krylov: tuple = (1e-8, 60)):
+        self.problem = problem
+        self.ordering = ordering
+        self.krylov = krylov
+        self.active = (active,) if isinstance(active, str) else tuple(active)
+        self.names = problem.parameters
+        self.values = np.array([values[n] for n in self.names], dtype=float)
+        self.active_pos = np.array([self.names.index(a) for a in self.active], dtype=np.int64)
+        self.counters = WorkCounters() if counters is None else counters
+
+    @property
+    def dim(self) -> int:
+        """Number of unknowns ``U``: the problem's plus the active parameters."""
+        return self.problem.dim + len(self.active)
+
+    def unknowns(self, u: np.ndarray) -> np.ndarray:
+        """``U = (u, mu_active)`` with the active parameters' values at ``u``."""
+        mu = self.problem.monitor_values(u)
+        return np.concatenate([u, mu[self.active_pos]])
+
+    def split(self, U):
+        """``(u, mu_active)`` of ``U``."""
+        return U[: self.problem.dim], U[self.problem.dim :]
+
+    def mu(self, U) -> np.ndarray:
+        """Every parameter's value at ``U``: the active ones from ``U``, the others fixed."""
+        mu = self.values.copy()
+        mu[self.active_pos] = U[self.problem.dim :]
+        return mu
+
+    def residual(self, U) -> np.ndarray:
+        """``H(U) = (F(u), g(u) - mu)``."""
+        u, _ = self.split(U)
+        return np.concatenate([self.problem.residual(u), self.problem.monitor_values(u) - self.mu(U)])
+
+    def jacobian(self, U, res=None) -> sp.csr_array:
+        """``H_U = [[F_u, 0], [g_u, -S]]`` (``res``: the residual at ``U``, for differences)."""
+        u, _ = self.split(U)
+        n_eq = self.problem.n_equations
+        f_res = None if res is None else res[:n_eq]
+        fu = self.problem.jacobian(u, f_res)
+        gu = self.problem.monitor_jacobian(u)
+        sel = sp.csr_array(
+            (-np.ones(len(self.active)), (self.active_pos, np.arange(len(self.active)))),
+            shape=(len(self.names), len(self.active)),
+        )
+        top = sp.hstack([fu, sp.csr_array((n_eq, len(self.active)))])
+        return sp.csr_array(sp.vstack([top, sp.hstack([gu, sel])]))
+
+    def bordered_jacobian(self, U, row, res=None) -> sp.csc_matrix:
+        """``[[H_U], [row^T]]`` from COO triplets on the problem's cached pattern (no stacking)."""
+        rows, cols, vals = self.bordered_triplets(U, row, res)
+        shape = (self.problem.n_equations + len(self.names) + 1, U.size)
+        return self.problem.assembly.csc(rows, cols, vals, shape)
+
+    def bordered_triplets(self, U, row, res=None, skip=()):
+        """COO triplets of ``[[H_U], [row^T]]`` without the rows of the zero functions in ``skip``.
+
+        Rows keep their numbers in the full matrix (a problem's own linear solver assembles
+        what it does not treat itself, :mod:`contcore.linear_solver`).
+        """
+        u, _ = self.split(U)
+        problem = self.problem
+        n_eq, n_par, dim = problem.n_equations, len(self.names), problem.dim
+        if skip:
+            parts, offset = [], 0
+            for f in problem.zeros:
+                if not any(f is g for g in skip):
+                    f_res = None if res is None else res[offset : offset + f.dim]
+                    parts.append(triplets((f,), u, f_res, row_offset=offset))
+                offset += f.dim
+            r1, c1, v1 = (np.concatenate([p[k] for p in parts]) if parts else np.zeros(0)
+                          for k in range(3))
+        else:
+            r1, c1, v1 = triplets(problem.zeros, u, None if res is None else res[:n_eq])
+        r2, c2, v2 = triplets(problem.monitors, u, None, row_offset=n_eq)
+        n_act = len(self.active)
+        r3 = n_eq + self.active_pos
+        c3 = dim + np.arange(n_act)
+        last = n_eq + n_par
+        r4 = np.full(U.size, last)
+        c4 = np.arange(U.size)
+        rows = np.concatenate([r1, r2, r3, r4]).astype(np.int64)
+        cols = np.concatenate([c1, c2, c3, c4]).astype(np.int64)
+        vals = np.concatenate([v1, v2, -np.ones(n_act), row])
+        return rows, cols, vals
+
+    def bordered_solver(self, U, row, res=None):
+        """Something with ``solve(rhs)`` for ``[[H_U], [row^T]]``: its sparse LU (``None`` if
+        exactly singular), the problem's own solver (:mod:`contcore.linear_solver`) or, for a
+        matrix-free problem, a preconditioned GMRES solver."""
+        if self.problem.matrix_free:
+            return BorderedKrylovSolver(self, U, row, res, *self.krylov)
+        if self.problem.linear_solver is not None:
+            self.counters.factorizations += 1
+            return self.problem.linear_solver(self, U, row, res)
+        return factorize(self.bordered_jacobian(U, row, res), self.counters, self.ordering)
+
+    def tangent(self, U, row) -> np.ndarray | None:
+        """The unit null vector ``t`` of ``H_U`` with ``row . t > 0``, from ``[H_U; row^T] t =
+        e_last``; ``None`` where that matrix is exactly singular (a branch point)."""
+        self.counters.jacobians += 1
+        lu = self.bordered_solver(U, row)
+        return None if lu is None else unit_null_vector(lu, U.size)
+
+    def params(self, U) -> dict:
+        """``{name: value}`` of every parameter at ``U`` (the monitors' values)."""
+        return dict(zip(self.names, self.problem.monitor_values(self.split(U)[0]).tolist()))
+
+
+def unit_null_vector(lu, size: int) -> np.ndarray:
+    """Solve ``[H_U; row^T] t = e_last`` with a factorised bordered matrix; normalise."""
+    rhs = np.zeros(size)
+    rhs[-1] = 1.0
+    t = lu.solve(rhs)
+    return t / np.linalg.norm(t)
