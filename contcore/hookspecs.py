@@ -68,3 +68,20 @@ def contcore_special_point_label(kind, run_name, index):
 
     The first non-None result wins; the default is ``f"{kind}{index}"``.
     """
+
+
+@hookspec(firstresult=True)
+def contcore_branch_switch(point, rebuild, active, run_active, plugins, options):
+    """Return a :class:`contcore.restart.BranchSwitch` for the branch leaving ``point``, or ``None``.
+
+    Called by :func:`contcore.restart.continue_from` (``Study.continue_from``).  ``point`` is
+    the labelled :class:`~contcore.branch.SpecialPoint`, ``rebuild`` the run's tuple of
+    :class:`~contcore.rebuild.RebuildSpec` (base problem first; ``None`` if it saved none),
+    ``active`` the parameters the caller asks for (the run's by default), ``run_active`` the
+    run's, ``plugins`` the plugin manager (for :func:`contcore.rebuild.resolve`), ``options``
+    the caller's switch options (``amplitude``, ``ntst``, ``field``, ...).  A plugin answers
+    only for runs its own toolbox built (its rebuilder names ``rebuild[0]``) and point kinds
+    it switches at; the first non-None result wins, and ``None`` from every plugin means a
+    plain continuation of the run's problem.  An impossible request (a BP with a different
+    number of active parameters) raises :class:`~contcore.errors.ProblemSpecError`.
+    """

@@ -369,6 +369,14 @@ class Study:
                         start_tangent=point.tangent, start_step=min(max(step, settings.hmin), settings.hmax),
                         extrema=tuple(saved.get("extrema", ())), skip_start_events=True, overwrite=True)
 
+    def continue_from(self, run: str, label: int, **kwargs) -> Branch:
+        """Continue from label ``label`` of ``run`` in one call, branch switching included:
+        :func:`contcore.restart.continue_from` (plain continuation through the registered
+        rebuilders, or the branch a plugin's ``contcore_branch_switch`` starts there)."""
+        from contcore.restart import continue_from
+
+        return continue_from(self, run, label, **kwargs)
+
     def _problem_at(self, problem, point: SpecialPoint, manifest, plugins=None) -> Problem:
         if isinstance(problem, Problem):
             if problem.dim != point.u.size:

@@ -125,6 +125,9 @@ def equilibrium_problem(field: VectorField, x0, p0, name: str = "ep", stability:
     iv = np.concatenate([ix, ip])
     b.add_zero("ep.f", _residual, iv, dim=field.dim, jac=_jacobian, data=data)
     b.add_parameters(field.parameters, ip)
+    # marks the labelled points as equilibria of a `dim`-dimensional field (branch switching
+    # recognises them without a rebuild specification)
+    b.set_metadata("ep.dim", field.dim)
     if stability:
         b.add_test("ep.stability", _stability, iv, events=("SN", "HB"), data=data, classify=_classify)
     if field.rebuild is not None:

@@ -17,3 +17,11 @@ def contcore_register_rebuilders():
 
     return [RebuilderEntry(name="ep.equilibrium", build=rebuild_equilibrium,
                            description="equilibria of a rebuilt vector field at a saved point")]
+
+
+@hookimpl
+def contcore_branch_switch(point, rebuild, active, run_active, plugins, options):
+    """BP -> the crossing equilibria; SN / HB with two parameters -> fold / Hopf curves."""
+    from contcore_ep.branch_switch import branch_switch
+
+    return branch_switch(point, rebuild, active, run_active, plugins, options)

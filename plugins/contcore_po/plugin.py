@@ -28,3 +28,11 @@ def contcore_register_rebuilders():
         RebuilderEntry(name="po.eigenfunction-curve", build=rebuild_eigenfunction_curve,
                        description="PD and fold curves of cycles at a saved point"),
     ]
+
+
+@hookimpl
+def contcore_branch_switch(point, rebuild, active, run_active, plugins, options):
+    """HB -> cycles; PD -> doubled cycles; BP of cycles -> second family; PD / SN / NS curves."""
+    from contcore_po.branch_switch import branch_switch
+
+    return branch_switch(point, rebuild, active, run_active, plugins, options)

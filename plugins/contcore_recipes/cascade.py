@@ -15,7 +15,6 @@ import logging
 from contcore.errors import ProblemSpecError
 from contcore.settings import Settings
 from contcore.study import Study
-from contcore_po import doubled_cycles
 from contcore_recipes.outputs import add_torus_outputs
 
 log = logging.getLogger(__name__)
@@ -82,10 +81,11 @@ def period_doubling_cascade(study: Study, rom, run: str, label: int, *, depth: i
         children = []
         for parent_run, point in parents:
             name = f"{prefix}_p{2 ** level}_{point.label}"
-            start = doubled_cycles(rom.cartesian, point, amplitude=amplitude,
-                                   parent=(parent_run, point.label))
-            branch = study.run(name, add_torus_outputs(start.problem, rom, outputs, omega_range=omega), bounds={"Omega": omega},
-                               settings=settings or CASCADE_SETTINGS, **start.study_arguments(ACTIVE))
+            branch = study.continue_from(
+                parent_run, point.label, name=name, active=ACTIVE,
+                extend=lambda problem: add_torus_outputs(problem, rom, outputs, omega_range=omega),
+                options={"field": rom.cartesian, "amplitude": amplitude}, bounds={"Omega": omega}, uz={},
+                stop={}, settings=settings or CASCADE_SETTINGS)
             log.info("%s: %d points, %d PD, %s", name, branch.n_points, len(branch.special("PD")),
                      branch.message)
             names.append(name)

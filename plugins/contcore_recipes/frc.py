@@ -19,8 +19,7 @@ from contcore.problem import ProblemBuilder, TestResult
 from contcore.rebuild import RebuildSpec
 from contcore.settings import Settings
 from contcore.study import Study
-from contcore_ep import equilibrium_problem, hopf_data
-from contcore_po import cycles_from_hopf
+from contcore_ep import equilibrium_problem
 from contcore_recipes.outputs import add_orbit_outputs, add_torus_outputs
 
 PO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5e-2, max_steps=3000, directions=(1,))
@@ -109,13 +108,13 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
         raise ProblemSpecError(f"run {po_run!r} has {len(hbs)} HB points; `hb` = {hb} does not exist")
     point = hbs[hb]
     field = rom.cartesian
-    x, p = point.u[: field.dim], np.array([point.params["Omega"], point.params["eps"]])
-    data = hopf_data(field, x, p)
-    start = cycles_from_hopf(field, x=x, p=p, omega=data.omega, eigenvector=data.vector,
-                             amplitude=amplitude, ntst=ntst, parent=(po_run, point.label))
     bounds = omega_range or tuple(po.settings["bounds"]["Omega"])
-    problem = add_torus_outputs(add_collapse_test(start.problem, field.dim, collapse or amplitude / 2,
-                                                  collapse_fraction), rom, outputs, omega_range=bounds)
-    active = ("Omega", "T")
-    return study.run(name, problem, active, bounds={"Omega": tuple(bounds)}, settings=settings or QO_SETTINGS,
-                     parent=(po_run, point.label), start_tangent=start.start_tangent(active))
+
+    def extend(problem):
+        return add_torus_outputs(add_collapse_test(problem, field.dim, collapse or amplitude / 2,
+                                                   collapse_fraction), rom, outputs, omega_range=bounds)
+
+    return study.continue_from(po_run, point.label, name=name, active=("Omega", "T"), extend=extend,
+                               options={"field": field, "amplitude": amplitude, "ntst": ntst},
+                               bounds={"Omega": tuple(bounds)}, uz={}, stop={},
+                               settings=settings or QO_SETTINGS)

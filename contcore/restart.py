@@ -1,0 +1,207 @@
+"""One restart idiom: continue from any label of any run, branch switching included.
+
+``study.continue_from(run, label, ...)`` (:func:`continue_from`) starts a new run at a saved
+labelled point in one call, the way BifurcationKit's ``continuation(br, ind, ...)`` and
+COCO's restart from a saved label do.  What the new run is depends on the point and on the
+requested active parameters, and is decided by the plugins, never by the kernel (which
+knows no equilibria or orbits): the hook ``contcore_branch_switch`` is asked first; the
+toolbox that built the run's problem answers with a :class:`BranchSwitch`, e.g.
+
+* ``BP`` of equilibria -> the crossing branch (``contcore_ep``);
+* ``SN`` / ``HB`` of equilibria with two active parameters -> the fold / Hopf curve (``contcore_ep``);
+* ``HB`` of equilibria with one parameter (and ``T``) -> the cycles born there (``contcore_po``);
+* ``PD`` of cycles -> the period-doubled cycles; ``BP`` of cycles -> the second family;
+  ``PD`` / ``SN`` / ``NS`` of cycles with two parameters -> their curves (``contcore_po``).
+
+When no plugin switches (any other label, a kind the toolbox does not switch at, or
+``switch=False``), the run is a plain continuation of the run's own problem, rebuilt at
+the point by the registered rebuilders (:mod:`contcore.rebuild`), with every test and
+output column of the run.
+"""
+
+from __future__ import annotations
+
+import attrs
+import numpy as np
+from attrs import field, frozen
+
+from contcore.arrays import readonly_float
+from contcore.branch import Branch
+from contcore.errors import ProblemSpecError
+from contcore.problem import Problem
+from contcore.rebuild import RebuildSpec, resolve
+from contcore.settings import Settings
+
+
+def _optional_tangent(value):
+    return None if value is None else readonly_float(value)
+
+
+def _optional_directions(value):
+    return None if value is None else tuple(value)
+
+
+@frozen(kw_only=True, eq=False)
+class BranchSwitch:
+    """How the branch leaving a labelled point starts (what ``contcore_branch_switch`` returns).
+
+    Parameters
+    ----------
+    problem : Problem
+        The new branch's problem, ``u0`` on (or next to) the new branch.
+    active : tuple of str
+        The new run's active parameters (a plugin may add what its formulation needs, such
+        as the period ``T`` of autonomous cycles).
+    start_tangent : array or None
+        Start direction over ``(u, active)`` (the kernel's ``start_tangent``).
+    extrema : tuple of str
+        Active parameters whose extrema are labelled ``EX`` (two-parameter curves).
+    directions : tuple or None
+        Default directions of the new run (``(1,)``: leave the old branch one way only);
+        ``None`` keeps the parent run's.
+    same_unknowns : bool
+        The new problem has the parent's kind of unknowns (another branch of equilibria or of
+        cycles): the functions added to the parent's problem (recipe tests, outputs) are
+        re-created on it from their rebuild specifications.
+    kind : str
+        What the new branch is, in words (``"period-doubled cycles"``), for logs and docs.
+    """
+
+    problem: Problem
+    active: tuple = field(converter=tuple)
+    start_tangent: np.ndarray | None = field(default=None, converter=_optional_tangent)
+    extrema: tuple = field(default=(), converter=tuple)
+    directions: tuple | None = field(default=None, converter=_optional_directions)
+    same_unknowns: bool = False
+    kind: str = ""
+
+
+def _names(active) -> tuple:
+    return (active,) if isinstance(active, str) else tuple(active)
+
+
+def _specs(manifest, where: str):
+    entries = manifest.get("rebuild")
+    if not isinstance(entries, list):
+        return None
+    return tuple(RebuildSpec.from_json(entry, where) for entry in entries)
+
+
+def _settings(saved: dict, settings, overrides: dict, directions) -> Settings:
+    fields = {f.name for f in attrs.fields(Settings)}
+    unknown = sorted(set(overrides) - fields)
+    if unknown:
+        raise ProblemSpecError(
+            f"continue_from: unknown setting(s) {unknown}; give `bounds`, `uz`, `stop`, `settings` "
+            f"or fields of Settings: {sorted(fields)}")
+    if settings is not None:
+        if not isinstance(settings, Settings):
+            raise ProblemSpecError(f"continue_from: `settings` = {settings!r} must be a contcore.Settings")
+        base = attrs.asdict(settings)
+    else:
+        base = {k: v for k, v in saved.items() if k in fields}
+        if directions is not None:
+            base["directions"] = directions
+    return Settings(**{**base, **overrides})
+
+
+def _inherited(given, saved, problem: Problem, outputs: bool) -> dict:
+    """``given``, or the parent run's ``saved`` entries that the new problem has names for."""
+    if given is not None:
+        return given
+    names = set(problem.parameters) | (set(problem.output_names) if outputs else set())
+    return {k: v for k, v in (saved or {}).items() if k in names}
+
+
+def continue_from(study, run: str, label: int, *, name=None, active=None, switch: bool = True,
+                  problem=None, extend=None, options=None, plugins=None, bounds=None, uz=None,
+                  stop=None, settings=None, overwrite: bool = False, **overrides) -> Branch:
+    """Continue from label ``label`` of run ``run`` of ``study`` (see the module docstring).
+
+    Parameters
+    ----------
+    study : Study
+        Holds ``run``; the new run is written next to it, with the branch-graph edge
+        ``run -> name`` labelled by the point's type.
+    name : str or None
+        The new run (default ``f"{run}-from{label}"``, or ``f"{run}-{kind}{label}"`` for a
+        switch, e.g. ``frc_po-hb4``).
+    active : sequence of str or None
+        The new run's active parameters (default: the run's).  Two parameters at an SN, HB
+        or PD point ask for its two-parameter curve.
+    switch : bool
+        Ask the plugins to switch branches at the point (``False``: continue the same branch).
+    problem : Problem, callable or None
+        For a plain continuation: the problem (or ``problem(point)``) instead of rebuilding
+        it (as :meth:`contcore.study.Study.resume`).
+    extend : callable or None
+        ``extend(problem) -> problem`` adding the new run's own functions (a recipe's outputs
+        and tests) to the problem it starts with; without it a switch onto a branch of the
+        same kind (``BranchSwitch.same_unknowns``) re-creates the parent's added functions.
+    options : dict or None
+        Keyword arguments for the plugin's switch (``amplitude``, ``ntst``, ``step``, and
+        ``field``: the vector field in hand, instead of rebuilding it from the run's spec).
+    plugins : pluggy.PluginManager or None
+        Where hooks and rebuilders are looked up (default :func:`contcore.get_plugin_manager`).
+    bounds, uz, stop : dict or None
+        Of the new run; by default the run's, as far as the new problem has those names.
+    settings : Settings or None
+        The new run's settings; by default the run's, with ``overrides`` (fields of
+        :class:`~contcore.settings.Settings`) applied.
+    overwrite : bool
+        Replace a run called ``name``.
+    """
+    from contcore.plugin_manager import get_plugin_manager
+
+    pm = plugins if plugins is not None else get_plugin_manager()
+    branch = study.load(run)
+    point = branch.point(int(label))
+    manifest = study.manifest(run)
+    where = str(study.folder / run / "run.json")
+    saved = dict(manifest.get("settings") or {})
+    run_active = tuple(manifest["active"])
+    wanted = run_active if active is None else _names(active)
+    chosen = None
+    if switch:
+        chosen = pm.hook.contcore_branch_switch(point=point, rebuild=_specs(manifest, where), active=wanted,
+                                                run_active=run_active, plugins=pm, options=dict(options or {}))
+    if chosen is not None:
+        if not isinstance(chosen, BranchSwitch):
+            raise ProblemSpecError(
+                f"a plugin's contcore_branch_switch returned {type(chosen).__name__}, not a "
+                "contcore.restart.BranchSwitch")
+        new = chosen.problem
+        if extend is not None:
+            new = extend(new)
+        elif chosen.same_unknowns:
+            specs = _specs(manifest, where) or ()
+            for spec in specs[1:]:
+                new = resolve(pm, spec, point, new)
+        kwargs = {"start_tangent": chosen.start_tangent, "extrema": chosen.extrema}
+        new_active, directions = chosen.active, chosen.directions
+        default_name = f"{run}-{point.kind.lower()}{point.label}"
+    else:
+        if options:
+            raise ProblemSpecError(
+                f"continue_from: no installed plugin switches branches at label {label} ({point.kind}) "
+                f"of run {run!r} with active parameters {wanted}, so `options` {sorted(options)} "
+                "would be ignored; leave them out for a plain continuation")
+        new = study._problem_at(problem, point, manifest, pm)
+        if extend is not None:
+            new = extend(new)
+        same = wanted == run_active
+        kwargs = {"start_tangent": point.tangent if same else None, "skip_start_events": True,
+                  "extrema": tuple(saved.get("extrema", ())) if same else ()}
+        step = point.step if np.isfinite(point.step) and point.step > 0 else None
+        if same and step is not None:
+            kwargs["start_step"] = step
+        new_active, directions = wanted, ((1,) if same else None)
+        default_name = f"{run}-from{label}"
+    settings = _settings(saved, settings, overrides, directions)
+    if "start_step" in kwargs:
+        kwargs["start_step"] = min(max(kwargs["start_step"], settings.hmin), settings.hmax)
+    return study.run(name or default_name, new, new_active,
+                     bounds=_inherited(bounds, saved.get("bounds"), new, False),
+                     uz=_inherited(uz, saved.get("uz"), new, True),
+                     stop=_inherited(stop, saved.get("stop"), new, False),
+                     settings=settings, parent=(run, int(point.label)), overwrite=overwrite, **kwargs)

@@ -1,0 +1,92 @@
+"""Where a run can be left for cycles, or a run of cycles left (hook ``contcore_branch_switch``).
+
+``free`` below are the requested active parameters other than the period ``T`` (which the
+new run frees itself where the cycles are autonomous).
+
+* ``HB`` of a run of equilibria (``ep.equilibrium``), one free parameter: the cycles born
+  there (:func:`~contcore_po.switching.cycles_from_hopf`), leaving in the direction of growing
+  amplitude only;
+* ``PD`` of a run of cycles (``po.orbit``), one free parameter: the period-doubled cycles
+  (:func:`~contcore_po.switching.doubled_cycles`);
+* ``BP`` of cycles, the run's parameters: the second family
+  (:func:`~contcore_po.switching.cycles_from_branch_point`);
+* ``PD`` / ``SN`` / ``NS`` of cycles, two free parameters: their curves
+  (:func:`~contcore_po.codim2.pd_curve`, :func:`~contcore_po.codim2.cycle_fold_curve`,
+  :func:`~contcore_po.codim2.ns_curve`).
+
+A new cycle problem keeps the run's orbit options (period threshold, mesh adaptation,
+tolerances); on another branch of cycles (PD, BP) the functions added to the run's problem
+are re-created too.  ``options``: ``field`` (the vector field in hand instead of rebuilding
+it), ``amplitude`` (size of the first cycle or perturbation), ``ntst``, ``ncol`` (mesh of
+the cycles from a Hopf point; ``ntst`` of the doubled cycles).
+"""
+
+from __future__ import annotations
+
+from contcore.errors import ProblemSpecError
+from contcore.restart import BranchSwitch
+from contcore_coll.mesh_adaptation import MeshAdaptation
+from contcore_ep.branch_switch import field_of, is_equilibrium_run
+from contcore_po.codim2 import cycle_fold_curve, ns_curve, pd_curve
+from contcore_po.periodic_orbit import PERIOD
+from contcore_po.switching import cycles_from_branch_point, cycles_from_hopf, doubled_cycles
+
+_CURVES = {"PD": pd_curve, "SN": cycle_fold_curve, "NS": ns_curve}
+
+
+def _is_cycle_run(point, rebuild) -> bool:
+    """Whether ``point`` is a label of a run of cycles (not of a two-parameter curve of cycles):
+    by the run's rebuilder, or (a run that saved none) by the points' metadata."""
+    if rebuild:
+        return rebuild[0].name == "po.orbit"
+    meta = point.metadata
+    return "po.dim" in meta and "codim2.sign" not in meta and "codim2.ns" not in meta
+
+
+def _orbit_options(rebuild) -> dict:
+    """The run's :class:`~contcore_po.periodic_orbit.OrbitSpec` options (``po.orbit`` kwargs)."""
+    options = {k: v for k, v in rebuild[0].kwargs.items() if k != "field"} if rebuild else {}
+    if options.get("adaptation") is not None:
+        options["adaptation"] = MeshAdaptation(**options["adaptation"])
+    return options
+
+
+def _cycle_active(field, free) -> tuple:
+    return tuple(free) + ((PERIOD,) if field.autonomous else ())
+
+
+def _pick(options: dict, names) -> dict:
+    return {k: options[k] for k in names if k in options}
+
+
+def branch_switch(point, rebuild, active, run_active, plugins, options):
+    """The :class:`~contcore.restart.BranchSwitch` at ``point``, or ``None``."""
+    free = tuple(a for a in active if a != PERIOD)
+    if point.kind == "HB" and len(free) == 1 and is_equilibrium_run(point, rebuild):
+        field = field_of(rebuild, point, plugins, options)
+        start = cycles_from_hopf(field, point, **_pick(options, ("amplitude", "ntst", "ncol")))
+        new_active = (free[0], PERIOD)
+        return BranchSwitch(problem=start.problem, active=new_active, start_tangent=start.start_tangent(new_active),
+                            directions=(1,), kind="cycles born at the Hopf point")
+    if point.kind not in ("PD", "BP", "SN", "NS") or not _is_cycle_run(point, rebuild):
+        return None
+    field = field_of(rebuild, point, plugins, options)
+    orbit = _orbit_options(rebuild)
+    if point.kind == "PD" and len(free) == 1:
+        start = doubled_cycles(field, point, **_pick(options, ("amplitude", "ntst")), **orbit)
+        new_active = _cycle_active(field, free)
+        return BranchSwitch(problem=start.problem, active=new_active, start_tangent=start.start_tangent(new_active),
+                            same_unknowns=True, kind="period-doubled cycles")
+    if point.kind == "BP":
+        if tuple(active) != tuple(run_active):
+            raise ProblemSpecError(
+                f"a branch point of cycles switches onto the second family with the run's active "
+                f"parameters {tuple(run_active)}, not {tuple(active)}")
+        start = cycles_from_branch_point(field, point, run_active, **_pick(options, ("amplitude",)), **orbit)
+        return BranchSwitch(problem=start.problem, active=run_active, start_tangent=start.start_tangent(run_active),
+                            same_unknowns=True, kind="second family of cycles")
+    if len(free) == 2 and point.kind in _CURVES:
+        start = _CURVES[point.kind](field, point, free)
+        return BranchSwitch(problem=start.problem, active=start.active, start_tangent=start.tangent,
+                            extrema=start.curve_parameters, kind=f"{point.kind} curve of cycles")
+    return None

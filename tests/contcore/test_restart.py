@@ -1,0 +1,106 @@
+"""The restart idiom of the kernel: Study.continue_from dispatches through contcore_branch_switch,
+and without a switch continues the run's own problem, rebuilt by the registered rebuilders."""
+
+import numpy as np
+import pytest
+
+from contcore import ProblemBuilder, ProblemSpecError, Settings, Study, hookimpl
+from contcore.plugin_manager import get_plugin_manager
+from contcore.registry import RebuilderEntry
+from contcore.restart import BranchSwitch
+
+
+def _circle(x0, y0, r=1.0):
+    """``x^2 + y^2 = r^2`` with the parameter ``y`` (rebuilder ``fake.circle``)."""
+    b = ProblemBuilder("circle")
+    ix = b.add_unknowns("x", [x0])
+    iy = b.add_unknowns("y", [y0])
+    ir = b.add_unknowns("r", [r])
+    b.add_zero("f", lambda v, d: [v[0] ** 2 + v[1] ** 2 - v[2] ** 2], np.r_[ix, iy, ir], dim=1)
+    b.add_parameters(["y", "r"], np.r_[iy, ir])
+    b.set_rebuild("fake.circle")
+    return b.build()
+
+
+def _line(x0):
+    """``y = 2`` crossing the circle problem's unknowns: the 'other branch' of the fake switch."""
+    b = ProblemBuilder("line")
+    ix = b.add_unknowns("x", [x0])
+    iy = b.add_unknowns("y", [2.0])
+    b.add_zero("f", lambda v, d: [v[1] - 2.0], np.r_[ix, iy], dim=1)
+    b.add_parameters(["x"], ix)
+    return b.build()
+
+
+class Fake:
+    def __init__(self):
+        self.asked = []
+
+    @hookimpl
+    def contcore_register_rebuilders(self):
+        return [RebuilderEntry(name="fake.circle", build=lambda point, base, plugins: _circle(*point.u))]
+
+    @hookimpl
+    def contcore_branch_switch(self, point, rebuild, active, run_active, plugins, options):
+        self.asked.append((point.kind, tuple(active), tuple(run_active), rebuild[0].name))
+        if point.kind != "UZ" or tuple(active) != ("x",):
+            return None
+        return BranchSwitch(problem=_line(point.u[0]), active=("x",), directions=(1,), kind="a line")
+
+
+@pytest.fixture(scope="module")
+def circle(tmp_path_factory):
+    fake = Fake()
+    study = Study(tmp_path_factory.mktemp("restart") / "s")
+    study.run("circle", _circle(1.7, -1.0, 2.0), ["y"], uz={"y": [1.0]}, bounds={"y": (-1.5, 1.9)},
+              settings=Settings(h0=0.1, hmax=0.2, directions=(1,)))
+    return study, get_plugin_manager(load_entry_points=False, plugins=[fake]), fake
+
+
+def test_a_plain_continuation_from_a_label_frees_other_parameters(circle):
+    """From the UZ at y = 1 on x^2 + y^2 = 4 (x = sqrt 3) with ``r`` free instead: x = sqrt(r^2 - 1)."""
+    study, pm, fake = circle
+    (uz,) = study.load("circle").special("UZ")
+    fake.asked.clear()
+    new = study.continue_from("circle", uz.label, active=["r"], bounds={"r": (1.5, 3.0)}, plugins=pm,
+                              directions=(1, -1))
+    assert fake.asked == [("UZ", ("r",), ("y",), "fake.circle")]  # asked first, declined
+    assert new.name == f"circle-from{uz.label}" and new.parent == ("circle", uz.label)
+    x, r = np.array([u[0] for u in new.solutions]), new.columns["r"]
+    assert np.max(np.abs(x - np.sqrt(r ** 2 - 1.0))) < 1e-9
+    assert min(r) == pytest.approx(1.5) and max(r) == pytest.approx(3.0)  # both directions
+    assert study.graph.edges["circle", new.name]["kind"] == "UZ"
+
+
+def test_a_plugin_switch_starts_its_branch(circle):
+    study, pm, fake = circle
+    (uz,) = study.load("circle").special("UZ")
+    new = study.continue_from("circle", uz.label, name="line", active=["x"], bounds={"x": (0.0, 3.0)},
+                              plugins=pm)
+    assert new.problem == "line" and new.active == ("x",) and {u[1] for u in new.solutions} == {2.0}
+    assert new.columns["x"][-1] == pytest.approx(3.0) and new.parent == ("circle", uz.label)
+
+
+def test_options_no_plugin_uses_are_refused(circle):
+    study, pm, _ = circle
+    with pytest.raises(ProblemSpecError, match="no installed plugin switches branches at label 1 .EP."):
+        study.continue_from("circle", 1, options={"amplitude": 0.1}, plugins=pm)
+
+
+def test_a_switch_that_is_not_a_branch_switch_is_named(circle):
+    study, _, _ = circle
+
+    class Wrong:
+        @hookimpl
+        def contcore_branch_switch(self, point):
+            return "cycles"
+
+    pm = get_plugin_manager(load_entry_points=False, plugins=[Wrong()])
+    with pytest.raises(ProblemSpecError, match="returned str, not a contcore.restart.BranchSwitch"):
+        study.continue_from("circle", 1, plugins=pm)
+
+
+def test_unknown_settings_are_refused(circle):
+    study, pm, _ = circle
+    with pytest.raises(ProblemSpecError, match=r"unknown setting\(s\) \['hmaxx'\]"):
+        study.continue_from("circle", 1, hmaxx=0.1, plugins=pm)
