@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from contcore.atlas import Continuation, continuation
 from contcore.settings import Settings
+from contcore.study import Study
 from contcore_model.vector_field import VectorField
-from contcore_po import doubled_cycles, forced_periodic_orbit
+from contcore_po import forced_periodic_orbit
 
 OMEGA = 1.2
 
@@ -54,7 +54,9 @@ def _shooting_pd(x0, force, k):
 
 
 @pytest.fixture(scope="module")
-def branches():
+def study(tmp_path_factory):
+    """period1 (continued in F from a simulated orbit) and period2, its doubled family started by
+    Study.continue_from at the first PD label (hook contcore_branch_switch)."""
     field = VectorField(dim=2, parameters=("Omega", "F"), f=_rhs, dfdx=_dfdx, autonomous=False,
                         period_parameter="Omega")
     p = np.array([OMEGA, 0.2])
@@ -63,21 +65,36 @@ def branches():
                     dense_output=True)
     samples = sol.sol(99 * period + np.arange(64) * period / 64)
     settings = Settings(h0=0.01, hmax=0.5, directions=(1,))
-    first = continuation(forced_periodic_orbit(field, samples, p, ntst=30), active=("F",),
-                         bounds={"F": (0.2, 0.3)}, settings=settings, name="period1")
+    study = Study(tmp_path_factory.mktemp("pd") / "s")
+    first = study.run("period1", forced_periodic_orbit(field, samples, p, ntst=30), active=("F",),
+                      bounds={"F": (0.2, 0.3)}, settings=settings)
     pd = first.special("PD")[0]
-    start = doubled_cycles(field, pd, amplitude=1e-2, parent=("period1", pd.label))
-    run = Continuation(start.problem, active=("F",), bounds={"F": (0.2, 0.3)}, settings=settings,
-                       name="period2", parent=start.parent, start_tangent=start.start_tangent(("F",)))
-    for _ in run:
-        pass
-    return first, run.branch()
+    study.continue_from("period1", pd.label, name="period2", options={"field": field, "amplitude": 1e-2})
+    return study, field
+
+
+@pytest.fixture(scope="module")
+def branches(study):
+    return study[0].load("period1"), study[0].load("period2")
 
 
 def test_doubled_orbit_spans_two_forcing_periods(branches):
     first, second = branches
     assert np.allclose(second.columns["period"], 2 * first.columns["period"][0])
     assert len(second.special("PD")) == 1
+    assert second.parent == ("period1", first.special("PD")[0].label) and second.active == ("F",)
+
+
+def test_pd_with_two_parameters_continues_the_pd_curve(study):
+    """continue_from at the PD label with (F, Omega) free: the curve of PDs, on which the orbit's
+    own Floquet multiplier (computed from its monodromy, not from the curve's equations) is -1."""
+    study, field = study
+    pd = study.load("period1").special("PD")[0]
+    curve = study.continue_from("period1", pd.label, name="pd_curve", active=("F", "Omega"),
+                                options={"field": field}, bounds={"Omega": (1.15, 1.25)}, max_steps=4,
+                                directions=(1, -1))
+    assert curve.active[:2] == ("F", "Omega") and np.ptp(curve.columns["Omega"]) > 1e-3
+    assert np.max(np.abs(curve.columns["critical_multiplier"] + 1)) < 1e-6
 
 
 @pytest.mark.parametrize("which, k", [(0, 1), (1, 2)])

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from contcore.atlas import Continuation, continuation
+from contcore.atlas import continuation
 from contcore.errors import ProblemSpecError
 from contcore.settings import Settings
 from contcore.study import Study
@@ -56,17 +56,24 @@ def test_hopf_switch_needs_the_state(sl_field):
         cycles_from_hopf(sl_field, p=[0.0, 1.0, 0.0, 0.5], omega=1.0)
 
 
-def test_equilibria_to_cycles_through_the_ep_hopf_point(sl_field):
+def test_equilibria_to_cycles_through_the_ep_hopf_point(sl_field, tmp_path):
+    """Study.continue_from at the HB label (hook contcore_branch_switch): cycles of radius sqrt(mu),
+    the Stuart-Landau normal form's, whose first Lyapunov coefficient is -1."""
+    study = Study(tmp_path / "study")
     problem = equilibrium_problem(sl_field, np.zeros(3), {"mu": -0.5, "omega": 2.0, "beta": 1.0, "lam": 0.5})
-    equilibria = continuation(problem, active=("mu",), bounds={"mu": (-0.5, 0.5)}, name="ep",
-                              settings=Settings(h0=0.1, hmax=0.2, directions=(1,)))
+    equilibria = study.run("ep", problem, active=("mu",), bounds={"mu": (-0.5, 0.5)},
+                           settings=Settings(h0=0.1, hmax=0.2, directions=(1,)))
     hb = equilibria.special("HB")
     assert len(hb) == 1 and abs(hb[0].params["mu"]) < 1e-8
-    start = cycles_from_hopf(sl_field, hb[0], amplitude=0.05, ntst=20, parent=("ep", hb[0].label))
-    br = _run(start, ("mu", "T"), {"mu": (-1.0, 0.5)}, h0=0.02, hmax=0.2)
+    br = study.continue_from("ep", hb[0].label, name="cycles", options={"field": sl_field, "amplitude": 0.05,
+                                                                         "ntst": 20},
+                             bounds={"mu": (-1.0, 0.5)}, h0=0.02, hmax=0.2)
+    assert br.active == ("mu", "T") and br.settings["directions"] == [1]
     radius = [np.max(np.hypot(*u[:-5].reshape(-1, 3)[:, :2].T)) for u in br.solutions]
     assert np.max(np.abs(np.array(radius) - np.sqrt(br.columns["mu"]))) < 1e-8
-    assert br.parent == ("ep", hb[0].label)
+    assert br.parent == ("ep", hb[0].label) and study.graph.edges["ep", "cycles"]["kind"] == "HB"
+    loaded = study.load("cycles")
+    assert np.array_equal(loaded.columns["multipliers"], br.columns["multipliers"])
 
 
 def _pitchfork_field():
@@ -79,43 +86,26 @@ def _pitchfork_field():
     return VectorField(dim=3, parameters=("nu",), f=f, name="pitchfork of cycles")
 
 
-def test_branch_point_of_cycles_and_switch():
+def test_branch_point_of_cycles_and_switch(tmp_path):
+    """The second family through a BP of cycles by Study.continue_from: z = sqrt(nu)."""
+    study = Study(tmp_path / "study")
     field = _pitchfork_field()
     t = np.linspace(0, 2 * np.pi, 60)
     x = np.array([np.cos(t), np.sin(t), 0 * t])
     problem = periodic_orbit(field, t, x, [-0.5], ntst=10, ncol=4)
     # the multiplier exp(nu T) crosses +1 at nu = 0: the SN test fires, and the rank test
     # relabels it BP (no determinant monitoring by the kernel needed)
-    run = Continuation(problem, active=("nu", "T"), bounds={"nu": (-0.5, 0.5)}, name="z0",
-                       settings=Settings(h0=0.05, hmax=0.2, directions=(1,)))
-    for _ in run:
-        pass
-    first = run.branch()
+    first = study.run("z0", problem, active=("nu", "T"), bounds={"nu": (-0.5, 0.5)},
+                      settings=Settings(h0=0.05, hmax=0.2, directions=(1,)))
     bp = first.special("BP")
     assert len(bp) == 1 and abs(bp[0].params["nu"]) < 1e-6
     assert not first.special("SN")
-    start = cycles_from_branch_point(field, bp[0], ("nu", "T"), amplitude=0.05, parent=("z0", bp[0].label))
-    second = _run(start, ("nu", "T"), {"nu": (-0.5, 0.5)}, h0=0.02, hmax=0.1)
+    second = study.continue_from("z0", bp[0].label, options={"field": field, "amplitude": 0.05},
+                                 h0=0.02, hmax=0.1)
     z = np.array([np.max(np.abs(u[:-2].reshape(-1, 3)[:, 2])) for u in second.solutions])
     nu = second.columns["nu"]
     assert second.status == "ok" and nu[-1] == pytest.approx(0.5)
     assert np.max(np.abs(z[1:] - np.sqrt(nu[1:]))) < 1e-8
-
-
-def test_switches_are_edges_of_the_study_graph(sl_field, tmp_path):
-    study = Study(tmp_path / "study")
-    problem = equilibrium_problem(sl_field, np.zeros(3), {"mu": -0.5, "omega": 2.0, "beta": 1.0, "lam": 0.5})
-    equilibria = study.run("ep", problem, active=("mu",), bounds={"mu": (-0.5, 0.5)},
-                           settings=Settings(h0=0.1, hmax=0.2, directions=(1,)))
-    hb = equilibria.special("HB")[0]
-    start = cycles_from_hopf(sl_field, hb, amplitude=0.05, ntst=10, parent=("ep", hb.label))
-    cycles = study.run("cycles", start.problem, bounds={"mu": (-1.0, 0.3)},
-                       settings=Settings(h0=0.02, hmax=0.2, directions=(1,)),
-                       **start.study_arguments(("mu", "T")))
-    assert study.graph.has_edge("ep", "cycles")
-    assert study.graph.edges["ep", "cycles"]["kind"] == "HB"
-    loaded = study.load("cycles")
-    assert np.array_equal(loaded.columns["multipliers"], cycles.columns["multipliers"])
 
 
 def test_tor_branch_point_switches_onto_the_secondary_family():
