@@ -19,8 +19,6 @@ from pathlib import Path
 
 from contcore.errors import ContcoreError, ProblemSpecError
 
-DEMO = ("two-dof", "frc-qo")
-
 
 class UsageError(ProblemSpecError):
     """A command-line argument that argparse refused (reported like every other bad input)."""
@@ -234,8 +232,27 @@ def cmd_run(args) -> int:
     return _run_recipe(args.problem, args.recipe, settings, Path(args.out), args.overwrite, args.progress_every)
 
 
+def demo_recipe(pm, problem: str | None = None) -> tuple:
+    """``(problem, recipe)`` that ``contcore demo`` runs: the recipe a problem declares as its
+    demo (:attr:`contcore.registry.ProblemEntry.demo`); ``problem`` picks one of several."""
+    from contcore.plugin_manager import problems
+
+    declared = {name: entry.demo for name, entry in problems(pm).items() if entry.demo}
+    if problem is not None:
+        if problem not in declared:
+            raise ProblemSpecError(f"problem {problem!r} declares no demo; problems with a demo: "
+                                   f"{', '.join(sorted(declared)) or 'none'}")
+        return problem, declared[problem]
+    if len(declared) != 1:
+        raise ProblemSpecError(
+            f"{'no installed problem declares' if not declared else 'several problems declare'} a demo "
+            f"({', '.join(sorted(declared)) or 'none'}); name one: contcore demo PROBLEM, or use contcore run")
+    return next(iter(declared.items()))
+
+
 def cmd_demo(args) -> int:
-    return _run_recipe(*DEMO, {}, Path(args.out), args.overwrite, args.progress_every)
+    problem, recipe = demo_recipe(_plugin_manager(), args.problem)
+    return _run_recipe(problem, recipe, {}, Path(args.out), args.overwrite, args.progress_every)
 
 
 def _split_target(target: str):
@@ -270,14 +287,25 @@ def cmd_show(args) -> int:
 def cmd_plot(args) -> int:
     from contcore.plotting import fixed_parameters, frc_figure, root_problem, save_figure, title_for
 
+    from contcore.plugin_manager import problems
+
     study, run = _split_target(args.target)
     branches = [study.load(r) for r in ([run] if run else study.runs)]
-    y = args.y or next((c for b in branches for c in b.columns if c.startswith("amp.")), None)
     problem = root_problem(study, branches[0]) if branches else "?"
-    fig = None if y is None else frc_figure(branches, args.x, y, title=title_for(problem, None, fixed_parameters(branches)))
+    # the problem declares its figure's axes; else x is the first active parameter
+    entry = problems(_plugin_manager()).get(problem)
+    axes = entry.figure if entry is not None and entry.figure else ()
+    x = args.x or (axes[0] if axes else (branches[0].active[0] if branches else None))
+    y = args.y or (axes[1] if axes else None)
+    if y is None:
+        raise ProblemSpecError(f"problem {problem!r} declares no default figure columns; give --y COLUMN "
+                               f"(columns: {', '.join(branches[0].columns) if branches else 'none'})")
+    fig = frc_figure(branches, x, y, title=title_for(problem, None, fixed_parameters(branches)))
     if fig is None:
-        raise ProblemSpecError(f"no run of {args.target!r} has columns {args.x!r} and {y!r}")
-    out = Path(args.out or study.folder / "figures" / f"{args.x}_{y.replace('amp.', '').replace(' ', '_')}.png")
+        raise ProblemSpecError(f"no run of {args.target!r} has columns {x!r} and {y!r}")
+    # amp.x1 -> x1: the figure is named after the quantity, not its column prefix
+    stem = f"{x}_{y.rsplit('.', 1)[-1]}".replace(" ", "_")
+    out = Path(args.out or study.folder / "figures" / f"{stem}.png")
     out.parent.mkdir(parents=True, exist_ok=True)
     save_figure(fig, out)
     print(f"figure: {out}")
@@ -339,9 +367,12 @@ def build_parser() -> argparse.ArgumentParser:
         return p
 
     add("list", "installed toolboxes, problems, recipes and executors", cmd_list)
-    for name, text, func in (("demo", "the main job: SSM reduction, FRC-PO and FRC-QO of the two-dof system", cmd_demo),
+    for name, text, func in (("demo", "run the recipe an installed problem declares as its demo (two-dof: "
+                                      "SSM reduction, FRC-PO and FRC-QO)", cmd_demo),
                              ("run", "run a recipe of a problem into a study", cmd_run)):
         p = add(name, text, func, add_help=name != "run")
+        if name == "demo":
+            p.add_argument("problem", nargs="?", help="a problem declaring a demo (default: the only one)")
         if name == "run":
             p.add_argument("-h", "--help", action="store_true",
                            help="show this help; with PROBLEM RECIPE: its parameters and options")
@@ -361,8 +392,9 @@ def build_parser() -> argparse.ArgumentParser:
     show.add_argument("--json", action="store_true")
     plot = add("plot", "plot a column against another", cmd_plot)
     plot.add_argument("target", help="STUDY or STUDY/RUN")
-    plot.add_argument("--x", default="Omega")
-    plot.add_argument("--y", default=None, help="column, e.g. amp.x1 (default: first amp.* column)")
+    plot.add_argument("--x", default=None, help="column (default: the problem's declared figure axes, "
+                      "else the first active parameter)")
+    plot.add_argument("--y", default=None, help="column, e.g. amp.x1 (default: the problem's declared figure axes)")
     plot.add_argument("--out", default=None)
     report = add("report", "one self-contained HTML page of a study (figures, tables, branch graph)", cmd_report)
     report.add_argument("target", help="STUDY")

@@ -47,9 +47,5 @@ class StorageError(ContcoreError):
     """A study folder or one of its files is unreadable, corrupt or of a newer schema."""
 
 
-class ResonanceError(ProblemSpecError):
-    """Master modes or forcing are not in the resonance the user declared."""
-
-
 class StudyLockedError(StorageError):
     """Another process is writing the study (its pid and host are in the message)."""

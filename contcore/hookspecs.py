@@ -63,14 +63,6 @@ def contcore_register_rebuilders():
 
 
 @hookspec(firstresult=True)
-def contcore_special_point_label(kind, run_name, index):
-    """Return a display label for special point number ``index`` of ``kind`` in a run.
-
-    The first non-None result wins; the default is ``f"{kind}{index}"``.
-    """
-
-
-@hookspec(firstresult=True)
 def contcore_branch_switch(point, rebuild, active, run_active, plugins, options):
     """Return a :class:`contcore.restart.BranchSwitch` for the branch leaving ``point``, or ``None``.
 

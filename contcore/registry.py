@@ -45,6 +45,12 @@ class ProblemEntry:
     units : dict
         Units of parameters and outputs shown on figure axes (``{"w": "m"}``); names
         without an entry are dimensionless or in the problem's own scaling.
+    figure : (str, str) or ()
+        Default ``(x, y)`` columns of ``contcore plot`` for this problem's studies (e.g.
+        ``("Omega", "amp.x1")``); without them ``x`` is the first active parameter and ``y``
+        must be given.
+    demo : str
+        The recipe ``contcore demo`` runs for this problem ("" for none).
     """
 
     name: str
@@ -53,6 +59,8 @@ class ProblemEntry:
     parameters: dict[str, Any] = field(factory=dict)
     outputs: tuple[str, ...] = ()
     units: dict[str, str] = field(factory=dict)
+    figure: tuple = field(default=(), converter=tuple)
+    demo: str = ""
 
 
 @frozen(kw_only=True)

@@ -13,7 +13,7 @@ Public API
          spectrum=None, spectral_method="auto", use_symmetry=True, forcing_order=0,
          gauge="normal-form") -> ReducedModel``
     The SSM over the master modes with the declared internal resonance ``(m_1, ..., m_M)``
-    (``ResonanceError`` if the spectrum contradicts it), normal-form reduced dynamics, and the
+    (``ResonanceError``, a ``ProblemSpecError``, if the spectrum contradicts it), normal-form reduced dynamics, and the
     forced part: leading order (``forcing_order=0``, the paper's) or the terms ``eps q^k`` up to
     ``k = forcing_order <= order - 1`` (:mod:`contcore_ssm.forced_ssm`).  ``gauge="ssmtool"``
     takes SSMTool's (the paper's) minimum-norm solutions at exact resonances, ``"normal-form"``
@@ -43,13 +43,14 @@ Responses carry ``.initial_state`` for full-system simulations.
 
 from contcore_ssm.physical_response import PeriodicResponse, TorusResponse
 from contcore_ssm.reduced_model import ReducedModel, reduce
-from contcore_ssm.resonance import ResonantMonomial
+from contcore_ssm.resonance import ResonanceError, ResonantMonomial
 from contcore_ssm.spectrum import LinearSpectrum, linear_spectrum
 
 __all__ = [
     "LinearSpectrum",
     "PeriodicResponse",
     "ReducedModel",
+    "ResonanceError",
     "ResonantMonomial",
     "TorusResponse",
     "linear_spectrum",

@@ -13,7 +13,7 @@ import logging
 import numpy as np
 from attrs import frozen
 
-from contcore.errors import ConvergenceError, ProblemSpecError, ResonanceError
+from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore_model.vector_field import VectorField
 from contcore_ssm.autonomous_ssm import AutonomousSSM, compute_autonomous_ssm, master_coordinates
 from contcore_ssm.forced_ssm import ForcedSSM, compute_forced_ssm
@@ -28,7 +28,7 @@ from contcore_ssm.physical_response import (
     to_complex,
 )
 from contcore_ssm.reduced_dynamics import ReducedDynamics
-from contcore_ssm.resonance import ResonantMonomial, check_resonance, resonant_coordinates
+from contcore_ssm.resonance import ResonanceError, ResonantMonomial, check_resonance, resonant_coordinates
 from contcore_ssm.spectrum import LinearSpectrum, linear_spectrum
 
 logger = logging.getLogger(__name__)

@@ -22,7 +22,11 @@ from __future__ import annotations
 import numpy as np
 from attrs import frozen
 
-from contcore.errors import ProblemSpecError, ResonanceError
+from contcore.errors import ProblemSpecError
+
+
+class ResonanceError(ProblemSpecError):
+    """Master modes or forcing are not in the resonance the user declared (SSM reduction)."""
 
 
 def coordinate_frequencies(resonance) -> np.ndarray:

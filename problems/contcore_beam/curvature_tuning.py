@@ -19,7 +19,7 @@ import numpy as np
 import scipy.linalg
 import scipy.optimize
 
-from contcore.errors import ProblemSpecError, ResonanceError
+from contcore.errors import ProblemSpecError
 from contcore_beam import galerkin
 
 _UPPER_BRACKET_FACTOR = 10.0
@@ -98,7 +98,7 @@ def tune_a0(n: int = 5, kappa: float = 1.0, ratio: float = 2.0, bracket=None) ->
 
     Raises
     ------
-    ResonanceError
+    ProblemSpecError
         If the ratio does not cross ``ratio`` inside ``bracket``; the message gives the ratios
         at both ends.
     """
@@ -115,7 +115,7 @@ def tune_a0(n: int = 5, kappa: float = 1.0, ratio: float = 2.0, bracket=None) ->
 
     g_lo, g_hi = mismatch(lo), mismatch(hi)
     if np.sign(g_lo) == np.sign(g_hi):
-        raise ResonanceError(
+        raise ProblemSpecError(
             f"tune_a0: no a0 in `bracket` = ({lo:.6g}, {hi:.6g}) gives omega_2/omega_1 = {ratio}: "
             f"the ratio is {g_lo + ratio:.6g} at a0 = {lo:.6g} and {g_hi + ratio:.6g} at "
             f"a0 = {hi:.6g}; choose another bracket or ratio"

@@ -23,6 +23,7 @@ def contcore_register_problems():
             ),
             parameters=attrs.asdict(BeamParameters()),
             outputs=OUTPUTS,
+            figure=("Omega", f"amp.{OUTPUTS[0]}"),
         )
     ]
 

@@ -19,6 +19,8 @@ def contcore_register_problems():
             description="two coupled oscillators with 1:2 internal resonance (paper eq. system1)",
             parameters=attrs.asdict(TwoDOFParameters()),
             outputs=OUTPUTS,
+            figure=("Omega", f"amp.{OUTPUTS[0]}"),
+            demo="frc-qo",
         )
     ]
 

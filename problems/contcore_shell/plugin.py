@@ -19,6 +19,7 @@ def contcore_register_problems():
             description="FE shallow shell, 400 flat facets, 1320 DOF, 1:2 internal resonance (paper Sect. 5)",
             parameters=attrs.asdict(ShellParameters()),
             outputs=tuple(OUTPUT_POINTS),
+            figure=("Omega", f"amp.{tuple(OUTPUT_POINTS)[0]}"),
         )
     ]
 

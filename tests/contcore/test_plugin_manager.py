@@ -33,11 +33,11 @@ def _fake_plugin(name="fake", module="fake"):
         return [RebuilderEntry(name=f"{name}.orbit", build=lambda point, base, plugins: None)]
 
     @contcore.hookimpl
-    def contcore_special_point_label(kind, run_name, index):
-        return f"{kind}-{index}"
+    def contcore_branch_switch(point, rebuild, active, run_active, plugins, options):
+        return None
 
     for fn in (contcore_register_toolboxes, contcore_register_problems, contcore_register_recipes,
-               contcore_register_executors, contcore_register_rebuilders, contcore_special_point_label):
+               contcore_register_executors, contcore_register_rebuilders, contcore_branch_switch):
         setattr(mod, fn.__name__, fn)
     return mod
 
@@ -54,7 +54,8 @@ def test_fresh_manager_collects_registrations():
     assert list(toolboxes(pm)) == ["fake-tb"]
     assert list(executors(pm)) == ["fake-exec"]
     assert list(rebuilders(pm)) == ["fake.orbit"]
-    assert pm.hook.contcore_special_point_label(kind="HB", run_name="r", index=1) == "HB-1"
+    assert pm.hook.contcore_branch_switch(point=None, rebuild=None, active=(), run_active=(), plugins=pm,
+                                          options={}) is None
 
 
 def test_duplicate_problem_names_are_an_error():

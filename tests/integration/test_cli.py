@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from contcore import Study, __version__
+from contcore import ProblemSpecError, Study, __version__
 from contcore.cli import main, parse_settings, parse_value
 
 
@@ -125,6 +125,24 @@ def test_plot_writes_the_requested_columns(study, tmp_path):
     target = tmp_path / "x2.png"
     assert main(["plot", str(study), "--x", "Omega", "--y", "amp.x2", "--out", str(target)]) == 0
     assert target.stat().st_size > 10_000
+
+
+def test_plot_defaults_are_the_axes_the_problem_declares(study, capsys):
+    """two-dof declares figure=("Omega", "amp.x1") in its ProblemEntry; the CLI hard-codes neither."""
+    assert main(["plot", str(study)]) == 0
+    written = capsys.readouterr().out.strip().removeprefix("figure: ")
+    assert written == str(study / "figures" / "Omega_x1.png")
+
+
+def test_demo_is_the_recipe_a_problem_declares():
+    from contcore.cli import demo_recipe
+    from contcore.plugin_manager import get_plugin_manager
+
+    assert demo_recipe(get_plugin_manager()) == ("two-dof", "frc-qo")
+    with pytest.raises(ProblemSpecError, match="no installed problem declares a demo"):
+        demo_recipe(get_plugin_manager(load_entry_points=False))
+    with pytest.raises(ProblemSpecError, match="problem 'beam' declares no demo"):
+        demo_recipe(get_plugin_manager(), "beam")
 
 
 def test_unknown_recipe_is_a_clear_error(capsys, tmp_path):

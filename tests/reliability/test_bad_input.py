@@ -17,7 +17,7 @@ import scipy.sparse as sp
 
 from contcore import Settings, Study
 from contcore.atlas import Continuation
-from contcore.errors import ProblemSpecError, ResonanceError, StartPointError, StorageError
+from contcore.errors import ProblemSpecError, StartPointError, StorageError
 from contcore.problem import ProblemBuilder
 from contcore_beam import beam
 from contcore_dynamics import process_pool, run_batch
@@ -26,7 +26,7 @@ from contcore_ep import equilibrium_problem
 from contcore_oscillators import two_dof
 from contcore_po import periodic_orbit
 from contcore_model import HarmonicForcing, MechanicalSystem, PolynomialTensor
-from contcore_ssm import reduce
+from contcore_ssm import ResonanceError, reduce
 
 from tests.reliability.models import fold_problem, two_dof_rom
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from contcore.errors import ResonanceError
+from contcore_ssm import ResonanceError
 from contcore_ssm import reduce
 from contcore_ssm.multi_index import multi_indices_of_order
 from contcore_ssm.resonance import coordinate_frequencies, resonant_coordinates

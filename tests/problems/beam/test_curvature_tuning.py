@@ -9,7 +9,7 @@ frequency at a given ``omega`` is ``a0 = (-kappa sum_j delta_j^2 / (k_j - omega^
 import numpy as np
 import pytest
 
-from contcore.errors import ProblemSpecError, ResonanceError
+from contcore.errors import ProblemSpecError
 from contcore_beam import crossing_a0, linear_frequencies, tune_a0
 
 
@@ -66,12 +66,12 @@ def test_other_ratios_are_met_exactly():
 
 def test_unreachable_ratio_raises_with_the_ratios_at_the_bracket_ends():
     # on the upper branch the ratio stays below 9/4
-    with pytest.raises(ResonanceError, match="ratio is 1 at a0"):
+    with pytest.raises(ProblemSpecError, match="ratio is 1 at a0"):
         tune_a0(ratio=2.3)
 
 
 def test_bracket_without_a_root_raises():
-    with pytest.raises(ResonanceError, match="bracket"):
+    with pytest.raises(ProblemSpecError, match="bracket"):
         tune_a0(bracket=(20.0, 30.0))
 
 
