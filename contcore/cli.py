@@ -1,4 +1,4 @@
-"""The ``contcore`` command: list, run, demo, show, plot, report, resume.
+"""The ``contcore`` command: list, run, demo, show, plot, report, resume, continue.
 
 Problems and recipes come from the plugin manager (entry-point group ``contcore``); this
 module knows none of them by import.  Every setting is checked against the recipe's
@@ -341,6 +341,26 @@ def cmd_resume(args) -> int:
     return 0
 
 
+def cmd_continue(args) -> int:
+    from contcore.progress import Progress
+    from contcore.tables import format_rows, run_rows
+
+    study, run = _split_target(args.target)
+    if run is None:
+        raise ProblemSpecError("continue needs STUDY/RUN")
+    active = None if args.active is None else tuple(a.strip() for a in args.active.split(",") if a.strip())
+    overrides = {k: parse_value(v) for k, v in parse_settings(args.set).items()}
+    progress = Progress(every=args.progress_every)
+    study.progress = progress
+    new = study.continue_from(run, args.label, name=args.name, active=active, switch=not args.no_switch,
+                              **overrides)
+    progress.done()
+    print(f"continued {run} from label {args.label} as {new.name} ({', '.join(new.active)} free): "
+          f"{new.status}, {new.n_points} points — {new.message}")
+    print(format_rows(run_rows(new)))
+    return 0
+
+
 def _seconds(text: str) -> float:
     try:
         value = float(text)
@@ -406,6 +426,16 @@ def build_parser() -> argparse.ArgumentParser:
     resume.add_argument("--set", action="append", metavar="NAME=VALUE",
                         help="override a setting of the run, e.g. max_steps=50")
     resume.add_argument("--progress-every", type=_seconds, default=10.0, metavar="SECONDS")
+    cont = add("continue", "start a new run at a labelled point, switching branches there (HB -> cycles, "
+               "PD -> doubled, BP -> other branch, two parameters -> curves)", cmd_continue)
+    cont.add_argument("target", help="STUDY/RUN")
+    cont.add_argument("--label", type=int, required=True)
+    cont.add_argument("--active", default=None, help="comma-separated active parameters (default: the run's)")
+    cont.add_argument("--name", default=None)
+    cont.add_argument("--no-switch", action="store_true", help="continue the run's own branch")
+    cont.add_argument("--set", action="append", metavar="NAME=VALUE",
+                      help="a setting of the new run, e.g. max_steps=50")
+    cont.add_argument("--progress-every", type=_seconds, default=10.0, metavar="SECONDS")
     return parser
 
 

@@ -6,6 +6,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
 from contcore import ProblemSpecError, Study, __version__
@@ -132,6 +133,20 @@ def test_plot_defaults_are_the_axes_the_problem_declares(study, capsys):
     assert main(["plot", str(study)]) == 0
     written = capsys.readouterr().out.strip().removeprefix("figure: ")
     assert written == str(study / "figures" / "Omega_x1.png")
+
+
+def test_continue_from_an_sn_label_with_two_parameters_runs_its_fold_curve(study, capsys):
+    """``contcore continue`` is Study.continue_from: SN of the FRC-PO + (Omega, eps) -> the fold curve,
+    which starts at the SN and on which eps moves (a curve in the parameter plane)."""
+    manifest = json.loads((study / "frc_po" / "run.json").read_text())
+    sn = next(p for p in manifest["special_points"] if p["type"] == "SN")
+    assert main(["continue", str(study / "frc_po"), "--label", str(sn["label"]), "--active", "Omega,eps",
+                 "--name", "sn_curve", "--set", "max_steps=4"]) == 0
+    assert "as sn_curve (Omega, eps free)" in capsys.readouterr().out
+    curve = Study(study).load("sn_curve")
+    assert curve.parent == ("frc_po", sn["label"]) and curve.active == ("Omega", "eps")
+    assert curve.columns["Omega"][0] == pytest.approx(sn["params"]["Omega"], abs=1e-9)
+    assert np.ptp(curve.columns["eps"]) > 0
 
 
 def test_demo_is_the_recipe_a_problem_declares():
