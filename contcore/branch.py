@@ -102,7 +102,7 @@ class Branch:
     ends : tuple of str
         How it ended, one keyword per event: ``bound``, ``terminal-event``, ``closed-loop``,
         ``max-steps``, ``SIGINT``, ``SIGTERM``, ``corrector``, ``adaptation``, ``error``
-        (:data:`contcore.atlas.END_STATUS` maps each to its status).
+        (:data:`contcore.atlas_state.END_STATUS` maps each to its status).
     message : str
         Why the run ended.
     parent : tuple or None

@@ -42,6 +42,12 @@ def field_of(rebuild, point, plugins, options: dict):
     return resolve(plugins, RebuildSpec.from_json(rebuild[0].kwargs["field"], rebuild[0].name), point)
 
 
+def _check_options(options: dict, allowed: set, what: str) -> None:
+    unknown = sorted(set(options) - allowed)
+    if unknown:
+        raise ProblemSpecError(f"{what}: unknown switch option(s) {unknown}; it takes {sorted(allowed)}")
+
+
 def branch_switch(point, rebuild, active, run_active, plugins, options):
     """The :class:`~contcore.restart.BranchSwitch` at ``point`` of a run of equilibria, or ``None``."""
     if point.kind not in ("BP", "SN", "HB") or not is_equilibrium_run(point, rebuild):
@@ -49,6 +55,7 @@ def branch_switch(point, rebuild, active, run_active, plugins, options):
     kwargs = {k: v for k, v in rebuild[0].kwargs.items() if k != "field"} if rebuild else {}
     field = field_of(rebuild, point, plugins, options)
     if point.kind == "BP":
+        _check_options(options, {"field", "step"}, "the crossing branch of equilibria")
         if tuple(active) != tuple(run_active):
             raise ProblemSpecError(
                 f"a branch point of equilibria switches onto the crossing branch with the run's active "
@@ -60,6 +67,7 @@ def branch_switch(point, rebuild, active, run_active, plugins, options):
                             same_unknowns=True, kind="crossing branch of equilibria")
     if len(active) != 2 or not all(a in field.parameters for a in active):
         return None
+    _check_options(options, {"field"}, "fold curve" if point.kind == "SN" else "Hopf curve")
     curve = fold_curve if point.kind == "SN" else hopf_curve
     dense_limit = kwargs.get("dense_limit", 200)
     start = curve(field, point, params=tuple(active), dense_limit=dense_limit)

@@ -18,7 +18,9 @@ A new cycle problem keeps the run's orbit options (period threshold, mesh adapta
 tolerances); on another branch of cycles (PD, BP) the functions added to the run's problem
 are re-created too.  ``options``: ``field`` (the vector field in hand instead of rebuilding
 it), ``amplitude`` (size of the first cycle or perturbation), ``ntst``, ``ncol`` (mesh of
-the cycles from a Hopf point; ``ntst`` of the doubled cycles).
+the cycles from a Hopf point; ``ntst`` of the doubled cycles), and the
+:class:`~contcore_po.periodic_orbit.OrbitSpec` fields of :data:`ORBIT_OPTIONS`
+(``period_threshold``, ``adaptation``, ...); the curves take only ``field``.
 """
 
 from __future__ import annotations
@@ -55,7 +57,16 @@ def _cycle_active(field, free) -> tuple:
     return tuple(free) + ((PERIOD,) if field.autonomous else ())
 
 
-def _pick(options: dict, names) -> dict:
+#: switch options that are fields of the new problem's OrbitSpec (they override the run's)
+ORBIT_OPTIONS = ("period_threshold", "adaptation", "unstable_tol", "trivial_tol", "name")
+
+
+def _pick(options: dict, names, what: str) -> dict:
+    """The switch options ``names`` (and ``field``) allow; any other is refused by name."""
+    unknown = sorted(set(options) - set(names) - {"field"})
+    if unknown:
+        raise ProblemSpecError(f"{what}: unknown switch option(s) {unknown}; it takes "
+                               f"{sorted(set(names) | {'field'})}")
     return {k: options[k] for k in names if k in options}
 
 
@@ -64,7 +75,8 @@ def branch_switch(point, rebuild, active, run_active, plugins, options):
     free = tuple(a for a in active if a != PERIOD)
     if point.kind == "HB" and len(free) == 1 and is_equilibrium_run(point, rebuild):
         field = field_of(rebuild, point, plugins, options)
-        start = cycles_from_hopf(field, point, **_pick(options, ("amplitude", "ntst", "ncol")))
+        chosen = _pick(options, ("amplitude", "ntst", "ncol", *ORBIT_OPTIONS), "cycles from a Hopf point")
+        start = cycles_from_hopf(field, point, **chosen)
         new_active = (free[0], PERIOD)
         return BranchSwitch(problem=start.problem, active=new_active, start_tangent=start.start_tangent(new_active),
                             directions=(1,), kind="cycles born at the Hopf point")
@@ -73,7 +85,8 @@ def branch_switch(point, rebuild, active, run_active, plugins, options):
     field = field_of(rebuild, point, plugins, options)
     orbit = _orbit_options(rebuild)
     if point.kind == "PD" and len(free) == 1:
-        start = doubled_cycles(field, point, **_pick(options, ("amplitude", "ntst")), **orbit)
+        chosen = {**orbit, **_pick(options, ("amplitude", "ntst", *ORBIT_OPTIONS), "doubled cycles")}
+        start = doubled_cycles(field, point, **chosen)
         new_active = _cycle_active(field, free)
         return BranchSwitch(problem=start.problem, active=new_active, start_tangent=start.start_tangent(new_active),
                             same_unknowns=True, kind="period-doubled cycles")
@@ -82,10 +95,12 @@ def branch_switch(point, rebuild, active, run_active, plugins, options):
             raise ProblemSpecError(
                 f"a branch point of cycles switches onto the second family with the run's active "
                 f"parameters {tuple(run_active)}, not {tuple(active)}")
-        start = cycles_from_branch_point(field, point, run_active, **_pick(options, ("amplitude",)), **orbit)
+        chosen = {**orbit, **_pick(options, ("amplitude", *ORBIT_OPTIONS), "second family of cycles")}
+        start = cycles_from_branch_point(field, point, run_active, **chosen)
         return BranchSwitch(problem=start.problem, active=run_active, start_tangent=start.start_tangent(run_active),
                             same_unknowns=True, kind="second family of cycles")
     if len(free) == 2 and point.kind in _CURVES:
+        _pick(options, (), f"{point.kind} curve of cycles")
         start = _CURVES[point.kind](field, point, free)
         return BranchSwitch(problem=start.problem, active=start.active, start_tangent=start.tangent,
                             extrema=start.curve_parameters, kind=f"{point.kind} curve of cycles")

@@ -26,7 +26,7 @@ from contcore.settings import Settings
 from contcore.study import Study
 from contcore_coll.mesh_adaptation import MeshAdaptation
 from contcore_ep import equilibrium_problem, hopf_data
-from contcore_po import cycles_from_hopf, fixed_period_family
+from contcore_po import fixed_period_family
 from contcore_recipes.outputs import add_orbit_outputs, add_torus_outputs
 from contcore_recipes.frc import PO_SETTINGS
 
@@ -83,12 +83,13 @@ def large_period_cycles(study: Study, rom, po_run: str, *, hb: int = 0, period: 
             f"`period` = {period} must exceed the period {2 * np.pi / data.omega:.6g} of the cycles "
             "born at the HB point"
         )
-    start = cycles_from_hopf(field, x=x, p=p, omega=data.omega, eigenvector=data.vector, amplitude=amplitude,
-                             ntst=ntst, parent=(po_run, point.label), period_threshold=0.999 * period,
-                             adaptation=adaptation)
     bounds = {"Omega": tuple(omega_range or po.settings["bounds"]["Omega"]), "T": (0.0, float(period))}
-    return study.run(name, add_torus_outputs(start.problem, rom, outputs, omega_range=bounds["Omega"]), bounds=bounds,
-                     settings=settings or APPROACH_SETTINGS, **start.study_arguments(("Omega", "T")))
+    return study.continue_from(
+        po_run, point.label, name=name, active=("Omega", "T"),
+        extend=lambda problem: add_torus_outputs(problem, rom, outputs, omega_range=bounds["Omega"]),
+        options={"field": field, "amplitude": amplitude, "ntst": ntst, "period_threshold": 0.999 * period,
+                 "adaptation": adaptation},
+        bounds=bounds, uz={}, stop={}, settings=settings or APPROACH_SETTINGS)
 
 
 def tinf_curve(study: Study, rom, run: str, *, eps_range=(1e-4, 0.05), omega_range=None,

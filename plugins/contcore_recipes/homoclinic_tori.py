@@ -29,8 +29,7 @@ from contcore.errors import ProblemSpecError
 from contcore.settings import Settings
 from contcore.study import Study
 from contcore_coll.mesh_adaptation import MeshAdaptation
-from contcore_ep import hopf_data
-from contcore_po import cycles_from_hopf, segment_of
+from contcore_po import segment_of
 from contcore_recipes.homoclinic import APPROACH_SETTINGS, TINF_ADAPTATION, frc_po_from_above
 
 ADAPTATION = TINF_ADAPTATION
@@ -82,15 +81,12 @@ def homoclinic_approach(study: Study, rom, *, omega_range=(0.8, 1.3), period: fl
     if not 0 <= hb < len(hbs):
         raise ProblemSpecError(f"`hb` = {hb} but the FRC-PO has {len(hbs)} HB points")
     point = sorted(hbs, key=lambda p: p.params["Omega"])[hb]
-    field = rom.cartesian
-    x, p = point.u[: field.dim], np.array([point.params["Omega"], point.params["eps"]])
-    data = hopf_data(field, x, p)
-    start = cycles_from_hopf(field, x=x, p=p, omega=data.omega, eigenvector=data.vector, amplitude=1e-3,
-                             ntst=ntst, parent=("frc_po", point.label), period_threshold=0.999 * period,
-                             adaptation=adaptation)
-    cycles = study.run(name, start.problem, bounds={"Omega": tuple(omega_range), "T": (0.0, float(period))},
-                       uz={"T": sample_periods}, settings=settings or APPROACH_SETTINGS,
-                       **start.study_arguments(("Omega", "T")))
+    cycles = study.continue_from(
+        "frc_po", point.label, name=name, active=("Omega", "T"),
+        options={"field": rom.cartesian, "amplitude": 1e-3, "ntst": ntst, "period_threshold": 0.999 * period,
+                 "adaptation": adaptation},
+        bounds={"Omega": tuple(omega_range), "T": (0.0, float(period))}, uz={"T": sample_periods}, stop={},
+        settings=settings or APPROACH_SETTINGS)
     T = cycles.column("T")
     turns = np.flatnonzero(np.diff(np.sign(np.diff(T))) < 0) + 1  # maxima of T along the run
     floor = T[turns].max() if turns.size else 0.0
