@@ -18,14 +18,14 @@ import numpy as np
 from contcore.errors import ProblemSpecError
 from contcore.settings import Settings
 from contcore.study import Study
-from contcore_po import cycle_fold_curve, pd_curve
 from contcore_recipes.outputs import add_torus_outputs
 
 log = logging.getLogger(__name__)
 
 CURVE_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=0.5, max_steps=400, directions=(1, -1))
 CURVE_PARAMETERS = ("Omega", "eps")
-_CONSTRUCTORS = {"PD": pd_curve, "SN": cycle_fold_curve}
+#: labels whose curves contcore_po continues (pd_curve, cycle_fold_curve) through continue_from
+_KINDS = ("PD", "SN")
 
 
 def _labelled(branch, kind: str, labels, run: str) -> list:
@@ -75,8 +75,8 @@ def bifurcation_curves(study: Study, rom, qo_run: str, kind: str, *, labels=None
     list of str
         The names of the new runs, in label order.
     """
-    if kind not in _CONSTRUCTORS:
-        raise ProblemSpecError(f"`kind` = {kind!r} must be one of {sorted(_CONSTRUCTORS)}")
+    if kind not in _KINDS:
+        raise ProblemSpecError(f"`kind` = {kind!r} must be one of {sorted(_KINDS)}")
     lo, hi = map(float, eps_range)
     if not 0 < lo < hi:
         raise ProblemSpecError(f"`eps_range` = {eps_range} must satisfy 0 < lo < hi")
@@ -85,10 +85,12 @@ def bifurcation_curves(study: Study, rom, qo_run: str, kind: str, *, labels=None
     prefix = prefix or f"{kind.lower()}_curve_"
     names = []
     for point in _labelled(qo, kind, labels, qo_run):
-        start = _CONSTRUCTORS[kind](rom.cartesian, point, CURVE_PARAMETERS, parent=(qo_run, point.label))
         name = f"{prefix}{point.label}"
-        branch = study.run(name, add_torus_outputs(start.problem, rom, outputs, omega_range=omega), bounds={"Omega": omega, "eps": (lo, hi)},
-                           settings=settings or CURVE_SETTINGS, **start.study_arguments())
+        # the PD / SN curve through the label: contcore_po's switch for two free parameters
+        branch = study.continue_from(
+            qo_run, point.label, name=name, active=CURVE_PARAMETERS, options={"field": rom.cartesian},
+            extend=lambda problem: add_torus_outputs(problem, rom, outputs, omega_range=omega),
+            bounds={"Omega": omega, "eps": (lo, hi)}, uz={}, stop={}, settings=settings or CURVE_SETTINGS)
         log.info("%s: %d points, %s", name, branch.n_points, branch.message)
         names.append(name)
     return names
