@@ -3,7 +3,7 @@
 Run as ``python benchmarks/bench_shell_analysis.py [--quick]``. Rows: SSM O(5) reduction on
 modes 1-2 (1:2), FRC-PO over Omega in [144, 153] and FRC-QO from HB1 at eps = 0.03 (the
 registered recipes' functions), time integration of the full model at 500 steps per period
-by ``contcore_dynamics.integrate_mechanical`` and by ``contcore_shell.period_map`` (which calls
+by ``contcore_dynamics.integrate_mechanical`` and by ``contcore_dynamics.period_map`` (which calls
 ``ShellSystem.internal_force``), and one Newton-Krylov shooting from the SSM prediction.
 Wall times are single runs; the last column is the process's peak resident memory so far
 (``ru_maxrss``), the targets' measure. ``--quick`` skips FRC-QO and shortens the integrations.
@@ -26,10 +26,10 @@ import numpy as np  # noqa: E402
 
 from contcore.study import Study  # noqa: E402
 from contcore_dynamics.implicit_schemes import generalized_alpha  # noqa: E402
+from contcore_dynamics.krylov_shooting import shoot_krylov  # noqa: E402
+from contcore_dynamics.period_map import StepMarcher, march  # noqa: E402
 from contcore_dynamics.structural_integration import integrate_mechanical  # noqa: E402
 from contcore_recipes import frc_po, frc_qo  # noqa: E402
-from contcore_shell.krylov_shooting import shoot_krylov  # noqa: E402
-from contcore_shell.period_map import StepMarcher, march  # noqa: E402
 from contcore_shell.shell_model import shell  # noqa: E402
 from contcore_ssm import reduce  # noqa: E402
 

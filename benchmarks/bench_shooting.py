@@ -1,7 +1,7 @@
 """Continuation of forced periodic orbits by shooting: Krylov corrector vs dense sensitivities.
 
 * coarse shell (72 DOF), 40 Newmark steps per period, 4 continuation steps from Omega = 146:
-  the matrix-free problem (``contcore_shell.shooting_continuation``, GMRES corrector) against
+  the matrix-free problem (``contcore_dynamics.krylov_shooting_continuation``, GMRES corrector) against
   ``contcore_dynamics.shooting_problem`` with ``StructuralShooting`` (the full discrete
   sensitivity matrix every evaluation, sparse-LU corrector);
 * the paper's shell (1320 DOF): one period march at 200 steps, one dense-sensitivity
@@ -20,13 +20,13 @@ import numpy as np  # noqa: E402
 
 from contcore import Settings, continuation  # noqa: E402
 from contcore_dynamics.implicit_schemes import newmark  # noqa: E402
+from contcore_dynamics.krylov_shooting import LinearModes, shoot_krylov  # noqa: E402
+from contcore_dynamics.krylov_shooting_continuation import krylov_shooting_problem  # noqa: E402
+from contcore_dynamics.period_map import StepMarcher, march  # noqa: E402
 from contcore_dynamics.shooting import StructuralShooting  # noqa: E402
 from contcore_dynamics.shooting_continuation import shooting_problem  # noqa: E402
 from contcore_dynamics.structural_integration import NewtonSettings  # noqa: E402
-from contcore_shell.krylov_shooting import LinearModes, shoot_krylov  # noqa: E402
-from contcore_shell.period_map import StepMarcher, march  # noqa: E402
 from contcore_shell.shell_model import shell  # noqa: E402
-from contcore_shell.shooting_continuation import shell_shooting_problem  # noqa: E402
 
 SETTINGS = Settings(h0=0.2, hmax=0.4, max_steps=4, directions=(1,), newton_tol=1e-9, krylov_rtol=1e-5)
 
@@ -40,7 +40,7 @@ def timed(fn):
 def coarse():
     system, N, Omega = shell(n_width=2, n_length=4), 40, 146.0
     z0 = shoot_krylov(system, np.zeros(2 * system.n), Omega, steps_per_period=N, tol=1e-11).initial_state
-    free = shell_shooting_problem(system, z0, Omega, steps_per_period=N, length=1e-4)
+    free = krylov_shooting_problem(system, z0, Omega, steps_per_period=N, length=1e-4)
     t_free, b_free = timed(lambda: continuation(free, ("Omega",), settings=SETTINGS))
     dense = StructuralShooting(system=system, steps_per_period=N, scheme=newmark(), newton=NewtonSettings(tol=1e-12))
     t_dense, b_dense = timed(lambda: continuation(shooting_problem(dense, z0, Omega, system.eps), ("Omega",),
@@ -59,7 +59,7 @@ def paper():
     t_dense, _ = timed(lambda: dense(z, 144.0, system.eps))
     modes = LinearModes.of(system)
     z0 = shoot_krylov(system, z, 144.0, steps_per_period=200, tol=1e-10).initial_state
-    problem = shell_shooting_problem(system, z0, 144.0, steps_per_period=200, modes=modes, length=2e-2)
+    problem = krylov_shooting_problem(system, z0, 144.0, steps_per_period=200, modes=modes, length=2e-2)
     settings = Settings(h0=0.5, hmax=0.5, max_steps=2, directions=(1,), newton_tol=1e-9, krylov_rtol=1e-5)
     t_cont, branch = timed(lambda: continuation(problem, ("Omega",), settings=settings))
     work = branch.settings["work"]

@@ -42,8 +42,8 @@ from contcore_recipes.frc import frc_po, frc_qo  # noqa: E402
 from contcore_recipes.torus_comparison import (  # noqa: E402
     cycle_state_samples, full_run, section_curve, section_distances, torus_surface,
 )
+from contcore_dynamics.torus_reference import curve_distance  # noqa: E402
 from contcore_shell import shell  # noqa: E402
-from contcore_shell.torus_reference import curve_distance  # noqa: E402
 from contcore_ssm import reduce  # noqa: E402
 
 OUTPUTS = ("z_out1", "z_out2")

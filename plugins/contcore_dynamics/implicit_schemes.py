@@ -15,6 +15,11 @@ i.e. the balance holds at the intermediate points ``n + 1 - alpha_m`` (inertia) 
 ``n + 1 - alpha_f`` (internal and external forces, interpolated between the end points as
 in Erlicher, Bonaventura and Bursi, Comput. Mech. 28, 2002, which keeps second order for
 nonlinear forces). ``alpha_m = alpha_f = 0`` is Newmark's method.
+
+:class:`ImplicitScheme` evaluates these updates, the balance residual and its tangent in
+``a_{n+1}``; every marcher of this package (:mod:`contcore_dynamics.structural_integration`,
+:mod:`contcore_dynamics.period_map`) builds its step from them, so there is one copy of the
+step equations.
 """
 
 from __future__ import annotations
@@ -48,6 +53,33 @@ class ImplicitScheme:
     def second_order(self) -> bool:
         """Whether ``gamma = 1/2 - alpha_m + alpha_f`` (the second-order condition)."""
         return abs(self.gamma - (0.5 - self.alpha_m + self.alpha_f)) < 1e-14
+
+    def predict(self, x, v, a, h: float):
+        """``(x_p, v_p)``: the parts of ``x_{n+1}, v_{n+1}`` known before ``a_{n+1}``."""
+        return x + h * v + h * h * (0.5 - self.beta) * a, v + h * (1 - self.gamma) * a
+
+    def correct(self, xp, vp, a1, h: float):
+        """``(x_{n+1}, v_{n+1})`` of the predictor ``(x_p, v_p)`` and an iterate ``a_{n+1}``."""
+        return xp + h * h * self.beta * a1, vp + h * self.gamma * a1
+
+    def history(self, inertia, g):
+        """``alpha_m M a_n + alpha_f g_n`` from ``inertia = M a_n``: the old step's share of the balance."""
+        return self.alpha_m * inertia + self.alpha_f * g
+
+    def residual(self, inertia, history, g1):
+        """The balance ``(1 - alpha_m) M a_{n+1} + history + (1 - alpha_f) g_{n+1}``.
+
+        ``inertia = M a_{n+1}``, ``history`` from :meth:`history`, ``g1 = C v + K x + f - F``
+        at step ``n + 1``.
+        """
+        return (1 - self.alpha_m) * inertia + history + (1 - self.alpha_f) * g1
+
+    def tangent(self, M, C, K, h: float):
+        """``d residual / d a_{n+1} = (1 - alpha_m) M + (1 - alpha_f)(h gamma C + h^2 beta K)``.
+
+        ``C`` and ``K`` are the tangent damping and stiffness ``C + f_v``, ``K + f_x``.
+        """
+        return (1 - self.alpha_m) * M + (1 - self.alpha_f) * (h * self.gamma * C + h * h * self.beta * K)
 
 
 def generalized_alpha(rho_inf: float = 0.9) -> ImplicitScheme:

@@ -101,9 +101,8 @@ class _Marcher:
         return self.K + fx, self.C + fv
 
     def tangent(self, x, v):
-        s, h = self.scheme, self.h
         kt, ct = self.tangents(x, v)
-        return (1 - s.alpha_m) * self.M + (1 - s.alpha_f) * (h * s.gamma * ct + h * h * s.beta * kt)
+        return self.scheme.tangent(self.M, ct, kt, self.h)
 
     def factor(self, x, v):
         self.lu = splu(sp.csc_matrix(self.tangent(x, v)))
@@ -113,10 +112,6 @@ class _Marcher:
         """``a_0 = M^{-1}(F_0 - C v_0 - K x_0 - f(x_0, v_0))``."""
         return splu(sp.csc_matrix(self.M)).solve(load - self.internal(x, v))
 
-    def predict(self, x, v, a):
-        s, h = self.scheme, self.h
-        return x + h * v + h * h * (0.5 - s.beta) * a, v + h * (1 - s.gamma) * a
-
     def step(self, x, v, a, g, load_next):
         """One step from ``(x, v, a)`` with ``g = C v + K x + f - F_n``; ``None`` on failure.
 
@@ -125,17 +120,17 @@ class _Marcher:
         meaningful when the stiffness forces exceed the inertia by orders of magnitude.
         """
         s, h = self.scheme, self.h
-        xp, vp = self.predict(x, v, a)
-        ma_old = s.alpha_m * (self.M @ a) + s.alpha_f * g
+        xp, vp = s.predict(x, v, a, h)
+        ma_old = s.history(self.M @ a, g)
         load_size = float(np.max(np.abs(load_next)))
         a1 = a.copy()
         previous = None
         fresh = False
         for it in range(1, self.newton.max_iter + 1):
-            x1, v1 = xp + h * h * s.beta * a1, vp + h * s.gamma * a1
+            x1, v1 = s.correct(xp, vp, a1, h)
             force, force_size = self.internal_parts(x1, v1)
             inertia = self.M @ a1
-            residual = (1 - s.alpha_m) * inertia + ma_old + (1 - s.alpha_f) * (force - load_next)
+            residual = s.residual(inertia, ma_old, force - load_next)
             size = float(np.max(np.abs(residual)))
             if not np.isfinite(size):
                 return None
@@ -156,7 +151,7 @@ class _Marcher:
             if self.linear:
                 self.n_iterations += it
                 self.max_step_iterations = max(self.max_step_iterations, it)
-                x1, v1 = xp + h * h * s.beta * a1, vp + h * s.gamma * a1
+                x1, v1 = s.correct(xp, vp, a1, h)
                 return x1, v1, a1, self.internal(x1, v1) - load_next
         return None
 

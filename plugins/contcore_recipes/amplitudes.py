@@ -1,9 +1,9 @@
 """Amplitudes ``||output||_inf`` of the full system along reduced-model runs.
 
 The maximum of ``|w . x|`` over a periodic orbit (one angle) or an invariant torus (two
-angles) is found on a uniform grid of the angles and refined by a parabola through the
-largest sample and its periodic neighbours along each angle, which makes the sampling
-error fourth order in the grid spacing instead of second.
+angles) is found on a uniform grid of the angles and refined between the samples
+(:func:`contcore_dynamics.periodic_maximum.refined_periodic_max`, fourth order in the grid
+spacing).
 """
 
 from __future__ import annotations
@@ -12,30 +12,8 @@ import numpy as np
 
 from contcore.errors import ProblemSpecError
 from contcore.study import Study
+from contcore_dynamics.periodic_maximum import refined_periodic_max
 from contcore_po.periodic_orbit import segment_of
-
-
-def refined_periodic_max(values: np.ndarray) -> float:
-    """``max |values|`` of samples of a smooth function periodic along every axis.
-
-    Each axis must sample one period without repeating the first sample.
-    """
-    a = np.abs(values)
-    idx = np.unravel_index(int(np.argmax(a)), a.shape)
-    peak = a[idx]
-    gain = 0.0
-    for axis, n in enumerate(a.shape):
-        if n < 3:
-            continue
-        lo = list(idx)
-        hi = list(idx)
-        lo[axis] = (idx[axis] - 1) % n
-        hi[axis] = (idx[axis] + 1) % n
-        y0, y2 = a[tuple(lo)], a[tuple(hi)]
-        curvature = y0 - 2 * peak + y2
-        if curvature < 0:
-            gain += -((y2 - y0) ** 2) / (8 * curvature)
-    return float(peak + gain)
 
 
 def forced_response_interpolant(rom, lo: float, hi: float, tol: float = 1e-10, max_nodes: int = 64):

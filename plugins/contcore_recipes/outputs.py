@@ -14,7 +14,7 @@ mesh of the problem it is re-created for) and can be events (``uz={"amp.x1": [0.
 * forced collocation orbits of the full system: the base points interpolated by a periodic
   cubic spline onto ``n_samples`` uniform times.
 
-The maxima are refined by :func:`contcore_recipes.amplitudes.refined_periodic_max`.
+The maxima are refined by :func:`contcore_dynamics.periodic_maximum.refined_periodic_max`.
 """
 
 from __future__ import annotations
@@ -25,7 +25,8 @@ from scipy.interpolate import CubicSpline
 from contcore.problem import ProblemBuilder
 from contcore.rebuild import RebuildSpec
 from contcore_coll.mesh import Mesh
-from contcore_recipes.amplitudes import forced_response_interpolant, refined_periodic_max
+from contcore_dynamics.periodic_maximum import refined_periodic_max
+from contcore_recipes.amplitudes import forced_response_interpolant
 from contcore_recipes.rebuilders import full_system, reduced_model
 
 

@@ -5,13 +5,13 @@ full system, ``z(s, t) = W(p(zeta(s + t), Omega t)) + eps X_0(Omega t)``; its se
 period-``2 pi / Omega`` map (forcing phase 0) is the closed curve ``z(s, 0)``, ``s in [0, T_s)``
 (spec ssm.md §5.2-5.3).  The full model is marched from a point of that curve with a fixed
 number of generalized-alpha steps per period
-(:func:`contcore_shell.period_map.march`, any :class:`~contcore_model.MechanicalSystem`, one
+(:func:`contcore_dynamics.period_map.march`, any :class:`~contcore_model.MechanicalSystem`, one
 continuous run) and compared in the plane of outputs and their rates
-``y = (w_i . x, w_i . x' / Omega)`` (:func:`contcore_shell.torus_reference.output_plane`):
+``y = (w_i . x, w_i . x' / Omega)`` (:func:`contcore_dynamics.torus_reference.output_plane`):
 
 * ``off_curve = max_k dist(y_k, Gamma)`` over the returns ``y_k`` (does the full model stay on
   the predicted torus?) and the Hausdorff distance, which also counts the parts of the curve
-  the returns have not visited yet (:func:`contcore_shell.torus_reference.curve_distance`);
+  the returns have not visited yet (:func:`contcore_dynamics.torus_reference.curve_distance`);
   both divided by the curve's diameter.
 
 Everything here handles full states in chunks of columns, so ``n = 1320`` models with
@@ -25,9 +25,9 @@ from attrs import frozen
 
 from contcore.errors import ProblemSpecError
 from contcore_dynamics.implicit_schemes import generalized_alpha
+from contcore_dynamics.period_map import StepMarcher, march
+from contcore_dynamics.torus_reference import curve_distance, output_plane
 from contcore_recipes.validation import cycle_samples
-from contcore_shell.period_map import StepMarcher, march
-from contcore_shell.torus_reference import curve_distance, output_plane
 
 CHUNK = 500  # full states mapped at once
 

@@ -2,10 +2,10 @@ r"""FRC of periodic orbits of a finite-element model by Newmark shooting and the
 
 The paper's shell reference (Appendix C: COCO's shooting toolbox, Newmark, 200 steps per
 period, maximal step 0.5, about two days): the orbit at the start frequency is found by
-Newton-Krylov shooting (:func:`~contcore_shell.krylov_shooting.shoot_krylov`) from the linear
+Newton-Krylov shooting (:func:`~contcore_dynamics.krylov_shooting.shoot_krylov`) from the linear
 forced response ``(K - Omega^2 M + i Omega C) X = eps (a_c - i a_s)``, far from resonance
 where that guess is within Newton's reach, then continued in ``Omega`` by the atlas with the
-matrix-free problem of :mod:`contcore_shell.shooting_continuation` (GMRES corrector, modal
+matrix-free problem of :mod:`contcore_dynamics.krylov_shooting_continuation` (GMRES corrector, modal
 preconditioner, Floquet multipliers by Ritz values on the lowest modes). SN points are folds
 of the curve and NS points correspond to the ROM's HB points.
 """
@@ -20,8 +20,8 @@ import numpy as np
 from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore.study import Study
-from contcore_shell.krylov_shooting import LinearModes, shoot_krylov
-from contcore_shell.shooting_continuation import shell_shooting_problem
+from contcore_dynamics.krylov_shooting import LinearModes, shoot_krylov
+from contcore_dynamics.krylov_shooting_continuation import krylov_shooting_problem
 
 log = logging.getLogger(__name__)
 
@@ -83,7 +83,7 @@ def frc_po_shooting(study: Study, system, omega_range, *, eps: float | None = No
         start, direction, suffix = (lo, 1, "up") if end == "lo" else (hi, -1, "down")
         orbit = shoot_krylov(system, linear_response_state(system, start, eps), start, eps,
                              steps_per_period=steps_per_period, tol=1e-10)
-        problem = shell_shooting_problem(system, orbit.initial_state, start, eps, steps_per_period=steps_per_period,
+        problem = krylov_shooting_problem(system, orbit.initial_state, start, eps, steps_per_period=steps_per_period,
                                          length=length, n_floquet_modes=n_floquet_modes, modes=modes,
                                          name=f"{system.name}:full-po-shooting")
         run = f"{name}.{suffix}"

@@ -15,9 +15,9 @@ import pytest
 from contcore import Study
 from contcore_beam import beam
 from contcore_dynamics import stroboscopic_section
+from contcore_dynamics.torus_reference import curve_distance
 from contcore_po.periodic_orbit import segment_of
 from contcore_recipes import frc_po, frc_qo
-from contcore_shell.torus_reference import curve_distance
 from contcore_ssm import reduce
 
 

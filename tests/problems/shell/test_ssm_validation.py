@@ -22,11 +22,11 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from contcore.study import Study
+from contcore_dynamics.krylov_shooting import shoot_krylov
 from contcore_dynamics.structural_integration import integrate_mechanical
+from contcore_dynamics.torus_reference import curve_distance, output_plane, stroboscopic_march
 from contcore_recipes import frc_po
-from contcore_shell.krylov_shooting import shoot_krylov
 from contcore_shell.shell_model import shell
-from contcore_shell.torus_reference import curve_distance, output_plane, stroboscopic_march
 from contcore_ssm import reduce
 
 OMEGA = 149.0

@@ -1,10 +1,10 @@
-r"""Matrix-free Newton-Krylov shooting for forced periodic orbits of large FE models.
+r"""Matrix-free Newton-Krylov shooting for forced periodic orbits of large finite-element models.
 
 The orbit's state ``z = (x(0), x'(0))`` at forcing phase 0 solves
 
 .. math:: r(z) = \Phi(z) - z = 0,
 
-``Phi`` the period map of :mod:`contcore_shell.period_map` (``N`` Newmark steps per period
+``Phi`` the period map of :mod:`contcore_dynamics.period_map` (``N`` Newmark steps per period
 ``T = 2 pi / Omega``, acceleration consistent at ``t = 0``). Newton's step solves
 ``(Phi'(z) - I) dz = -r`` by GMRES; the dense ``2n x 2n`` monodromy is never formed:
 
@@ -30,12 +30,12 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 from attrs import field, frozen
 
+from contcore.arrays import readonly_float
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.krylov import gmres
 from contcore_dynamics.implicit_schemes import ImplicitScheme, newmark
-from contcore_recipes.amplitudes import refined_periodic_max
-from contcore_shell.period_map import StepMarcher, march
-from contcore_shell.readonly import readonly_array
+from contcore_dynamics.period_map import StepMarcher, march
+from contcore_dynamics.periodic_maximum import refined_periodic_max
 
 logger = logging.getLogger(__name__)
 
@@ -73,10 +73,10 @@ class LinearModes:
         ``c_j = phi_j^T C phi_j`` [1/s] (exact for Rayleigh damping).
     """
 
-    modes: np.ndarray = field(converter=readonly_array)
-    mass_modes: np.ndarray = field(converter=readonly_array)
-    stiffness: np.ndarray = field(converter=readonly_array)
-    damping: np.ndarray = field(converter=readonly_array)
+    modes: np.ndarray = field(converter=readonly_float)
+    mass_modes: np.ndarray = field(converter=readonly_float)
+    stiffness: np.ndarray = field(converter=readonly_float)
+    damping: np.ndarray = field(converter=readonly_float)
 
     @classmethod
     def of(cls, system) -> "LinearModes":
@@ -107,9 +107,9 @@ class ModalPeriodPreconditioner:
         ``(B_j - I)^{-1}`` per mode, ``B_j`` the mode's period map on ``(q, q')``.
     """
 
-    modes: np.ndarray = field(converter=readonly_array)
-    mass_modes: np.ndarray = field(converter=readonly_array)
-    inverse_blocks: np.ndarray = field(converter=readonly_array)
+    modes: np.ndarray = field(converter=readonly_float)
+    mass_modes: np.ndarray = field(converter=readonly_float)
+    inverse_blocks: np.ndarray = field(converter=readonly_float)
 
     @classmethod
     def build(cls, system, Omega: float, steps_per_period: int, scheme: ImplicitScheme,
@@ -161,7 +161,7 @@ class KrylovOrbit:
         Period integrations done in all (residuals, products and the final one).
     """
 
-    initial_state: np.ndarray = field(converter=readonly_array)
+    initial_state: np.ndarray = field(converter=readonly_float)
     Omega: float
     eps: float
     steps_per_period: int
@@ -293,7 +293,7 @@ def _orbit(system, newton, z, eps, history, krylov) -> KrylovOrbit:
     newton.marcher.factors = []
     _, saved, _ = march(newton.marcher, z, newton.marcher.N, save_every=1)
     n = system.n
-    outputs = {name: readonly_array(system.output_weights(name) @ saved[:n]) for name in system.outputs}
+    outputs = {name: readonly_float(system.output_weights(name) @ saved[:n]) for name in system.outputs}
     return KrylovOrbit(initial_state=z, Omega=newton.marcher.Omega, eps=eps,
                        steps_per_period=newton.marcher.N, outputs=outputs, residual_history=tuple(history),
                        krylov_iterations=tuple(krylov), n_period_marches=newton.n_marches + 1)

@@ -1,12 +1,12 @@
-"""Fixed-step marching through the system's own force methods (``contcore_shell.period_map``)."""
+"""Fixed-step marching through the system's own force methods (``contcore_dynamics.period_map``)."""
 
 import numpy as np
 import pytest
 
 from contcore.errors import ProblemSpecError
 from contcore_dynamics.implicit_schemes import generalized_alpha, newmark
+from contcore_dynamics.period_map import StepMarcher, march
 from contcore_dynamics.structural_integration import NewtonSettings, integrate_mechanical
-from contcore_shell.period_map import StepMarcher, march
 from contcore_model.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 M = np.diag([1.0, 2.0])

@@ -1,4 +1,4 @@
-"""Matrix-free Newmark shooting continued by the kernel (``contcore_shell.shooting_continuation``).
+"""Matrix-free Newmark shooting continued by the kernel (``contcore_dynamics.krylov_shooting_continuation``).
 
 Independent references on a coarse panel (72 DOF): the dense shooting continuation of
 contcore_dynamics (exact discrete sensitivities, sparse-LU corrector, the same Newmark map)
@@ -12,11 +12,11 @@ import pytest
 from contcore import Settings, continuation
 from contcore.errors import ProblemSpecError
 from contcore_dynamics.implicit_schemes import newmark
+from contcore_dynamics.krylov_shooting import LinearModes, shoot_krylov
+from contcore_dynamics.krylov_shooting_continuation import initial_state, ritz_multipliers, krylov_shooting_problem
 from contcore_dynamics.shooting import StructuralShooting, shoot
 from contcore_dynamics.structural_integration import NewtonSettings
-from contcore_shell.krylov_shooting import LinearModes, shoot_krylov
 from contcore_shell.shell_model import shell
-from contcore_shell.shooting_continuation import initial_state, ritz_multipliers, shell_shooting_problem
 
 N = 20  # coarse in time: both methods march the same discrete map
 OMEGA = 146.0
@@ -34,7 +34,7 @@ def coarse():
 @pytest.fixture(scope="module")
 def free_branch(coarse):
     system, modes, z0 = coarse
-    problem = shell_shooting_problem(system, z0, OMEGA, steps_per_period=N, modes=modes, length=1e-4)
+    problem = krylov_shooting_problem(system, z0, OMEGA, steps_per_period=N, modes=modes, length=1e-4)
     return problem, continuation(problem, ("Omega",), settings=SETTINGS)
 
 
@@ -91,6 +91,6 @@ def test_amplitude_column_is_the_output_maximum_of_the_orbit(coarse, free_branch
 def test_bad_state_is_named(coarse):
     system, modes, _ = coarse
     with pytest.raises(ProblemSpecError, match="`z0`"):
-        shell_shooting_problem(system, np.zeros(3), OMEGA, modes=modes)
+        krylov_shooting_problem(system, np.zeros(3), OMEGA, modes=modes)
     with pytest.raises(ProblemSpecError, match="n_floquet_modes"):
-        shell_shooting_problem(system, np.zeros(2 * system.n), OMEGA, modes=modes, n_floquet_modes=0)
+        krylov_shooting_problem(system, np.zeros(2 * system.n), OMEGA, modes=modes, n_floquet_modes=0)

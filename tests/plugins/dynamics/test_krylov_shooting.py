@@ -1,4 +1,4 @@
-"""Matrix-free Newton-Krylov shooting (``contcore_shell.krylov_shooting``).
+"""Matrix-free Newton-Krylov shooting (``contcore_dynamics.krylov_shooting``).
 
 Independent references: the closed-form periodic response of a linear system (second-order
 convergence of the Newmark orbit to it), the dense monodromy of the discrete period map
@@ -11,12 +11,12 @@ import pytest
 
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore_dynamics.implicit_schemes import generalized_alpha, newmark
+from contcore_dynamics.krylov_shooting import ModalPeriodPreconditioner, shoot_krylov
+from contcore_dynamics.period_map import StepMarcher, march
 from contcore_dynamics.shooting import StructuralShooting, shoot
 from contcore_dynamics.structural_integration import NewtonSettings
-from contcore_shell.krylov_shooting import ModalPeriodPreconditioner, shoot_krylov
-from contcore_shell.period_map import StepMarcher, march
-from contcore_shell.shell_model import shell
 from contcore_model.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
+from contcore_shell.shell_model import shell
 
 M = np.diag([1.0, 2.0])
 K = np.array([[3.0, -1.0], [-1.0, 2.0]])

@@ -6,12 +6,12 @@ units of ``L``), and ``Omega``. The zero function is the scaled shooting residua
 
 .. math:: r(s, \Omega) = S^{-1}\bigl(\Phi(S s; \Omega) - S s\bigr) = 0,
 
-``Phi`` the discrete period map (:mod:`contcore_shell.period_map`, ``N`` Newmark steps per
+``Phi`` the discrete period map (:mod:`contcore_dynamics.period_map`, ``N`` Newmark steps per
 period ``2 pi / Omega``). The function is *matrix-free* (:mod:`contcore.krylov`): its products
 ``r' w`` are forward differences of the period map replayed with the base run's schedule
 (smooth in ``(s, Omega)``), and its preconditioner is the exact modal inverse of
 ``Phi_lin' - I`` of the linear model at the current ``Omega``
-(:class:`~contcore_shell.krylov_shooting.ModalPeriodPreconditioner`).
+(:class:`~contcore_dynamics.krylov_shooting.ModalPeriodPreconditioner`).
 
 Stability: the Floquet multipliers are the Ritz values of the monodromy on the span ``V_k`` of
 the first ``k`` linear modes (displacement and velocity), ``W_k^T Phi' V_k`` with ``W_k`` the
@@ -29,9 +29,9 @@ from attrs import frozen
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
 from contcore_dynamics.implicit_schemes import ImplicitScheme, newmark
+from contcore_dynamics.krylov_shooting import LinearModes, ModalPeriodPreconditioner
+from contcore_dynamics.period_map import StepMarcher, march
 from contcore_po.floquet import bifurcation_tests, is_neimark_sacker
-from contcore_shell.krylov_shooting import LinearModes, ModalPeriodPreconditioner
-from contcore_shell.period_map import StepMarcher, march
 
 
 @frozen(kw_only=True, eq=False)
@@ -162,7 +162,7 @@ def _amplitudes(v, model: ShootingModel):
     return TestResult(values=np.zeros(0), columns=columns)
 
 
-def shell_shooting_problem(system, z0, Omega: float, eps: float | None = None, *, steps_per_period: int = 200,
+def krylov_shooting_problem(system, z0, Omega: float, eps: float | None = None, *, steps_per_period: int = 200,
                            scheme: ImplicitScheme | None = None, length: float | None = None,
                            n_floquet_modes: int = 4, fd_step: float = 1e-7, step_tol: float = 1e-11,
                            modes: LinearModes | None = None, name: str = "shooting"):
@@ -174,7 +174,7 @@ def shell_shooting_problem(system, z0, Omega: float, eps: float | None = None, *
         Any model with sparse ``M, C, K`` (its own force methods are used).
     z0 : (2n,) array
         Guess of ``(x(0), x'(0))`` [m, m/s] at forcing phase 0, e.g. a converged
-        :func:`~contcore_shell.krylov_shooting.shoot_krylov` orbit.
+        :func:`~contcore_dynamics.krylov_shooting.shoot_krylov` orbit.
     Omega : float
         Start frequency [rad/s]; the continuation parameter ``"Omega"``.
     eps : float or None

@@ -1,4 +1,4 @@
-"""Stroboscopic references and curve distances (``contcore_shell.torus_reference``)."""
+"""Stroboscopic references and curve distances (``contcore_dynamics.torus_reference``)."""
 
 import numpy as np
 import pytest
@@ -6,7 +6,7 @@ import pytest
 from contcore.errors import ProblemSpecError
 from contcore_dynamics.implicit_schemes import generalized_alpha
 from contcore_dynamics.structural_integration import NewtonSettings, integrate_mechanical
-from contcore_shell.torus_reference import curve_distance, output_plane, stroboscopic_march
+from contcore_dynamics.torus_reference import curve_distance, output_plane, stroboscopic_march
 from contcore_model.mechanical_system import HarmonicForcing, MechanicalSystem, PolynomialTensor
 
 

@@ -4,9 +4,12 @@ Marches ``M x'' + C x' + K x + f(x, x') = eps (a_c cos(Omega t) + a_s sin(Omega 
 Newmark-family scheme (:class:`contcore_dynamics.implicit_schemes.ImplicitScheme`; the balance
 of that module's docstring) at ``N`` steps per forcing period, calling
 ``system.internal_force`` and ``system.internal_force_jacobian``, so a model with a fast
-element-level force (:class:`contcore_shell.ShellSystem`) is marched at that speed.
+element-level force (a problem package's own ``internal_force``, e.g. the shell's) is marched
+at that speed.
 
-Each step solves the balance for ``a_{n+1}`` by modified Newton with the factorised tangent
+Each step (the equations of :class:`~contcore_dynamics.implicit_schemes.ImplicitScheme`, shared
+with :mod:`contcore_dynamics.structural_integration`) solves the balance for ``a_{n+1}`` by
+modified Newton with the factorised tangent
 
 .. math:: S = (1-\alpha_m) M + (1-\alpha_f)\bigl(h\gamma (C + f_{,v}) + h^2\beta (K + f_{,x})\bigr),
 
@@ -17,7 +20,7 @@ A run records its *schedule*: the factorisation used and the number of iteration
 every step. Replaying a schedule from another initial state gives a map that is a smooth
 function of the initial state (same operations, no convergence tests), so finite differences
 of replayed runs are accurate derivatives of the period map: this is how
-:mod:`contcore_shell.krylov_shooting` forms monodromy-vector products.
+:mod:`contcore_dynamics.krylov_shooting` forms monodromy-vector products.
 """
 
 from __future__ import annotations
@@ -112,10 +115,8 @@ class StepMarcher:
 
     def factor(self, x, v) -> int:
         """Factorise the tangent at ``(x, v)``; returns its index in ``self.factors``."""
-        s, h = self.s, self.h
         fx, fv = self.system.internal_force_jacobian(x, v)
-        tangent = (1 - s.alpha_m) * self.M + (1 - s.alpha_f) * (h * s.gamma * (self.C + fv)
-                                                                 + h * h * s.beta * (self.K + fx))
+        tangent = self.s.tangent(self.M, self.C + fv, self.K + fx, self.h)
         self.factors.append(splu(sp.csc_matrix(tangent)))
         return len(self.factors) - 1
 
@@ -133,9 +134,8 @@ class StepMarcher:
         ``guess`` is the first iterate of ``a_{n+1}`` (default ``a_n``).
         """
         s, h = self.s, self.h
-        xp = x + h * v + h * h * (0.5 - s.beta) * a
-        vp = v + h * (1 - s.gamma) * a
-        old = s.alpha_m * (self.M @ a) + s.alpha_f * g
+        xp, vp = s.predict(x, v, a, h)
+        old = s.history(self.M @ a, g)
         load = self.load(k + 1)
         a1 = a.copy() if guess is None else guess
         refactors = []
@@ -143,10 +143,10 @@ class StepMarcher:
         it = 0
         planned = None if replay is None else dict(replay[1])
         while True:
-            x1, v1 = xp + h * h * s.beta * a1, vp + h * s.gamma * a1
+            x1, v1 = s.correct(xp, vp, a1, h)
             internal, size = self.balance_terms(x1, v1)
             inertia = self.M @ a1
-            residual = (1 - s.alpha_m) * inertia + old + (1 - s.alpha_f) * (internal - load)
+            residual = s.residual(inertia, old, internal - load)
             norm = float(np.max(np.abs(residual)))
             if not np.isfinite(norm):
                 raise ConvergenceError(f"step {k + 1}: the balance residual is not finite; the state "

@@ -20,7 +20,7 @@ from attrs import frozen
 
 from contcore.errors import ProblemSpecError
 from contcore_dynamics.implicit_schemes import ImplicitScheme, generalized_alpha
-from contcore_shell.period_map import StepMarcher, march
+from contcore_dynamics.period_map import StepMarcher, march
 
 
 def stroboscopic_march(system, z0, Omega: float, n_periods: int, *, steps_per_period: int = 500,
