@@ -2,9 +2,11 @@
 
 import json
 import random
+import shutil
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -135,9 +137,10 @@ def test_plot_defaults_are_the_axes_the_problem_declares(study, capsys):
     assert written == str(study / "figures" / "Omega_x1.png")
 
 
-def test_continue_from_an_sn_label_with_two_parameters_runs_its_fold_curve(study, capsys):
+def test_continue_from_an_sn_label_with_two_parameters_runs_its_fold_curve(study, capsys, tmp_path):
     """``contcore continue`` is Study.continue_from: SN of the FRC-PO + (Omega, eps) -> the fold curve,
     which starts at the SN and on which eps moves (a curve in the parameter plane)."""
+    study = Path(shutil.copytree(study, tmp_path / "copy"))  # the module's study keeps its one run
     manifest = json.loads((study / "frc_po" / "run.json").read_text())
     sn = next(p for p in manifest["special_points"] if p["type"] == "SN")
     assert main(["continue", str(study / "frc_po"), "--label", str(sn["label"]), "--active", "Omega,eps",

@@ -6,7 +6,7 @@ import attrs
 import numpy as np
 import pytest
 
-from contcore import Settings, Study, hookimpl
+from contcore import ProblemSpecError, Settings, Study, hookimpl
 from contcore.plugin_manager import get_plugin_manager
 from contcore.rebuild import RebuildSpec
 from contcore.registry import RebuilderEntry
@@ -78,3 +78,12 @@ def test_hb_with_two_parameters_continues_the_hopf_curve(study):
     A, B = curve.columns["A"], curve.columns["B"]
     assert np.ptp(A) > 0.5 and np.max(np.abs(B - 1 - A ** 2)) < 1e-9
     assert np.max(np.abs(curve.columns["omega"] - A)) < 1e-8
+
+
+def test_an_unknown_switch_option_is_refused_by_name(study):
+    study, pm = study
+    run = study.run("zero2", equilibrium_problem(_model("transcritical"), [0.0], [-0.5]), ["p"],
+                    bounds={"p": (-0.5, 0.5)}, settings=Settings(h0=0.1, hmax=0.2, directions=(1,)))
+    (bp,) = run.special("BP")
+    with pytest.raises(ProblemSpecError, match=r"unknown switch option\(s\) \['stepp'\]; it takes \['field', 'step'\]"):
+        study.continue_from("zero2", bp.label, options={"stepp": 1e-3}, plugins=pm)
