@@ -6,11 +6,13 @@ monitor functions are copied unchanged into a new problem, so the orbit equation
 condition and the continuation parameters are exactly those of the one-parameter runs.  The
 equations of :mod:`contcore_po.codim2.eigenfunction` are appended.  The one-parameter
 ``po.floquet`` test is left out (its PD or SN test function vanishes identically on the
-curve); a test without events records the multipliers instead.
+curve); the test ``codim2.floquet`` records the multipliers and locates the codimension-two
+points of :mod:`contcore_po.codim2.cycle_points` instead.
 """
 
 from __future__ import annotations
 
+import attrs
 import numpy as np
 
 from contcore.errors import ProblemSpecError
@@ -20,13 +22,16 @@ from contcore_coll.segment import CollocationSegment
 from contcore_ep.fold_curve import check_curve_parameters
 from contcore_ep.two_parameter_start import CurveStart
 from contcore_model.vector_field import VectorField
+from contcore_po.codim2.cycle_points import EVENTS, classify_point, point_tests
 from contcore_po.codim2.eigenfunction import EigenfunctionEquations
-from contcore_po.periodic_orbit import (PERIOD, OrbitSpec, multipliers_at, orbit_problem, rotations_of,
-                                        segment_of)
+from contcore_po.periodic_orbit import (PERIOD, OrbitSpec, multiplier_error, multipliers_at, orbit_problem,
+                                        rotations_of, segment_of)
 from contcore_po.phase_condition import PhaseCondition
 
 #: largest distance of the critical multiplier from +-1 accepted at a start point
 START_TOLERANCE = 0.1
+#: multiplier error above which the codimension-two multiplier tests pause (as on cycle branches)
+TRIVIAL_TOL = attrs.fields(OrbitSpec).trivial_tol.default
 
 
 def copy_orbit(builder: ProblemBuilder, base: Problem) -> None:
@@ -61,10 +66,15 @@ def orbit_unknowns(field: VectorField, point):
     return segment, v
 
 
-def _floquet_columns(segment: CollocationSegment, sign: float, v: np.ndarray) -> TestResult:
+def _floquet_columns(segment: CollocationSegment, sign: float, z: np.ndarray) -> TestResult:
+    """The multipliers, and the codimension-two tests of :mod:`contcore_po.codim2.cycle_points`."""
+    v, w = z[: segment.n_unknowns], z[segment.n_unknowns : segment.n_unknowns + segment.n_states]
     floquet = multipliers_at(segment, v)
     mu = floquet.multipliers
     critical = mu[int(np.argmin(np.abs(mu - sign)))]
+    curve = "PD" if sign < 0 else "LPC"
+    values, extra = point_tests(segment, v, mu, curve, orientation=w[: segment.dim],
+                                reliable=multiplier_error(floquet) <= TRIVIAL_TOL)
     columns = {
         "multipliers": mu,
         "n_unstable": floquet.count_unstable(),
@@ -72,8 +82,14 @@ def _floquet_columns(segment: CollocationSegment, sign: float, v: np.ndarray) ->
         "critical_error": float(abs(critical - sign)),
         "period": segment.period(v),
         "floquet.trivial_error": floquet.trivial_error,
+        **extra,
     }
-    return TestResult(values=np.zeros(0), columns=columns)
+    return TestResult(values=values, columns=columns)
+
+
+def _classify(segment: CollocationSegment, sign: float, z: np.ndarray, event: str):
+    mu = multipliers_at(segment, z[: segment.n_unknowns]).multipliers
+    return classify_point(mu, "PD" if sign < 0 else "LPC", event)
 
 
 def eigenfunction_curve(field: VectorField, point, params, sign: float, *, name: str,
@@ -114,7 +130,9 @@ def eigenfunction_curve(field: VectorField, point, params, sign: float, *, name:
             return PhaseCondition.from_orbit(mesh, z[:nx].reshape(-1, dim))
     b.add_zero("eig", equations.residual, np.concatenate(iz), dim=equations.n_rows,
                jac=equations.jacobian, data=phase, update=update)
-    b.add_test("codim2.floquet", lambda z, d: _floquet_columns(segment, sign, z), iv, events=())
+    b.add_test("codim2.floquet", lambda z, d: _floquet_columns(segment, sign, z), np.concatenate(iz),
+               events=EVENTS["PD" if sign < 0 else "LPC"],
+               classify=lambda z, d, event: _classify(segment, sign, z, event))
     b.set_metadata("codim2.sign", float(sign))
     if field.rebuild is not None:
         b.set_rebuild("po.eigenfunction-curve", field=field.rebuild.as_json(), params=list(params),

@@ -21,7 +21,9 @@ the angle ``theta`` as an unknown).  Unknowns added: ``2 N dim + 1``; equations 
 
 Strong resonances are zeros of ``theta - 2 pi / q``: ``R1`` (``theta = 0``, 1:1, where the
 curve meets a fold-of-cycles curve), ``R2`` (``theta = pi``, 1:2, meets a PD curve), ``R3``
-(``theta = 2 pi / 3``) and ``R4`` (``theta = pi / 2``).  Columns: ``ns.theta``,
+(``theta = 2 pi / 3``) and ``R4`` (``theta = pi / 2``).  The other codimension-two points
+(``LPNS``, ``PDNS``, ``NSNS``, Chenciner ``CH``) are those of
+:mod:`contcore_po.codim2.cycle_points`.  Columns: ``ns.theta``, ``ns.d``,
 ``ns.rotation`` (``theta / 2 pi``), ``multipliers``, ``critical_error`` (distance of the
 multipliers of the one-parameter machinery from ``e^{i theta}``), ``period``.
 """
@@ -39,9 +41,11 @@ from contcore_ep.fold_curve import check_curve_parameters
 from contcore_ep.two_parameter_start import CurveStart
 from contcore_model.vector_field import VectorField
 from contcore_po.codim2.eigenfunction import EigenfunctionEquations
-from contcore_po.codim2.extended_orbit import START_TOLERANCE, copy_orbit, orbit_unknowns
+from contcore_po.codim2.cycle_points import EVENTS, classify_point, point_tests
+from contcore_po.codim2.extended_orbit import START_TOLERANCE, TRIVIAL_TOL, copy_orbit, orbit_unknowns
 from contcore_po.floquet import variational_solution
-from contcore_po.periodic_orbit import PERIOD, OrbitSpec, multipliers_at, orbit_problem, rotations_of
+from contcore_po.periodic_orbit import (PERIOD, OrbitSpec, multiplier_error, multipliers_at, orbit_problem,
+                                        rotations_of)
 
 #: the resonance events and their angles theta = 2 pi / q
 RESONANCES = (("R1", 0.0), ("R2", np.pi), ("R3", 2.0 * np.pi / 3.0), ("R4", np.pi / 2.0))
@@ -142,16 +146,26 @@ def _start_eigenfunction(segment: CollocationSegment, v: np.ndarray):
 def _columns(segment: CollocationSegment, nx: int, z: np.ndarray) -> TestResult:
     nv = segment.n_unknowns
     v, theta = z[:nv], float(z[nv + 2 * nx])
-    mu = multipliers_at(segment, v).multipliers
+    floquet = multipliers_at(segment, v)
+    mu = floquet.multipliers
     target = np.exp(1j * theta)
+    points, extra = point_tests(segment, v, mu, "NS", theta=theta,
+                                reliable=multiplier_error(floquet) <= TRIVIAL_TOL)
     columns = {
         "ns.theta": theta,
         "ns.rotation": theta / (2.0 * np.pi),
         "multipliers": mu,
         "critical_error": float(np.min(np.abs(mu - target))) if mu.size else np.nan,
         "period": segment.period(v),
+        **extra,
     }
-    return TestResult(values=[theta - angle for _, angle in RESONANCES], columns=columns)
+    return TestResult(values=[theta - angle for _, angle in RESONANCES] + points, columns=columns)
+
+
+def _classify(segment: CollocationSegment, nx: int, z: np.ndarray, event: str):
+    nv = segment.n_unknowns
+    mu = multipliers_at(segment, z[:nv]).multipliers
+    return classify_point(mu, "NS", event, float(z[nv + 2 * nx]))
 
 
 def ns_curve(field: VectorField, point, params, *, name: str = "ns_curve", parent=None) -> CurveStart:
@@ -174,7 +188,8 @@ def ns_curve(field: VectorField, point, params, *, name: str = "ns_curve", paren
     -------
     CurveStart
         Problem with unknown slices ``po.x``, ``po.T`` (autonomous), ``po.p``, ``ns.wr``,
-        ``ns.wi``, ``ns.theta``; events ``R1`` .. ``R4`` (strong resonances 1:1 .. 1:4);
+        ``ns.wi``, ``ns.theta``; events ``R1`` .. ``R4`` (strong resonances 1:1 .. 1:4),
+        ``LPNS``, ``PDNS``, ``NSNS``, ``CH``;
         columns as in the module docstring.
     """
     params = check_curve_parameters(field, params)
@@ -198,7 +213,8 @@ def ns_curve(field: VectorField, point, params, *, name: str = "ns_curve", paren
                jac=lambda z, ref: equations.jacobian(z, ref), data=np.concatenate([wr, wi]),
                update=lambda z, ref: z[segment.n_unknowns : segment.n_unknowns + 2 * nx].copy())
     b.add_test("ns.resonances", lambda z, d: _columns(segment, nx, z), iz,
-               events=tuple(code for code, _ in RESONANCES))
+               events=tuple(code for code, _ in RESONANCES) + EVENTS["NS"],
+               classify=lambda z, d, event: _classify(segment, nx, z, event))
     b.set_metadata("codim2.ns", 1.0)
     active = params + ((PERIOD,) if field.autonomous else ())
     return CurveStart(problem=b.build(), active=active, curve_parameters=params, parent=parent)
