@@ -107,3 +107,20 @@ def transformed(field: VectorField) -> VectorField:
             return np.linalg.solve(jac, fx)
         return np.linalg.solve(np.moveaxis(jac, (0, 1), (-2, -1)), fx.T[..., None])[..., 0].T
     return VectorField(dim=field.dim, parameters=field.parameters, f=g, name=f"transformed {field.name}")
+
+
+def _cusp(x, p):
+    mu, nu = p
+    s = x[0] ** 2 + x[1] ** 2
+    g = mu + nu * (s - 1) - (s - 1) ** 3
+    return np.array([x[0] * g - x[1], x[1] * g + x[0], (nu - 0.48) * x[2],
+                     (nu - 0.12) * x[3] - 0.3 * x[4], 0.3 * x[3] + (nu - 0.12) * x[4]])
+
+
+#: ``r' = r g(r^2)``, ``g = mu + nu (s - 1) - (s - 1)^3``, ``theta' = 1``: folds of cycles on
+#: ``nu = 3 sigma^2, mu = -2 sigma^3`` (``sigma = r^2 - 1``), a cusp of cycles at the origin
+#: with ``b = -+ 24 pi sigma (1 + sigma)^{3/2}``; blocks ``z' = (nu - 0.48) z`` (a multiplier +1,
+#: 1:1 resonance, at ``nu = 0.48``) and ``u' = (nu - 0.12) u + 0.3 J u`` (a pair on the unit
+#: circle at ``nu = 0.12``)
+CUSP = VectorField(dim=5, parameters=("mu", "nu"), f=_cusp, dfdx=complex_step_jacobian(_cusp),
+                   name="cusp of cycles")
