@@ -90,13 +90,15 @@ def neimark_sacker_coefficient(jets: PoincareMap, theta: float | None = None) ->
     mu, q, p = _eigenpair(a, np.exp(1j * abs(theta)))
     theta = float(np.angle(mu))
     qr, qi = np.real(q), np.imag(q)
-    d3 = jets.jets(np.column_stack([qr, qi, qr + qi, qr - qi]), order=3)[2]
+    _, d2, d3 = jets.jets(np.column_stack([qr, qi, qr + qi, qr - qi]), order=3)
     c_aab = (d3[:, 2] - d3[:, 3] - 2.0 * d3[:, 1]) / 6.0
     c_abb = (d3[:, 2] + d3[:, 3] - 2.0 * d3[:, 0]) / 6.0
     cqqq_bar = d3[:, 0] + c_abb + 1j * (c_aab + d3[:, 1])
+    b_ab = (d2[:, 2] - d2[:, 3]) / 4.0
+    bqq, bqq_bar = d2[:, 0] - d2[:, 1] + 2j * b_ab, d2[:, 0] + d2[:, 1]
     eye = np.eye(a.shape[0])
-    h11 = np.linalg.solve(eye - a, np.real(jets.second(q, np.conj(q))))
-    h20 = np.linalg.solve(np.exp(2j * theta) * eye - a, jets.second(q, q))
-    total = (np.vdot(p, cqqq_bar) + 2.0 * np.vdot(p, jets.second(q, h11))
-             + np.vdot(p, jets.second(np.conj(q), h20)))
+    h11 = np.linalg.solve(eye - a, bqq_bar)
+    h20 = np.linalg.solve(np.exp(2j * theta) * eye - a, bqq)
+    bq_h11, bqbar_h20 = jets.second_many([(q, h11), (np.conj(q), h20)])
+    total = np.vdot(p, cqqq_bar) + 2.0 * np.vdot(p, bq_h11) + np.vdot(p, bqbar_h20)
     return float(0.5 * np.real(np.exp(-1j * theta) * total))

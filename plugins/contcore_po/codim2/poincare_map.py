@@ -70,8 +70,10 @@ VALUE_THIRD_STEP = 2e-3
 class _Derivatives:
     """``A``, ``B`` and ``C`` of the field at the points ``x`` (``(dim, m)``), times ``t``.
 
-    With an analytic Jacobian ``B`` and ``C`` are central and (Richardson-extrapolated)
-    second differences of ``f_x``; otherwise differences of ``f`` along lines.
+    The forms act on ``k`` directions at once, arrays ``(dim, m, k)`` (one field call for all
+    ``m k`` points; each direction its own difference step).  With an analytic Jacobian ``B``
+    and ``C`` are central and (Richardson-extrapolated) second differences of ``f_x``;
+    otherwise differences of ``f`` along lines.
     """
 
     segment: CollocationSegment
@@ -81,67 +83,70 @@ class _Derivatives:
     jac: np.ndarray = field(init=False)
 
     def __attrs_post_init__(self):
-        object.__setattr__(self, "jac", self._jacobian(self.x))
+        object.__setattr__(self, "jac", np.asarray(self.segment.field.jacobian_x(self.x, self.p, self.t), float))
 
     @property
     def _analytic(self) -> bool:
         return self.segment.field.dfdx is not None
 
-    def _jacobian(self, x):
-        return np.asarray(self.segment.field.jacobian_x(x, self.p, self.t), float)
+    def _flat(self, fun, shifted):
+        """``fun`` at the points ``x + shifted`` (``(dim, m, k)``), reshaped to ``(..., m, k)``."""
+        dim, m, k = shifted.shape
+        points = (self.x[:, :, None] + shifted).reshape(dim, m * k)
+        out = np.asarray(fun(points, self.p, np.repeat(self.t, k)), float)
+        return out.reshape(out.shape[:-1] + (m, k))
 
-    def _values(self, x):
-        return np.asarray(self.segment.field.rhs(x, self.p, self.t), float)
+    def _jacobian(self, shifted):
+        return self._flat(self.segment.field.jacobian_x, shifted)
 
-    def _step(self, relative, u):
-        size = float(np.max(np.abs(u)))
-        return relative * (1.0 + float(np.max(np.abs(self.x)))) / size if size > 0.0 else 0.0
+    def _values(self, shifted):
+        return self._flat(self.segment.field.rhs, shifted)
+
+    def _steps(self, relative, u):
+        """Per-direction steps ``relative (1 + |x|) / max |u_k|`` (0 for a zero direction)."""
+        size = np.max(np.abs(u), axis=(0, 1))
+        scale = relative * (1.0 + float(np.max(np.abs(self.x))))
+        return np.divide(scale, size, out=np.zeros_like(size), where=size > 0)
 
     def linear(self, u):
         """``A u`` at every point."""
-        return np.einsum("dem,em->dm", self.jac, u)
+        return np.einsum("dem,emk->dmk", self.jac, u)
 
     def _square(self, u):
         """``B(u, u)`` from values of ``f``."""
-        h = self._step(VALUE_SECOND_STEP, u)
-        if h == 0.0:
-            return np.zeros_like(u)
-        return (self._values(self.x + h * u) - 2.0 * self._values(self.x)
-                + self._values(self.x - h * u)) / (h * h)
+        h = self._steps(VALUE_SECOND_STEP, u)
+        inv = np.divide(1.0, h * h, out=np.zeros_like(h), where=h > 0)
+        return (self._values(h * u) - 2.0 * self._values(0.0 * u) + self._values(-h * u)) * inv
 
     def second(self, u, w):
         """``B(u, w)`` at every point."""
         if not self._analytic:
             # polarisation of unit-size vectors: no cancellation when |u| and |w| differ
-            su, sw = float(np.max(np.abs(u))), float(np.max(np.abs(w)))
-            if su == 0.0 or sw == 0.0:
-                return np.zeros_like(w)
-            a, b = u / su, w / sw
+            su, sw = np.max(np.abs(u), axis=(0, 1)), np.max(np.abs(w), axis=(0, 1))
+            a = np.divide(u, su, out=np.zeros_like(u), where=su > 0)
+            b = np.divide(w, sw, out=np.zeros_like(w), where=sw > 0)
             return su * sw * (self._square(a + b) - self._square(a - b)) / 4.0
-        h = self._step(RELATIVE_STEP, u)
-        if h == 0.0:
-            return np.zeros_like(w)
-        diff = self._jacobian(self.x + h * u) - self._jacobian(self.x - h * u)
-        return np.einsum("dem,em->dm", diff, w) / (2.0 * h)
+        h = self._steps(RELATIVE_STEP, u)
+        inv = np.divide(1.0, 2.0 * h, out=np.zeros_like(h), where=h > 0)
+        diff = self._jacobian(h * u) - self._jacobian(-h * u)
+        return np.einsum("demk,emk->dmk", diff, w) * inv
 
     def third(self, u):
         """``C(u, u, u)`` at every point."""
         if self._analytic:
-            h = self._step(SECOND_DIFFERENCE_STEP, u)
-            if h == 0.0:
-                return np.zeros_like(u)
+            h = self._steps(SECOND_DIFFERENCE_STEP, u)
 
             def difference(step):
-                jp, jm = self._jacobian(self.x + step * u), self._jacobian(self.x - step * u)
-                return np.einsum("dem,em->dm", jp - 2.0 * self.jac + jm, u) / (step * step)
+                jp, jm = self._jacobian(step * u), self._jacobian(-step * u)
+                inv = np.divide(1.0, step * step, out=np.zeros_like(step), where=step > 0)
+                return np.einsum("demk,emk->dmk", jp - 2.0 * self.jac[..., None] + jm, u) * inv
         else:
-            h = self._step(VALUE_THIRD_STEP, u)
-            if h == 0.0:
-                return np.zeros_like(u)
+            h = self._steps(VALUE_THIRD_STEP, u)
 
             def difference(step):
-                values = [self._values(self.x + k * step * u) for k in (2.0, 1.0, -1.0, -2.0)]
-                return (values[0] - 2.0 * values[1] + 2.0 * values[2] - values[3]) / (2.0 * step ** 3)
+                values = [self._values(c * step * u) for c in (2.0, 1.0, -1.0, -2.0)]
+                inv = np.divide(1.0, 2.0 * step ** 3, out=np.zeros_like(step), where=step > 0)
+                return (values[0] - 2.0 * values[1] + 2.0 * values[2] - values[3]) * inv
 
         return (4.0 * difference(h) - difference(2.0 * h)) / 3.0
 
@@ -212,10 +217,6 @@ class PoincareMap:
                          np.stack([mesh.interval_states(states[..., i]) for i in range(k)], axis=-1))
         return states[-1], node.reshape(-1, dim, k).transpose(1, 0, 2)
 
-    def _columns(self, derivative, *args):
-        """Apply a pointwise form to each of the ``k`` columns of ``(dim, m, k)`` arrays."""
-        return np.stack([derivative(*(a[..., i] for a in args)) for i in range(args[0].shape[-1])], axis=-1)
-
     def linear(self) -> np.ndarray:
         """``DP(0)``, ``(m, m)``."""
         return self.jets(np.eye(self.dimension), order=1)[0]
@@ -233,10 +234,10 @@ class PoincareMap:
         e1, n1 = self._solve(None, u)
         ends = [e1]
         if order >= 2:
-            e2, n2 = self._solve(self._columns(nodes.second, n1, n1), np.zeros_like(u))
+            e2, n2 = self._solve(nodes.second(n1, n1), np.zeros_like(u))
             ends.append(e2)
         if order >= 3:
-            g3 = 3.0 * self._columns(nodes.second, n1, n2) + self._columns(nodes.third, n1)
+            g3 = 3.0 * nodes.second(n1, n2) + nodes.third(n1)
             ends.append(self._solve(g3, np.zeros_like(u))[0])
         if self.flow is not None:
             ends = self._with_return_time(ends)
@@ -248,8 +249,8 @@ class PoincareMap:
         s = self.start
         a0 = s.jac[:, :, 0]
 
-        def b0(u, w):  # B(u_i, w_i) at x_0, column by column
-            return np.column_stack([s.second(u[:, [i]], w[:, [i]])[:, 0] for i in range(u.shape[1])])
+        def b0(u, w):  # B(u_i, w_i) at x_0 for the columns of u, w
+            return s.second(u[:, None, :], w[:, None, :])[:, 0, :]
 
         n = self.flow
         f = n[:, None]
@@ -276,12 +277,22 @@ class PoincareMap:
 
     def second(self, u: np.ndarray, w: np.ndarray) -> np.ndarray:
         """``B(u, w) = D^2 P(0)[u, w]`` for real or complex section vectors (bilinear)."""
-        out = np.zeros(self.dimension, complex)
-        for a, ca in ((np.real(u), 1.0), (np.imag(u), 1j)):
-            for b, cb in ((np.real(w), 1.0), (np.imag(w), 1j)):
-                if np.any(a) and np.any(b):
-                    d2 = self.jets(np.column_stack([a + b, a - b]), order=2)[1]
-                    out = out + ca * cb * (d2[:, 0] - d2[:, 1]) / 4.0
+        return self.second_many([(u, w)])[0]
+
+    def second_many(self, pairs) -> list:
+        """``[B(u, w) for (u, w) in pairs]``, all lines in one solve."""
+        terms, lines = [], []
+        for n, (u, w) in enumerate(pairs):
+            for a, ca in ((np.real(u), 1.0), (np.imag(u), 1j)):
+                for b, cb in ((np.real(w), 1.0), (np.imag(w), 1j)):
+                    if np.any(a) and np.any(b):
+                        terms.append((n, ca * cb))
+                        lines += [a + b, a - b]
+        out = [np.zeros(self.dimension, complex) for _ in pairs]
+        if lines:
+            d2 = self.jets(np.column_stack(lines), order=2)[1]
+            for j, (n, c) in enumerate(terms):
+                out[n] = out[n] + c * (d2[:, 2 * j] - d2[:, 2 * j + 1]) / 4.0
         return out
 
     def third_line(self, u: np.ndarray) -> np.ndarray:
