@@ -58,6 +58,10 @@ def _cycles(hopf, guard):
     return run.branch()
 
 
+# near T = 1000 the flow underflows to 0 at mesh points next to the saddle and the Floquet
+# deflation (contcore_po.floquet.periodic_multipliers, q = f / |f|) divides by it: a known bug
+# of the multipliers there, not of the continuation this test is about
+@pytest.mark.filterwarnings("ignore:invalid value encountered in divide:RuntimeWarning")
 def test_ab_cycles_reach_period_1000_in_500_steps_without_the_fold_pair_guard(second_hopf):
     cycles = _cycles(second_hopf, guard=False)
     assert cycles.columns["T"][-1] == pytest.approx(1000.0) and cycles.status == "ok"

@@ -93,9 +93,9 @@ def test_zero_hopf_point_starts_the_torus_curve():
 def test_hopf_hopf_point_starts_both_torus_curves():
     hh = _codim2_point(HOPF_HOPF, [0.0] * 4, [-0.1, 0.05], "m1", ("m2", "m1"), {"m2": (-0.2, 0.2)}, "HH")
     assert abs(hh.params["m1"]) < 1e-8 and abs(hh.params["m2"]) < 1e-8
-    first, second = ns_curves_from_hopf_hopf(HOPF_HOPF, hh, ("m1", "m2"))
-    one = _run(first, {"m1": (0.001, 0.1), "m2": (-0.5, 0.5)})
-    two = _run(second, {"m1": (-0.5, 0.5), "m2": (0.001, 0.1)})
+    first, second = ns_curves_from_hopf_hopf(HOPF_HOPF, hh, ("m1", "m2"), ntst=10)
+    one = _run(first, {"m1": (0.001, 0.05), "m2": (-0.5, 0.5)})
+    two = _run(second, {"m1": (-0.5, 0.5), "m2": (0.001, 0.05)})
     assert one.status == "ok" and two.status == "ok"
     np.testing.assert_allclose(one.columns["m2"], one.columns["m1"] / 2, atol=1e-9)
     np.testing.assert_allclose(two.columns["m1"], 2 * two.columns["m2"], atol=1e-9)

@@ -83,10 +83,15 @@ def test_neimark_sacker_coefficient_of_the_rotating_block(beta):
     assert neimark_sacker_coefficient(jets) == pytest.approx(4 * np.pi * beta, rel=1e-7)
 
 
-def test_coefficients_are_invariant_under_a_change_of_coordinates():
-    # x = y + Q(y) with DQ = 0 on the cycle brings quadratic terms (and a second-order change
-    # of the return time) that the formulas must absorb; the field has no analytic Jacobian
+# x = y + Q(y) with DQ = 0 on the cycle brings quadratic terms (and a second-order change of the
+# return time) that the formulas must absorb; the bent fields have no analytic Jacobian
+
+
+def test_flip_coefficient_is_invariant_under_a_change_of_coordinates():
     flip = flip_coefficient(_jets_at(transformed(TWISTED), 1.0, 2 * np.pi, [0.0, 0.3], ntst=12))
-    ns = neimark_sacker_coefficient(_jets_at(transformed(ROTATING), 1.0, 2 * np.pi, [0.0, 0.5], ntst=12))
     assert flip == pytest.approx(-2 * np.pi * 0.3, rel=1e-5)
+
+
+def test_neimark_sacker_coefficient_is_invariant_under_a_change_of_coordinates():
+    ns = neimark_sacker_coefficient(_jets_at(transformed(ROTATING), 1.0, 2 * np.pi, [0.0, 0.5], ntst=12))
     assert ns == pytest.approx(4 * np.pi * 0.5, rel=1e-5)
