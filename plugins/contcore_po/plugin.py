@@ -10,8 +10,10 @@ def contcore_register_toolboxes():
     return [
         ToolboxEntry(
             name="po",
-            description="periodic orbits by collocation: Floquet multipliers, PD/SN/NS/Tinf, switching",
-            special_points=("PD", "SN", "BP", "NS", "Tinf"),
+            description="periodic orbits by collocation: Floquet multipliers, PD/SN/NS/Tinf, switching; "
+                        "LPC/PD/NS curves and their codimension-two points",
+            special_points=("PD", "SN", "BP", "NS", "Tinf", "R1", "R2", "R3", "R4", "LPPD", "LPNS",
+                            "PDNS", "NSNS", "CPC", "GPD", "CH"),
         )
     ]
 

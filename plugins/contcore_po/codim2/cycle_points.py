@@ -23,7 +23,8 @@ NS            ``LPNS`` (+1), ``PDNS`` (-1), ``NSNS``          ``CH`` (``d = 0``,
 points by other test functions.  A zero of the pair test is a pair on the unit circle or a
 real neutral saddle (``mu_1 mu_2 = 1``); the located point is kept only if it is the former.
 While the multipliers are unreliable (:func:`contcore_po.periodic_orbit.multiplier_error`
-above ``trivial_tol``) the tests are NaN, which the kernel skips.
+above ``trivial_tol``) the multiplier tests are NaN, which the kernel skips; so is the
+coefficient where the critical multiplier is not simple (at a strong resonance).
 
 The rest's tests use the scaled products of :func:`~contcore_po.floquet.bifurcation_tests`;
 the normal-form coefficient needs one sparse factorisation of the cycle's variational
@@ -34,6 +35,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from contcore.errors import ProblemSpecError
 from contcore_coll.segment import CollocationSegment
 from contcore_po.codim2.cycle_normal_forms import (flip_coefficient, fold_coefficient,
                                                    neimark_sacker_coefficient)
@@ -87,8 +89,13 @@ def point_tests(segment: CollocationSegment, v: np.ndarray, mu: np.ndarray, curv
     """
     tests = bifurcation_tests(remaining_multipliers(mu, curve, theta))
     values = [tests[k] for k in ("SN", "PD", "NS")] if reliable else [np.nan] * 3
-    coefficient = normal_form_coefficient(segment, v, curve, orientation,
-                                          theta if curve == "NS" else None)
+    try:
+        coefficient = normal_form_coefficient(segment, v, curve, orientation,
+                                              theta if curve == "NS" else None)
+    except ProblemSpecError:
+        # the critical multiplier is not simple (at R1 / R2 the pair meets another one):
+        # no normal form there, and no zero to locate
+        coefficient = np.nan
     values.append(coefficient)
     return values, {COEFFICIENT[curve]: coefficient}
 

@@ -10,4 +10,5 @@ def test_toolboxes_are_registered():
     pm = get_plugin_manager(load_entry_points=False, plugins=(contcore_coll.plugin, contcore_po.plugin))
     boxes = toolboxes(pm)
     assert set(boxes) == {"coll", "po"}
-    assert set(boxes["po"].special_points) == {"PD", "SN", "BP", "NS", "Tinf"}
+    assert set(boxes["po"].special_points) == {"PD", "SN", "BP", "NS", "Tinf", "R1", "R2", "R3", "R4", "LPPD",
+                                               "LPNS", "PDNS", "NSNS", "CPC", "GPD", "CH"}
