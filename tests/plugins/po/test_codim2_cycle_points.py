@@ -4,13 +4,17 @@ Fields in ``cycle_normal_form_fields``: along each curve the critical multiplier
 a decoupled block brings a second multiplier to +1 and a pair to the unit circle at known
 parameters, and the curve's normal-form coefficient is a known linear function whose zero
 is the cusp of cycles (CPC), the generalized period doubling (GPD) or the Chenciner point (CH).
+One-parameter check of the criticality: the doubled cycles lie on the side of the PD that the
+sign of the flip coefficient says, and change sides across the GPD.
 """
 
 import numpy as np
 import pytest
 
 from contcore import Settings, continuation
-from contcore_po import cycle_fold_curve, ns_curve, pd_curve, periodic_orbit
+from contcore_po import cycle_fold_curve, doubled_cycles, ns_curve, pd_curve, periodic_orbit
+from contcore_po.codim2.cycle_points import normal_form_coefficient
+from contcore_po.codim2.extended_orbit import orbit_unknowns
 from tests.plugins.po.cycle_normal_form_fields import CUSP, ROTATING, TWISTED
 
 pytestmark = pytest.mark.slow
@@ -101,3 +105,23 @@ def test_points_on_an_lpc_curve(lpc_points):
     # sigma read from the radius carries the mesh's error (~1e-8 at ntst = 10), times 24 pi
     np.testing.assert_allclose(np.abs(b), 24 * np.pi * np.abs(sigma) * (1 + sigma) ** 1.5, rtol=1e-5, atol=2e-6)
     assert len(set(np.sign(b[np.abs(sigma) > 0.05] * sigma[np.abs(sigma) > 0.05]))) == 1  # b ~ sigma, one sign
+
+
+@pytest.mark.parametrize("beta", [0.3, -0.3])
+def test_sign_of_the_flip_coefficient_puts_the_doubled_cycles_on_its_side(beta):
+    # eta -> -(1 + eps) eta + c eta^3 (eps ~ 2 pi alpha) has the period-2 points eta^2 = eps / c:
+    # the doubled cycles lie where alpha c > 0, on opposite sides of the PD on either side of
+    # the GPD at beta = 0 (here eta_1' = alpha eta_1 + beta eta_1^3 - eta_1^5 at eta_1^2 ~ -alpha / beta)
+    cycles = continuation(_circle(TWISTED, 1.0, [-0.05, beta]), ("alpha", "T"), bounds={"alpha": (-0.05, 0.05)},
+                          settings=Settings(h0=0.01, hmax=0.02, directions=(1,)), name="cycles")
+    pd = cycles.special("PD")[0]
+    segment, v = orbit_unknowns(TWISTED, pd)
+    c = normal_form_coefficient(segment, v, "PD")
+    assert c == pytest.approx(-2 * np.pi * beta, rel=1e-4)
+    doubled = doubled_cycles(TWISTED, pd, amplitude=1e-2).continuation(
+        ("alpha", "T"), bounds={"alpha": (-0.02, 0.02)}, name="doubled",
+        settings=Settings(h0=1e-3, hmax=0.02, max_steps=15, directions=(1,)))
+    for _ in doubled:
+        pass
+    alpha = doubled.branch().columns["alpha"][1:]
+    assert alpha.size >= 5 and np.all(alpha * c > 0)
