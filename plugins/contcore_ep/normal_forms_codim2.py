@@ -1,0 +1,270 @@
+r"""Normal-form coefficients of the Bautin, zero-Hopf and Hopf-Hopf points of equilibria.
+
+All three come from :func:`contcore_ep.center_manifold.expand` (the homological equation
+with the standard normalisation ``<p_i, h_alpha> = 0``; Kuznetsov 1999; Kuznetsov 2004,
+Sects. 8.3-8.6) and the multilinear forms of :mod:`contcore_ep.multilinear_forms` (or
+analytic ones passed as ``forms``).  Every critical eigenvector is scaled to
+``<q, q> = 1`` (a real ``q_0`` with its largest component positive), which fixes the scale
+of the coefficients; the phase of a complex ``q`` does not enter.  The conventions follow
+the ``G`` coefficients of Kuznetsov (and MATCONT's and BifurcationKit's output), written
+here with plain coefficients ``g`` (``G_{21} = 2 g_{21}``, ``G_{32} = 12 g_{32}``, ...).
+
+* **Bautin (GH)**, variables ``(z, conj z)``:
+  ``z' = i omega z + c_1 z |z|^2 + c_2 z |z|^4 + O(|z|^6)``;
+  ``l_1 = Re c_1 / omega`` (as :func:`~contcore_ep.lyapunov_coefficient.first_lyapunov_coefficient`),
+  the **second Lyapunov coefficient** ``l_2 = Re c_2 / omega`` (Kuznetsov's
+  ``Re G_32 / 12`` in the time in which the frequency is 1).  Nondegenerate if ``l_2 != 0``;
+  ``l_2 < 0``: near the point a stable and an unstable cycle collide on a fold-of-cycles
+  (LPC) curve on the side where ``l_1 > 0``; ``l_2 > 0``: the same with time reversed.
+* **Zero-Hopf (ZH, fold-Hopf)**, variables ``(w, z, conj z)`` with eigenvalues
+  ``0, +- i omega``:
+
+  .. math:: w' = b w^2 + c |z|^2 + d w^3 + f w |z|^2, \qquad
+            z' = i\omega z + a w z + g w^2 z + h z |z|^2
+
+  (``b = G_200 / 2``, ``c = G_011``, ``a = G_110``, ...).  The unfolding type is
+  ``s = sign(b c)`` and ``theta = Re a / b`` (Kuznetsov 2004, Eq. (8.80)); the cubic
+  coefficient that survives the orbital normalisation (``d``, ``f``, ``Re h`` removed by
+  ``w -> w + k_1 w^2 + k_2 |z|^2``, ``|z|^2 -> |z|^2 (1 + k_3 w)`` and a time change
+  ``dt = (1 + k_4 w) d tau``, derived in ``docs/two_parameter.md``) is
+
+  .. math:: E = \operatorname{Re} g + \frac{\operatorname{Re}(a) f}{2 c}
+            + \frac{\operatorname{Re}(h) (\operatorname{Re}(a) - b)}{c}
+            - \frac{3 \operatorname{Re}(a)\, d}{2 b},
+
+  the same as Kuznetsov's ``e(0)`` in the ``G`` coefficients.  Nondegenerate if
+  ``b c theta E != 0``; a torus (a Neimark-Sacker curve of the cycles born on the Hopf
+  curve) emanates iff ``s theta < 0`` (the amplitude system
+  ``xi' = beta_1 + xi^2 + s r^2``, ``r' = r (beta_2 + theta xi + E xi^2)`` has a Hopf point
+  of its nontrivial equilibrium exactly then).  ``E`` scales with ``q_0``; ``E / b^2`` does
+  not.
+* **Hopf-Hopf (HH, double Hopf)**, variables ``(z_1, conj z_1, z_2, conj z_2)`` with
+  ``omega_1 > omega_2``:
+  ``z_1' = i omega_1 z_1 + g_{2100} z_1 |z_1|^2 + g_{1011} z_1 |z_2|^2``,
+  ``z_2' = i omega_2 z_2 + g_{1110} z_2 |z_1|^2 + g_{0021} z_2 |z_2|^2``;
+  ``p_11 = Re g_2100``, ``p_12 = Re g_1011``, ``p_21 = Re g_1110``, ``p_22 = Re g_0021``
+  (the amplitude system ``r_j' = r_j (mu_j + p_j1 r_1^2 + p_j2 r_2^2)``),
+  ``theta = p_12 / p_22``, ``delta = p_21 / p_11`` (Kuznetsov 2004, Sect. 8.6).  Simple case
+  ``p_11 p_22 > 0``, difficult case ``p_11 p_22 < 0``; nondegenerate if every ``p_jk != 0``
+  and ``theta delta != 1`` (in the difficult case the fifth-order coefficients, not computed
+  here, decide further).  Two Neimark-Sacker curves emanate from a nondegenerate HH point
+  (the mixed-mode equilibrium of the amplitude system bifurcates from each single-mode one).
+  The strong resonances ``omega_1 : omega_2 = 1 : 1, 1 : 2`` are refused.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+from attrs import frozen
+
+from contcore.errors import ProblemSpecError
+from contcore_ep.center_manifold import expand
+from contcore_ep.multilinear_forms import DifferenceForms
+from contcore_model.vector_field import VectorField
+
+#: a real eigenvalue counts as zero, a pair as imaginary, below this |Re lambda| / (1 + |A|)
+CRITICAL_TOLERANCE = 1e-6
+
+
+@frozen(kw_only=True)
+class BautinCoefficients:
+    """``omega``, ``l1``, ``l2`` and the complex ``c1``, ``c2`` of the Bautin normal form."""
+
+    omega: float
+    l1: float
+    l2: float
+    c1: complex
+    c2: complex
+
+    @property
+    def nondegenerate(self) -> bool:
+        return self.l2 != 0.0
+
+    def columns(self) -> dict:
+        """The point's columns (``gh.*``)."""
+        return {"gh.l2": self.l2, "gh.l1": self.l1, "gh.omega": self.omega}
+
+
+@frozen(kw_only=True)
+class ZeroHopfCoefficients:
+    """The zero-Hopf coefficients of the module docstring (``a, g, h`` complex)."""
+
+    omega: float
+    b: float
+    c: float
+    d: float
+    f: float
+    a: complex
+    g: complex
+    h: complex
+
+    @property
+    def s(self) -> float:
+        return float(np.sign(self.b * self.c))
+
+    @property
+    def theta(self) -> float:
+        return self.a.real / self.b
+
+    @property
+    def E(self) -> float:
+        ra = self.a.real
+        return (self.g.real + ra * self.f / (2.0 * self.c) + self.h.real * (ra - self.b) / self.c
+                - 3.0 * ra * self.d / (2.0 * self.b))
+
+    @property
+    def nondegenerate(self) -> bool:
+        return self.b * self.c * self.theta * self.E != 0.0
+
+    @property
+    def torus(self) -> bool:
+        """Whether a Neimark-Sacker (torus) curve emanates: ``s theta < 0``."""
+        return self.s * self.theta < 0.0
+
+    def columns(self) -> dict:
+        """The point's columns (``zh.*``)."""
+        return {"zh.omega": self.omega, "zh.b": self.b, "zh.c": self.c, "zh.s": self.s,
+                "zh.theta": self.theta, "zh.E": self.E, "zh.torus": float(self.torus)}
+
+
+@frozen(kw_only=True)
+class HopfHopfCoefficients:
+    """``omega_1 > omega_2`` and ``p_11, p_12, p_21, p_22`` of the module docstring."""
+
+    omega1: float
+    omega2: float
+    p11: float
+    p12: float
+    p21: float
+    p22: float
+
+    @property
+    def theta(self) -> float:
+        return self.p12 / self.p22
+
+    @property
+    def delta(self) -> float:
+        return self.p21 / self.p11
+
+    @property
+    def simple(self) -> bool:
+        """Kuznetsov's simple case ``p_11 p_22 > 0`` (otherwise the difficult one)."""
+        return self.p11 * self.p22 > 0.0
+
+    @property
+    def nondegenerate(self) -> bool:
+        return (self.p11 * self.p12 * self.p21 * self.p22 != 0.0) and self.theta * self.delta != 1.0
+
+    def columns(self) -> dict:
+        """The point's columns (``hh.*``)."""
+        return {"hh.omega1": self.omega1, "hh.omega2": self.omega2, "hh.p11": self.p11,
+                "hh.p12": self.p12, "hh.p21": self.p21, "hh.p22": self.p22,
+                "hh.theta": self.theta, "hh.delta": self.delta, "hh.simple": float(self.simple)}
+
+
+def _dense_jacobian(field: VectorField, x, p) -> np.ndarray:
+    A = field.jacobian_x(np.asarray(x, float), np.asarray(p, float))
+    return A.toarray() if hasattr(A, "toarray") else np.asarray(A, float)
+
+
+def _critical(A: np.ndarray, what: str, zeros: int, pairs: int):
+    """Indices of ``zeros`` real eigenvalues near 0 and ``pairs`` eigenvalues ``+ i omega``
+    nearest the imaginary axis (largest frequency first), with the spectrum and eigenvectors."""
+    lam, vl, vr = scipy.linalg.eig(A, left=True, right=True)
+    scale = 1.0 + float(np.max(np.abs(A)))
+    order = np.argsort(np.abs(lam))
+    zero_idx = [int(i) for i in order[:zeros]]
+    for i in zero_idx:
+        if abs(lam[i]) > CRITICAL_TOLERANCE * scale:
+            raise ProblemSpecError(f"{what}: f_x has no zero eigenvalue here (nearest {lam[i]:.3g}); "
+                                   "pass a labelled point of the curve")
+    upper = [i for i in range(lam.size) if lam[i].imag > CRITICAL_TOLERANCE * scale and i not in zero_idx]
+    upper = sorted(upper, key=lambda i: abs(lam[i].real))[:pairs]
+    if len(upper) < pairs or any(abs(lam[i].real) > CRITICAL_TOLERANCE * scale for i in upper):
+        raise ProblemSpecError(
+            f"{what}: f_x has fewer than {pairs} pair(s) of imaginary eigenvalues here "
+            f"(spectrum {np.sort_complex(lam)}); pass a labelled point of the curve")
+    upper = sorted(upper, key=lambda i: -lam[i].imag)
+    return lam, vl, vr, zero_idx, upper
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
+def _adjoint(vl_column: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """The left eigenvector scaled to ``conj(p)^T q = 1``."""
+    return vl_column / np.conj(np.conj(vl_column) @ q)
+
+
+def _checked_vector(v, A, lam, what):
+    v = np.asarray(v, dtype=complex).reshape(-1)
+    if v.shape != (A.shape[0],) or not np.any(v):
+        raise ProblemSpecError(f"{what}: an eigenvector must be a nonzero vector of length {A.shape[0]}")
+    if np.linalg.norm(A @ v - lam * v) > 1e-6 * (1.0 + np.linalg.norm(A)) * np.linalg.norm(v):
+        raise ProblemSpecError(f"{what}: the given vector is not an eigenvector for {lam:.6g}")
+    return _unit(v)
+
+
+def _forms(field, x, p, forms):
+    return DifferenceForms(field, x, p) if forms is None else forms
+
+
+def bautin_coefficients(field: VectorField, x, p, *, q=None, forms=None) -> BautinCoefficients:
+    """``l_1``, ``l_2`` at a Bautin point ``(x, p)`` (module docstring).
+
+    ``q`` (optional) is an eigenvector of the critical pair ``+ i omega`` in any scale and
+    phase; ``forms`` (optional) analytic multilinear forms ``forms(v_1..v_k)``, ``k <= 5``.
+    """
+    A = _dense_jacobian(field, x, p)
+    lam, vl, vr, _, (k,) = _critical(A, "bautin_coefficients", 0, 1)
+    omega = float(lam[k].imag)
+    q = _unit(vr[:, k]) if q is None else _checked_vector(q, A, lam[k], "bautin_coefficients")
+    padj = _adjoint(vl[:, k], q)
+    nf = expand(A, [1j * omega, -1j * omega], np.stack([q, np.conj(q)], 1),
+                np.stack([padj, np.conj(padj)], 1), [[1], [-1]], _forms(field, x, p, forms), 5)
+    c1, c2 = nf.g[(0, (2, 1))], nf.g[(0, (3, 2))]
+    return BautinCoefficients(omega=omega, l1=c1.real / omega, l2=c2.real / omega, c1=c1, c2=c2)
+
+
+def zero_hopf_coefficients(field: VectorField, x, p, *, q0=None, q1=None, forms=None) -> ZeroHopfCoefficients:
+    """The zero-Hopf coefficients at ``(x, p)`` (module docstring); ``q0``, ``q1``
+    optional eigenvectors of ``0`` and ``+ i omega`` (any scale), ``forms`` as in
+    :func:`bautin_coefficients`."""
+    A = _dense_jacobian(field, x, p)
+    lam, vl, vr, (k0,), (k1,) = _critical(A, "zero_hopf_coefficients", 1, 1)
+    omega = float(lam[k1].imag)
+    if q0 is None:
+        q0 = np.real(vr[:, k0])
+    q0 = np.real(_checked_vector(q0, A, 0.0, "zero_hopf_coefficients"))
+    q0 = q0 * np.sign(q0[int(np.argmax(np.abs(q0)))])  # the sign of b, c, a is fixed by q0
+    q1 = _unit(vr[:, k1]) if q1 is None else _checked_vector(q1, A, lam[k1], "zero_hopf_coefficients")
+    p0 = np.real(vl[:, k0]) / (np.real(vl[:, k0]) @ q0)
+    p1 = _adjoint(vl[:, k1], q1)
+    nf = expand(A, [0.0, 1j * omega, -1j * omega], np.stack([q0, q1, np.conj(q1)], 1),
+                np.stack([p0, p1, np.conj(p1)], 1), [[0], [1], [-1]], _forms(field, x, p, forms), 3)
+    g = nf.g
+    return ZeroHopfCoefficients(omega=omega, b=g[(0, (2, 0, 0))].real, c=g[(0, (0, 1, 1))].real,
+                                d=g[(0, (3, 0, 0))].real, f=g[(0, (1, 1, 1))].real,
+                                a=g[(1, (1, 1, 0))], g=g[(1, (2, 1, 0))], h=g[(1, (0, 2, 1))])
+
+
+def hopf_hopf_coefficients(field: VectorField, x, p, *, q1=None, q2=None, forms=None) -> HopfHopfCoefficients:
+    """``p_11 .. p_22`` at a Hopf-Hopf point ``(x, p)`` (module docstring); ``q1``, ``q2``
+    optional eigenvectors of ``+ i omega_1`` and ``+ i omega_2`` (``omega_1 > omega_2``,
+    any scale), ``forms`` as in :func:`bautin_coefficients`."""
+    A = _dense_jacobian(field, x, p)
+    lam, vl, vr, _, (k1, k2) = _critical(A, "hopf_hopf_coefficients", 0, 2)
+    w1, w2 = float(lam[k1].imag), float(lam[k2].imag)
+    q1 = _unit(vr[:, k1]) if q1 is None else _checked_vector(q1, A, lam[k1], "hopf_hopf_coefficients")
+    q2 = _unit(vr[:, k2]) if q2 is None else _checked_vector(q2, A, lam[k2], "hopf_hopf_coefficients")
+    p1, p2 = _adjoint(vl[:, k1], q1), _adjoint(vl[:, k2], q2)
+    nf = expand(A, [1j * w1, -1j * w1, 1j * w2, -1j * w2],
+                np.stack([q1, np.conj(q1), q2, np.conj(q2)], 1),
+                np.stack([p1, np.conj(p1), p2, np.conj(p2)], 1),
+                [[1, 0], [-1, 0], [0, 1], [0, -1]], _forms(field, x, p, forms), 3)
+    g = nf.g
+    return HopfHopfCoefficients(omega1=w1, omega2=w2, p11=g[(0, (2, 1, 0, 0))].real,
+                                p12=g[(0, (1, 0, 1, 1))].real, p21=g[(2, (1, 1, 1, 0))].real,
+                                p22=g[(2, (0, 0, 2, 1))].real)
