@@ -130,6 +130,8 @@ def expand(A: np.ndarray, eigenvalues, right, left, signatures, forms, order: in
     right, left = np.asarray(right, complex), np.asarray(left, complex)
     sig = np.asarray(signatures, dtype=int)
     count = lam.size
+    # the variable conjugate to each (itself for a real one): sigma_j = -sigma_i
+    mirror = [next(j for j in range(count) if np.array_equal(sig[j], -sig[i])) for i in range(count)]
     h = {tuple(int(j == i) for j in range(count)): right[:, i] for i in range(count)}
     g = {}
     for degree in range(2, order + 1):
@@ -137,6 +139,14 @@ def expand(A: np.ndarray, eigenvalues, right, left, signatures, forms, order: in
             resonant = [i for i in range(count) if np.array_equal(np.asarray(alpha) @ sig, sig[i])]
             if degree == order and not resonant:
                 continue  # no h of the highest order is needed
+            image = tuple(alpha[mirror[j]] for j in range(count))
+            if image in h or (degree == order and all((mirror[i], image) in g for i in resonant)):
+                # a real field: h_conj(alpha) = conj(h_alpha), g_{conj i, conj alpha} = conj(g_{i, alpha})
+                for i in resonant:
+                    g[(i, alpha)] = np.conj(g[(mirror[i], image)])
+                if degree < order:
+                    h[alpha] = np.conj(h[image])
+                continue
             rhs = _feedback(alpha, h, g, count) - _nonlinear_term(alpha, h, forms)
             for i in resonant:
                 g[(i, alpha)] = complex(-(np.conj(left[:, i]) @ rhs))
