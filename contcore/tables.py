@@ -1,8 +1,9 @@
 """The special points of a study as a table: terminal text, ``special_points.csv``, ``summary.md``.
 
 One row per labelled point of every run: run, label, type, the parameter values, the
-amplitudes ``amp.<output>`` and the stability on either side of the point (the same
-definition as the line styles of the figures, :mod:`contcore.stability`).  The files carry
+amplitudes ``amp.<output>``, the normal-form coefficients ``nf.<kind>.<name>`` that a plugin
+recorded at the point (blank for the others), and the stability on either side of the point
+(the same definition as the line styles of the figures, :mod:`contcore.stability`).  The files carry
 a header that says what every column is.
 """
 
@@ -10,6 +11,8 @@ from __future__ import annotations
 
 import csv
 from pathlib import Path
+
+import numpy as np
 
 from contcore.stability import point_stability
 
@@ -31,6 +34,8 @@ MEANING = {
 def _meaning(column: str) -> str:
     if column.startswith("amp."):
         return f"amplitude max |{column[4:]}| over the orbit or torus (units of the problem)"
+    if column.startswith("nf."):
+        return "normal-form coefficient of the point (docs/two_parameter.md)"
     return MEANING.get(column, "parameter of the run")
 
 
@@ -46,6 +51,7 @@ def run_rows(branch, outputs=None) -> list:
         row.update({k: float(v) for k, v in sp_.params.items()})
         for key in amps:
             row[key] = float(branch.columns[key][sp_.index])
+        row.update({k: float(v) for k, v in sp_.columns.items() if k.startswith("nf.") and np.ndim(v) == 0})
         row["stable"] = point_stability(branch, sp_.index)
         rows.append(row)
     return rows

@@ -55,10 +55,13 @@ RESONANCE_CONDITION = 1e10
 
 @frozen(kw_only=True, eq=False)
 class CenterManifoldExpansion:
-    """Result of :func:`expand`: ``g[(i, alpha)]`` (resonant coefficients) and ``h[alpha]``."""
+    """Result of :func:`expand`: ``g[(i, alpha)]`` (resonant coefficients), ``h[alpha]``, and
+    ``scale[(i, alpha)] = |p_i| (|F_alpha| + |R_alpha|)``, the size of what ``g`` is made of
+    (a coefficient far below its scale is zero up to rounding)."""
 
     g: dict
     h: dict
+    scale: dict
 
 
 def monomials(count: int, degree: int) -> list:
@@ -133,7 +136,7 @@ def expand(A: np.ndarray, eigenvalues, right, left, signatures, forms, order: in
     # the variable conjugate to each (itself for a real one): sigma_j = -sigma_i
     mirror = [next(j for j in range(count) if np.array_equal(sig[j], -sig[i])) for i in range(count)]
     h = {tuple(int(j == i) for j in range(count)): right[:, i] for i in range(count)}
-    g = {}
+    g, scale = {}, {}
     for degree in range(2, order + 1):
         for alpha in monomials(count, degree):
             resonant = [i for i in range(count) if np.array_equal(np.asarray(alpha) @ sig, sig[i])]
@@ -144,12 +147,16 @@ def expand(A: np.ndarray, eigenvalues, right, left, signatures, forms, order: in
                 # a real field: h_conj(alpha) = conj(h_alpha), g_{conj i, conj alpha} = conj(g_{i, alpha})
                 for i in resonant:
                     g[(i, alpha)] = np.conj(g[(mirror[i], image)])
+                    scale[(i, alpha)] = scale[(mirror[i], image)]
                 if degree < order:
                     h[alpha] = np.conj(h[image])
                 continue
-            rhs = _feedback(alpha, h, g, count) - _nonlinear_term(alpha, h, forms)
+            feedback, nonlinear = _feedback(alpha, h, g, count), _nonlinear_term(alpha, h, forms)
+            rhs = feedback - nonlinear
             for i in resonant:
                 g[(i, alpha)] = complex(-(np.conj(left[:, i]) @ rhs))
+                scale[(i, alpha)] = float(np.linalg.norm(left[:, i])
+                                          * (np.linalg.norm(feedback) + np.linalg.norm(nonlinear)))
             if degree == order:
                 continue
             rhs = rhs + sum(right[:, i] * g[(i, alpha)] for i in resonant)
@@ -167,4 +174,4 @@ def expand(A: np.ndarray, eigenvalues, right, left, signatures, forms, order: in
                         "eigenvalue): a strong resonance such as omega_1 = 2 omega_2, where "
                         "this normal form does not apply")
                 h[alpha] = np.linalg.solve(shifted, rhs)
-    return CenterManifoldExpansion(g=g, h=h)
+    return CenterManifoldExpansion(g=g, h=h, scale=scale)

@@ -26,6 +26,7 @@ vectors, normalised continuously by the borders):
 
 from __future__ import annotations
 
+import attrs
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
@@ -35,9 +36,14 @@ from contcore.arrays import readonly_float
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
 from contcore_ep.directional_derivatives import hessian_form, hessian_x_along, mixed_along
+from contcore_ep.point_normal_forms import StepMemo, columns_near_events
 from contcore_ep.stability import classify_hopf, signed_min
 from contcore_ep.two_parameter_start import CurveStart
 from contcore_model.vector_field import VectorField
+
+
+#: the events of the test function, in the order of its values
+EVENTS = ("CP", "BT", "ZH")
 
 
 @frozen(kw_only=True, eq=False)
@@ -55,6 +61,10 @@ class FoldData:
     field: VectorField
     borders: FoldBorders
     dense_limit: int
+    #: the test values at the last accepted point (the normal-form gate of the tests)
+    reference: tuple | None = None
+    #: what this step's test evaluations share (:class:`~contcore_ep.point_normal_forms.StepMemo`)
+    memo: StepMemo = field(factory=StepMemo)
 
     @property
     def dim(self) -> int:
@@ -122,6 +132,23 @@ def _borders_at(v, data) -> FoldData:
     right, left, _ = bordered_null_vectors(data.field.jacobian_x(x, p), data.borders)
     borders = FoldBorders(b=left / np.linalg.norm(left), c=right / np.linalg.norm(right))
     return FoldData(field=data.field, borders=borders, dense_limit=data.dense_limit)
+
+
+def _tests_and_reference(v, data) -> FoldData:
+    """:func:`_borders_at` plus the test values at the accepted point (``reference``)."""
+    new = _borders_at(v, data)
+    known = data.memo.values_at(v)  # the atlas has just evaluated the tests at v
+    return attrs.evolve(new, reference=known if known is not None else tuple(_normal_form_tests(v, data).values))
+
+
+def _tests(v, data) -> TestResult:
+    """The tests, and at a located ``CP``, ``BT`` or ``ZH`` its normal-form coefficients
+    (:mod:`contcore_ep.point_normal_forms`)."""
+    result = _normal_form_tests(v, data)
+    data.memo.remember(v, result.values)
+    x, p = _split(v, data)
+    extra = columns_near_events(data.field, v, x, p, EVENTS, result.values, data.reference, data.memo)
+    return TestResult(values=result.values, columns={**result.columns, **extra}) if extra else result
 
 
 def _normal_form_tests(v, data) -> TestResult:
@@ -240,6 +267,7 @@ def fold_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=N
     b.add_zero("fold.g", _singularity, iv, dim=1, jac=_singularity_jacobian, data=data,
                update=_borders_at)
     b.add_parameters(field.parameters, ip)
-    b.add_test("fold.tests", _normal_form_tests, iv, events=("CP", "BT", "ZH"), data=data,
-               update=_borders_at, classify=_classify)
+    v0 = np.concatenate([x0, p0])
+    b.add_test("fold.tests", _tests, iv, events=EVENTS, update=_tests_and_reference, classify=_classify,
+               data=attrs.evolve(data, reference=tuple(_normal_form_tests(v0, data).values)))
     return CurveStart(problem=b.build(), active=params, curve_parameters=params, parent=parent)

@@ -42,12 +42,15 @@ from contcore_ep.fold_curve import check_curve_parameters, point_state
 from contcore_ep.hopf import hopf_data
 from contcore_ep.lyapunov_coefficient import first_lyapunov_coefficient
 from contcore_ep.normal_forms import jordan_chain
+from contcore_ep.point_normal_forms import StepMemo, columns_near_events
 from contcore_ep.stability import classify_hopf, signed_min
 from contcore_ep.two_parameter_start import CurveStart
 from contcore_model.vector_field import VectorField
 
 #: below this ratio |A v_perp| / (|A| |v|) the previous q_2 is kept (A v almost parallel to v)
 DEGENERATE_RATIO = 1e-8
+#: the events of the test function, in the order of its values
+EVENTS = ("BT", "GH", "ZH", "HH")
 
 
 @frozen(kw_only=True, eq=False)
@@ -58,6 +61,10 @@ class HopfCurveData:
     q1: np.ndarray = field(converter=readonly_float)
     q2: np.ndarray = field(converter=readonly_float)
     dense_limit: int = 200
+    #: the test values at the last accepted point (``dim <= dense_limit``; the normal-form gate)
+    reference: tuple | None = None
+    #: what this step's test evaluations share (:class:`~contcore_ep.point_normal_forms.StepMemo`)
+    memo: StepMemo = field(factory=StepMemo)
 
     @property
     def dim(self) -> int:
@@ -143,7 +150,32 @@ def _updated(v, data):
     return HopfCurveData(field=data.field, q1=q1, q2=q2, dense_limit=data.dense_limit)
 
 
+def _updated_tests(v, data):
+    """:func:`_updated` plus the test values at the accepted point (``reference``)."""
+    new = _updated(v, data)
+    if data.dim > data.dense_limit:
+        return new
+    known = data.memo.values_at(v)  # the atlas has just evaluated the tests at v
+    return attrs.evolve(new, reference=known if known is not None else _reference(v, data))
+
+
+def _reference(v, data):
+    return tuple(_test_values(v, data).values) if data.dim <= data.dense_limit else None
+
+
 def _tests(v, data):
+    """The tests, and at a located ``BT``, ``GH``, ``ZH`` or ``HH`` its normal-form
+    coefficients (:mod:`contcore_ep.point_normal_forms`; ``dim <= dense_limit``)."""
+    result = _test_values(v, data)
+    if data.dim > data.dense_limit:
+        return result
+    data.memo.remember(v, result.values)
+    x, p, _, _ = _split(v, data)
+    extra = columns_near_events(data.field, v, x, p, EVENTS, result.values, data.reference, data.memo)
+    return TestResult(values=result.values, columns={**result.columns, **extra}) if extra else result
+
+
+def _test_values(v, data):
     x, p, vec, kappa = _split(v, data)
     A = data.field.jacobian_x(x, p)
     omega, l1 = float("nan"), float("nan")
@@ -283,6 +315,7 @@ def _curve(field, x0, p0, vec, kappa, q1, q2, params, name, parent, dense_limit)
     b.add_zero("hopf.norm", _normalisation, iall, dim=2, jac=_normalisation_jacobian, data=data,
                update=_updated)
     b.add_parameters(field.parameters, ip)
-    b.add_test("hopf.tests", _tests, iall, events=("BT", "GH", "ZH", "HH"), data=data,
-               update=_updated, classify=_classify)
+    v0 = np.concatenate([np.asarray(x0, float), np.asarray(p0, float), vec / (q1 @ vec), [kappa]])
+    b.add_test("hopf.tests", _tests, iall, events=EVENTS, data=attrs.evolve(data, reference=_reference(v0, data)),
+               update=_updated_tests, classify=_classify)
     return CurveStart(problem=b.build(), active=params, curve_parameters=params, parent=parent)

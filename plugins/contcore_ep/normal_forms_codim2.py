@@ -56,7 +56,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg
-from attrs import frozen
+from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
 from contcore_ep.center_manifold import expand
@@ -65,6 +65,14 @@ from contcore_model.vector_field import VectorField
 
 #: a real eigenvalue counts as zero, a pair as imaginary, below this |Re lambda| / (1 + |A|)
 CRITICAL_TOLERANCE = 1e-6
+#: a coefficient below this fraction of its scale (the size of the terms it is summed from,
+#: :class:`~contcore_ep.center_manifold.CenterManifoldExpansion`) is zero: a degenerate point
+#: (the fifth-order forms by differences are accurate to about 1e-7)
+RELATIVE_ZERO = 1e-6
+
+
+def _nonzero(value: float, scale: float) -> bool:
+    return bool(np.isfinite(value)) and abs(value) > RELATIVE_ZERO * scale
 
 
 @frozen(kw_only=True)
@@ -76,14 +84,17 @@ class BautinCoefficients:
     l2: float
     c1: complex
     c2: complex
+    #: scale of ``l2`` (the size of the terms it is summed from)
+    l2_scale: float = 0.0
 
     @property
     def nondegenerate(self) -> bool:
-        return self.l2 != 0.0
+        return _nonzero(self.l2, self.l2_scale)
 
     def columns(self) -> dict:
-        """The point's columns (``gh.*``)."""
-        return {"gh.l2": self.l2, "gh.l1": self.l1, "gh.omega": self.omega}
+        """The point's columns (``nf.gh.*``)."""
+        return {"nf.gh.l2": self.l2, "nf.gh.l1": self.l1, "nf.gh.omega": self.omega,
+                "nf.gh.nondegenerate": float(self.nondegenerate)}
 
 
 @frozen(kw_only=True)
@@ -98,6 +109,8 @@ class ZeroHopfCoefficients:
     a: complex
     g: complex
     h: complex
+    #: scales of the coefficients (``{"b": .., "c": .., "d": .., "f": .., "a": .., "g": .., "h": ..}``)
+    scales: dict = field(factory=dict)
 
     @property
     def s(self) -> float:
@@ -105,17 +118,28 @@ class ZeroHopfCoefficients:
 
     @property
     def theta(self) -> float:
-        return self.a.real / self.b
+        return _ratio(self.a.real, self.b)
 
     @property
     def E(self) -> float:
+        """NaN where ``b c = 0`` (a degenerate point: no such normal form)."""
+        if self.b * self.c == 0.0:
+            return float("nan")
         ra = self.a.real
         return (self.g.real + ra * self.f / (2.0 * self.c) + self.h.real * (ra - self.b) / self.c
                 - 3.0 * ra * self.d / (2.0 * self.b))
 
     @property
     def nondegenerate(self) -> bool:
-        return self.b * self.c * self.theta * self.E != 0.0
+        """``b, c, theta, E`` nonzero (each against the rounding scale of its terms)."""
+        sc = self.scales
+        if not (_nonzero(self.b, sc["b"]) and _nonzero(self.c, sc["c"])
+                and _nonzero(self.a.real, sc["a"])):
+            return False
+        ra = self.a.real
+        scale_e = (sc["g"] + abs(ra / (2 * self.c)) * sc["f"] + abs((ra - self.b) / self.c) * sc["h"]
+                   + abs(3 * ra / (2 * self.b)) * sc["d"])
+        return _nonzero(self.E, scale_e)
 
     @property
     def torus(self) -> bool:
@@ -123,9 +147,10 @@ class ZeroHopfCoefficients:
         return self.s * self.theta < 0.0
 
     def columns(self) -> dict:
-        """The point's columns (``zh.*``)."""
-        return {"zh.omega": self.omega, "zh.b": self.b, "zh.c": self.c, "zh.s": self.s,
-                "zh.theta": self.theta, "zh.E": self.E, "zh.torus": float(self.torus)}
+        """The point's columns (``nf.zh.*``)."""
+        return {"nf.zh.omega": self.omega, "nf.zh.b": self.b, "nf.zh.c": self.c, "nf.zh.s": self.s,
+                "nf.zh.theta": self.theta, "nf.zh.E": self.E, "nf.zh.torus": float(self.torus),
+                "nf.zh.nondegenerate": float(self.nondegenerate)}
 
 
 @frozen(kw_only=True)
@@ -138,14 +163,16 @@ class HopfHopfCoefficients:
     p12: float
     p21: float
     p22: float
+    #: scales of ``p11, p12, p21, p22``
+    scales: tuple = (0.0, 0.0, 0.0, 0.0)
 
     @property
     def theta(self) -> float:
-        return self.p12 / self.p22
+        return _ratio(self.p12, self.p22)
 
     @property
     def delta(self) -> float:
-        return self.p21 / self.p11
+        return _ratio(self.p21, self.p11)
 
     @property
     def simple(self) -> bool:
@@ -154,13 +181,22 @@ class HopfHopfCoefficients:
 
     @property
     def nondegenerate(self) -> bool:
-        return (self.p11 * self.p12 * self.p21 * self.p22 != 0.0) and self.theta * self.delta != 1.0
+        """Every ``p_jk`` nonzero (against its scale) and ``theta delta != 1``."""
+        ps = (self.p11, self.p12, self.p21, self.p22)
+        return (all(_nonzero(v, sc) for v, sc in zip(ps, self.scales))
+                and abs(self.theta * self.delta - 1.0) > RELATIVE_ZERO)
 
     def columns(self) -> dict:
-        """The point's columns (``hh.*``)."""
-        return {"hh.omega1": self.omega1, "hh.omega2": self.omega2, "hh.p11": self.p11,
-                "hh.p12": self.p12, "hh.p21": self.p21, "hh.p22": self.p22,
-                "hh.theta": self.theta, "hh.delta": self.delta, "hh.simple": float(self.simple)}
+        """The point's columns (``nf.hh.*``)."""
+        return {"nf.hh.omega1": self.omega1, "nf.hh.omega2": self.omega2, "nf.hh.p11": self.p11,
+                "nf.hh.p12": self.p12, "nf.hh.p21": self.p21, "nf.hh.p22": self.p22,
+                "nf.hh.theta": self.theta, "nf.hh.delta": self.delta,
+                "nf.hh.simple": float(self.simple), "nf.hh.nondegenerate": float(self.nondegenerate)}
+
+
+def _ratio(a: float, b: float) -> float:
+    """``a / b``, NaN for ``b = 0`` (the coefficient is undefined at a degenerate point)."""
+    return a / b if b != 0.0 else float("nan")
 
 
 def _dense_jacobian(field: VectorField, x, p) -> np.ndarray:
@@ -225,7 +261,8 @@ def bautin_coefficients(field: VectorField, x, p, *, q=None, forms=None) -> Baut
     nf = expand(A, [1j * omega, -1j * omega], np.stack([q, np.conj(q)], 1),
                 np.stack([padj, np.conj(padj)], 1), [[1], [-1]], _forms(field, x, p, forms), 5)
     c1, c2 = nf.g[(0, (2, 1))], nf.g[(0, (3, 2))]
-    return BautinCoefficients(omega=omega, l1=c1.real / omega, l2=c2.real / omega, c1=c1, c2=c2)
+    return BautinCoefficients(omega=omega, l1=c1.real / omega, l2=c2.real / omega, c1=c1, c2=c2,
+                              l2_scale=nf.scale[(0, (3, 2))] / omega)
 
 
 def zero_hopf_coefficients(field: VectorField, x, p, *, q0=None, q1=None, forms=None) -> ZeroHopfCoefficients:
@@ -244,10 +281,13 @@ def zero_hopf_coefficients(field: VectorField, x, p, *, q0=None, q1=None, forms=
     p1 = _adjoint(vl[:, k1], q1)
     nf = expand(A, [0.0, 1j * omega, -1j * omega], np.stack([q0, q1, np.conj(q1)], 1),
                 np.stack([p0, p1, np.conj(p1)], 1), [[0], [1], [-1]], _forms(field, x, p, forms), 3)
-    g = nf.g
-    return ZeroHopfCoefficients(omega=omega, b=g[(0, (2, 0, 0))].real, c=g[(0, (0, 1, 1))].real,
-                                d=g[(0, (3, 0, 0))].real, f=g[(0, (1, 1, 1))].real,
-                                a=g[(1, (1, 1, 0))], g=g[(1, (2, 1, 0))], h=g[(1, (0, 2, 1))])
+    keys = {"b": (0, (2, 0, 0)), "c": (0, (0, 1, 1)), "d": (0, (3, 0, 0)), "f": (0, (1, 1, 1)),
+            "a": (1, (1, 1, 0)), "g": (1, (2, 1, 0)), "h": (1, (0, 2, 1))}
+    values = {name: nf.g[key] for name, key in keys.items()}
+    for name in ("b", "c", "d", "f"):
+        values[name] = values[name].real  # real by the symmetry of the w equation
+    return ZeroHopfCoefficients(omega=omega, scales={name: nf.scale[key] for name, key in keys.items()},
+                                **values)
 
 
 def hopf_hopf_coefficients(field: VectorField, x, p, *, q1=None, q2=None, forms=None) -> HopfHopfCoefficients:
@@ -264,7 +304,7 @@ def hopf_hopf_coefficients(field: VectorField, x, p, *, q1=None, q2=None, forms=
                 np.stack([q1, np.conj(q1), q2, np.conj(q2)], 1),
                 np.stack([p1, np.conj(p1), p2, np.conj(p2)], 1),
                 [[1, 0], [-1, 0], [0, 1], [0, -1]], _forms(field, x, p, forms), 3)
-    g = nf.g
-    return HopfHopfCoefficients(omega1=w1, omega2=w2, p11=g[(0, (2, 1, 0, 0))].real,
-                                p12=g[(0, (1, 0, 1, 1))].real, p21=g[(2, (1, 1, 1, 0))].real,
-                                p22=g[(2, (0, 0, 2, 1))].real)
+    keys = [(0, (2, 1, 0, 0)), (0, (1, 0, 1, 1)), (2, (1, 1, 1, 0)), (2, (0, 0, 2, 1))]
+    p11, p12, p21, p22 = (nf.g[k].real for k in keys)
+    return HopfHopfCoefficients(omega1=w1, omega2=w2, p11=p11, p12=p12, p21=p21, p22=p22,
+                                scales=tuple(nf.scale[k] for k in keys))
