@@ -5,8 +5,10 @@ reports SN (fold), HB (Hopf, with frequency) and BP (branch point) events.
 ``hopf_data(field, x, p)`` gives the frequency and eigenvector at a Hopf point;
 ``contcore.switching.switch_at_branch_point`` starts the crossing branch at a BP.
 ``fold_curve`` and ``hopf_curve`` continue SN and HB points in two parameters (CP, BT, GH, ZH,
-HH); ``hopf_curve_from_bt`` starts the Hopf curve at a BT point; ``contcore_ep.normal_forms``
-gives cusp and Bogdanov-Takens normal-form coefficients.
+HH; their points carry their normal-form coefficients, ``nf.<kind>.*``); ``hopf_curve_from_bt``
+starts the Hopf curve at a BT point; ``contcore_ep.normal_forms`` gives cusp and
+Bogdanov-Takens normal-form coefficients, ``contcore_ep.normal_forms_codim2`` the Bautin
+(second Lyapunov coefficient), zero-Hopf and Hopf-Hopf ones.
 """
 
 from contcore.lazy_exports import lazy_exports

@@ -11,7 +11,7 @@ parametrised by ``xi in C^c`` (with ``xi_j = conj(xi_i)`` for conjugate pairs),
 
 (plain coefficients, no factorials: ``g_{z,(2,1)}`` is ``c_1`` of
 ``z' = i omega z + c_1 z |z|^2``).  Substituting into ``x' = f(x)`` gives the homological
-equation (Kuznetsov 1999, Sect. 2; Kuznetsov 2004, Sect. 8.7)
+equation (Kuznetsov 1999; Kuznetsov 2004, Ch. 8, critical normal forms of n-dimensional systems)
 
 .. math:: A H(\xi) + F(H(\xi)) = D H(\xi)\,\big(\Lambda \xi + G(\xi)\big), \qquad
           F(y) = \sum_{k \ge 2} \tfrac{1}{k!} D^k f(x_0)[y, \dots, y],

@@ -2,12 +2,13 @@ r"""Normal-form coefficients of the Bautin, zero-Hopf and Hopf-Hopf points of eq
 
 All three come from :func:`contcore_ep.center_manifold.expand` (the homological equation
 with the standard normalisation ``<p_i, h_alpha> = 0``; Kuznetsov 1999; Kuznetsov 2004,
-Sects. 8.3-8.6) and the multilinear forms of :mod:`contcore_ep.multilinear_forms` (or
+Ch. 8) and the multilinear forms of :mod:`contcore_ep.multilinear_forms` (or
 analytic ones passed as ``forms``).  Every critical eigenvector is scaled to
 ``<q, q> = 1`` (a real ``q_0`` with its largest component positive), which fixes the scale
 of the coefficients; the phase of a complex ``q`` does not enter.  The conventions follow
 the ``G`` coefficients of Kuznetsov (and MATCONT's and BifurcationKit's output), written
-here with plain coefficients ``g`` (``G_{21} = 2 g_{21}``, ``G_{32} = 12 g_{32}``, ...).
+here with plain coefficients ``g`` (at GH and ZH ``G_{21} = 2 g_{21}``, ``G_{32} = 12 g_{32}``,
+``G_{200} = 2 g_{200}``, ...; Kuznetsov's Hopf-Hopf ``G_{2100}, ...`` are plain already).
 
 * **Bautin (GH)**, variables ``(z, conj z)``:
   ``z' = i omega z + c_1 z |z|^2 + c_2 z |z|^4 + O(|z|^6)``;
@@ -23,7 +24,7 @@ here with plain coefficients ``g`` (``G_{21} = 2 g_{21}``, ``G_{32} = 12 g_{32}`
             z' = i\omega z + a w z + g w^2 z + h z |z|^2
 
   (``b = G_200 / 2``, ``c = G_011``, ``a = G_110``, ...).  The unfolding type is
-  ``s = sign(b c)`` and ``theta = Re a / b`` (Kuznetsov 2004, Eq. (8.80)); the cubic
+  ``s = sign(b c)`` and ``theta = Re a / b`` (Kuznetsov 2004, Ch. 8, fold-Hopf); the cubic
   coefficient that survives the orbital normalisation (``d``, ``f``, ``Re h`` removed by
   ``w -> w + k_1 w^2 + k_2 |z|^2``, ``|z|^2 -> |z|^2 (1 + k_3 w)`` and a time change
   ``dt = (1 + k_4 w) d tau``, derived in ``docs/two_parameter.md``) is
@@ -44,7 +45,7 @@ here with plain coefficients ``g`` (``G_{21} = 2 g_{21}``, ``G_{32} = 12 g_{32}`
   ``z_2' = i omega_2 z_2 + g_{1110} z_2 |z_1|^2 + g_{0021} z_2 |z_2|^2``;
   ``p_11 = Re g_2100``, ``p_12 = Re g_1011``, ``p_21 = Re g_1110``, ``p_22 = Re g_0021``
   (the amplitude system ``r_j' = r_j (mu_j + p_j1 r_1^2 + p_j2 r_2^2)``),
-  ``theta = p_12 / p_22``, ``delta = p_21 / p_11`` (Kuznetsov 2004, Sect. 8.6).  Simple case
+  ``theta = p_12 / p_22``, ``delta = p_21 / p_11`` (Kuznetsov 2004, Ch. 8, Hopf-Hopf).  Simple case
   ``p_11 p_22 > 0``, difficult case ``p_11 p_22 < 0``; nondegenerate if every ``p_jk != 0``
   and ``theta delta != 1`` (in the difficult case the fifth-order coefficients, not computed
   here, decide further).  Two Neimark-Sacker curves emanate from a nondegenerate HH point
