@@ -137,6 +137,8 @@ def _borders_at(v, data) -> FoldData:
 def _tests_and_reference(v, data) -> FoldData:
     """:func:`_borders_at` plus the test values at the accepted point (``reference``)."""
     new = _borders_at(v, data)
+    if data.dim > data.dense_limit:
+        return new
     known = data.memo.values_at(v)  # the atlas has just evaluated the tests at v
     return attrs.evolve(new, reference=known if known is not None else tuple(_normal_form_tests(v, data).values))
 
@@ -145,6 +147,8 @@ def _tests(v, data) -> TestResult:
     """The tests, and at a located ``CP``, ``BT`` or ``ZH`` its normal-form coefficients
     (:mod:`contcore_ep.point_normal_forms`)."""
     result = _normal_form_tests(v, data)
+    if data.dim > data.dense_limit:
+        return result  # the normal forms use dense matrices
     data.memo.remember(v, result.values)
     x, p = _split(v, data)
     extra = columns_near_events(data.field, v, x, p, EVENTS, result.values, data.reference, data.memo)
@@ -250,8 +254,10 @@ def fold_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=N
     Returns
     -------
     CurveStart
-        The minimally augmented problem (module docstring) with tests ``CP`` and ``BT`` and
-        columns ``fold.cusp``, ``fold.bt``, ``fold.g``; ``active = params``.
+        The minimally augmented problem (module docstring) with tests ``CP``, ``BT`` and
+        ``ZH`` and columns ``fold.cusp``, ``fold.bt``, ``fold.g``; ``active = params``.  Up to
+        ``dense_limit`` unknowns the located points also get their normal-form coefficients,
+        ``nf.cp.*``, ``nf.bt.*``, ``nf.zh.*`` (:mod:`contcore_ep.point_normal_forms`).
     """
     if not field.autonomous:
         raise ProblemSpecError(f"fold_curve: {field.name!r} is forced; folds of equilibria need x' = f(x, p)")
@@ -268,6 +274,7 @@ def fold_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=N
                update=_borders_at)
     b.add_parameters(field.parameters, ip)
     v0 = np.concatenate([x0, p0])
+    reference = tuple(_normal_form_tests(v0, data).values) if field.dim <= dense_limit else None
     b.add_test("fold.tests", _tests, iv, events=EVENTS, update=_tests_and_reference, classify=_classify,
-               data=attrs.evolve(data, reference=tuple(_normal_form_tests(v0, data).values)))
+               data=attrs.evolve(data, reference=reference))
     return CurveStart(problem=b.build(), active=params, curve_parameters=params, parent=parent)

@@ -248,7 +248,10 @@ def hopf_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=N
         The augmented problem of the module docstring, unknown slices ``ep.x``, ``ep.p``,
         ``hopf.v``, ``hopf.kappa``; tests ``BT`` (``kappa = 0``), ``GH`` (``l_1 = 0``), ``ZH``
         and ``HH`` (``dim <= dense_limit``);
-        columns ``kappa``, ``omega``, ``hopf.l1``, ``eigenvalues`` (``dim <= dense_limit``).
+        columns ``kappa``, ``omega``, ``hopf.l1``, ``eigenvalues`` (``dim <= dense_limit``);
+        up to ``dense_limit`` unknowns the located points also get their normal-form
+        coefficients ``nf.bt.*``, ``nf.gh.*``, ``nf.zh.*``, ``nf.hh.*``
+        (:mod:`contcore_ep.point_normal_forms`).
     """
     if not field.autonomous:
         raise ProblemSpecError(f"hopf_curve: {field.name!r} is forced; Hopf points need x' = f(x, p)")

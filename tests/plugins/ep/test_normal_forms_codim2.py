@@ -268,6 +268,8 @@ def test_normal_forms_refuse_a_point_without_the_critical_eigenvalues():
         bautin_coefficients(_langford(), [0.0, 0.0, 0.0], [0.0, 2.0])
     with pytest.raises(ProblemSpecError, match="zero eigenvalue"):
         zero_hopf_coefficients(_lienard(0.7), [0.0, 0.0], [0.0, 0.0])
+    with pytest.raises(ProblemSpecError, match="not an eigenvector"):
+        bautin_coefficients(_lienard(0.7), [0.0, 0.0], [0.0, 0.0], q=[1.0, 0.0])
 
 
 # -- the multilinear forms ---------------------------------------------------------------
