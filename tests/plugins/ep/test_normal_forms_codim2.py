@@ -96,6 +96,25 @@ def test_second_lyapunov_coefficient_of_the_lienard_oscillator():
     assert bautin_coefficients(_lienard(0.7), [0.0, 0.0], [0.0, 0.3]).l1 == pytest.approx(-0.3 / 4.0, rel=1e-9)
 
 
+def _lienard_forms(a, b):
+    """Analytic ``D^k f(0)``: ``D^3 (x^2 y) = 2 sum_j v_j,y prod_(i != j) v_i,x`` and
+    ``D^5 (x^4 y) = 24 sum_j v_j,y prod_(i != j) v_i,x`` in ``y' = ... - (a x^2 + b x^4) y``."""
+    def forms(*vs):
+        k = len(vs)
+        mixed = sum(vs[j][1] * np.prod([vs[i][0] for i in range(k) if i != j]) for j in range(k))
+        factor = {3: -2.0 * a, 5: -24.0 * b}.get(k, 0.0)
+        return np.array([0.0, factor * mixed])
+    return forms
+
+
+def test_analytic_forms_give_the_same_coefficients_as_the_differences():
+    forms = _lienard_forms(0.3, 0.7)
+    exact = bautin_coefficients(_lienard(0.7), [0.0, 0.0], [0.0, 0.3], forms=forms)
+    assert exact.l1 == pytest.approx(-0.3 / 4.0, rel=1e-14)
+    differences = bautin_coefficients(_lienard(0.7), [0.0, 0.0], [0.0, 0.3])
+    assert differences.l2 == pytest.approx(exact.l2, rel=1e-8)
+
+
 def test_bautin_coefficients_do_not_depend_on_the_eigenvector_scaling():
     S, Q = random_change(3, 3)
     field = transformed(_bautin_form(0.4j, -0.35 + 0.2j), S, Q)

@@ -99,3 +99,31 @@ def test_contcore_show_lists_the_coefficients_of_a_special_point(tmp_path, capsy
     gh = next(line for line in lines if " GH " in line)
     start = header.index("nf.gh.l2")  # aligned columns (blank cells where a row has none)
     assert float(gh[start:].split()[0]) == pytest.approx(-0.175, rel=1e-6)
+
+
+def test_the_cusp_point_of_a_fold_curve_carries_c():
+    # x' = a + b x - x^3: the cusp at the origin, w' = -w^3 (q = 1)
+    cusp = VectorField(dim=1, parameters=("a", "b"),
+                       f=lambda x, p: np.array([p[0] + p[1] * x[0] - x[0] ** 3]),
+                       dfdx=lambda x, p: np.array([[p[1] - 3 * x[0] ** 2]]))
+    x0 = np.sqrt(0.5 / 3)
+    run = fold_curve(cusp, x=[x0], p=[x0 ** 3 - 0.5 * x0, 0.5], params=("b", "a")).continuation(
+        bounds={"b": (-0.1, 0.6)}, settings=Settings(directions=(-1,), h0=0.05, hmax=0.1), name="fold")
+    for _ in run:
+        pass
+    cp = run.branch().special("CP")
+    assert len(cp) == 1 and cp[0].columns["nf.cp.c"] == pytest.approx(-1.0, rel=1e-9)
+    assert cp[0].columns["nf.cp.nondegenerate"] == 1.0
+
+
+def test_the_bogdanov_takens_point_of_a_fold_curve_carries_a_and_b():
+    # x' = y, y' = b1 + b2 x + x^2 + x y: q0 = (1, 0), q1 = (0, 1), p1 = (0, 1), p0 = (1, 0),
+    # a = f2_xx / 2 = 1, b = f2_xy = 1
+    field = VectorField(dim=2, parameters=("b1", "b2"),
+                        f=lambda x, p: np.array([x[1], p[0] + p[1] * x[0] + x[0] ** 2 + x[0] * x[1]]),
+                        dfdx=lambda x, p: np.array([[0.0, 1.0], [p[1] + 2 * x[0] + x[1], x[0]]]))
+    folds = _curve(fold_curve(field, x=[0.5, 0.0], p=[0.25, -1.0], params=("b2", "b1")),
+                   {"b2": (-1.0, 1.0)}, h0=0.1, hmax=0.2)
+    bt = folds.special("BT")
+    assert len(bt) == 1
+    assert (bt[0].columns["nf.bt.a"], bt[0].columns["nf.bt.b"]) == pytest.approx((1.0, 1.0), rel=1e-6)
