@@ -38,9 +38,10 @@ for real and complex arguments (complex-multilinear, no conjugation).  A field
    free slot takes a complex vector directly.
 
 Directions repeat across the forms of one normal-form computation (all the forms of the
-critical eigenvectors lie in their real span), so the Taylor matrices are cached per
-direction: the second Lyapunov coefficient of a 3-dimensional field costs a few thousand
-Jacobian evaluations.
+critical eigenvectors lie in their real span), so the samples and the Taylor matrices are
+cached per direction, and real vectors are turned to have their largest component positive
+(``conj q`` and ``q`` then share directions): the second Lyapunov coefficient of a
+3-dimensional field costs about 470 Jacobian evaluations (measured on a bent Bautin form).
 
 A field with analytic derivatives can pass its own forms to the normal-form functions
 instead: any callable ``forms(*vectors)`` with this signature (see :class:`DifferenceForms`).
