@@ -211,7 +211,14 @@ def remaining_eigenvalues(lam: np.ndarray, kappa: float) -> np.ndarray:
 
 
 def _classify(v, data, event):
-    """``HH`` only where the second pair crossing is imaginary (not a neutral saddle)."""
+    """``HH`` only where the second pair crossing is imaginary (not a neutral saddle);
+    ``GH`` only where ``l_1`` has a zero, not a pole: its value at the located point must be
+    below the one at the last accepted point (``l_1`` needs ``A^{-1}`` and changes sign
+    through infinity at a zero-Hopf point; ``dim <= dense_limit``, where the data carries it)."""
+    if event == "GH":
+        if data.reference is None:
+            return event
+        return event if abs(_test_values(v, data).values[1]) < abs(data.reference[1]) else None
     if event != "HH":
         return event
     x, p, _, kappa = _split(v, data)

@@ -127,3 +127,11 @@ def test_the_bogdanov_takens_point_of_a_fold_curve_carries_a_and_b():
     bt = folds.special("BT")
     assert len(bt) == 1
     assert (bt[0].columns["nf.bt.a"], bt[0].columns["nf.bt.b"]) == pytest.approx((1.0, 1.0), rel=1e-6)
+
+
+def test_a_pole_of_l1_at_a_zero_hopf_point_is_no_bautin_point():
+    # on Langford's Hopf curve l1 ~ 8 / lam changes sign through infinity at the ZH point
+    curve = _curve(hopf_curve(_langford(), x=np.zeros(3), p=[-0.1, 3.1], params=("lam", "rho")),
+                   {"lam": (-0.1, 0.05)}, h0=0.05, hmax=0.1)
+    assert len(curve.special("ZH")) == 1
+    assert curve.special("GH") == []
