@@ -140,7 +140,9 @@ def _tests_and_reference(v, data) -> FoldData:
     if data.dim > data.dense_limit:
         return new
     known = data.memo.values_at(v)  # the atlas has just evaluated the tests at v
-    return attrs.evolve(new, reference=known if known is not None else tuple(_normal_form_tests(v, data).values))
+    if known is None:
+        known = tuple(_normal_form_tests(v, data).values)
+    return attrs.evolve(new, reference=known)
 
 
 def _tests(v, data) -> TestResult:

@@ -326,6 +326,6 @@ def _curve(field, x0, p0, vec, kappa, q1, q2, params, name, parent, dense_limit)
                update=_updated)
     b.add_parameters(field.parameters, ip)
     v0 = np.concatenate([np.asarray(x0, float), np.asarray(p0, float), vec / (q1 @ vec), [kappa]])
-    b.add_test("hopf.tests", _tests, iall, events=EVENTS, data=attrs.evolve(data, reference=_reference(v0, data)),
-               update=_updated_tests, classify=_classify)
+    b.add_test("hopf.tests", _tests, iall, events=EVENTS, update=_updated_tests, classify=_classify,
+               data=attrs.evolve(data, reference=_reference(v0, data)))
     return CurveStart(problem=b.build(), active=params, curve_parameters=params, parent=parent)

@@ -81,7 +81,8 @@ def point_coefficients(field: VectorField, x, p, kind: str) -> dict:
     return compute[kind](field, x, p).columns()
 
 
-def columns_near_events(field: VectorField, v, x, p, events, values, reference, memo: StepMemo) -> dict:
+def columns_near_events(field: VectorField, v, x, p, events, values, reference,
+                        memo: StepMemo) -> dict:
     """The coefficients of every event whose value is at its zero (module docstring); ``v``
     is the test's argument (the memo's key)."""
     out = {}
