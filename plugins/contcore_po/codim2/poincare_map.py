@@ -294,12 +294,3 @@ class PoincareMap:
             for j, (n, c) in enumerate(terms):
                 out[n] = out[n] + c * (d2[:, 2 * j] - d2[:, 2 * j + 1]) / 4.0
         return out
-
-    def third_line(self, u: np.ndarray) -> np.ndarray:
-        """``C(u, u, u) = D^3 P(0)[u, u, u]`` for a real section vector."""
-        return self.jets(np.asarray(u, float), order=3)[2]
-
-    def third(self, u: np.ndarray, w: np.ndarray) -> np.ndarray:
-        """``C(u, u, w)`` for real section vectors, by polarisation."""
-        d3 = self.jets(np.column_stack([u + w, u - w, w]), order=3)[2]
-        return (d3[:, 0] - d3[:, 1] - 2.0 * d3[:, 2]) / 6.0
