@@ -32,8 +32,9 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import fsolve
 
-from contcore.atlas import Settings, continuation
+from contcore.atlas import continuation
 from contcore.errors import ConvergenceError, ProblemSpecError
+from contcore.settings import Settings
 from contcore_ep.fold_curve import check_curve_parameters
 from contcore_ep.two_parameter_start import CurveStart
 from contcore_model.vector_field import VectorField
