@@ -18,7 +18,9 @@ the first ``k`` linear modes (displacement and velocity), ``W_k^T Phi' V_k`` wit
 modal coordinates; ``2k`` products per point. The column ``floquet_leak`` records
 ``|(I - V_k W_k) Phi' V_k| / |Phi' V_k|``, the part of the image outside the subspace: the
 Ritz values are the multipliers to about that size. The remaining multipliers lie near the
-linear ones, inside the unit disc for a damped model.
+linear ones, inside the unit disc for a damped model. :class:`ShootingModel` implements the
+periodic-orbit interface (:class:`~contcore_model.periodic_orbit_method.PeriodicOrbitMethod`)
+with these multipliers, and its shared Floquet test gives the PD, SN and NS events.
 """
 
 from __future__ import annotations
@@ -31,12 +33,14 @@ from contcore.problem import ProblemBuilder, TestResult
 from contcore_dynamics.implicit_schemes import ImplicitScheme, newmark
 from contcore_dynamics.krylov_shooting import LinearModes, ModalPeriodPreconditioner
 from contcore_dynamics.period_map import StepMarcher, march
-from contcore_po.floquet import bifurcation_tests, is_neimark_sacker
+from contcore_model.cycle_stability import CycleStability
+from contcore_model.periodic_orbit_method import PeriodicOrbitMethod
 
 
 @frozen(kw_only=True, eq=False)
-class ShootingModel:
-    """What the shooting problem's functions share (the cache of the last march is mutable).
+class ShootingModel(PeriodicOrbitMethod):
+    """What the shooting problem's functions share (the cache of the last march is mutable),
+    and matrix-free shooting's side of the periodic-orbit interface.
 
     Parameters
     ----------
@@ -68,6 +72,24 @@ class ShootingModel:
     fd_step: float
     step_tol: float
     cache: dict
+    method = "krylov-shooting"
+
+    def multipliers(self, v) -> np.ndarray:
+        """The Ritz multipliers on the first ``n_floquet_modes`` modes (:func:`ritz_multipliers`)."""
+        return ritz_multipliers(v, self)[0]
+
+    def stability(self, v) -> CycleStability:
+        """The Ritz multipliers, with the column ``floquet_leak``."""
+        mu, leak = ritz_multipliers(v, self)
+        return CycleStability.of(mu, self.unstable_tol, columns={"floquet_leak": leak})
+
+    def period(self, v) -> float:
+        """``2 pi / Omega``."""
+        return 2 * np.pi / float(v[-1])
+
+    def initial_state(self, v) -> np.ndarray:
+        """``(x(0), x'(0)) = S s`` [m, m/s]."""
+        return self.scale * v[:-1]
 
     def marcher(self, Omega: float) -> StepMarcher:
         """A step marcher at ``Omega``."""
@@ -138,20 +160,6 @@ def ritz_multipliers(v, model: ShootingModel):
     return np.linalg.eigvals(coordinates), leak
 
 
-def _stability(v, model: ShootingModel):
-    mu, leak = ritz_multipliers(v, model)
-    tests = bifurcation_tests(mu)
-    return TestResult(values=[tests["PD"], tests["SN"], tests["NS"]],
-                      columns={"n_unstable": int(np.sum(np.abs(mu) > 1 + 1e-6)), "multipliers": mu,
-                               "floquet_leak": leak})
-
-
-def _classify(v, model: ShootingModel, event):
-    if event == "NS":
-        return "NS" if is_neimark_sacker(ritz_multipliers(v, model)[0]) else None
-    return event
-
-
 def _amplitudes(v, model: ShootingModel):
     """``max_t |output|`` over the steps of the period (a column per output)."""
     marcher = model.marcher(float(v[-1]))
@@ -214,7 +222,7 @@ def krylov_shooting_problem(system, z0, Omega: float, eps: float | None = None, 
     b.add_zero("shooting.residual", _residual, iv, dim=2 * n, data=model, jvp=_jvp,
                preconditioner=_preconditioner)
     b.add_parameters(("Omega",), i_w)
-    b.add_test("shooting.floquet", _stability, iv, events=("PD", "SN", "NS"), data=model, classify=_classify)
+    model.add_floquet_test(b, "shooting.floquet", iv, data=model)
     b.add_test("shooting.amplitudes", _amplitudes, iv, events=(), data=model)
     b.set_metadata("shooting.scale", scale)
     return b.build()

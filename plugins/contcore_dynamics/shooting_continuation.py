@@ -6,8 +6,9 @@ The unknowns are ``u = (x(0), Omega)``; the zero function is the shooting residu
 :class:`~contcore_dynamics.shooting.StructuralShooting` at fixed ``eps``, whose Jacobian
 ``[Phi(T) - I, dr/dOmega]`` comes with the residual.  The Floquet multipliers are the
 eigenvalues of the monodromy ``Phi(T)``; the test function reports PD, SN and NS with the
-collocation plugin's test functions (:func:`contcore_po.floquet.bifurcation_tests`).  This
-is an independent route to the same frequency-response curve as forced collocation.
+Floquet test shared by every periodic-orbit method (:class:`ShootingOrbits` implements
+:class:`~contcore_model.periodic_orbit_method.PeriodicOrbitMethod`).  This is an independent
+route to the same frequency-response curve as forced collocation.
 """
 
 from __future__ import annotations
@@ -15,25 +16,49 @@ from __future__ import annotations
 import numpy as np
 from attrs import define
 
-from contcore.problem import ProblemBuilder, TestResult
-from contcore_po.floquet import bifurcation_tests, is_neimark_sacker
+from contcore.problem import ProblemBuilder
+from contcore_model.periodic_orbit_method import PeriodicOrbitMethod
 
 
 @define
-class _LastEvaluation:
-    """The kernel asks for residual, Jacobian and tests at the same point: integrate once."""
+class ShootingOrbits(PeriodicOrbitMethod):
+    """Shooting's side of the periodic-orbit interface, and the cache of its last integration.
+
+    The kernel asks for residual, Jacobian and tests at the same point: integrate once.
+
+    Parameters
+    ----------
+    residual : callable
+        ``(x0, Omega, eps) -> (r, dr/dx0, dr/dOmega)``.
+    eps : float
+        Forcing amplitude of the run.
+    """
 
     residual: object
     eps: float
     key: bytes = b""
     value: tuple = ()
+    method = "shooting"
 
     def at(self, v):
+        """``(r, dr/dx0, dr/dOmega)`` at ``v = (x0, Omega)``."""
         key = v.tobytes()
         if key != self.key:
             self.value = self.residual(v[:-1], float(v[-1]), self.eps)
             self.key = key
         return self.value
+
+    def multipliers(self, v):
+        """Eigenvalues of the monodromy ``Phi(T) = dr/dx0 + I``."""
+        return np.linalg.eigvals(self.at(v)[1] + np.eye(v.size - 1))
+
+    def period(self, v) -> float:
+        """``2 pi / Omega``."""
+        return 2 * np.pi / float(v[-1])
+
+    def initial_state(self, v):
+        """``x(0)``: the unknowns but ``Omega``."""
+        return np.array(v[:-1], float)
 
 
 def _residual(v, cache):
@@ -43,21 +68,6 @@ def _residual(v, cache):
 def _jacobian(v, cache):
     _, dr_du, dr_domega = cache.at(v)
     return np.hstack([dr_du, np.asarray(dr_domega).reshape(-1, 1)])
-
-
-def _stability(v, cache):
-    monodromy = cache.at(v)[1] + np.eye(v.size - 1)
-    mu = np.linalg.eigvals(monodromy)
-    tests = bifurcation_tests(mu)
-    return TestResult(values=[tests["PD"], tests["SN"], tests["NS"]],
-                      columns={"n_unstable": int(np.sum(np.abs(mu) > 1 + 1e-6)), "multipliers": mu})
-
-
-def _classify(v, cache, event):
-    if event == "NS":
-        mu = np.linalg.eigvals(cache.at(v)[1] + np.eye(v.size - 1))
-        return "NS" if is_neimark_sacker(mu) else None
-    return event
 
 
 def shooting_problem(residual, x0, Omega: float, eps: float, name: str = "shooting"):
@@ -76,13 +86,12 @@ def shooting_problem(residual, x0, Omega: float, eps: float, name: str = "shooti
         Forcing amplitude, fixed for the run.
     """
     x0 = np.asarray(x0, dtype=float).reshape(-1)
-    cache = _LastEvaluation(residual=residual, eps=float(eps))
+    cache = ShootingOrbits(residual=residual, eps=float(eps))
     b = ProblemBuilder(name=name)
     ix = b.add_unknowns("shooting.x0", x0)
     iw = b.add_unknowns("shooting.Omega", [Omega])
     iv = np.concatenate([ix, iw])
     b.add_zero("shooting.residual", _residual, iv, dim=x0.size, jac=_jacobian, data=cache)
     b.add_parameters(("Omega",), iw)
-    b.add_test("shooting.floquet", _stability, iv, events=("PD", "SN", "NS"), data=cache,
-               classify=_classify)
+    cache.add_floquet_test(b, "shooting.floquet", iv, data=cache)
     return b.build()

@@ -19,7 +19,7 @@ The test function ``hb.stability`` computes the Floquet exponents by Hill's meth
 * ``amp.<output>``: ``max_t |w . x(t)|`` for every output of the system.
 
 Events: PD, SN, NS.  With all ``2 n`` multipliers the tests are those of collocation
-(:func:`contcore_po.bifurcation_tests`); with the exponents near the shift only, the largest
+(:func:`contcore_model.bifurcation_tests`); with the exponents near the shift only, the largest
 real part of each kind (:func:`contcore_hb.hill.crossing_tests`), and a located event is kept
 only if an exponent of its kind lies on the imaginary axis there.
 """
@@ -37,7 +37,7 @@ from contcore_hb.balance import HarmonicBalance
 from contcore_hb.fourier import peak
 from contcore_hb.hill import crossing_kinds, crossing_tests, hill_exponents, hill_exponents_matrix_free
 from contcore_hb.linearisation import Linearisation
-from contcore_po.floquet import bifurcation_tests, is_neimark_sacker
+from contcore_model.cycle_stability import bifurcation_tests, is_neimark_sacker
 
 #: Larger problems (``n (2 H + 1)`` unknowns) are matrix-free by default.
 MATRIX_FREE_LIMIT = 5000

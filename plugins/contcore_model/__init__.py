@@ -11,6 +11,10 @@ The definitions a continuation is *about*, independent of how it is discretised 
     eq. (eom-second-full) (:mod:`contcore_model.mechanical_system`); the SSM reduction, the
     integrators and harmonic balance take one.  ``system.first_order_field()`` is the same
     system as a forced ``VectorField`` (:mod:`contcore_model.first_order_field`).
+``PeriodicOrbitMethod``, ``CycleStability``, ``bifurcation_tests``, ``is_neimark_sacker``
+    The interface every periodic-orbit method (collocation, shooting, matrix-free shooting,
+    harmonic balance) implements, with its one Floquet test
+    (:mod:`contcore_model.periodic_orbit_method`, :mod:`contcore_model.cycle_stability`).
 
 This package imports only the kernel (``contcore``), numpy, scipy and attrs: every plugin may
 import it, and it imports no plugin.
@@ -23,8 +27,14 @@ _EXPORTS = {
     "MechanicalSystem": "contcore_model.mechanical_system",
     "PolynomialTensor": "contcore_model.mechanical_system",
     "HarmonicForcing": "contcore_model.mechanical_system",
+    "PeriodicOrbitMethod": "contcore_model.periodic_orbit_method",
+    "CycleStability": "contcore_model.cycle_stability",
+    "bifurcation_tests": "contcore_model.cycle_stability",
+    "count_unstable": "contcore_model.cycle_stability",
+    "is_neimark_sacker": "contcore_model.cycle_stability",
 }
 
-__all__ = ["HarmonicForcing", "MechanicalSystem", "PolynomialTensor", "VectorField"]
+__all__ = ["CycleStability", "HarmonicForcing", "MechanicalSystem", "PeriodicOrbitMethod", "PolynomialTensor",
+           "VectorField", "bifurcation_tests", "count_unstable", "is_neimark_sacker"]
 
 __getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

@@ -11,7 +11,6 @@ from contcore.lazy_exports import lazy_exports
 _EXPORTS = {
     "ns_curve": "contcore_po.codim2",
     "FloquetMultipliers": "contcore_po.floquet",
-    "bifurcation_tests": "contcore_po.floquet",
     "floquet_multipliers": "contcore_po.floquet",
     "monodromy": "contcore_po.floquet",
     "periodic_multipliers": "contcore_po.floquet",
@@ -26,6 +25,7 @@ _EXPORTS = {
     "cycle_fold_curve": "contcore_po.codim2",
     "fixed_period_family": "contcore_po.codim2",
     "pd_curve": "contcore_po.codim2",
+    "CollocationOrbit": "contcore_po.periodic_orbit",
     "BranchStart": "contcore_po.switching",
     "cycles_from_branch_point": "contcore_po.switching",
     "cycles_from_hopf": "contcore_po.switching",
@@ -35,9 +35,9 @@ _EXPORTS = {
 __all__ = [
     "PERIOD",
     "BranchStart",
+    "CollocationOrbit",
     "FloquetMultipliers",
     "OrbitSpec",
-    "bifurcation_tests",
     "cycle_fold_curve",
     "cycles_from_branch_point",
     "cycles_from_hopf",

@@ -18,7 +18,9 @@ Forced field ``x' = f(t, x, p)``: the period is tied to the forcing frequency,
 ``T = periods * 2 pi / Omega`` with ``Omega = vf.period_parameter``, the forcing phase fixes
 the time origin, and there is no phase condition and no ``"T"`` parameter; ``u = (x, p)``.
 
-At every point the test function ``po.floquet`` computes the Floquet multipliers by
+At every point the test function ``po.floquet`` (:class:`CollocationOrbit`, collocation's
+implementation of the periodic-orbit interface :mod:`contcore_model.periodic_orbit_method`,
+with its shared Floquet test) computes the Floquet multipliers by
 condensation of the collocation Jacobian (:mod:`contcore_po.floquet`) and records the columns
 ``n_unstable``, ``multipliers``, ``floquet.trivial_error``, ``floquet.error``
 (:func:`multiplier_error`), ``period``, ``coll.err``, and per
@@ -41,15 +43,17 @@ import attrs
 from attrs import frozen
 
 from contcore.errors import ConvergenceError, ProblemSpecError
-from contcore.problem import Problem, ProblemBuilder, TestResult
+from contcore.problem import Problem, ProblemBuilder
 from contcore.rebuild import RebuildSpec, resolve
 from contcore_coll.condensation import interval_inverses
 from contcore_coll.condensed_solver import CondensedSolverFactory
 from contcore_coll.mesh import Mesh
 from contcore_coll.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
 from contcore_coll.segment import CollocationSegment
+from contcore_model.cycle_stability import CYCLE_EVENTS, CycleStability
+from contcore_model.periodic_orbit_method import PeriodicOrbitMethod
 from contcore_model.vector_field import VectorField
-from contcore_po.floquet import bifurcation_tests, is_neimark_sacker, periodic_multipliers
+from contcore_po.floquet import periodic_multipliers
 from contcore_po.phase_condition import PhaseCondition
 
 PERIOD = "T"
@@ -312,10 +316,8 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
                    update=lambda v, d: PhaseCondition.from_orbit(mesh, v.reshape(-1, dim)))
         b.add_parameters((PERIOD,), it)
     b.add_parameters(field.parameters, ip)
-    events = ("PD", "SN", "NS") + (("Tinf",) if spec.period_threshold is not None else ())
-    b.add_test("po.floquet", lambda v, d: _stability(spec, segment, v), iall, events=events,
-               classify=lambda v, d, event: _classify(spec, segment, v, event),
-               data=reliable, update=lambda v, d: _report_reliability(spec, segment, v, d))
+    CollocationOrbit(spec=spec, segment=segment).add_floquet_test(
+        b, "po.floquet", iall, data=reliable, update=lambda v, d: _report_reliability(spec, segment, v, d))
     if spec.adaptation is not None:
         b.add_adapter(lambda problem, u, tu: _remesh(spec, segment, problem, u, tu),
                       every=spec.adaptation.every)
@@ -418,28 +420,82 @@ def multiplier_error(floquet) -> float:
     return noise if np.isnan(trivial) else max(float(trivial), noise)
 
 
-def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray) -> TestResult:
-    x, period, _ = segment.split(v)
-    floquet = multipliers_at(segment, v)
-    tests = bifurcation_tests(floquet.multipliers)
-    values = [tests["PD"], tests["SN"], tests["NS"]]
-    error = multiplier_error(floquet)
-    if not error <= spec.trivial_tol:
-        values = [np.nan, np.nan, np.nan]
-    if spec.period_threshold is not None:
-        values.append(period - spec.period_threshold)
-    columns = {
-        "n_unstable": floquet.count_unstable(spec.unstable_tol),
-        "multipliers": floquet.multipliers,
-        "floquet.trivial_error": floquet.trivial_error,
-        "floquet.error": error,
-        "period": period,
-        "coll.err": float(np.max(error_estimate(segment.mesh, x))),
-    }
-    for k, state in enumerate(segment.field.state_names):
-        columns[f"max.{state}"] = float(np.max(np.abs(x[:, k])))
-        columns[f"ptp.{state}"] = float(np.max(x[:, k]) - np.min(x[:, k]))
-    return TestResult(values=np.array(values), columns=columns)
+@frozen(kw_only=True, eq=False)
+class CollocationOrbit(PeriodicOrbitMethod):
+    """Collocation's side of the periodic-orbit interface (:mod:`contcore_model.periodic_orbit_method`).
+
+    The multipliers are :func:`multipliers_at`; the Floquet test pauses (NaN values, located
+    events discarded) where their error estimate (:func:`multiplier_error`) exceeds
+    ``spec.trivial_tol``, records the columns of the module docstring, and adds ``Tinf``
+    when ``spec.period_threshold`` is set. A zero of SN where the collocation Jacobian is
+    singular (:func:`is_branch_point`) is a BP.
+
+    Parameters
+    ----------
+    spec : OrbitSpec
+    segment : CollocationSegment
+    """
+
+    spec: OrbitSpec
+    segment: CollocationSegment
+    method = "collocation"
+
+    @property
+    def events(self) -> tuple:
+        """PD, SN, NS, and Tinf when a period threshold is given."""
+        return CYCLE_EVENTS + (("Tinf",) if self.spec.period_threshold is not None else ())
+
+    @property
+    def unstable_tol(self) -> float:
+        """``spec.unstable_tol``."""
+        return self.spec.unstable_tol
+
+    def multipliers(self, v: np.ndarray) -> np.ndarray:
+        """:func:`multipliers_at` of the orbit ``v = (x, [T], p)``."""
+        return multipliers_at(self.segment, v).multipliers
+
+    def period(self, v: np.ndarray) -> float:
+        """``T`` (from ``Omega`` for a forced orbit)."""
+        return self.segment.period(v)
+
+    def initial_state(self, v: np.ndarray) -> np.ndarray:
+        """The state at the first base point, ``tau = 0``."""
+        return self.segment.split(v)[0][0].copy()
+
+    def stability(self, v: np.ndarray) -> CycleStability:
+        """The multipliers, their reliability and the columns of the module docstring."""
+        spec, segment = self.spec, self.segment
+        x, period, _ = segment.split(v)
+        floquet = multipliers_at(segment, v)
+        error = multiplier_error(floquet)
+        columns = {
+            "floquet.trivial_error": floquet.trivial_error,
+            "floquet.error": error,
+            "period": period,
+            "coll.err": float(np.max(error_estimate(segment.mesh, x))),
+        }
+        for k, state in enumerate(segment.field.state_names):
+            columns[f"max.{state}"] = float(np.max(np.abs(x[:, k])))
+            columns[f"ptp.{state}"] = float(np.max(x[:, k]) - np.min(x[:, k]))
+        extra = (period - spec.period_threshold,) if spec.period_threshold is not None else ()
+        return CycleStability(multipliers=floquet.multipliers, n_unstable=floquet.count_unstable(spec.unstable_tol),
+                              reliable=bool(error <= spec.trivial_tol), columns=columns, extra_values=extra)
+
+    def classify(self, v: np.ndarray, event: str) -> str | None:
+        """The shared classification, after a reliability check at the located point; SN at
+        a singular collocation Jacobian is a BP."""
+        if event not in CYCLE_EVENTS:
+            return event
+        floquet = multipliers_at(self.segment, v)
+        # the end points of the step had accurate multipliers; a located point between
+        # them may not (the trivial error is not monotone along the curve)
+        reliable = bool(multiplier_error(floquet) <= self.spec.trivial_tol)
+        stability = CycleStability(multipliers=floquet.multipliers,
+                                   n_unstable=floquet.count_unstable(self.spec.unstable_tol), reliable=reliable)
+        kind = stability.classify(event)
+        if kind == "SN" and is_branch_point(self.segment, v):
+            return "BP"
+        return kind
 
 
 def _report_reliability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray,
@@ -457,20 +513,6 @@ def _report_reliability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndar
         log.info("po %s: multipliers accurate again (error estimate %.3g); PD/SN/NS detection "
                  "resumed", spec.name, error)
     return reliable
-
-
-def _classify(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray, event: str) -> str | None:
-    if event in ("PD", "SN", "NS"):
-        floquet = multipliers_at(segment, v)
-        # the end points of the step had accurate multipliers; a located point between
-        # them may not (the trivial error is not monotone along the curve)
-        if not multiplier_error(floquet) <= spec.trivial_tol:
-            return None
-    if event == "NS":
-        return "NS" if is_neimark_sacker(floquet.multipliers) else None
-    if event == "SN" and is_branch_point(segment, v):
-        return "BP"
-    return event
 
 
 def zero_jacobian(segment: CollocationSegment, v: np.ndarray) -> sp.csr_matrix:

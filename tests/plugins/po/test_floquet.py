@@ -1,4 +1,4 @@
-"""Monodromy by condensation and the bifurcation test functions against closed forms."""
+"""Monodromy and multipliers by condensation against closed forms."""
 
 import numpy as np
 import pytest
@@ -7,13 +7,7 @@ from scipy.linalg import expm
 from contcore_coll.mesh import Mesh
 from contcore_coll.segment import CollocationSegment
 from contcore_model.vector_field import VectorField
-from contcore_po.floquet import (
-    bifurcation_tests,
-    floquet_multipliers,
-    is_neimark_sacker,
-    monodromy,
-    variational_solution,
-)
+from contcore_po.floquet import floquet_multipliers, monodromy, variational_solution
 
 A = np.array([[0.0, 1.0, 0.0], [-4.0, -0.3, 0.5], [0.2, 0.0, -1.0]])
 
@@ -62,27 +56,6 @@ def test_deflation_is_well_conditioned_at_a_fold():
     m = np.array([[1.0, 1.0], [0.0, 1.0 + 1e-9]])
     res = floquet_multipliers(m, flow_direction=np.array([1.0, 0.0]))
     assert abs(res.multipliers[0] - (1.0 + 1e-9)) < 1e-15
-
-
-@pytest.mark.parametrize(
-    "mu, signs",
-    [
-        ([0.5, -0.9], (1, 1, -1)),
-        ([0.5, -1.1], (-1, 1, -1)),
-        ([1.1, -0.9], (1, -1, -1)),
-        ([0.9 * np.exp(1j), 0.9 * np.exp(-1j)], (1, 1, -1)),
-        ([1.1 * np.exp(1j), 1.1 * np.exp(-1j)], (1, 1, 1)),
-    ],
-)
-def test_bifurcation_test_signs(mu, signs):
-    tests = bifurcation_tests(np.array(mu))
-    assert (np.sign(tests["PD"]), np.sign(tests["SN"]), np.sign(tests["NS"])) == signs
-
-
-def test_neimark_sacker_versus_neutral_saddle():
-    assert is_neimark_sacker(np.array([np.exp(0.3j), np.exp(-0.3j), 0.2]))
-    assert not is_neimark_sacker(np.array([2.0, 0.5, 0.1]))
-    assert not is_neimark_sacker(np.array([2.0, 0.5, 0.3 * np.exp(1j), 0.3 * np.exp(-1j)]))
 
 
 def test_inaccurate_multipliers_pause_the_bifurcation_tests():
@@ -155,9 +128,3 @@ def test_multipliers_of_long_products_of_conjugated_maps(rates):
     assert np.allclose(res.log_moduli, n * np.array(rates), rtol=1e-10, atol=0)
     assert np.all(res.multipliers.imag == 0) and np.all(res.multipliers.real >= 0)
     assert res.count_unstable() == 1
-
-
-def test_bifurcation_tests_of_multipliers_beyond_the_float_range():
-    tests = bifurcation_tests(np.array([np.inf, 0.5]))
-    assert all(np.isfinite(v) for v in tests.values())
-    assert np.sign(tests["PD"]) == 1 and np.sign(tests["SN"]) == -1 and np.sign(tests["NS"]) == 1

@@ -1,0 +1,68 @@
+"""The Floquet test shared by every periodic-orbit method (``contcore_model.cycle_stability``).
+
+References: the signs of the test functions on either side of each crossing, the closed-form
+classification of multiplier sets, and NaN/extra values by construction of the inputs.
+"""
+
+import numpy as np
+import pytest
+
+from contcore_model.cycle_stability import CycleStability, bifurcation_tests, count_unstable, is_neimark_sacker
+
+
+@pytest.mark.parametrize(
+    "mu, signs",
+    [
+        ([0.5, -0.9], (1, 1, -1)),
+        ([0.5, -1.1], (-1, 1, -1)),
+        ([1.1, -0.9], (1, -1, -1)),
+        ([0.9 * np.exp(1j), 0.9 * np.exp(-1j)], (1, 1, -1)),
+        ([1.1 * np.exp(1j), 1.1 * np.exp(-1j)], (1, 1, 1)),
+    ],
+)
+def test_bifurcation_test_signs(mu, signs):
+    tests = bifurcation_tests(np.array(mu))
+    assert (np.sign(tests["PD"]), np.sign(tests["SN"]), np.sign(tests["NS"])) == signs
+
+
+def test_neimark_sacker_versus_neutral_saddle():
+    assert is_neimark_sacker(np.array([np.exp(0.3j), np.exp(-0.3j), 0.2]))
+    assert not is_neimark_sacker(np.array([2.0, 0.5, 0.1]))
+    assert not is_neimark_sacker(np.array([2.0, 0.5, 0.3 * np.exp(1j), 0.3 * np.exp(-1j)]))
+
+
+def test_bifurcation_tests_of_multipliers_beyond_the_float_range():
+    tests = bifurcation_tests(np.array([np.inf, 0.5]))
+    assert all(np.isfinite(v) for v in tests.values())
+    assert np.sign(tests["PD"]) == 1 and np.sign(tests["SN"]) == -1 and np.sign(tests["NS"]) == 1
+
+
+def test_unreliable_multipliers_give_nan_values_and_discard_cycle_events():
+    stability = CycleStability.of([1.1, -0.9], reliable=False, extra_values=(0.5,))
+    values = stability.values()
+    assert np.all(np.isnan(values[:3])) and values[3] == 0.5
+    assert [stability.classify(e) for e in ("PD", "SN", "NS", "Tinf")] == [None, None, None, "Tinf"]
+
+
+def test_given_test_values_replace_those_of_the_multipliers():
+    """A partial spectrum (harmonic balance's shift-invert Hill exponents) brings its own tests."""
+    stability = CycleStability.of([0.5, np.nan], tests={"PD": -1.0, "SN": 2.0, "NS": 3.0})
+    np.testing.assert_array_equal(stability.values(), [-1.0, 2.0, 3.0])
+
+
+def test_result_records_the_count_the_multipliers_and_the_method_columns():
+    result = CycleStability.of([1.5, 0.2j, -0.2j], columns={"floquet_leak": 1e-3}).result()
+    assert list(result.columns) == ["n_unstable", "multipliers", "floquet_leak"]
+    assert result.columns["n_unstable"] == 1
+    np.testing.assert_array_equal(result.columns["multipliers"], [1.5, 0.2j, -0.2j])
+
+
+def test_unknown_multipliers_do_not_count_as_unstable():
+    assert count_unstable(np.array([1.2, np.nan, 1.0 + 1e-7, -3.0])) == 2
+
+
+def test_a_neutral_saddle_zero_of_ns_is_no_neimark_sacker_point():
+    saddle = CycleStability.of([2.0, 0.5, 0.1])
+    assert abs(saddle.values()[2]) < 1e-15
+    assert saddle.classify("NS") is None
+    assert CycleStability.of([np.exp(0.3j), np.exp(-0.3j), 0.2]).classify("NS") == "NS"
