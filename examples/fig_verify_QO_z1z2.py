@@ -36,13 +36,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from contcore_dynamics.torus_reference import curve_distance  # noqa: E402
 from contcore_recipes.cascade import CASCADE_SETTINGS, period_doubling_cascade  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
 from contcore_recipes.frc import frc_po, frc_qo  # noqa: E402
 from contcore_recipes.torus_comparison import (  # noqa: E402
     cycle_state_samples, full_run, section_curve, section_distances, torus_surface,
 )
-from contcore_dynamics.torus_reference import curve_distance  # noqa: E402
 from contcore_shell import shell  # noqa: E402
 from contcore_ssm import reduce  # noqa: E402
 

@@ -1,6 +1,12 @@
 """contcore_dynamics: time integration, Poincare sections, spectra, Lyapunov exponents,
 attractor bifurcation diagrams, shooting for forced periodic orbits, and batch executors.
 
+The numerics of large finite-element models live here too, for any ``MechanicalSystem``: the
+replayable period map (:mod:`~contcore_dynamics.period_map`), matrix-free Newton-Krylov
+shooting (:mod:`~contcore_dynamics.krylov_shooting`) and its continuation
+(:mod:`~contcore_dynamics.krylov_shooting_continuation`), and the stroboscopic torus
+reference (:mod:`~contcore_dynamics.torus_reference`).
+
 Importing the package imports no optional dependency: dask is loaded only when a
 :class:`~contcore_dynamics.executors.DaskExecutor` is created.
 """
