@@ -28,6 +28,8 @@ from contcore_dynamics.executors import (
 )
 from contcore_dynamics.first_order import first_order_field
 from contcore_dynamics.implicit_schemes import ImplicitScheme, generalized_alpha, newmark
+from contcore_dynamics.krylov_shooting import KrylovOrbit, shoot_krylov
+from contcore_dynamics.krylov_shooting_continuation import ShootingModel, krylov_shooting_problem
 from contcore_dynamics.lyapunov import LyapunovEstimate, lyapunov_spectrum, map_lyapunov_spectrum
 from contcore_dynamics.observables import Observable
 from contcore_dynamics.ode_integration import forcing_period, integrate
@@ -38,7 +40,7 @@ from contcore_dynamics.poincare import (
     stroboscopic_section_mechanical,
 )
 from contcore_dynamics.shooting import OdeShooting, PeriodicOrbit, StructuralShooting, shoot
-from contcore_dynamics.shooting_continuation import shooting_problem
+from contcore_dynamics.shooting_continuation import ShootingOrbits, shooting_problem
 from contcore_dynamics.spectrum import PowerSpectrum, power_spectral_density
 from contcore_dynamics.structural_integration import (
     DiscreteFlow,
@@ -50,13 +52,13 @@ from contcore_dynamics.trajectory import Trajectory
 
 __all__ = [
     "AttractorBranch", "AttractorDiagram", "AttractorSample", "DaskExecutor", "DiscreteFlow",
-    "DiscreteMap", "Evidence", "ImplicitScheme", "LyapunovEstimate", "NewtonSettings",
+    "DiscreteMap", "Evidence", "ImplicitScheme", "KrylovOrbit", "LyapunovEstimate", "NewtonSettings",
     "Observable", "OdeShooting", "PeriodicOrbit", "PowerSpectrum", "SectionPoints",
-    "SerialExecutor", "SteadyStateClass", "StructuralShooting", "Trajectory",
-    "attractor_diagram", "classify_steady_state", "dask_executor", "event_section",
+    "SerialExecutor", "ShootingModel", "ShootingOrbits", "SteadyStateClass", "StructuralShooting",
+    "Trajectory", "attractor_diagram", "classify_steady_state", "dask_executor", "event_section",
     "first_order_field", "forcing_period", "generalized_alpha", "integrate",
-    "integrate_mechanical", "integrate_with_sensitivities", "lyapunov_spectrum",
-    "map_lyapunov_spectrum", "newmark", "power_spectral_density", "process_pool", "run_batch",
-    "shoot",
+    "integrate_mechanical", "integrate_with_sensitivities", "krylov_shooting_problem",
+    "lyapunov_spectrum", "map_lyapunov_spectrum", "newmark", "power_spectral_density",
+    "process_pool", "run_batch", "shoot", "shoot_krylov",
     "shooting_problem", "stroboscopic_section", "stroboscopic_section_mechanical",
 ]

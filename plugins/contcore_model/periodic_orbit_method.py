@@ -1,8 +1,8 @@
 r"""The interface every periodic-orbit method implements, and its one Floquet test.
 
 contcore computes periodic orbits ``x(t + T) = x(t)`` of a :class:`~contcore_model.VectorField`
-or a :class:`~contcore_model.MechanicalSystem` in four ways, each a plugin building a kernel
-problem whose unknowns ``v`` discretise the orbit:
+or a :class:`~contcore_model.MechanicalSystem` in four ways, each building a kernel problem
+whose unknowns ``v`` discretise the orbit:
 
 ================================  ===================================  ==========================
 method                            implementation                       multipliers
@@ -13,8 +13,9 @@ method                            implementation                       multiplie
                                                                        of the integration
 ``"krylov-shooting"``             ``contcore_dynamics.ShootingModel``  Ritz values of the
                                   (matrix-free, large FE models)       matrix-free monodromy
-``"harmonic-balance"``            ``contcore_hb`` (Hill's method)      ``exp(lambda T)`` of Hill's
-                                                                       exponents
+``"harmonic-balance"``            ``contcore_hb`` (Hill's method;      ``exp(lambda T)`` of Hill's
+                                  uses the shared test functions, not  exponents
+                                  yet this base)
 ================================  ===================================  ==========================
 
 What they share is what a user and the recipes ask of an orbit, whatever the method: its
