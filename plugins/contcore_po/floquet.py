@@ -34,6 +34,8 @@ way, so that it does not grow with the other multipliers as ``|M q - q|`` does).
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 from scipy.linalg import lapack
 from attrs import field, frozen
 
@@ -130,7 +132,8 @@ def floquet_multipliers(m: np.ndarray, flow_direction: np.ndarray | None = None)
     return periodic_multipliers(-m[None], np.eye(m.shape[0])[None], flows)
 
 
-def periodic_multipliers(a: np.ndarray, b: np.ndarray, flows: np.ndarray | None = None) -> FloquetMultipliers:
+def periodic_multipliers(a: np.ndarray, b: np.ndarray, flows: np.ndarray | None = None,
+                         bordered=None) -> FloquetMultipliers:
     """Multipliers of the periodic chain ``a_i y_i + b_i y_{i+1} = 0``, ``y_n = mu y_0``.
 
     Parameters
@@ -141,6 +144,10 @@ def periodic_multipliers(a: np.ndarray, b: np.ndarray, flows: np.ndarray | None 
     flows : (n, dim) array or None
         ``f(x_i)`` at the mesh points ``0 .. n - 1`` of an autonomous orbit (the trivial
         multiplier is deflated); ``None`` for a forced orbit.
+    bordered : callable or None
+        For an autonomous orbit, the multipliers of the bordered discretised problem
+        (:func:`bordered_multipliers`), called only where a fold or branch point of cycles is
+        near (:func:`_near_one_from_chain`).
     """
     transfers = np.linalg.solve(b, -a)
     trivial = float("nan")
@@ -154,9 +161,81 @@ def periodic_multipliers(a: np.ndarray, b: np.ndarray, flows: np.ndarray | None 
         all_mu = _chain_multipliers(a, b)[0]
         trivial = float(np.min(np.abs(all_mu - 1.0)))
         a, b = a_h[:, 1:, 1:], b_h[:, 1:, 1:]
-    mu, logs = _chain_multipliers(a, b)
+        mu, logs = _chain_multipliers(a, b)
+        mu, logs = _near_one_from_chain(mu, logs, all_mu, bordered)
+    else:
+        mu, logs = _chain_multipliers(a, b)
     return FloquetMultipliers(multipliers=mu, log_moduli=logs, trivial_error=trivial,
                               transfers=transfers)
+
+
+# radius around 1 of the cluster of multipliers that :func:`_near_one_from_chain` treats
+NEAR_ONE = 0.05
+
+
+def _near_one_from_chain(mu: np.ndarray, logs: np.ndarray, chain_mu: np.ndarray, bordered):
+    r"""The deflated multiplier near 1 replaced by the bordered problem's, where the chain has two.
+
+    Deflating by the flow direction ``q_i`` drops ``Z_i^T \Phi_i q_i``, of the size ``e`` of
+    the discretisation error: a multiplier ``mu`` near 1 is off by ``O(e)``.  Where
+    ``mu = 1 - \delta`` only touches 1 (the start of a period-doubled family, a branch point
+    of cycles where ``\delta \ge 0`` on the doubled branch) that error changes the sign of
+    ``mu - 1`` where ``\delta < e`` and the SN test reports a false branch point (AUTO's lor:
+    ``1 + 1.6e-6`` at the start, while the discretised problem has its branch point there).
+    Nor does the chain tell the two apart: its trivial multiplier is ``1 + e`` as well, and
+    their eigenvectors mix while ``\delta \lesssim e``.  The multipliers of the *bordered*
+    problem, the discretised zero problem itself with ``y_n = mu y_0`` in place of periodicity
+    (:func:`bordered_multipliers`), have the trivial one removed exactly by the period's column
+    and the phase condition (which add one root of their own, away from 1), and ``mu = 1`` exactly where that problem is singular (its folds
+    and branch points), so their sign of ``mu - 1`` is the discretised problem's.  The one of
+    them nearest the deflated multiplier replaces it while exactly one deflated and two chain
+    multipliers lie within :data:`NEAR_ONE` of 1 (a fold or branch point of cycles nearby);
+    elsewhere the deflated multipliers stand.  At the cluster's edge the two differ by
+    ``O(e)``, far from a sign change of any test.
+
+    ``bordered`` is ``None`` (nothing replaced) or a callable giving the bordered multipliers.
+    """
+    near = np.flatnonzero(np.abs(mu - 1.0) < NEAR_ONE)
+    if bordered is None or near.size != 1 or np.count_nonzero(np.abs(chain_mu - 1.0) < NEAR_ONE) != 2:
+        return mu, logs
+    candidates = np.asarray(bordered(), complex)
+    k = int(np.argmin(np.abs(candidates - mu[near[0]])))
+    if not abs(candidates[k] - mu[near[0]]) < NEAR_ONE or candidates[k].imag != 0:
+        return mu, logs
+    mu, logs = mu.copy(), logs.copy()
+    mu[near[0]] = candidates[k]
+    logs[near[0]] = np.log(abs(candidates[k]))
+    order = np.argsort(-logs, kind="stable")
+    return mu[order], logs[order]
+
+
+def bordered_multipliers(jacobian, periodicity_rows: slice, dim: int) -> np.ndarray:
+    r"""Multipliers of the discretised periodic problem bordered by its period and phase condition.
+
+    ``jacobian`` is the square Jacobian ``J`` of collocation, periodicity ``-y_0 + y_n`` (rows
+    ``periodicity_rows``) and phase condition with respect to the states and the period.
+    Replacing periodicity by ``y_n = mu y_0`` gives ``J(mu) = J - (mu - 1) U V^T`` (``U`` the
+    periodicity rows, ``V^T`` the columns of ``y_0``) and
+    ``det J(mu) = det J det(I - (mu - 1) K)``, ``K = V^T J^{-1} U`` (``dim x dim``): the roots
+    are ``1 + 1 / kappa`` for the eigenvalues ``kappa`` of ``K``.  In the continuous limit, with
+    ``M q = q`` (``q = f(x_0)``), the period's column ``q`` and the phase row
+    ``(phi^T, phi_T)``, ``det [[M - mu, q], [phi^T, phi_T]] = det(M_{22} - mu)
+    ((1 - mu) phi_T - phi^T q)``: the ``dim - 1`` nontrivial multipliers and one root
+    ``1 - phi^T q / phi_T`` of the border.  A root is 1 exactly where ``J``, the zero problem's
+    Jacobian, is singular (the discretised problem's folds and branch points), and near them
+    ``J^{-1} U`` is computed as accurately as in inverse iteration (a shift away from 1, e.g.
+    ``y_n = 0``, is ill conditioned on strongly contracting cycles).  Only for the cluster near
+    1 (:func:`_near_one_from_chain`): ``J`` takes a sparse LU of the whole system.
+    """
+    try:
+        lu = spla.splu(sp.csc_matrix(jacobian))
+    except RuntimeError:  # exactly singular: 1 is a root
+        return np.ones(1)
+    unit = np.zeros((jacobian.shape[0], dim))
+    unit[periodicity_rows] = np.eye(dim)
+    kappa = np.linalg.eigvals(lu.solve(unit)[:dim])
+    with np.errstate(divide="ignore"):
+        return 1.0 + 1.0 / kappa[kappa != 0]
 
 
 # log-modulus range of a spectrum up to which the pencil's multipliers are accurate to about

@@ -49,7 +49,8 @@ from contcore_coll.mesh import Mesh
 from contcore_coll.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
 from contcore_coll.segment import CollocationSegment
 from contcore_model.vector_field import VectorField
-from contcore_po.floquet import bifurcation_tests, is_neimark_sacker, periodic_multipliers
+from contcore_po.floquet import (bifurcation_tests, bordered_multipliers, is_neimark_sacker,
+                                 periodic_multipliers)
 from contcore_po.phase_condition import PhaseCondition
 
 PERIOD = "T"
@@ -395,11 +396,15 @@ def multipliers_at(segment: CollocationSegment, v: np.ndarray):
     dim, mesh = segment.dim, segment.mesh
     state = segment.state_blocks(v)
     condensed = (interval_inverses(state, dim) @ state[:, :, :dim])[:, -dim:, :]
-    flows = None
+    flows = bordered = None
     if segment.field.autonomous:
         xm = x[:-1 : mesh.ncol]  # mesh points 0 .. ntst - 1
         flows = segment.field.rhs(xm.T, p, period * mesh.breaks[:-1]).T
-    return periodic_multipliers(condensed, np.broadcast_to(np.eye(dim), condensed.shape), flows)
+        n, rows = segment.n_states, segment.n_states - dim  # collocation rows, then periodicity
+        bordered = lambda: bordered_multipliers(  # noqa: E731
+            zero_jacobian(segment, v)[:, : n + 1], slice(rows, rows + dim), dim)
+    return periodic_multipliers(condensed, np.broadcast_to(np.eye(dim), condensed.shape), flows,
+                                bordered=bordered)
 
 
 def multiplier_error(floquet) -> float:

@@ -161,3 +161,23 @@ def test_bifurcation_tests_of_multipliers_beyond_the_float_range():
     tests = bifurcation_tests(np.array([np.inf, 0.5]))
     assert all(np.isfinite(v) for v in tests.values())
     assert np.sign(tests["PD"]) == 1 and np.sign(tests["SN"]) == -1 and np.sign(tests["NS"]) == 1
+
+
+def test_bordered_multipliers_contain_the_nontrivial_closed_form():
+    # tilted circle with c = 0.002, T = 2 pi: the nontrivial multiplier exp(-2 c T) = 0.975 lies
+    # within NEAR_ONE of 1, where multipliers_at takes it from the bordered discretised problem
+    from contcore_po import multipliers_at
+    from contcore_po.floquet import bordered_multipliers
+    from contcore_po.periodic_orbit import zero_jacobian
+
+    period, a, c = 2 * np.pi, 0.3, 0.002
+    segment = CollocationSegment(_tilted_circle(), Mesh.uniform(40, 4))
+    theta = np.pi + 2 * np.pi * segment.mesh.base_times
+    x = np.stack([np.cos(theta), np.sin(theta)], axis=1)
+    v = np.concatenate([x.ravel(), [period, a, c, 2 * np.pi / period]])
+    n = segment.n_states
+    roots = bordered_multipliers(zero_jacobian(segment, v)[:, : n + 1], slice(n - 2, n), 2)
+    exact = np.exp(-2 * c * period)
+    assert np.min(np.abs(roots - exact)) < 1e-9  # the other root is the border's
+    res = multipliers_at(segment, v)
+    assert res.multipliers.size == 1 and abs(res.multipliers[0] - exact) < 1e-9
