@@ -191,6 +191,38 @@ class Study:
             self._register(run, problem)
             return self._drive(run, writer, progress)
 
+    def adopt(self, source, name: str) -> Branch:
+        """Move run ``name`` of the study folder ``source`` into this study, as :meth:`run` would
+        have written it here.
+
+        For runs computed elsewhere, e.g. by a worker process into a scratch study of its own
+        (``contcore_recipes.concurrent_runs``): the run folder is moved (the same file system
+        keeps it one rename), registered in the branch graph with its problem and status, and
+        its ``parent = (run, label)`` becomes an edge where that run is in this study.  Raises
+        :class:`ProblemSpecError` if this study already has a run ``name``.
+        """
+        origin = Path(source) / name
+        if not (origin / "run.json").exists():
+            raise StorageError(f"{origin}: holds no run to adopt (no run.json)")
+        folder = self._run_dir(name)
+        with self.writing():
+            if name in self.graph or os.path.lexists(folder):
+                raise ProblemSpecError(f"study {self.folder} already has {name!r}; pick another name")
+            try:
+                shutil.move(str(origin), str(folder))
+            except OSError as exc:
+                raise write_error(folder, exc) from None
+            manifest = self.manifest(name)
+            if name in self.graph:
+                self.graph.remove_edges_from(list(self.graph.in_edges(name)))
+            self.graph.add_node(name, problem=manifest["problem"], status=manifest["status"])
+            if manifest.get("parent"):
+                parent, label = manifest["parent"]
+                if parent in self.graph:
+                    self.graph.add_edge(parent, name, label=int(label), kind=self._label_kind(parent, label))
+            self._write_index()
+        return self.load(name)
+
     def _register(self, run, problem):
         if run.name in self.graph:
             self.graph.remove_edges_from(list(self.graph.in_edges(run.name)))

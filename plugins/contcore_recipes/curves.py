@@ -6,12 +6,11 @@ continued with :func:`contcore_po.pd_curve` (:func:`contcore_po.cycle_fold_curve
 ``rom.cartesian`` (paper Fig. po2PD_x1; spec ssm.md §7.3).  ``EX`` events mark extrema of
 ``eps`` along the curve: isola births and simple bifurcations of the FRC-QO (paper Sect. 4).
 Each curve is a run of its own, with ``parent = (qo_run, label)`` in the branch graph, and
-``amp.<output>`` columns of the full system's tori along it.
+``amp.<output>`` columns of the full system's tori along it; the curves are independent and
+run concurrently through an executor (:mod:`contcore_recipes.concurrent_runs`).
 """
 
 from __future__ import annotations
-
-import logging
 
 import numpy as np
 
@@ -19,9 +18,8 @@ from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore.study import Study
 from contcore_po import cycle_fold_curve, pd_curve
+from contcore_recipes.concurrent_runs import RunJob, run_jobs
 from contcore_recipes.outputs import add_torus_outputs
-
-log = logging.getLogger(__name__)
 
 CURVE_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=0.5, max_steps=400, directions=(1, -1))
 CURVE_PARAMETERS = ("Omega", "eps")
@@ -44,7 +42,7 @@ def _labelled(branch, kind: str, labels, run: str) -> list:
 
 def bifurcation_curves(study: Study, rom, qo_run: str, kind: str, *, labels=None, omega_range=None,
                        eps_range=(1e-4, 0.03), settings: Settings | None = None, prefix=None,
-                       outputs=None) -> list:
+                       outputs=None, executor=None) -> list:
     """Continue the ``kind`` (``"PD"`` or ``"SN"``) curve through labels of ``qo_run``.
 
     Parameters
@@ -69,6 +67,9 @@ def bifurcation_curves(study: Study, rom, qo_run: str, kind: str, *, labels=None
         Run names are ``f"{prefix}{label}"`` (default ``"pd_curve_"`` / ``"sn_curve_"``).
     outputs : sequence of str or None
         Outputs of the ``amp.<output>`` columns (default: all the system's outputs).
+    executor : concurrent.futures.Executor or None
+        Where the curves are computed, concurrently (:func:`contcore_recipes.concurrent_runs.run_jobs`:
+        the same study as the serial order); ``None`` runs them here one after the other.
 
     Returns
     -------
@@ -83,15 +84,17 @@ def bifurcation_curves(study: Study, rom, qo_run: str, kind: str, *, labels=None
     qo = study.load(qo_run)
     omega = tuple(omega_range or qo.settings["bounds"]["Omega"])
     prefix = prefix or f"{kind.lower()}_curve_"
-    names = []
-    for point in _labelled(qo, kind, labels, qo_run):
-        start = _CONSTRUCTORS[kind](rom.cartesian, point, CURVE_PARAMETERS, parent=(qo_run, point.label))
-        name = f"{prefix}{point.label}"
-        branch = study.run(name, add_torus_outputs(start.problem, rom, outputs, omega_range=omega), bounds={"Omega": omega, "eps": (lo, hi)},
-                           settings=settings or CURVE_SETTINGS, **start.study_arguments())
-        log.info("%s: %d points, %s", name, branch.n_points, branch.message)
-        names.append(name)
-    return names
+    jobs = [RunJob(name=f"{prefix}{point.label}", build=_curve_run,
+                   args=(kind, rom, point, qo_run, omega, (lo, hi), settings or CURVE_SETTINGS, outputs))
+            for point in _labelled(qo, kind, labels, qo_run)]
+    return run_jobs(study, jobs, executor)
+
+
+def _curve_run(kind, rom, point, qo_run, omega, eps, settings, outputs):
+    """The problem and ``Study.run`` arguments of the curve through ``point`` (a :class:`RunJob` build)."""
+    start = _CONSTRUCTORS[kind](rom.cartesian, point, CURVE_PARAMETERS, parent=(qo_run, point.label))
+    problem = add_torus_outputs(start.problem, rom, outputs, omega_range=omega)
+    return problem, {"bounds": {"Omega": omega, "eps": eps}, "settings": settings, **start.study_arguments()}
 
 
 def level_crossings(branch, eps: float) -> np.ndarray:

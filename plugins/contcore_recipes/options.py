@@ -186,7 +186,11 @@ def common_options(order: int, omega_range: tuple) -> tuple:
         Option(name="ntst", kind="int", default=60, minimum=4, maximum=2000,
                help="mesh intervals of the collocation of limit cycles (tori)"),
         Option(name="workers", kind="int", default=1, minimum=1, maximum=1024,
-               help="parallel worker processes of sweep recipes"),
+               help="worker processes for a recipe's independent runs (curves from every label) "
+                    "and sweeps; 1: one after the other in this process"),
+        Option(name="executor", kind="str", default="process",
+               help="executor of those workers: process (local process pool), dask (dask.distributed) "
+                    "or serial; the stored study is the same for every choice"),
         Option(name="gauge", kind="str", default="ssmtool", choices=GAUGES,
                help="gauge of the SSM's resonant solves: ssmtool (the paper's) or normal-form (docs/ssm.md)"),
     )

@@ -13,6 +13,7 @@ the names of the runs it wrote (the diagram of ``attractors`` is not a run:
 
 from __future__ import annotations
 
+import contextlib
 import logging
 from typing import Callable
 
@@ -26,6 +27,7 @@ from contcore.registry import RecipeEntry
 from contcore.study import Study
 from contcore_recipes.attractors import attractors
 from contcore_recipes.cascade import CASCADE_SETTINGS, period_doubling_cascade
+from contcore_recipes.concurrent_runs import executor_for
 from contcore_recipes.curves import CURVE_SETTINGS, bifurcation_curves
 from contcore_recipes.frc import QO_SETTINGS, frc_po, frc_qo
 from contcore_recipes.full_system import frc_po_full
@@ -87,7 +89,7 @@ class ProblemDefaults:
 
 
 #: ``forcing_order``: order ``k`` of the forced terms ``eps q^k`` of the ROM (0: the paper's leading order)
-RECIPE_KEYS = {"order", "forcing_order", "Omega", "ntst", "workers", "gauge"}  # workers: used by sweep recipes
+RECIPE_KEYS = {"order", "forcing_order", "Omega", "ntst", "workers", "executor", "gauge"}  # used by sweeps and curves
 
 #: Options of individual recipes (``--set name=value``), with what they mean; their types and
 #: ranges are declared in :data:`contcore_recipes.options.RECIPES`.
@@ -177,9 +179,22 @@ def _curves(kind, name, defaults, study, settings):
     rom, omega = _frc(defaults, study, settings, name)
     labels = _as_tuple(recipe_option(settings, "labels", None, int))
     eps_max = recipe_option(settings, "eps_max", 0.03)
-    return ["frc_po", "frc_qo"] + bifurcation_curves(
-        study, rom, "frc_qo", kind, labels=labels, omega_range=omega, eps_range=(1e-4, eps_max),
-        settings=_steps(settings, CURVE_SETTINGS), outputs=defaults.outputs)
+    with _executor(settings) as executor:
+        return ["frc_po", "frc_qo"] + bifurcation_curves(
+            study, rom, "frc_qo", kind, labels=labels, omega_range=omega, eps_range=(1e-4, eps_max),
+            settings=_steps(settings, CURVE_SETTINGS), outputs=defaults.outputs, executor=executor)
+
+
+@contextlib.contextmanager
+def _executor(settings):
+    """The executor of the ``workers`` / ``executor`` options (``None``: serial), shut down after."""
+    executor = executor_for(recipe_option(settings, "workers", 1, int),
+                            recipe_option(settings, "executor", "process", str))
+    try:
+        yield executor
+    finally:
+        if executor is not None:
+            executor.shutdown()
 
 
 def run_pd_curves(defaults: ProblemDefaults, study: Study, **settings) -> list:

@@ -1,0 +1,56 @@
+"""Independent runs of a recipe through an executor store the study of the serial order."""
+
+import shutil
+
+import attrs
+import numpy as np
+import pytest
+
+from contcore import Study
+from contcore.errors import ProblemSpecError
+from contcore_dynamics.executors import process_pool
+from contcore_recipes.concurrent_runs import executor_for
+from contcore_recipes.curves import CURVE_SETTINGS, sn_curves
+
+SHORT = attrs.evolve(CURVE_SETTINGS, h0=1e-2, hmax=0.5, max_steps=4)
+
+
+def _copy(study, folder):
+    shutil.copytree(study.folder, folder, ignore=shutil.ignore_patterns("study.lock"))
+    return Study(folder, save_every=study.save_every)
+
+
+def _assert_same_study(a, b):
+    assert a.runs == b.runs
+    assert dict(a.graph.nodes(data=True)) == dict(b.graph.nodes(data=True))
+    assert sorted(a.graph.edges(data=True)) == sorted(b.graph.edges(data=True))
+    for name in a.runs:
+        x, y = a.load(name), b.load(name)
+        assert (x.status, x.ends, x.message, x.parent, x.n_points) == (y.status, y.ends, y.message, y.parent, y.n_points)
+        assert x.columns.keys() == y.columns.keys()
+        for key in x.columns:
+            assert np.array_equal(np.asarray(x.columns[key]), np.asarray(y.columns[key]), equal_nan=True), (name, key)
+        assert all(np.array_equal(s, t) for s, t in zip(x.solutions, y.solutions))
+        assert [(p.kind, p.label, p.index) for p in x.special_points] == \
+               [(p.kind, p.label, p.index) for p in y.special_points]
+        assert all(np.array_equal(p.u, q.u) for p, q in zip(x.special_points, y.special_points))
+
+
+@pytest.mark.slow
+def test_fold_curves_on_two_workers_store_the_serial_study(qo_study, rom3, tmp_path):
+    serial, pooled = _copy(qo_study, tmp_path / "serial"), _copy(qo_study, tmp_path / "pooled")
+    names = sn_curves(serial, rom3, "frc_qo", settings=SHORT)
+    with process_pool(2) as pool:
+        assert sn_curves(pooled, rom3, "frc_qo", settings=SHORT, executor=pool) == names
+    assert len(names) == 2  # the SN labels 2 and 3, computed side by side
+    assert [e for e in pooled.graph.in_edges(names[0], data=True)] == [("frc_qo", names[0], {"label": 2, "kind": "SN"})]
+    _assert_same_study(serial, pooled)
+    assert not [p for p in pooled.folder.iterdir() if p.name.startswith(".jobs-")]  # scratch removed
+
+
+def test_one_worker_runs_here_and_unknown_executors_are_named():
+    assert executor_for(1) is None
+    with pytest.raises(ProblemSpecError, match="not a registered executor"):
+        executor_for(2, "threads")
+    with pytest.raises(ProblemSpecError, match="must be >= 1"):
+        executor_for(0)
