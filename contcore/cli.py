@@ -148,7 +148,7 @@ def run_help(problem_entry, recipe_entry) -> str:
         lines += [f"  {k} = {v}" for k, v in problem_entry.parameters.items()]
         lines.append("recipe options: not declared by its package")
     lines += ["", f"outputs: {', '.join(problem_entry.outputs)}",
-              "other arguments: --out FOLDER, --overwrite, --workers N, --progress-every SECONDS"]
+              "other arguments: --out FOLDER, --overwrite, --workers N, --executor NAME, --progress-every SECONDS"]
     return "\n".join(lines)
 
 
@@ -231,6 +231,8 @@ def cmd_run(args) -> int:
     settings = parse_settings(args.set)
     if args.workers is not None:
         settings["workers"] = args.workers
+    if args.executor is not None:
+        settings["executor"] = args.executor
     return _run_recipe(args.problem, args.recipe, settings, Path(args.out), args.overwrite, args.progress_every)
 
 
@@ -350,7 +352,10 @@ def build_parser() -> argparse.ArgumentParser:
             p.add_argument("--set", action="append", metavar="NAME=VALUE",
                            help="problem parameter or recipe option, e.g. eps=0.02, order=5, Omega=0.9:1.05")
             p.add_argument("--workers", default=None,
-                           help="parallel workers of sweep recipes (an integer >= 1, checked with the options)")
+                           help="parallel workers of a recipe's independent runs and sweeps (an integer >= 1, "
+                                "checked with the options)")
+            p.add_argument("--executor", default=None,
+                           help="executor of those workers: process (default), dask or serial (contcore list)")
         p.add_argument("--out", default=f"contcore-{name if name == 'demo' else 'study'}",
                        help="study folder (created; must be new unless --overwrite)")
         p.add_argument("--overwrite", action="store_true", help="replace an existing study in --out")

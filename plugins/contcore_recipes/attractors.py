@@ -15,7 +15,7 @@ the rotating frame, paper eq. red-nonauto-th) is integrated past its transient w
   ssm.md §5.3); the outputs' values ``w . x`` at those points are stored.
 
 The chains and the stroboscopic samples are independent jobs run through
-:func:`contcore_dynamics.run_batch` on a process pool when ``workers > 1``.  The diagram is
+:func:`contcore_dynamics.run_batch` through the recipe's executor when ``workers > 1``.  The diagram is
 stored in the study folder as ``<name>/diagram.npz`` (atomic) with a figure ``<name>/diagram.png``.
 """
 
@@ -31,7 +31,8 @@ from contcore.arrays import readonly_float
 from contcore.errors import ProblemSpecError
 from contcore.storage import atomic_write_bytes, write_npz
 from contcore.study import Study
-from contcore_dynamics import Observable, attractor_diagram, integrate, process_pool, run_batch
+from contcore_dynamics import Observable, attractor_diagram, integrate, run_batch
+from contcore_recipes.concurrent_runs import executor_for
 
 log = logging.getLogger(__name__)
 
@@ -122,9 +123,10 @@ def rom_attractors(rom, omega_values, *, eps=None, initial_states=None, n_transi
     n_strobe : int
         Stroboscopic points per attractor in the physical section.
     workers : int
-        Process-pool size (1: serial here) when no ``executor`` is given.
+        Process-pool size (1: serial here) when no ``executor`` is given
+        (:func:`contcore_recipes.concurrent_runs.executor_for`).
     executor : concurrent.futures.Executor or None
-        Where the jobs run.
+        Where the jobs run (the recipe's ``executor`` option: a registered executor).
     directions : tuple of str
         Chain directions (see :func:`contcore_dynamics.attractor_diagram`).
     outputs : sequence of str or None
@@ -142,8 +144,8 @@ def rom_attractors(rom, omega_values, *, eps=None, initial_states=None, n_transi
     eps = float(rom.eps if eps is None else eps)
     outputs = tuple(outputs or rom.system.outputs)
     starts = initial_states if initial_states is not None else _default_starts(rom, omega_values[0], eps)
-    own = executor is None and workers > 1
-    pool = process_pool(workers) if own else executor
+    own = executor is None
+    pool = executor_for(workers) if own else executor
     try:
         diagram = attractor_diagram(
             rom.cartesian, [omega_values[0], eps], "Omega", omega_values, starts,
@@ -155,7 +157,7 @@ def rom_attractors(rom, omega_values, *, eps=None, initial_states=None, n_transi
                           outputs=outputs) for _, s in samples]
         strobes = run_batch(stroboscopic_outputs, jobs, pool)
     finally:
-        if own:
+        if own and pool is not None:
             pool.shutdown()
     return _flatten(samples, strobes, outputs, int(n_strobe))
 

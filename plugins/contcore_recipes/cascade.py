@@ -16,6 +16,7 @@ from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore.study import Study
 from contcore_po import doubled_cycles
+from contcore_recipes.concurrent_runs import RunJob, run_jobs
 from contcore_recipes.outputs import add_torus_outputs
 
 log = logging.getLogger(__name__)
@@ -38,7 +39,7 @@ def _pd_point(branch, label: int, run: str):
 def period_doubling_cascade(study: Study, rom, run: str, label: int, *, depth: int = 2,
                             omega_range=None, amplitude: float = 1e-3,
                             settings: Settings | None = None, max_branches: int = 2,
-                            prefix: str = "cascade", outputs=None) -> list:
+                            prefix: str = "cascade", outputs=None, executor=None) -> list:
     """Follow period doublings from ``PD`` point ``label`` of ``run`` for ``depth`` levels.
 
     Parameters
@@ -67,6 +68,9 @@ def period_doubling_cascade(study: Study, rom, run: str, label: int, *, depth: i
         Runs are named ``f"{prefix}_p{2**level}_{parent label}"``.
     outputs : sequence of str or None
         Outputs of the ``amp.<output>`` torus columns.
+    executor : concurrent.futures.Executor or None
+        Where the branches of each level are computed, concurrently (the same study as the
+        serial order, :mod:`contcore_recipes.concurrent_runs`); ``None``: one after the other here.
 
     Returns
     -------
@@ -79,18 +83,24 @@ def period_doubling_cascade(study: Study, rom, run: str, label: int, *, depth: i
     omega = tuple(omega_range or study.load(run).settings["bounds"]["Omega"])
     names = []
     for level in range(1, depth + 1):
+        # the branches of one level are independent: concurrent through the executor
+        jobs = [RunJob(name=f"{prefix}_p{2 ** level}_{point.label}", build=_doubled_run,
+                       args=(rom, parent_run, point, amplitude, omega, settings or CASCADE_SETTINGS, outputs))
+                for parent_run, point in parents]
         children = []
-        for parent_run, point in parents:
-            name = f"{prefix}_p{2 ** level}_{point.label}"
-            start = doubled_cycles(rom.cartesian, point, amplitude=amplitude,
-                                   parent=(parent_run, point.label))
-            branch = study.run(name, add_torus_outputs(start.problem, rom, outputs, omega_range=omega), bounds={"Omega": omega},
-                               settings=settings or CASCADE_SETTINGS, **start.study_arguments(ACTIVE))
-            log.info("%s: %d points, %d PD, %s", name, branch.n_points, len(branch.special("PD")),
-                     branch.message)
+        for name in run_jobs(study, jobs, executor):
+            branch = study.load(name)
+            log.info("%s: %d PD", name, len(branch.special("PD")))
             names.append(name)
             children += [(name, p) for p in branch.special("PD")[:max_branches]]
         parents = children
         if not parents:
             break
     return names
+
+
+def _doubled_run(rom, parent_run, point, amplitude, omega, settings, outputs):
+    """The problem and ``Study.run`` arguments of the doubled branch from ``point`` (a :class:`RunJob` build)."""
+    start = doubled_cycles(rom.cartesian, point, amplitude=amplitude, parent=(parent_run, point.label))
+    problem = add_torus_outputs(start.problem, rom, outputs, omega_range=omega)
+    return problem, {"bounds": {"Omega": omega}, "settings": settings, **start.study_arguments(ACTIVE)}

@@ -55,17 +55,15 @@ def executor_for(workers: int = 1, name: str = "process") -> Executor | None:
     """The executor of the recipe options ``workers`` and ``executor`` (``None``: serial here).
 
     Raises :class:`ProblemSpecError` for ``workers < 1`` or an executor name no plugin
-    registers.
+    registers (also with one worker: a misspelt name is never ignored).
     """
     workers = int(workers)
     if workers < 1:
         raise ProblemSpecError(f"`workers` = {workers} must be >= 1")
-    if workers == 1 and name != "dask":
-        return None
     known = executors(get_plugin_manager())
     if name not in known:
         raise ProblemSpecError(f"`executor` = {name!r} is not a registered executor; known: {sorted(known)}")
-    return known[name].make(workers)
+    return None if workers == 1 else known[name].make(workers)
 
 
 def run_jobs(study: Study, jobs, executor: Executor | None = None) -> list:

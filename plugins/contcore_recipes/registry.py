@@ -214,9 +214,10 @@ def run_cascade(defaults: ProblemDefaults, study: Study, **settings) -> list:
     if not pds and "label" not in settings:
         raise ProblemSpecError("cascade: the FRC-QO has no PD point; widen `Omega` or change `eps`")
     label = recipe_option(settings, "label", pds[0].label if pds else None, int)
-    return ["frc_po", "frc_qo"] + period_doubling_cascade(
-        study, rom, "frc_qo", label, depth=recipe_option(settings, "depth", 2, int), omega_range=omega,
-        settings=_steps(settings, CASCADE_SETTINGS), outputs=defaults.outputs)
+    with _executor(settings) as executor:
+        return ["frc_po", "frc_qo"] + period_doubling_cascade(
+            study, rom, "frc_qo", label, depth=recipe_option(settings, "depth", 2, int), omega_range=omega,
+            settings=_steps(settings, CASCADE_SETTINGS), outputs=defaults.outputs, executor=executor)
 
 
 def run_tinf(defaults: ProblemDefaults, study: Study, **settings) -> list:
@@ -278,10 +279,11 @@ def run_attractors(defaults: ProblemDefaults, study: Study, **settings) -> list:
             f"attractors: Omega = {omega[0]} is outside the FRC-PO window {defaults.omega_range}; "
             "no fixed point to start from"
         )
-    attractors(study, rom, omega, n_values=recipe_option(settings, "n_values", 41, int),
-               n_transient=recipe_option(settings, "transient", 3000.0),
-               n_record=recipe_option(settings, "record", 1500.0), initial_states=starts,
-               workers=recipe_option(settings, "workers", 1, int), outputs=defaults.outputs)
+    with _executor(settings) as executor:
+        attractors(study, rom, omega, n_values=recipe_option(settings, "n_values", 41, int),
+                   n_transient=recipe_option(settings, "transient", 3000.0),
+                   n_record=recipe_option(settings, "record", 1500.0), initial_states=starts,
+                   executor=executor, outputs=defaults.outputs)
     return ["frc_po"]
 
 

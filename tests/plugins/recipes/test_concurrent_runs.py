@@ -50,7 +50,8 @@ def test_fold_curves_on_two_workers_store_the_serial_study(qo_study, rom3, tmp_p
 
 def test_one_worker_runs_here_and_unknown_executors_are_named():
     assert executor_for(1) is None
-    with pytest.raises(ProblemSpecError, match="not a registered executor"):
-        executor_for(2, "threads")
+    for workers in (1, 2):
+        with pytest.raises(ProblemSpecError, match="not a registered executor"):
+            executor_for(workers, "threads")
     with pytest.raises(ProblemSpecError, match="must be >= 1"):
         executor_for(0)
