@@ -30,10 +30,12 @@ from pathlib import Path  # noqa: E402
 ROOT = Path(os.environ.get("CONTCORE_TREE", Path(__file__).resolve().parents[1]))
 sys.path[:0] = [str(ROOT), str(ROOT / "plugins")]
 
+import attrs  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
 from contcore.atlas import Continuation, Settings, continuation  # noqa: E402
+from contcore.switching import switch_at_branch_point  # noqa: E402
 from contcore_ep import equilibrium_problem  # noqa: E402
 from contcore_model.vector_field import VectorField  # noqa: E402
 from contcore_po import cycles_from_hopf, doubled_cycles, periodic_orbit  # noqa: E402
@@ -42,6 +44,8 @@ from contcore_po import cycles_from_hopf, doubled_cycles, periodic_orbit  # noqa
 AUTO_LOR = [("PD1 r", 229.407), ("PD1 T", 0.480867), ("PD2 r", 218.210), ("PD2 T", 0.987949),
             ("PD3 r", 215.966), ("PD3 T", 1.98675)]
 AUTO_CHU = [("HB alpha", 6.80443), ("PD alpha", 8.19600), ("PD T", 2.28355)]
+AUTO_PP2 = [("BP quota", 0.600000), ("BP2 quota", 0.821904), ("LP quota", 0.832929), ("HB quota", 0.671594),
+            ("UZ(T=36) quota", 0.707941), ("UZ T", 35.9999)]
 
 
 def _lorenz(x, p):
@@ -145,8 +149,53 @@ def chu(start):
     return [eq, cycles], [hb.params["alpha"], pd.params["alpha"], pd.params["T"]]
 
 
+def _pp2(x, p):
+    q, a, c, d = p
+    return np.array([a * x[0] * (1 - x[0]) - x[0] * x[1] - q * (1 - np.exp(-c * x[0])), -x[1] + d * x[0] * x[1]])
+
+
+def _pp2_dfdx(x, p):
+    q, a, c, d = p
+    zero = np.zeros_like(x[0])
+    return np.array([[a * (1 - 2 * x[0]) - x[1] - q * c * np.exp(-c * x[0]), -x[0]],
+                     [d * x[1] + zero, -1 + d * x[0]]])
+
+
+PP2 = VectorField(dim=2, parameters=("quota", "a", "c", "d"), f=_pp2, dfdx=_pp2_dfdx, name="pp2")
+
+
+def pp2(start):
+    """AUTO demo pp2: equilibria in ``quota`` with switching at both BPs (ISW = 1, MXBF = 10), cycles
+    from the HB to the period 36 (UZSTOP); DS 0.02, DSMIN 0.01, DSMAX 0.06, NMX 100, NTST 90."""
+    p0 = np.array([0.0, 3.0, 5.0, 3.0])
+    bounds = {"quota": (0.0, 1.0)}
+    settings = Settings(h0=0.02, hmin=0.01, hmax=0.06, max_steps=100, detect_bp=True)
+    base = equilibrium_problem(PP2, np.zeros(2), p0)
+    trivial = continuation(base, ("quota",), bounds=bounds, name="pp2_1",
+                           settings=attrs.evolve(settings, directions=(1,)))
+    bp1 = trivial.special("BP")[0]
+    problem, tangent = switch_at_branch_point(base, bp1, ("quota",), step=0.02)
+    fish = continuation(problem, ("quota",), bounds=bounds, start_tangent=tangent, settings=settings, name="pp2_2")
+    bp2 = [b for b in fish.special("BP") if abs(b.params["quota"] - bp1.params["quota"]) > 1e-3][0]
+    lp = fish.special("SN")[0]
+    problem, tangent = switch_at_branch_point(base, bp2, ("quota",), step=0.02)
+    sharks = continuation(problem, ("quota",), bounds=bounds, start_tangent=tangent, settings=settings, name="pp2_3")
+    hb = sharks.special("HB")[0]
+    cycles = cycles_from_hopf(PP2, hb, amplitude=1e-3, ntst=90, ncol=4)
+    run = Continuation(cycles.problem, active=("quota", "T"), bounds={**bounds, "T": (0.0, 36.0)}, name="pp2_4",
+                       settings=Settings(h0=0.02, hmin=1e-4, hmax=0.5, max_steps=100, directions=(1,)),
+                       start_tangent=cycles.start_tangent(("quota", "T")))
+    for _ in run:
+        pass
+    orbits = run.branch()
+    end = orbits.special("EP")[-1]
+    values = [bp1.params["quota"], bp2.params["quota"], lp.params["quota"], hb.params["quota"],
+              end.params["quota"], end.params["T"]]
+    return [trivial, fish, sharks, orbits], values
+
+
 # demo: (analysis, its start data (None: none), AUTO's values)
-DEMOS = {"lor": (lor, _lor_start, AUTO_LOR), "chu": (chu, None, AUTO_CHU)}
+DEMOS = {"lor": (lor, _lor_start, AUTO_LOR), "chu": (chu, None, AUTO_CHU), "pp2": (pp2, None, AUTO_PP2)}
 
 
 def main(names):
