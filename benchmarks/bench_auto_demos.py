@@ -46,6 +46,8 @@ AUTO_LOR = [("PD1 r", 229.407), ("PD1 T", 0.480867), ("PD2 r", 218.210), ("PD2 T
 AUTO_CHU = [("HB alpha", 6.80443), ("PD alpha", 8.19600), ("PD T", 2.28355)]
 AUTO_PP2 = [("BP quota", 0.600000), ("BP2 quota", 0.821904), ("LP quota", 0.832929), ("HB quota", 0.671594),
             ("UZ(T=36) quota", 0.707941), ("UZ T", 35.9999)]
+AUTO_ABC = [("HB1 D", 0.204185), ("HB2 D", 0.229836), ("HB3 D", 0.259957), ("HB4 D", 0.346208),
+            ("LP1 D", 0.213697), ("LP2 D", 0.211903), ("LP3 D", 0.224962)]
 
 
 def _lorenz(x, p):
@@ -194,8 +196,53 @@ def pp2(start):
     return [trivial, fish, sharks, orbits], values
 
 
+def _abc(x, p):
+    d, alpha, beta, b, s = p
+    e, xc = np.exp(x[2]), 1 - x[0]
+    return np.array([-x[0] + d * xc * e, -x[1] + d * e * (xc - s * x[1]),
+                     -x[2] - beta * x[2] + d * b * e * (xc + alpha * s * x[1])])
+
+
+def _abc_dfdx(x, p):
+    d, alpha, beta, b, s = p
+    e, xc, zero = np.exp(x[2]), 1 - x[0], np.zeros_like(x[0])
+    return np.array([[-1 - d * e, zero, d * xc * e],
+                     [-d * e, -1 - d * e * s, d * e * (xc - s * x[1])],
+                     [-d * b * e, d * b * e * alpha * s, -1 - beta + d * b * e * (xc + alpha * s * x[1])]])
+
+
+ABC = VectorField(dim=3, parameters=("D", "alpha", "beta", "B", "S"), f=_abc, dfdx=_abc_dfdx, name="abc")
+
+
+# AUTO measures steps of cycles in the L2 norm of the orbit over [0, 1]; the Euclidean norm of
+# the N = NTST NCOL + 1 base-point values is about sqrt(N) times that: AUTO's DS, DSMAX scaled by
+# sqrt(25 * 4 + 1)
+AUTO_NORM = np.sqrt(101.0)
+
+
+def abc(start):
+    """AUTO demo abc: equilibria in D to 0.4 (4 HB; DS 0.02, DSMIN 0.001, DSMAX 0.1, NMX 130),
+    cycles from every HB to D = 0.25 (NTST 25, NMX 200) with their folds (LP)."""
+    p0 = np.array([0.0, 1.0, 1.55, 8.0, 0.04])
+    eq = continuation(equilibrium_problem(ABC, np.zeros(3), p0), ("D",), bounds={"D": (0.0, 0.4)}, name="abc1",
+                      settings=Settings(h0=0.02, hmin=1e-3, hmax=0.1, max_steps=130, directions=(1,)))
+    runs, folds = [eq], []
+    for k, hb in enumerate(eq.special("HB")):
+        cycles = cycles_from_hopf(ABC, hb, amplitude=1e-3, ntst=25, ncol=4)
+        run = Continuation(cycles.problem, active=("D", "T"), stop={"D": 0.25}, name=f"abc{k + 2}",
+                           settings=Settings(h0=0.02 * AUTO_NORM, hmin=1e-3, hmax=0.1 * AUTO_NORM, max_steps=200,
+                                             directions=(1,)),
+                           start_tangent=cycles.start_tangent(("D", "T")))
+        for _ in run:
+            pass
+        runs.append(run.branch())
+        folds += [pt.params["D"] for pt in runs[-1].special("SN")]
+    return runs, [hb.params["D"] for hb in eq.special("HB")] + folds
+
+
 # demo: (analysis, its start data (None: none), AUTO's values)
-DEMOS = {"lor": (lor, _lor_start, AUTO_LOR), "chu": (chu, None, AUTO_CHU), "pp2": (pp2, None, AUTO_PP2)}
+DEMOS = {"lor": (lor, _lor_start, AUTO_LOR), "chu": (chu, None, AUTO_CHU), "pp2": (pp2, None, AUTO_PP2),
+         "abc": (abc, None, AUTO_ABC)}
 
 
 def main(names):
