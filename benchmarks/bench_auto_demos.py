@@ -38,7 +38,7 @@ from contcore.atlas import Continuation, Settings, continuation  # noqa: E402
 from contcore.switching import switch_at_branch_point  # noqa: E402
 from contcore_ep import equilibrium_problem  # noqa: E402
 from contcore_model.vector_field import VectorField  # noqa: E402
-from contcore_po import cycles_from_hopf, doubled_cycles, periodic_orbit  # noqa: E402
+from contcore_po import cycles_from_branch_point, cycles_from_hopf, doubled_cycles, periodic_orbit  # noqa: E402
 
 # AUTO-07p's published values (test/hyper.all): (what, AUTO value)
 AUTO_LOR = [("PD1 r", 229.407), ("PD1 T", 0.480867), ("PD2 r", 218.210), ("PD2 T", 0.987949),
@@ -48,6 +48,8 @@ AUTO_PP2 = [("BP quota", 0.600000), ("BP2 quota", 0.821904), ("LP quota", 0.8329
             ("UZ(T=36) quota", 0.707941), ("UZ T", 35.9999)]
 AUTO_ABC = [("HB1 D", 0.204185), ("HB2 D", 0.229836), ("HB3 D", 0.259957), ("HB4 D", 0.346208),
             ("LP1 D", 0.213697), ("LP2 D", 0.211903), ("LP3 D", 0.224962)]
+AUTO_TOR = [("HB nu", -0.589337), ("BP nu", -0.5), ("LP nu", -0.584335), ("BP(cycles) nu", -0.587029),
+            ("TR nu", -0.591650), ("PD nu", -0.614955)]
 
 
 def _lorenz(x, p):
@@ -240,9 +242,56 @@ def abc(start):
     return runs, [hb.params["D"] for hb in eq.special("HB")] + folds
 
 
+TOR_START = np.array([-0.9, 0.5, -0.6, 0.6, 0.328578, 0.933578])
+
+
+def _tor(u, p):
+    nu, be, ga, r, a3, b3 = p
+    x, y, z = u
+    return np.array([(-(be + nu) * x + be * y - a3 * x ** 3 + b3 * (y - x) ** 3) / r,
+                     be * x - (be + ga) * y - z - b3 * (y - x) ** 3, y])
+
+
+def _tor_dfdx(u, p):
+    nu, be, ga, r, a3, b3 = p
+    x, y, z = u
+    d, zero = 3 * b3 * (y - x) ** 2, np.zeros_like(u[0])
+    return np.array([[(-(be + nu) - 3 * a3 * x ** 2 - d) / r, (be + d) / r, zero],
+                     [be + d, -(be + ga) - d, zero - 1], [zero, zero + 1, zero]])
+
+
+TOR = VectorField(dim=3, parameters=("nu", "beta", "gamma", "r", "a3", "b3"), f=_tor, dfdx=_tor_dfdx, name="tor")
+
+
+def tor(start):
+    """AUTO demo tor, runs 1-3: equilibria in nu on [-0.9, -0.4] (HB, BP; DS 0.001, DSMAX 0.01,
+    NMX 125), cycles from the HB (NMX 125; LP, BP), the secondary family from the BP (NMX 90;
+    TR, PD); NTST 25.  AUTO's DS, DSMAX of cycles in its norm (:data:`AUTO_NORM`)."""
+    eq = continuation(equilibrium_problem(TOR, np.zeros(3), TOR_START), ("nu",), bounds={"nu": (-0.9, -0.4)},
+                      name="tor1", settings=Settings(h0=1e-3, hmin=1e-5, hmax=0.01, max_steps=125, directions=(1,),
+                                                     detect_bp=True))
+    hb = eq.special("HB")[0]
+    cycles = cycles_from_hopf(TOR, hb, amplitude=1e-3, ntst=25, ncol=4)
+    primary = _finished(cycles.continuation(("nu", "T"), name="tor2", settings=Settings(
+        h0=1e-3 * AUTO_NORM, hmin=1e-5, hmax=0.01 * AUTO_NORM, max_steps=125, directions=(1,), detect_bp=True)))
+    bp = primary.special("BP")[0]
+    start = cycles_from_branch_point(TOR, bp, ("nu", "T"), amplitude=1e-2)
+    secondary = _finished(start.continuation(("nu", "T"), name="tor3", settings=Settings(
+        h0=1e-3 * AUTO_NORM, hmin=1e-5, hmax=0.01 * AUTO_NORM, max_steps=90, directions=(1,))))
+    values = [hb.params["nu"], eq.special("BP")[0].params["nu"], primary.special("SN")[0].params["nu"],
+              bp.params["nu"], secondary.special("NS")[0].params["nu"], secondary.special("PD")[0].params["nu"]]
+    return [eq, primary, secondary], values
+
+
+def _finished(run):
+    for _ in run:
+        pass
+    return run.branch()
+
+
 # demo: (analysis, its start data (None: none), AUTO's values)
 DEMOS = {"lor": (lor, _lor_start, AUTO_LOR), "chu": (chu, None, AUTO_CHU), "pp2": (pp2, None, AUTO_PP2),
-         "abc": (abc, None, AUTO_ABC)}
+         "abc": (abc, None, AUTO_ABC), "tor": (tor, None, AUTO_TOR)}
 
 
 def main(names):
