@@ -10,9 +10,18 @@ iterations and factorisations, and every checked value with its relative differe
 AUTO's.
 
 Implemented: ``lor`` (Lorenz cycles from r = 280 down to r = 200 with the period-doubling
-cascade on NTST 20 / 40 / 80; AUTO uses 20 / 40 / 60) and ``chu`` (Chua's circuit: HB of
-the nontrivial equilibria, cycles from it to their PD).  AUTO's IAD = 3 adapts the mesh
-at fixed NTST; the runs here use AUTO's NTST on a fixed uniform mesh.
+cascade on NTST 20 / 40 / 80; AUTO uses 20 / 40 / 60), ``chu`` (Chua's circuit: HB of
+the nontrivial equilibria, cycles from it to their PD), ``pp2`` (predator-prey with a
+harvesting quota: BP, BP, LP and HB of equilibria with switching at both BPs, cycles from
+the HB to the period 36), ``abc`` (the A -> B -> C reactor: 4 HB of equilibria, cycles
+from each to D = 0.25 with their 3 folds) and ``tor`` (runs 1-3 of AUTO's script: HB and
+BP of equilibria, LP and BP of the cycles from the HB, TR and PD of the secondary family
+from that BP).  Not implemented: ``ab`` (its cycles reach T = 1000, which needs mesh
+adaptation at fixed NTST) and ``plp`` (Hopf and fold-of-cycles curves and an isola).
+AUTO's IAD = 3 adapts the mesh at fixed NTST; the runs here use AUTO's NTST on a fixed
+uniform mesh.  AUTO measures the steps of cycles in the L2 norm of the orbit, ``contcore``
+in the Euclidean norm of all base-point values, about ``sqrt(NTST NCOL + 1)`` times larger:
+abc and tor scale AUTO's DS and DSMAX by that factor (:data:`AUTO_NORM`).
 
 Run: ``python benchmarks/bench_auto_demos.py [demo ...]``.  ``CONTCORE_TREE=/path`` imports
 contcore from another checkout (same-process before/after comparisons of two versions).
