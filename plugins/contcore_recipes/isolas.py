@@ -25,7 +25,7 @@ from contcore.arrays import readonly_float
 from contcore.atlas import Settings
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.study import Study
-from contcore_dynamics import Observable, classify_steady_state, event_section, integrate
+from contcore_dynamics import Observable, classify_steady_state, event_section, integrate, run_batch
 from contcore_po import periodic_orbit
 from contcore_recipes.outputs import add_torus_outputs
 
@@ -154,7 +154,7 @@ class IsolaReport:
 
 def isolas(study: Study, rom, omega_values, initial_states, *, eps=None, reference: str | None = None,
            omega_range=None, ntst: int = 60, settings: Settings | None = None, connect_tol: float = 1e-2,
-           prefix: str = "isola", outputs=None, **simulation) -> list:
+           prefix: str = "isola", outputs=None, executor=None, **simulation) -> list:
     """Simulate, keep the stable cycles, continue each in ``Omega`` and classify the branch.
 
     Parameters
@@ -183,6 +183,9 @@ def isolas(study: Study, rom, omega_values, initial_states, *, eps=None, referen
         Runs are ``f"{prefix}_{i}"``.
     outputs : sequence of str or None
         Outputs of the ``amp.<output>`` torus columns.
+    executor : concurrent.futures.Executor or None
+        Where the simulations run, side by side (:func:`contcore_dynamics.run_batch`); the
+        continuations follow here in the serial order.  ``None``: all here, one after the other.
     **simulation
         Passed to :func:`simulated_cycle` (``t_transient``, ``t_record``, ``rtol``).
 
@@ -198,16 +201,23 @@ def isolas(study: Study, rom, omega_values, initial_states, *, eps=None, referen
     if omega_range is None:
         omega_range = (tuple(ref.settings["bounds"]["Omega"]) if ref is not None
                        else (0.95 * omega_values.min(), 1.05 * omega_values.max()))
+    # the simulations are independent (concurrent through the executor); whether a cycle starts
+    # a run depends on the runs before it, so the continuations follow in the serial order
+    jobs = [(rom, float(omega), x0, eps, simulation) for omega in omega_values for x0 in initial_states]
     reports = []
-    for omega in omega_values:
-        for x0 in initial_states:
-            cycle = simulated_cycle(rom, omega, x0, eps=eps, **simulation)
-            if cycle is None or _on_known_branch(study, reports, cycle):
-                continue
-            name = f"{prefix}_{len(reports)}"
-            reports.append(_continue_cycle(study, rom, cycle, name, ref, omega_range, ntst,
-                                           settings or ISOLA_SETTINGS, connect_tol, outputs))
+    for cycle in run_batch(_simulate, jobs, executor):
+        if cycle is None or _on_known_branch(study, reports, cycle):
+            continue
+        name = f"{prefix}_{len(reports)}"
+        reports.append(_continue_cycle(study, rom, cycle, name, ref, omega_range, ntst,
+                                       settings or ISOLA_SETTINGS, connect_tol, outputs))
     return reports
+
+
+def _simulate(job):
+    """:func:`simulated_cycle` of one ``(rom, omega, x0, eps, simulation options)`` job."""
+    rom, omega, x0, eps, simulation = job
+    return simulated_cycle(rom, omega, x0, eps=eps, **simulation)
 
 
 def _on_known_branch(study, reports, cycle) -> bool:

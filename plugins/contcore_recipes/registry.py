@@ -254,9 +254,10 @@ def run_isolas(defaults: ProblemDefaults, study: Study, **settings) -> list:
     for i, w in enumerate(at):
         # the fixed points there, pushed off by 1 %: unstable ones spiral onto the attractors around them
         starts = [1.01 * u[:dim] for u in _fixed_points_near(po, w)] or [rom.initial_fixed_point(w)]
-        reports = isolas(study, rom, [w], starts, reference="frc_qo", omega_range=omega, prefix=f"isola{i}",
-                         settings=_steps(settings, ISOLA_SETTINGS), outputs=defaults.outputs,
-                         t_transient=recipe_option(settings, "transient", 4000.0))
+        with _executor(settings) as executor:
+            reports = isolas(study, rom, [w], starts, reference="frc_qo", omega_range=omega, prefix=f"isola{i}",
+                             settings=_steps(settings, ISOLA_SETTINGS), outputs=defaults.outputs,
+                             t_transient=recipe_option(settings, "transient", 4000.0), executor=executor)
         for report in reports:
             log.info("%s from Omega = %g: closed %s, connects to frc_qo %s", report.run, report.omega,
                      report.closed, report.connects)

@@ -1,4 +1,4 @@
-"""Independent runs of a recipe through an executor store the study of the serial order."""
+"""Independent runs (and simulations) of a recipe through an executor store the study of the serial order."""
 
 import shutil
 
@@ -55,3 +55,21 @@ def test_one_worker_runs_here_and_unknown_executors_are_named():
             executor_for(workers, "threads")
     with pytest.raises(ProblemSpecError, match="must be >= 1"):
         executor_for(0)
+
+
+@pytest.mark.slow
+def test_isola_simulations_on_two_workers_store_the_serial_study(qo_study, rom3, tmp_path):
+    from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
+
+    po = qo_study.load("frc_po")
+    k = np.flatnonzero(po.column("n_unstable") > 0)
+    k = k[np.argmin(np.abs(po.column("Omega")[k] - 0.9884))]
+    omega, x = po.column("Omega")[k], po.solutions[k][:4]
+    settings = attrs.evolve(ISOLA_SETTINGS, max_steps=10)
+    serial, pooled = _copy(qo_study, tmp_path / "serial"), _copy(qo_study, tmp_path / "pooled")
+    starts = [1.01 * x, 0.99 * x]  # two simulations; the second cycle lies on the first branch
+    first = isolas(serial, rom3, [omega], starts, reference="frc_qo", settings=settings)
+    with process_pool(2) as pool:
+        second = isolas(pooled, rom3, [omega], starts, reference="frc_qo", settings=settings, executor=pool)
+    assert [attrs.astuple(r) for r in first] == [attrs.astuple(r) for r in second]
+    _assert_same_study(serial, pooled)
