@@ -69,6 +69,26 @@ def test_existing_run_name_is_refused(tmp_path, fold):
         study.run("a", fold, ["p"], settings=SETTINGS)
 
 
+def test_adopted_run_is_the_run_written_here(tmp_path, fold):
+    # a run written by another Study (a worker's scratch study) and moved in: graph edge and data
+    here, there = Study(tmp_path / "here"), Study(tmp_path / "there")
+    here.run("a", fold, ["p"], bounds={"p": (-1, 2)}, settings=SETTINGS)
+    written = there.run("b", fold, ["p"], bounds={"p": (-1, 2)}, settings=SETTINGS, parent=("a", 2))
+    adopted = here.adopt(tmp_path / "there", "b")
+    assert not (tmp_path / "there" / "b").exists()
+    reopened = Study(tmp_path / "here")
+    assert list(reopened.graph.edges(data=True)) == [("a", "b", {"label": 2, "kind": "EP"})]
+    assert reopened.graph.nodes["b"] == {"problem": fold.name, "status": "ok"}
+    for s1, s2 in zip(adopted.solutions, written.solutions):
+        np.testing.assert_array_equal(s1, s2)
+    with pytest.raises(StorageError, match="no run to adopt"):
+        here.adopt(tmp_path / "there", "b")
+    (tmp_path / "there" / "a").mkdir()
+    (tmp_path / "there" / "a" / "run.json").write_text("{}")
+    with pytest.raises(ValueError, match="already has 'a'"):
+        here.adopt(tmp_path / "there", "a")
+
+
 @pytest.mark.parametrize("damage", ["truncate-npz", "edit-json", "newer-schema", "missing-point"])
 def test_corrupt_files_raise_storage_error_naming_the_file(tmp_path, fold, damage):
     study = Study(tmp_path / "s")
