@@ -11,7 +11,9 @@ runs (:meth:`contcore.study.Study.adopt`) in job order.  The points of a run do 
 the process that computes it, and the runs and the edges of the branch graph are added in the
 same order as the serial path adds them, so both give the same study.  A job that raises
 stops the batch as it stops the serial loop: the runs before it are adopted, its own (saved
-as ``failed`` by its worker) too, later ones are discarded, and the error is raised.
+as ``failed`` by its worker) too, later ones are discarded, and the error is raised.  A
+Ctrl-C of the parent keeps the runs adopted so far; the runs still in the workers' scratch
+studies are removed with them (the parent never moves a run its worker may still write).
 
 The executor comes from the ``workers`` / ``executor`` recipe options (:func:`executor_for`):
 ``workers = 1`` runs serially in this process, otherwise the registered executor ``executor``
@@ -94,7 +96,7 @@ def run_jobs(study: Study, jobs, executor: Executor | None = None) -> list:
         for job, future in zip(jobs, futures):
             try:
                 future.result()
-            except BaseException:
+            except Exception:
                 for later in futures:
                     later.cancel()
                 if (scratch / job.name / job.name / "run.json").exists():
