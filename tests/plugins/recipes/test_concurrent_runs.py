@@ -6,10 +6,11 @@ import attrs
 import numpy as np
 import pytest
 
-from contcore import Study
-from contcore.errors import ProblemSpecError
+from contcore import Settings, Study
+from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore_dynamics.executors import process_pool
-from contcore_recipes.concurrent_runs import executor_for
+from contcore_recipes.concurrent_runs import RunJob, executor_for, run_jobs
+from tests.contcore.conftest import fold_problem
 from contcore_recipes.curves import CURVE_SETTINGS, sn_curves
 
 SHORT = attrs.evolve(CURVE_SETTINGS, h0=1e-2, hmax=0.5, max_steps=4)
@@ -73,3 +74,29 @@ def test_isola_simulations_on_two_workers_store_the_serial_study(qo_study, rom3,
         second = isolas(pooled, rom3, [omega], starts, reference="frc_qo", settings=settings, executor=pool)
     assert [attrs.astuple(r) for r in first] == [attrs.astuple(r) for r in second]
     _assert_same_study(serial, pooled)
+
+
+def _fold_run(x0):
+    return fold_problem(x0), {"active": ["p"], "bounds": {"p": (-1.0, 2.0)},
+                              "settings": Settings(h0=0.1, hmax=0.2, max_steps=5)}
+
+
+def _failing_run(x0):
+    raise ConvergenceError(f"no start at x0 = {x0}")
+
+
+@pytest.mark.slow  # a process pool's start: ~1 s on the shared machine
+def test_a_failing_job_stops_the_batch_as_the_serial_loop_does(tmp_path):
+    jobs = [RunJob(name="a", build=_fold_run, args=(1.0,)), RunJob(name="b", build=_failing_run, args=(2.0,)),
+            RunJob(name="c", build=_fold_run, args=(1.5,))]
+    studies = []
+    for folder, executor in (("serial", None), ("pooled", process_pool(2))):
+        study = Study(tmp_path / folder)
+        with pytest.raises(ConvergenceError, match="no start at x0 = 2.0"):
+            run_jobs(study, jobs, executor)
+        if executor is not None:
+            executor.shutdown()
+        studies.append(study)
+    assert studies[0].runs == studies[1].runs == ["a"]  # c, after the failure, is not stored
+    _assert_same_study(*studies)
+    assert [p.name for p in (tmp_path / "pooled").iterdir() if p.name.startswith(".jobs-")] == []
