@@ -314,9 +314,10 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
         b.add_parameters((PERIOD,), it)
     b.add_parameters(field.parameters, ip)
     events = ("PD", "SN", "NS") + (("Tinf",) if spec.period_threshold is not None else ())
-    b.add_test("po.floquet", lambda v, d: _stability(spec, segment, v), iall, events=events,
-               classify=lambda v, d, event: _classify(spec, segment, v, event),
-               data=reliable, update=lambda v, d: _report_reliability(spec, segment, v, d))
+    floquet_of = _LatestMultipliers(segment)
+    b.add_test("po.floquet", lambda v, d: _stability(spec, segment, v, floquet_of), iall, events=events,
+               classify=lambda v, d, event: _classify(spec, floquet_of, segment, v, event),
+               data=reliable, update=lambda v, d: _report_reliability(spec, floquet_of, v, d))
     if spec.adaptation is not None:
         b.add_adapter(lambda problem, u, tu: _remesh(spec, segment, problem, u, tu),
                       every=spec.adaptation.every)
@@ -423,9 +424,27 @@ def multiplier_error(floquet) -> float:
     return noise if np.isnan(trivial) else max(float(trivial), noise)
 
 
-def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray) -> TestResult:
+class _LatestMultipliers:
+    """:func:`multipliers_at` of the orbit asked for last.
+
+    The test function at a point, the update at that point once it is accepted and the
+    classification of an event located at it ask for the multipliers of the same ``v`` one
+    after the other: one computation instead of up to three (a tenth of AUTO's tor demo).
+    """
+
+    def __init__(self, segment: CollocationSegment):
+        self._segment, self._key, self._floquet = segment, None, None
+
+    def __call__(self, v: np.ndarray):
+        key = np.asarray(v, float).tobytes()
+        if key != self._key:
+            self._floquet, self._key = multipliers_at(self._segment, v), key
+        return self._floquet
+
+
+def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray, floquet_of) -> TestResult:
     x, period, _ = segment.split(v)
-    floquet = multipliers_at(segment, v)
+    floquet = floquet_of(v)
     tests = bifurcation_tests(floquet.multipliers)
     values = [tests["PD"], tests["SN"], tests["NS"]]
     error = multiplier_error(floquet)
@@ -447,26 +466,25 @@ def _stability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray) -> T
     return TestResult(values=np.array(values), columns=columns)
 
 
-def _report_reliability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray,
-                        before: bool | None) -> bool:
+def _report_reliability(spec: OrbitSpec, floquet_of, v: np.ndarray, before: bool | None) -> bool:
     """Test data update at an accepted point: log where the multipliers become unreliable
     (the tests pause) or reliable again, once per change."""
-    error = multiplier_error(multipliers_at(segment, v))
+    error = multiplier_error(floquet_of(v))
     reliable = bool(error <= spec.trivial_tol)
     if not reliable and before is not False:
         log.warning("po %s: multiplier error estimate %.3g > trivial_tol = %.3g (trivial multiplier "
                     "or rounding at |mu| up to %.3g); PD/SN/NS detection paused until it falls "
                     "(refine the mesh; near a homoclinic orbit it does not)", spec.name, error,
-                    spec.trivial_tol, float(np.max(np.abs(multipliers_at(segment, v).multipliers))))
+                    spec.trivial_tol, float(np.max(np.abs(floquet_of(v).multipliers))))
     elif reliable and before is False:
         log.info("po %s: multipliers accurate again (error estimate %.3g); PD/SN/NS detection "
                  "resumed", spec.name, error)
     return reliable
 
 
-def _classify(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray, event: str) -> str | None:
+def _classify(spec: OrbitSpec, floquet_of, segment: CollocationSegment, v: np.ndarray, event: str) -> str | None:
     if event in ("PD", "SN", "NS"):
-        floquet = multipliers_at(segment, v)
+        floquet = floquet_of(v)
         # the end points of the step had accurate multipliers; a located point between
         # them may not (the trivial error is not monotone along the curve)
         if not multiplier_error(floquet) <= spec.trivial_tol:
