@@ -39,7 +39,6 @@ import attrs
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-import attrs
 from attrs import frozen
 
 from contcore.errors import ConvergenceError, ProblemSpecError
@@ -53,7 +52,7 @@ from contcore_coll.segment import CollocationSegment
 from contcore_model.cycle_stability import CYCLE_EVENTS, CycleStability
 from contcore_model.periodic_orbit_method import PeriodicOrbitMethod
 from contcore_model.vector_field import VectorField
-from contcore_po.floquet import periodic_multipliers
+from contcore_po.floquet import bordered_multipliers, periodic_multipliers
 from contcore_po.phase_condition import PhaseCondition
 
 PERIOD = "T"
@@ -316,8 +315,9 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
                    update=lambda v, d: PhaseCondition.from_orbit(mesh, v.reshape(-1, dim)))
         b.add_parameters((PERIOD,), it)
     b.add_parameters(field.parameters, ip)
-    CollocationOrbit(spec=spec, segment=segment).add_floquet_test(
-        b, "po.floquet", iall, data=reliable, update=lambda v, d: _report_reliability(spec, segment, v, d))
+    orbit = CollocationOrbit(spec=spec, segment=segment)
+    orbit.add_floquet_test(
+        b, "po.floquet", iall, data=reliable, update=lambda v, d: _report_reliability(spec, orbit.floquet, v, d))
     if spec.adaptation is not None:
         b.add_adapter(lambda problem, u, tu: _remesh(spec, segment, problem, u, tu),
                       every=spec.adaptation.every)
@@ -397,11 +397,15 @@ def multipliers_at(segment: CollocationSegment, v: np.ndarray):
     dim, mesh = segment.dim, segment.mesh
     state = segment.state_blocks(v)
     condensed = (interval_inverses(state, dim) @ state[:, :, :dim])[:, -dim:, :]
-    flows = None
+    flows = bordered = None
     if segment.field.autonomous:
         xm = x[:-1 : mesh.ncol]  # mesh points 0 .. ntst - 1
         flows = segment.field.rhs(xm.T, p, period * mesh.breaks[:-1]).T
-    return periodic_multipliers(condensed, np.broadcast_to(np.eye(dim), condensed.shape), flows)
+        n, rows = segment.n_states, segment.n_states - dim  # collocation rows, then periodicity
+        bordered = lambda: bordered_multipliers(  # noqa: E731
+            zero_jacobian(segment, v)[:, : n + 1], slice(rows, rows + dim), dim)
+    return periodic_multipliers(condensed, np.broadcast_to(np.eye(dim), condensed.shape), flows,
+                                bordered=bordered)
 
 
 def multiplier_error(floquet) -> float:
@@ -418,6 +422,24 @@ def multiplier_error(floquet) -> float:
     if not np.isfinite(noise):
         return float("inf")
     return noise if np.isnan(trivial) else max(float(trivial), noise)
+
+
+class _LatestMultipliers:
+    """:func:`multipliers_at` of the orbit asked for last.
+
+    The test function at a point, the update at that point once it is accepted and the
+    classification of an event located at it ask for the multipliers of the same ``v`` one
+    after the other: one computation instead of up to three (a tenth of AUTO's tor demo).
+    """
+
+    def __init__(self, segment: CollocationSegment):
+        self._segment, self._key, self._floquet = segment, None, None
+
+    def __call__(self, v: np.ndarray):
+        key = np.asarray(v, float).tobytes()
+        if key != self._key:
+            self._floquet, self._key = multipliers_at(self._segment, v), key
+        return self._floquet
 
 
 @frozen(kw_only=True, eq=False)
@@ -438,7 +460,11 @@ class CollocationOrbit(PeriodicOrbitMethod):
 
     spec: OrbitSpec
     segment: CollocationSegment
+    floquet: "_LatestMultipliers" = attrs.field(init=False, repr=False)
     method = "collocation"
+
+    def __attrs_post_init__(self):
+        object.__setattr__(self, "floquet", _LatestMultipliers(self.segment))
 
     @property
     def events(self) -> tuple:
@@ -452,7 +478,7 @@ class CollocationOrbit(PeriodicOrbitMethod):
 
     def multipliers(self, v: np.ndarray) -> np.ndarray:
         """:func:`multipliers_at` of the orbit ``v = (x, [T], p)``."""
-        return multipliers_at(self.segment, v).multipliers
+        return self.floquet(v).multipliers
 
     def period(self, v: np.ndarray) -> float:
         """``T`` (from ``Omega`` for a forced orbit)."""
@@ -466,7 +492,7 @@ class CollocationOrbit(PeriodicOrbitMethod):
         """The multipliers, their reliability and the columns of the module docstring."""
         spec, segment = self.spec, self.segment
         x, period, _ = segment.split(v)
-        floquet = multipliers_at(segment, v)
+        floquet = self.floquet(v)
         error = multiplier_error(floquet)
         columns = {
             "floquet.trivial_error": floquet.trivial_error,
@@ -486,7 +512,7 @@ class CollocationOrbit(PeriodicOrbitMethod):
         a singular collocation Jacobian is a BP."""
         if event not in CYCLE_EVENTS:
             return event
-        floquet = multipliers_at(self.segment, v)
+        floquet = self.floquet(v)
         # the end points of the step had accurate multipliers; a located point between
         # them may not (the trivial error is not monotone along the curve)
         reliable = bool(multiplier_error(floquet) <= self.spec.trivial_tol)
@@ -498,17 +524,16 @@ class CollocationOrbit(PeriodicOrbitMethod):
         return kind
 
 
-def _report_reliability(spec: OrbitSpec, segment: CollocationSegment, v: np.ndarray,
-                        before: bool | None) -> bool:
+def _report_reliability(spec: OrbitSpec, floquet_of, v: np.ndarray, before: bool | None) -> bool:
     """Test data update at an accepted point: log where the multipliers become unreliable
     (the tests pause) or reliable again, once per change."""
-    error = multiplier_error(multipliers_at(segment, v))
+    error = multiplier_error(floquet_of(v))
     reliable = bool(error <= spec.trivial_tol)
     if not reliable and before is not False:
         log.warning("po %s: multiplier error estimate %.3g > trivial_tol = %.3g (trivial multiplier "
                     "or rounding at |mu| up to %.3g); PD/SN/NS detection paused until it falls "
                     "(refine the mesh; near a homoclinic orbit it does not)", spec.name, error,
-                    spec.trivial_tol, float(np.max(np.abs(multipliers_at(segment, v).multipliers))))
+                    spec.trivial_tol, float(np.max(np.abs(floquet_of(v).multipliers))))
     elif reliable and before is False:
         log.info("po %s: multipliers accurate again (error estimate %.3g); PD/SN/NS detection "
                  "resumed", spec.name, error)
