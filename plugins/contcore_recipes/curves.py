@@ -6,26 +6,24 @@ continued with :func:`contcore_po.pd_curve` (:func:`contcore_po.cycle_fold_curve
 ``rom.cartesian`` (paper Fig. po2PD_x1; spec ssm.md §7.3).  ``EX`` events mark extrema of
 ``eps`` along the curve: isola births and simple bifurcations of the FRC-QO (paper Sect. 4).
 Each curve is a run of its own, with ``parent = (qo_run, label)`` in the branch graph, and
-``amp.<output>`` columns of the full system's tori along it.
+``amp.<output>`` columns of the full system's tori along it; the curves are independent and
+run concurrently through an executor (:mod:`contcore_recipes.concurrent_runs`).
 """
 
 from __future__ import annotations
-
-import logging
 
 import numpy as np
 
 from contcore.errors import ProblemSpecError
 from contcore.settings import Settings
 from contcore.study import Study
+from contcore_po import cycle_fold_curve, pd_curve
+from contcore_recipes.concurrent_runs import RunJob, run_jobs
 from contcore_recipes.outputs import add_torus_outputs
-
-log = logging.getLogger(__name__)
 
 CURVE_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=0.5, max_steps=400, directions=(1, -1))
 CURVE_PARAMETERS = ("Omega", "eps")
-#: labels whose curves contcore_po continues (pd_curve, cycle_fold_curve) through continue_from
-_KINDS = ("PD", "SN")
+_CONSTRUCTORS = {"PD": pd_curve, "SN": cycle_fold_curve}
 
 
 def _labelled(branch, kind: str, labels, run: str) -> list:
@@ -44,7 +42,7 @@ def _labelled(branch, kind: str, labels, run: str) -> list:
 
 def bifurcation_curves(study: Study, rom, qo_run: str, kind: str, *, labels=None, omega_range=None,
                        eps_range=(1e-4, 0.03), settings: Settings | None = None, prefix=None,
-                       outputs=None) -> list:
+                       outputs=None, executor=None) -> list:
     """Continue the ``kind`` (``"PD"`` or ``"SN"``) curve through labels of ``qo_run``.
 
     Parameters
@@ -69,31 +67,34 @@ def bifurcation_curves(study: Study, rom, qo_run: str, kind: str, *, labels=None
         Run names are ``f"{prefix}{label}"`` (default ``"pd_curve_"`` / ``"sn_curve_"``).
     outputs : sequence of str or None
         Outputs of the ``amp.<output>`` columns (default: all the system's outputs).
+    executor : concurrent.futures.Executor or None
+        Where the curves are computed, concurrently (:func:`contcore_recipes.concurrent_runs.run_jobs`:
+        the same study as the serial order); ``None`` runs them here one after the other.
 
     Returns
     -------
     list of str
         The names of the new runs, in label order.
     """
-    if kind not in _KINDS:
-        raise ProblemSpecError(f"`kind` = {kind!r} must be one of {sorted(_KINDS)}")
+    if kind not in _CONSTRUCTORS:
+        raise ProblemSpecError(f"`kind` = {kind!r} must be one of {sorted(_CONSTRUCTORS)}")
     lo, hi = map(float, eps_range)
     if not 0 < lo < hi:
         raise ProblemSpecError(f"`eps_range` = {eps_range} must satisfy 0 < lo < hi")
     qo = study.load(qo_run)
     omega = tuple(omega_range or qo.settings["bounds"]["Omega"])
     prefix = prefix or f"{kind.lower()}_curve_"
-    names = []
-    for point in _labelled(qo, kind, labels, qo_run):
-        name = f"{prefix}{point.label}"
-        # the PD / SN curve through the label: contcore_po's switch for two free parameters
-        branch = study.continue_from(
-            qo_run, point.label, name=name, active=CURVE_PARAMETERS, options={"field": rom.cartesian},
-            extend=lambda problem: add_torus_outputs(problem, rom, outputs, omega_range=omega),
-            bounds={"Omega": omega, "eps": (lo, hi)}, uz={}, stop={}, settings=settings or CURVE_SETTINGS)
-        log.info("%s: %d points, %s", name, branch.n_points, branch.message)
-        names.append(name)
-    return names
+    jobs = [RunJob(name=f"{prefix}{point.label}", build=_curve_run,
+                   args=(kind, rom, point, qo_run, omega, (lo, hi), settings or CURVE_SETTINGS, outputs))
+            for point in _labelled(qo, kind, labels, qo_run)]
+    return run_jobs(study, jobs, executor)
+
+
+def _curve_run(kind, rom, point, qo_run, omega, eps, settings, outputs):
+    """The problem and ``Study.run`` arguments of the curve through ``point`` (a :class:`RunJob` build)."""
+    start = _CONSTRUCTORS[kind](rom.cartesian, point, CURVE_PARAMETERS, parent=(qo_run, point.label))
+    problem = add_torus_outputs(start.problem, rom, outputs, omega_range=omega)
+    return problem, {"bounds": {"Omega": omega, "eps": eps}, "settings": settings, **start.study_arguments()}
 
 
 def level_crossings(branch, eps: float) -> np.ndarray:

@@ -3,7 +3,7 @@ r"""Codimension-two points on fold (LPC), period-doubling (PD) and Neimark-Sacke
 Along a curve the critical multipliers (``+1`` on an LPC curve, ``-1`` on a PD curve,
 ``e^{+- i theta}`` on an NS curve) are removed from the nontrivial Floquet multipliers
 (:func:`remaining_multipliers`); the codimension-one tests of
-:func:`contcore_po.floquet.bifurcation_tests` on the rest vanish where a second multiplier
+:func:`contcore_model.cycle_stability.bifurcation_tests` on the rest vanish where a second multiplier
 reaches the unit circle, and the normal-form coefficient of the curve's own bifurcation
 (:mod:`contcore_po.codim2.cycle_normal_forms`) vanishes where it degenerates:
 
@@ -26,7 +26,7 @@ While the multipliers are unreliable (:func:`contcore_po.periodic_orbit.multipli
 above ``trivial_tol``) the multiplier tests are NaN, which the kernel skips; so is the
 coefficient where the critical multiplier is not simple (at a strong resonance).
 
-The rest's tests use the scaled products of :func:`~contcore_po.floquet.bifurcation_tests`;
+The rest's tests use the scaled products of :func:`~contcore_model.cycle_stability.bifurcation_tests`;
 the normal-form coefficient needs one sparse factorisation of the cycle's variational
 problem per point (:class:`~contcore_po.codim2.poincare_map.PoincareMap`).
 """
@@ -37,10 +37,10 @@ import numpy as np
 
 from contcore.errors import ProblemSpecError
 from contcore_coll.segment import CollocationSegment
+from contcore_model.cycle_stability import bifurcation_tests, is_neimark_sacker
 from contcore_po.codim2.cycle_normal_forms import (flip_coefficient, fold_coefficient,
                                                    neimark_sacker_coefficient)
 from contcore_po.codim2.poincare_map import PoincareMap
-from contcore_po.floquet import bifurcation_tests, is_neimark_sacker
 
 #: the events of each curve, in the order of :func:`point_tests`' values
 EVENTS = {
