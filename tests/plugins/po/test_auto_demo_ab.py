@@ -5,7 +5,7 @@ AUTO's c.ab.3 (NTST 50, IAD 3, DSMAX 0.5, THL = {11: 0}: the period has weight z
 step norm) reaches the user stop T = 1000 within NMX = 500 steps.  Measured here (2 cores
 under load, 500 steps each, adapted mesh): with ``hmax = 0.5`` and the default fold-pair
 guard the run stalls at T = 20.6 (step 388 on): once Da is constant to rounding (its tangent
-component 6e-13) ``contcore.atlas.turns_twice`` sees that noise turn twice inside every
+component 6e-13) ``contcore.step_control.turns_twice`` sees that noise turn twice inside every
 step, which is halved down to ``hmin``.  Without the guard, ``hmax = 0.5`` reaches T = 51.6:
 every step is at ``hmax`` and the N ~ 1000 state unknowns take most of it (T's tangent
 component 0.03-0.6).  With ``hmax = 5`` (AUTO's DSMAX for the period at weight one and the
@@ -68,7 +68,7 @@ def test_ab_cycles_reach_period_1000_in_500_steps_without_the_fold_pair_guard(se
     assert cycles.columns["T"].size <= 501
 
 
-@pytest.mark.xfail(strict=True, reason="contcore.atlas.turns_twice refuses every step once the first "
+@pytest.mark.xfail(strict=True, reason="contcore.step_control.turns_twice refuses every step once the first "
                    "active parameter is constant to rounding (the homoclinic Da): the run stalls at T ~ 20")
 def test_ab_cycles_reach_period_1000_in_500_steps(second_hopf):
     cycles = _cycles(second_hopf, guard=True)

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from contcore.atlas import Continuation, Settings, continuation
+from contcore.atlas import Continuation, continuation
+from contcore.settings import Settings
 from contcore_po import doubled_cycles, periodic_orbit
 from tests.plugins.po.auto_demos import lorenz
 
