@@ -28,7 +28,7 @@ from contcore.extended_system import ExtendedSystem, unit_null_vector
 from contcore.newton import sparsest_ordering
 from contcore.run_spec import RunSpec
 from contcore.special_points import PointType
-from contcore.step_control import closes, generic_row, next_step, turns_twice
+from contcore.step_control import closes, fold_guard_resolution, generic_row, next_step, turns_twice
 
 log = logging.getLogger(__name__)
 
@@ -232,7 +232,10 @@ class Continuation:
                     if t_new @ tangent < 0:
                         t_new = -t_new
                     angle = float(np.arccos(np.clip(t_new @ tangent, -1.0, 1.0)))
-                    hidden_folds = s.guard_folds and turns_twice(U, tangent, res.x, t_new, system.problem.dim)
+                    j = system.problem.dim
+                    hidden_folds = s.guard_folds and turns_twice(
+                        U, tangent, res.x, t_new, j,
+                        resolution=fold_guard_resolution(s.newton_tol, h, U[j], res.x[j]))
                     if (angle <= s.max_angle and not hidden_folds) or h <= s.hmin:
                         accepted = (res, t_new)
                         break

@@ -28,7 +28,7 @@ def closes(U_prev, U_new, U_start, t_start, h) -> bool:
     return dist < 0.25 * h and lam < 1.0 and (seg @ t_start) > 0
 
 
-def turns_twice(U0, t0, U1, t1, j: int) -> bool:
+def turns_twice(U0, t0, U1, t1, j: int, resolution: float = 0.0) -> bool:
     r"""Whether component ``j`` probably has two turning points between two curve points.
 
     With the chord length ``h = ||U1 - U0||`` and ``tau = s / h``, the cubic Hermite
@@ -41,10 +41,16 @@ def turns_twice(U0, t0, U1, t1, j: int) -> bool:
     the other sign at its extremum inside ``(0, 1)``, the step probably holds a pair of folds:
     for ``d_0 = d_1 = d`` that is a net change ``m < d / 3``, a third of what the tangents
     predict.  Halving such steps costs a few steps near a fold pair; far from one ``m ~ d``.
+
+    A component that the tangents move by no more than ``resolution`` over the step
+    (``h max(|d_0|, |d_1|) <= resolution``, the corrector's accuracy) is constant to rounding
+    there, and the shape of its interpolant is noise: near a homoclinic orbit the parameter
+    of a cycle family stops moving (tangent components of 1e-13) while the period grows, and
+    reading that noise as fold pairs halved every step down to ``hmin`` (AUTO demos ab, lor).
     """
     d0, d1 = float(t0[j]), float(t1[j])
     h = float(np.linalg.norm(U1 - U0))
-    if h == 0.0 or d0 * d1 <= 0.0:
+    if h == 0.0 or d0 * d1 <= 0.0 or h * max(abs(d0), abs(d1)) <= resolution:
         return False
     m = (float(U1[j]) - float(U0[j])) / h
     b = 6.0 * m - 4.0 * d0 - 2.0 * d1
@@ -53,6 +59,20 @@ def turns_twice(U0, t0, U1, t1, j: int) -> bool:
         return False
     tau = -b / (2.0 * c)
     return 0.0 < tau < 1.0 and (d0 + b * tau + c * tau * tau) * d0 < 0.0
+
+
+# a parameter that moves by less than this fraction of the step length can only hide a fold
+# pair whose extent in that parameter is as small: nothing a figure, a table or a two-parameter
+# curve resolves, while near a homoclinic orbit (parameter converging like exp(-c T)) every
+# step would be halved for it
+FOLD_GUARD_SLOPE = 1e-6
+
+
+def fold_guard_resolution(newton_tol: float, h: float, p0: float, p1: float) -> float:
+    """The ``resolution`` of :func:`turns_twice` for a step of length ``h`` from parameter value
+    ``p0`` to ``p1``: the corrector's accuracy ``10 newton_tol (1 + |p|)``, or the motion
+    ``FOLD_GUARD_SLOPE h``, whichever is larger."""
+    return max(10.0 * newton_tol * (1.0 + max(abs(float(p0)), abs(float(p1)))), FOLD_GUARD_SLOPE * h)
 
 
 def generic_row(size: int) -> np.ndarray:

@@ -40,6 +40,7 @@ from scipy.linalg import lapack
 from attrs import field, frozen
 
 from contcore.arrays import readonly
+from contcore.errors import ConvergenceError
 from contcore_coll.condensation import end_pencil
 
 
@@ -152,7 +153,7 @@ def periodic_multipliers(a: np.ndarray, b: np.ndarray, flows: np.ndarray | None 
     transfers = np.linalg.solve(b, -a)
     trivial = float("nan")
     if flows is not None:
-        q = flows / np.linalg.norm(flows, axis=1)[:, None]
+        q = _flow_directions(flows, transfers)
         basis = np.linalg.qr(q[:, :, None], mode="complete")[0]  # first column +-q_i
         a_t = a @ basis
         b_t = b @ np.roll(basis, -1, axis=0)
@@ -167,6 +168,34 @@ def periodic_multipliers(a: np.ndarray, b: np.ndarray, flows: np.ndarray | None 
         mu, logs = _chain_multipliers(a, b)
     return FloquetMultipliers(multipliers=mu, log_moduli=logs, trivial_error=trivial,
                               transfers=transfers)
+
+
+def _flow_directions(flows: np.ndarray, transfers: np.ndarray) -> np.ndarray:
+    r"""Unit flow directions ``q_i = f(x_i) / |f(x_i)|`` at the mesh points.
+
+    Near a saddle a long-period orbit comes so close to the equilibrium that ``f(x_i)``
+    underflows (AUTO demo ab at ``T = 1000``), and its direction is lost.  There the direction
+    is carried from the previous mesh point by the transfer matrix, ``q_i \propto \Phi_{i-1}
+    q_{i-1}``, which is how the flow itself is transported (``f(x_i) = \Phi_{i-1} f(x_{i-1})``
+    to the discretisation error).
+    """
+    norms = np.linalg.norm(flows, axis=1)
+    # below tiny / eps the components are subnormal and carry no direction
+    lost = ~(norms > np.finfo(float).tiny / np.finfo(float).eps)
+    q = np.zeros_like(flows)
+    q[~lost] = flows[~lost] / norms[~lost, None]
+    if np.any(lost):
+        if np.all(lost):
+            raise ConvergenceError("periodic_multipliers: the flow vanishes at every mesh point: "
+                                   "the orbit is an equilibrium, not a cycle")
+        n = flows.shape[0]
+        start = int(np.flatnonzero(~lost)[0])
+        for k in range(1, n):
+            i = (start + k) % n
+            if lost[i]:
+                carried = transfers[i - 1] @ q[i - 1]
+                q[i] = carried / np.linalg.norm(carried)
+    return q
 
 
 # radius around 1 of the cluster of multipliers that :func:`_near_one_from_chain` treats

@@ -216,3 +216,15 @@ def test_turns_twice_sees_a_dip_of_the_parameter_and_not_a_straight_step():
     assert not turns_twice(np.zeros(2), t, np.array([0.6, 0.8]), t, 1)  # straight line
     assert turns_twice(np.zeros(2), t, np.array([1.0, 0.05]), t, 1)  # net change << tangents
     assert not turns_twice(np.zeros(2), t, np.array([1.0, 0.05]), -t, 1)  # one sign change: a test's job
+
+
+def test_turns_twice_ignores_a_parameter_constant_to_rounding():
+    # a cycle family near a homoclinic orbit: the parameter's tangent component is 1e-13 and
+    # its Hermite interpolant's shape is rounding noise, not a pair of folds
+    from contcore.step_control import fold_guard_resolution, turns_twice
+
+    t0, t1 = np.array([1.0, 6e-13]), np.array([1.0, 5e-13])
+    U1 = np.array([2.0, 0.2 + 1e-15])
+    U0 = np.array([0.0, 0.2])
+    assert turns_twice(U0, t0, U1, t1, 1)  # as shapes go, a dip
+    assert not turns_twice(U0, t0, U1, t1, 1, resolution=fold_guard_resolution(1e-10, 2.0, 0.2, 0.2))

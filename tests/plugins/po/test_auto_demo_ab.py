@@ -2,14 +2,14 @@
 
 ``u1' = -u1 + Da (1 - u1) e^{u2}``, ``u2' = -u2 + Da B (1 - u1) e^{u2} - beta u2``, beta = 3.
 AUTO's c.ab.3 (NTST 50, IAD 3, DSMAX 0.5, THL = {11: 0}: the period has weight zero in its
-step norm) reaches the user stop T = 1000 within NMX = 500 steps.  Measured here (2 cores
-under load, 500 steps each, adapted mesh): with ``hmax = 0.5`` and the default fold-pair
-guard the run stalls at T = 20.6 (step 388 on): once Da is constant to rounding (its tangent
-component 6e-13) ``contcore.step_control.turns_twice`` sees that noise turn twice inside every
-step, which is halved down to ``hmin``.  Without the guard, ``hmax = 0.5`` reaches T = 51.6:
-every step is at ``hmax`` and the N ~ 1000 state unknowns take most of it (T's tangent
-component 0.03-0.6).  With ``hmax = 5`` (AUTO's DSMAX for the period at weight one and the
-states measured like AUTO's L2 average) and no guard, T = 1000 after 455 steps.
+step norm) reaches the user stop T = 1000 within NMX = 500 steps.  Here ``hmax = 5`` plays the
+role of AUTO's DSMAX (the period at weight one and the N ~ 1000 state unknowns in the
+Euclidean norm; with ``hmax = 0.5`` every step is at ``hmax`` and T reaches 51.6).  Once Da is
+constant to rounding (its tangent component 6e-13) the fold-pair guard must not read that
+noise as two turning points per step: it did, and halved every step down to ``hmin`` (stall
+at T = 20.6 from step 388 on), until ``turns_twice`` ignored motion below the corrector's
+resolution.  At T = 1000 the flow underflows at mesh points next to the saddle; the Floquet
+deflation carries the flow direction there instead of dividing by zero.
 """
 
 import numpy as np
@@ -47,29 +47,18 @@ def second_hopf():
     return hb[1]
 
 
-def _cycles(hopf, guard):
+def _cycles(hopf):
     start = cycles_from_hopf(AB, hopf, amplitude=1e-3, ntst=50,
                              adaptation=MeshAdaptation(ntst_min=10, ntst_max=400))
     run = start.continuation(("Da", "T"), bounds={"Da": (0, 0.5), "T": (0, 1000)}, name="po",
-                             settings=Settings(h0=1e-2, hmax=5.0, max_steps=500, directions=(1,),
-                                               guard_folds=guard))
+                             settings=Settings(h0=1e-2, hmax=5.0, max_steps=500, directions=(1,)))
     for _ in run:
         pass
     return run.branch()
 
 
-# near T = 1000 the flow underflows to 0 at mesh points next to the saddle and the Floquet
-# deflation (contcore_po.floquet.periodic_multipliers, q = f / |f|) divides by it: a known bug
-# of the multipliers there, not of the continuation this test is about
-@pytest.mark.filterwarnings("ignore:invalid value encountered in divide:RuntimeWarning")
-def test_ab_cycles_reach_period_1000_in_500_steps_without_the_fold_pair_guard(second_hopf):
-    cycles = _cycles(second_hopf, guard=False)
+@pytest.mark.filterwarnings("error::RuntimeWarning")
+def test_ab_cycles_reach_period_1000_in_500_steps(second_hopf):
+    cycles = _cycles(second_hopf)
     assert cycles.columns["T"][-1] == pytest.approx(1000.0) and cycles.status == "ok"
     assert cycles.columns["T"].size <= 501
-
-
-@pytest.mark.xfail(strict=True, reason="contcore.step_control.turns_twice refuses every step once the first "
-                   "active parameter is constant to rounding (the homoclinic Da): the run stalls at T ~ 20")
-def test_ab_cycles_reach_period_1000_in_500_steps(second_hopf):
-    cycles = _cycles(second_hopf, guard=True)
-    assert cycles.columns["T"][-1] == pytest.approx(1000.0)

@@ -148,3 +148,42 @@ def test_bordered_multipliers_contain_the_nontrivial_closed_form():
     assert np.min(np.abs(roots - exact)) < 1e-9  # the other root is the border's
     res = multipliers_at(segment, v)
     assert res.multipliers.size == 1 and abs(res.multipliers[0] - exact) < 1e-9
+
+
+def _circle_chain(n, lam, period=2 * np.pi):
+    """Transfer blocks of the unit-circle cycle of a planar field whose radial perturbations
+    decay like exp(-lam t): Phi_i = R(theta_{i+1}) diag(exp(-lam dt), 1) R(theta_i)^T."""
+    theta = 2 * np.pi * np.arange(n + 1) / n
+    dt = period / n
+
+    def frame(t):  # columns: radial, tangential
+        return np.array([[np.cos(t), -np.sin(t)], [np.sin(t), np.cos(t)]])
+
+    phi = np.stack([frame(theta[i + 1]) @ np.diag([np.exp(-lam * dt), 1.0]) @ frame(theta[i]).T
+                    for i in range(n)])
+    flows = np.stack([-np.sin(theta[:n]), np.cos(theta[:n])], axis=1)
+    return -phi, np.broadcast_to(np.eye(2), phi.shape).copy(), flows
+
+
+def test_multipliers_survive_a_flow_that_underflows_at_a_mesh_point():
+    # near a saddle the flow of a long-period orbit underflows to 0 (AUTO demo ab at T = 1000);
+    # the deflation carries the direction from the previous mesh point instead of dividing by 0
+    from contcore_po.floquet import periodic_multipliers
+
+    a, b, flows = _circle_chain(16, lam=0.3)
+    exact = periodic_multipliers(a, b, flows).multipliers
+    assert exact[0] == pytest.approx(np.exp(-0.3 * 2 * np.pi), rel=1e-12)
+    lost = flows.copy()
+    lost[[0, 5, 6]] = [[0.0, 0.0], [1e-310, 0.0], [0.0, 0.0]]
+    with np.errstate(divide="raise", invalid="raise"):
+        carried = periodic_multipliers(a, b, lost).multipliers
+    np.testing.assert_allclose(carried, exact, rtol=1e-12)
+
+
+def test_a_flow_that_vanishes_everywhere_is_refused():
+    from contcore.errors import ConvergenceError
+    from contcore_po.floquet import periodic_multipliers
+
+    a, b, flows = _circle_chain(8, lam=0.3)
+    with pytest.raises(ConvergenceError, match="equilibrium"):
+        periodic_multipliers(a, b, np.zeros_like(flows))

@@ -82,5 +82,9 @@ def test_lorenz_cycles_reach_the_homoclinic_orbit_without_spurious_labels():
     assert cycles.columns["T"][-1] > 20.0
     assert cycles.columns["r"][-1] == pytest.approx(13.926557, abs=1e-6)
     assert not [s for s in cycles.special_points if s.kind in ("PD", "SN", "NS", "BP")]
-    assert np.max(np.abs(cycles.columns["multipliers"][-1])) > 1e12
+    # the family passes through multipliers of 1e12 (T ~ 8) and beyond that the product-free
+    # multipliers are rounding-limited (floquet.error 1): the tests pause from there to the end
+    largest = np.array([np.max(np.abs(m)) for m in cycles.columns["multipliers"]])
+    assert np.max(largest) > 1e12
+    assert np.all(cycles.columns["floquet.error"][np.argmax(largest):] > 0.05)
     assert cycles.columns["floquet.error"][-1] > 0.05
