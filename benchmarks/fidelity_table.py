@@ -79,11 +79,12 @@ def _build(problem, eps):
     return beam(eps=eps), (39.2, 39.7)
 
 
-def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS):
-    """``{quantity: value}`` of the reduced model at one order and gauge (FRC-QO at ``qo_eps``)."""
+def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0):
+    """``{quantity: value}`` of the reduced model at one order, gauge and non-autonomous order
+    ``forcing_order`` (the ``eps q^k`` terms, ``k <= order - 1``; FRC-QO at ``qo_eps``)."""
     out = {}
     system, window = _build(problem, 0.01)
-    rom = reduce(system, master=(0, 1), order=order, resonance=(1, 2), gauge=gauge)
+    rom = reduce(system, master=(0, 1), order=order, resonance=(1, 2), gauge=gauge, forcing_order=forcing_order)
     study = _study()
     po = frc_po(study, rom, window)
     # at O(5)/O(7) the branch from the lower end can fold back to it: run from the upper end too
@@ -108,7 +109,8 @@ def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS):
         runs = period_doubling_cascade(study, rom, "frc_qo", start.label, depth=1)
         out["cascade"] = (start.params["Omega"], _omegas(study.load(runs[0]), ("PD",)))
     if "tinf" in rows:
-        rom03 = reduce(_build(problem, 0.03)[0], master=(0, 1), order=order, resonance=(1, 2), gauge=gauge)
+        rom03 = reduce(_build(problem, 0.03)[0], master=(0, 1), order=order, resonance=(1, 2), gauge=gauge,
+                       forcing_order=forcing_order)
         s = _study()
         po03 = frc_po_from_above(s, rom03, (0.8, 1.3))
         hb1 = int(np.argmin([p.params["Omega"] for p in po03.special("HB")]))
@@ -156,6 +158,8 @@ def main(argv=None):
     parser.add_argument("--orders", type=int, nargs="+", default=[3, 5, 7])
     parser.add_argument("--gauges", nargs="+", default=["ssmtool", "normal-form"])
     parser.add_argument("--rows", nargs="+", default=["hb", "sn", "qo", "tinf", "cascade", "mle"])
+    parser.add_argument("--forcing", type=int, nargs="+", default=[0],
+                        help="non-autonomous orders k (eps q^k terms; k <= order - 1 is run)")
     parser.add_argument("--qo-eps", type=float, nargs="+", default=list(QO_EPS), help="eps levels of the qo row")
     parser.add_argument("--full", action="store_true", help="also the full system's FRC-PO (forced collocation)")
     parser.add_argument("--json", default=None, help="write the values here as well")
@@ -164,22 +168,30 @@ def main(argv=None):
     results, timing = {}, {}
     for gauge in args.gauges:
         for order in args.orders:
-            t0 = time.perf_counter()
-            results[f"{gauge} O({order})"] = rom_rows(args.problem, order, gauge, set(args.rows), tuple(args.qo_eps))
-            timing[f"{gauge} O({order})"] = time.perf_counter() - t0
-            print(f"# {gauge} O({order}) done in {timing[f'{gauge} O({order})']:.0f} s", file=sys.stderr, flush=True)
+            for k in (k for k in args.forcing if k <= order - 1):
+                column = f"{gauge} O({order}) k={k}"
+                t0 = time.perf_counter()
+                results[column] = rom_rows(args.problem, order, gauge, set(args.rows), tuple(args.qo_eps), k)
+                timing[column] = time.perf_counter() - t0
+                print(f"# {column} done in {timing[column]:.0f} s: {results[column]}", file=sys.stderr, flush=True)
+                if args.json:  # after every column, so an interrupted run keeps what it has
+                    _dump(args.json, results, {}, timing)
     full = full_rows(args.problem) if args.full else {}
     columns = list(results)
     quantities = [q for q in ("hb", "sn", "qo", "Omega_homo", "eps_crit", "cascade", "mle")
                   if any(q in r for r in results.values())]
-    print("| quantity | paper | full system | " + " | ".join(columns) + " | non-autonomous k |")
-    print("|---" * (len(columns) + 4) + "|")
+    print("| quantity | paper | full system | " + " | ".join(columns) + " |")
+    print("|---" * (len(columns) + 3) + "|")
     for q in quantities:
         cells = [_fmt(results[c].get(q)) for c in columns]
-        print(f"| {q} | {PAPER[args.problem].get(q, '-')} | {_fmt(full.get(q))} | " + " | ".join(cells) + " | 0 |")
+        print(f"| {q} | {PAPER[args.problem].get(q, '-')} | {_fmt(full.get(q))} | " + " | ".join(cells) + " |")
     if args.json:
-        Path(args.json).write_text(json.dumps({"rom": results, "full": full, "seconds": timing}, indent=1,
-                                              default=lambda o: o.tolist() if hasattr(o, "tolist") else str(o)))
+        _dump(args.json, results, full, timing)
+
+
+def _dump(path, results, full, timing):
+    Path(path).write_text(json.dumps({"rom": results, "full": full, "seconds": timing}, indent=1,
+                                     default=lambda o: o.tolist() if hasattr(o, "tolist") else str(o)))
 
 
 if __name__ == "__main__":

@@ -87,20 +87,44 @@ def test_rom_amplitudes_converge_to_full_system_periodic_orbits(two_dof, two_dof
     assert max(np.max(errors[Omega, 7]) for Omega in OMEGAS) < 0.02
 
 
-def test_forced_terms_remove_the_leading_order_amplitude_floor(two_dof):
-    # O(5) at Omega = 1.02 (same branch as above): ~1 % error at leading order, ~1e-4 with eps q^2 terms
-    field = two_dof.first_order_field()
-    errors = {}
-    for k in (0, 2):
-        rom = reduce(two_dof, master=(0, 1), order=5, resonance=(1, 2), forcing_order=k)
-        x = None
-        for Omega in (1.0, 1.01, 1.02):
-            x = rom.initial_fixed_point(Omega, guess=x)
-        po = rom.periodic_orbit(x, 1.02, n_samples=513)
-        if k == 0:
-            reference = _shoot(field, po.initial_state, 1.02, 0.01)
-        amp = np.array([rom.amplitude("x1", po), rom.amplitude("x2", po)])
-        errors[k] = np.max(np.abs(amp - reference) / reference)
-        logger.info("O(5), forcing order %d: largest relative amplitude error %.3e", k, errors[k])
+@pytest.fixture(scope="module")
+def amplitudes_at_1_02(two_dof):
+    """O(5) amplitudes (max|x1|, max|x2|) at Omega = 1.02 (branch above) per (gauge, forcing order),
+    and the full system's by shooting."""
+    amplitudes = {}
+    for gauge in ("ssmtool", "normal-form"):
+        for k in (0, 2):
+            rom = reduce(two_dof, master=(0, 1), order=5, resonance=(1, 2), gauge=gauge, forcing_order=k)
+            x = None
+            for Omega in (1.0, 1.01, 1.02):
+                x = rom.initial_fixed_point(Omega, guess=x)
+            po = rom.periodic_orbit(x, 1.02, n_samples=513)
+            amplitudes[gauge, k] = np.array([rom.amplitude("x1", po), rom.amplitude("x2", po)])
+    amplitudes["full"] = _shoot(two_dof.first_order_field(), po.initial_state, 1.02, 0.01)
+    return amplitudes
+
+
+@pytest.mark.parametrize("gauge", ["ssmtool", "normal-form"])
+def test_forced_terms_remove_the_leading_order_amplitude_floor(amplitudes_at_1_02, gauge):
+    # ~1 % error at leading order (the paper's truncation), ~1e-4 with the eps q^2 terms (measured
+    # 1.2e-2 / 1.4e-4 ssmtool, 1.5e-2 / 1.5e-4 normal-form; docs/fidelity_nonautonomous.md)
+    full = amplitudes_at_1_02["full"]
+    errors = {k: np.max(np.abs(amplitudes_at_1_02[gauge, k] - full) / full) for k in (0, 2)}
+    logger.info("O(5), %s: largest relative amplitude error %.3e (k = 0), %.3e (k = 2)", gauge, errors[0], errors[2])
     assert errors[0] > 5e-3
     assert errors[2] < 2e-4
+
+
+def test_gauges_agree_once_the_forced_terms_are_raised(amplitudes_at_1_02):
+    """Issue 14: the gauges' reduced models differ by O(eps |q|) terms that the leading-order forcing
+    leaves out of both; with the eps q^2 terms their predictions agree to the new truncation."""
+    def gap(k):
+        a, b = amplitudes_at_1_02["ssmtool", k], amplitudes_at_1_02["normal-form", k]
+        return np.max(np.abs(a - b) / np.abs(b))
+
+    # measured: 2.8e-3 at k = 0, 2.2e-5 at k = 2 (x1; x2 1.5e-4 and 4e-7)
+    assert gap(0) > 1e-3
+    assert gap(2) < 1e-2 * gap(0)
+    # and the gap left is below either model's distance to the full system
+    full = amplitudes_at_1_02["full"]
+    assert gap(2) < np.max(np.abs(amplitudes_at_1_02["ssmtool", 2] - full) / full)
