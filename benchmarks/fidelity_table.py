@@ -22,9 +22,18 @@ Two-dof rows (``--problem two-dof``, all computed):
 * ``mle``: the maximum Lyapunov exponent at Omega = 1.0027, eps = 0.01 (paper 0.001), from the
   state of ``examples/fig_chaos_x2.py``, 5000 forcing periods after 1500.
 
-Beam rows (``--problem beam``, O(3)/O(5)/O(7); the gauges coincide on the beam because its 1:2
-resonance is detuned by 1.3e-4, above ``EXACT_RESONANCE_TOL``): ``hb``, ``sn`` (FRC-PO over
-[39.2, 39.7]) and ``qo`` (PD/SN counts of the FRC-QO, ``amplitude=3e-3, collapse=4e-3``).
+Beam rows (``--problem beam``; the gauges coincide on the beam because its 1:2 resonance is
+detuned by 1.3e-4, above ``EXACT_RESONANCE_TOL``): ``hb``, ``sn`` (FRC-PO over [39.2, 39.7]),
+``qo`` (PD/SN counts of the FRC-QO, ``amplitude=3e-3, collapse=4e-3``, at ``--qo-eps``, default
+0.01; with the ``Omega`` turning points counted from the stored points, independently of the SN
+test) and ``mle`` (the two strange attractors at Omega = 39.4745 / 39.4834 from the basin starts
+of ``contcore_beam.coexisting_attractors``, 5000 time units after 3000; paper 0.0038 / 0.0041).
+
+Shell rows (``--problem shell``, eps = 0.03, gauges coincide, detuning 1.1e-3): ``hb``, ``sn``
+(FRC-PO over [144, 153]), ``qo`` (PD/SN counts of the FRC-QO from HB1 up to its first approach
+to HB2: the run can step over the collapse and retrace the family, see
+``docs/problems/shell.md``) and ``mle`` (Omega = 149.41, from the perturbed fixed point after
+300 s, 1000 s with QR every 1 s, in 1/s; paper 0.0534).
 
 Run: ``nice python benchmarks/fidelity_table.py --problem two-dof [--orders 3 5 7]
 [--gauges ssmtool normal-form] [--rows hb sn qo tinf cascade mle] [--full]`` (two-dof, all rows,
@@ -58,7 +67,9 @@ PAPER = {
     "two-dof": {"hb": "two (figure only)", "sn": "four (figure only)",
                 "qo": "10 / 20 / 22 PD and SN (O(7))", "Omega_homo": "0.9963", "eps_crit": "0.0232",
                 "cascade": "~1.0025, ~1.003", "mle": "0.001"},
-    "beam": {"hb": "two (figure: in [39.44, 39.52])", "sn": "four (figure only)", "qo": "20 PD, 20 SN"},
+    "beam": {"hb": "two (figure: in [39.44, 39.52])", "sn": "four (figure only)", "qo": "20 PD, 20 SN",
+             "mle": "0.0038, 0.0041"},
+    "shell": {"hb": "two (figure)", "sn": "four (figure)", "qo": "12 PD, 6 SN", "mle": "0.0534"},
 }
 QO_EPS = (0.005, 0.01, 0.0135)
 
@@ -75,8 +86,41 @@ def _build(problem, eps):
     if problem == "two-dof":
         from contcore_oscillators.two_dof import two_dof
         return two_dof(eps=eps), (0.7, 1.1)
+    if problem == "shell":
+        from contcore_shell import shell
+        return shell(eps=0.03), (144.0, 153.0)
     from contcore_beam import beam
     return beam(eps=eps), (39.2, 39.7)
+
+
+def _first_pass(branch, hb_omegas):
+    """Special points of an FRC-QO up to its smallest cycle on the HB2 side of the window: a run
+    that steps over the collapse at HB2 retraces the family back to HB1 and would count every
+    point twice (the shell, ``docs/problems/shell.md``)."""
+    size = np.max([branch.column(c) for c in branch.columns if c.startswith("ptp.")], axis=0)
+    far = branch.column("Omega") >= 0.5 * (min(hb_omegas) + max(hb_omegas))
+    stop = int(np.flatnonzero(far)[np.argmin(size[far])]) if far.any() else branch.n_points
+    return [p for p in branch.special_points if p.index <= stop]
+
+
+def _turning_points(branch):
+    """Turning points of Omega along the stored points (independent of the SN test function)."""
+    w = branch.column("Omega")
+    return int(np.count_nonzero(np.sign(np.diff(w[1:])) != np.sign(np.diff(w[:-1]))))
+
+
+def _po_through_the_hopf_points(study, rom, window, eps=None):
+    """``(run, hb)``: an FRC-PO run passing both HB points and the index of HB1 (smallest Omega) in it.
+
+    At larger eps or order the branch from the lower window end folds back to it before the
+    resonance (two-dof: eps = 0.0135 at O(3), eps = 0.01 at O(5)); then the run from the upper
+    end is used.
+    """
+    po = frc_po(study, rom, window, eps=eps, name="frc_po")
+    if len(po.special("HB")) < 2:
+        po = frc_po_from_above(study, rom, window, eps=eps, name="frc_po_down")
+    hbs = [p.params["Omega"] for p in po.special("HB")]
+    return po.name, int(np.argmin(hbs))
 
 
 def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0):
@@ -92,22 +136,31 @@ def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0):
     for kind in ("HB", "SN"):
         out[kind.lower()] = sorted({round(w, 6) for b in (po, above) for w in _omegas(b, (kind,))})
     qo_options = {"amplitude": 3e-3, "collapse": 4e-3} if problem == "beam" else {}
+    if problem == "shell":
+        qo_eps = (0.03,)
+        qo_options = {"outputs": ("z_out1",)}
     if "qo" in rows:
         counts = []
-        for eps in (qo_eps if problem == "two-dof" else (0.01,)):
+        for eps in qo_eps:
             s = _study()
-            frc_po(s, rom, window, eps=eps)
-            qo = frc_qo(s, rom, "frc_po", **qo_options)
-            counts.append((eps, len(qo.special("PD")), len(qo.special("SN"))))
+            run, hb = _po_through_the_hopf_points(s, rom, window, eps)
+            qo = frc_qo(s, rom, run, hb=hb, **qo_options)
+            first = _first_pass(qo, [p.params["Omega"] for p in s.load(run).special("HB")])
+            counts.append((eps, sum(p.kind == "PD" for p in first), sum(p.kind == "SN" for p in first)))
+            out.setdefault("turning_points", []).append((eps, _turning_points(qo)))
         out["qo"] = counts
+    if "mle" in rows and problem != "two-dof":
+        out["mle"] = _mle(problem, rom)
     if problem != "two-dof":
         return out
     if "cascade" in rows:
-        qo = frc_qo(study, rom, "frc_po")
+        s = _study()
+        run, hb = _po_through_the_hopf_points(s, rom, window)
+        qo = frc_qo(s, rom, run, hb=hb)
         pds = qo.special("PD")
         start = min(pds, key=lambda p: abs(p.params["Omega"] - 1.0005))
-        runs = period_doubling_cascade(study, rom, "frc_qo", start.label, depth=1)
-        out["cascade"] = (start.params["Omega"], _omegas(study.load(runs[0]), ("PD",)))
+        runs = period_doubling_cascade(s, rom, "frc_qo", start.label, depth=1)
+        out["cascade"] = (start.params["Omega"], _omegas(s.load(runs[0]), ("PD",)))
     if "tinf" in rows:
         rom03 = reduce(_build(problem, 0.03)[0], master=(0, 1), order=order, resonance=(1, 2), gauge=gauge,
                        forcing_order=forcing_order)
@@ -128,6 +181,21 @@ def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0):
     return out
 
 
+def _mle(problem, rom):
+    """Maximum Lyapunov exponents of the paper's strange attractors of the beam / shell ROM."""
+    from contcore_dynamics import integrate, lyapunov_spectrum
+    if problem == "beam":
+        from contcore_beam.coexisting_attractors import attractor_start
+        return [lyapunov_spectrum(rom.cartesian, attractor_start(w, "chaotic"), [w, 0.01], t_total=5000.0,
+                                  t_transient=3000.0, dt=5.0, rtol=1e-8, atol=1e-10).maximum
+                for w in (39.4745, 39.4834)]
+    p = np.array([149.41, 0.03])
+    x = rom.initial_fixed_point(149.41, 0.03)
+    x = x + 1e-2 * np.max(np.abs(x)) * np.ones(x.size)  # off the unstable periodic orbit (fig_chaos_z1)
+    x = integrate(rom.cartesian, x, p, (0.0, 300.0), t_eval=[300.0], rtol=1e-9, atol=1e-11).state[:, -1]
+    return lyapunov_spectrum(rom.cartesian, x, p, t_total=1000.0, dt=1.0, rtol=1e-8, atol=1e-10).maximum
+
+
 def full_rows(problem):
     """``{"hb": NS points, "sn": folds}`` of the full system's FRC-PO at eps = 0.01."""
     system, window = _build(problem, 0.01)
@@ -143,6 +211,8 @@ def _fmt(value):
         return "-"
     if isinstance(value, float):
         return f"{value:.6g}"
+    if isinstance(value, list) and value and isinstance(value[0], tuple) and len(value[0]) == 2:
+        return " / ".join(f"{n}" for _, n in value)
     if isinstance(value, list) and value and isinstance(value[0], tuple):
         return " / ".join(f"{pd} PD, {sn} SN" for _, pd, sn in value)
     if isinstance(value, tuple):
@@ -154,31 +224,33 @@ def _fmt(value):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--problem", default="two-dof", choices=("two-dof", "beam"))
+    parser.add_argument("--problem", default="two-dof", choices=("two-dof", "beam", "shell"))
     parser.add_argument("--orders", type=int, nargs="+", default=[3, 5, 7])
     parser.add_argument("--gauges", nargs="+", default=["ssmtool", "normal-form"])
     parser.add_argument("--rows", nargs="+", default=["hb", "sn", "qo", "tinf", "cascade", "mle"])
     parser.add_argument("--forcing", type=int, nargs="+", default=[0],
                         help="non-autonomous orders k (eps q^k terms; k <= order - 1 is run)")
-    parser.add_argument("--qo-eps", type=float, nargs="+", default=list(QO_EPS), help="eps levels of the qo row")
+    parser.add_argument("--qo-eps", type=float, nargs="+", default=None,
+                        help="eps levels of the qo row (two-dof default 0.005 0.01 0.0135, beam 0.01)")
     parser.add_argument("--full", action="store_true", help="also the full system's FRC-PO (forced collocation)")
     parser.add_argument("--json", default=None, help="write the values here as well")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.ERROR)
     results, timing = {}, {}
+    qo_eps = tuple(args.qo_eps) if args.qo_eps else (QO_EPS if args.problem == "two-dof" else (0.01,))
     for gauge in args.gauges:
         for order in args.orders:
             for k in (k for k in args.forcing if k <= order - 1):
                 column = f"{gauge} O({order}) k={k}"
                 t0 = time.perf_counter()
-                results[column] = rom_rows(args.problem, order, gauge, set(args.rows), tuple(args.qo_eps), k)
+                results[column] = rom_rows(args.problem, order, gauge, set(args.rows), qo_eps, k)
                 timing[column] = time.perf_counter() - t0
                 print(f"# {column} done in {timing[column]:.0f} s: {results[column]}", file=sys.stderr, flush=True)
                 if args.json:  # after every column, so an interrupted run keeps what it has
                     _dump(args.json, results, {}, timing)
     full = full_rows(args.problem) if args.full else {}
     columns = list(results)
-    quantities = [q for q in ("hb", "sn", "qo", "Omega_homo", "eps_crit", "cascade", "mle")
+    quantities = [q for q in ("hb", "sn", "qo", "turning_points", "Omega_homo", "eps_crit", "cascade", "mle")
                   if any(q in r for r in results.values())]
     print("| quantity | paper | full system | " + " | ".join(columns) + " |")
     print("|---" * (len(columns) + 3) + "|")
