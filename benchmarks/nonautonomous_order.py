@@ -20,7 +20,7 @@ what it has).  Run::
 
 The tinf part takes a few minutes per (gauge, q, k) on 2 cores; the rest seconds.
 ``python benchmarks/nonautonomous_order.py --table a.json [b.json ...]`` prints the markdown tables
-of ``docs/fidelity_nonautonomous.md``.
+of ``docs/fidelity.md`` (section "the non-autonomous order k").
 """
 
 import os

@@ -107,7 +107,7 @@ def amplitudes_at_1_02(two_dof):
 @pytest.mark.parametrize("gauge", ["ssmtool", "normal-form"])
 def test_forced_terms_remove_the_leading_order_amplitude_floor(amplitudes_at_1_02, gauge):
     # ~1 % error at leading order (the paper's truncation), ~1e-4 with the eps q^2 terms (measured
-    # 1.2e-2 / 1.4e-4 ssmtool, 1.5e-2 / 1.5e-4 normal-form; docs/fidelity_nonautonomous.md)
+    # 1.2e-2 / 1.4e-4 ssmtool, 1.5e-2 / 1.5e-4 normal-form; docs/fidelity.md)
     full = amplitudes_at_1_02["full"]
     errors = {k: np.max(np.abs(amplitudes_at_1_02[gauge, k] - full) / full) for k in (0, 2)}
     logger.info("O(5), %s: largest relative amplitude error %.3e (k = 0), %.3e (k = 2)", gauge, errors[0], errors[2])

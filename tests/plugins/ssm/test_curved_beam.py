@@ -101,7 +101,7 @@ def test_beam_rom_amplitudes_match_full_system_along_both_branches(path):
 
 def test_beam_forced_terms_remove_the_floor_of_the_unforced_mode():
     # O(3), Omega = 39.3: q1 (driven only through the resonance) has 0.43 % error at leading order,
-    # 9e-6 with the eps q terms (docs/fidelity_nonautonomous.md)
+    # 9e-6 with the eps q terms (docs/fidelity.md)
     system = curved_beam()
     errors = {}
     for k in (0, 1):
