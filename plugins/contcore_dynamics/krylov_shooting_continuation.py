@@ -6,19 +6,21 @@ units of ``L``), and ``Omega``. The zero function is the scaled shooting residua
 
 .. math:: r(s, \Omega) = S^{-1}\bigl(\Phi(S s; \Omega) - S s\bigr) = 0,
 
-``Phi`` the discrete period map (:mod:`contcore_shell.period_map`, ``N`` Newmark steps per
+``Phi`` the discrete period map (:mod:`contcore_dynamics.period_map`, ``N`` Newmark steps per
 period ``2 pi / Omega``). The function is *matrix-free* (:mod:`contcore.krylov`): its products
 ``r' w`` are forward differences of the period map replayed with the base run's schedule
 (smooth in ``(s, Omega)``), and its preconditioner is the exact modal inverse of
 ``Phi_lin' - I`` of the linear model at the current ``Omega``
-(:class:`~contcore_shell.krylov_shooting.ModalPeriodPreconditioner`).
+(:class:`~contcore_dynamics.krylov_shooting.ModalPeriodPreconditioner`).
 
 Stability: the Floquet multipliers are the Ritz values of the monodromy on the span ``V_k`` of
 the first ``k`` linear modes (displacement and velocity), ``W_k^T Phi' V_k`` with ``W_k`` the
 modal coordinates; ``2k`` products per point. The column ``floquet_leak`` records
 ``|(I - V_k W_k) Phi' V_k| / |Phi' V_k|``, the part of the image outside the subspace: the
 Ritz values are the multipliers to about that size. The remaining multipliers lie near the
-linear ones, inside the unit disc for a damped model.
+linear ones, inside the unit disc for a damped model. :class:`ShootingModel` implements the
+periodic-orbit interface (:class:`~contcore_model.periodic_orbit_method.PeriodicOrbitMethod`)
+with these multipliers, and its shared Floquet test gives the PD, SN and NS events.
 """
 
 from __future__ import annotations
@@ -29,14 +31,16 @@ from attrs import frozen
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
 from contcore_dynamics.implicit_schemes import ImplicitScheme, newmark
-from contcore_po.floquet import bifurcation_tests, is_neimark_sacker
-from contcore_shell.krylov_shooting import LinearModes, ModalPeriodPreconditioner
-from contcore_shell.period_map import StepMarcher, march
+from contcore_dynamics.krylov_shooting import LinearModes, ModalPeriodPreconditioner
+from contcore_dynamics.period_map import StepMarcher, march
+from contcore_model.cycle_stability import CycleStability
+from contcore_model.periodic_orbit_method import PeriodicOrbitMethod
 
 
 @frozen(kw_only=True, eq=False)
-class ShootingModel:
-    """What the shooting problem's functions share (the cache of the last march is mutable).
+class ShootingModel(PeriodicOrbitMethod):
+    """What the shooting problem's functions share (the cache of the last march is mutable),
+    and matrix-free shooting's side of the periodic-orbit interface.
 
     Parameters
     ----------
@@ -68,6 +72,24 @@ class ShootingModel:
     fd_step: float
     step_tol: float
     cache: dict
+    method = "krylov-shooting"
+
+    def multipliers(self, v) -> np.ndarray:
+        """The Ritz multipliers on the first ``n_floquet_modes`` modes (:func:`ritz_multipliers`)."""
+        return ritz_multipliers(v, self)[0]
+
+    def stability(self, v) -> CycleStability:
+        """The Ritz multipliers, with the column ``floquet_leak``."""
+        mu, leak = ritz_multipliers(v, self)
+        return CycleStability.of(mu, self.unstable_tol, columns={"floquet_leak": leak})
+
+    def period(self, v) -> float:
+        """``2 pi / Omega``."""
+        return 2 * np.pi / float(v[-1])
+
+    def initial_state(self, v) -> np.ndarray:
+        """``(x(0), x'(0)) = S s`` [m, m/s]."""
+        return self.scale * v[:-1]
 
     def marcher(self, Omega: float) -> StepMarcher:
         """A step marcher at ``Omega``."""
@@ -138,20 +160,6 @@ def ritz_multipliers(v, model: ShootingModel):
     return np.linalg.eigvals(coordinates), leak
 
 
-def _stability(v, model: ShootingModel):
-    mu, leak = ritz_multipliers(v, model)
-    tests = bifurcation_tests(mu)
-    return TestResult(values=[tests["PD"], tests["SN"], tests["NS"]],
-                      columns={"n_unstable": int(np.sum(np.abs(mu) > 1 + 1e-6)), "multipliers": mu,
-                               "floquet_leak": leak})
-
-
-def _classify(v, model: ShootingModel, event):
-    if event == "NS":
-        return "NS" if is_neimark_sacker(ritz_multipliers(v, model)[0]) else None
-    return event
-
-
 def _amplitudes(v, model: ShootingModel):
     """``max_t |output|`` over the steps of the period (a column per output)."""
     marcher = model.marcher(float(v[-1]))
@@ -162,7 +170,7 @@ def _amplitudes(v, model: ShootingModel):
     return TestResult(values=np.zeros(0), columns=columns)
 
 
-def shell_shooting_problem(system, z0, Omega: float, eps: float | None = None, *, steps_per_period: int = 200,
+def krylov_shooting_problem(system, z0, Omega: float, eps: float | None = None, *, steps_per_period: int = 200,
                            scheme: ImplicitScheme | None = None, length: float | None = None,
                            n_floquet_modes: int = 4, fd_step: float = 1e-7, step_tol: float = 1e-11,
                            modes: LinearModes | None = None, name: str = "shooting"):
@@ -174,7 +182,7 @@ def shell_shooting_problem(system, z0, Omega: float, eps: float | None = None, *
         Any model with sparse ``M, C, K`` (its own force methods are used).
     z0 : (2n,) array
         Guess of ``(x(0), x'(0))`` [m, m/s] at forcing phase 0, e.g. a converged
-        :func:`~contcore_shell.krylov_shooting.shoot_krylov` orbit.
+        :func:`~contcore_dynamics.krylov_shooting.shoot_krylov` orbit.
     Omega : float
         Start frequency [rad/s]; the continuation parameter ``"Omega"``.
     eps : float or None
@@ -214,7 +222,7 @@ def shell_shooting_problem(system, z0, Omega: float, eps: float | None = None, *
     b.add_zero("shooting.residual", _residual, iv, dim=2 * n, data=model, jvp=_jvp,
                preconditioner=_preconditioner)
     b.add_parameters(("Omega",), i_w)
-    b.add_test("shooting.floquet", _stability, iv, events=("PD", "SN", "NS"), data=model, classify=_classify)
+    model.add_floquet_test(b, "shooting.floquet", iv, data=model)
     b.add_test("shooting.amplitudes", _amplitudes, iv, events=(), data=model)
     b.set_metadata("shooting.scale", scale)
     return b.build()
