@@ -106,8 +106,8 @@ def amplitudes_at_1_02(two_dof):
 
 @pytest.mark.parametrize("gauge", ["ssmtool", "normal-form"])
 def test_forced_terms_remove_the_leading_order_amplitude_floor(amplitudes_at_1_02, gauge):
-    # ~1 % error at leading order (the paper's truncation), ~1e-4 with the eps q^2 terms (measured
-    # 1.2e-2 / 1.4e-4 ssmtool, 1.5e-2 / 1.5e-4 normal-form; docs/fidelity.md)
+    # ~1 % error at leading order (the paper's truncation), far less with the eps q^2 terms (measured
+    # at Omega = 1.02: 9.0e-3 / 3.0e-5 ssmtool, 1.19e-2 / 2.9e-5 normal-form; docs/fidelity.md)
     full = amplitudes_at_1_02["full"]
     errors = {k: np.max(np.abs(amplitudes_at_1_02[gauge, k] - full) / full) for k in (0, 2)}
     logger.info("O(5), %s: largest relative amplitude error %.3e (k = 0), %.3e (k = 2)", gauge, errors[0], errors[2])
@@ -125,6 +125,6 @@ def test_gauges_agree_once_the_forced_terms_are_raised(amplitudes_at_1_02):
     # measured: 2.8e-3 at k = 0, 2.2e-5 at k = 2 (x1; x2 1.5e-4 and 4e-7)
     assert gap(0) > 1e-3
     assert gap(2) < 1e-2 * gap(0)
-    # and the gap left is below either model's distance to the full system
+    # and the gap left is below the models' distance to the full system (measured 3.0e-5)
     full = amplitudes_at_1_02["full"]
     assert gap(2) < np.max(np.abs(amplitudes_at_1_02["ssmtool", 2] - full) / full)
