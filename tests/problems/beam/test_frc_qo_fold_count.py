@@ -40,7 +40,7 @@ def below(tmp_path_factory):
     return rom, study, branch
 
 
-@pytest.mark.slow  # a 1000-point FRC-QO: the two tests took 19 minutes together at load 15 on 2 cores
+@pytest.mark.slow  # a 1000-point FRC-QO: the two tests take 3.5 minutes together at load 7 on 2 cores (19 at load 15)
 def test_below_eps_0_01_the_main_branch_carries_two_more_folds_in_the_isola_windows(below):
     _, _, branch = below
     assert branch.special_points[-1].kind == "EP"  # the collapse at HB2 (measured 39.50052)
