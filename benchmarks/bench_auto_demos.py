@@ -10,9 +10,18 @@ iterations and factorisations, and every checked value with its relative differe
 AUTO's.
 
 Implemented: ``lor`` (Lorenz cycles from r = 280 down to r = 200 with the period-doubling
-cascade on NTST 20 / 40 / 80; AUTO uses 20 / 40 / 60) and ``chu`` (Chua's circuit: HB of
-the nontrivial equilibria, cycles from it to their PD).  AUTO's IAD = 3 adapts the mesh
-at fixed NTST; the runs here use AUTO's NTST on a fixed uniform mesh.
+cascade on NTST 20 / 40 / 80; AUTO uses 20 / 40 / 60), ``chu`` (Chua's circuit: HB of
+the nontrivial equilibria, cycles from it to their PD), ``pp2`` (predator-prey with a
+harvesting quota: BP, BP, LP and HB of equilibria with switching at both BPs, cycles from
+the HB to the period 36), ``abc`` (the A -> B -> C reactor: 4 HB of equilibria, cycles
+from each to D = 0.25 with their 3 folds) and ``tor`` (runs 1-3 of AUTO's script: HB and
+BP of equilibria, LP and BP of the cycles from the HB, TR and PD of the secondary family
+from that BP).  Not implemented: ``ab`` (its cycles reach T = 1000, which needs mesh
+adaptation at fixed NTST) and ``plp`` (Hopf and fold-of-cycles curves and an isola).
+AUTO's IAD = 3 adapts the mesh at fixed NTST; the runs here use AUTO's NTST on a fixed
+uniform mesh.  AUTO measures the steps of cycles in the L2 norm of the orbit, ``contcore``
+in the Euclidean norm of all base-point values, about ``sqrt(NTST NCOL + 1)`` times larger:
+abc and tor scale AUTO's DS and DSMAX by that factor (:data:`AUTO_NORM`).
 
 Run: ``python benchmarks/bench_auto_demos.py [demo ...]``.  ``CONTCORE_TREE=/path`` imports
 contcore from another checkout (same-process before/after comparisons of two versions).
@@ -30,18 +39,27 @@ from pathlib import Path  # noqa: E402
 ROOT = Path(os.environ.get("CONTCORE_TREE", Path(__file__).resolve().parents[1]))
 sys.path[:0] = [str(ROOT), str(ROOT / "plugins")]
 
+import attrs  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
-from contcore.atlas import Continuation, Settings, continuation  # noqa: E402
+from contcore.atlas import Continuation, continuation  # noqa: E402
+from contcore.settings import Settings  # noqa: E402
+from contcore.switching import switch_at_branch_point  # noqa: E402
 from contcore_ep import equilibrium_problem  # noqa: E402
 from contcore_model.vector_field import VectorField  # noqa: E402
-from contcore_po import cycles_from_hopf, doubled_cycles, periodic_orbit  # noqa: E402
+from contcore_po import cycles_from_branch_point, cycles_from_hopf, doubled_cycles, periodic_orbit  # noqa: E402
 
 # AUTO-07p's published values (test/hyper.all): (what, AUTO value)
 AUTO_LOR = [("PD1 r", 229.407), ("PD1 T", 0.480867), ("PD2 r", 218.210), ("PD2 T", 0.987949),
             ("PD3 r", 215.966), ("PD3 T", 1.98675)]
 AUTO_CHU = [("HB alpha", 6.80443), ("PD alpha", 8.19600), ("PD T", 2.28355)]
+AUTO_PP2 = [("BP quota", 0.600000), ("BP2 quota", 0.821904), ("LP quota", 0.832929), ("HB quota", 0.671594),
+            ("UZ(T=36) quota", 0.707941), ("UZ T", 35.9999)]
+AUTO_ABC = [("HB1 D", 0.204185), ("HB2 D", 0.229836), ("HB3 D", 0.259957), ("HB4 D", 0.346208),
+            ("LP1 D", 0.213697), ("LP2 D", 0.211903), ("LP3 D", 0.224962)]
+AUTO_TOR = [("HB nu", -0.589337), ("BP nu", -0.5), ("LP nu", -0.584335), ("BP(cycles) nu", -0.587029),
+            ("TR nu", -0.591650), ("PD nu", -0.614955)]
 
 
 def _lorenz(x, p):
@@ -145,8 +163,145 @@ def chu(start):
     return [eq, cycles], [hb.params["alpha"], pd.params["alpha"], pd.params["T"]]
 
 
+def _pp2(x, p):
+    q, a, c, d = p
+    return np.array([a * x[0] * (1 - x[0]) - x[0] * x[1] - q * (1 - np.exp(-c * x[0])), -x[1] + d * x[0] * x[1]])
+
+
+def _pp2_dfdx(x, p):
+    q, a, c, d = p
+    zero = np.zeros_like(x[0])
+    return np.array([[a * (1 - 2 * x[0]) - x[1] - q * c * np.exp(-c * x[0]), -x[0]],
+                     [d * x[1] + zero, -1 + d * x[0]]])
+
+
+PP2 = VectorField(dim=2, parameters=("quota", "a", "c", "d"), f=_pp2, dfdx=_pp2_dfdx, name="pp2")
+
+
+def pp2(start):
+    """AUTO demo pp2: equilibria in ``quota`` with switching at both BPs (ISW = 1, MXBF = 10), cycles
+    from the HB to the period 36 (UZSTOP); DS 0.02, DSMIN 0.01, DSMAX 0.06, NMX 100, NTST 90."""
+    p0 = np.array([0.0, 3.0, 5.0, 3.0])
+    bounds = {"quota": (0.0, 1.0)}
+    settings = Settings(h0=0.02, hmin=0.01, hmax=0.06, max_steps=100, detect_bp=True)
+    base = equilibrium_problem(PP2, np.zeros(2), p0)
+    trivial = continuation(base, ("quota",), bounds=bounds, name="pp2_1",
+                           settings=attrs.evolve(settings, directions=(1,)))
+    bp1 = trivial.special("BP")[0]
+    problem, tangent = switch_at_branch_point(base, bp1, ("quota",), step=0.02)
+    fish = continuation(problem, ("quota",), bounds=bounds, start_tangent=tangent, settings=settings, name="pp2_2")
+    bp2 = [b for b in fish.special("BP") if abs(b.params["quota"] - bp1.params["quota"]) > 1e-3][0]
+    lp = fish.special("SN")[0]
+    problem, tangent = switch_at_branch_point(base, bp2, ("quota",), step=0.02)
+    sharks = continuation(problem, ("quota",), bounds=bounds, start_tangent=tangent, settings=settings, name="pp2_3")
+    hb = sharks.special("HB")[0]
+    cycles = cycles_from_hopf(PP2, hb, amplitude=1e-3, ntst=90, ncol=4)
+    run = Continuation(cycles.problem, active=("quota", "T"), bounds={**bounds, "T": (0.0, 36.0)}, name="pp2_4",
+                       settings=Settings(h0=0.02, hmin=1e-4, hmax=0.5, max_steps=100, directions=(1,)),
+                       start_tangent=cycles.start_tangent(("quota", "T")))
+    for _ in run:
+        pass
+    orbits = run.branch()
+    end = orbits.special("EP")[-1]
+    values = [bp1.params["quota"], bp2.params["quota"], lp.params["quota"], hb.params["quota"],
+              end.params["quota"], end.params["T"]]
+    return [trivial, fish, sharks, orbits], values
+
+
+def _abc(x, p):
+    d, alpha, beta, b, s = p
+    e, xc = np.exp(x[2]), 1 - x[0]
+    return np.array([-x[0] + d * xc * e, -x[1] + d * e * (xc - s * x[1]),
+                     -x[2] - beta * x[2] + d * b * e * (xc + alpha * s * x[1])])
+
+
+def _abc_dfdx(x, p):
+    d, alpha, beta, b, s = p
+    e, xc, zero = np.exp(x[2]), 1 - x[0], np.zeros_like(x[0])
+    return np.array([[-1 - d * e, zero, d * xc * e],
+                     [-d * e, -1 - d * e * s, d * e * (xc - s * x[1])],
+                     [-d * b * e, d * b * e * alpha * s, -1 - beta + d * b * e * (xc + alpha * s * x[1])]])
+
+
+ABC = VectorField(dim=3, parameters=("D", "alpha", "beta", "B", "S"), f=_abc, dfdx=_abc_dfdx, name="abc")
+
+
+# AUTO measures steps of cycles in the L2 norm of the orbit over [0, 1]; the Euclidean norm of
+# the N = NTST NCOL + 1 base-point values is about sqrt(N) times that: AUTO's DS, DSMAX scaled by
+# sqrt(25 * 4 + 1)
+AUTO_NORM = np.sqrt(101.0)
+
+
+def abc(start):
+    """AUTO demo abc: equilibria in D to 0.4 (4 HB; DS 0.02, DSMIN 0.001, DSMAX 0.1, NMX 130),
+    cycles from every HB to D = 0.25 (NTST 25, NMX 200) with their folds (LP)."""
+    p0 = np.array([0.0, 1.0, 1.55, 8.0, 0.04])
+    eq = continuation(equilibrium_problem(ABC, np.zeros(3), p0), ("D",), bounds={"D": (0.0, 0.4)}, name="abc1",
+                      settings=Settings(h0=0.02, hmin=1e-3, hmax=0.1, max_steps=130, directions=(1,)))
+    runs, folds = [eq], []
+    for k, hb in enumerate(eq.special("HB")):
+        cycles = cycles_from_hopf(ABC, hb, amplitude=1e-3, ntst=25, ncol=4)
+        run = Continuation(cycles.problem, active=("D", "T"), stop={"D": 0.25}, name=f"abc{k + 2}",
+                           settings=Settings(h0=0.02 * AUTO_NORM, hmin=1e-3, hmax=0.1 * AUTO_NORM, max_steps=200,
+                                             directions=(1,)),
+                           start_tangent=cycles.start_tangent(("D", "T")))
+        for _ in run:
+            pass
+        runs.append(run.branch())
+        folds += [pt.params["D"] for pt in runs[-1].special("SN")]
+    return runs, [hb.params["D"] for hb in eq.special("HB")] + folds
+
+
+TOR_START = np.array([-0.9, 0.5, -0.6, 0.6, 0.328578, 0.933578])
+
+
+def _tor(u, p):
+    nu, be, ga, r, a3, b3 = p
+    x, y, z = u
+    return np.array([(-(be + nu) * x + be * y - a3 * x ** 3 + b3 * (y - x) ** 3) / r,
+                     be * x - (be + ga) * y - z - b3 * (y - x) ** 3, y])
+
+
+def _tor_dfdx(u, p):
+    nu, be, ga, r, a3, b3 = p
+    x, y, z = u
+    d, zero = 3 * b3 * (y - x) ** 2, np.zeros_like(u[0])
+    return np.array([[(-(be + nu) - 3 * a3 * x ** 2 - d) / r, (be + d) / r, zero],
+                     [be + d, -(be + ga) - d, zero - 1], [zero, zero + 1, zero]])
+
+
+TOR = VectorField(dim=3, parameters=("nu", "beta", "gamma", "r", "a3", "b3"), f=_tor, dfdx=_tor_dfdx, name="tor")
+
+
+def tor(start):
+    """AUTO demo tor, runs 1-3: equilibria in nu on [-0.9, -0.4] (HB, BP; DS 0.001, DSMAX 0.01,
+    NMX 125), cycles from the HB (NMX 125; LP, BP), the secondary family from the BP (NMX 90;
+    TR, PD); NTST 25.  AUTO's DS, DSMAX of cycles in its norm (:data:`AUTO_NORM`)."""
+    eq = continuation(equilibrium_problem(TOR, np.zeros(3), TOR_START), ("nu",), bounds={"nu": (-0.9, -0.4)},
+                      name="tor1", settings=Settings(h0=1e-3, hmin=1e-5, hmax=0.01, max_steps=125, directions=(1,),
+                                                     detect_bp=True))
+    hb = eq.special("HB")[0]
+    cycles = cycles_from_hopf(TOR, hb, amplitude=1e-3, ntst=25, ncol=4)
+    primary = _finished(cycles.continuation(("nu", "T"), name="tor2", settings=Settings(
+        h0=1e-3 * AUTO_NORM, hmin=1e-5, hmax=0.01 * AUTO_NORM, max_steps=125, directions=(1,), detect_bp=True)))
+    bp = primary.special("BP")[0]
+    start = cycles_from_branch_point(TOR, bp, ("nu", "T"), amplitude=1e-2)
+    secondary = _finished(start.continuation(("nu", "T"), name="tor3", settings=Settings(
+        h0=1e-3 * AUTO_NORM, hmin=1e-5, hmax=0.01 * AUTO_NORM, max_steps=90, directions=(1,))))
+    values = [hb.params["nu"], eq.special("BP")[0].params["nu"], primary.special("SN")[0].params["nu"],
+              bp.params["nu"], secondary.special("NS")[0].params["nu"], secondary.special("PD")[0].params["nu"]]
+    return [eq, primary, secondary], values
+
+
+def _finished(run):
+    for _ in run:
+        pass
+    return run.branch()
+
+
 # demo: (analysis, its start data (None: none), AUTO's values)
-DEMOS = {"lor": (lor, _lor_start, AUTO_LOR), "chu": (chu, None, AUTO_CHU)}
+DEMOS = {"lor": (lor, _lor_start, AUTO_LOR), "chu": (chu, None, AUTO_CHU), "pp2": (pp2, None, AUTO_PP2),
+         "abc": (abc, None, AUTO_ABC), "tor": (tor, None, AUTO_TOR)}
 
 
 def main(names):

@@ -13,6 +13,7 @@ the names of the runs it wrote (the diagram of ``attractors`` is not a run:
 
 from __future__ import annotations
 
+import contextlib
 import logging
 from typing import Callable
 
@@ -20,12 +21,13 @@ import attrs
 import numpy as np
 from attrs import field, frozen
 
-from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
 from contcore.registry import RecipeEntry
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_recipes.attractors import attractors
 from contcore_recipes.cascade import CASCADE_SETTINGS, period_doubling_cascade
+from contcore_recipes.concurrent_runs import executor_for
 from contcore_recipes.curves import CURVE_SETTINGS, bifurcation_curves
 from contcore_recipes.frc import QO_SETTINGS, frc_po, frc_qo
 from contcore_recipes.full_system import frc_po_full
@@ -87,7 +89,7 @@ class ProblemDefaults:
 
 
 #: ``forcing_order``: order ``k`` of the forced terms ``eps q^k`` of the ROM (0: the paper's leading order)
-RECIPE_KEYS = {"order", "forcing_order", "Omega", "ntst", "workers", "gauge"}  # workers: used by sweep recipes
+RECIPE_KEYS = {"order", "forcing_order", "Omega", "ntst", "workers", "executor", "gauge"}  # used by sweeps and curves
 
 #: Options of individual recipes (``--set name=value``), with what they mean; their types and
 #: ranges are declared in :data:`contcore_recipes.options.RECIPES`.
@@ -177,9 +179,22 @@ def _curves(kind, name, defaults, study, settings):
     rom, omega = _frc(defaults, study, settings, name)
     labels = _as_tuple(recipe_option(settings, "labels", None, int))
     eps_max = recipe_option(settings, "eps_max", 0.03)
-    return ["frc_po", "frc_qo"] + bifurcation_curves(
-        study, rom, "frc_qo", kind, labels=labels, omega_range=omega, eps_range=(1e-4, eps_max),
-        settings=_steps(settings, CURVE_SETTINGS), outputs=defaults.outputs)
+    with _executor(settings) as executor:
+        return ["frc_po", "frc_qo"] + bifurcation_curves(
+            study, rom, "frc_qo", kind, labels=labels, omega_range=omega, eps_range=(1e-4, eps_max),
+            settings=_steps(settings, CURVE_SETTINGS), outputs=defaults.outputs, executor=executor)
+
+
+@contextlib.contextmanager
+def _executor(settings):
+    """The executor of the ``workers`` / ``executor`` options (``None``: serial), shut down after."""
+    executor = executor_for(recipe_option(settings, "workers", 1, int),
+                            recipe_option(settings, "executor", "process", str))
+    try:
+        yield executor
+    finally:
+        if executor is not None:
+            executor.shutdown()
 
 
 def run_pd_curves(defaults: ProblemDefaults, study: Study, **settings) -> list:
@@ -199,9 +214,10 @@ def run_cascade(defaults: ProblemDefaults, study: Study, **settings) -> list:
     if not pds and "label" not in settings:
         raise ProblemSpecError("cascade: the FRC-QO has no PD point; widen `Omega` or change `eps`")
     label = recipe_option(settings, "label", pds[0].label if pds else None, int)
-    return ["frc_po", "frc_qo"] + period_doubling_cascade(
-        study, rom, "frc_qo", label, depth=recipe_option(settings, "depth", 2, int), omega_range=omega,
-        settings=_steps(settings, CASCADE_SETTINGS), outputs=defaults.outputs)
+    with _executor(settings) as executor:
+        return ["frc_po", "frc_qo"] + period_doubling_cascade(
+            study, rom, "frc_qo", label, depth=recipe_option(settings, "depth", 2, int), omega_range=omega,
+            settings=_steps(settings, CASCADE_SETTINGS), outputs=defaults.outputs, executor=executor)
 
 
 def run_tinf(defaults: ProblemDefaults, study: Study, **settings) -> list:
@@ -238,9 +254,10 @@ def run_isolas(defaults: ProblemDefaults, study: Study, **settings) -> list:
     for i, w in enumerate(at):
         # the fixed points there, pushed off by 1 %: unstable ones spiral onto the attractors around them
         starts = [1.01 * u[:dim] for u in _fixed_points_near(po, w)] or [rom.initial_fixed_point(w)]
-        reports = isolas(study, rom, [w], starts, reference="frc_qo", omega_range=omega, prefix=f"isola{i}",
-                         settings=_steps(settings, ISOLA_SETTINGS), outputs=defaults.outputs,
-                         t_transient=recipe_option(settings, "transient", 4000.0))
+        with _executor(settings) as executor:
+            reports = isolas(study, rom, [w], starts, reference="frc_qo", omega_range=omega, prefix=f"isola{i}",
+                             settings=_steps(settings, ISOLA_SETTINGS), outputs=defaults.outputs,
+                             t_transient=recipe_option(settings, "transient", 4000.0), executor=executor)
         for report in reports:
             log.info("%s from Omega = %g: closed %s, connects to frc_qo %s", report.run, report.omega,
                      report.closed, report.connects)
@@ -263,10 +280,11 @@ def run_attractors(defaults: ProblemDefaults, study: Study, **settings) -> list:
             f"attractors: Omega = {omega[0]} is outside the FRC-PO window {defaults.omega_range}; "
             "no fixed point to start from"
         )
-    attractors(study, rom, omega, n_values=recipe_option(settings, "n_values", 41, int),
-               n_transient=recipe_option(settings, "transient", 3000.0),
-               n_record=recipe_option(settings, "record", 1500.0), initial_states=starts,
-               workers=recipe_option(settings, "workers", 1, int), outputs=defaults.outputs)
+    with _executor(settings) as executor:
+        attractors(study, rom, omega, n_values=recipe_option(settings, "n_values", 41, int),
+                   n_transient=recipe_option(settings, "transient", 3000.0),
+                   n_record=recipe_option(settings, "record", 1500.0), initial_states=starts,
+                   executor=executor, outputs=defaults.outputs)
     return ["frc_po"]
 
 
