@@ -1,6 +1,8 @@
 """Paper Fig. homo_saddle: sections of tori approaching the homoclinic orbit (two-dof, eps = 0.03).
 
-Two coupled oscillators, O(3) reduced model, eps = 0.03. The ROM cycles born at HB1 are
+Two coupled oscillators, O(3) reduced model in the paper's (SSMTool's) gauge with the forced
+terms of the SSM to eps q^2 (``forcing_order=2``: at leading order this gauge's ROM misses the
+full system's rotation number by 14 %, see docs/fidelity.md), eps = 0.03. The ROM cycles born at HB1 are
 continued (adapted mesh) up to the period T_s = 5000 of the homoclinic orbit (as in Fig.
 homo_x1); cycles labelled at T_s = 350, 450, 600, 800, 1200 on the final approach to
 point A, and the last one, are mapped to the section t = 0 mod 2 pi / Omega of the full
@@ -11,7 +13,7 @@ in the insets): the ROM's unstable fixed point at Omega_homo, periodic orbit B o
 system, computed by Newton's method. Red circles: the full system's own invariant circle
 at the first sample's Omega (Fourier collocation of the period map and Newton,
 contcore_dynamics.invariant_circle, started from the ROM curve). The paper samples Omega from 0.9952 to
-Omega_homo = 0.9963; here point A is at 0.99733 (O(3); 0.99718 at O(5), 0.99720 at O(7)).
+Omega_homo = 0.9963; here point A is at 0.99731.
 
 Run ``python examples/fig_homo_saddle.py --out figures`` (about 1.5 minutes on 2 cores);
 ``--quick`` ends the approach at T_s = 1000 (Omega within 1e-6 of the T_s = 5000 value)
@@ -50,7 +52,7 @@ def main(out_dir, quick: bool = False) -> dict:
     """Write ``homo_saddle.png``; return it with the sampled Omega, T_s and curve-to-saddle distances."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    rom = reduce(two_dof(eps=EPS), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
+    rom = reduce(two_dof(eps=EPS), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool", forcing_order=2)
     period = 1000.0 if quick else 5000.0
     approach = homoclinic_approach(fresh_study(out / "study_homo_saddle"), rom, period=period,
                                    sample_periods=[t for t in SAMPLE_PERIODS if t < period])

@@ -1,6 +1,7 @@
 """Paper Fig. saddle&period: the saddle periodic orbit B and the homoclinic torus A (two-dof, eps = 0.03).
 
-Two coupled oscillators, O(3) reduced model, eps = 0.03. As in Fig. homo_saddle the ROM
+Two coupled oscillators, O(3) reduced model with the forced terms to eps q^2 (as in Fig.
+homo_saddle), eps = 0.03. As in Fig. homo_saddle the ROM
 cycles from HB1 are continued (adapted mesh) to T_s = 5000 at Omega_homo (point A). Upper
 panel: the periodic orbit B of the full system that corresponds to the saddle fixed point of
 the ROM at Omega_homo (blue, mapped back by the SSM parametrisation), projected on
@@ -51,7 +52,7 @@ def main(out_dir, quick: bool = False) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     system = two_dof(eps=EPS)
-    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
+    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool", forcing_order=2)
     approach = homoclinic_approach(fresh_study(out / "study_saddle_period"), rom,
                                    period=1000.0 if quick else 5000.0, sample_periods=())
     end = approach.samples[-1]

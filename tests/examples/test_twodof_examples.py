@@ -34,11 +34,13 @@ def test_section_curves_close_in_on_the_saddle_and_the_first_is_the_full_systems
     assert np.all(np.diff(d) < 0)
     assert d[-1] < 1e-2 * result["curve_size"]
     # the full system's own invariant circle (Fourier collocation + Newton on its period map)
-    # at the first sample: rotation number 0.113303 vs the ROM's 2 pi T / T_s = 0.113372
-    # (6e-4), circle within 0.048 of the ROM curve of size 1.12 (O(3) at eps = 0.03)
+    # at the first sample: rotation number 0.113239 vs the ROM's 2 pi T / T_s = 0.113372
+    # (1.2e-3), circle within 0.047 of the ROM curve of size 1.12 (O(3) at eps = 0.03, the
+    # paper's gauge with the forced terms to eps q^2: at leading order this gauge's ROM is
+    # 14 % off in rotation number, docs/fidelity.md)
     assert result["rho_full"] == pytest.approx(result["rho_rom"], rel=2e-3)
     assert result["full_circle_distance"] < 0.06 * result["first_curve_size"]
-    # Omega rises towards Omega_homo, which the paper places at 0.9963 (O(3) here: 0.99732)
+    # Omega rises towards Omega_homo, which the paper places at 0.9963 (here 0.99731)
     assert np.all(np.diff(result["Omega"]) > 0)
     assert result["Omega_homo"] == pytest.approx(0.9963, abs=2e-3)
 
@@ -46,14 +48,14 @@ def test_section_curves_close_in_on_the_saddle_and_the_first_is_the_full_systems
 @pytest.mark.slow  # about 45 s on 2 cores: as above, plus one full-system shooting solve
 def test_saddle_orbit_b_matches_full_system_shooting(tmp_path):
     result = run("fig_saddle_period", tmp_path)
-    # measured: SSM orbit B within 1.0e-2 (relative, max over t and states) of the full
-    # system's periodic orbit at the same Omega, eps = 0.03, O(3)
+    # measured: SSM orbit B within 2.8e-3 (relative, max over t and states) of the full
+    # system's periodic orbit at the same Omega, eps = 0.03, O(3), forced terms to eps q^2
     assert result["distance"] < 2e-2
     full = np.abs(result["full_multipliers"])
     rom = np.abs(result["rom_multipliers"])
     # a saddle in both models: two multipliers outside the unit circle, two inside
     assert np.sum(full > 1) == 2 and np.sum(rom > 1) == 2
-    assert rom == pytest.approx(full, rel=5e-3)  # measured: within 9e-4
+    assert rom == pytest.approx(full, rel=5e-3)  # measured: within 1.4e-3
 
 
 @pytest.mark.slow  # about 3 minutes on 2 busy cores: FRC-QOs from HB1 and HB2 to T_s = 1000, 2 x 80 Tinf steps
