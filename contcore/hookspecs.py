@@ -34,11 +34,28 @@ def contcore_register_problems():
 
 
 @hookspec
-def contcore_register_recipes():
+def contcore_problem_defaults():
+    """Return a list of a problem package's declared analysis defaults (``ProblemDefaults``).
+
+    A problem declares here what it fixes for the analyses run on it (for a mechanical
+    problem :class:`contcore_model.ProblemDefaults`: master modes, resonance, window,
+    outputs), one object per problem with a ``problem`` attribute naming its
+    :class:`~contcore.registry.ProblemEntry`.  The kernel reads nothing else of them: it
+    passes them all to :func:`contcore_register_recipes`, so an analyses package registers
+    its recipes for every problem that declares defaults and no problem imports an
+    analyses package.  All results are collected; two declarations for one problem are an
+    error.
+    """
+
+
+@hookspec
+def contcore_register_recipes(problem_defaults):
     """Return a list of :class:`contcore.registry.RecipeEntry`.
 
     A recipe is a named analysis of one problem (``frc-po``, ``frc-qo``, ...) that writes
-    a set of runs into a study. All results are collected.
+    a set of runs into a study. ``problem_defaults`` is the tuple of every object returned
+    by :func:`contcore_problem_defaults`; an implementation that registers recipes for
+    given problems only may leave the argument out. All results are collected.
     """
 
 

@@ -50,11 +50,15 @@ def skipped_plugins(pm: pluggy.PluginManager) -> list:
     return list(getattr(pm, "contcore_skipped", ()))
 
 
+_KEYS = {"recipe": lambda entry: (entry.problem, entry.name), "problem defaults": lambda entry: entry.problem}
+
+
 def _collect(results, kind: str) -> dict:
+    key_of = _KEYS.get(kind, lambda entry: entry.name)
     entries = {}
     for group in results:
         for entry in group or ():
-            key = entry.name if kind != "recipe" else (entry.problem, entry.name)
+            key = key_of(entry)
             if key in entries:
                 raise PluginError(f"two packages register the {kind} {key!r}; uninstall one")
             entries[key] = entry
@@ -66,9 +70,15 @@ def problems(pm: pluggy.PluginManager) -> dict:
     return _collect(pm.hook.contcore_register_problems(), "problem")
 
 
+def problem_defaults(pm: pluggy.PluginManager) -> dict:
+    """The analysis defaults problems declare (``contcore_problem_defaults``), by problem name."""
+    return _collect(pm.hook.contcore_problem_defaults(), "problem defaults")
+
+
 def recipes(pm: pluggy.PluginManager) -> dict:
-    """Registered recipes keyed by ``(problem, recipe)``."""
-    return _collect(pm.hook.contcore_register_recipes(), "recipe")
+    """Registered recipes keyed by ``(problem, recipe)``, given every problem's declared defaults."""
+    declared = tuple(problem_defaults(pm).values())
+    return _collect(pm.hook.contcore_register_recipes(problem_defaults=declared), "recipe")
 
 
 def toolboxes(pm: pluggy.PluginManager) -> dict:

@@ -11,6 +11,9 @@ The definitions a continuation is *about*, independent of how it is discretised 
     eq. (eom-second-full) (:mod:`contcore_model.mechanical_system`); the SSM reduction, the
     integrators and harmonic balance take one.  ``system.first_order_field()`` is the same
     system as a forced ``VectorField`` (:mod:`contcore_model.first_order_field`).
+``ProblemDefaults``
+    what a problem fixes for its analyses (master modes, resonance, window, outputs), declared
+    through the hook ``contcore_problem_defaults`` (:mod:`contcore_model.problem_defaults`).
 
 This package imports only the kernel (``contcore``), numpy, scipy and attrs: every plugin may
 import it, and it imports no plugin.
@@ -23,8 +26,9 @@ _EXPORTS = {
     "MechanicalSystem": "contcore_model.mechanical_system",
     "PolynomialTensor": "contcore_model.mechanical_system",
     "HarmonicForcing": "contcore_model.mechanical_system",
+    "ProblemDefaults": "contcore_model.problem_defaults",
 }
 
-__all__ = ["HarmonicForcing", "MechanicalSystem", "PolynomialTensor", "VectorField"]
+__all__ = ["HarmonicForcing", "MechanicalSystem", "PolynomialTensor", "ProblemDefaults", "VectorField"]
 
 __getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

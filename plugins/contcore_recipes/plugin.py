@@ -1,13 +1,29 @@
-"""Registration of the recipes' rebuilders with the contcore plugin manager (entry point ``contcore``).
+"""Registration of the recipes with the contcore plugin manager (entry point ``contcore``).
 
-The recipes themselves are registered per problem by the problem packages
-(:func:`contcore_recipes.registry.recipe_entries`); what is registered here is shared by all
-of them: the field sources of the reduced and the full models, and the functions the
-recipes add to toolbox problems, so that ``contcore resume`` rebuilds every run they write.
+The recipes are an analyses layer: they register themselves, all ten, for every problem
+that declares its :class:`contcore_model.ProblemDefaults` through the hook
+``contcore_problem_defaults`` (:func:`contcore_recipes.registry.recipe_entries`); no
+problem imports this package.  The rebuilders registered here are shared by all of them:
+the field sources of the reduced and the full models, and the functions the recipes add to
+toolbox problems, so that ``contcore resume`` rebuilds every run they write.
 """
 
 from contcore import hookimpl
 from contcore.registry import RebuilderEntry
+
+
+@hookimpl
+def contcore_register_recipes(problem_defaults):
+    """The ten recipes of each problem whose declared defaults are a ``ProblemDefaults``.
+
+    Defaults of another type (declared for other analyses packages) are not ours and are
+    passed over.
+    """
+    from contcore_model import ProblemDefaults
+    from contcore_recipes.registry import recipe_entries
+
+    return [entry for defaults in problem_defaults if isinstance(defaults, ProblemDefaults)
+            for entry in recipe_entries(defaults)]
 
 
 @hookimpl

@@ -1,7 +1,8 @@
-"""Turning a problem package's defaults into registered recipes.
+"""Turning a problem's declared defaults into registered recipes.
 
-``recipe_entries(defaults)`` returns the :class:`~contcore.registry.RecipeEntry` objects a
-problem package returns from ``contcore_register_recipes``: ``frc-po``, ``frc-qo``,
+``recipe_entries(defaults)`` returns the :class:`~contcore.registry.RecipeEntry` objects of
+one problem that declares its :class:`contcore_model.ProblemDefaults` (hook
+``contcore_problem_defaults``; :mod:`contcore_recipes.plugin` registers them): ``frc-po``, ``frc-qo``,
 ``pd-curves``, ``sn-curves``, ``cascade``, ``tinf``, ``isolas``, ``attractors``,
 ``frc-po-full`` and ``validate``.  Every recipe accepts ``settings``: the problem's
 parameters (``eps=0.03``), ``order`` and ``gauge`` of the SSM, ``forcing_order`` of its forced part, ranges such as ``Omega=(0.7, 1.1)``,
@@ -18,7 +19,6 @@ from typing import Callable
 
 import attrs
 import numpy as np
-from attrs import field, frozen
 
 from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
@@ -36,54 +36,10 @@ from contcore_recipes.options import RECIPES, check_settings, describe, recipe_o
 from contcore_recipes.rebuilders import full_field_spec, rom_spec, with_rebuild
 from contcore_recipes.validation import validate
 from contcore_hb import frc_po_hb
+from contcore_model import ProblemDefaults
 from contcore_ssm import reduce
 
 log = logging.getLogger(__name__)
-
-
-@frozen(kw_only=True)
-class ProblemDefaults:
-    """What a problem package fixes for the paper's analyses.
-
-    Parameters
-    ----------
-    problem : str
-        Registered problem name.
-    build : callable
-        ``build(**params) -> MechanicalSystem``.
-    parameters : dict
-        Default problem parameters (the keys ``--set`` may override).
-    master, resonance : tuple of int
-        Master modes and their internal resonance for :func:`contcore_ssm.reduce`.
-    order : int
-        Default SSM order.
-    omega_range : (float, float)
-        Default ``Omega`` window of the FRC.
-    outputs : tuple of str
-        Outputs whose amplitudes are reported.
-    full_frc : callable or None
-        ``full_frc(study, system, omega_range) -> run names``: how ``frc-po-full`` and
-        ``validate`` compute the full system's periodic orbits (default forced collocation,
-        :func:`contcore_recipes.full_system.frc_po_full`; finite-element models pass shooting).
-    gauge : str
-        Default ``gauge`` of :func:`contcore_ssm.reduce`: ``"ssmtool"``, the paper's (SSMTool's);
-        ``--set gauge=normal-form`` selects the other.
-    at : tuple of float
-        Default ``Omega`` value(s) at which ``isolas`` simulates the ROM: inside the window,
-        between the HB points, where a stable ROM cycle (a torus) is reached by simulation.
-    """
-
-    problem: str
-    build: Callable
-    parameters: dict = field(factory=dict)
-    master: tuple = (0, 1)
-    resonance: tuple = (1, 2)
-    order: int = 3
-    omega_range: tuple = (0.7, 1.1)
-    outputs: tuple = ()
-    full_frc: Callable | None = None
-    gauge: str = "ssmtool"
-    at: tuple = field(default=(), converter=lambda v: tuple(float(w) for w in (v if isinstance(v, tuple) else (v,))))
 
 
 #: ``forcing_order``: order ``k`` of the forced terms ``eps q^k`` of the ROM (0: the paper's leading order)

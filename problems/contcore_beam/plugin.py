@@ -6,6 +6,7 @@ import attrs
 
 import contcore
 from contcore.registry import ProblemEntry
+from contcore_model import ProblemDefaults
 from contcore_beam.coexisting_attractors import OMEGA_E
 from contcore_beam.curved_beam import OUTPUTS, BeamParameters, beam
 
@@ -28,11 +29,9 @@ def contcore_register_problems():
 
 
 @contcore.hookimpl
-def contcore_register_recipes():
+def contcore_problem_defaults():
     """The paper's analyses of the curved beam (Sect. 4): O(3), Omega in [39.2, 39.7]."""
-    from contcore_recipes.registry import ProblemDefaults, recipe_entries
-
-    return recipe_entries(ProblemDefaults(
+    return [ProblemDefaults(
         problem="beam", build=beam, parameters=attrs.asdict(BeamParameters()),
         master=(0, 1), resonance=(1, 2), order=3, omega_range=(39.2, 39.7), outputs=("q1", "q2"), at=OMEGA_E,
-    ))
+    )]

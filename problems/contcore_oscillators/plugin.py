@@ -6,6 +6,7 @@ import attrs
 
 import contcore
 from contcore.registry import ProblemEntry
+from contcore_model import ProblemDefaults
 from contcore_oscillators.two_dof import OUTPUTS, TwoDOFParameters, two_dof
 
 
@@ -24,11 +25,9 @@ def contcore_register_problems():
 
 
 @contcore.hookimpl
-def contcore_register_recipes():
+def contcore_problem_defaults():
     """The paper's analyses of the two-dof system (Sect. 3): O(3), Omega in [0.7, 1.1]."""
-    from contcore_recipes.registry import ProblemDefaults, recipe_entries
-
-    return recipe_entries(ProblemDefaults(
+    return [ProblemDefaults(
         problem="two-dof", build=two_dof, parameters=attrs.asdict(TwoDOFParameters()),
         master=(0, 1), resonance=(1, 2), order=3, omega_range=(0.7, 1.1), outputs=OUTPUTS, at=0.9884,
-    ))
+    )]

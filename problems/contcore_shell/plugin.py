@@ -6,6 +6,7 @@ import attrs
 
 import contcore
 from contcore.registry import ProblemEntry
+from contcore_model import ProblemDefaults
 from contcore_shell.shell_model import OUTPUT_POINTS, ShellParameters, shell
 
 
@@ -24,18 +25,17 @@ def contcore_register_problems():
 
 
 @contcore.hookimpl
-def contcore_register_recipes():
+def contcore_problem_defaults():
     """The paper's analyses of the shell (Sect. 5): SSM O(5) on modes 1-2, Omega in [144, 153].
 
     ``frc-po`` continues the reduced fixed points (2 SN + 2 HB + 2 SN at eps = 0.03);
     ``frc-qo`` adds the quasi-periodic orbits born at HB1; ``frc-po-full`` traces the full
     model's orbits by Newmark shooting (200 steps per period) continued by the kernel.
     """
-    from contcore_recipes.registry import ProblemDefaults, recipe_entries
     from contcore_shell.full_frc import frc_po_shooting
 
-    return recipe_entries(ProblemDefaults(
+    return [ProblemDefaults(
         problem="shell", build=shell, parameters=attrs.asdict(ShellParameters()),
         master=(0, 1), resonance=(1, 2), order=5, omega_range=(144.0, 153.0),
         outputs=tuple(OUTPUT_POINTS), full_frc=frc_po_shooting, at=149.4,
-    ))
+    )]

@@ -4,7 +4,8 @@ import pytest
 
 import contcore
 from contcore import PluginError, hookspecs
-from contcore.plugin_manager import executors, get_plugin_manager, problem, problems, rebuilders, recipes, toolboxes
+from contcore.plugin_manager import (executors, get_plugin_manager, problem, problem_defaults, problems, rebuilders,
+                                     recipes, toolboxes)
 from contcore.registry import ExecutorEntry, ProblemEntry, RebuilderEntry, RecipeEntry, ToolboxEntry
 
 
@@ -21,7 +22,11 @@ def _fake_plugin(name="fake", module="fake"):
         return [ProblemEntry(name=f"{name}-problem", build=lambda **kw: kw, parameters={"a": 1})]
 
     @contcore.hookimpl
-    def contcore_register_recipes():
+    def contcore_problem_defaults():
+        return [types.SimpleNamespace(problem=f"{name}-problem")]
+
+    @contcore.hookimpl
+    def contcore_register_recipes(problem_defaults):
         return [RecipeEntry(problem=f"{name}-problem", name="frc", run=lambda study, **kw: [])]
 
     @contcore.hookimpl
@@ -36,7 +41,8 @@ def _fake_plugin(name="fake", module="fake"):
     def contcore_special_point_label(kind, run_name, index):
         return f"{kind}-{index}"
 
-    for fn in (contcore_register_toolboxes, contcore_register_problems, contcore_register_recipes,
+    for fn in (contcore_register_toolboxes, contcore_register_problems, contcore_problem_defaults,
+               contcore_register_recipes,
                contcore_register_executors, contcore_register_rebuilders, contcore_special_point_label):
         setattr(mod, fn.__name__, fn)
     return mod
@@ -51,6 +57,7 @@ def test_fresh_manager_collects_registrations():
     pm = get_plugin_manager(load_entry_points=False, plugins=[_fake_plugin()])
     assert list(problems(pm)) == ["fake-problem"]
     assert list(recipes(pm)) == [("fake-problem", "frc")]
+    assert list(problem_defaults(pm)) == ["fake-problem"]
     assert list(toolboxes(pm)) == ["fake-tb"]
     assert list(executors(pm)) == ["fake-exec"]
     assert list(rebuilders(pm)) == ["fake.orbit"]

@@ -6,7 +6,8 @@ from contcore import Study
 from contcore.errors import ProblemSpecError
 from contcore_oscillators.two_dof import two_dof
 from contcore_recipes.options import RECIPES, Option, check_settings, describe, recipe_options
-from contcore_recipes.registry import ProblemDefaults, recipe_entries
+from contcore_model import ProblemDefaults
+from contcore_recipes.registry import recipe_entries
 
 DEFAULTS = ProblemDefaults(problem="two-dof", build=two_dof, parameters={"eps": 0.01, "n": 5},
                            omega_range=(0.7, 1.1), outputs=("x1",))

@@ -6,7 +6,8 @@ import pytest
 from contcore import Study
 from contcore.errors import ProblemSpecError
 from contcore_oscillators.two_dof import two_dof
-from contcore_recipes.registry import RECIPE_OPTIONS, ProblemDefaults, recipe_entries, recipe_option
+from contcore_model import ProblemDefaults
+from contcore_recipes.registry import RECIPE_OPTIONS, recipe_entries, recipe_option
 
 NAMES = ("frc-po", "frc-qo", "pd-curves", "sn-curves", "cascade", "tinf", "isolas", "attractors",
          "frc-po-full", "validate")

@@ -1,4 +1,5 @@
-"""The shell's recipes, registered through ``contcore_register_recipes``.
+"""The shell's recipes, registered by contcore_recipes for the defaults the shell declares
+(``contcore_problem_defaults``).
 
 The registered ``frc-po`` runs on a coarse mesh at small forcing, below resonance, where the
 response at the loaded point is linear to within ``(eps F)^2`` effects: its ``amp.z_out1``
@@ -16,6 +17,7 @@ from scipy.sparse.linalg import spsolve
 
 from contcore import plugin_manager
 from contcore.study import Study
+import contcore_recipes.plugin
 from contcore_shell import plugin
 from contcore_shell.shell_model import shell
 
@@ -23,11 +25,11 @@ COARSE = {"n_width": 4, "n_length": 8}
 
 
 def _recipes():
-    pm = plugin_manager.get_plugin_manager(load_entry_points=False, plugins=[plugin])
+    pm = plugin_manager.get_plugin_manager(load_entry_points=False, plugins=[plugin, contcore_recipes.plugin])
     return plugin_manager.recipes(pm)
 
 
-def test_hook_registers_the_frc_recipes_of_the_shell():
+def test_declared_defaults_give_the_shell_the_frc_recipes():
     recipes = _recipes()
     assert {("shell", "frc-po"), ("shell", "frc-qo")} <= set(recipes)
     assert {problem for problem, _ in recipes} == {"shell"}

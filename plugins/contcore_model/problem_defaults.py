@@ -1,0 +1,65 @@
+"""What a mechanical problem fixes for the paper's analyses: :class:`ProblemDefaults`.
+
+A problem package declares one through the hook ``contcore_problem_defaults`` (declared in
+:mod:`contcore.hookspecs`); any analyses package (the recipes of :mod:`contcore_recipes`)
+then registers its analyses for that problem without the problem importing it.  The
+defaults are a property of the model (its master modes, internal resonance, forcing window
+and outputs), which is why they live in the model layer and not with the analyses.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+from attrs import field, frozen
+
+
+def _omega_values(value) -> tuple:
+    """``at`` as a tuple of floats: one value or several."""
+    return tuple(float(w) for w in (value if isinstance(value, (tuple, list)) else (value,)))
+
+
+@frozen(kw_only=True)
+class ProblemDefaults:
+    """The defaults of a forced :class:`~contcore_model.MechanicalSystem` for its analyses.
+
+    Parameters
+    ----------
+    problem : str
+        Name of the registered :class:`~contcore.registry.ProblemEntry` these defaults belong to.
+    build : callable
+        ``build(**params) -> MechanicalSystem``, eq. (eom-second-full) of the paper.
+    parameters : dict
+        Default problem parameters (the keys ``contcore run --set`` may override).
+    master, resonance : tuple of int
+        Master modes of the spectral submanifold and their internal resonance
+        (``omega_2 ≈ 2 omega_1`` for ``(1, 2)``).
+    order : int
+        Default expansion order of the SSM.
+    omega_range : (float, float)
+        Default forcing-frequency window ``Omega`` of the FRC, with a unique fixed point at
+        its lower end (the FRC starts there from the linear response).
+    outputs : tuple of str
+        Outputs whose amplitudes ``amp.<output>`` every run records.
+    full_frc : callable or None
+        ``full_frc(study, system, omega_range) -> run names``: how the full system's periodic
+        orbits are computed (``None``: the analyses' default, forced collocation; a
+        finite-element model passes its shooting).
+    gauge : str
+        Default parametrisation gauge of the SSM: ``"ssmtool"`` (the paper's) or ``"normal-form"``.
+    at : float or tuple of float
+        ``Omega`` value(s) between the two HB points where simulating the reduced model
+        reaches a stable cycle (a torus); the isola search starts there.
+    """
+
+    problem: str
+    build: Callable
+    parameters: dict = field(factory=dict)
+    master: tuple = (0, 1)
+    resonance: tuple = (1, 2)
+    order: int = 3
+    omega_range: tuple = (0.7, 1.1)
+    outputs: tuple = ()
+    full_frc: Callable | None = None
+    gauge: str = "ssmtool"
+    at: tuple = field(default=(), converter=_omega_values)
