@@ -16,6 +16,7 @@ import numpy as np
 
 from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
+from contcore.rebuild import RebuildSpec, resolve
 from contcore.study import Study
 from contcore_hb.orbit import harmonic_balance_orbit, linear_coefficients
 
@@ -39,7 +40,8 @@ def default_length(system, omega_range, eps: float) -> float:
 
 def frc_po_hb(study: Study, system, omega_range, *, eps: float | None = None, harmonics: int = 7,
               samples: int | None = None, name: str = "frc_po_hb", length: float | None = None,
-              n_eigs: int = 12, settings: Settings | None = None, ends: tuple = ("lo", "hi")) -> list:
+              n_eigs: int = 12, settings: Settings | None = None, ends: tuple = ("lo", "hi"),
+              source: RebuildSpec | None = None) -> list:
     """Periodic orbits of ``system`` over ``Omega in omega_range`` by harmonic balance.
 
     Parameters
@@ -60,6 +62,10 @@ def frc_po_hb(study: Study, system, omega_range, *, eps: float | None = None, ha
         Continuation settings (default :data:`HB_SETTINGS`; the direction is set per run).
     ends : tuple of {"lo", "hi"}
         Which ends of the window start a run.
+    source : RebuildSpec or None
+        How to re-create ``system`` from JSON data (a registered system source, such as the
+        recipes' ``recipes.full-system``); with it the runs are resumable from any label
+        (rebuilder ``hb.orbit``), without it they are not.
 
     Returns
     -------
@@ -78,11 +84,28 @@ def frc_po_hb(study: Study, system, omega_range, *, eps: float | None = None, ha
     names = []
     for end in ends:
         start, direction, suffix = (lo, 1, "up") if end == "lo" else (hi, -1, "down")
-        problem = harmonic_balance_orbit(system, start, eps, harmonics=harmonics, samples=samples, length=length,
-                                         n_eigs=n_eigs, name=f"{system.name}:full-po-hb")
+        options = {"harmonics": harmonics, "samples": samples, "length": length, "n_eigs": n_eigs,
+                   "name": f"{system.name}:full-po-hb"}
+        problem = harmonic_balance_orbit(system, start, eps, **options)
+        if source is not None:
+            problem = attrs.evolve(problem, rebuild=RebuildSpec(name="hb.orbit",
+                                                                kwargs={"system": source.as_json(), **options}))
         run = f"{name}.{suffix}"
         branch = study.run(run, problem, ("Omega",), bounds={"Omega": (lo, hi)},
                            settings=attrs.evolve(base, directions=(direction,)))
         log.info("%s: %d points, %s", run, branch.n_points, branch.message)
         names.append(run)
     return names
+
+
+def rebuild_orbit(point, base, plugins, *, system, **options):
+    """Rebuilder ``hb.orbit``: the harmonic-balance problem at a saved point of a :func:`frc_po_hb` run.
+
+    ``system`` is the JSON spec of the model's source; the point's unknowns
+    ``(X / L, Omega, eps)`` give the start coefficients, frequency and amplitude.
+    """
+    model = resolve(plugins, RebuildSpec.from_json(system, "hb.orbit"), point)
+    u = np.asarray(point.u, float)
+    X = u[:-2].reshape(-1, model.n) * float(options["length"])
+    problem = harmonic_balance_orbit(model, float(u[-2]), float(u[-1]), coefficients=X, **options)
+    return attrs.evolve(problem, rebuild=RebuildSpec(name="hb.orbit", kwargs={"system": system, **options}))

@@ -1,7 +1,7 @@
 """Registration of the ``hb`` toolbox with the contcore plugin manager."""
 
 from contcore import hookimpl
-from contcore.registry import ToolboxEntry
+from contcore.registry import RebuilderEntry, ToolboxEntry
 
 
 @hookimpl
@@ -14,3 +14,12 @@ def contcore_register_toolboxes():
             special_points=("PD", "SN", "NS"),
         )
     ]
+
+
+@hookimpl
+def contcore_register_rebuilders():
+    """``hb.orbit``: harmonic-balance FRC runs restarted from a saved label."""
+    from contcore_hb.frc import rebuild_orbit
+
+    return [RebuilderEntry(name="hb.orbit", build=rebuild_orbit,
+                           description="forced periodic orbit by harmonic balance, at a saved point")]

@@ -42,9 +42,11 @@ class ProblemDefaults:
     outputs : tuple of str
         Outputs whose amplitudes ``amp.<output>`` every run records.
     full_frc : callable or None
-        ``full_frc(study, system, omega_range) -> run names``: how the full system's periodic
-        orbits are computed (``None``: the analyses' default, forced collocation; a
-        finite-element model passes its shooting).
+        ``full_frc(study, system, omega_range, *, source) -> run names``: how the full
+        system's periodic orbits are computed (``None``: the analyses' default, forced
+        collocation; a finite-element model passes its shooting).  ``source`` is the
+        :class:`~contcore.rebuild.RebuildSpec` that re-creates ``system``: set it on the
+        problems (their rebuild spec) so that every run can be resumed from a label.
     gauge : str
         Default parametrisation gauge of the SSM: ``"ssmtool"`` (the paper's) or ``"normal-form"``.
     at : float or tuple of float

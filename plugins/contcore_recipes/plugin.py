@@ -31,13 +31,15 @@ def contcore_register_rebuilders():
     """Field sources, the collapse test and the amplitude outputs of the recipes."""
     from contcore_recipes.frc import rebuild_collapse_test
     from contcore_recipes.outputs import rebuild_full_orbit_outputs, rebuild_orbit_outputs, rebuild_torus_outputs
-    from contcore_recipes.rebuilders import rebuild_full_field, rebuild_rom
+    from contcore_recipes.rebuilders import rebuild_full_field, rebuild_full_system, rebuild_rom
 
     return [
         RebuilderEntry(name="recipes.rom", build=rebuild_rom,
                        description="Cartesian field of a registered problem's SSM-reduced model"),
         RebuilderEntry(name="recipes.full-field", build=rebuild_full_field,
                        description="first-order field of a registered problem's full model"),
+        RebuilderEntry(name="recipes.full-system", build=rebuild_full_system,
+                       description="a registered problem's full model (harmonic balance, shooting)"),
         RebuilderEntry(name="recipes.collapse", build=rebuild_collapse_test,
                        description="FRC-QO end where the cycles collapse onto a fixed point"),
         RebuilderEntry(name="recipes.orbit-amplitudes", build=rebuild_orbit_outputs,

@@ -4,7 +4,9 @@ The recipes build their fields from a registered problem (``contcore_register_pr
 the SSM-reduced model of the problem at given parameters (``recipes.rom``, the Cartesian
 field ``rom.cartesian``) or the full first-order system (``recipes.full-field``).  Each field
 they hand to a toolbox carries the :class:`~contcore.rebuild.RebuildSpec` of its source, so
-the toolbox's own rebuilder (``ep.equilibrium``, ``po.orbit``, ...) can re-create it; the
+the toolbox's own rebuilder (``ep.equilibrium``, ``po.orbit``, ...) can re-create it (the
+toolboxes that take the model itself, harmonic balance and shooting, get its source
+``recipes.full-system``); the
 functions the recipes add to the toolbox problems carry theirs (``recipes.collapse``, and
 the amplitude outputs of :mod:`contcore_recipes.outputs`).
 """
@@ -38,6 +40,11 @@ def full_field_spec(problem: str, parameters: dict) -> RebuildSpec:
     return RebuildSpec(name="recipes.full-field", kwargs={"problem": problem, "parameters": dict(parameters)})
 
 
+def full_system_spec(problem: str, parameters: dict) -> RebuildSpec:
+    """The spec of the full model ``build(**parameters)`` itself (harmonic balance, shooting)."""
+    return RebuildSpec(name="recipes.full-system", kwargs={"problem": problem, "parameters": dict(parameters)})
+
+
 def _system(plugins, problem: str, parameters: dict):
     known = problems(plugins)
     if problem not in known:
@@ -66,6 +73,11 @@ def full_system(plugins, source: dict):
 def rebuild_rom(point, base, plugins, **kwargs):
     """Field source ``recipes.rom``: the reduced model's Cartesian field, reduced again."""
     return reduced_model(plugins, {"name": "recipes.rom", "kwargs": kwargs}).cartesian
+
+
+def rebuild_full_system(point, base, plugins, *, problem, parameters):
+    """System source ``recipes.full-system``: the registered problem's full model."""
+    return _system(plugins, problem, parameters)
 
 
 def rebuild_full_field(point, base, plugins, **kwargs):

@@ -33,7 +33,7 @@ from contcore_recipes.homoclinic import (FAMILY_SETTINGS, TINF_ADAPTATION, frc_p
                                         tinf_curve)
 from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
 from contcore_recipes.options import RECIPES, check_settings, describe, recipe_options
-from contcore_recipes.rebuilders import full_field_spec, rom_spec, with_rebuild
+from contcore_recipes.rebuilders import full_field_spec, full_system_spec, rom_spec, with_rebuild
 from contcore_recipes.validation import validate
 from contcore_hb import frc_po_hb
 from contcore_model import ProblemDefaults
@@ -230,13 +230,14 @@ def _full_method(defaults: ProblemDefaults, settings: dict, params: dict) -> Cal
     """``full(study, system, omega_range) -> runs``: ``method=hb`` (harmonic balance with
     ``harmonics`` harmonics) or the default, the problem's own method or forced collocation."""
     method = settings.get("method", "default")
+    source = full_system_spec(defaults.problem, {**defaults.parameters, **params})
     if method == "hb":
         harmonics = recipe_option(settings, "harmonics", 7, int)
-        return lambda study, system, omega: frc_po_hb(study, system, omega, harmonics=harmonics)
+        return lambda study, system, omega: frc_po_hb(study, system, omega, harmonics=harmonics, source=source)
     if method != "default":
         raise ProblemSpecError(f"setting `method` = {method!r} is not known; use method=hb or leave it out")
     if defaults.full_frc is not None:
-        return defaults.full_frc
+        return lambda study, system, omega: defaults.full_frc(study, system, omega, source=source)
     ntst = recipe_option(settings, "ntst", 40, int)
     rebuild = full_field_spec(defaults.problem, {**defaults.parameters, **params})
     return lambda study, system, omega: frc_po_full(study, system, omega, ntst=ntst, rebuild=rebuild)

@@ -47,15 +47,17 @@ def test_full_system_recipe_runs_through_the_entry(entries, tmp_path):
 def test_full_system_recipe_uses_the_problems_own_method(tmp_path):
     calls = []
 
-    def shooting(study, system, omega_range):
-        calls.append((system.name, omega_range))
+    def shooting(study, system, omega_range, *, source):
+        calls.append((system.name, omega_range, source.as_json()))
         return ["by_shooting"]
 
     defaults = ProblemDefaults(problem="two-dof", build=two_dof, parameters={"eps": 0.01},
                                outputs=("x1", "x2"), full_frc=shooting)
     entry = {e.name: e for e in recipe_entries(defaults)}["frc-po-full"]
     assert entry.run(Study(tmp_path), Omega=(1.0, 1.1)) == ["by_shooting"]
-    assert calls == [(two_dof().name, (1.0, 1.1))]
+    # with the source of the system, so that the problem's runs can be rebuilt at a label
+    assert calls == [(two_dof().name, (1.0, 1.1), {"name": "recipes.full-system",
+                                                    "kwargs": {"problem": "two-dof", "parameters": {"eps": 0.01}}})]
 
 
 class _Reduced(Exception):
