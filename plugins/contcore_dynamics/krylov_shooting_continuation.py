@@ -23,11 +23,14 @@ linear ones, inside the unit disc for a damped model.
 
 from __future__ import annotations
 
+import attrs
 import numpy as np
 from attrs import frozen
 
+from contcore.arrays import readonly
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
+from contcore.rebuild import RebuildSpec, resolve
 from contcore_dynamics.implicit_schemes import ImplicitScheme, newmark
 from contcore_dynamics.krylov_shooting import LinearModes, ModalPeriodPreconditioner
 from contcore_dynamics.period_map import StepMarcher, march
@@ -165,7 +168,8 @@ def _amplitudes(v, model: ShootingModel):
 def krylov_shooting_problem(system, z0, Omega: float, eps: float | None = None, *, steps_per_period: int = 200,
                            scheme: ImplicitScheme | None = None, length: float | None = None,
                            n_floquet_modes: int = 4, fd_step: float = 1e-7, step_tol: float = 1e-11,
-                           modes: LinearModes | None = None, name: str = "shooting"):
+                           modes: LinearModes | None = None, name: str = "shooting",
+                           source: RebuildSpec | None = None):
     """Continuation problem of forced periodic orbits of ``system`` by matrix-free Newmark shooting.
 
     Parameters
@@ -191,6 +195,10 @@ def krylov_shooting_problem(system, z0, Omega: float, eps: float | None = None, 
         Finite-difference size and per-step balance tolerance.
     modes : LinearModes or None
         Precomputed modes (default: computed here, a dense eigenproblem).
+    source : RebuildSpec or None
+        How to re-create ``system`` from JSON data (a registered system source); with it the
+        problem carries the rebuild spec ``dynamics.krylov-shooting`` and its runs can be
+        resumed from any label (:func:`rebuild_krylov_shooting`).
 
     The unknowns are ``shooting.s`` (the scaled state) and ``shooting.Omega``; output
     amplitudes ``amp.<output>`` are recorded at every point. Run with ``detect_bp=False``.
@@ -217,7 +225,29 @@ def krylov_shooting_problem(system, z0, Omega: float, eps: float | None = None, 
     b.add_test("shooting.floquet", _stability, iv, events=("PD", "SN", "NS"), data=model, classify=_classify)
     b.add_test("shooting.amplitudes", _amplitudes, iv, events=(), data=model)
     b.set_metadata("shooting.scale", scale)
+    if source is not None:
+        # the scaling is that of the start frequency: a rebuilt problem must keep it
+        b.set_rebuild("dynamics.krylov-shooting", system=source.as_json(), eps=model.eps, start_omega=float(Omega),
+                      length=L, steps_per_period=model.steps_per_period, scheme=attrs.asdict(model.scheme),
+                      n_floquet_modes=model.n_floquet_modes, fd_step=fd_step, step_tol=step_tol, name=name)
     return b.build()
+
+
+def rebuild_krylov_shooting(point, base, plugins, *, system, start_omega, length, scheme, **options):
+    """Rebuilder ``dynamics.krylov-shooting``: the shooting problem at a saved point.
+
+    The unknowns are scaled by ``S = diag(L, L Omega_0)`` of the run's start frequency
+    ``Omega_0`` (``start_omega``), so the problem is built at ``Omega_0`` and starts at the
+    point's own unknowns ``(s, Omega)``.
+    """
+    source = RebuildSpec.from_json(system, "dynamics.krylov-shooting")
+    model = resolve(plugins, source, point)
+    n = model.n
+    u = np.asarray(point.u, float)
+    scale = np.concatenate([np.full(n, float(length)), np.full(n, float(length) * float(start_omega))])
+    problem = krylov_shooting_problem(model, u[:-1] * scale, float(start_omega), length=float(length),
+                                      scheme=ImplicitScheme(**scheme), source=source, **options)
+    return attrs.evolve(problem, u0=readonly(u))
 
 
 def initial_state(branch, index: int, problem) -> np.ndarray:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from contcore import hookimpl
-from contcore.registry import ExecutorEntry, ToolboxEntry
+from contcore.registry import ExecutorEntry, RebuilderEntry, ToolboxEntry
 from contcore_dynamics.executors import dask_executor, process_pool, serial_executor
 
 
@@ -26,3 +26,12 @@ def contcore_register_toolboxes():
     return [ToolboxEntry(name="dynamics",
                          description="time integration, Poincare sections, PSD, Lyapunov exponents, "
                                      "attractor diagrams, shooting")]
+
+
+@hookimpl
+def contcore_register_rebuilders():
+    """``dynamics.krylov-shooting``: matrix-free shooting runs restarted from a saved label."""
+    from contcore_dynamics.krylov_shooting_continuation import rebuild_krylov_shooting
+
+    return [RebuilderEntry(name="dynamics.krylov-shooting", build=rebuild_krylov_shooting,
+                           description="forced periodic orbit by matrix-free Newmark shooting, at a saved point")]

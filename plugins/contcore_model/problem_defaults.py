@@ -42,11 +42,12 @@ class ProblemDefaults:
     outputs : tuple of str
         Outputs whose amplitudes ``amp.<output>`` every run records.
     full_frc : callable or None
-        ``full_frc(study, system, omega_range, *, source) -> run names``: how the full
-        system's periodic orbits are computed (``None``: the analyses' default, forced
+        ``full_frc(study, system, omega_range, *, source, max_steps) -> run names``: how the
+        full system's periodic orbits are computed (``None``: the analyses' default, forced
         collocation; a finite-element model passes its shooting).  ``source`` is the
         :class:`~contcore.rebuild.RebuildSpec` that re-creates ``system``: set it on the
-        problems (their rebuild spec) so that every run can be resumed from a label.
+        problems (their rebuild spec) so that every run can be resumed from a label;
+        ``max_steps`` (``None``: the method's own) bounds the steps of each run.
     gauge : str
         Default parametrisation gauge of the SSM: ``"ssmtool"`` (the paper's) or ``"normal-form"``.
     at : float or tuple of float

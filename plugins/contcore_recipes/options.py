@@ -199,6 +199,8 @@ _METHOD = Option(name="method", kind="str",
                       "or the problem's own method, e.g. shooting for the shell)")
 _HARMONICS = Option(name="harmonics", kind="int", default=7, minimum=1, maximum=200,
                     help="harmonics of method=hb")
+_FULL_STEPS = Option(name="full_steps", kind="int", minimum=1,
+                     help="maximum steps of each full-system FRC-PO run (default: that of its method)")
 _STEPS = {n: Option(name="steps", kind="int", default=n, minimum=1, help="maximum steps per direction")
           for n in (400, 2000)}
 
@@ -239,9 +241,9 @@ RECIPES = {
         Option(name="record", kind="float", default=1500.0, minimum=0.0,
                help="simulated time of the reduced model recorded at each Omega"),
     ),
-    "frc-po-full": (_METHOD, _HARMONICS),
+    "frc-po-full": (_METHOD, _HARMONICS, _FULL_STEPS),
     "validate": (
-        _METHOD, _HARMONICS,
+        _METHOD, _HARMONICS, _FULL_STEPS,
         Option(name="index", kind="int", minimum=0,
                help="frc_qo point of the torus check (default: the largest stable torus)"),
         Option(name="periods", kind="int", default=200, minimum=1, help="simulated forcing periods"),

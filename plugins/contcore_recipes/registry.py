@@ -28,7 +28,7 @@ from contcore_recipes.attractors import attractors
 from contcore_recipes.cascade import CASCADE_SETTINGS, period_doubling_cascade
 from contcore_recipes.curves import CURVE_SETTINGS, bifurcation_curves
 from contcore_recipes.frc import QO_SETTINGS, frc_po, frc_qo
-from contcore_recipes.full_system import frc_po_full
+from contcore_recipes.full_system import FULL_SETTINGS, frc_po_full
 from contcore_recipes.homoclinic import (FAMILY_SETTINGS, TINF_ADAPTATION, frc_po_from_above, large_period_cycles,
                                         tinf_curve)
 from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
@@ -36,6 +36,7 @@ from contcore_recipes.options import RECIPES, check_settings, describe, recipe_o
 from contcore_recipes.rebuilders import full_field_spec, full_system_spec, rom_spec, with_rebuild
 from contcore_recipes.validation import validate
 from contcore_hb import frc_po_hb
+from contcore_hb.frc import HB_SETTINGS
 from contcore_model import ProblemDefaults
 from contcore_ssm import reduce
 
@@ -231,16 +232,21 @@ def _full_method(defaults: ProblemDefaults, settings: dict, params: dict) -> Cal
     ``harmonics`` harmonics) or the default, the problem's own method or forced collocation."""
     method = settings.get("method", "default")
     source = full_system_spec(defaults.problem, {**defaults.parameters, **params})
+    steps = recipe_option(settings, "full_steps", None, int)
     if method == "hb":
         harmonics = recipe_option(settings, "harmonics", 7, int)
-        return lambda study, system, omega: frc_po_hb(study, system, omega, harmonics=harmonics, source=source)
+        hb = HB_SETTINGS if steps is None else attrs.evolve(HB_SETTINGS, max_steps=steps)
+        return lambda study, system, omega: frc_po_hb(study, system, omega, harmonics=harmonics, source=source,
+                                                      settings=hb)
     if method != "default":
         raise ProblemSpecError(f"setting `method` = {method!r} is not known; use method=hb or leave it out")
     if defaults.full_frc is not None:
-        return lambda study, system, omega: defaults.full_frc(study, system, omega, source=source)
+        return lambda study, system, omega: defaults.full_frc(study, system, omega, source=source, max_steps=steps)
     ntst = recipe_option(settings, "ntst", 40, int)
     rebuild = full_field_spec(defaults.problem, {**defaults.parameters, **params})
-    return lambda study, system, omega: frc_po_full(study, system, omega, ntst=ntst, rebuild=rebuild)
+    collocation = FULL_SETTINGS if steps is None else attrs.evolve(FULL_SETTINGS, max_steps=steps)
+    return lambda study, system, omega: frc_po_full(study, system, omega, ntst=ntst, rebuild=rebuild,
+                                                    settings=collocation)
 
 
 def run_frc_po_full(defaults: ProblemDefaults, study: Study, **settings) -> list:

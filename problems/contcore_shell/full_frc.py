@@ -19,6 +19,7 @@ import numpy as np
 
 from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
+from contcore.rebuild import RebuildSpec
 from contcore.study import Study
 from contcore_dynamics.krylov_shooting import LinearModes, shoot_krylov
 from contcore_dynamics.krylov_shooting_continuation import krylov_shooting_problem
@@ -40,7 +41,8 @@ def linear_response_state(system, Omega: float, eps: float) -> np.ndarray:
 
 def frc_po_shooting(study: Study, system, omega_range, *, eps: float | None = None, name: str = "frc_po_full",
                     steps_per_period: int = 200, length: float = 2e-2, n_floquet_modes: int = 4,
-                    settings: Settings | None = None, ends: tuple = ("lo",)) -> list:
+                    settings: Settings | None = None, ends: tuple = ("lo",), source: RebuildSpec | None = None,
+                    max_steps: int | None = None) -> list:
     """Periodic orbits of ``system`` over ``Omega in omega_range`` by shooting (module docstring).
 
     Parameters
@@ -63,6 +65,11 @@ def frc_po_shooting(study: Study, system, omega_range, *, eps: float | None = No
         Continuation settings (default :data:`SHOOTING_SETTINGS`; the direction is set per run).
     ends : tuple of {"lo", "hi"}
         Which ends of the window start a run.
+    source : RebuildSpec or None
+        How to re-create ``system`` (a registered system source): with it every run can be
+        resumed from a label (rebuilder ``dynamics.krylov-shooting``).
+    max_steps : int or None
+        Maximum continuation steps of each run (default that of ``settings``).
 
     Returns
     -------
@@ -78,6 +85,8 @@ def frc_po_shooting(study: Study, system, omega_range, *, eps: float | None = No
     eps = float(system.eps if eps is None else eps)
     modes = LinearModes.of(system)
     base = settings or SHOOTING_SETTINGS
+    if max_steps is not None:
+        base = attrs.evolve(base, max_steps=int(max_steps))
     names = []
     for end in ends:
         start, direction, suffix = (lo, 1, "up") if end == "lo" else (hi, -1, "down")
@@ -85,7 +94,7 @@ def frc_po_shooting(study: Study, system, omega_range, *, eps: float | None = No
                              steps_per_period=steps_per_period, tol=1e-10)
         problem = krylov_shooting_problem(system, orbit.initial_state, start, eps, steps_per_period=steps_per_period,
                                          length=length, n_floquet_modes=n_floquet_modes, modes=modes,
-                                         name=f"{system.name}:full-po-shooting")
+                                         name=f"{system.name}:full-po-shooting", source=source)
         run = f"{name}.{suffix}"
         branch = study.run(run, problem, ("Omega",), bounds={"Omega": (lo, hi)},
                            settings=attrs.evolve(base, directions=(direction,)))

@@ -47,7 +47,7 @@ def test_full_system_recipe_runs_through_the_entry(entries, tmp_path):
 def test_full_system_recipe_uses_the_problems_own_method(tmp_path):
     calls = []
 
-    def shooting(study, system, omega_range, *, source):
+    def shooting(study, system, omega_range, *, source, max_steps):
         calls.append((system.name, omega_range, source.as_json()))
         return ["by_shooting"]
 
