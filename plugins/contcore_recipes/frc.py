@@ -28,11 +28,13 @@ QO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5.0, max_steps=4000, directions=
 
 
 def frc_po(study: Study, rom, omega_range, eps=None, name: str = "frc_po",
-           settings: Settings | None = None, outputs=None, parent=None):
+           settings: Settings | None = None, outputs=None, parent=None, uz=None, stop=None):
     """Continue ROM fixed points over ``Omega in omega_range`` at forcing ``eps``.
 
-    Returns the :class:`~contcore.branch.Branch`, with ``amp.<output>`` columns of the
-    full system's periodic orbits.
+    ``uz`` (``{name: values}`` of a parameter or an output such as ``amp.x1``) labels UZ
+    points, ``stop`` (parameters) ends the run there.  Returns the
+    :class:`~contcore.branch.Branch`, with ``amp.<output>`` columns of the full system's
+    periodic orbits.
     """
     lo, hi = map(float, omega_range)
     if not lo < hi:
@@ -41,7 +43,7 @@ def frc_po(study: Study, rom, omega_range, eps=None, name: str = "frc_po",
     x0 = rom.initial_fixed_point(lo, eps)
     problem = equilibrium_problem(rom.cartesian, x0, [lo, eps], name=f"{rom.system.name}:rom-ep")
     return study.run(name, add_orbit_outputs(problem, rom, outputs, omega_range=(lo, hi)), ("Omega",), bounds={"Omega": (lo, hi)},
-                     settings=settings or PO_SETTINGS, parent=parent)
+                     settings=settings or PO_SETTINGS, parent=parent, uz=uz, stop=stop)
 
 
 def _cycle_size(x, dim):
@@ -86,7 +88,7 @@ def rebuild_collapse_test(point, base, plugins, *, dim, threshold, fraction):
 
 def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: str = "frc_qo",
            settings: Settings | None = None, ntst: int = 60, amplitude: float = 1e-3,
-           collapse: float | None = None, collapse_fraction: float = 0.05, outputs=None):
+           collapse: float | None = None, collapse_fraction: float = 0.05, outputs=None, uz=None, stop=None):
     """Continue the ROM limit cycles born at HB point number ``hb`` of run ``po_run``.
 
     Parameters
@@ -102,6 +104,9 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
         ``amplitude / 2``): the cycles have shrunk back onto a fixed point.
     collapse_fraction : float
         Also end it where the size falls below this fraction of the largest size so far.
+    uz, stop : dict or None
+        User values (parameters or outputs such as ``amp.x1``) labelled UZ; parameter values
+        that end the run.
     """
     po = study.load(po_run)
     hbs = po.special("HB")
@@ -118,4 +123,4 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
                                                   collapse_fraction), rom, outputs, omega_range=bounds)
     active = ("Omega", "T")
     return study.run(name, problem, active, bounds={"Omega": tuple(bounds)}, settings=settings or QO_SETTINGS,
-                     parent=(po_run, point.label), start_tangent=start.start_tangent(active))
+                     parent=(po_run, point.label), start_tangent=start.start_tangent(active), uz=uz, stop=stop)

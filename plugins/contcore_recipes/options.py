@@ -29,6 +29,7 @@ KINDS = {
     "ints": "one integer or several separated by ':' (4:7:9)",
     "bool": "true or false",
     "str": "a word",
+    "event": "a parameter or output name and one or more values, NAME:v1:v2 (e.g. amp.x1:0.3)",
 }
 
 
@@ -102,6 +103,8 @@ class Option:
                 self._check_range(out)
             elif self.kind == "bool":
                 out = _boolean(value)
+            elif self.kind == "event":
+                out = _event(value)
             else:
                 if not isinstance(value, str) or not value or (self.choices and value not in self.choices):
                     raise ValueError
@@ -161,6 +164,21 @@ def _scalar(value, kind: str):
     return out
 
 
+def _event(value) -> dict:
+    """``{name: (v1, ...)}`` of ``"name:v1:..."`` or of a ``{name: values}`` dict with one name."""
+    if isinstance(value, dict):
+        if len(value) != 1:
+            raise ValueError
+        (name, values), = value.items()
+        parts = (name, *(values if isinstance(values, (tuple, list)) else (values,)))
+    else:
+        parts = _parts(value)
+    name, values = parts[0], tuple(_scalar(v, "float") for v in parts[1:])
+    if not isinstance(name, str) or not name or not values:
+        raise ValueError
+    return {name: values}
+
+
 def _boolean(value) -> bool:
     if isinstance(value, bool):
         return value
@@ -204,10 +222,17 @@ _FULL_STEPS = Option(name="full_steps", kind="int", minimum=1,
 _STEPS = {n: Option(name="steps", kind="int", default=n, minimum=1, help="maximum steps per direction")
           for n in (400, 2000)}
 
+_UZ = Option(name="uz", kind="event",
+             help="user values labelled UZ on the FRC-PO (frc-qo: on the FRC-QO), of a parameter or of an output "
+                  "such as amp.x1 (default: none)")
+_STOP = Option(name="stop", kind="event",
+               help="parameter values at which the FRC-PO (frc-qo: the FRC-QO) stops with a UZ, as AUTO's UZSTOP "
+                    "(default: none)")
+
 #: Each recipe's own options (beyond :func:`common_options` and the problem's parameters).
 RECIPES = {
-    "frc-po": (),
-    "frc-qo": (_QO_STEPS,),
+    "frc-po": (_UZ, _STOP),
+    "frc-qo": (_QO_STEPS, _UZ, _STOP),
     "pd-curves": (
         Option(name="labels", kind="ints", minimum=1, help="PD labels of frc_qo to start from (default: all)"),
         Option(name="eps_max", kind="float", default=0.03, minimum=0.0, help="upper bound of eps"),

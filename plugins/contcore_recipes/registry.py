@@ -112,15 +112,16 @@ def _frc(defaults, study, settings, name):
     rom = _rom(defaults, params, order, settings)
     frc_po(study, rom, omega, outputs=defaults.outputs)
     qo = attrs.evolve(QO_SETTINGS, max_steps=recipe_option(settings, "qo_steps", QO_SETTINGS.max_steps, int))
-    frc_qo(study, rom, "frc_po", hb=0, ntst=ntst, settings=qo, outputs=defaults.outputs)
+    frc_qo(study, rom, "frc_po", hb=0, ntst=ntst, settings=qo, outputs=defaults.outputs, uz=settings.get("uz"),
+           stop=settings.get("stop"))
     return rom, omega
 
 
 def run_frc_po(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """SSM reduction and the FRC of periodic orbits."""
-    params, order, omega, _ = split_settings(defaults, settings)
+    params, order, omega, _ = split_settings(defaults, settings, RECIPE_OPTIONS["frc-po"])
     rom = _rom(defaults, params, order, settings)
-    frc_po(study, rom, omega, outputs=defaults.outputs)
+    frc_po(study, rom, omega, outputs=defaults.outputs, uz=settings.get("uz"), stop=settings.get("stop"))
     return ["frc_po"]
 
 

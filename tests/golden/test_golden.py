@@ -1,5 +1,5 @@
 """Every recipe of every problem, run from the command line, against its stored golden summary;
-and ``contcore resume`` from a middle label of one of its runs.
+``contcore resume`` from a middle label of one of its runs, and (slow) from a label of every run.
 
 The stored values are in ``golden.json`` (regenerate deliberately: ``python -m
 tests.golden.regenerate``, see README.md); tolerances per quantity are
@@ -91,3 +91,28 @@ def test_resume_from_a_middle_label_continues_with_the_same_problem(ran, capsys)
     assert following.kind == later.kind, (resumed.special_points, later)
     for key, value in later.params.items():
         assert _close(following.params[key], value), (key, following.params[key], value)
+
+
+def _resumable_label(branch):
+    """The first labelled point past the start of ``branch`` (or its start if it has no other)."""
+    inner = [p for p in branch.special_points if p.index > 0]
+    return (inner or branch.special_points)[0]
+
+
+@pytest.mark.slow
+def test_every_run_of_the_recipe_resumes_from_the_command_line(ran):
+    """``contcore resume STUDY/RUN --label N`` for every run the recipe wrote (orbits, tori, curves,
+    harmonic balance, shooting): rebuilt with the same rebuild specs, the same columns, and
+    continued by at least one step from the label."""
+    case, folder, _ = ran
+    study = Study(folder)
+    for run in [r for r in study.runs if r != "resumed" and not r.endswith("-resumed")]:
+        original = study.load(run)
+        point = _resumable_label(original)
+        name = f"{run}-resumed"
+        assert main(["resume", f"{folder}/{run}", "--label", str(point.label), "--name", name,
+                     "--set", "max_steps=3"]) == 0, (case, run)
+        resumed = Study(folder).load(name)
+        assert study.manifest(name)["rebuild"] == study.manifest(run)["rebuild"], (case, run)
+        assert set(resumed.columns) == set(original.columns), (case, run)
+        assert resumed.n_points >= 2 and resumed.status != "failed", (case, run, resumed.message)

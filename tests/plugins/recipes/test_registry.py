@@ -115,3 +115,35 @@ def test_full_system_recipe_by_harmonic_balance_matches_collocation(entries, tmp
 def test_unknown_full_system_method_is_named(entries, tmp_path):
     with pytest.raises(ProblemSpecError, match="`method`"):
         entries["frc-po-full"].run(Study(tmp_path), Omega=(1.02, 1.1), method="magic")
+
+
+@pytest.mark.slow
+def test_a_uz_at_an_amplitude_from_the_command_line_is_located_and_resumed(tmp_path):
+    """``--set uz=amp.x1:0.3 --set stop=Omega:1.05``: a UZ wherever the recorded amplitude crosses
+    0.3 between two stored points, the run ends at Omega = 1.05, and ``contcore resume`` keeps both."""
+    from contcore.cli import main
+
+    folder = tmp_path / "study"
+    assert main(["run", "two-dof", "frc-po", "--set", "uz=amp.x1:0.3", "--set", "stop=Omega:1.05",
+                 "--out", str(folder)]) == 0
+    study = Study(folder)
+    branch = study.load("frc_po")
+    amp, omega = branch.column("amp.x1"), branch.column("Omega")
+    uz = branch.special("UZ")
+    located = {p.index for p in branch.special_points}
+    steps = np.array([k for k in range(branch.n_points) if k not in located])  # the points of the steps
+    crossings = np.flatnonzero(np.diff(np.sign(amp[steps] - 0.3)) != 0)
+    assert len(uz) == len(crossings) == 3
+    for point, k in zip(uz, crossings):
+        assert amp[point.index] == pytest.approx(0.3, abs=1e-7)
+        assert steps[k] < point.index < steps[k + 1]  # located between the two points across the crossing
+        assert min(omega[steps[k]], omega[steps[k + 1]]) <= point.params["Omega"] <= max(omega[steps[k]],
+                                                                                      omega[steps[k + 1]])
+    assert branch.special_points[-1].params["Omega"] == pytest.approx(1.05, abs=1e-9)
+    # from the second SN (the far left fold): the two UZ after it and the stop are found again
+    start = branch.special("SN")[1]
+    assert main(["resume", f"{folder}/frc_po", "--label", str(start.label), "--name", "again"]) == 0
+    again = Study(folder).load("again")
+    assert [p.params["Omega"] for p in again.special("UZ")] == pytest.approx(
+        [p.params["Omega"] for p in uz if p.index > start.index], abs=1e-7)
+    assert again.special_points[-1].params["Omega"] == pytest.approx(1.05, abs=1e-9)
