@@ -203,7 +203,8 @@ def study_figures(study, branches, outputs, problem: str, recipe: str | None, un
     folder = study.folder / "figures"
     folder.mkdir(exist_ok=True)
     written = []
-    for name, fig in figures(branches, outputs, problem, recipe, parent_kinds(study, branches), units, order):
+    for name, fig in figures(branches, outputs, problem, recipe, parent_kinds(study, branches), units, order,
+                             study=study):
         save_figure(fig, folder / name)
         written.append(folder / name)
     return written
@@ -268,13 +269,14 @@ def cmd_show(args) -> int:
 
 
 def cmd_plot(args) -> int:
-    from contcore.plotting import fixed_parameters, frc_figure, root_problem, save_figure, title_for
+    from contcore.plotting import dense_solutions, fixed_parameters, frc_figure, root_problem, save_figure, title_for
 
     study, run = _split_target(args.target)
     branches = [study.load(r) for r in ([run] if run else study.runs)]
     y = args.y or next((c for b in branches for c in b.columns if c.startswith("amp.")), None)
     problem = root_problem(study, branches[0]) if branches else "?"
-    fig = None if y is None else frc_figure(branches, args.x, y, title=title_for(problem, None, fixed_parameters(branches)))
+    fig = None if y is None else frc_figure(branches, args.x, y, title=title_for(problem, None, fixed_parameters(branches)),
+                                            solutions=dense_solutions(study, branches, [args.x, y]))
     if fig is None:
         raise ProblemSpecError(f"no run of {args.target!r} has columns {args.x!r} and {y!r}")
     out = Path(args.out or study.folder / "figures" / f"{args.x}_{y.replace('amp.', '').replace(' ', '_')}.png")

@@ -10,14 +10,20 @@ r"""Branch figures in the paper's style, one style for the CLI, ``contcore plot`
   size and a half to one already drawn is left out (HB, BP, NS, Tinf before PD and SN), so dense
   families of points never pile into a blob; the legend says how many of each kind are
   drawn.
-* Curves are drawn through the computed points with a shape-preserving cubic interpolant
-  (PCHIP) in normalised chord length, so coarse steps do not show as straight kinks; the
-  interpolant passes through every computed point and adds no extrema between them.
+* Curves are drawn from the solution (dense output, :mod:`contcore.dense_output`): between
+  stored points the run's unknowns are interpolated by cubic Hermite polynomials on the
+  curve's tangents and the plotted parameters and outputs are evaluated on them with the
+  run's own (rebuilt) problem.  Where a run cannot be evaluated that way (no rebuild
+  specification, an adapting mesh, a matrix-free problem, a test column) it is drawn through
+  its stored points by a shape-preserving cubic (PCHIP) in normalised chord length, and the
+  figure says so in a note under the axes and in the log.
 * Labels in mathtext (:func:`axis_label`), a title naming problem, recipe and fixed
   parameters (:func:`title_for`), a legend explaining runs, line styles and markers.
 """
 
 from __future__ import annotations
+
+import logging
 
 import numpy as np
 
@@ -38,6 +44,9 @@ MARKER_SIZE = 6.0  # points
 MARKER_SPACING = 1.5
 _SYMBOLS = {"Omega": r"\Omega", "eps": r"\epsilon", "T": "T", "mu": r"\mu", "kappa": r"\kappa"}
 _PENDING = "_contcore_special_points"
+_NOTES = "_contcore_dense_notes"
+
+log = logging.getLogger(__name__)
 
 
 def axis_label(column: str, units: dict | None = None) -> str:
@@ -147,7 +156,7 @@ def dense_curve(xs: np.ndarray, ys: np.ndarray, per_interval: int = 8):
 
 
 def plot_branch(branch, x: str, y: str, ax=None, color=None, label=None, stability: str = "n_unstable",
-                markers: bool = True, dense: bool = True, units: dict | None = None):
+                markers: bool = True, dense: bool = True, units: dict | None = None, solution=None):
     """Draw column ``y`` against column ``x`` of ``branch``; return the axes.
 
     Parameters
@@ -166,9 +175,14 @@ def plot_branch(branch, x: str, y: str, ax=None, color=None, label=None, stabili
     markers : bool
         Mark the special points (placed by :func:`finish_figure`).
     dense : bool
-        Draw through the points with the PCHIP interpolant of :func:`dense_curve`.
+        Draw between the points: from ``solution`` when given, else with the PCHIP
+        interpolant of :func:`dense_curve`; ``False`` joins the points by straight lines.
     units : dict or None
         Units of columns/outputs for the axis labels.
+    solution : DenseColumns, str or None
+        The run's dense output (:func:`contcore.dense_output.dense_columns`, with ``x`` and
+        ``y`` among its columns), or why it has none: that reason is logged and written
+        under the axes when the figure is finished, and the run is drawn by PCHIP.
     """
     ax = _axes(ax)
     color = color or branch_colour(branch)
@@ -176,10 +190,15 @@ def plot_branch(branch, x: str, y: str, ax=None, color=None, label=None, stabili
     pieces = segment_stable(branch, stability)
     if pieces is None:
         pieces = np.ones(max(xs.size - 1, 0), dtype=bool)
+    if isinstance(solution, str):
+        _note(ax, f"{branch.name}: drawn through its stored points (PCHIP), not from the solution: {solution}")
+        solution = None
     first = True
     for start, stop, stable in _runs(pieces):
         px, py = xs[start:stop + 1], ys[start:stop + 1]
-        if dense:
+        if dense and solution is not None:
+            px, py = _from_solution(solution, x, start, stop), _from_solution(solution, y, start, stop)
+        elif dense:
             px, py = dense_curve(px, py)
         ax.plot(px, py, color=color, linestyle="-" if stable else "--", linewidth=1.4,
                 label=label if first else None)
@@ -194,6 +213,28 @@ def plot_branch(branch, x: str, y: str, ax=None, color=None, label=None, stabili
     ax.set_xlabel(axis_label(x, units))
     ax.set_ylabel(axis_label(y, units))
     return ax
+
+
+def _from_solution(solution, name: str, start: int, stop: int) -> np.ndarray:
+    """Dense values of ``name`` from point ``start`` to point ``stop`` (each interval's rows joined)."""
+    rows = solution.values[name][start:stop]
+    if not rows:
+        return np.zeros(0)
+    return np.concatenate([row[:-1] for row in rows] + [rows[-1][-1:]])
+
+
+def _note(ax, text: str) -> None:
+    """Record (and log) why a run of ``ax`` is not drawn from its solution."""
+    notes = getattr(ax, _NOTES, None) or []
+    if text not in notes:
+        log.warning("figure: %s", text)
+        notes.append(text)
+    setattr(ax, _NOTES, notes)
+
+
+def dense_notes(fig) -> list:
+    """The notes of every axes of ``fig``: the runs not drawn from their solution, and why."""
+    return [n for ax in fig.axes for n in (getattr(ax, _NOTES, None) or [])]
 
 
 def _runs(flags: np.ndarray):
@@ -275,10 +316,16 @@ def finish_figure(fig) -> None:
             kept[ax] = (list(existing.legend_handles), [t.get_text() for t in existing.get_texts()])
         else:
             kept[ax] = ax.get_legend_handles_labels()
-    fig.tight_layout()
+    notes = dense_notes(fig)
+    if notes and not getattr(fig, "_contcore_noted", False):
+        fig.text(0.01, 0.005, "\n".join(notes), fontsize=6, va="bottom", ha="left", wrap=True,
+                 gid="dense-notes")
+        fig._contcore_noted = True
+    layout = {"rect": (0, 0.02 * (len(notes) + 1), 1, 1)} if notes else {}
+    fig.tight_layout(**layout)
     for ax in todo:
         _legend(ax, place_markers(ax), (list(kept[ax][0]), list(kept[ax][1])))
-    fig.tight_layout()
+    fig.tight_layout(**layout)
     for ax in todo:
         _legend(ax, place_markers(ax), (list(kept[ax][0]), list(kept[ax][1])))
         setattr(ax, _PENDING, None)
@@ -295,17 +342,22 @@ def save_figure(ax, path) -> None:
     plt.close(fig)
 
 
-def frc_figure(branches, x: str, y: str, title: str = "", units: dict | None = None, window=None):
+def frc_figure(branches, x: str, y: str, title: str = "", units: dict | None = None, window=None,
+               solutions=None):
     """One axes with every branch that has columns ``x`` and ``y``; ``None`` if none has.
 
     ``window`` = ``(lo, hi)`` zooms the x axis and fits the y axis to what lies inside.
+    ``solutions`` maps run names to their dense output or the reason they have none
+    (:func:`dense_solutions`).
     """
     ax = None
     inside = []
     for branch in branches:
         if x not in branch.columns or y not in branch.columns:
             continue
-        ax = plot_branch(branch, x, y, ax=ax, label=_run_label(branch), units=units)
+        solution = (solutions.get(branch.name, "it has no dense output") if solutions is not None
+                    else "no dense output was given for the figure")
+        ax = plot_branch(branch, x, y, ax=ax, label=_run_label(branch), units=units, solution=solution)
         if window is not None:
             xs = branch.columns[x]
             inside.append(branch.columns[y][(xs >= window[0]) & (xs <= window[1])])
@@ -329,7 +381,7 @@ def _run_label(branch) -> str:
 
 
 def curves_figure(branches, kinds: dict, x: str = "Omega", y: str = "eps", title: str = "",
-                  units: dict | None = None):
+                  units: dict | None = None, solutions=None):
     """Two-parameter curves in the ``(x, y)`` plane, one colour and one legend entry per kind.
 
     ``kinds`` maps a run name to the kind of the point it started from (``"PD"``, ``"SN"``);
@@ -345,7 +397,7 @@ def curves_figure(branches, kinds: dict, x: str = "Omega", y: str = "eps", title
         label = None if kind in seen else f"{kind or 'other'} curves ({totals[kind]})"
         seen.add(kind)
         ax = plot_branch(branch, x, y, ax=ax, color=branch_colour(branch, k, kind), markers=False,
-                         label=label, units=units)
+                         label=label, units=units, solution=(solutions or {}).get(branch.name))
     if ax is None:
         return None
     setattr(ax, _PENDING, [])
@@ -383,18 +435,44 @@ def zoom_window(branches, x: str):
     return lo - pad, hi + pad
 
 
+def dense_solutions(study, branches, names) -> dict:
+    """Run name -> its dense output of the columns ``names`` it has
+    (:func:`contcore.dense_output.dense_columns`, on its problem rebuilt from the study), or
+    the reason it cannot be evaluated densely."""
+    from contcore.dense_output import dense_columns, problem_of_run
+    from contcore.errors import ContcoreError
+
+    from contcore.plugin_manager import get_plugin_manager
+
+    plugins = get_plugin_manager()
+    out = {}
+    for branch in branches:
+        wanted = [n for n in dict.fromkeys(names) if n in branch.columns]
+        try:
+            out[branch.name] = dense_columns(branch, problem_of_run(study, branch.name, plugins), wanted)
+        except ContcoreError as exc:
+            out[branch.name] = str(exc)
+    return out
+
+
 def study_figures(branches, outputs, problem: str, recipe: str | None = None, kinds=None, units=None,
-                  order=None, x: str = "Omega") -> list:
+                  order=None, x: str = "Omega", study=None) -> list:
     """``(file name, Figure)`` of a study: one per output over every one-parameter run, a zoom
     on the narrowest run when it is much narrower (the FRC-QO), and the two-parameter curves
     in ``(Omega, eps)`` (``kinds``: run -> kind of its start point, :func:`parent_kinds`).
 
-    ``outputs`` ``None`` takes every ``amp.*`` column of the runs.
+    ``outputs`` ``None`` takes every ``amp.*`` column of the runs.  With the ``study`` the
+    runs are drawn from their solutions (:func:`dense_solutions`); without it through their
+    stored points, and each figure says so.
     """
     lines = [b for b in branches if solution_kind(b) != "curve"]
     curves = [b for b in branches if solution_kind(b) == "curve"]
     if outputs is None:
         outputs = list(dict.fromkeys(c[4:] for b in lines for c in b.columns if c.startswith("amp.")))
+    if study is not None:
+        solutions = dense_solutions(study, branches, [x, "eps", *(f"amp.{o}" for o in outputs)])
+    else:
+        solutions = {b.name: "no study to rebuild its problem from was given" for b in branches}
     head = problem + (f" O({order})" if order else "")
     title = title_for(head, recipe, fixed_parameters(lines))
     zoom = zoom_window(lines, x)
@@ -403,12 +481,13 @@ def study_figures(branches, outputs, problem: str, recipe: str | None = None, ki
         for suffix, window in (("", None), ("_zoom", zoom)):
             if suffix and window is None:
                 continue
-            fig = frc_figure(lines, x, f"amp.{output}", title=title, units=units, window=window)
+            fig = frc_figure(lines, x, f"amp.{output}", title=title, units=units, window=window,
+                             solutions=solutions)
             if fig is not None:
                 out.append((f"{x}_{output}{suffix}.png", fig))
     if curves:
         fig = curves_figure(curves, kinds or {}, x, "eps", title=title_for(head, recipe, fixed_parameters(curves)),
-                            units=units)
+                            units=units, solutions=solutions)
         if fig is not None:
             out.append((f"{x}_eps.png", fig))
     return out

@@ -169,7 +169,7 @@ def report_html(study) -> str:
              "<h2>Branch graph</h2><p>Each box is a run (number of points); an arrow goes from the run "
              "and label a run started from. Click a box for its section.</p>", graph_svg(branches),
              "<h2>Figures</h2>"]
-    figures = study_figures(branches, None, problem, None, parent_kinds(study, branches))
+    figures = study_figures(branches, None, problem, None, parent_kinds(study, branches), study=study)
     for name, fig in figures:
         parts.append(f'<figure><img alt="{_e(name)}" src="data:image/png;base64,{_png(fig)}">'
                      f"<figcaption>{_e(name)}</figcaption></figure>")

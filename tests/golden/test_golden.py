@@ -94,16 +94,17 @@ def test_resume_from_a_middle_label_continues_with_the_same_problem(ran, capsys)
 
 
 def _resumable_label(branch):
-    """The first labelled point past the start of ``branch`` (or its start if it has no other)."""
-    inner = [p for p in branch.special_points if p.index > 0]
+    """The first labelled bifurcation of ``branch``, or its first label (the start) if it has none:
+    an end at a bound resumes along its tangent out of the bounds."""
+    inner = [p for p in branch.special_points if p.kind not in ("EP", "MX")]
     return (inner or branch.special_points)[0]
 
 
 @pytest.mark.slow
 def test_every_run_of_the_recipe_resumes_from_the_command_line(ran):
     """``contcore resume STUDY/RUN --label N`` for every run the recipe wrote (orbits, tori, curves,
-    harmonic balance, shooting): rebuilt with the same rebuild specs, the same columns, and
-    continued by at least one step from the label."""
+    harmonic balance, shooting): rebuilt with the same rebuild specs and the same columns, and
+    continued by at least one step from a bifurcation label."""
     case, folder, _ = ran
     study = Study(folder)
     for run in [r for r in study.runs if r != "resumed" and not r.endswith("-resumed")]:
@@ -115,4 +116,8 @@ def test_every_run_of_the_recipe_resumes_from_the_command_line(ran):
         resumed = Study(folder).load(name)
         assert study.manifest(name)["rebuild"] == study.manifest(run)["rebuild"], (case, run)
         assert set(resumed.columns) == set(original.columns), (case, run)
-        assert resumed.n_points >= 2 and resumed.status != "failed", (case, run, resumed.message)
+        assert resumed.status != "failed", (case, run, resumed.message)
+        if point.kind != "EP":
+            # (from a run's start or end at a bound the resumed run follows the label's tangent,
+            # which for a backward run's start points out of the window: it ends there at once)
+            assert resumed.n_points >= 2, (case, run, resumed.message)
