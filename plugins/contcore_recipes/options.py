@@ -272,6 +272,8 @@ RECIPES = {
         Option(name="index", kind="int", minimum=0,
                help="frc_qo point of the torus check (default: the largest stable torus)"),
         Option(name="periods", kind="int", default=200, minimum=1, help="simulated forcing periods"),
+        Option(name="transient_periods", kind="int", default=20, minimum=0,
+               help="forcing periods simulated and discarded before the torus check records"),
         _QO_STEPS),
 }
 

@@ -266,7 +266,8 @@ def run_validate(defaults: ProblemDefaults, study: Study, **settings) -> list:
         study, rom.system, omega)
     index = recipe_option(settings, "index", None, int)
     validate(study, rom, qo_run="frc_qo", index=index, po_run="frc_po", full_runs=full,
-             n_periods=recipe_option(settings, "periods", 200, int))
+             n_periods=recipe_option(settings, "periods", 200, int),
+             n_transient=recipe_option(settings, "transient_periods", 20, int))
     return ["frc_po", "frc_qo", *full]
 
 

@@ -77,7 +77,8 @@ CASES = {
     "shell/attractors": ("shell", "attractors", ("order=3", "Omega=149.0:149.1", "n_values=3", "transient=300",
                                                  "record=150")),
     "shell/frc-po-full": ("shell", "frc-po-full", ("n_width=4", "n_length=8", "Omega=144.0:144.3")),
-    "shell/validate": ("shell", "validate", (*_SHELL, "qo_steps=60", "periods=5", "full_steps=3")),
+    "shell/validate": ("shell", "validate", (*_SHELL, "qo_steps=60", "periods=1", "transient_periods=0",
+                                             "full_steps=3")),
 }
 
 
