@@ -102,7 +102,7 @@ class Branch:
     ends : tuple of str
         How it ended, one keyword per event: ``bound``, ``terminal-event``, ``closed-loop``,
         ``max-steps``, ``SIGINT``, ``SIGTERM``, ``corrector``, ``adaptation``, ``error``
-        (:data:`contcore.atlas.END_STATUS` maps each to its status).
+        (:data:`contcore.atlas_state.END_STATUS` maps each to its status).
     message : str
         Why the run ended.
     parent : tuple or None
@@ -184,3 +184,17 @@ def stack_columns(dicts: list) -> dict:
             arr[i, : flat.size] = flat
         out[name] = arr
     return out
+
+
+def point_columns(points) -> dict:
+    """Per-point columns of ``points`` (in that order): parameters, signed ``arclength``,
+    ``direction``, ``step`` and the test columns (ragged vectors padded with NaN)."""
+    columns = {}
+    if points:
+        for name in points[0].params:
+            columns[name] = np.array([p.params[name] for p in points])
+        columns["arclength"] = np.array([p.direction * p.arclength for p in points])
+        columns["direction"] = np.array([p.direction for p in points])
+        columns["step"] = np.array([p.step for p in points])
+        columns.update(stack_columns([dict(p.columns) for p in points]))
+    return columns

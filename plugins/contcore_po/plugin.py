@@ -10,8 +10,10 @@ def contcore_register_toolboxes():
     return [
         ToolboxEntry(
             name="po",
-            description="periodic orbits by collocation: Floquet multipliers, PD/SN/NS/Tinf, switching",
-            special_points=("PD", "SN", "BP", "NS", "Tinf"),
+            description="periodic orbits by collocation: Floquet multipliers, PD/SN/NS/Tinf, switching; "
+                        "LPC/PD/NS curves and their codimension-two points",
+            special_points=("PD", "SN", "BP", "NS", "Tinf", "R1", "R2", "R3", "R4", "LPPD", "LPNS",
+                            "PDNS", "NSNS", "CPC", "GPD", "CH"),
         )
     ]
 
@@ -28,3 +30,11 @@ def contcore_register_rebuilders():
         RebuilderEntry(name="po.eigenfunction-curve", build=rebuild_eigenfunction_curve,
                        description="PD and fold curves of cycles at a saved point"),
     ]
+
+
+@hookimpl
+def contcore_branch_switch(point, rebuild, active, run_active, plugins, options):
+    """HB -> cycles; PD -> doubled cycles; BP of cycles -> second family; PD / SN / NS curves."""
+    from contcore_po.branch_switch import branch_switch
+
+    return branch_switch(point, rebuild, active, run_active, plugins, options)
