@@ -23,7 +23,7 @@ def _circle(adapting=False):
     b.add_parameters(("p",), ip)
     b.add_output("cube", lambda v, d: np.array([v[0] ** 3]), ix, ("y",))
     if adapting:
-        b.add_adapter(lambda problem, u: (problem, u))
+        b.add_adapter(lambda problem, u, t: None)
     return b.build()
 
 
