@@ -147,3 +147,25 @@ def test_a_uz_at_an_amplitude_from_the_command_line_is_located_and_resumed(tmp_p
     assert [p.params["Omega"] for p in again.special("UZ")] == pytest.approx(
         [p.params["Omega"] for p in uz if p.index > start.index], abs=1e-7)
     assert again.special_points[-1].params["Omega"] == pytest.approx(1.05, abs=1e-9)
+
+
+@pytest.mark.slow
+def test_harmonic_balance_runs_resume_from_the_command_line(tmp_path):
+    """``method=hb`` runs carry ``hb.orbit`` with the model's source: ``contcore resume`` from the NS
+    rebuilds the same problem (specs, columns) and continues to the window's end."""
+    from contcore.cli import main
+
+    folder = tmp_path / "study"
+    assert main(["run", "two-dof", "frc-po-full", "--set", "method=hb", "--set", "harmonics=3",
+                 "--set", "Omega=1.0:1.06", "--out", str(folder)]) == 0
+    study = Study(folder)
+    original = study.load("frc_po_hb.up")
+    ns = original.special("NS")[0]
+    assert main(["resume", f"{folder}/frc_po_hb.up", "--label", str(ns.label), "--name", "again"]) == 0
+    again = Study(folder).load("again")
+    assert study.manifest("again")["rebuild"] == study.manifest("frc_po_hb.up")["rebuild"]
+    assert study.manifest("again")["rebuild"][0]["name"] == "hb.orbit"
+    assert set(again.columns) == set(original.columns)
+    assert again.special_points[-1].params["Omega"] == pytest.approx(1.06, abs=1e-9)
+    # the resumed run passes through the original's points beyond the NS
+    assert again.column("amp.x1")[-1] == pytest.approx(original.column("amp.x1")[-1], rel=1e-6)
