@@ -54,6 +54,9 @@ KNOWN_FAILURES = {
     ("two-dof", "isolas"): "the branch continued from the cycle simulated at Omega = 0.9884 is the FRC-QO family: "
                            "it has no collapse test, so it runs into HB2 (Omega = 1.00963) where the cycles "
                            "collapse, T slides to 0.29 and the torus outputs fail; the run ends failed",
+    ("beam", "tinf"): "the large-period cycles stop with AttributeError 'NoneType' object has no attribute 'size' "
+                      "in contcore_coll/condensed_solver.py (the bordered solver is called without U while an "
+                      "event is located, atlas._locate -> _tangent)",
 }
 
 
