@@ -201,7 +201,8 @@ def study_figures(study, branches, outputs, problem: str, recipe: str | None, un
     folder = study.folder / "figures"
     folder.mkdir(exist_ok=True)
     written = []
-    for name, fig in figures(branches, outputs, problem, recipe, parent_kinds(study, branches), units, order):
+    for name, fig in figures(branches, outputs, problem, recipe, parent_kinds(study, branches), units, order,
+                             study=study):
         save_figure(fig, folder / name)
         written.append(folder / name)
     return written
@@ -287,7 +288,7 @@ def cmd_show(args) -> int:
 
 
 def cmd_plot(args) -> int:
-    from contcore.plotting import fixed_parameters, frc_figure, root_problem, save_figure, title_for
+    from contcore.plotting import dense_solutions, fixed_parameters, frc_figure, root_problem, save_figure, title_for
 
     from contcore.plugin_manager import problems
 
@@ -302,7 +303,8 @@ def cmd_plot(args) -> int:
     if y is None:
         raise ProblemSpecError(f"problem {problem!r} declares no default figure columns; give --y COLUMN "
                                f"(columns: {', '.join(branches[0].columns) if branches else 'none'})")
-    fig = frc_figure(branches, x, y, title=title_for(problem, None, fixed_parameters(branches)))
+    fig = frc_figure(branches, x, y, title=title_for(problem, None, fixed_parameters(branches)),
+                     solutions=dense_solutions(study, branches, [x, y]))
     if fig is None:
         raise ProblemSpecError(f"no run of {args.target!r} has columns {x!r} and {y!r}")
     # amp.x1 -> x1: the figure is named after the quantity, not its column prefix

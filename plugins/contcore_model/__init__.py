@@ -15,6 +15,9 @@ The definitions a continuation is *about*, independent of how it is discretised 
     The interface every periodic-orbit method (collocation, shooting, matrix-free shooting,
     harmonic balance) implements, with its one Floquet test
     (:mod:`contcore_model.periodic_orbit_method`, :mod:`contcore_model.cycle_stability`).
+``ProblemDefaults``
+    what a problem fixes for its analyses (master modes, resonance, window, outputs), declared
+    through the hook ``contcore_problem_defaults`` (:mod:`contcore_model.problem_defaults`).
 
 This package imports only the kernel (``contcore``), numpy, scipy and attrs: every plugin may
 import it, and it imports no plugin.
@@ -32,9 +35,10 @@ _EXPORTS = {
     "bifurcation_tests": "contcore_model.cycle_stability",
     "count_unstable": "contcore_model.cycle_stability",
     "is_neimark_sacker": "contcore_model.cycle_stability",
+    "ProblemDefaults": "contcore_model.problem_defaults",
 }
 
 __all__ = ["CycleStability", "HarmonicForcing", "MechanicalSystem", "PeriodicOrbitMethod", "PolynomialTensor",
-           "VectorField", "bifurcation_tests", "count_unstable", "is_neimark_sacker"]
+           "ProblemDefaults", "VectorField", "bifurcation_tests", "count_unstable", "is_neimark_sacker"]
 
 __getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

@@ -1,7 +1,8 @@
-"""Turning a problem package's defaults into registered recipes.
+"""Turning a problem's declared defaults into registered recipes.
 
-``recipe_entries(defaults)`` returns the :class:`~contcore.registry.RecipeEntry` objects a
-problem package returns from ``contcore_register_recipes``: ``frc-po``, ``frc-qo``,
+``recipe_entries(defaults)`` returns the :class:`~contcore.registry.RecipeEntry` objects of
+one problem that declares its :class:`contcore_model.ProblemDefaults` (hook
+``contcore_problem_defaults``; :mod:`contcore_recipes.plugin` registers them): ``frc-po``, ``frc-qo``,
 ``pd-curves``, ``sn-curves``, ``cascade``, ``tinf``, ``isolas``, ``attractors``,
 ``frc-po-full`` and ``validate``.  Every recipe accepts ``settings``: the problem's
 parameters (``eps=0.03``), ``order`` and ``gauge`` of the SSM, ``forcing_order`` of its forced part, ranges such as ``Omega=(0.7, 1.1)``,
@@ -19,7 +20,6 @@ from typing import Callable
 
 import attrs
 import numpy as np
-from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
 from contcore.registry import RecipeEntry
@@ -30,62 +30,19 @@ from contcore_recipes.cascade import CASCADE_SETTINGS, period_doubling_cascade
 from contcore_recipes.concurrent_runs import executor_for
 from contcore_recipes.curves import CURVE_SETTINGS, bifurcation_curves
 from contcore_recipes.frc import QO_SETTINGS, frc_po, frc_qo
-from contcore_recipes.full_system import frc_po_full
+from contcore_recipes.full_system import FULL_SETTINGS, frc_po_full
 from contcore_recipes.homoclinic import (FAMILY_SETTINGS, TINF_ADAPTATION, frc_po_from_above, large_period_cycles,
                                         tinf_curve)
 from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
 from contcore_recipes.options import RECIPES, check_settings, describe, recipe_options
-from contcore_recipes.rebuilders import full_field_spec, rom_spec, with_rebuild
+from contcore_recipes.rebuilders import full_field_spec, full_system_spec, rom_spec, with_rebuild
 from contcore_recipes.validation import validate
 from contcore_hb import frc_po_hb
+from contcore_hb.frc import HB_SETTINGS
+from contcore_model import ProblemDefaults
 from contcore_ssm import reduce
 
 log = logging.getLogger(__name__)
-
-
-@frozen(kw_only=True)
-class ProblemDefaults:
-    """What a problem package fixes for the paper's analyses.
-
-    Parameters
-    ----------
-    problem : str
-        Registered problem name.
-    build : callable
-        ``build(**params) -> MechanicalSystem``.
-    parameters : dict
-        Default problem parameters (the keys ``--set`` may override).
-    master, resonance : tuple of int
-        Master modes and their internal resonance for :func:`contcore_ssm.reduce`.
-    order : int
-        Default SSM order.
-    omega_range : (float, float)
-        Default ``Omega`` window of the FRC.
-    outputs : tuple of str
-        Outputs whose amplitudes are reported.
-    full_frc : callable or None
-        ``full_frc(study, system, omega_range) -> run names``: how ``frc-po-full`` and
-        ``validate`` compute the full system's periodic orbits (default forced collocation,
-        :func:`contcore_recipes.full_system.frc_po_full`; finite-element models pass shooting).
-    gauge : str
-        Default ``gauge`` of :func:`contcore_ssm.reduce`: ``"ssmtool"``, the paper's (SSMTool's);
-        ``--set gauge=normal-form`` selects the other.
-    at : tuple of float
-        Default ``Omega`` value(s) at which ``isolas`` simulates the ROM: inside the window,
-        between the HB points, where a stable ROM cycle (a torus) is reached by simulation.
-    """
-
-    problem: str
-    build: Callable
-    parameters: dict = field(factory=dict)
-    master: tuple = (0, 1)
-    resonance: tuple = (1, 2)
-    order: int = 3
-    omega_range: tuple = (0.7, 1.1)
-    outputs: tuple = ()
-    full_frc: Callable | None = None
-    gauge: str = "ssmtool"
-    at: tuple = field(default=(), converter=lambda v: tuple(float(w) for w in (v if isinstance(v, tuple) else (v,))))
 
 
 #: ``forcing_order``: order ``k`` of the forced terms ``eps q^k`` of the ROM (0: the paper's leading order)
@@ -157,15 +114,16 @@ def _frc(defaults, study, settings, name):
     rom = _rom(defaults, params, order, settings)
     frc_po(study, rom, omega, outputs=defaults.outputs)
     qo = attrs.evolve(QO_SETTINGS, max_steps=recipe_option(settings, "qo_steps", QO_SETTINGS.max_steps, int))
-    frc_qo(study, rom, "frc_po", hb=0, ntst=ntst, settings=qo, outputs=defaults.outputs)
+    frc_qo(study, rom, "frc_po", hb=0, ntst=ntst, settings=qo, outputs=defaults.outputs, uz=settings.get("uz"),
+           stop=settings.get("stop"))
     return rom, omega
 
 
 def run_frc_po(defaults: ProblemDefaults, study: Study, **settings) -> list:
     """SSM reduction and the FRC of periodic orbits."""
-    params, order, omega, _ = split_settings(defaults, settings)
+    params, order, omega, _ = split_settings(defaults, settings, RECIPE_OPTIONS["frc-po"])
     rom = _rom(defaults, params, order, settings)
-    frc_po(study, rom, omega, outputs=defaults.outputs)
+    frc_po(study, rom, omega, outputs=defaults.outputs, uz=settings.get("uz"), stop=settings.get("stop"))
     return ["frc_po"]
 
 
@@ -292,16 +250,22 @@ def _full_method(defaults: ProblemDefaults, settings: dict, params: dict) -> Cal
     """``full(study, system, omega_range) -> runs``: ``method=hb`` (harmonic balance with
     ``harmonics`` harmonics) or the default, the problem's own method or forced collocation."""
     method = settings.get("method", "default")
+    source = full_system_spec(defaults.problem, {**defaults.parameters, **params})
+    steps = recipe_option(settings, "full_steps", None, int)
     if method == "hb":
         harmonics = recipe_option(settings, "harmonics", 7, int)
-        return lambda study, system, omega: frc_po_hb(study, system, omega, harmonics=harmonics)
+        hb = HB_SETTINGS if steps is None else attrs.evolve(HB_SETTINGS, max_steps=steps)
+        return lambda study, system, omega: frc_po_hb(study, system, omega, harmonics=harmonics, source=source,
+                                                      settings=hb)
     if method != "default":
         raise ProblemSpecError(f"setting `method` = {method!r} is not known; use method=hb or leave it out")
     if defaults.full_frc is not None:
-        return defaults.full_frc
+        return lambda study, system, omega: defaults.full_frc(study, system, omega, source=source, max_steps=steps)
     ntst = recipe_option(settings, "ntst", 40, int)
     rebuild = full_field_spec(defaults.problem, {**defaults.parameters, **params})
-    return lambda study, system, omega: frc_po_full(study, system, omega, ntst=ntst, rebuild=rebuild)
+    collocation = FULL_SETTINGS if steps is None else attrs.evolve(FULL_SETTINGS, max_steps=steps)
+    return lambda study, system, omega: frc_po_full(study, system, omega, ntst=ntst, rebuild=rebuild,
+                                                    settings=collocation)
 
 
 def run_frc_po_full(defaults: ProblemDefaults, study: Study, **settings) -> list:
@@ -320,7 +284,8 @@ def run_validate(defaults: ProblemDefaults, study: Study, **settings) -> list:
         study, rom.system, omega)
     index = recipe_option(settings, "index", None, int)
     validate(study, rom, qo_run="frc_qo", index=index, po_run="frc_po", full_runs=full,
-             n_periods=recipe_option(settings, "periods", 200, int))
+             n_periods=recipe_option(settings, "periods", 200, int),
+             n_transient=recipe_option(settings, "transient_periods", 20, int))
     return ["frc_po", "frc_qo", *full]
 
 

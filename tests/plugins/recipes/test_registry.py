@@ -6,7 +6,8 @@ import pytest
 from contcore import Study
 from contcore.errors import ProblemSpecError
 from contcore_oscillators.two_dof import two_dof
-from contcore_recipes.registry import RECIPE_OPTIONS, ProblemDefaults, recipe_entries, recipe_option
+from contcore_model import ProblemDefaults
+from contcore_recipes.registry import RECIPE_OPTIONS, recipe_entries, recipe_option
 
 NAMES = ("frc-po", "frc-qo", "pd-curves", "sn-curves", "cascade", "tinf", "isolas", "attractors",
          "frc-po-full", "validate")
@@ -46,15 +47,17 @@ def test_full_system_recipe_runs_through_the_entry(entries, tmp_path):
 def test_full_system_recipe_uses_the_problems_own_method(tmp_path):
     calls = []
 
-    def shooting(study, system, omega_range):
-        calls.append((system.name, omega_range))
+    def shooting(study, system, omega_range, *, source, max_steps):
+        calls.append((system.name, omega_range, source.as_json()))
         return ["by_shooting"]
 
     defaults = ProblemDefaults(problem="two-dof", build=two_dof, parameters={"eps": 0.01},
                                outputs=("x1", "x2"), full_frc=shooting)
     entry = {e.name: e for e in recipe_entries(defaults)}["frc-po-full"]
     assert entry.run(Study(tmp_path), Omega=(1.0, 1.1)) == ["by_shooting"]
-    assert calls == [(two_dof().name, (1.0, 1.1))]
+    # with the source of the system, so that the problem's runs can be rebuilt at a label
+    assert calls == [(two_dof().name, (1.0, 1.1), {"name": "recipes.full-system",
+                                                    "kwargs": {"problem": "two-dof", "parameters": {"eps": 0.01}}})]
 
 
 class _Reduced(Exception):
@@ -112,3 +115,57 @@ def test_full_system_recipe_by_harmonic_balance_matches_collocation(entries, tmp
 def test_unknown_full_system_method_is_named(entries, tmp_path):
     with pytest.raises(ProblemSpecError, match="`method`"):
         entries["frc-po-full"].run(Study(tmp_path), Omega=(1.02, 1.1), method="magic")
+
+
+@pytest.mark.slow
+def test_a_uz_at_an_amplitude_from_the_command_line_is_located_and_resumed(tmp_path):
+    """``--set uz=amp.x1:0.3 --set stop=Omega:1.05``: a UZ wherever the recorded amplitude crosses
+    0.3 between two stored points, the run ends at Omega = 1.05, and ``contcore resume`` keeps both."""
+    from contcore.cli import main
+
+    folder = tmp_path / "study"
+    assert main(["run", "two-dof", "frc-po", "--set", "uz=amp.x1:0.3", "--set", "stop=Omega:1.05",
+                 "--out", str(folder)]) == 0
+    study = Study(folder)
+    branch = study.load("frc_po")
+    amp, omega = branch.column("amp.x1"), branch.column("Omega")
+    uz = branch.special("UZ")
+    located = {p.index for p in branch.special_points}
+    steps = np.array([k for k in range(branch.n_points) if k not in located])  # the points of the steps
+    crossings = np.flatnonzero(np.diff(np.sign(amp[steps] - 0.3)) != 0)
+    assert len(uz) == len(crossings) == 3
+    for point, k in zip(uz, crossings):
+        assert amp[point.index] == pytest.approx(0.3, abs=1e-7)
+        assert steps[k] < point.index < steps[k + 1]  # located between the two points across the crossing
+        assert min(omega[steps[k]], omega[steps[k + 1]]) <= point.params["Omega"] <= max(omega[steps[k]],
+                                                                                      omega[steps[k + 1]])
+    assert branch.special_points[-1].params["Omega"] == pytest.approx(1.05, abs=1e-9)
+    # from the second SN (the far left fold): the two UZ after it and the stop are found again
+    start = branch.special("SN")[1]
+    assert main(["resume", f"{folder}/frc_po", "--label", str(start.label), "--name", "again"]) == 0
+    again = Study(folder).load("again")
+    assert [p.params["Omega"] for p in again.special("UZ")] == pytest.approx(
+        [p.params["Omega"] for p in uz if p.index > start.index], abs=1e-7)
+    assert again.special_points[-1].params["Omega"] == pytest.approx(1.05, abs=1e-9)
+
+
+@pytest.mark.slow
+def test_harmonic_balance_runs_resume_from_the_command_line(tmp_path):
+    """``method=hb`` runs carry ``hb.orbit`` with the model's source: ``contcore resume`` from the NS
+    rebuilds the same problem (specs, columns) and continues to the window's end."""
+    from contcore.cli import main
+
+    folder = tmp_path / "study"
+    assert main(["run", "two-dof", "frc-po-full", "--set", "method=hb", "--set", "harmonics=3",
+                 "--set", "Omega=1.0:1.06", "--out", str(folder)]) == 0
+    study = Study(folder)
+    original = study.load("frc_po_hb.up")
+    ns = original.special("NS")[0]
+    assert main(["resume", f"{folder}/frc_po_hb.up", "--label", str(ns.label), "--name", "again"]) == 0
+    again = Study(folder).load("again")
+    assert study.manifest("again")["rebuild"] == study.manifest("frc_po_hb.up")["rebuild"]
+    assert study.manifest("again")["rebuild"][0]["name"] == "hb.orbit"
+    assert set(again.columns) == set(original.columns)
+    assert again.special_points[-1].params["Omega"] == pytest.approx(1.06, abs=1e-9)
+    # the resumed run passes through the original's points beyond the NS
+    assert again.column("amp.x1")[-1] == pytest.approx(original.column("amp.x1")[-1], rel=1e-6)
