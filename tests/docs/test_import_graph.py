@@ -12,7 +12,8 @@ another project package is an edge ``importer -> imported``.  The layers, from t
 * the analyses layer ``contcore_recipes`` imports the kernel, the model layer and any plugin,
   never a problem package;
 * problem packages import the kernel, the model layer and plugins, never another problem
-  package, and the analyses layer only through :data:`TRANSITIONAL`.
+  package nor the analyses layer (they declare their defaults through the
+  ``contcore_problem_defaults`` hook and the analyses layer registers its recipes for them).
 """
 
 from __future__ import annotations
@@ -41,16 +42,6 @@ STACKED = {
         "cycles start at ep's Hopf points (hopf_data), and po's codimension-two curves start "
         "like ep's (CurveStart, check_curve_parameters)",
 }
-
-#: Edges that break the layering and are being removed, with the issue that removes them.
-TRANSITIONAL = {
-    # issue 16 ("recipes as an analyses layer ... not something problems import"): every
-    # problems/*/plugin.py still imports contcore_recipes.registry to register its recipes;
-    # the recipes layer is to register itself for every problem that declares its defaults.
-    **{(problem, ANALYSES): "issue 16: problems register their recipes through contcore_recipes.registry"
-       for problem in PROBLEMS},
-}
-
 
 def _packages() -> dict:
     """``{package: directory}`` of the kernel, every plugin and every problem package."""
@@ -87,7 +78,7 @@ def import_edges() -> dict:
 
 def allowed(importer: str, imported: str) -> bool:
     """Whether the layering allows ``importer -> imported`` (module docstring)."""
-    if (importer, imported) in STACKED or (importer, imported) in TRANSITIONAL:
+    if (importer, imported) in STACKED:
         return True
     if importer == KERNEL:
         return False
@@ -118,8 +109,8 @@ def test_every_import_follows_the_layering(edges):
 
 
 def test_every_allowed_exception_is_still_used(edges):
-    """A stacked or transitional edge nobody imports any more is removed from the list."""
-    unused = [edge for edge in (*STACKED, *TRANSITIONAL) if edge not in edges]
+    """A stacked edge nobody imports any more is removed from the list."""
+    unused = [edge for edge in STACKED if edge not in edges]
     assert not unused, f"edges allowed but no longer imported: {unused}"
 
 
@@ -131,8 +122,8 @@ def _doc_section() -> str:
 
 
 def test_the_documented_stacked_edges_are_those_allowed():
-    rows = re.findall(r"^\| `(contcore_\w+)` \| `(contcore_\w+)` \| (stacked|transitional) ", _doc_section(),
+    rows = re.findall(r"^\| `(contcore_\w+)` \| `(contcore_\w+)` \| (stacked) ", _doc_section(),
                       flags=re.M)
     documented = {(a, b): kind for a, b, kind in rows}
-    expected = {**{edge: "stacked" for edge in STACKED}, **{edge: "transitional" for edge in TRANSITIONAL}}
+    expected = {edge: "stacked" for edge in STACKED}
     assert documented == expected
