@@ -87,7 +87,7 @@ class EventLocator:
                 if (params0[k] - bound) * (params1[k] - bound) < 0 or (params1[k] == bound != params0[k]):
                     j = names.index(k)
                     g = lambda U, j=j, b=bound: system.problem.monitor_values(system.split(U)[0])[j] - b
-                    found.append(self.locate(system, U0, t0, s_end, g, PointType.EP.value))
+                    found.append(self.locate(system, U0, t0, U1, s_end, g, PointType.EP.value))
         for k, vals in spec.uz.items():
             if k in names:
                 j = names.index(k)
@@ -98,20 +98,20 @@ class EventLocator:
             for val in vals:
                 if (v0 - val) * (v1 - val) < 0:
                     g = lambda U, v=val, value=value: value(U) - v
-                    found.append(self.locate(system, U0, t0, s_end, g, PointType.UZ.value))
+                    found.append(self.locate(system, U0, t0, U1, s_end, g, PointType.UZ.value))
         for k, vals in spec.stop.items():
             j = names.index(k)
             for val in vals:
                 if (params0[k] - val) * (params1[k] - val) < 0:
                     g = lambda U, j=j, v=val: system.problem.monitor_values(system.split(U)[0])[j] - v
-                    ev = self.locate(system, U0, t0, s_end, g, PointType.EP.value)
+                    ev = self.locate(system, U0, t0, U1, s_end, g, PointType.EP.value)
                     found.append(attrs.evolve(ev, source=f"stop value {k} = {val:g}"))
         sources = [t.name for t in system.problem.tests for _ in t.events]
         for j, kind in enumerate(system.problem.events):
             a, b = tests0[j], tests1[j]
             if np.isfinite(a) and np.isfinite(b) and a * b < 0:
                 g = lambda U, j=j: evaluate_tests(system.problem, system.split(U)[0], outputs=False)[0][j]
-                ev = self.locate(system, U0, t0, s_end, g, kind, ga=a, gb=b)
+                ev = self.locate(system, U0, t0, U1, s_end, g, kind, ga=a, gb=b)
                 found.append(attrs.evolve(ev, source=f"terminal event of test {sources[j]!r}")
                              if kind == PointType.EP.value else ev)
         for k in spec.extrema:
@@ -122,10 +122,10 @@ class EventLocator:
             resolved = moved > self.settings.newton_tol * (1.0 + abs(params1[k]))
             if t0[j] * t1[j] < 0 and resolved:
                 g = lambda U, j=j: self.tangent(system, U, t0)[j]
-                found.append(self.locate(system, U0, t0, s_end, g, PointType.EX.value, ga=t0[j], gb=t1[j]))
+                found.append(self.locate(system, U0, t0, U1, s_end, g, PointType.EX.value, ga=t0[j], gb=t1[j]))
         if bp0 and bp1 and bp0 != bp1:
             g = lambda U: float(bp_sign(system, U, t0, self.settings, self.counters))
-            found.append(self.locate(system, U0, t0, s_end, g, PointType.BP.value, ga=bp0, gb=bp1))
+            found.append(self.locate(system, U0, t0, U1, s_end, g, PointType.BP.value, ga=bp0, gb=bp1))
         found = [self.along_step(ev, t0, t1, s_end) for ev in found]
         found.sort(key=lambda ev: ev.s)
         return found
@@ -151,11 +151,15 @@ class EventLocator:
         res = self.spec.correct(system, U0 + s * t0, t0, t0 @ U0 + s, self.counters)
         return res.x if res.converged else None
 
-    def locate(self, system, U0, t0, s_end, g, kind, ga=None, gb=None) -> Event:
-        """Illinois (modified regula falsi) on the arclength ``s`` of the step."""
+    def locate(self, system, U0, t0, U1, s_end, g, kind, ga=None, gb=None) -> Event:
+        """Illinois (modified regula falsi) on the arclength ``s`` of the step.
+
+        ``U1`` is the step's accepted end, on ``t0 . (U - U0) = s_end`` by definition of
+        ``s_end``: it brackets the event as it is (correcting it again from ``U0 + s_end t0``
+        can fail where the step's corrector just converged, and the event would have no end).
+        """
         a, b = 0.0, s_end
         ga = g(U0) if ga is None else ga
-        U1 = self.point_at(system, U0, t0, s_end)
         gb = g(U1) if gb is None else gb
         Ua, Ub = U0, U1
         side = 0
@@ -188,8 +192,7 @@ class EventLocator:
         s = b if U is Ub else a
         tangent = self.tangent(system, U, t0, strict=False)
         if tangent is None:  # exactly at a branch point: the step's secant is the limit tangent
-            secant = U1 - U0 if U1 is not None else t0
-            tangent = secant / np.linalg.norm(secant)
+            tangent = (U1 - U0) / np.linalg.norm(U1 - U0)
         if tangent @ t0 < 0:
             tangent = -tangent
         return Event(kind=kind, s=float(s), U=U, tangent=tangent, located=bool(located))
