@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from typing import Callable
 
+import attrs
 from attrs import field, frozen
 
 
@@ -53,6 +54,10 @@ class ProblemDefaults:
     at : float or tuple of float
         ``Omega`` value(s) between the two HB points where simulating the reduced model
         reaches a stable cycle (a torus); the isola search starts there.
+    per_analysis : dict
+        ``{analysis: {"parameters": {...}, "omega_range": (lo, hi)}}``: where the paper runs one
+        analysis away from the problem's defaults (two-dof: the homoclinic analysis ``tinf`` at
+        ``eps = 0.03`` over ``0.8 <= Omega <= 1.3``, paper Sect. 3.3); see :meth:`for_analysis`.
     """
 
     problem: str
@@ -66,3 +71,10 @@ class ProblemDefaults:
     full_frc: Callable | None = None
     gauge: str = "ssmtool"
     at: tuple = field(default=(), converter=_omega_values)
+    per_analysis: dict = field(factory=dict)
+
+    def for_analysis(self, name: str) -> "ProblemDefaults":
+        """These defaults with analysis ``name``'s own parameter values and ``Omega`` window."""
+        own = self.per_analysis.get(name, {})
+        return attrs.evolve(self, parameters={**self.parameters, **own.get("parameters", {})},
+                            omega_range=tuple(own.get("omega_range", self.omega_range)), per_analysis={})

@@ -28,7 +28,7 @@ from contcore_coll.mesh_adaptation import MeshAdaptation
 from contcore_ep import equilibrium_problem, hopf_data
 from contcore_po import fixed_period_family
 from contcore_recipes.outputs import add_orbit_outputs, add_torus_outputs
-from contcore_recipes.frc import PO_SETTINGS
+from contcore_recipes.frc import PO_SETTINGS, add_collapse_test
 
 log = logging.getLogger(__name__)
 
@@ -69,6 +69,9 @@ def large_period_cycles(study: Study, rom, po_run: str, *, hb: int = 0, period: 
     spends most of its period near the saddle: pass a
     :class:`~contcore_coll.mesh_adaptation.MeshAdaptation` as ``adaptation`` to
     equidistribute the collocation error.  ``outputs``: the ``amp.<output>`` torus columns.
+    Below the critical forcing no cycle of the family reaches ``period``: the cycles return to
+    the other HB point and shrink onto it, so the FRC-QO's collapse test (size below
+    ``amplitude / 2`` or 5 % of the largest) ends the run there with an ``EP``.
     """
     po = study.load(po_run)
     hbs = po.special("HB")
@@ -86,7 +89,8 @@ def large_period_cycles(study: Study, rom, po_run: str, *, hb: int = 0, period: 
     bounds = {"Omega": tuple(omega_range or po.settings["bounds"]["Omega"]), "T": (0.0, float(period))}
     return study.continue_from(
         po_run, point.label, name=name, active=("Omega", "T"),
-        extend=lambda problem: add_torus_outputs(problem, rom, outputs, omega_range=bounds["Omega"]),
+        extend=lambda problem: add_torus_outputs(add_collapse_test(problem, field.dim, amplitude / 2, 0.05), rom,
+                                                 outputs, omega_range=bounds["Omega"]),
         options={"field": field, "amplitude": amplitude, "ntst": ntst, "period_threshold": 0.999 * period,
                  "adaptation": adaptation},
         bounds=bounds, uz={}, stop={}, settings=settings or APPROACH_SETTINGS)
@@ -104,6 +108,14 @@ def tinf_curve(study: Study, rom, run: str, *, eps_range=(1e-4, 0.05), omega_ran
     """
     branch = study.load(run)
     point = branch.special_points[-1]
+    period = float(branch.settings["bounds"]["T"][1])
+    if not abs(point.params["T"] - period) <= 1e-6 * period:
+        raise ProblemSpecError(
+            f"run {run!r} ends at T = {point.params['T']:.6g} ({point.kind} at Omega = "
+            f"{point.params['Omega']:.6g}: {branch.message}), not on its bound T = {period:g}: its "
+            "cycles never reach the fixed period, so no homoclinic orbit is approached at this eps "
+            "(below the critical eps the cycles collapse at the other HB point); raise `eps` (the "
+            "paper's Tinf analysis: eps = 0.03) or lower `period`")
     lo, hi = map(float, eps_range)
     if not 0 < lo < hi:
         raise ProblemSpecError(f"`eps_range` = {eps_range} must satisfy 0 < lo < hi")

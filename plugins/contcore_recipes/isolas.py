@@ -27,6 +27,7 @@ from contcore.settings import Settings
 from contcore.study import Study
 from contcore_dynamics import Observable, classify_steady_state, event_section, integrate, run_batch
 from contcore_po import periodic_orbit
+from contcore_recipes.frc import add_collapse_test
 from contcore_recipes.outputs import add_torus_outputs
 
 log = logging.getLogger(__name__)
@@ -154,7 +155,8 @@ class IsolaReport:
 
 def isolas(study: Study, rom, omega_values, initial_states, *, eps=None, reference: str | None = None,
            omega_range=None, ntst: int = 60, settings: Settings | None = None, connect_tol: float = 1e-2,
-           prefix: str = "isola", outputs=None, executor=None, **simulation) -> list:
+           prefix: str = "isola", outputs=None, executor=None, collapse: float = 5e-4,
+           collapse_fraction: float = 0.05, **simulation) -> list:
     """Simulate, keep the stable cycles, continue each in ``Omega`` and classify the branch.
 
     Parameters
@@ -183,6 +185,12 @@ def isolas(study: Study, rom, omega_values, initial_states, *, eps=None, referen
         Runs are ``f"{prefix}_{i}"``.
     outputs : sequence of str or None
         Outputs of the ``amp.<output>`` torus columns.
+    collapse, collapse_fraction : float
+        The FRC-QO's collapse test (:func:`contcore_recipes.frc.add_collapse_test`): a run
+        ends (EP) where its cycle's peak-to-peak size drops below ``collapse`` or below
+        ``collapse_fraction`` of its largest size so far.  A simulated cycle on the FRC-QO
+        family follows it into the HB point where the cycles shrink onto a fixed point; past
+        that the period is meaningless and the torus outputs degenerate.
     executor : concurrent.futures.Executor or None
         Where the simulations run, side by side (:func:`contcore_dynamics.run_batch`); the
         continuations follow here in the serial order.  ``None``: all here, one after the other.
@@ -210,7 +218,8 @@ def isolas(study: Study, rom, omega_values, initial_states, *, eps=None, referen
             continue
         name = f"{prefix}_{len(reports)}"
         reports.append(_continue_cycle(study, rom, cycle, name, ref, omega_range, ntst,
-                                       settings or ISOLA_SETTINGS, connect_tol, outputs))
+                                       settings or ISOLA_SETTINGS, connect_tol, outputs,
+                                       (collapse, collapse_fraction)))
     return reports
 
 
@@ -229,9 +238,10 @@ def _on_known_branch(study, reports, cycle) -> bool:
     return False
 
 
-def _continue_cycle(study, rom, cycle, name, ref, omega_range, ntst, settings, connect_tol, outputs):
-    problem = add_torus_outputs(periodic_orbit(rom.cartesian, cycle.t, cycle.x, [cycle.omega, cycle.eps], ntst=ntst,
-                                               name=f"{rom.system.name}:rom-po"), rom, outputs,
+def _continue_cycle(study, rom, cycle, name, ref, omega_range, ntst, settings, connect_tol, outputs, collapse):
+    orbit = periodic_orbit(rom.cartesian, cycle.t, cycle.x, [cycle.omega, cycle.eps], ntst=ntst,
+                           name=f"{rom.system.name}:rom-po")
+    problem = add_torus_outputs(add_collapse_test(orbit, rom.cartesian.dim, *collapse), rom, outputs,
                                 omega_range=omega_range)
     try:
         branch = study.run(name, problem, ("Omega", "T"), bounds={"Omega": tuple(omega_range)},

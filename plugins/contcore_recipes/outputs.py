@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder
 from contcore.rebuild import RebuildSpec
 from contcore_coll.mesh import Mesh
@@ -110,6 +111,12 @@ def add_torus_outputs(problem, rom, outputs=None, n_phase: int = 24, n_cycle: in
     def amplitudes(v, tau):
         n = tau.size * dim
         x, period, (omega, eps) = v[:n].reshape(tau.size, dim), v[n], v[n + 1:]
+        if not (np.isfinite(period) and period > 0 and np.ptp(x, axis=0).max() > 0):
+            raise ProblemSpecError(
+                f"torus outputs: the cycle at Omega = {omega:.6g} is degenerate (period T = {period:.6g}, "
+                f"largest peak-to-peak size {np.ptp(x, axis=0).max():.3g}): the cycles have collapsed onto "
+                "a fixed point; end the run there (the FRC-QO's collapse test, "
+                "contcore_recipes.frc.add_collapse_test)")
         states = np.stack([np.interp(uniform, tau, x[:, i]) for i in range(dim)])
         series = rom.torus_output_series(outputs, uniform * period, states, omega, eps, period=period,
                                          n_phase=n_phase + 1, x0=x0(omega))

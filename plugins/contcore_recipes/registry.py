@@ -187,8 +187,19 @@ def run_tinf(defaults: ProblemDefaults, study: Study, **settings) -> list:
     hb = recipe_option(settings, "hb", 0, int)
     if hb >= len(by_omega):
         raise ProblemSpecError(f"tinf: `hb` = {hb} but the FRC-PO has {len(by_omega)} HB points")
-    large_period_cycles(study, rom, "frc_po", hb=by_omega[hb], period=recipe_option(settings, "period", 5000.0),
-                        omega_range=omega, ntst=max(ntst, 80), adaptation=TINF_ADAPTATION, outputs=defaults.outputs)
+    period = recipe_option(settings, "period", 5000.0)
+    approach = large_period_cycles(study, rom, "frc_po", hb=by_omega[hb], period=period, omega_range=omega,
+                                   ntst=max(ntst, 80), adaptation=TINF_ADAPTATION, outputs=defaults.outputs)
+    end = approach.special_points[-1]
+    if not abs(end.params["T"] - period) <= 1e-6 * period:
+        # no cycle of the family reaches the period (below the critical eps, or a family that
+        # wanders without approaching a homoclinic orbit): that is the analysis's answer here
+        log.warning("%s tinf: the cycles from HB%d end at T = %.6g, Omega = %.6g (%s) without reaching "
+                    "T = %g: no homoclinic orbit is approached at eps = %g, so there is no fixed-period "
+                    "family; raise `eps` (paper Sect. 3.3: eps = 0.03 for the two-dof system) or lower "
+                    "`period`", defaults.problem, hb + 1, end.params["T"], end.params["Omega"],
+                    approach.message, period, end.params["eps"])
+        return ["frc_po", "tinf_approach"]
     tinf_curve(study, rom, "tinf_approach", eps_range=(1e-4, recipe_option(settings, "eps_max", 0.05)),
                omega_range=omega, settings=_steps(settings, FAMILY_SETTINGS), outputs=defaults.outputs,
                adaptation=TINF_ADAPTATION)
@@ -314,9 +325,15 @@ def _check_default_at(defaults: ProblemDefaults, omega) -> None:
             f"simulate at (e.g. --set at={0.5 * (lo + hi):g})")
 
 
-def recipe_entries(defaults: ProblemDefaults) -> list:
-    """The registered recipes of one problem; their settings are checked before any work."""
+def recipe_entries(problem: ProblemDefaults) -> list:
+    """The registered recipes of one problem; their settings are checked before any work.
+
+    Each recipe starts from the problem's defaults for it (:meth:`ProblemDefaults.for_analysis`),
+    which its ``--help`` shows."""
     def entry(name, fn, text):
+        defaults = problem.for_analysis(name)
+        # the analysis's own parameter values, unless the user sets them
+        own = problem.per_analysis.get(name, {}).get("parameters", {})
         options = recipe_options(name, defaults.parameters, defaults.order, defaults.omega_range,
                                  ntst=40 if name == "frc-po-full" else None)
 
@@ -327,6 +344,7 @@ def recipe_entries(defaults: ProblemDefaults) -> list:
             return checked
 
         return RecipeEntry(problem=defaults.problem, name=name, description=text, check=check,
-                           help=describe(options), run=lambda study, **settings: fn(defaults, study, **check(settings)))
+                           help=describe(options),
+                           run=lambda study, **settings: fn(defaults, study, **{**own, **check(settings)}))
 
     return [entry(name, fn, text) for name, fn, text in _RECIPES]

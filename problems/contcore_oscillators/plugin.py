@@ -32,4 +32,7 @@ def contcore_problem_defaults():
     return [ProblemDefaults(
         problem="two-dof", build=two_dof, parameters=attrs.asdict(TwoDOFParameters()),
         master=(0, 1), resonance=(1, 2), order=3, omega_range=(0.7, 1.1), outputs=OUTPUTS, at=0.9884,
+        # paper Sect. 3.3: the homoclinic orbit exists above eps_crit = 0.0232 only; the FRC-PO
+        # at eps = 0.03 starts above its right fold (beyond 1.1) to pass both HB points
+        per_analysis={"tinf": {"parameters": {"eps": 0.03}, "omega_range": (0.8, 1.3)}},
     )]

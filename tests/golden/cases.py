@@ -51,7 +51,7 @@ CASES = {
     "two-dof/pd-curves": ("two-dof", "pd-curves", (*_TWO_DOF, "qo_steps=150", "labels=4", "steps=10")),
     "two-dof/sn-curves": ("two-dof", "sn-curves", (*_TWO_DOF, "qo_steps=45", "labels=2", "steps=10")),
     "two-dof/cascade": ("two-dof", "cascade", (*_TWO_DOF, "qo_steps=150", "depth=1", "steps=10")),
-    "two-dof/tinf": ("two-dof", "tinf", (*_TWO_DOF, "period=220", "steps=10")),
+    "two-dof/tinf": ("two-dof", "tinf", (*_TWO_DOF, "eps=0.01", "period=220", "steps=10")),
     "two-dof/isolas": ("two-dof", "isolas", (*_TWO_DOF, "qo_steps=45", "steps=10", "transient=500")),
     "two-dof/attractors": ("two-dof", "attractors", ("Omega=0.97:0.98", "n_values=3", "transient=300",
                                                       "record=150")),

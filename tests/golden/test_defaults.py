@@ -48,9 +48,6 @@ def test_the_shells_defaults_resolve_against_the_option_schema(pm, recipe):
 
 #: Pairs that do not yet run with their defaults, and why (strict: the test fails once they do).
 KNOWN_FAILURES = {
-    ("two-dof", "tinf"): "over the default window the large-period cycles from HB1 never reach T = 5000: they "
-                         "return to HB2 (Omega = 1.00970), collapse there and T slides to 1.3, where the torus "
-                         "outputs fail ('times must be strictly increasing'); the run ends failed",
     ("two-dof", "isolas"): "the branch continued from the cycle simulated at Omega = 0.9884 is the FRC-QO family: "
                            "it has no collapse test, so it runs into HB2 (Omega = 1.00963) where the cycles "
                            "collapse, T slides to 0.29 and the torus outputs fail; the run ends failed",
