@@ -169,3 +169,29 @@ def test_harmonic_balance_runs_resume_from_the_command_line(tmp_path):
     assert again.special_points[-1].params["Omega"] == pytest.approx(1.06, abs=1e-9)
     # the resumed run passes through the original's points beyond the NS
     assert again.column("amp.x1")[-1] == pytest.approx(original.column("amp.x1")[-1], rel=1e-6)
+
+
+def test_an_analysis_starts_from_its_own_defaults_where_the_problem_declares_them(tmp_path):
+    """``per_analysis`` (two-dof tinf at the paper's eps = 0.03, Sect. 3.3): the recipe's help
+    shows them, its run gets them unless set, and the other recipes keep the problem's."""
+    seen = {}
+
+    def build(**params):
+        seen.update(params)
+        raise ProblemSpecError("stop here")  # the ROM is not needed: only what the run receives
+
+    defaults = ProblemDefaults(problem="two-dof", build=build, parameters={"eps": 0.01}, outputs=("x1", "x2"),
+                               per_analysis={"tinf": {"parameters": {"eps": 0.03}, "omega_range": (0.8, 1.3)}})
+    entries = {e.name: e for e in recipe_entries(defaults)}
+    assert "eps = 0.03" in entries["tinf"].help and "default 0.8:1.3" in entries["tinf"].help
+    assert "eps = 0.01" in entries["frc-qo"].help and "default 0.7:1.1" in entries["frc-qo"].help
+    with pytest.raises(ProblemSpecError, match="stop here"):
+        entries["tinf"].run(Study(tmp_path / "a"))
+    assert seen == {"eps": 0.03}
+    with pytest.raises(ProblemSpecError, match="stop here"):
+        entries["tinf"].run(Study(tmp_path / "b"), eps="0.025")
+    assert seen == {"eps": 0.025}
+    seen.clear()
+    with pytest.raises(ProblemSpecError, match="stop here"):
+        entries["frc-qo"].run(Study(tmp_path / "c"))
+    assert seen == {}
