@@ -46,24 +46,8 @@ def test_the_shells_defaults_resolve_against_the_option_schema(pm, recipe):
     assert all(lo <= w <= hi for w in defaults.at)  # isolas simulates inside the window
 
 
-#: Pairs that do not yet run with their defaults, and why (strict: the test fails once they do).
-KNOWN_FAILURES = {
-    ("two-dof", "isolas"): "the branch continued from the cycle simulated at Omega = 0.9884 is the FRC-QO family: "
-                           "it has no collapse test, so it runs into HB2 (Omega = 1.00963) where the cycles "
-                           "collapse, T slides to 0.29 and the torus outputs fail; the run ends failed",
-    ("beam", "tinf"): "the large-period cycles stop with AttributeError 'NoneType' object has no attribute 'size' "
-                      "in contcore_coll/condensed_solver.py (the bordered solver is called without U while an "
-                      "event is located, atlas._locate -> _tangent)",
-}
-
-
-def _pair(problem, recipe):
-    reason = KNOWN_FAILURES.get((problem, recipe))
-    return pytest.param(problem, recipe, marks=pytest.mark.xfail(strict=True, reason=reason) if reason else ())
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("problem, recipe", [_pair(p, r) for p in ("two-dof", "beam") for r in RECIPES])
+@pytest.mark.parametrize("problem, recipe", [(p, r) for p in ("two-dof", "beam") for r in RECIPES])
 def test_the_recipe_runs_with_its_defaults_from_the_command_line(problem, recipe, tmp_path):
     folder = tmp_path / "study"
     assert main(["run", problem, recipe, "--out", str(folder)]) == 0
