@@ -242,6 +242,19 @@ class HarmonicBalance:
         out_cols = (l[None, :] * n + cols[:, None]).ravel()
         return sp.csr_array((block_values.ravel(), (out_rows, out_cols)), shape=(n * m, n * m))
 
+    def d_omega(self, X: np.ndarray, omega: float) -> np.ndarray:
+        """``dR / dOmega`` ``(m, n)`` at the orbit ``X``: ``2 Omega D^2 X M^T + D X C^T + F[D_t x_tau]``."""
+        D = self.basis.derivative
+        out = 2 * omega * (D @ D @ self.mass_product(X)) + D @ self.damping_product(X)
+        if self._velocity:
+            x, v = self.samples(X, omega)
+            rows, cols, values = self._sample_tangents(x, v)[1]
+            x_tau = v / omega
+            dt_xtau = np.zeros_like(x_tau)
+            np.add.at(dt_xtau, (slice(None), rows), (values * x_tau[:, cols].T).T)
+            out = out + self.basis.to_coefficients(dt_xtau)
+        return out
+
     def jacobian(self, X: np.ndarray, omega: float, eps: float):
         """``(J_X, dR/dOmega, dR/deps)``: sparse ``(mn, mn)`` and two ``(mn,)`` vectors."""
         D = self.basis.derivative

@@ -128,9 +128,9 @@ def hill_exponents(delta2, delta1, delta0, omega: float, m: int, n: int, *, n_ei
         q = sp.csc_matrix(delta0 + shift * delta1 + shift**2 * delta2)
         lu = spla.splu(q, permc_spec="COLAMD")
         shifted = sp.csr_array(delta1 + shift * delta2)
-        lam, vectors = _shift_invert(lu.solve, lambda y: shifted @ y, lambda y: delta2 @ y, size, n_eigs, shift)
+        lam, vectors = shift_invert(lu.solve, lambda y: shifted @ y, lambda y: delta2 @ y, size, n_eigs, shift)
         complete = False
-    return _exponents(lam, vectors, lambda p: (delta0 @ p, delta1 @ p, delta2 @ p), omega, m, n, complete)
+    return exponents_from(lam, vectors, lambda p: (delta0 @ p, delta1 @ p, delta2 @ p), omega, m, n, complete)
 
 
 def hill_exponents_matrix_free(linearisation, omega: float, m: int, n: int, *, n_eigs: int = 12,
@@ -160,11 +160,11 @@ def hill_exponents_matrix_free(linearisation, omega: float, m: int, n: int, *, n
             return tuple(a + 1j * b for a, b in zip(*parts))
         return linearisation.apply(p.reshape(shape)).ravel(), delta1(p), delta2(p)
 
-    lam, vectors = _shift_invert(solve, shifted, delta2, m * n, n_eigs, shift)
-    return _exponents(lam, vectors, products, omega, m, n, complete=False)
+    lam, vectors = shift_invert(solve, shifted, delta2, m * n, n_eigs, shift)
+    return exponents_from(lam, vectors, products, omega, m, n, complete=False)
 
 
-def _exponents(lam, vectors, products, omega, m, n, complete) -> HillExponents:
+def exponents_from(lam, vectors, products, omega, m, n, complete) -> HillExponents:
     centres = harmonic_centres(vectors, m, n)
     if complete:
         keep = np.argsort(np.abs(centres), kind="stable")[: 2 * n]
@@ -187,7 +187,7 @@ def _dense(delta2, delta1, delta0, size):
     return lam, vectors[:size]
 
 
-def _shift_invert(solve, shifted, delta2, size, n_eigs, sigma):
+def shift_invert(solve, shifted, delta2, size, n_eigs, sigma):
     """``n_eigs`` eigenvalues nearest ``sigma`` by Arnoldi on ``(A - sigma B)^{-1} B``.
 
     ``(A - sigma B) (y1, y2) = (b1, b2)`` reduces to

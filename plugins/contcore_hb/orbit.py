@@ -29,18 +29,22 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from attrs import frozen
+from attrs import field, frozen
+from attrs.validators import in_
 
 from contcore.errors import ProblemSpecError
 from contcore.problem import Problem, ProblemBuilder, TestResult
 from contcore_hb.balance import HarmonicBalance
+from contcore_hb.factorisation import BalanceFactorisation
 from contcore_hb.fourier import peak
 from contcore_hb.hill import crossing_kinds, crossing_tests, hill_exponents, hill_exponents_matrix_free
 from contcore_hb.linearisation import Linearisation
 from contcore_po.floquet import bifurcation_tests, is_neimark_sacker
 
-#: Larger problems (``n (2 H + 1)`` unknowns) are matrix-free by default.
-MATRIX_FREE_LIMIT = 5000
+#: Larger problems (``n (2 H + 1)`` unknowns) are solved with one factorisation per orbit by default.
+FACTORISED_LIMIT = 5000
+#: The linear algebra of a balance problem (:class:`BalanceSpec`).
+SOLVERS = ("assembled", "factorised", "matrix-free")
 #: A partial-spectrum event is kept if an exponent of its kind has ``|Re lambda| / Omega`` below this.
 ON_AXIS_TOL = 1e-5
 
@@ -61,8 +65,12 @@ class BalanceSpec:
         Shift-invert Hill eigenvalues of large models: the ``n_eigs`` nearest ``shift Omega``
         (:func:`contcore_hb.hill.hill_exponents`).  The shift is off 0, where ``Q(0) = J_X`` is
         singular at every fold.
-    matrix_free : bool
-        Products and the mean-tangent preconditioner instead of the assembled Jacobian
+    solver : {"assembled", "factorised", "matrix-free"}
+        ``"assembled"``: the sparse ``J_X`` factorised by the kernel at every Newton iteration
+        and dense or shift-invert Hill (:func:`contcore_hb.hill.hill_exponents`);
+        ``"factorised"``: one LU of ``Q(sigma)`` per orbit in a nested-dissection order, for
+        Hill and as the preconditioner of the corrector (:mod:`contcore_hb.factorisation`);
+        ``"matrix-free"``: products and the mean-tangent preconditioner, GMRES everywhere
         (:mod:`contcore_hb.linearisation`).
     name : str
         Problem name.
@@ -73,7 +81,7 @@ class BalanceSpec:
     unstable_tol: float = 1e-6
     n_eigs: int = 12
     shift: float = 1e-3
-    matrix_free: bool = False
+    solver: str = field(default="assembled", validator=in_(SOLVERS))
     name: str = "hb"
 
     @property
@@ -102,7 +110,7 @@ def linear_coefficients(system, omega: float, eps: float) -> np.ndarray:
 def harmonic_balance_orbit(system, omega: float, eps: float | None = None, *, harmonics: int = 7,
                            samples: int | None = None, coefficients: np.ndarray | None = None,
                            length: float = 1.0, unstable_tol: float = 1e-6, n_eigs: int = 12,
-                           shift: float = 1e-3, matrix_free: bool | None = None, name: str = "hb") -> Problem:
+                           shift: float = 1e-3, solver: str | None = None, name: str = "hb") -> Problem:
     """The harmonic-balance problem of a forced orbit of ``system`` at ``Omega = omega``.
 
     Parameters
@@ -120,8 +128,9 @@ def harmonic_balance_orbit(system, omega: float, eps: float | None = None, *, ha
         harmonics (truncated or zero-padded to ``H``); default the linear forced response.
     length : float
         Scale ``L`` of the coefficients in the unknowns.
-    matrix_free : bool or None
-        Default: above :data:`MATRIX_FREE_LIMIT` unknowns.
+    solver : str or None
+        See :class:`BalanceSpec`; default ``"factorised"`` above :data:`FACTORISED_LIMIT`
+        unknowns, else ``"assembled"``.
     unstable_tol, n_eigs, shift, name
         See :class:`BalanceSpec`.
     """
@@ -138,9 +147,12 @@ def harmonic_balance_orbit(system, omega: float, eps: float | None = None, *, ha
             f"harmonic_balance_orbit: `coefficients` must have shape (2 H' + 1, n = {system.n}), got {start.shape}")
     X = np.zeros((m, system.n))
     X[: min(m, start.shape[0])] = start[:m]
-    matrix_free = balance.size > MATRIX_FREE_LIMIT if matrix_free is None else bool(matrix_free)
+    if solver is None:
+        solver = "factorised" if balance.size > FACTORISED_LIMIT else "assembled"
+    if solver not in SOLVERS:
+        raise ProblemSpecError(f"harmonic_balance_orbit: `solver` = {solver!r} must be one of {SOLVERS}")
     spec = BalanceSpec(balance=balance, length=float(length), unstable_tol=unstable_tol, n_eigs=int(n_eigs),
-                       shift=float(shift), matrix_free=matrix_free, name=name)
+                       shift=float(shift), solver=solver, name=name)
     return balance_problem(spec, X, omega, eps)
 
 
@@ -163,7 +175,7 @@ def balance_problem(spec: BalanceSpec, X: np.ndarray, omega: float, eps: float) 
         return sp.hstack([jx * (spec.length / scale), sp.csr_array(np.column_stack([d_omega, d_eps]) / scale)],
                          format="csr")
 
-    if spec.matrix_free:
+    if spec.solver == "matrix-free":
         linearised = _LastLinearisation(spec)
 
         def jvp(v, w, d):
@@ -178,11 +190,18 @@ def balance_problem(spec: BalanceSpec, X: np.ndarray, omega: float, eps: float) 
                                                        / spec.length).ravel()
 
         b.add_zero("hb.balance", residual, iall, dim=balance.size, jvp=jvp, preconditioner=preconditioner)
+        exponents = _LastExponents(lambda v: exponents_at(spec, v))
     else:
         b.add_zero("hb.balance", residual, iall, dim=balance.size, jac=jacobian)
+        if spec.solver == "factorised":
+            factorisation = BalanceFactorisation(spec, "hb.balance")
+            b.set_linear_solver(factorisation)
+            exponents = factorisation.exponents
+        else:
+            exponents = _LastExponents(lambda v: exponents_at(spec, v))
     b.add_parameters(("Omega", "eps"), ip)
-    b.add_test("hb.stability", lambda v, d: _stability(spec, v), iall, events=("PD", "SN", "NS"),
-               classify=lambda v, d, event: _classify(spec, v, event))
+    b.add_test("hb.stability", lambda v, d: _stability(spec, v, exponents(v)), iall, events=("PD", "SN", "NS"),
+               classify=lambda v, d, event: _classify(spec, v, exponents(v), event))
     b.set_metadata("hb.harmonics", balance.basis.harmonics)
     b.set_metadata("hb.samples", balance.basis.samples)
     b.set_metadata("hb.length", spec.length)
@@ -204,10 +223,25 @@ class _LastLinearisation:
         return self.value
 
 
+class _LastExponents:
+    """The Hill exponents at the last ``v`` asked for (the test and its classification ask twice)."""
+
+    def __init__(self, compute):
+        self.compute, self.key, self.value = compute, None, None
+
+    def __call__(self, v: np.ndarray):
+        key = np.asarray(v, float).tobytes()
+        if key != self.key:
+            self.key, self.value = key, self.compute(v)
+        return self.value
+
+
 def exponents_at(spec: BalanceSpec, v: np.ndarray):
     """:class:`~contcore_hb.hill.HillExponents` of the orbit ``v = (X / L, Omega, eps)``."""
     X, omega, _ = spec.split(v)
-    if spec.matrix_free:
+    if spec.solver == "factorised":
+        return BalanceFactorisation(spec, "hb.balance").exponents(v)
+    if spec.solver == "matrix-free":
         return hill_exponents_matrix_free(Linearisation(spec.balance, X, omega), omega, spec.balance.basis.size,
                                           spec.balance.n, n_eigs=spec.n_eigs, shift=spec.shift * omega)
     d2, d1, d0 = spec.balance.hill_matrices(X, omega)
@@ -221,9 +255,8 @@ def top_harmonic(X: np.ndarray) -> float:
     return float(np.linalg.norm(X[-2:]) / total) if total > 0 else 0.0
 
 
-def _stability(spec: BalanceSpec, v: np.ndarray) -> TestResult:
+def _stability(spec: BalanceSpec, v: np.ndarray, hill) -> TestResult:
     X, omega, _ = spec.split(v)
-    hill = exponents_at(spec, v)
     if hill.complete:
         tests = bifurcation_tests(hill.multipliers)
         size = 2 * spec.balance.n
@@ -241,8 +274,7 @@ def _stability(spec: BalanceSpec, v: np.ndarray) -> TestResult:
     return TestResult(values=np.array([tests["PD"], tests["SN"], tests["NS"]]), columns=columns)
 
 
-def _classify(spec: BalanceSpec, v: np.ndarray, event: str) -> str | None:
-    hill = exponents_at(spec, v)
+def _classify(spec: BalanceSpec, v: np.ndarray, hill, event: str) -> str | None:
     omega = spec.split(v)[1]
     if hill.complete:
         if event == "NS":

@@ -60,8 +60,8 @@ def test_matrix_free_continuation_follows_the_assembled_one():
 
     settings = Settings(h0=0.02, hmin=0.02, hmax=0.02, max_steps=5, directions=(-1,), krylov_rtol=1e-11,
                         max_krylov=60)
-    runs = [continuation(harmonic_balance_orbit(two_dof(), 1.1, harmonics=5, matrix_free=free, n_eigs=8),
-                         ("Omega",), settings=settings) for free in (False, True)]
+    runs = [continuation(harmonic_balance_orbit(two_dof(), 1.1, harmonics=5, solver=free, n_eigs=8),
+                         ("Omega",), settings=settings) for free in ("assembled", "matrix-free")]
     assembled, free = runs
     assert free.n_points == assembled.n_points == 6
     assert np.allclose(np.array(free.solutions), np.array(assembled.solutions), atol=1e-8)
