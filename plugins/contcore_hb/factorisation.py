@@ -12,9 +12,9 @@ ordering, diagonal pivoting preferred).  That one LU serves
 * **the corrector** of the following continuation steps: the bordered Jacobian
   ``A = [[J_X, B], [R, T]]`` of the atlas (the balance rows and ``X`` columns, and the
   parameter columns, monitor rows and arclength row that the kernel adds, ``q`` of each)
-  is solved by right-preconditioned GMRES (``scipy.sparse.linalg.gmres``) to ``rtol``
-  (1e-12: the accuracy of a direct solve, as the kernel's checklist asks,
-  :mod:`contcore.linear_solver`) with the preconditioner
+  is solved by right-preconditioned GMRES (``scipy.sparse.linalg.gmres``) to the relative
+  residual 1e-12 or the backward error 1e-15 (the accuracy of a direct solve, as the kernel's
+  checklist asks, :mod:`contcore.linear_solver`) with the preconditioner
 
   .. math:: P^{-1} r = \begin{pmatrix} y - Z s \\ s \end{pmatrix}, \quad y = Q^{-1} r_1,
             \quad s = S^{-1} (r_2 - R y), \quad Z = Q^{-1} B, \quad S = T - R Z,
@@ -61,17 +61,21 @@ class BalanceFactorisation:
         Name of the balance zero function.
     refactor_after : int
         GMRES products above which the preconditioner is refactorised at the current point.
-    rtol : float
-        Relative residual of each bordered solve.
+    rtol, backward_tol : float
+        A bordered solve stops at the relative residual ``rtol`` or at the normwise backward
+        error ``|r| / (|A|_F |y| + |b|) = backward_tol`` (that of a direct solve; the
+        corrections late in Newton's iteration have ``|b|`` far below ``|A| |y|``).
     """
 
-    def __init__(self, spec, function: str, refactor_after: int = 12, rtol: float = 1e-12):
+    def __init__(self, spec, function: str, refactor_after: int = 12, rtol: float = 1e-12,
+                 backward_tol: float = 1e-15):
         self.spec, self.function = spec, function
-        self.refactor_after, self.rtol = int(refactor_after), float(rtol)
+        self.refactor_after, self.rtol, self.backward_tol = int(refactor_after), float(rtol), float(backward_tol)
         self.blocks = HarmonicBlocks(spec.balance)
         self._factor: _Factor | None = None
         self._values = (None, None)
         self._hill = (None, None)
+        self._last_vectors = None
         self.factorisations = self.hill_solves = self.gmres_products = self.solves = 0
 
     # -- matrices at one orbit ---------------------------------------------------------
@@ -114,23 +118,48 @@ class BalanceFactorisation:
         sigma = spec.shift * omega
         factor = self.factorise(v)
         unscale = spec.length / spec.force_scale
-        delta0, delta1 = (blocks.matrix(d) for d in self.values(v))
-        delta2 = blocks.matrix(blocks.mass_values())
-        shifted = sp.csr_array(delta1 + sigma * delta2)
+        delta0 = blocks.matrix(self.values(v)[0])
+        balance = spec.balance
+        m, n = balance.basis.size, balance.n
+        if balance.velocity_dependent:
+            damping = blocks.matrix(self.values(v)[1])
+
+            def delta1(p):
+                return blocks.from_blocked(damping @ blocks.to_blocked(p))
+        else:  # Delta_1 = 2 Omega D (x) M + I (x) C: two products with n x n matrices
+            def delta1(p):
+                P = p.reshape(m, n)
+                return (2 * omega * (balance.basis.derivative @ balance.mass_product(P))
+                        + balance.damping_product(P)).ravel()
+
+        def delta2(p):
+            return balance.mass_product(p.reshape(m, n)).ravel()
 
         def solve(r):
             return blocks.from_blocked(factor.lu.solve(blocks.to_blocked(r)) * unscale)
 
-        def along(matrix):
-            return lambda p: blocks.from_blocked(matrix @ blocks.to_blocked(p))
+        def products(p):
+            if np.iscomplexobj(p):
+                parts = [products(p.real), products(p.imag)]
+                return tuple(a + 1j * b for a, b in zip(*parts))
+            return blocks.from_blocked(delta0 @ blocks.to_blocked(p)), delta1(p), delta2(p)
 
-        m, n = spec.balance.basis.size, spec.balance.n
         self.hill_solves += 1
-        lam, vectors = shift_invert(solve, along(shifted), along(delta2), m * n, spec.n_eigs, sigma)
-        products = (along(delta0), along(delta1), along(delta2))
-        hill = exponents_from(lam, vectors, lambda p: tuple(f(p) for f in products), omega, m, n, complete=False)
+        lam, vectors = shift_invert(solve, lambda p: delta1(p) + sigma * delta2(p), delta2, m * n, spec.n_eigs,
+                                    sigma, v0=self._start_vector(m * n), full=True)
+        self._last_vectors = vectors
+        hill = exponents_from(lam, vectors[: m * n], products, omega, m, n, complete=False)
         self._hill = (key, hill)
         return hill
+
+    def _start_vector(self, size: int):
+        """Arnoldi's start: the real part of the sum of the last orbit's eigenvectors (they
+        change little along a branch), normalised; ``None`` (the default start) at the first."""
+        if self._last_vectors is None or self._last_vectors.shape[0] != 2 * size:
+            return None
+        start = np.real(self._last_vectors.sum(axis=1))
+        norm = np.linalg.norm(start)
+        return start / norm if norm > 0 else None
 
     # -- the bordered solver (contcore.linear_solver checklist) --------------------------
     def __call__(self, system, U, row, residual=None):
@@ -189,6 +218,8 @@ class _BorderedSolve:
         self.z = factor.lu.solve(self.border) if self.border.size else self.border
         schur = self.corner - self.lower_b @ self.z
         self.schur = sla.lu_factor(schur, check_finite=True)
+        self.norm = np.sqrt(sum(np.sum(np.square(a)) for a in (
+            self.jacobian.data, self.border, self.lower_b, self.corner)))
 
     def _split(self, y):
         return y[: self.h_rows.size], y[self.h_rows.size :]
@@ -205,11 +236,17 @@ class _BorderedSolve:
         return np.concatenate([y - self.z @ s, s])
 
     def _gmres(self, b):
+        """GMRES to ``|r| <= max(rtol |b|, eta (|A|_F |y| + |b|))``, checked on the true residual."""
+        owner = self.owner
         op = spla.LinearOperator((self.size, self.size), dtype=float,
                                  matvec=lambda w: self._apply(self._precondition(w)))
-        w, info = spla.gmres(op, b, rtol=self.owner.rtol, atol=0.0, restart=self.owner.refactor_after,
-                             maxiter=1)
-        return info == 0, self._precondition(w)
+        nb = np.linalg.norm(b)
+        guess = np.linalg.norm(self._precondition(b))
+        w, info = spla.gmres(op, b, rtol=owner.rtol, atol=owner.backward_tol * (self.norm * guess + nb),
+                             restart=owner.refactor_after, maxiter=1)
+        y = self._precondition(w)
+        r = np.linalg.norm(b - self._apply(y))
+        return r <= 10 * max(owner.rtol * nb, owner.backward_tol * (self.norm * np.linalg.norm(y) + nb)), y
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """``A^{-1} rhs`` to the relative residual ``rtol`` (module docstring)."""

@@ -15,7 +15,7 @@ import attrs
 import numpy as np
 
 from contcore.atlas import Settings
-from contcore.errors import ProblemSpecError
+from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.study import Study
 from contcore_hb.orbit import harmonic_balance_orbit, linear_coefficients
 
@@ -39,7 +39,8 @@ def default_length(system, omega_range, eps: float) -> float:
 
 def frc_po_hb(study: Study, system, omega_range, *, eps: float | None = None, harmonics: int = 7,
               samples: int | None = None, name: str = "frc_po_hb", length: float | None = None,
-              n_eigs: int = 12, settings: Settings | None = None, ends: tuple = ("lo", "hi")) -> list:
+              n_eigs: int = 12, solver: str | None = None, settings: Settings | None = None,
+              ends: tuple = ("lo", "hi")) -> list:
     """Periodic orbits of ``system`` over ``Omega in omega_range`` by harmonic balance.
 
     Parameters
@@ -56,6 +57,8 @@ def frc_po_hb(study: Study, system, omega_range, *, eps: float | None = None, ha
         Scale of the coefficients (default :func:`default_length`).
     n_eigs : int
         Hill eigenvalues near 0 of models too large for the dense Hill problem.
+    solver : str or None
+        Linear algebra (:class:`~contcore_hb.orbit.BalanceSpec`; default by size).
     settings : Settings or None
         Continuation settings (default :data:`HB_SETTINGS`; the direction is set per run).
     ends : tuple of {"lo", "hi"}
@@ -65,7 +68,10 @@ def frc_po_hb(study: Study, system, omega_range, *, eps: float | None = None, ha
     -------
     list of str
         The run names, each with ``amp.<output>``, ``hb.top``, ``n_unstable`` and
-        ``multipliers`` columns and SN / NS / PD points.
+        ``multipliers`` columns and SN / NS / PD points.  A run whose linear algebra fails
+        (GMRES or Arnoldi in Hill's method or in the corrector:
+        :class:`~contcore.errors.ConvergenceError`) is kept as the kernel stored it, ``failed``
+        with its points and an MX label at the last one, and the next end is still run.
     """
     lo, hi = map(float, omega_range)
     if not 0 < lo < hi:
@@ -79,10 +85,14 @@ def frc_po_hb(study: Study, system, omega_range, *, eps: float | None = None, ha
     for end in ends:
         start, direction, suffix = (lo, 1, "up") if end == "lo" else (hi, -1, "down")
         problem = harmonic_balance_orbit(system, start, eps, harmonics=harmonics, samples=samples, length=length,
-                                         n_eigs=n_eigs, name=f"{system.name}:full-po-hb")
+                                         n_eigs=n_eigs, solver=solver, name=f"{system.name}:full-po-hb")
         run = f"{name}.{suffix}"
-        branch = study.run(run, problem, ("Omega",), bounds={"Omega": (lo, hi)},
-                           settings=attrs.evolve(base, directions=(direction,)))
-        log.info("%s: %d points, %s", run, branch.n_points, branch.message)
+        try:
+            branch = study.run(run, problem, ("Omega",), bounds={"Omega": (lo, hi)},
+                               settings=attrs.evolve(base, directions=(direction,)))
+        except ConvergenceError as exc:
+            log.warning("%s failed (%s); its points are kept", run, exc)
+        else:
+            log.info("%s: %d points, %s", run, branch.n_points, branch.message)
         names.append(run)
     return names

@@ -34,6 +34,7 @@ import scipy.sparse.linalg as spla
 from attrs import field, frozen
 
 from contcore.arrays import readonly
+from contcore.errors import ConvergenceError
 
 #: Largest Hill problem (``n (2 H + 1)`` unknowns) solved densely.
 DENSE_LIMIT = 800
@@ -164,10 +165,16 @@ def hill_exponents_matrix_free(linearisation, omega: float, m: int, n: int, *, n
     return exponents_from(lam, vectors, products, omega, m, n, complete=False)
 
 
-def exponents_from(lam, vectors, products, omega, m, n, complete) -> HillExponents:
+def exponents_from(lam, vectors, products, omega, m, n, complete, count=None) -> HillExponents:
+    """The exponents among Hill eigenpairs ``(lam, vectors)`` (``(m n, k)``, harmonic-major).
+
+    ``complete``: the ``count`` (default ``2 n``, a second-order system) of smallest
+    ``|kappa|``; else one per family.  ``products(p)`` gives ``(Delta_0 p, Delta_1 p,
+    Delta_2 p)`` for the residuals.
+    """
     centres = harmonic_centres(vectors, m, n)
     if complete:
-        keep = np.argsort(np.abs(centres), kind="stable")[: 2 * n]
+        keep = np.argsort(np.abs(centres), kind="stable")[: 2 * n if count is None else int(count)]
     else:
         keep = _one_per_family(lam, centres, omega)
     lam, vectors, centres = lam[keep], vectors[:, keep], centres[keep]
@@ -187,8 +194,13 @@ def _dense(delta2, delta1, delta0, size):
     return lam, vectors[:size]
 
 
-def shift_invert(solve, shifted, delta2, size, n_eigs, sigma):
+def shift_invert(solve, shifted, delta2, size, n_eigs, sigma, v0=None, full=False):
     """``n_eigs`` eigenvalues nearest ``sigma`` by Arnoldi on ``(A - sigma B)^{-1} B``.
+
+    Returns the eigenvalues and the ``P`` halves of the eigenvectors (``full``: the whole
+    companion vectors ``(P, lambda P)``).  ``v0`` (length ``2 size``) starts the Arnoldi
+    iteration (default the normalised ones vector), e.g. from the eigenvectors of a nearby
+    orbit.
 
     ``(A - sigma B) (y1, y2) = (b1, b2)`` reduces to
     ``Q(sigma) y1 = -(b2 + (Delta_1 + sigma Delta_2) b1)``, ``y2 = sigma y1 + b1``; ``solve``
@@ -200,9 +212,13 @@ def shift_invert(solve, shifted, delta2, size, n_eigs, sigma):
         return np.concatenate([y1, sigma * y1 + b1])
 
     op = spla.LinearOperator((2 * size, 2 * size), matvec=apply, dtype=float)
-    theta, vectors = spla.eigs(op, k=min(n_eigs, 2 * size - 2), which="LM",
-                               v0=np.ones(2 * size) / np.sqrt(2 * size))
-    return sigma + 1.0 / theta, vectors[:size]
+    start = np.ones(2 * size) / np.sqrt(2 * size) if v0 is None else np.asarray(v0, float)
+    try:
+        theta, vectors = spla.eigs(op, k=min(n_eigs, 2 * size - 2), which="LM", v0=start)
+    except spla.ArpackNoConvergence as exc:
+        raise ConvergenceError(f"Hill's method: shift-invert Arnoldi found {len(exc.eigenvalues)} of "
+                               f"{n_eigs} eigenvalues near sigma = {sigma:.4g} ({exc})") from None
+    return sigma + 1.0 / theta, (vectors if full else vectors[:size])
 
 
 def _one_per_family(lam, centres, omega, tol=1e-6):
