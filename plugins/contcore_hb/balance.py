@@ -38,7 +38,7 @@ def _sparse(a) -> sp.csr_array:
     return sp.csr_array(a) if sp.issparse(a) else sp.csr_array(np.asarray(a, float))
 
 
-def _merged(tangents, n: int):
+def merged(tangents, n: int):
     """``(rows, cols, values (nnz, N))`` of sample tangents (COO) on the union of their patterns."""
     lengths = [t.nnz for t in tangents]
     linear = np.concatenate([t.row.astype(np.int64) * n + t.col for t in tangents])
@@ -47,6 +47,21 @@ def _merged(tangents, n: int):
     np.add.at(values, (where, np.repeat(np.arange(len(tangents)), lengths)),
               np.concatenate([t.data for t in tangents]))
     return pattern // n, pattern % n, values
+
+
+def block_matrix(rows, cols, values, basis: FourierBasis, n: int, weights=None) -> sp.csr_array:
+    """``[G]_H`` (harmonic-major, ``(m n, m n)``) of the sampled ``G(tau_j)``, values ``(nnz, N)``
+    on the pattern ``(rows, cols)``: block ``(k, l)`` is ``sum_j A_kj G(tau_j) E_jl``."""
+    m, N = basis.size, basis.samples
+    if rows.size == 0:
+        return sp.csr_array((n * m, n * m))
+    if weights is None:
+        weights = basis.analysis.T[:, :, None] * basis.synthesis[:, None, :]
+    block_values = values @ weights.reshape(N, m * m)  # (nnz, m^2), column k m + l
+    k, l = np.divmod(np.arange(m * m), m)
+    out_rows = (k[None, :] * n + rows[:, None]).ravel()
+    out_cols = (l[None, :] * n + cols[:, None]).ravel()
+    return sp.csr_array((block_values.ravel(), (out_rows, out_cols)), shape=(n * m, n * m))
 
 
 @frozen(kw_only=True, eq=False)
@@ -217,8 +232,8 @@ class HarmonicBalance:
         """
         if type(self.system).internal_force_jacobian is not MechanicalSystem.internal_force_jacobian:
             pairs = [self.system.internal_force_jacobian(x[j], v[j]) for j in range(x.shape[0])]
-            return (_merged([sp.coo_array(p[0]) for p in pairs], self.n),
-                    _merged([sp.coo_array(p[1]) for p in pairs], self.n))
+            return (merged([sp.coo_array(p[0]) for p in pairs], self.n),
+                    merged([sp.coo_array(p[1]) for p in pairs], self.n))
         z = np.concatenate([x.T, v.T])  # (2n, N)
         values = []
         for tensor in self.system.nonlinearity:
@@ -233,14 +248,7 @@ class HarmonicBalance:
 
     def _blocks(self, rows, cols, values, weights) -> sp.csr_array:
         """``[G]_H`` from the values ``(nnz, N)`` of ``G(tau_j)`` on the pattern ``(rows, cols)``."""
-        n, m, N = self.n, self.basis.size, self.basis.samples
-        if rows.size == 0:
-            return sp.csr_array((n * m, n * m))
-        block_values = values @ weights.reshape(N, m * m)  # (nnz, m^2), column k m + l
-        k, l = np.divmod(np.arange(m * m), m)
-        out_rows = (k[None, :] * n + rows[:, None]).ravel()
-        out_cols = (l[None, :] * n + cols[:, None]).ravel()
-        return sp.csr_array((block_values.ravel(), (out_rows, out_cols)), shape=(n * m, n * m))
+        return block_matrix(rows, cols, values, self.basis, self.n, weights)
 
     def d_omega(self, X: np.ndarray, omega: float) -> np.ndarray:
         """``dR / dOmega`` ``(m, n)`` at the orbit ``X``: ``2 Omega D^2 X M^T + D X C^T + F[D_t x_tau]``."""
