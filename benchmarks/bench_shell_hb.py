@@ -1,12 +1,21 @@
-"""The shell's full-system FRC-PO over [144, 153] by harmonic balance (matrix-free, Hill stability).
+"""The shell's full-system FRC-PO over [144, 153] by harmonic balance (Hill stability).
 
-``contcore_hb.frc_po_hb`` on the 1320-DOF shell with ``H`` harmonics (default 5; alias-free
-``N = 4 H + 1`` samples for the cubic force), the mean-tangent preconditioned GMRES corrector
-and Hill exponents near 0 by shift-invert Arnoldi.  Prints per point ``Omega``,
-``amp.z_out1``, ``n_unstable``, ``hb.top`` and the elapsed time, then the special points and
-the totals.
+``contcore_hb.frc_po_hb`` on the 1320-DOF shell from 144 upwards with ``H`` harmonics
+(alias-free ``N = 4 H + 1`` samples for the cubic force) and the linear algebra ``solver``:
 
-Run: ``nice python benchmarks/bench_shell_hb.py [H] [max_steps]`` (about 2 GB of memory).
+* ``factorised`` (default for this size): one sparse LU of ``Q(sigma)`` per orbit in the
+  nested-dissection DOF-major order (contcore_hb.factorisation), used by Hill's shift-invert
+  and as the preconditioner of the corrector's GMRES;
+* ``matrix-free``: products, the mean-tangent preconditioner, GMRES inside every Hill product.
+
+Prints per point the wall and CPU (process) time, ``Omega``, ``amp.z_out1``, ``n_unstable``,
+``hb.top``, and for ``factorised`` the counts of LU factorisations, Hill eigen-solves, bordered
+solves and GMRES products; then the special points and the totals.  CPU time is the number
+to compare on a shared machine (wall time includes the other processes' share).
+
+Run: ``nice python benchmarks/bench_shell_hb.py [H] [max_steps] [solver] [hmax]``, e.g.
+``... 3 5 factorised`` and ``... 3 5 matrix-free`` for an A/B pair of the first five steps
+(about 2 GB of memory).
 """
 
 import os
@@ -21,31 +30,44 @@ import attrs  # noqa: E402
 
 from contcore import Settings, Study  # noqa: E402
 from contcore_hb import frc_po_hb  # noqa: E402
+from contcore_hb.frc import default_length  # noqa: E402
 from contcore_shell.shell_model import shell  # noqa: E402
 
-SETTINGS = Settings(h0=0.05, hmin=1e-6, hmax=0.5, max_steps=400, newton_tol=1e-8, krylov_rtol=1e-8,
+#: Larger steps than frc_po_hb's default, and ``L`` 4x its default (the peak is two decades above
+#: the response at the window's ends); 8 Hill exponents near the axis (modes 1 and 2 and their
+#: nearest neighbours).
+SETTINGS = Settings(h0=0.05, hmin=1e-6, hmax=1.0, max_steps=600, newton_tol=1e-8, krylov_rtol=1e-8,
                     max_krylov=100)
 
 
-def main(harmonics: int = 5, max_steps: int = 400):
+def main(harmonics: int = 3, max_steps: int = 600, solver: str = "factorised", hmax: float = 1.0):
     system = shell()
-    t0 = time.perf_counter()
+    wall0, cpu0 = time.perf_counter(), time.process_time()
+    counters = {}
 
     def progress(run, point):
         c = point.columns
-        print(f"{time.perf_counter() - t0:8.1f} s  Omega {point.params['Omega']:.5f}  amp {c['amp.z_out1']:.4e}  "
-              f"unstable {c['n_unstable']}  top {c['hb.top']:.2e}", flush=True)
+        linear = run.problem0.linear_solver
+        extra = (f"  LU {linear.factorisations}  Hill {linear.hill_solves}  solves {linear.solves}  "
+                 f"products {linear.gmres_products}") if linear is not None else ""
+        counters["last"] = extra
+        print(f"{time.perf_counter() - wall0:8.1f} s  cpu {time.process_time() - cpu0:7.1f} s  "
+              f"Omega {point.params['Omega']:.5f}  amp {c['amp.z_out1']:.4e}  unstable {c['n_unstable']}  "
+              f"top {c['hb.top']:.2e}{extra}", flush=True)
 
     with tempfile.TemporaryDirectory() as folder:
         study = Study(folder, save_every=10_000, progress=progress)
-        runs = frc_po_hb(study, system, (144.0, 153.0), harmonics=harmonics, ends=("lo",),
-                         settings=attrs.evolve(SETTINGS, max_steps=max_steps))
+        length = 4 * default_length(system, (144.0, 153.0), system.eps)
+        runs = frc_po_hb(study, system, (144.0, 153.0), harmonics=harmonics, ends=("lo",), length=length,
+                         n_eigs=8, solver=solver, settings=attrs.evolve(SETTINGS, max_steps=max_steps, hmax=hmax))
         branch = study.load(runs[0])
-        elapsed = time.perf_counter() - t0
-        print(f"H = {harmonics}: {branch.n_points} points in {elapsed:.0f} s; {branch.message}")
+        print(f"H = {harmonics}, {solver}: {branch.n_points} points in {time.perf_counter() - wall0:.0f} s wall, "
+              f"{time.process_time() - cpu0:.0f} s CPU; {branch.status}: {branch.message}")
+        print(f"  counters {branch.counters if hasattr(branch, 'counters') else ''}{counters.get('last', '')}")
         for p in branch.special_points:
             print(f"  {p.kind:3s} Omega = {p.params['Omega']:.6f}")
 
 
 if __name__ == "__main__":
-    main(*(int(a) for a in sys.argv[1:]))
+    args = sys.argv[1:]
+    main(*(int(a) for a in args[:2]), *args[2:3], *(float(a) for a in args[3:4]))

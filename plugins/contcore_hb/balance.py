@@ -39,7 +39,15 @@ def _sparse(a) -> sp.csr_array:
 
 
 def merged(tangents, n: int):
-    """``(rows, cols, values (nnz, N))`` of sample tangents (COO) on the union of their patterns."""
+    """``(rows, cols, values (nnz, N))`` of sample tangents (COO) on the union of their patterns.
+
+    Tangents assembled on one fixed pattern (a finite-element model's) share their index
+    arrays: their values are stacked as they are.
+    """
+    first = tangents[0]
+    if all(t.nnz == first.nnz and np.array_equal(t.row, first.row) and np.array_equal(t.col, first.col)
+           for t in tangents[1:]):
+        return first.row.astype(np.int64), first.col.astype(np.int64), np.stack([t.data for t in tangents], axis=1)
     lengths = [t.nnz for t in tangents]
     linear = np.concatenate([t.row.astype(np.int64) * n + t.col for t in tangents])
     pattern, where = np.unique(linear, return_inverse=True)

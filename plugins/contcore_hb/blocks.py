@@ -100,21 +100,32 @@ class HarmonicBlocks:
         return out
 
     def values(self, X: np.ndarray, omega: float):
-        """``(Delta_0, Delta_1)`` block values ``(nnz(P), m, m)`` at the orbit ``X`` (module docstring)."""
+        """``(Delta_0, Delta_1)`` block values ``(nnz(P), m, m)`` at the orbit ``X`` (module docstring).
+
+        Each is one matrix product: the per-entry values ``(M, C, K, K_t(tau_s))`` times the
+        ``m x m`` weights ``(Omega^2 D^2, Omega D, I, W_s)`` (and ``(M, C, D_t)`` times
+        ``(2 Omega D, I, W_s)``).
+        """
         b, m = self.balance, self.balance.basis.size
         x, v = b.samples(X, omega)
         stiffness, damping = b._sample_tangents(x, v)
         self.slots(damping[0], damping[1])  # extends the pattern first if need be
         kt = self._tangent_values(self.slots(stiffness[0], stiffness[1]), stiffness[2])
-        D = self._D
-        eye = np.eye(m)
-        delta0 = (self._mass[:, None, None] * (omega**2 * D @ D) + self._damping[:, None, None] * (omega * D)
-                  + self._stiffness[:, None, None] * eye + (kt @ self._weights).reshape(-1, m, m))
-        delta1 = self._mass[:, None, None] * (2 * omega * D) + self._damping[:, None, None] * eye
+        D, eye = self._D, np.eye(m)
+        linear = np.stack([(omega**2 * D @ D).ravel(), (omega * D).ravel(), eye.ravel()])
+        entries = [np.column_stack([self._mass, self._damping, self._stiffness]), kt]
+        weights = [linear, self._weights]
         if b.velocity_dependent:
             dt = self._tangent_values(self.slots(damping[0], damping[1]), damping[2])
-            delta0 = delta0 + omega * (dt @ self._weights_d).reshape(-1, m, m)
-            delta1 = delta1 + (dt @ self._weights).reshape(-1, m, m)
+            entries.append(dt)
+            weights.append(omega * self._weights_d)
+        delta0 = (np.concatenate(entries, axis=1) @ np.concatenate(weights)).reshape(-1, m, m)
+        entries1 = [np.column_stack([self._mass, self._damping])]
+        weights1 = [np.stack([(2 * omega * D).ravel(), eye.ravel()])]
+        if b.velocity_dependent:
+            entries1.append(dt)
+            weights1.append(self._weights)
+        delta1 = (np.concatenate(entries1, axis=1) @ np.concatenate(weights1)).reshape(-1, m, m)
         return delta0, delta1
 
     def mass_values(self) -> np.ndarray:
