@@ -30,12 +30,12 @@ import attrs
 import numpy as np
 
 from contcore.plotting import plot_branch, save_figure
+from contcore_hb import frc_po_hb
+from contcore_hb.frc import HB_SETTINGS
 from contcore_recipes.figures import fresh_study
 from contcore_recipes.frc import PO_SETTINGS, frc_po
 from contcore_recipes.full_system import frc_gap
 from contcore_shell import shell
-from contcore_hb import frc_po_hb
-from contcore_hb.frc import HB_SETTINGS
 from contcore_shell.full_frc import SHOOTING_SETTINGS, frc_po_shooting
 from contcore_ssm import reduce
 

@@ -6,8 +6,11 @@ comparably, spec harmonic_balance.md §1 "Continuation"), and the parameters ``O
 ``eps``.  The zero function ``hb.balance`` is the residual of
 :class:`~contcore_hb.balance.HarmonicBalance` divided by ``L k_ref`` (``k_ref`` the largest
 diagonal entry of ``K``: the equations become dimensionless, of the size of ``X / L``) with
-its analytic sparse Jacobian, or for large models its products and a mean-tangent
-preconditioner (:mod:`contcore_hb.linearisation`; the atlas then corrects by GMRES).  The forcing fixes the phase, so there is no phase condition.
+its analytic sparse Jacobian; for large models (``solver="factorised"``) the bordered
+Jacobian is solved by GMRES preconditioned with the one LU per orbit that Hill's method uses
+(:mod:`contcore_hb.factorisation`), or (``solver="matrix-free"``) from products and a
+mean-tangent preconditioner (:mod:`contcore_hb.linearisation`).  The forcing fixes the
+phase, so there is no phase condition.
 
 The test function ``hb.stability`` computes the Floquet exponents by Hill's method
 (:mod:`contcore_hb.hill`) and records per point
