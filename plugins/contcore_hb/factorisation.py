@@ -27,6 +27,13 @@ ordering, diagonal pivoting preferred).  That one LU serves
   a solve that fails with a fresh factorisation raises
   :class:`~contcore.errors.ConvergenceError` (the run then ends failed, its points kept).
 
+Against the kernel's checklist (:mod:`contcore.linear_solver`): a bordered Jacobian that GMRES
+cannot solve with a fresh factorisation raises instead of returning ``None`` (a forced orbit's
+branch has no branch points; a singular ``A`` there means a failed run, not a step to halve);
+and a solve depends on which orbit's LU preconditions it, i.e. on the run's history, so one run
+repeats bit for bit but a lone call need not equal the default solver's to the last bit (it
+agrees to the stopping tolerance, ``test_factorisation.py``).
+
 Counters (``factorisations``, ``hill_solves``, ``gmres_products``, ``solves``) are kept for the
 benchmarks.
 """

@@ -52,3 +52,27 @@ def test_factorised_continuation_follows_the_assembled_one():
     assert np.allclose(np.array(factorised.solutions), np.array(assembled.solutions), atol=1e-9)
     assert np.array_equal(factorised.column("n_unstable"), assembled.column("n_unstable"))
     assert np.all(factorised.column("hill.residual") < 1e-10)
+
+
+@pytest.mark.slow
+def test_shell_factorised_hill_exponents_are_the_assembled_ones():
+    """Shell, H = 2, at 10 x the linear response at 146 (a nonlinear tangent): the 8 exponents
+    nearest the shift from the blocked nested-dissection LU equal those of the assembled
+    harmonic-major Hill matrices (COLAMD LU), each with a small residual."""
+    from contcore_hb.factorisation import BalanceFactorisation
+    from contcore_hb.hill import hill_exponents
+    from contcore_hb.orbit import BalanceSpec, linear_coefficients
+    from contcore_shell.shell_model import shell
+
+    system = shell()
+    balance = HarmonicBalance.of(system, 2)
+    X = np.zeros((5, system.n))
+    X[:3] = 10 * linear_coefficients(system, 146.0, system.eps)
+    spec = BalanceSpec(balance=balance, n_eigs=8, solver="factorised")
+    v = np.concatenate([X.ravel(), [146.0, system.eps]])
+    factorised = BalanceFactorisation(spec, "hb.balance").exponents(v)
+    d2, d1, d0 = balance.hill_matrices(X, 146.0)
+    free = hill_exponents(d2, d1, d0, 146.0, 5, system.n, n_eigs=8, shift=spec.shift * 146.0, dense=False)
+    assert factorised.exponents.size == free.exponents.size >= 4
+    assert np.allclose(factorised.exponents, free.exponents, rtol=1e-9, atol=1e-9 * 146.0)
+    assert np.max(factorised.residuals) < 1e-8  # measured 2.4e-9
