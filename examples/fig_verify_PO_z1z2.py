@@ -31,7 +31,7 @@ import numpy as np
 
 from contcore.plotting import plot_branch, save_figure
 from contcore_hb import frc_po_hb
-from contcore_hb.frc import HB_SETTINGS
+from contcore_hb.frc import HB_SETTINGS, default_length
 from contcore_recipes.figures import fresh_study
 from contcore_recipes.frc import PO_SETTINGS, frc_po
 from contcore_recipes.full_system import frc_gap
@@ -74,7 +74,12 @@ def draw(out: Path, po, full, method: str = "shooting", harmonics: int | None = 
     return figures
 
 
-def main(out_dir, quick: bool = False, method: str = "shooting", harmonics: int = 3) -> dict:
+def main(out_dir, quick: bool = False) -> dict:
+    """The paper's figure with full-system shooting (:func:`compute`)."""
+    return compute(out_dir, quick)
+
+
+def compute(out_dir, quick: bool = False, method: str = "shooting", harmonics: int = 3) -> dict:
     """Write ``verify_PO_z1z2_<output>.png``; return the full points, their gaps to the ROM and timings.
 
     ``method``: ``"shooting"`` or ``"hb"`` (with ``harmonics``) for the full system.
@@ -96,7 +101,10 @@ def main(out_dir, quick: bool = False, method: str = "shooting", harmonics: int 
         runs = frc_po_shooting(study, system, window, steps_per_period=200, settings=settings)
     else:
         settings = attrs.evolve(HB_SETTINGS, h0=0.05, hmax=1.0, max_steps=2 if quick else HB_SETTINGS.max_steps)
-        runs = frc_po_hb(study, system, window, harmonics=harmonics, n_eigs=8, settings=settings, ends=("lo",))
+        # the peak is two decades above the response at 144: L = 4 x the default keeps the steps long
+        length = 4 * default_length(system, window, system.eps)
+        runs = frc_po_hb(study, system, window, harmonics=harmonics, n_eigs=8, length=length, settings=settings,
+                         ends=("lo",))
     shooting_seconds = time.perf_counter() - started
     full = study.load(runs[0])
     figures = draw(out, po, full, method, harmonics)
@@ -115,7 +123,7 @@ if __name__ == "__main__":
     parser.add_argument("--method", choices=sorted(METHODS), default="shooting", help="full-system method")
     parser.add_argument("--harmonics", type=int, default=3, help="harmonics of --method hb")
     args = parser.parse_args()
-    result = main(args.out, quick=args.quick, method=args.method, harmonics=args.harmonics)
+    result = compute(args.out, quick=args.quick, method=args.method, harmonics=args.harmonics)
     print(f"SSM reduction + FRC-PO {result['ssm_seconds']:.1f} s; {args.method} FRC {result['shooting_seconds']:.1f} s "
           f"({result['full'].n_points} points; {result['message']})")
     print(f"amplitude gap to the ROM curve: max {np.max(result['gaps']):.2e}, median {np.median(result['gaps']):.2e}")
