@@ -34,7 +34,7 @@ from contcore.problem import Problem, ProblemBuilder, TestResult
 from contcore_hb.balance import block_matrix, merged
 from contcore_hb.fourier import FourierBasis, peak
 from contcore_hb.hill import DENSE_LIMIT, crossing_tests, exponents_from
-from contcore_po.floquet import bifurcation_tests, is_neimark_sacker
+from contcore_model.cycle_stability import bifurcation_tests, is_neimark_sacker
 
 
 class FieldBalance:
