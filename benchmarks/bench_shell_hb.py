@@ -13,6 +13,9 @@ Prints per point the wall and CPU (process) time, ``Omega``, ``amp.z_out1``, ``n
 solves and GMRES products; then the special points and the totals.  CPU time is the number
 to compare on a shared machine (wall time includes the other processes' share).
 
+Measured (docs/benchmarks.md): ``3 600 factorised`` runs the whole window, 115 points, 4 SN and
+2 NS, in 550 s of wall time (366 s CPU) at load 4-7.
+
 Run: ``nice python benchmarks/bench_shell_hb.py [H] [max_steps] [solver] [hmax]``, e.g.
 ``... 3 5 factorised`` and ``... 3 5 matrix-free`` for an A/B pair of the first five steps
 (about 2 GB of memory).
