@@ -43,7 +43,8 @@ import attrs  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
-from contcore.atlas import Continuation, Settings, continuation  # noqa: E402
+from contcore.atlas import Continuation, continuation  # noqa: E402
+from contcore.settings import Settings  # noqa: E402
 from contcore.switching import switch_at_branch_point  # noqa: E402
 from contcore_ep import equilibrium_problem  # noqa: E402
 from contcore_model.vector_field import VectorField  # noqa: E402

@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from contcore.atlas import Settings
 from contcore.errors import ProblemSpecError
+from contcore.settings import Settings
 from contcore.study import Study
 from contcore_po import cycle_fold_curve, pd_curve
 from contcore_recipes.concurrent_runs import RunJob, run_jobs

@@ -2,13 +2,16 @@
 
 import json
 import random
+import shutil
 import subprocess
 import sys
 import time
+from pathlib import Path
 
+import numpy as np
 import pytest
 
-from contcore import Study, __version__
+from contcore import ProblemSpecError, Study, __version__
 from contcore.cli import main, parse_settings, parse_value
 
 
@@ -125,6 +128,39 @@ def test_plot_writes_the_requested_columns(study, tmp_path):
     target = tmp_path / "x2.png"
     assert main(["plot", str(study), "--x", "Omega", "--y", "amp.x2", "--out", str(target)]) == 0
     assert target.stat().st_size > 10_000
+
+
+def test_plot_defaults_are_the_axes_the_problem_declares(study, capsys):
+    """two-dof declares figure=("Omega", "amp.x1") in its ProblemEntry; the CLI hard-codes neither."""
+    assert main(["plot", str(study)]) == 0
+    written = capsys.readouterr().out.strip().removeprefix("figure: ")
+    assert written == str(study / "figures" / "Omega_x1.png")
+
+
+def test_continue_from_an_sn_label_with_two_parameters_runs_its_fold_curve(study, capsys, tmp_path):
+    """``contcore continue`` is Study.continue_from: SN of the FRC-PO + (Omega, eps) -> the fold curve,
+    which starts at the SN and on which eps moves (a curve in the parameter plane)."""
+    study = Path(shutil.copytree(study, tmp_path / "copy"))  # the module's study keeps its one run
+    manifest = json.loads((study / "frc_po" / "run.json").read_text())
+    sn = next(p for p in manifest["special_points"] if p["type"] == "SN")
+    assert main(["continue", str(study / "frc_po"), "--label", str(sn["label"]), "--active", "Omega,eps",
+                 "--name", "sn_curve", "--set", "max_steps=4"]) == 0
+    assert "as sn_curve (Omega, eps free)" in capsys.readouterr().out
+    curve = Study(study).load("sn_curve")
+    assert curve.parent == ("frc_po", sn["label"]) and curve.active == ("Omega", "eps")
+    assert curve.columns["Omega"][0] == pytest.approx(sn["params"]["Omega"], abs=1e-9)
+    assert np.ptp(curve.columns["eps"]) > 0
+
+
+def test_demo_is_the_recipe_a_problem_declares():
+    from contcore.cli import demo_recipe
+    from contcore.plugin_manager import get_plugin_manager
+
+    assert demo_recipe(get_plugin_manager()) == ("two-dof", "frc-qo")
+    with pytest.raises(ProblemSpecError, match="no installed problem declares a demo"):
+        demo_recipe(get_plugin_manager(load_entry_points=False))
+    with pytest.raises(ProblemSpecError, match="problem 'beam' declares no demo"):
+        demo_recipe(get_plugin_manager(), "beam")
 
 
 def test_unknown_recipe_is_a_clear_error(capsys, tmp_path):

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from contcore.atlas import Settings, continuation
+from contcore.atlas import continuation
+from contcore.settings import Settings
 from contcore_hb.balance import HarmonicBalance
 from contcore_hb.blocks import HarmonicBlocks
 from contcore_hb.ordering import nested_dissection
