@@ -12,13 +12,14 @@ from contcore_hb.first_order import FieldBalance, first_order_orbit
 from contcore_hb.fourier import FourierBasis, alias_free_samples, peak
 from contcore_hb.frc import frc_po_hb
 from contcore_hb.hill import HillExponents, hill_exponents
-from contcore_hb.orbit import BalanceSpec, exponents_at, harmonic_balance_orbit, linear_coefficients
+from contcore_hb.orbit import BalanceSpec, HarmonicBalanceOrbit, exponents_at, harmonic_balance_orbit, linear_coefficients
 
 __all__ = [
     "BalanceSpec",
     "FieldBalance",
     "FourierBasis",
     "HarmonicBalance",
+    "HarmonicBalanceOrbit",
     "HillExponents",
     "alias_free_samples",
     "exponents_at",

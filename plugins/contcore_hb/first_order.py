@@ -30,11 +30,12 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from contcore.errors import ConvergenceError, ProblemSpecError
-from contcore.problem import Problem, ProblemBuilder, TestResult
+from contcore.problem import Problem, ProblemBuilder
 from contcore_hb.balance import block_matrix, merged
 from contcore_hb.fourier import FourierBasis, peak
 from contcore_hb.hill import DENSE_LIMIT, crossing_tests, exponents_from
-from contcore_model.cycle_stability import bifurcation_tests, is_neimark_sacker
+from contcore_model.cycle_stability import CycleStability, bifurcation_tests
+from contcore_model.periodic_orbit_method import PeriodicOrbitMethod
 
 
 class FieldBalance:
@@ -156,44 +157,92 @@ def first_order_orbit(field, p, *, harmonics: int = 7, samples: int | None = Non
             columns.append((balance.residual(Zv, up) - balance.residual(Zv, down)).ravel() / (2 * h * length))
         return sp.hstack([balance.jacobian(Zv, pv), sp.csr_array(np.column_stack(columns))], format="csr")
 
-    cache = {"key": None, "value": None}
-
-    def exponents(v):
-        key = np.asarray(v, float).tobytes()
-        if cache["key"] != key:
-            Zv, pv = split(v)
-            cache["key"], cache["value"] = key, field_exponents(balance, Zv, pv, n_eigs=n_eigs, shift=shift)
-        return cache["value"]
-
-    def stability(v, d):
-        Zv, pv = split(v)
-        hill = exponents(v)
-        omega = float(pv[balance.omega_index])
-        tests = bifurcation_tests(hill.multipliers) if hill.complete else crossing_tests(hill.exponents, omega)
-        size = dim if hill.complete else n_eigs
-        mu = np.full(size, np.nan + 0j)
-        mu[: min(size, hill.multipliers.size)] = hill.multipliers[:size]
-        total = np.linalg.norm(Zv)
-        columns = {"n_unstable": hill.count_unstable(unstable_tol), "multipliers": mu,
-                   "hill.residual": float(np.max(hill.residuals)), "hill.complete": hill.complete,
-                   "hb.top": float(np.linalg.norm(Zv[-2:]) / total) if total > 0 else 0.0}
-        for name_, i in zip(outputs, positions):
-            columns[f"amp.{name_}"] = peak(Zv[:, i])
-        return TestResult(values=np.array([tests["PD"], tests["SN"], tests["NS"]]), columns=columns)
-
-    def classify(v, d, event):
-        hill = exponents(v)
-        if event == "NS" and hill.complete:
-            return "NS" if is_neimark_sacker(hill.multipliers) else None
-        return event
-
     b.add_zero("hb.balance", residual, iall, dim=balance.size, jac=jacobian)
     b.add_parameters(field.parameters, ip)
-    b.add_test("hb.stability", stability, iall, events=("PD", "SN", "NS"), classify=classify)
+    orbit = FieldBalanceOrbit(balance=balance, length=length, n_eigs=n_eigs, shift=shift, unstable_tol=unstable_tol,
+                              outputs=tuple(zip(outputs, positions)))
+    orbit.add_floquet_test(b, "hb.stability", iall, data=orbit)
     b.set_metadata("hb.harmonics", harmonics)
     b.set_metadata("hb.samples", samples)
     b.set_metadata("hb.length", length)
     return b.build()
+
+
+class FieldBalanceOrbit(PeriodicOrbitMethod):
+    """First-order harmonic balance's side of the periodic-orbit interface
+    (:mod:`contcore_model.periodic_orbit_method`): the multipliers of Hill's exponents
+    (:func:`field_exponents`, memoised for the orbit asked for last); with a partial spectrum
+    the tests are the crossings of the exponents nearest the shift.
+
+    Parameters
+    ----------
+    balance : FieldBalance
+    length : float
+        Scale ``L`` of the coefficients in the unknowns ``v = (Z / L, p)``.
+    n_eigs, shift, unstable_tol
+        As :func:`first_order_orbit`.
+    outputs : tuple of (name, state index)
+        The states whose ``amp.<name>`` is recorded.
+    """
+
+    method = "harmonic-balance"
+
+    def __init__(self, *, balance: FieldBalance, length: float, n_eigs: int, shift: float, unstable_tol: float,
+                 outputs: tuple):
+        self.balance, self.length, self.n_eigs, self.shift = balance, float(length), int(n_eigs), float(shift)
+        self.unstable_tol, self.outputs = float(unstable_tol), outputs
+        self._key, self._hill = None, None
+
+    def _split(self, v):
+        size = self.balance.size
+        return v[:size].reshape(self.balance.basis.size, self.balance.dim) * self.length, v[size:]
+
+    def exponents(self, v):
+        """Hill's exponents of the orbit ``v`` (:func:`field_exponents`)."""
+        key = np.asarray(v, float).tobytes()
+        if key != self._key:
+            Z, p = self._split(v)
+            self._key, self._hill = key, field_exponents(self.balance, Z, p, n_eigs=self.n_eigs, shift=self.shift)
+        return self._hill
+
+    def multipliers(self, v):
+        """``exp(lambda T)`` of Hill's exponents."""
+        return self.exponents(v).multipliers
+
+    def period(self, v):
+        """``2 pi / Omega``."""
+        return 2.0 * np.pi / float(self._split(v)[1][self.balance.omega_index])
+
+    def initial_state(self, v):
+        """``z(0) = c_0 + sum_k c_k`` at forcing phase 0."""
+        Z = self._split(v)[0]
+        return Z[0] + Z[1::2].sum(axis=0)
+
+    def stability(self, v) -> CycleStability:
+        """The multipliers (NaN-padded to ``dim``, or ``n_eigs`` for a partial spectrum) and the
+        columns ``hill.residual``, ``hill.complete``, ``hb.top`` and ``amp.<output>``."""
+        Z, p = self._split(v)
+        hill = self.exponents(v)
+        omega = float(p[self.balance.omega_index])
+        size = self.balance.dim if hill.complete else self.n_eigs
+        mu = np.full(size, np.nan + 0j)
+        mu[: min(size, hill.multipliers.size)] = hill.multipliers[:size]
+        total = np.linalg.norm(Z)
+        columns = {"hill.residual": float(np.max(hill.residuals)), "hill.complete": hill.complete,
+                   "hb.top": float(np.linalg.norm(Z[-2:]) / total) if total > 0 else 0.0}
+        for name, i in self.outputs:
+            columns[f"amp.{name}"] = peak(Z[:, i])
+        tests = bifurcation_tests(hill.multipliers) if hill.complete else crossing_tests(hill.exponents, omega)
+        return CycleStability(multipliers=mu, n_unstable=hill.count_unstable(self.unstable_tol), tests=tests,
+                              columns=columns)
+
+    def classify(self, v, event):
+        """The shared classification with the whole spectrum (an NS zero must not be a
+        neutral saddle); a partial spectrum's crossing is kept as it is."""
+        hill = self.exponents(v)
+        if not hill.complete:
+            return event
+        return CycleStability.of(hill.multipliers, self.unstable_tol).classify(event)
 
 
 def field_exponents(balance: FieldBalance, Z: np.ndarray, p: np.ndarray, *, n_eigs: int = 12,

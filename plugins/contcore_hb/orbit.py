@@ -36,13 +36,14 @@ from attrs import field, frozen
 from attrs.validators import in_
 
 from contcore.errors import ProblemSpecError
-from contcore.problem import Problem, ProblemBuilder, TestResult
+from contcore.problem import Problem, ProblemBuilder
 from contcore_hb.balance import HarmonicBalance
 from contcore_hb.factorisation import BalanceFactorisation
 from contcore_hb.fourier import peak
 from contcore_hb.hill import crossing_kinds, crossing_tests, hill_exponents, hill_exponents_matrix_free
 from contcore_hb.linearisation import Linearisation
-from contcore_model.cycle_stability import bifurcation_tests, is_neimark_sacker
+from contcore_model.cycle_stability import CycleStability, bifurcation_tests
+from contcore_model.periodic_orbit_method import PeriodicOrbitMethod
 
 #: Larger problems (``n (2 H + 1)`` unknowns) are solved with one factorisation per orbit by default.
 FACTORISED_LIMIT = 5000
@@ -203,8 +204,8 @@ def balance_problem(spec: BalanceSpec, X: np.ndarray, omega: float, eps: float) 
         else:
             exponents = _LastExponents(lambda v: exponents_at(spec, v))
     b.add_parameters(("Omega", "eps"), ip)
-    b.add_test("hb.stability", lambda v, d: _stability(spec, v, exponents(v)), iall, events=("PD", "SN", "NS"),
-               classify=lambda v, d, event: _classify(spec, v, exponents(v), event))
+    orbit = HarmonicBalanceOrbit(spec=spec, exponents=exponents)
+    orbit.add_floquet_test(b, "hb.stability", iall, data=orbit)
     b.set_metadata("hb.harmonics", balance.basis.harmonics)
     b.set_metadata("hb.samples", balance.basis.samples)
     b.set_metadata("hb.length", spec.length)
@@ -258,31 +259,74 @@ def top_harmonic(X: np.ndarray) -> float:
     return float(np.linalg.norm(X[-2:]) / total) if total > 0 else 0.0
 
 
-def _stability(spec: BalanceSpec, v: np.ndarray, hill) -> TestResult:
-    X, omega, _ = spec.split(v)
-    if hill.complete:
-        tests = bifurcation_tests(hill.multipliers)
-        size = 2 * spec.balance.n
-    else:
-        tests = crossing_tests(hill.exponents, omega)
-        size = spec.n_eigs
-    mu = np.full(size, np.nan + 0j)
-    mu[: min(size, hill.multipliers.size)] = hill.multipliers[:size]
-    columns = {"n_unstable": hill.count_unstable(spec.unstable_tol), "multipliers": mu,
-               "hill.residual": float(np.max(hill.residuals)), "hill.complete": hill.complete,
-               "hb.top": top_harmonic(X)}
-    system = spec.balance.system
-    for out in system.outputs:
-        columns[f"amp.{out}"] = peak(X @ system.output_weights(out))
-    return TestResult(values=np.array([tests["PD"], tests["SN"], tests["NS"]]), columns=columns)
+@frozen(kw_only=True, eq=False)
+class HarmonicBalanceOrbit(PeriodicOrbitMethod):
+    """Harmonic balance's side of the periodic-orbit interface (:mod:`contcore_model.periodic_orbit_method`).
 
+    The multipliers are ``exp(lambda T)`` of Hill's exponents (:mod:`contcore_hb.hill`).  With
+    the whole spectrum the shared test functions of the multipliers decide PD/SN/NS; with the
+    ``n_eigs`` exponents nearest the shift only (large models) the tests are the crossings
+    of those exponents (:func:`~contcore_hb.hill.crossing_tests`), and a located event is
+    kept only if an exponent of its kind lies on the imaginary axis there
+    (``|Re lambda| / Omega <`` :data:`ON_AXIS_TOL`).
 
-def _classify(spec: BalanceSpec, v: np.ndarray, hill, event: str) -> str | None:
-    omega = spec.split(v)[1]
-    if hill.complete:
-        if event == "NS":
-            return "NS" if is_neimark_sacker(hill.multipliers) else None
-        return event
-    kinds = crossing_kinds(hill.exponents, omega)
-    on_axis = np.abs(hill.exponents.real) / omega < ON_AXIS_TOL
-    return event if np.any(on_axis & (kinds == event)) else None
+    Parameters
+    ----------
+    spec : BalanceSpec
+    exponents : callable
+        ``v -> HillExponents`` of the orbit ``v = (X / L, Omega, eps)`` (memoised by the problem).
+    """
+
+    spec: BalanceSpec
+    exponents: object
+    method = "harmonic-balance"
+
+    @property
+    def unstable_tol(self) -> float:
+        """``spec.unstable_tol``."""
+        return self.spec.unstable_tol
+
+    def multipliers(self, v: np.ndarray) -> np.ndarray:
+        """The multipliers of Hill's exponents (those nearest the shift for a partial spectrum)."""
+        return self.exponents(v).multipliers
+
+    def period(self, v: np.ndarray) -> float:
+        """``2 pi / Omega`` [time units of the model]."""
+        return 2.0 * np.pi / self.spec.split(v)[1]
+
+    def initial_state(self, v: np.ndarray) -> np.ndarray:
+        """``(x(0), x'(0))`` at forcing phase 0: ``x(0) = c_0 + sum_k c_k``,
+        ``x'(0) = Omega sum_k k s_k``."""
+        X, omega, _ = self.spec.split(v)
+        k = self.spec.balance.basis.wavenumbers
+        return np.concatenate([X[0] + X[1::2].sum(axis=0), omega * (k[2::2, None] * X[2::2]).sum(axis=0)])
+
+    def stability(self, v: np.ndarray) -> CycleStability:
+        """The multipliers (NaN-padded to ``2 n``, or to ``n_eigs`` for a partial spectrum),
+        the count of unstable ones, and the columns ``hill.residual``, ``hill.complete``,
+        ``hb.top`` (:func:`top_harmonic`) and ``amp.<output>``."""
+        spec, hill = self.spec, self.exponents(v)
+        X, omega, _ = spec.split(v)
+        size = 2 * spec.balance.n if hill.complete else spec.n_eigs
+        mu = np.full(size, np.nan + 0j)
+        mu[: min(size, hill.multipliers.size)] = hill.multipliers[:size]
+        columns = {"hill.residual": float(np.max(hill.residuals)), "hill.complete": hill.complete,
+                   "hb.top": top_harmonic(X)}
+        system = spec.balance.system
+        for out in system.outputs:
+            columns[f"amp.{out}"] = peak(X @ system.output_weights(out))
+        return CycleStability(multipliers=mu, n_unstable=hill.count_unstable(spec.unstable_tol),
+                              tests=(bifurcation_tests(hill.multipliers) if hill.complete
+                                     else crossing_tests(hill.exponents, omega)),
+                              columns=columns)
+
+    def classify(self, v: np.ndarray, event: str) -> str | None:
+        """The shared classification with the whole spectrum; with a partial one, an event
+        whose kind has an exponent on the imaginary axis here."""
+        hill = self.exponents(v)
+        if hill.complete:
+            return CycleStability.of(hill.multipliers, self.spec.unstable_tol).classify(event)
+        omega = self.spec.split(v)[1]
+        kinds = crossing_kinds(hill.exponents, omega)
+        on_axis = np.abs(hill.exponents.real) / omega < ON_AXIS_TOL
+        return event if np.any(on_axis & (kinds == event)) else None

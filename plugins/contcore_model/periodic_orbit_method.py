@@ -13,9 +13,9 @@ method                            implementation                       multiplie
                                                                        of the integration
 ``"krylov-shooting"``             ``contcore_dynamics.ShootingModel``  Ritz values of the
                                   (matrix-free, large FE models)       matrix-free monodromy
-``"harmonic-balance"``            ``contcore_hb`` (Hill's method;      ``exp(lambda T)`` of Hill's
-                                  uses the shared test functions, not  exponents
-                                  yet this base)
+``"harmonic-balance"``            ``contcore_hb.HarmonicBalanceOrbit`` ``exp(lambda T)`` of Hill's
+                                  (``FieldBalanceOrbit`` for a         exponents
+                                  forced ``VectorField``)
 ================================  ===================================  ==========================
 
 What they share is what a user and the recipes ask of an orbit, whatever the method: its
