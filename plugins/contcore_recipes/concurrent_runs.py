@@ -33,6 +33,7 @@ from typing import Callable
 from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
+from contcore.executor import make_executor
 from contcore.plugin_manager import executors, get_plugin_manager
 from contcore.study import Study
 
@@ -65,7 +66,8 @@ def executor_for(workers: int = 1, name: str = "process") -> Executor | None:
     known = executors(get_plugin_manager())
     if name not in known:
         raise ProblemSpecError(f"`executor` = {name!r} is not a registered executor; known: {sorted(known)}")
-    return None if workers == 1 else known[name].make(workers)
+    # the kernel's seam checks what the plugin made against the Executor protocol
+    return None if workers == 1 else make_executor(get_plugin_manager(), name, workers)
 
 
 def run_jobs(study: Study, jobs, executor: Executor | None = None) -> list:
