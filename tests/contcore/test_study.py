@@ -16,6 +16,13 @@ from contcore.study import convert_study
 
 SETTINGS = Settings(h0=0.1, hmax=0.2)
 
+def _sigint_as_in_a_terminal():
+    """Ctrl-C reaches the child as in a terminal: pytest started in the background of a
+    non-interactive shell inherits SIGINT ignored (POSIX), which the child would inherit and
+    a run rightly keeps ignored."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 
 def test_saved_run_reloads_identically(tmp_path, fold):
     study = Study(tmp_path / "s")
@@ -152,7 +159,8 @@ def test_killed_run_leaves_a_consistent_resumable_study(tmp_path, sig, fold):
     script.write_text(SLOW_RUN.format(paths=[str(root), str(root / "plugins")]))
     # stderr is not piped: an undrained pipe that fills blocks the child's final save
     proc = subprocess.Popen([sys.executable, str(script), str(tmp_path / "s")],
-                            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+                            preexec_fn=_sigint_as_in_a_terminal)
     try:
         assert proc.stdout.readline().strip() == "started"
         time.sleep(1.5)

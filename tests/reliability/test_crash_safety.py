@@ -49,6 +49,9 @@ def _fork(target):
     """Run ``target()`` in a child process; exit code 0 if it returned, 3 if it raised."""
     pid = os.fork()
     if pid == 0:  # the child never returns into pytest
+        # Ctrl-C as in a terminal: pytest started in the background of a non-interactive shell
+        # inherits SIGINT ignored (POSIX), and a run rightly keeps an ignored SIGINT ignored
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         code = 0
         try:
             target()

@@ -38,6 +38,13 @@ RUN = textwrap.dedent("""
               settings=Settings(h0=5e-3, hmax=5e-3, max_steps=100000, directions=(1,)))
 """)
 
+def _sigint_as_in_a_terminal():
+    """Ctrl-C reaches the child as in a terminal: pytest started in the background of a
+    non-interactive shell inherits SIGINT ignored (POSIX), which the child would inherit and
+    a run rightly keeps ignored."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 
 def _points_on_disk(folder: Path) -> int:
     try:
@@ -51,7 +58,8 @@ def _interrupted_study(tmp_path, sig) -> Study:
     script.write_text(RUN.format(paths=[str(ROOT), str(ROOT / "plugins"), str(ROOT / "problems")]))
     folder = tmp_path / "s"
     proc = subprocess.Popen([sys.executable, str(script), str(folder)], cwd=ROOT,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_sigint_as_in_a_terminal)
     try:
         assert proc.stdout.readline().strip() == "started", proc.stderr.read()
         deadline = time.monotonic() + 60
