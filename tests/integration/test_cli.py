@@ -266,6 +266,14 @@ def test_a_study_being_written_is_neither_joined_nor_replaced(tmp_path, extra):
         holder.wait(timeout=30)
 
 
+def _points_on_disk(run_folder) -> int:
+    """Points the last save of a run committed (0 before its first save)."""
+    try:
+        return json.loads((run_folder / "run.json").read_text())["n_points"]
+    except (OSError, ValueError, KeyError):
+        return 0
+
+
 def test_a_cli_run_killed_at_random_instants_is_never_reported_complete(tmp_path):
     """``kill -9`` of ``contcore run`` at random instants: every run left loads, and neither its
     status nor ``contcore show`` says it completed unless it holds the complete run's points."""
@@ -280,7 +288,12 @@ def test_a_cli_run_killed_at_random_instants_is_never_reported_complete(tmp_path
         out = tmp_path / f"killed{k}"
         proc = subprocess.Popen([sys.executable, "-m", "contcore.cli", "run", "two-dof", "frc-po", "--out", str(out)],
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        time.sleep(rng.uniform(0.4, 0.95) * duration)
+        # a seeded instant inside the run: when a random share of the complete run's points is
+        # on disk (the command's wall time also holds start-up and the figures drawn after it)
+        target = int(rng.uniform(0.2, 0.9) * complete.n_points)
+        deadline = time.monotonic() + 3 * duration
+        while _points_on_disk(out / "frc_po") < target and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.01)
         proc.kill()
         proc.wait(timeout=30)
         if not (out / "study.json").exists():
