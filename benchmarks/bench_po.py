@@ -8,7 +8,7 @@ condensation and the PD/SN/NS test functions and amplitude columns.
 
 Run: ``python benchmarks/bench_po.py``; prints time per step, per Newton iteration and the
 cost of the pieces (collocation Jacobian, Floquet test, one sparse LU) measured in isolation.
-The corrector uses the condensed collocation solver (:mod:`contcore_coll.condensed_solver`);
+The corrector uses the condensed collocation solver (:mod:`contcore_po.collocation.condensed_solver`);
 the whole run is repeated with it removed from the problem (the kernel's assembled sparse
 LU, ordering chosen by fill) for comparison.  The isolated LU is timed with COLAMD and with
 ``MMD_AT_PLUS_A``: the dense phase-condition and arclength rows make COLAMD (an ordering for

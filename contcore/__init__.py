@@ -20,6 +20,7 @@ _EXPORTS = {
     "Settings": "contcore.settings",
     "continuation": "contcore.atlas",
     "Branch": "contcore.branch",
+    "CurveStart": "contcore.curve_start",
     "Point": "contcore.branch",
     "SpecialPoint": "contcore.branch",
     "ContcoreError": "contcore.errors",
@@ -40,7 +41,7 @@ _EXPORTS = {
 }
 
 __all__ = [
-    "AtlasState", "Branch", "ContcoreError", "Continuation", "ConvergenceError", "ExtendedSystem",
+    "AtlasState", "Branch", "ContcoreError", "CurveStart", "Continuation", "ConvergenceError", "ExtendedSystem",
     "PluginError", "Point", "PointType", "Problem", "ProblemBuilder", "ProblemSpecError", "RunSpec",
     "Settings", "SpecialPoint",
     "StartPointError", "StorageError", "Study", "StudyLockedError", "TestResult", "__version__", "continuation",

@@ -95,3 +95,23 @@ def rebuild_problem(plugins, specs, point):
             f"rebuilder {specs[0].name!r} built a problem of {problem.dim} unknowns at label "
             f"{point.label}, whose solution has {point.u.size}")
     return problem
+
+
+def rebuilt_argument(name: str, rebuild, point, plugins, options: dict):
+    """An object a run's base problem was built with: ``options[name]`` when given, else
+    rebuilt from the argument ``name`` of the run's base :class:`RebuildSpec` (a spec itself).
+
+    Branch switches use it to recover what they continue (a toolbox's ``field``) from saved
+    data alone, so that one toolbox can leave another's run without importing it.
+    """
+    if options.get(name) is not None:
+        return options[name]
+    if not rebuild:
+        raise ProblemSpecError(
+            f"label {point.label} ({point.kind}): the run saved no rebuild specification, so its {name} "
+            f"cannot be rebuilt; pass it as options={{{name!r}: ...}}")
+    if name not in rebuild[0].kwargs:
+        raise ProblemSpecError(
+            f"label {point.label} ({point.kind}): the run's rebuilder {rebuild[0].name!r} saved no "
+            f"argument {name!r}; pass it as options={{{name!r}: ...}}")
+    return resolve(plugins, RebuildSpec.from_json(rebuild[0].kwargs[name], rebuild[0].name), point)

@@ -2,7 +2,7 @@
 
 ``equilibrium_problem(field, x0, p0)`` builds the continuation problem; its stability test
 reports SN (fold), HB (Hopf, with frequency) and BP (branch point) events.
-``hopf_data(field, x, p)`` gives the frequency and eigenvector at a Hopf point;
+``contcore_model.hopf_data(field, x, p)`` gives the frequency and eigenvector at a Hopf point;
 ``contcore.switching.switch_at_branch_point`` starts the crossing branch at a BP.
 ``fold_curve`` and ``hopf_curve`` continue SN and HB points in two parameters (CP, BT, GH, ZH,
 HH; their points carry their normal-form coefficients, ``nf.<kind>.*``); ``hopf_curve_from_bt``
@@ -18,13 +18,9 @@ _EXPORTS = {
     "equilibrium_problem": "contcore_ep.equilibrium",
     "equilibrium_state": "contcore_ep.equilibrium",
     "fold_curve": "contcore_ep.fold_curve",
-    "HopfData": "contcore_ep.hopf",
-    "hopf_data": "contcore_ep.hopf",
     "hopf_curve": "contcore_ep.hopf_curve",
-    "CurveStart": "contcore_ep.two_parameter_start",
 }
 
-__all__ = ["CurveStart", "HopfData", "equilibrium_problem", "equilibrium_state",
-           "fold_curve", "hopf_curve", "hopf_curve_from_bt", "hopf_data"]
+__all__ = ["equilibrium_problem", "equilibrium_state", "fold_curve", "hopf_curve", "hopf_curve_from_bt"]
 
 __getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

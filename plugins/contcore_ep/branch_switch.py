@@ -12,7 +12,7 @@ The cycles born at an ``HB`` point are the periodic-orbit toolbox's (``contcore_
 from __future__ import annotations
 
 from contcore.errors import ProblemSpecError
-from contcore.rebuild import RebuildSpec, resolve
+from contcore.rebuild import rebuilt_argument
 from contcore.restart import BranchSwitch
 from contcore.switching import switch_at_branch_point
 from contcore_ep.equilibrium import equilibrium_problem
@@ -31,17 +31,6 @@ def is_equilibrium_run(point, rebuild) -> bool:
     return "ep.dim" in point.metadata
 
 
-def field_of(rebuild, point, plugins, options: dict):
-    """The run's vector field: ``options["field"]``, else rebuilt from the base spec's ``field``."""
-    if options.get("field") is not None:
-        return options["field"]
-    if not rebuild:
-        raise ProblemSpecError(
-            f"label {point.label} ({point.kind}): the run saved no rebuild specification, so its vector "
-            "field cannot be rebuilt; pass it as options={'field': field}")
-    return resolve(plugins, RebuildSpec.from_json(rebuild[0].kwargs["field"], rebuild[0].name), point)
-
-
 def _check_options(options: dict, allowed: set, what: str) -> None:
     unknown = sorted(set(options) - allowed)
     if unknown:
@@ -53,7 +42,7 @@ def branch_switch(point, rebuild, active, run_active, plugins, options):
     if point.kind not in ("BP", "SN", "HB") or not is_equilibrium_run(point, rebuild):
         return None
     kwargs = {k: v for k, v in rebuild[0].kwargs.items() if k != "field"} if rebuild else {}
-    field = field_of(rebuild, point, plugins, options)
+    field = rebuilt_argument("field", rebuild, point, plugins, options)
     if point.kind == "BP":
         _check_options(options, {"field", "step"}, "the crossing branch of equilibria")
         if tuple(active) != tuple(run_active):

@@ -10,7 +10,7 @@ with ``A = f_x(x, p)`` and borders ``b, c`` (Govaerts 2000, Sect. 4.4; Kuznetsov
 Sect. 10.2.1).  ``g`` vanishes exactly where ``A`` is singular, the bordered matrix stays
 regular at a simple fold, and only one scalar equation is added, so a sparse ``A`` of any
 size keeps its sparsity.  With the adjoint solution ``[A^T c; b^T 0] [w; h] = [0; 1]``,
-``g_z = -w^T A_z v``; ``A_z v`` comes from :mod:`contcore_ep.directional_derivatives`.
+``g_z = -w^T A_z v``; ``A_z v`` comes from :mod:`contcore_model.directional_derivatives`.
 After every accepted point the borders are reset to the normalised ``v`` and ``w`` there.
 
 Test functions along the curve (at ``g = 0``, ``v`` and ``w`` are the right and left null
@@ -35,11 +35,11 @@ from attrs import field, frozen
 from contcore.arrays import readonly_float
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
-from contcore_ep.directional_derivatives import hessian_form, hessian_x_along, mixed_along
+from contcore_model.directional_derivatives import hessian_form, hessian_x_along, mixed_along
 from contcore_ep.point_normal_forms import StepMemo, columns_near_events
 from contcore_ep.stability import classify_hopf, signed_min
-from contcore_ep.two_parameter_start import CurveStart
-from contcore_model.vector_field import VectorField
+from contcore.curve_start import CurveStart
+from contcore_model.vector_field import VectorField, check_curve_parameters
 
 
 #: the events of the test function, in the order of its values
@@ -220,16 +220,6 @@ def point_state(field: VectorField, point, x=None, p=None):
             f"{x.size} and {p.size}"
         )
     return x, p
-
-
-def check_curve_parameters(field: VectorField, params) -> tuple:
-    """The two curve parameters, validated against ``field.parameters``."""
-    params = (params,) if isinstance(params, str) else tuple(params)
-    if len(params) != 2 or len(set(params)) != 2:
-        raise ProblemSpecError(f"`params` must name two different parameters, got {params}")
-    for name in params:
-        field.parameter_index(name)
-    return params
 
 
 def fold_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=None,

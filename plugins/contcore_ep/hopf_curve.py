@@ -21,7 +21,7 @@ Only ``dim + 1`` unknowns are added, sparse Jacobians stay sparse, and the frequ
 out directly (``omega = sqrt(kappa)``).
 
 Jacobian: ``d[(A^2 + kappa) v]/dz = A_z (A v) + A (A_z v)`` with ``A_z u`` from
-:mod:`contcore_ep.directional_derivatives`, ``d/dv = A^2 + kappa I``, ``d/dkappa = v``.
+:mod:`contcore_model.directional_derivatives`, ``d/dv = A^2 + kappa I``, ``d/dkappa = v``.
 """
 
 from __future__ import annotations
@@ -37,14 +37,15 @@ from contcore.extended_system import ExtendedSystem
 from contcore.newton import WorkCounters, bordered_newton
 from contcore.problem import ProblemBuilder, TestResult
 from contcore.switching import null_space_at
-from contcore_ep.directional_derivatives import hessian_x_along, mixed_along
-from contcore_ep.fold_curve import check_curve_parameters, point_state
-from contcore_ep.hopf import hopf_data
+from contcore_model.directional_derivatives import hessian_x_along, mixed_along
+from contcore_ep.fold_curve import point_state
+from contcore_model.vector_field import check_curve_parameters
+from contcore_model.hopf import hopf_data
 from contcore_ep.lyapunov_coefficient import first_lyapunov_coefficient
 from contcore_ep.normal_forms import jordan_chain
 from contcore_ep.point_normal_forms import StepMemo, columns_near_events
 from contcore_ep.stability import classify_hopf, signed_min
-from contcore_ep.two_parameter_start import CurveStart
+from contcore.curve_start import CurveStart
 from contcore_model.vector_field import VectorField
 
 #: below this ratio |A v_perp| / (|A| |v|) the previous q_2 is kept (A v almost parallel to v)

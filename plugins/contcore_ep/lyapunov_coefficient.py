@@ -10,7 +10,7 @@ At an equilibrium with ``A = f_x`` having eigenvalues ``+- i omega``, ``A q = i 
 
 (Kuznetsov 2004, Eq. (3.20)), with ``B``, ``C`` the second and third derivatives of ``f``.
 ``l_1 < 0``: supercritical (stable cycles are born), ``l_1 > 0``: subcritical.  ``B`` and
-``C`` come from differences of ``f_x`` (:mod:`contcore_ep.directional_derivatives`), split
+``C`` come from differences of ``f_x`` (:mod:`contcore_model.directional_derivatives`), split
 into real directions by multilinearity:
 ``C(q, q, conj q) = C(a,a,a) + C(b,b,a) + i (C(a,a,b) + C(b,b,b))`` for ``q = a + i b``.
 """
@@ -22,7 +22,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from contcore.errors import ConvergenceError
-from contcore_ep.directional_derivatives import bilinear, third_along
+from contcore_model.directional_derivatives import bilinear, third_along
 from contcore_model.vector_field import VectorField
 
 

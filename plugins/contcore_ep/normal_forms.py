@@ -1,7 +1,7 @@
 r"""Normal-form coefficients at codimension-two points of equilibria (Kuznetsov 2004, Ch. 8).
 
 ``B(u, v) = f_xx[u, v]`` and ``C(u, v, w) = f_xxx[u, v, w]`` come from differences of ``f_x``
-(:mod:`contcore_ep.directional_derivatives`); ``A = f_x`` at the point.
+(:mod:`contcore_model.directional_derivatives`); ``A = f_x`` at the point.
 
 * Cusp (``CP`` on a fold curve): ``A q = 0``, ``A^T p = 0``, ``<p, q> = 1``, ``|q| = 1``;
   ``h_2`` solves ``A h_2 = -B(q, q)``, ``<p, h_2> = 0`` (consistent there, as
@@ -33,7 +33,7 @@ import numpy as np
 from attrs import frozen
 
 from contcore.errors import ProblemSpecError
-from contcore_ep.directional_derivatives import bilinear, third_along
+from contcore_model.directional_derivatives import bilinear, third_along
 from contcore_model.vector_field import VectorField
 
 #: largest |A q| / |A| accepted for the null vector (a point off the curve is refused)

@@ -15,6 +15,13 @@ The definitions a continuation is *about*, independent of how it is discretised 
     The interface every periodic-orbit method (collocation, shooting, matrix-free shooting,
     harmonic balance) implements, with its one Floquet test
     (:mod:`contcore_model.periodic_orbit_method`, :mod:`contcore_model.cycle_stability`).
+``HopfData``, ``hopf_data``
+    frequency and critical eigenvector of ``f_x`` at a Hopf point (:mod:`contcore_model.hopf`):
+    where equilibria hand over to the cycles born there.
+``check_curve_parameters``, :mod:`contcore_model.directional_derivatives`
+    the two parameters of a codimension-two curve checked against a field's, and second and
+    third derivatives of a field along directions by central differences: shared by the
+    equilibrium and the periodic-orbit toolboxes' codimension-two curves and normal forms.
 ``ProblemDefaults``
     what a problem fixes for its analyses (master modes, resonance, window, outputs), declared
     through the hook ``contcore_problem_defaults`` (:mod:`contcore_model.problem_defaults`).
@@ -36,9 +43,13 @@ _EXPORTS = {
     "count_unstable": "contcore_model.cycle_stability",
     "is_neimark_sacker": "contcore_model.cycle_stability",
     "ProblemDefaults": "contcore_model.problem_defaults",
+    "HopfData": "contcore_model.hopf",
+    "hopf_data": "contcore_model.hopf",
+    "check_curve_parameters": "contcore_model.vector_field",
 }
 
-__all__ = ["CycleStability", "HarmonicForcing", "MechanicalSystem", "PeriodicOrbitMethod", "PolynomialTensor",
-           "ProblemDefaults", "VectorField", "bifurcation_tests", "count_unstable", "is_neimark_sacker"]
+__all__ = ["CycleStability", "HarmonicForcing", "HopfData", "MechanicalSystem", "PeriodicOrbitMethod",
+           "PolynomialTensor", "ProblemDefaults", "VectorField", "bifurcation_tests", "check_curve_parameters",
+           "count_unstable", "hopf_data", "is_neimark_sacker"]
 
 __getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

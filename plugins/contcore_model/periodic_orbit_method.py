@@ -8,7 +8,7 @@ whose unknowns ``v`` discretise the orbit:
 method                            implementation                       multipliers
 ================================  ===================================  ==========================
 ``"collocation"``                 ``contcore_po.CollocationOrbit``     product-free pencil of the
-                                  (on ``contcore_coll``)               condensed collocation blocks
+                                  (on ``contcore_po.collocation``)               condensed collocation blocks
 ``"shooting"``                    ``contcore_dynamics.ShootingOrbits`` eigenvalues of the monodromy
                                                                        of the integration
 ``"krylov-shooting"``             ``contcore_dynamics.ShootingModel``  Ritz values of the

@@ -177,3 +177,16 @@ def _central_difference(fun, y: np.ndarray) -> np.ndarray:
         ym[j] -= h
         cols.append((fun(yp) - fun(ym)) / (2 * h))
     return np.stack(cols, axis=1)
+
+
+def check_curve_parameters(field: VectorField, params) -> tuple:
+    """The two parameters of a codimension-two curve, validated against ``field.parameters``.
+
+    Raises :class:`~contcore.errors.ProblemSpecError` unless ``params`` names two different
+    parameters of ``field``."""
+    params = (params,) if isinstance(params, str) else tuple(params)
+    if len(params) != 2 or len(set(params)) != 2:
+        raise ProblemSpecError(f"`params` must name two different parameters, got {params}")
+    for name in params:
+        field.parameter_index(name)
+    return params

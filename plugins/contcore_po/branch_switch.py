@@ -26,14 +26,23 @@ the cycles from a Hopf point; ``ntst`` of the doubled cycles), and the
 from __future__ import annotations
 
 from contcore.errors import ProblemSpecError
+from contcore.rebuild import rebuilt_argument
 from contcore.restart import BranchSwitch
-from contcore_coll.mesh_adaptation import MeshAdaptation
-from contcore_ep.branch_switch import field_of, is_equilibrium_run
+from contcore_po.collocation.mesh_adaptation import MeshAdaptation
 from contcore_po.codim2 import cycle_fold_curve, ns_curve, pd_curve
 from contcore_po.periodic_orbit import PERIOD
 from contcore_po.switching import cycles_from_branch_point, cycles_from_hopf, doubled_cycles
 
 _CURVES = {"PD": pd_curve, "SN": cycle_fold_curve, "NS": ns_curve}
+
+
+def _is_equilibrium_run(point, rebuild) -> bool:
+    """Whether ``point`` is a label of a run of equilibria: by the rebuilder name the equilibrium
+    toolbox saves (``ep.equilibrium``), or (a run that saved none) by its ``ep.dim`` metadata.
+    Only saved names are read, so this toolbox does not import that one."""
+    if rebuild:
+        return rebuild[0].name == "ep.equilibrium"
+    return "ep.dim" in point.metadata
 
 
 def _is_cycle_run(point, rebuild) -> bool:
@@ -73,8 +82,8 @@ def _pick(options: dict, names, what: str) -> dict:
 def branch_switch(point, rebuild, active, run_active, plugins, options):
     """The :class:`~contcore.restart.BranchSwitch` at ``point``, or ``None``."""
     free = tuple(a for a in active if a != PERIOD)
-    if point.kind == "HB" and len(free) == 1 and is_equilibrium_run(point, rebuild):
-        field = field_of(rebuild, point, plugins, options)
+    if point.kind == "HB" and len(free) == 1 and _is_equilibrium_run(point, rebuild):
+        field = rebuilt_argument("field", rebuild, point, plugins, options)
         chosen = _pick(options, ("amplitude", "ntst", "ncol", *ORBIT_OPTIONS), "cycles from a Hopf point")
         start = cycles_from_hopf(field, point, **chosen)
         new_active = (free[0], PERIOD)
@@ -82,7 +91,7 @@ def branch_switch(point, rebuild, active, run_active, plugins, options):
                             directions=(1,), kind="cycles born at the Hopf point")
     if point.kind not in ("PD", "BP", "SN", "NS") or not _is_cycle_run(point, rebuild):
         return None
-    field = field_of(rebuild, point, plugins, options)
+    field = rebuilt_argument("field", rebuild, point, plugins, options)
     orbit = _orbit_options(rebuild)
     if point.kind == "PD" and len(free) == 1:
         chosen = {**orbit, **_pick(options, ("amplitude", "ntst", *ORBIT_OPTIONS), "doubled cycles")}

@@ -8,14 +8,14 @@ collocation Jacobian.  Splitting off the first base point, ``C_i = [A_i  B_i]`` 
 .. math:: [y_{i,1}; \dots; y_{i,ncol}] = -B_i^{-1} A_i \, y_{i0},
 
 so the last ``dim`` rows give the interval transfer matrix ``Phi_i`` (condensation of
-parameters, :mod:`contcore_coll.condensation`; the corrector's solver uses the same blocks)
+parameters, :mod:`contcore_po.collocation.condensation`; the corrector's solver uses the same blocks)
 and the multipliers are the eigenvalues of ``M = Phi_{ntst-1} \cdots Phi_0``.
 
 ``M`` is never formed.  On long-period cycles (near homoclinic orbits) the product
 overflows, and even where it does not, its small eigenvalues drown in the rounding errors of
 the large ones.  Instead the chain ``-Phi_i y_i + y_{i+1} = 0`` with ``y_ntst = mu y_0`` is
 reduced by orthogonal block cyclic reduction
-(:func:`~contcore_coll.condensation.end_pencil`) to one pencil ``P y_0 + R y_ntst = 0``,
+(:func:`~contcore_po.collocation.condensation.end_pencil`) to one pencil ``P y_0 + R y_ntst = 0``,
 whose generalized eigenvalues ``mu = alpha / beta`` (QZ) are the multipliers: a product-free,
 backward stable method in the spirit of AUTO's (Fairgrieve & Jepson 1991), accurate for
 every multiplier relative to its own size.
@@ -41,7 +41,7 @@ from attrs import field, frozen
 
 from contcore.arrays import readonly
 from contcore.errors import ConvergenceError
-from contcore_coll.condensation import end_pencil
+from contcore_po.collocation.condensation import end_pencil
 
 
 def interval_propagators(blocks: np.ndarray, dim: int) -> np.ndarray:

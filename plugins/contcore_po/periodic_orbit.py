@@ -2,7 +2,7 @@
 
 Autonomous field ``x' = f(x, p)``: unknowns ``u = (x at the N base points, T, p)``, equations
 
-* collocation ``x' = T f(x, p)`` on ``tau in [0, 1]`` (:mod:`contcore_coll.segment`),
+* collocation ``x' = T f(x, p)`` on ``tau in [0, 1]`` (:mod:`contcore_po.collocation.segment`),
 * periodicity ``x(1) - x(0) = 2 pi k`` (``k = 0`` but for rotations: angles that gain
   ``2 pi k_i`` per period, e.g. a driven pendulum going over the top; the field is
   ``2 pi``-periodic in them, so ``x'``, the phase condition and the monodromy are periodic),
@@ -44,11 +44,11 @@ from attrs import frozen
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.problem import Problem, ProblemBuilder
 from contcore.rebuild import RebuildSpec, resolve
-from contcore_coll.condensation import interval_inverses
-from contcore_coll.condensed_solver import CondensedSolverFactory
-from contcore_coll.mesh import Mesh
-from contcore_coll.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
-from contcore_coll.segment import CollocationSegment
+from contcore_po.collocation.condensation import interval_inverses
+from contcore_po.collocation.condensed_solver import CondensedSolverFactory
+from contcore_po.collocation.mesh import Mesh
+from contcore_po.collocation.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
+from contcore_po.collocation.segment import CollocationSegment
 from contcore_model.cycle_stability import CYCLE_EVENTS, CycleStability
 from contcore_model.periodic_orbit_method import PeriodicOrbitMethod
 from contcore_model.vector_field import VectorField

@@ -16,7 +16,7 @@ import numpy as np
 from attrs import field, frozen
 
 from contcore.arrays import readonly_float
-from contcore_coll.mesh import Mesh
+from contcore_po.collocation.mesh import Mesh
 
 
 @frozen(eq=False)

@@ -6,8 +6,14 @@ from contcore.registry import RebuilderEntry, ToolboxEntry
 
 @hookimpl
 def contcore_register_toolboxes():
-    """The periodic-orbit toolbox and the special points it detects."""
+    """The collocation and periodic-orbit toolboxes, and the special points they detect."""
     return [
+        ToolboxEntry(
+            name="coll",
+            description="trajectory segments by Gauss collocation with mesh adaptation "
+                        "(contcore_po.collocation)",
+            special_points=(),
+        ),
         ToolboxEntry(
             name="po",
             description="periodic orbits by collocation: Floquet multipliers, PD/SN/NS/Tinf, switching; "

@@ -29,9 +29,9 @@ from contcore.errors import ProblemSpecError
 from contcore.extended_system import ExtendedSystem
 from contcore.newton import WorkCounters, bordered
 from contcore.problem import Problem
-from contcore_coll.mesh import Mesh
-from contcore_coll.mesh_adaptation import equidistributed_mesh, transfer
-from contcore_ep.hopf import hopf_data
+from contcore_po.collocation.mesh import Mesh
+from contcore_po.collocation.mesh_adaptation import equidistributed_mesh, transfer
+from contcore_model.hopf import hopf_data
 from contcore_model.vector_field import VectorField
 from contcore_po.floquet import variational_solution
 from contcore_po.periodic_orbit import (
@@ -111,10 +111,10 @@ def cycles_from_hopf(field: VectorField, point=None, *, x=None, p=None, omega=No
         from ``point.params``, ``omega`` from the column or metadata ``"omega"`` and the
         eigenvector from the metadata ``"ep.hopf_vector"`` (complex, or real and imaginary
         parts stacked as ``(2, dim)``) where the point carries them; otherwise both come from
-        the eigenproblem of ``f_x(x, p)`` (:func:`contcore_ep.hopf.hopf_data`).
+        the eigenproblem of ``f_x(x, p)`` (:func:`contcore_model.hopf.hopf_data`).
     x, p, omega, eigenvector : optional
         The same data given directly (they override the point's); ``omega`` and
-        ``eigenvector`` default to those of :func:`contcore_ep.hopf.hopf_data`.
+        ``eigenvector`` default to those of :func:`contcore_model.hopf.hopf_data`.
     amplitude : float
         ``max_tau |x(tau) - x_H|`` of the first cycle.
     ntst, ncol : int

@@ -24,8 +24,9 @@ import numpy as np
 from contcore.errors import ProblemSpecError
 from contcore.settings import Settings
 from contcore.study import Study
-from contcore_coll.mesh_adaptation import MeshAdaptation
-from contcore_ep import equilibrium_problem, hopf_data
+from contcore_po.collocation.mesh_adaptation import MeshAdaptation
+from contcore_ep import equilibrium_problem
+from contcore_model import hopf_data
 from contcore_po import fixed_period_family
 from contcore_recipes.outputs import add_orbit_outputs, add_torus_outputs
 from contcore_recipes.frc import PO_SETTINGS, add_collapse_test
@@ -67,7 +68,7 @@ def large_period_cycles(study: Study, rom, po_run: str, *, hb: int = 0, period: 
     Returns the :class:`~contcore.branch.Branch`; its last point (an ``EP`` on the bound
     ``T = period``) is the start of :func:`tinf_curve`.  Near a homoclinic orbit the cycle
     spends most of its period near the saddle: pass a
-    :class:`~contcore_coll.mesh_adaptation.MeshAdaptation` as ``adaptation`` to
+    :class:`~contcore_po.collocation.mesh_adaptation.MeshAdaptation` as ``adaptation`` to
     equidistribute the collocation error.  ``outputs``: the ``amp.<output>`` torus columns.
     Below the critical forcing no cycle of the family reaches ``period``: the cycles return to
     the other HB point and shrink onto it, so the FRC-QO's collapse test (size below

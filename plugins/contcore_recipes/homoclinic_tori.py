@@ -28,7 +28,7 @@ from contcore.branch import Branch
 from contcore.errors import ProblemSpecError
 from contcore.settings import Settings
 from contcore.study import Study
-from contcore_coll.mesh_adaptation import MeshAdaptation
+from contcore_po.collocation.mesh_adaptation import MeshAdaptation
 from contcore_po import segment_of
 from contcore_recipes.homoclinic import APPROACH_SETTINGS, TINF_ADAPTATION, frc_po_from_above
 
@@ -100,7 +100,7 @@ def cycle_nodes(field, point, n_refine: int = 1):
 
     ``times`` (k,) increase over ``[0, T_s)`` (the closing point is left out), ``states`` is
     ``(dim, k)``, evaluated with the run's own piecewise polynomial
-    (:meth:`contcore_coll.Mesh.evaluate`), so the samples are as accurate as the collocation.
+    (:meth:`contcore_po.collocation.Mesh.evaluate`), so the samples are as accurate as the collocation.
     An adapted mesh puts its intervals where the cycle moves fast, which resolves the kink
     of a near-homoclinic cycle better than uniform resampling would.
     """

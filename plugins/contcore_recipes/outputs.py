@@ -25,7 +25,7 @@ from scipy.interpolate import CubicSpline
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder
 from contcore.rebuild import RebuildSpec
-from contcore_coll.mesh import Mesh
+from contcore_po.collocation.mesh import Mesh
 from contcore_dynamics.periodic_maximum import refined_periodic_max
 from contcore_recipes.amplitudes import forced_response_interpolant
 from contcore_recipes.rebuilders import full_system, reduced_model

@@ -6,7 +6,7 @@ import sys
 
 import pytest
 
-PACKAGES = ("contcore", "contcore_po", "contcore_coll", "contcore_ep")
+PACKAGES = ("contcore", "contcore_po", "contcore_po.collocation", "contcore_ep")
 
 
 def test_import_loads_no_heavy_dependency():

@@ -6,9 +6,10 @@ another project package is an edge ``importer -> imported``.  The layers, from t
 
 * the kernel ``contcore`` imports no other project package;
 * the model layer ``contcore_model`` imports only the kernel;
-* the plugins (toolboxes) import the kernel and the model layer, and another plugin only where
-  one toolbox is stacked on another (:data:`STACKED`, each with its reason); never the
-  analyses layer or a problem package;
+* the plugins (toolboxes) import only the kernel and the model layer: never another plugin,
+  the analyses layer or a problem package (a toolbox built on another's numerics holds them,
+  as ``contcore_po`` holds its collocation in ``contcore_po.collocation``; a toolbox that
+  leaves another's run reads the run's saved data through the kernel);
 * the analyses layer ``contcore_recipes`` imports the kernel, the model layer and any plugin,
   never a problem package;
 * problem packages import the kernel, the model layer and plugins, never another problem
@@ -19,7 +20,6 @@ another project package is an edge ``importer -> imported``.  The layers, from t
 from __future__ import annotations
 
 import ast
-import re
 from collections import defaultdict
 from pathlib import Path
 
@@ -31,17 +31,8 @@ DOC = ROOT / "docs" / "concepts.md"
 KERNEL = "contcore"
 MODEL = "contcore_model"
 ANALYSES = "contcore_recipes"
-PLUGINS = {"contcore_coll", "contcore_dynamics", "contcore_ep", "contcore_hb", "contcore_po", "contcore_ssm"}
+PLUGINS = {"contcore_dynamics", "contcore_ep", "contcore_hb", "contcore_po", "contcore_ssm"}
 PROBLEMS = {"contcore_beam", "contcore_oscillators", "contcore_shell"}
-
-#: Plugin -> plugin edges: one toolbox stacked on another, as COCO stacks ``po`` on ``coll``.
-STACKED = {
-    ("contcore_po", "contcore_coll"):
-        "periodic orbits are a collocation segment closed by periodicity (po is built on coll)",
-    ("contcore_po", "contcore_ep"):
-        "cycles start at ep's Hopf points (hopf_data), and po's codimension-two curves start "
-        "like ep's (CurveStart, check_curve_parameters)",
-}
 
 def _packages() -> dict:
     """``{package: directory}`` of the kernel, every plugin and every problem package."""
@@ -78,8 +69,6 @@ def import_edges() -> dict:
 
 def allowed(importer: str, imported: str) -> bool:
     """Whether the layering allows ``importer -> imported`` (module docstring)."""
-    if (importer, imported) in STACKED:
-        return True
     if importer == KERNEL:
         return False
     if importer == MODEL:
@@ -108,22 +97,18 @@ def test_every_import_follows_the_layering(edges):
         f"{a} -> {b} in {', '.join(modules)}" for (a, b), modules in sorted(bad.items()))
 
 
-def test_every_allowed_exception_is_still_used(edges):
-    """A stacked edge nobody imports any more is removed from the list."""
-    unused = [edge for edge in STACKED if edge not in edges]
-    assert not unused, f"edges allowed but no longer imported: {unused}"
-
-
 def _doc_section() -> str:
-    text = DOC.read_text()
-    match = re.search(r"^## Import graph\n(.*?)(?=^## |\Z)", text, flags=re.S | re.M)
+    import re
+
+    match = re.search(r"^## Import graph\n(.*?)(?=^## |\Z)", DOC.read_text(), flags=re.S | re.M)
     assert match, "docs/concepts.md has no section '## Import graph'"
     return match.group(1)
 
 
-def test_the_documented_stacked_edges_are_those_allowed():
-    rows = re.findall(r"^\| `(contcore_\w+)` \| `(contcore_\w+)` \| (stacked) ", _doc_section(),
-                      flags=re.M)
-    documented = {(a, b): kind for a, b, kind in rows}
-    expected = {edge: "stacked" for edge in STACKED}
-    assert documented == expected
+@pytest.mark.parametrize("layer, packages", [("plugins", PLUGINS), ("problems", PROBLEMS)])
+def test_the_documented_graph_names_every_package_of_a_layer(layer, packages):
+    import re
+
+    line = re.search(rf"{layer} \(([^)]*)\)", _doc_section())
+    assert line, f"the diagram in docs/concepts.md has no '{layer} (...)' box"
+    assert set(re.findall(r"contcore_\w+", line.group(1))) == packages

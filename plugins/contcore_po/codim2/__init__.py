@@ -2,7 +2,7 @@
 their codimension-two points, and the switches onto them from GH, ZH and HH points of equilibria.
 
 Each constructor takes the vector field, a labelled point of a :mod:`contcore_po` run and the
-two parameters, and returns a :class:`~contcore_ep.two_parameter_start.CurveStart` whose
+two parameters, and returns a :class:`~contcore.curve_start.CurveStart` whose
 ``continuation(...)`` (or ``study_arguments()``) runs the curve with the right active
 parameters, ``EX`` events for both parameters and the parent label.
 """

@@ -36,7 +36,7 @@ from __future__ import annotations
 import numpy as np
 
 from contcore.errors import ProblemSpecError
-from contcore_coll.segment import CollocationSegment
+from contcore_po.collocation.segment import CollocationSegment
 from contcore_model.cycle_stability import bifurcation_tests, is_neimark_sacker
 from contcore_po.codim2.cycle_normal_forms import (flip_coefficient, fold_coefficient,
                                                    neimark_sacker_coefficient)

@@ -1,6 +1,6 @@
 r"""The Floquet eigenfunction of a collocated cycle as extra unknowns and equations.
 
-For the orbit ``v = (x, [T], p)`` of a :class:`~contcore_coll.segment.CollocationSegment`
+For the orbit ``v = (x, [T], p)`` of a :class:`~contcore_po.collocation.segment.CollocationSegment`
 with collocation residual ``r(v)``, the eigenfunction ``w`` (values at the ``N`` base points)
 and, for the fold of an autonomous cycle, the period component ``beta`` solve the
 linearised collocation problem
@@ -37,7 +37,7 @@ import scipy.sparse.linalg as spla
 from attrs import field, frozen
 
 from contcore.errors import ConvergenceError
-from contcore_coll.segment import CollocationSegment
+from contcore_po.collocation.segment import CollocationSegment
 from contcore_po.phase_condition import PhaseCondition
 
 

@@ -18,9 +18,9 @@ import numpy as np
 from contcore.errors import ProblemSpecError
 from contcore.problem import Problem, ProblemBuilder, TestResult
 from contcore.rebuild import RebuildSpec, resolve
-from contcore_coll.segment import CollocationSegment
-from contcore_ep.fold_curve import check_curve_parameters
-from contcore_ep.two_parameter_start import CurveStart
+from contcore_po.collocation.segment import CollocationSegment
+from contcore_model.vector_field import check_curve_parameters
+from contcore.curve_start import CurveStart
 from contcore_model.vector_field import VectorField
 from contcore_po.codim2.cycle_points import EVENTS, classify_point, point_tests
 from contcore_po.codim2.eigenfunction import EigenfunctionEquations

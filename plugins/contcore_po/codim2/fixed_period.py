@@ -15,8 +15,8 @@ from __future__ import annotations
 
 
 from contcore.errors import ProblemSpecError
-from contcore_ep.fold_curve import check_curve_parameters
-from contcore_ep.two_parameter_start import CurveStart
+from contcore_model.vector_field import check_curve_parameters
+from contcore.curve_start import CurveStart
 from contcore_model.vector_field import VectorField
 from contcore_po.codim2.extended_orbit import orbit_unknowns
 from contcore_po.periodic_orbit import OrbitSpec, orbit_problem, rotations_of

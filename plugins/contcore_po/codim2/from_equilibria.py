@@ -35,8 +35,8 @@ from scipy.optimize import fsolve
 from contcore.atlas import continuation
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.settings import Settings
-from contcore_ep.fold_curve import check_curve_parameters
-from contcore_ep.two_parameter_start import CurveStart
+from contcore_model.vector_field import check_curve_parameters
+from contcore.curve_start import CurveStart
 from contcore_model.vector_field import VectorField
 from contcore_po.codim2.fold_curve import cycle_fold_curve
 from contcore_po.codim2.ns_curve import ns_curve

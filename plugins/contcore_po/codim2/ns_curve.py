@@ -36,9 +36,9 @@ from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
-from contcore_coll.segment import CollocationSegment
-from contcore_ep.fold_curve import check_curve_parameters
-from contcore_ep.two_parameter_start import CurveStart
+from contcore_po.collocation.segment import CollocationSegment
+from contcore_model.vector_field import check_curve_parameters
+from contcore.curve_start import CurveStart
 from contcore_model.vector_field import VectorField
 from contcore_po.codim2.eigenfunction import EigenfunctionEquations
 from contcore_po.codim2.cycle_points import EVENTS, classify_point, point_tests

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from contcore_ep.two_parameter_start import CurveStart
+from contcore.curve_start import CurveStart
 from contcore_model.vector_field import VectorField
 from contcore_po.codim2.extended_orbit import eigenfunction_curve
 

@@ -42,7 +42,7 @@ Mixed derivatives come from lines by polarisation:
 The field's second and third derivatives are differences at all nodes at once: of an
 analytic Jacobian, central differences for ``B`` (error ``O(h^2)``) and second differences
 with Richardson extrapolation for ``C`` (error ``O(h^4)``), as in
-:mod:`contcore_ep.directional_derivatives`; without one, second and third differences of
+:mod:`contcore_model.directional_derivatives`; without one, second and third differences of
 ``f`` along lines (a difference Jacobian differenced again would keep only ~5 digits).
 """
 
@@ -54,8 +54,8 @@ import scipy.sparse.linalg as spla
 from attrs import field, frozen
 
 from contcore.errors import ConvergenceError
-from contcore_coll.segment import CollocationSegment
-from contcore_ep.directional_derivatives import RELATIVE_STEP, SECOND_DIFFERENCE_STEP
+from contcore_po.collocation.segment import CollocationSegment
+from contcore_model.directional_derivatives import RELATIVE_STEP, SECOND_DIFFERENCE_STEP
 
 
 #: relative steps of the differences of ``f`` itself (fields without an analytic Jacobian,

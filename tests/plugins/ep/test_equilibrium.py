@@ -3,7 +3,8 @@ import pytest
 
 from contcore import ProblemSpecError, Settings, continuation
 from contcore.switching import switch_at_branch_point
-from contcore_ep import equilibrium_problem, hopf_data
+from contcore_ep import equilibrium_problem
+from contcore_model import hopf_data
 
 from tests.plugins.ep.models import FOLD, ISOLA, PITCHFORK, TRANSCRITICAL, brusselator, predator_prey
 

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from contcore import Settings, continuation
-from contcore_coll.mesh_adaptation import MeshAdaptation
+from contcore_po.collocation.mesh_adaptation import MeshAdaptation
 from contcore_ep import equilibrium_problem
 from contcore_model import VectorField
 from contcore_po import cycles_from_hopf

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from contcore_coll.mesh import Mesh
-from contcore_coll.segment import CollocationSegment
+from contcore_po.collocation.mesh import Mesh
+from contcore_po.collocation.segment import CollocationSegment
 from contcore_po.codim2.eigenfunction import EigenfunctionEquations
 from contcore_po.phase_condition import PhaseCondition
 

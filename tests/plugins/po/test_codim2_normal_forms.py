@@ -11,8 +11,8 @@ import pytest
 from numpy.polynomial import polynomial as poly
 from scipy.integrate import solve_ivp
 
-from contcore_coll.mesh import Mesh
-from contcore_coll.segment import CollocationSegment
+from contcore_po.collocation.mesh import Mesh
+from contcore_po.collocation.segment import CollocationSegment
 from contcore_po.codim2.cycle_normal_forms import (flip_coefficient, fold_coefficient,
                                                    neimark_sacker_coefficient)
 from contcore_po.codim2.poincare_map import PoincareMap

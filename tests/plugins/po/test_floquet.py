@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from contcore_coll.mesh import Mesh
-from contcore_coll.segment import CollocationSegment
+from contcore_po.collocation.mesh import Mesh
+from contcore_po.collocation.segment import CollocationSegment
 from contcore_model.vector_field import VectorField
 from contcore_po.floquet import floquet_multipliers, monodromy, variational_solution
 

@@ -61,7 +61,7 @@ def test_unreliable_test_values_are_nan_and_events_there_discarded(run):
 def test_lorenz_cycles_reach_the_homoclinic_orbit_without_spurious_labels():
     # AUTO demo lor: the cycles born at the Hopf point r = 24.7368 end at the homoclinic orbit
     # r = 13.926557, where their multipliers reach 1e13 and the small ones are rounding noise
-    from contcore_coll import MeshAdaptation
+    from contcore_po.collocation import MeshAdaptation
     from contcore_ep import equilibrium_problem
     from contcore_po import cycles_from_hopf
     from tests.plugins.po.auto_demos import lorenz

@@ -15,7 +15,7 @@ from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder
 from contcore.problem import TestResult as Result
 from contcore.settings import Settings
-from contcore_coll import MeshAdaptation
+from contcore_po.collocation import MeshAdaptation
 from contcore_model.vector_field import VectorField
 from contcore_po import periodic_orbit
 

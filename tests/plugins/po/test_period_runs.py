@@ -12,7 +12,7 @@ import pytest
 from contcore.atlas import continuation
 from contcore.settings import Settings
 from contcore.study import Study
-from contcore_coll import MeshAdaptation
+from contcore_po.collocation import MeshAdaptation
 from contcore_po import periodic_orbit, periodic_orbit_at
 
 P = {"mu": 0.5, "omega": 2.0, "beta": 1.0, "lam": 0.5}

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from contcore import Settings, continuation
-from contcore_coll.mesh_adaptation import MeshAdaptation
+from contcore_po.collocation.mesh_adaptation import MeshAdaptation
 from contcore_po import periodic_orbit
 
 P = {"mu": 0.5, "omega": 2.0, "beta": 1.0, "lam": 1.0}

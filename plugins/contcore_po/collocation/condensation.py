@@ -20,7 +20,7 @@ call.
 The condensed chain is then reduced by :class:`ChainReduction`, whose orthogonal
 eliminations stay stable where ``\Phi_i`` stretch and contract strongly (long periods,
 near-homoclinic orbits): the same reduction gives the solves of the Newton corrector
-(:mod:`contcore_coll.condensed_solver`) and the Floquet multipliers
+(:mod:`contcore_po.collocation.condensed_solver`) and the Floquet multipliers
 (:mod:`contcore_po.floquet`) without forming the product of the ``\Phi_i``.
 """
 

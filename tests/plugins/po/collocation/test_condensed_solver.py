@@ -7,7 +7,7 @@ from contcore.errors import ProblemSpecError
 from contcore.extended_system import ExtendedSystem
 from contcore.newton import WorkCounters, factorize
 from contcore.problem import ProblemBuilder
-from contcore_coll.condensation import ChainReduction, end_pencil
+from contcore_po.collocation.condensation import ChainReduction, end_pencil
 from contcore_model.vector_field import VectorField
 from contcore_po import forced_periodic_orbit, periodic_orbit
 

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from contcore.errors import ProblemSpecError
-from contcore_coll.mesh import Mesh
-from contcore_coll.segment import CollocationSegment
+from contcore_po.collocation.mesh import Mesh
+from contcore_po.collocation.segment import CollocationSegment
 from contcore_model.vector_field import VectorField
 
 

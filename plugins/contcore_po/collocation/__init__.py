@@ -1,4 +1,4 @@
-"""contcore_coll: collocation of trajectory segments on adaptive meshes.
+"""contcore_po.collocation: collocation of trajectory segments on adaptive meshes.
 
 A segment is a piecewise polynomial of degree ``ncol`` on ``ntst`` mesh intervals of the
 rescaled time ``tau in [0, 1]``, collocated at Gauss-Legendre nodes (superconvergent of order
@@ -9,13 +9,13 @@ mesh adaptation.
 from contcore.lazy_exports import lazy_exports
 
 _EXPORTS = {
-    "CollocationBasis": "contcore_coll.basis",
-    "Mesh": "contcore_coll.mesh",
-    "MeshAdaptation": "contcore_coll.mesh_adaptation",
-    "adapted_mesh": "contcore_coll.mesh_adaptation",
-    "error_estimate": "contcore_coll.mesh_adaptation",
-    "transfer": "contcore_coll.mesh_adaptation",
-    "CollocationSegment": "contcore_coll.segment",
+    "CollocationBasis": "contcore_po.collocation.basis",
+    "Mesh": "contcore_po.collocation.mesh",
+    "MeshAdaptation": "contcore_po.collocation.mesh_adaptation",
+    "adapted_mesh": "contcore_po.collocation.mesh_adaptation",
+    "error_estimate": "contcore_po.collocation.mesh_adaptation",
+    "transfer": "contcore_po.collocation.mesh_adaptation",
+    "CollocationSegment": "contcore_po.collocation.segment",
 }
 
 __all__ = [

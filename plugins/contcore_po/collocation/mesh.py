@@ -12,7 +12,7 @@ import numpy as np
 from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
-from contcore_coll.basis import CollocationBasis, lagrange_values
+from contcore_po.collocation.basis import CollocationBasis, lagrange_values
 
 
 def _breaks(a) -> np.ndarray:

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from contcore.errors import ProblemSpecError
-from contcore_coll.mesh import Mesh
-from contcore_coll.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
+from contcore_po.collocation.mesh import Mesh
+from contcore_po.collocation.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
 
 
 def _peaked(tau):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from contcore.errors import ProblemSpecError
-from contcore_coll.basis import CollocationBasis, highest_derivative
+from contcore_po.collocation.basis import CollocationBasis, highest_derivative
 
 
 @pytest.mark.parametrize("ncol", [1, 2, 3, 4, 6])

@@ -24,8 +24,8 @@ import numpy as np
 from attrs import field, frozen, validators
 
 from contcore.errors import ProblemSpecError
-from contcore_coll.basis import highest_derivative
-from contcore_coll.mesh import Mesh
+from contcore_po.collocation.basis import highest_derivative
+from contcore_po.collocation.mesh import Mesh
 
 
 @frozen(kw_only=True)

@@ -23,7 +23,7 @@ import scipy.sparse as sp
 from attrs import field, frozen
 
 from contcore.errors import ProblemSpecError
-from contcore_coll.mesh import Mesh
+from contcore_po.collocation.mesh import Mesh
 from contcore_model.vector_field import VectorField
 
 

@@ -1,11 +1,11 @@
 r"""The bordered linear solver of problems with a collocation segment, by condensation.
 
 Implements :class:`contcore.linear_solver.BorderedSolverFactory` for any problem holding one
-:class:`~contcore_coll.segment.CollocationSegment` zero function.  The bordered Jacobian has
+:class:`~contcore_po.collocation.segment.CollocationSegment` zero function.  The bordered Jacobian has
 the collocation rows ``C`` (``ncol dim`` per interval) and every other row ``B``
 (periodicity, phase and integral conditions, monitors, the arclength row, rows of functions
 added by :meth:`~contcore.problem.ProblemBuilder.extend`).  Interval by interval
-(:mod:`contcore_coll.condensation`) the collocation rows give the interior unknowns and the
+(:mod:`contcore_po.collocation.condensation`) the collocation rows give the interior unknowns and the
 next mesh point from the first mesh point and the parameters,
 
 .. math:: [y_I; y_{i+1}] = C_S^{-1} (r_C - C_0 y_i - C_P t),
@@ -13,7 +13,7 @@ next mesh point from the first mesh point and the parameters,
 so the interior unknowns leave the border rows (``B_I`` times the expression above) and
 what remains is a chain ``-\Phi_i y_i + y_{i+1} + \Psi_i t = z_i`` over the ``ntst + 1``
 mesh points with ``m`` dense border rows.  The chain is reduced by stable block cyclic
-reduction (:class:`~contcore_coll.condensation.ChainReduction`) to one
+reduction (:class:`~contcore_po.collocation.condensation.ChainReduction`) to one
 ``(dim + m) x (2 dim + n_F)`` dense system in ``y_0``, ``y_ntst`` and the ``n_F`` free
 unknowns (``T``, ``p``, the active parameters, any others), factorised by LU with partial
 pivoting.  No sparse matrix is formed: the index maps are computed once per problem and
@@ -27,8 +27,8 @@ import numpy as np
 from scipy.linalg import lapack
 
 from contcore.errors import ProblemSpecError
-from contcore_coll.condensation import ChainReduction, interval_inverses
-from contcore_coll.segment import CollocationSegment
+from contcore_po.collocation.condensation import ChainReduction, interval_inverses
+from contcore_po.collocation.segment import CollocationSegment
 
 
 class CondensedSolverFactory:
