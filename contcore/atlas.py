@@ -301,8 +301,8 @@ class Continuation:
                 return True
             U, tangent, tests, bp_sign_ = U_new, t_new, tests_new, bp_new
             h = next_step(h, res.iterations, s)
-        last = state.sweep(direction)[-1]
-        self._label_point(PointType.EP, last, system)
+        if s.max_steps > 0:  # max_steps = 0 keeps only the start point, labelled already
+            self._label_point(PointType.EP, state.sweep(direction)[-1], system)
         state.say(f"maximum number of steps ({s.max_steps}) reached in direction {direction:+d}")
         state.ends.append("max-steps")
         return False

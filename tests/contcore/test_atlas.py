@@ -228,3 +228,10 @@ def test_turns_twice_ignores_a_parameter_constant_to_rounding():
     U0 = np.array([0.0, 0.2])
     assert turns_twice(U0, t0, U1, t1, 1)  # as shapes go, a dip
     assert not turns_twice(U0, t0, U1, t1, 1, resolution=fold_guard_resolution(1e-10, 2.0, 0.2, 0.2))
+
+
+def test_no_steps_keeps_the_corrected_start_point_only(fold):
+    br = continuation(fold, ["p"], settings=Settings(max_steps=0))
+    assert br.n_points == 1
+    assert [s.kind for s in br.special_points] == ["EP"]
+    assert br.status == "stopped" and "maximum number of steps (0)" in br.message
