@@ -35,6 +35,7 @@ from attrs import field, frozen
 from contcore.arrays import readonly_float
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
+from contcore.rebuild import RebuildSpec, resolve
 from contcore_model.directional_derivatives import hessian_form, hessian_x_along, mixed_along
 from contcore_ep.point_normal_forms import StepMemo, columns_near_events
 from contcore_ep.stability import classify_hopf, signed_min
@@ -269,4 +270,17 @@ def fold_curve(field: VectorField, point=None, params=("a", "b"), *, x=None, p=N
     reference = tuple(_normal_form_tests(v0, data).values) if field.dim <= dense_limit else None
     b.add_test("fold.tests", _tests, iv, events=EVENTS, update=_tests_and_reference, classify=_classify,
                data=attrs.evolve(data, reference=reference))
+    # marks the labelled points as folds of equilibria of a `dim`-dimensional field (branch
+    # switching recognises them without a rebuild specification)
+    b.set_metadata("fold.dim", field.dim)
+    if field.rebuild is not None:
+        b.set_rebuild("ep.fold-curve", field=field.rebuild.as_json(), params=list(params), name=name,
+                      dense_limit=dense_limit)
     return CurveStart(problem=b.build(), active=params, curve_parameters=params, parent=parent)
+
+
+def rebuild_fold_curve(point, base, plugins, *, field, params, name, dense_limit):
+    """Rebuilder ``ep.fold-curve``: the fold curve at a saved point of its run (its unknowns
+    are the point's ``(x, p)``; the borders are those of the point's Jacobian)."""
+    vf = resolve(plugins, RebuildSpec.from_json(field, "ep.fold-curve"), point)
+    return fold_curve(vf, point, tuple(params), name=name, dense_limit=dense_limit).problem

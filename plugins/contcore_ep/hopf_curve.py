@@ -36,6 +36,7 @@ from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.extended_system import ExtendedSystem
 from contcore.newton import WorkCounters, bordered_newton
 from contcore.problem import ProblemBuilder, TestResult
+from contcore.rebuild import RebuildSpec, resolve
 from contcore.switching import null_space_at
 from contcore_model.directional_derivatives import hessian_x_along, mixed_along
 from contcore_ep.fold_curve import point_state
@@ -329,4 +330,25 @@ def _curve(field, x0, p0, vec, kappa, q1, q2, params, name, parent, dense_limit)
     v0 = np.concatenate([np.asarray(x0, float), np.asarray(p0, float), vec / (q1 @ vec), [kappa]])
     b.add_test("hopf.tests", _tests, iall, events=EVENTS, update=_updated_tests, classify=_classify,
                data=attrs.evolve(data, reference=_reference(v0, data)))
+    # marks the labelled points as Hopf points of a `dim`-dimensional field (branch switching
+    # onto cycle curves at GH / ZH / HH recognises them without a rebuild specification)
+    b.set_metadata("hopf.dim", n)
+    if field.rebuild is not None:
+        b.set_rebuild("ep.hopf-curve", field=field.rebuild.as_json(), params=list(params), name=name,
+                      dense_limit=dense_limit)
     return CurveStart(problem=b.build(), active=params, curve_parameters=params, parent=parent)
+
+
+def rebuild_hopf_curve(point, base, plugins, *, field, params, name, dense_limit):
+    """Rebuilder ``ep.hopf-curve``: the Hopf curve at a saved point ``(x, p, v, kappa)`` of its
+    run, with the normalisation pair ``q_1, q_2`` of the point's ``v`` (as the run resets it
+    after every accepted point), so that neutral saddles (``kappa < 0``) rebuild too."""
+    vf = resolve(plugins, RebuildSpec.from_json(field, "ep.hopf-curve"), point)
+    params = check_curve_parameters(vf, tuple(params))
+    u, n, npar = np.asarray(point.u, float), vf.dim, vf.npar
+    if u.size != 2 * n + npar + 1:
+        raise ProblemSpecError(f"ep.hopf-curve: label {point.label} has {u.size} unknowns; a Hopf-curve "
+                               f"point of {vf.name!r} has 2 dim + npar + 1 = {2 * n + npar + 1}")
+    x, p, vec, kappa = u[:n], u[n:n + npar], u[n + npar:2 * n + npar], float(u[-1])
+    q1, q2 = normalisation_pair(vf.jacobian_x(x, p), vec)
+    return _curve(vf, x, p, vec, kappa, q1, q2, params, name, None, dense_limit).problem

@@ -12,11 +12,18 @@ def contcore_register_toolboxes():
 
 @hookimpl
 def contcore_register_rebuilders():
-    """``ep.equilibrium``: equilibrium problems at a saved point (``contcore resume``)."""
+    """``ep.equilibrium``, ``ep.fold-curve``, ``ep.hopf-curve``: equilibria and their fold and Hopf
+    curves at a saved point (``contcore resume``)."""
     from contcore_ep.equilibrium import rebuild_equilibrium
+    from contcore_ep.fold_curve import rebuild_fold_curve
+    from contcore_ep.hopf_curve import rebuild_hopf_curve
 
     return [RebuilderEntry(name="ep.equilibrium", build=rebuild_equilibrium,
-                           description="equilibria of a rebuilt vector field at a saved point")]
+                           description="equilibria of a rebuilt vector field at a saved point"),
+            RebuilderEntry(name="ep.fold-curve", build=rebuild_fold_curve,
+                           description="fold curves of equilibria at a saved point"),
+            RebuilderEntry(name="ep.hopf-curve", build=rebuild_hopf_curve,
+                           description="Hopf curves of equilibria at a saved point")]
 
 
 @hookimpl

@@ -12,7 +12,13 @@ new run frees itself where the cycles are autonomous).
   (:func:`~contcore_po.switching.cycles_from_branch_point`);
 * ``PD`` / ``SN`` / ``NS`` of cycles, two free parameters: their curves
   (:func:`~contcore_po.codim2.pd_curve`, :func:`~contcore_po.codim2.cycle_fold_curve`,
-  :func:`~contcore_po.codim2.ns_curve`).
+  :func:`~contcore_po.codim2.ns_curve`);
+* ``GH`` (Bautin) of a Hopf curve of equilibria (``ep.hopf-curve``), two free parameters: the
+  fold curve of cycles (LPC, :func:`~contcore_po.codim2.lpc_curve_from_bautin`); ``ZH`` of a
+  Hopf or fold curve (``ep.fold-curve``): the Neimark-Sacker curve
+  (:func:`~contcore_po.codim2.ns_curve_from_zero_hopf`); ``HH`` of a Hopf curve: one of the two
+  Neimark-Sacker curves (:func:`~contcore_po.codim2.ns_curves_from_hopf_hopf`; option
+  ``curve`` = 0, the default, on the cycles of the pair of smaller frequency, 1 of larger).
 
 A new cycle problem keeps the run's orbit options (period threshold, mesh adaptation,
 tolerances); on another branch of cycles (PD, BP) the functions added to the run's problem
@@ -20,7 +26,14 @@ are re-created too.  ``options``: ``field`` (the vector field in hand instead of
 it), ``amplitude`` (size of the first cycle or perturbation), ``ntst``, ``ncol`` (mesh of
 the cycles from a Hopf point; ``ntst`` of the doubled cycles), and the
 :class:`~contcore_po.periodic_orbit.OrbitSpec` fields of :data:`ORBIT_OPTIONS`
-(``period_threshold``, ``adaptation``, ...); the curves take only ``field``.
+(``period_threshold``, ``adaptation``, ...); the curves of cycles take only ``field``, the
+curves from GH / ZH / HH points ``distance``, ``amplitude``, ``ntst``, ``settings``, ``window``,
+``name`` (those of :func:`~contcore_po.codim2.lpc_curve_from_bautin`) and, at HH, ``curve``.
+
+A run is recognised by the rebuilder name it saved (``ep.equilibrium``, ``ep.hopf-curve``,
+``ep.fold-curve``, ``po.orbit``) or, where it saved none, by the metadata of its points
+(``ep.dim``, ``hopf.dim``, ``fold.dim``, ``po.dim``): only saved names are read, so this
+toolbox imports no other.
 """
 
 from __future__ import annotations
@@ -29,7 +42,8 @@ from contcore.errors import ProblemSpecError
 from contcore.rebuild import rebuilt_argument
 from contcore.restart import BranchSwitch
 from contcore_po.collocation.mesh_adaptation import MeshAdaptation
-from contcore_po.codim2 import cycle_fold_curve, ns_curve, pd_curve
+from contcore_po.codim2 import (cycle_fold_curve, lpc_curve_from_bautin, ns_curve, ns_curve_from_zero_hopf,
+                                ns_curves_from_hopf_hopf, pd_curve)
 from contcore_po.periodic_orbit import PERIOD
 from contcore_po.switching import cycles_from_branch_point, cycles_from_hopf, doubled_cycles
 
@@ -43,6 +57,44 @@ def _is_equilibrium_run(point, rebuild) -> bool:
     if rebuild:
         return rebuild[0].name == "ep.equilibrium"
     return "ep.dim" in point.metadata
+
+
+#: the codimension-two points of equilibrium curves this toolbox leaves, with the runs (by
+#: rebuilder name, or metadata where a run saved none) they are labels of
+_CODIM2_RUNS = {"GH": {"ep.hopf-curve": "hopf.dim"}, "HH": {"ep.hopf-curve": "hopf.dim"},
+                "ZH": {"ep.hopf-curve": "hopf.dim", "ep.fold-curve": "fold.dim"}}
+#: the switch options of the curves from those points
+_CODIM2_OPTIONS = ("distance", "amplitude", "ntst", "settings", "window", "name")
+
+
+def _is_equilibrium_curve_run(point, rebuild) -> bool:
+    """Whether ``point`` (a ``GH``, ``ZH`` or ``HH`` label) is one of a Hopf or fold curve of
+    equilibria that it can be a point of, by the saved rebuilder name or the points' metadata."""
+    runs = _CODIM2_RUNS[point.kind]
+    if rebuild:
+        return rebuild[0].name in runs
+    return any(key in point.metadata for key in runs.values())
+
+
+def _curve_from_equilibria(point, rebuild, free, plugins, options):
+    """The cycle curve that starts at the GH / ZH / HH ``point`` of an equilibrium curve."""
+    field = rebuilt_argument("field", rebuild, point, plugins, options)
+    what = {"GH": "fold curve of cycles from a Bautin point", "ZH": "torus curve from a zero-Hopf point",
+            "HH": "torus curve from a Hopf-Hopf point"}[point.kind]
+    chosen = _pick(options, _CODIM2_OPTIONS + (("curve",) if point.kind == "HH" else ()), what)
+    if point.kind == "GH":
+        start = lpc_curve_from_bautin(field, point, free, **chosen)
+    elif point.kind == "ZH":
+        start = ns_curve_from_zero_hopf(field, point, free, **chosen)
+    else:
+        which = chosen.pop("curve", 0)
+        if which not in (0, 1):
+            raise ProblemSpecError(f"{what}: option `curve` = {which!r} must be 0 (the cycles of the smaller "
+                                   "frequency) or 1 (of the larger)")
+        start = ns_curves_from_hopf_hopf(field, point, free, **chosen)[which]
+    kind = "LPC curve" if point.kind == "GH" else "NS curve"
+    return BranchSwitch(problem=start.problem, active=start.active, start_tangent=start.tangent,
+                        extrema=start.curve_parameters, kind=f"{kind} of cycles")
 
 
 def _is_cycle_run(point, rebuild) -> bool:
@@ -89,6 +141,8 @@ def branch_switch(point, rebuild, active, run_active, plugins, options):
         new_active = (free[0], PERIOD)
         return BranchSwitch(problem=start.problem, active=new_active, start_tangent=start.start_tangent(new_active),
                             directions=(1,), kind="cycles born at the Hopf point")
+    if point.kind in _CODIM2_RUNS and len(free) == 2 and _is_equilibrium_curve_run(point, rebuild):
+        return _curve_from_equilibria(point, rebuild, free, plugins, options)
     if point.kind not in ("PD", "BP", "SN", "NS") or not _is_cycle_run(point, rebuild):
         return None
     field = rebuilt_argument("field", rebuild, point, plugins, options)

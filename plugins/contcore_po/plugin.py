@@ -40,7 +40,8 @@ def contcore_register_rebuilders():
 
 @hookimpl
 def contcore_branch_switch(point, rebuild, active, run_active, plugins, options):
-    """HB -> cycles; PD -> doubled cycles; BP of cycles -> second family; PD / SN / NS curves."""
+    """HB -> cycles; PD -> doubled cycles; BP of cycles -> second family; PD / SN / NS curves;
+    GH / ZH / HH of equilibrium curves -> LPC / NS curves."""
     from contcore_po.branch_switch import branch_switch
 
     return branch_switch(point, rebuild, active, run_active, plugins, options)

@@ -87,3 +87,31 @@ def test_an_unknown_switch_option_is_refused_by_name(study):
     (bp,) = run.special("BP")
     with pytest.raises(ProblemSpecError, match=r"unknown switch option\(s\) \['stepp'\]; it takes \['field', 'step'\]"):
         study.continue_from("zero2", bp.label, options={"stepp": 1e-3}, plugins=pm)
+
+
+@pytest.mark.parametrize("kind", ["SN", "HB"])
+def test_a_fold_or_hopf_curve_resumes_from_a_label_with_its_rebuilder(study, kind):
+    """The curves save their rebuilders (``ep.fold-curve``, ``ep.hopf-curve``): resumed from the
+    last label of a short run they go on along 4 b^3 = 27 a^2 (cusp) and B = 1 + A^2 with frequency A
+    (Brusselator), with the same columns."""
+    study, pm = study
+    field, x0, p0, first, active, closed = {
+        "SN": ("cusp", [1.5], [1.875, 1.0], "a", ("a", "b"), lambda c: 4 * c["b"] ** 3 - 27 * c["a"] ** 2),
+        "HB": ("brusselator", [1.0, 1.5], [1.0, 1.5], "B", ("A", "B"), lambda c: c["B"] - 1 - c["A"] ** 2),
+    }[kind]
+    name = f"{field}-{kind}"
+    run = study.run(name, equilibrium_problem(_model(field), x0, p0), [first], bounds={first: (-1.0, 2.5)},
+                    settings=Settings(h0=0.1, hmax=0.2, directions=(-1,) if kind == "SN" else (1,)))
+    curve = study.continue_from(name, run.special(kind)[0].label, name=f"{name}-curve", active=active,
+                                bounds={a: (-10.0, 10.0) for a in active}, plugins=pm, directions=(1,), max_steps=5)
+    manifest = study.manifest(curve.name)
+    assert manifest["rebuild"][0]["name"] == {"SN": "ep.fold-curve", "HB": "ep.hopf-curve"}[kind]
+    end = curve.special_points[-1]
+    resumed = study.resume(curve.name, end.label, plugins=pm, max_steps=5)
+    assert resumed.n_points == 6 and set(resumed.columns) == set(curve.columns)
+    assert study.manifest(resumed.name)["rebuild"] == manifest["rebuild"]
+    np.testing.assert_allclose(resumed.solutions[0], end.u, atol=1e-12)
+    assert resumed.columns[active[0]][-1] != pytest.approx(end.params[active[0]], abs=1e-3)  # it moved on
+    assert np.max(np.abs(closed(resumed.columns))) < 1e-8
+    if kind == "HB":
+        assert np.max(np.abs(resumed.columns["omega"] - resumed.columns["A"])) < 1e-8
