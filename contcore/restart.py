@@ -76,6 +76,17 @@ class BranchSwitch:
     kind: str = ""
 
 
+def resumed_direction(point, directions) -> int:
+    """The direction (+1 or -1, relative to ``point.tangent``) in which a run resumed at its
+    labelled ``point`` goes on: along the saved tangent, which points along the point's own
+    sweep, except at the start of a run whose saved ``directions`` never went forward (a run
+    started at the upper end of a window, ``directions = (-1,)``): its start is saved with the
+    forward tangent, and the run went the other way.
+    """
+    start = point.direction == 1 and point.step == 0.0
+    return -1 if start and directions is not None and 1 not in tuple(directions) else 1
+
+
 def _names(active) -> tuple:
     return (active,) if isinstance(active, str) else tuple(active)
 
@@ -195,7 +206,7 @@ def continue_from(study, run: str, label: int, *, name=None, active=None, switch
         step = point.step if np.isfinite(point.step) and point.step > 0 else None
         if same and step is not None:
             kwargs["start_step"] = step
-        new_active, directions = wanted, ((1,) if same else None)
+        new_active, directions = wanted, ((resumed_direction(point, saved.get("directions")),) if same else None)
         default_name = f"{run}-from{label}"
     settings = _settings(saved, settings, overrides, directions)
     if "start_step" in kwargs:

@@ -33,6 +33,7 @@ from contcore.errors import ProblemSpecError, StorageError
 from contcore.plugin_manager import get_plugin_manager
 from contcore.problem import Problem
 from contcore.rebuild import RebuildSpec, rebuild_problem
+from contcore.restart import resumed_direction
 from contcore.settings import Settings
 from contcore.storage import SCHEMA, inside, read_json, read_npz, write_error, write_json, write_npz
 from contcore.study_lock import LOCK_NAME, StudyLock
@@ -358,7 +359,9 @@ class Study:
         return f"{status} ({', '.join(ends)})" if ends else str(status)
 
     def resume(self, name: str, label: int, problem=None, new_name=None, plugins=None, **overrides) -> Branch:
-        """Continue run ``name`` from its labelled point ``label`` in the saved direction.
+        """Continue run ``name`` from its labelled point ``label`` in the saved direction (the
+        direction of the point's sweep; from the start of a run that went backward only, backward:
+        :func:`contcore.restart.resumed_direction`).
 
         The resumed run ``new_name`` (default ``f"{name}-from{label}"``) has the problem of the
         original run (every test and output column, rebuilt at the point), its bounds, user
@@ -395,7 +398,7 @@ class Study:
                 f"Settings: {sorted(fields)}"
             )
         settings = Settings(**{**{k: v for k, v in saved.items() if k in fields},
-                               "directions": (1,), **overrides})
+                               "directions": (resumed_direction(point, saved.get("directions")),), **overrides})
         return self.run(new_name or f"{name}-from{label}", problem, tuple(manifest["active"]),
                         bounds=bounds, uz=uz, stop=stop, settings=settings, parent=(name, int(label)),
                         start_tangent=point.tangent, start_step=min(max(step, settings.hmin), settings.hmax),

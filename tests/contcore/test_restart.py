@@ -104,3 +104,21 @@ def test_unknown_settings_are_refused(circle):
     study, pm, _ = circle
     with pytest.raises(ProblemSpecError, match=r"unknown setting\(s\) \['hmaxx'\]"):
         study.continue_from("circle", 1, hmaxx=0.1, plugins=pm)
+
+
+@pytest.mark.parametrize("how", ["continue_from", "resume"])
+def test_the_start_of_a_backward_run_continues_backward(tmp_path, how):
+    """A run in direction -1 only saves its start with the forward tangent: continued (or resumed)
+    from that label it goes the way the run went, to the same end (y = -1.5 on x^2 + y^2 = 4)."""
+    pm = get_plugin_manager(load_entry_points=False, plugins=[Fake()])
+    study = Study(tmp_path / "s")
+    run = study.run("down", _circle(np.sqrt(4 - 1.5 ** 2), 1.5, 2.0), ["y"], bounds={"y": (-1.5, 1.9)},
+                    settings=Settings(h0=0.1, hmax=0.2, directions=(-1,)))
+    start, end = run.special_points
+    assert start.params["y"] == 1.5 and end.params["y"] == pytest.approx(-1.5)
+    if how == "resume":
+        new = study.resume("down", start.label, plugins=pm)
+    else:
+        new = study.continue_from("down", start.label, switch=False, plugins=pm)
+    assert new.n_points == run.n_points
+    np.testing.assert_allclose(new.columns["y"], run.columns["y"], atol=1e-12)
