@@ -2,7 +2,8 @@
 
 ``study.continue_from(run, label, ...)`` (:func:`continue_from`) starts a new run at a saved
 labelled point in one call, the way BifurcationKit's ``continuation(br, ind, ...)`` and
-COCO's restart from a saved label do.  What the new run is depends on the point and on the
+COCO's restart from a saved label do (:func:`plan_from` is that run before it runs: what a
+worker process of a concurrent recipe builds, :func:`planned_job`).  What the new run is depends on the point and on the
 requested active parameters, and is decided by the plugins, never by the kernel (which
 knows no equilibria or orbits): the hook ``contcore_branch_switch`` is asked first; the
 toolbox that built the run's problem answers with a :class:`BranchSwitch`, e.g.
@@ -11,7 +12,9 @@ toolbox that built the run's problem answers with a :class:`BranchSwitch`, e.g.
 * ``SN`` / ``HB`` of equilibria with two active parameters -> the fold / Hopf curve (``contcore_ep``);
 * ``HB`` of equilibria with one parameter (and ``T``) -> the cycles born there (``contcore_po``);
 * ``PD`` of cycles -> the period-doubled cycles; ``BP`` of cycles -> the second family;
-  ``PD`` / ``SN`` / ``NS`` of cycles with two parameters -> their curves (``contcore_po``).
+  ``PD`` / ``SN`` / ``NS`` of cycles with two parameters -> their curves; any point of such a
+  curve with one parameter -> the cycles through it; ``GH`` / ``ZH`` / ``HH`` of a Hopf (or
+  fold) curve of equilibria with two parameters -> the LPC / NS curves (``contcore_po``).
 
 When no plugin switches (any other label, a kind the toolbox does not switch at, or
 ``switch=False``), the run is a plain continuation of the run's own problem, rebuilt at
@@ -124,10 +127,56 @@ def _inherited(given, saved, problem: Problem, outputs: bool) -> dict:
     return {k: v for k, v in (saved or {}).items() if k in names}
 
 
-def continue_from(study, run: str, label: int, *, name=None, active=None, switch: bool = True,
-                  problem=None, extend=None, options=None, plugins=None, bounds=None, uz=None,
-                  stop=None, settings=None, overwrite: bool = False, **overrides) -> Branch:
-    """Continue from label ``label`` of run ``run`` of ``study`` (see the module docstring).
+def continue_from(study, run: str, label: int, *, overwrite: bool = False, **kwargs) -> Branch:
+    """Continue from label ``label`` of run ``run`` of ``study`` (see the module docstring):
+    :func:`plan_from` with ``kwargs``, run into ``study`` (``overwrite``: replace a run of that name).
+    """
+    return plan_from(study, run, label, **kwargs).run_in(study, overwrite=overwrite)
+
+
+@frozen(kw_only=True, eq=False)
+class PlannedRun:
+    """A run that starts at a labelled point, ready for :meth:`contcore.study.Study.run`.
+
+    Parameters
+    ----------
+    name : str
+        The new run's name.
+    problem : Problem
+        Its problem (``u0`` at, or next to, the labelled point).
+    arguments : dict
+        The other keyword arguments of ``Study.run`` (``active``, ``bounds``, ``uz``, ``stop``,
+        ``settings``, ``parent``, ``start_tangent``, ...).
+    """
+
+    name: str
+    problem: Problem
+    arguments: dict
+
+    def run_in(self, study, *, overwrite: bool = False) -> Branch:
+        """``study.run(name, problem, **arguments)``."""
+        return study.run(self.name, self.problem, overwrite=overwrite, **self.arguments)
+
+
+def planned_job(folder, run: str, label: int, kwargs: dict):
+    """``(problem, Study.run arguments)`` of :func:`plan_from` on the study in ``folder``.
+
+    The ``build`` of a :class:`contcore_recipes.concurrent_runs.RunJob`-like job that a worker
+    process runs: it opens the study read-only (its runs are not written meanwhile), so that
+    independent restarts (the curves from every PD label, a cascade level) run concurrently
+    with exactly the problems :func:`continue_from` would build.  ``kwargs`` must pickle
+    (``extend`` a module-level function or a :func:`functools.partial` of one).
+    """
+    from contcore.study import Study
+
+    planned = plan_from(Study(folder), run, label, **kwargs)
+    return planned.problem, planned.arguments
+
+
+def plan_from(study, run: str, label: int, *, name=None, active=None, switch: bool = True,
+              problem=None, extend=None, options=None, plugins=None, bounds=None, uz=None,
+              stop=None, extrema=None, settings=None, **overrides) -> PlannedRun:
+    """The run :func:`continue_from` starts at label ``label`` of run ``run`` of ``study``.
 
     Parameters
     ----------
@@ -156,11 +205,12 @@ def continue_from(study, run: str, label: int, *, name=None, active=None, switch
         Where hooks and rebuilders are looked up (default :func:`contcore.get_plugin_manager`).
     bounds, uz, stop : dict or None
         Of the new run; by default the run's, as far as the new problem has those names.
+    extrema : sequence of str or None
+        Active parameters whose extrema are labelled ``EX`` (default: the switch's, e.g. both
+        parameters of a curve, or the run's for a plain continuation).
     settings : Settings or None
         The new run's settings; by default the run's, with ``overrides`` (fields of
         :class:`~contcore.settings.Settings`) applied.
-    overwrite : bool
-        Replace a run called ``name``.
     """
     from contcore.plugin_manager import get_plugin_manager
 
@@ -208,11 +258,12 @@ def continue_from(study, run: str, label: int, *, name=None, active=None, switch
             kwargs["start_step"] = step
         new_active, directions = wanted, ((resumed_direction(point, saved.get("directions")),) if same else None)
         default_name = f"{run}-from{label}"
+    if extrema is not None:
+        kwargs["extrema"] = _names(extrema)
     settings = _settings(saved, settings, overrides, directions)
     if "start_step" in kwargs:
         kwargs["start_step"] = min(max(kwargs["start_step"], settings.hmin), settings.hmax)
-    return study.run(name or default_name, new, new_active,
-                     bounds=_inherited(bounds, saved.get("bounds"), new, False),
-                     uz=_inherited(uz, saved.get("uz"), new, True),
-                     stop=_inherited(stop, saved.get("stop"), new, False),
-                     settings=settings, parent=(run, int(point.label)), overwrite=overwrite, **kwargs)
+    return PlannedRun(name=name or default_name, problem=new, arguments={
+        "active": new_active, "bounds": _inherited(bounds, saved.get("bounds"), new, False),
+        "uz": _inherited(uz, saved.get("uz"), new, True), "stop": _inherited(stop, saved.get("stop"), new, False),
+        "settings": settings, "parent": (run, int(point.label)), **kwargs})

@@ -13,6 +13,11 @@ new run frees itself where the cycles are autonomous).
 * ``PD`` / ``SN`` / ``NS`` of cycles, two free parameters: their curves
   (:func:`~contcore_po.codim2.pd_curve`, :func:`~contcore_po.codim2.cycle_fold_curve`,
   :func:`~contcore_po.codim2.ns_curve`);
+* any label of a PD, fold or NS curve of cycles (``po.eigenfunction-curve``, or the metadata
+  ``codim2.sign`` / ``codim2.ns``), one free parameter: the one-parameter family of cycles
+  through the point's cycle (:func:`~contcore_po.periodic_orbit_at` of its orbit unknowns).  A
+  point of a fold curve is a fold of that family in its parameter, so the start hyperplane is
+  ``T = T_0`` (the kernel's default ``p = p_0`` is tangent to the family there);
 * ``GH`` (Bautin) of a Hopf curve of equilibria (``ep.hopf-curve``), two free parameters: the
   fold curve of cycles (LPC, :func:`~contcore_po.codim2.lpc_curve_from_bautin`); ``ZH`` of a
   Hopf or fold curve (``ep.fold-curve``): the Neimark-Sacker curve
@@ -38,13 +43,17 @@ toolbox imports no other.
 
 from __future__ import annotations
 
+import attrs
+import numpy as np
+
 from contcore.errors import ProblemSpecError
 from contcore.rebuild import rebuilt_argument
 from contcore.restart import BranchSwitch
 from contcore_po.collocation.mesh_adaptation import MeshAdaptation
 from contcore_po.codim2 import (cycle_fold_curve, lpc_curve_from_bautin, ns_curve, ns_curve_from_zero_hopf,
                                 ns_curves_from_hopf_hopf, pd_curve)
-from contcore_po.periodic_orbit import PERIOD
+from contcore_po.codim2.extended_orbit import orbit_unknowns
+from contcore_po.periodic_orbit import PERIOD, periodic_orbit_at
 from contcore_po.switching import cycles_from_branch_point, cycles_from_hopf, doubled_cycles
 
 _CURVES = {"PD": pd_curve, "SN": cycle_fold_curve, "NS": ns_curve}
@@ -97,6 +106,30 @@ def _curve_from_equilibria(point, rebuild, free, plugins, options):
                         extrema=start.curve_parameters, kind=f"{kind} of cycles")
 
 
+def _is_cycle_curve_run(point, rebuild) -> bool:
+    """Whether ``point`` is a label of a PD, fold or NS curve of cycles (its saved rebuilder, or
+    the metadata ``codim2.sign`` / ``codim2.ns`` of a run that saved none)."""
+    if rebuild:
+        return rebuild[0].name == "po.eigenfunction-curve"
+    return "codim2.sign" in point.metadata or "codim2.ns" in point.metadata
+
+
+def _cycles_through(point, rebuild, free, plugins, options):
+    """The one-parameter family of cycles through the cycle of a point of a curve of cycles."""
+    field = rebuilt_argument("field", rebuild, point, plugins, options)
+    chosen = _pick(options, ORBIT_OPTIONS, "cycles through a point of a curve of cycles")
+    _, orbit = orbit_unknowns(field, point)
+    problem = periodic_orbit_at(field, attrs.evolve(point, u=orbit), **chosen)
+    active = _cycle_active(field, free)
+    row = None
+    if float(point.metadata.get("codim2.sign", 0.0)) > 0 and PERIOD in active:
+        # a fold of the family in its parameter: the hyperplane T = T_0 cuts it transversally
+        row = np.zeros(problem.dim + len(active))
+        row[problem.dim + active.index(PERIOD)] = 1.0
+    return BranchSwitch(problem=problem, active=active, start_tangent=row,
+                        kind="cycles through a point of a curve of cycles")
+
+
 def _is_cycle_run(point, rebuild) -> bool:
     """Whether ``point`` is a label of a run of cycles (not of a two-parameter curve of cycles):
     by the run's rebuilder, or (a run that saved none) by the points' metadata."""
@@ -143,6 +176,8 @@ def branch_switch(point, rebuild, active, run_active, plugins, options):
                             directions=(1,), kind="cycles born at the Hopf point")
     if point.kind in _CODIM2_RUNS and len(free) == 2 and _is_equilibrium_curve_run(point, rebuild):
         return _curve_from_equilibria(point, rebuild, free, plugins, options)
+    if len(free) == 1 and _is_cycle_curve_run(point, rebuild):
+        return _cycles_through(point, rebuild, free, plugins, options)
     if point.kind not in ("PD", "BP", "SN", "NS") or not _is_cycle_run(point, rebuild):
         return None
     field = rebuilt_argument("field", rebuild, point, plugins, options)

@@ -11,11 +11,12 @@ cascade is a path in the study's branch graph.
 from __future__ import annotations
 
 import logging
+from functools import partial
 
 from contcore.errors import ProblemSpecError
+from contcore.restart import planned_job
 from contcore.settings import Settings
 from contcore.study import Study
-from contcore_po import doubled_cycles
 from contcore_recipes.concurrent_runs import RunJob, run_jobs
 from contcore_recipes.outputs import add_torus_outputs
 
@@ -84,8 +85,9 @@ def period_doubling_cascade(study: Study, rom, run: str, label: int, *, depth: i
     names = []
     for level in range(1, depth + 1):
         # the branches of one level are independent: concurrent through the executor
-        jobs = [RunJob(name=f"{prefix}_p{2 ** level}_{point.label}", build=_doubled_run,
-                       args=(rom, parent_run, point, amplitude, omega, settings or CASCADE_SETTINGS, outputs))
+        jobs = [RunJob(name=f"{prefix}_p{2 ** level}_{point.label}", build=planned_job,
+                       args=(str(study.folder), parent_run, point.label,
+                             _doubled_run(rom, amplitude, omega, settings or CASCADE_SETTINGS, outputs)))
                 for parent_run, point in parents]
         children = []
         for name in run_jobs(study, jobs, executor):
@@ -99,8 +101,9 @@ def period_doubling_cascade(study: Study, rom, run: str, label: int, *, depth: i
     return names
 
 
-def _doubled_run(rom, parent_run, point, amplitude, omega, settings, outputs):
-    """The problem and ``Study.run`` arguments of the doubled branch from ``point`` (a :class:`RunJob` build)."""
-    start = doubled_cycles(rom.cartesian, point, amplitude=amplitude, parent=(parent_run, point.label))
-    problem = add_torus_outputs(start.problem, rom, outputs, omega_range=omega)
-    return problem, {"bounds": {"Omega": omega}, "settings": settings, **start.study_arguments(ACTIVE)}
+def _doubled_run(rom, amplitude, omega, settings, outputs) -> dict:
+    """The :func:`contcore.restart.plan_from` arguments of the doubled branch from a PD label
+    (``contcore_po``'s PD switch, the torus outputs added; picklable for a worker process)."""
+    return {"active": ACTIVE, "options": {"field": rom.cartesian, "amplitude": amplitude},
+            "extend": partial(add_torus_outputs, rom=rom, outputs=outputs, omega_range=omega),
+            "bounds": {"Omega": omega}, "uz": {}, "stop": {}, "settings": settings}

@@ -3,7 +3,8 @@ r"""Curves of period doublings and folds of quasi-periodic orbits in ``(Omega, e
 Every ``PD`` (or ``SN``) label of an FRC-QO run is a limit cycle of the reduced model whose
 Floquet multiplier is ``-1`` (``+1``); the curve through it in the ``(Omega, eps)`` plane is
 continued with :func:`contcore_po.pd_curve` (:func:`contcore_po.cycle_fold_curve`) on
-``rom.cartesian`` (paper Fig. po2PD_x1; spec ssm.md §7.3).  ``EX`` events mark extrema of
+``rom.cartesian``, started through the one restart idiom (:func:`contcore.restart.plan_from`:
+``contcore_po``'s switch at a PD / SN label with two parameters) (paper Fig. po2PD_x1; spec ssm.md §7.3).  ``EX`` events mark extrema of
 ``eps`` along the curve: isola births and simple bifurcations of the FRC-QO (paper Sect. 4).
 Each curve is a run of its own, with ``parent = (qo_run, label)`` in the branch graph, and
 ``amp.<output>`` columns of the full system's tori along it; the curves are independent and
@@ -12,18 +13,20 @@ run concurrently through an executor (:mod:`contcore_recipes.concurrent_runs`).
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from contcore.errors import ProblemSpecError
+from contcore.restart import planned_job
 from contcore.settings import Settings
 from contcore.study import Study
-from contcore_po import cycle_fold_curve, pd_curve
 from contcore_recipes.concurrent_runs import RunJob, run_jobs
 from contcore_recipes.outputs import add_torus_outputs
 
 CURVE_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=0.5, max_steps=400, directions=(1, -1))
 CURVE_PARAMETERS = ("Omega", "eps")
-_CONSTRUCTORS = {"PD": pd_curve, "SN": cycle_fold_curve}
+KINDS = ("PD", "SN")
 
 
 def _labelled(branch, kind: str, labels, run: str) -> list:
@@ -76,25 +79,23 @@ def bifurcation_curves(study: Study, rom, qo_run: str, kind: str, *, labels=None
     list of str
         The names of the new runs, in label order.
     """
-    if kind not in _CONSTRUCTORS:
-        raise ProblemSpecError(f"`kind` = {kind!r} must be one of {sorted(_CONSTRUCTORS)}")
+    if kind not in KINDS:
+        raise ProblemSpecError(f"`kind` = {kind!r} must be one of {sorted(KINDS)}")
     lo, hi = map(float, eps_range)
     if not 0 < lo < hi:
         raise ProblemSpecError(f"`eps_range` = {eps_range} must satisfy 0 < lo < hi")
     qo = study.load(qo_run)
     omega = tuple(omega_range or qo.settings["bounds"]["Omega"])
     prefix = prefix or f"{kind.lower()}_curve_"
-    jobs = [RunJob(name=f"{prefix}{point.label}", build=_curve_run,
-                   args=(kind, rom, point, qo_run, omega, (lo, hi), settings or CURVE_SETTINGS, outputs))
+    arguments = {"active": CURVE_PARAMETERS, "options": {"field": rom.cartesian},
+                 "extend": partial(add_torus_outputs, rom=rom, outputs=outputs, omega_range=omega),
+                 "bounds": {"Omega": omega, "eps": (lo, hi)}, "uz": {}, "stop": {},
+                 "settings": settings or CURVE_SETTINGS}
+    # contcore_po's switch at a PD / SN label with two parameters: the curve through it
+    jobs = [RunJob(name=f"{prefix}{point.label}", build=planned_job,
+                   args=(str(study.folder), qo_run, point.label, arguments))
             for point in _labelled(qo, kind, labels, qo_run)]
     return run_jobs(study, jobs, executor)
-
-
-def _curve_run(kind, rom, point, qo_run, omega, eps, settings, outputs):
-    """The problem and ``Study.run`` arguments of the curve through ``point`` (a :class:`RunJob` build)."""
-    start = _CONSTRUCTORS[kind](rom.cartesian, point, CURVE_PARAMETERS, parent=(qo_run, point.label))
-    problem = add_torus_outputs(start.problem, rom, outputs, omega_range=omega)
-    return problem, {"bounds": {"Omega": omega, "eps": eps}, "settings": settings, **start.study_arguments()}
 
 
 def level_crossings(branch, eps: float) -> np.ndarray:

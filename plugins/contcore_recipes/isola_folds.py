@@ -2,7 +2,9 @@ r"""Fold curves of tori through an isola and the one-parameter branches they pre
 
 A fold (SN) point of a branch of ROM cycles (e.g. an isola from :mod:`contcore_recipes.isola_loops`)
 is continued in ``(Omega, eps)`` with :func:`contcore_po.cycle_fold_curve` (multiplier +1
-double).  Along the curve
+double).  Every run starts at a labelled point through the one restart idiom,
+:meth:`contcore.study.Study.continue_from` (the fold curve and the family through a point of it
+are ``contcore_po``'s branch switches).  Along the curve
 
 * ``EX`` events mark the extrema of ``eps`` (``d eps / d s = 0``, kernel option
   ``extrema=("eps",)``): the isola births (IB) and the simple bifurcations (SB) where two
@@ -11,7 +13,7 @@ double).  Along the curve
   crossing is a fold cycle of the one-parameter family at ``eps_j``.
 
 :func:`level_branches` continues that family: from each crossing not yet on a computed
-branch, the fold cycle (rebuilt with :func:`contcore_po.periodic_orbit_at`) is continued in
+branch, the fold cycle (the cycles through a point of the curve) is continued in
 ``Omega`` at fixed ``eps_j`` both ways.  Its own SN points are located by the one-parameter
 run's test function, independently of the curve: at every crossing of the level by the curve
 the family has a fold at the same ``Omega`` (and no other fold).
@@ -26,8 +28,7 @@ import numpy as np
 
 from contcore.errors import ProblemSpecError
 from contcore.settings import Settings
-from contcore_po import cycle_fold_curve, periodic_orbit_at
-from contcore_po.codim2.extended_orbit import orbit_unknowns
+from contcore_po import periodic_orbit_at
 from contcore_recipes.amplitudes import add_torus_amplitudes
 
 log = logging.getLogger(__name__)
@@ -46,12 +47,11 @@ def fold_curve(study, rom, run: str, label: int, *, name: str, omega_range, eps_
     point = study.load(run).point(int(label))
     if point.kind != "SN":
         raise ProblemSpecError(f"label {label} of run {run!r} is a {point.kind} point, not SN")
-    start = cycle_fold_curve(rom.cartesian, point, ("Omega", "eps"), parent=(run, point.label))
-    arguments = start.study_arguments()
-    arguments["extrema"] = ("eps",)
-    kwargs = {"uz": {"eps": tuple(float(v) for v in levels)}} if len(levels) else {}
-    branch = study.run(name, start.problem, bounds={"Omega": tuple(omega_range), "eps": tuple(eps_range)},
-                       settings=settings or FOLD_CURVE_SETTINGS, **kwargs, **arguments)
+    branch = study.continue_from(run, point.label, name=name, active=("Omega", "eps"), extrema=("eps",),
+                                 options={"field": rom.cartesian},
+                                 bounds={"Omega": tuple(omega_range), "eps": tuple(eps_range)},
+                                 uz={"eps": tuple(float(v) for v in levels)} if len(levels) else {}, stop={},
+                                 settings=settings or FOLD_CURVE_SETTINGS)
     log.info("%s: %d points, %s", name, branch.n_points, branch.message)
     return add_torus_amplitudes(study, name, rom, outputs, n_cycle=int(n_cycle))
 
@@ -102,15 +102,11 @@ def level_branches(study, rom, curve_run: str, level: float, *, prefix: str, ome
         if any(abs(p.params["Omega"] - omega) < same_tol for b in branches for p in b.special("SN")):
             continue
         name = f"{prefix}_{len(branches)}"
-        # the curve's unknowns carry the eigenfunction after the orbit (x, T, p): keep the orbit
-        _, orbit = orbit_unknowns(rom.cartesian, point)
-        problem = periodic_orbit_at(rom.cartesian, attrs.evolve(point, u=orbit))
-        # the start is a fold in Omega: the kernel's default start hyperplane Omega = Omega_0 is
-        # tangent to the branch there (Newton diverges); T = T_0 cuts it transversally
-        row = np.zeros(problem.dim + 2)
-        row[problem.dim + 1] = 1.0
-        study.run(name, problem, ("Omega", "T"), bounds={"Omega": tuple(omega_range)},
-                  settings=settings or LEVEL_SETTINGS, parent=(curve_run, point.label), start_tangent=row)
+        # the cycles through the curve's fold cycle (po's switch from a point of a curve of
+        # cycles: its orbit unknowns, and the start hyperplane T = T_0 across the fold in Omega)
+        study.continue_from(curve_run, point.label, name=name, active=("Omega", "T"),
+                            options={"field": rom.cartesian}, bounds={"Omega": tuple(omega_range)}, uz={},
+                            stop={}, settings=settings or LEVEL_SETTINGS)
         branches.append(add_torus_amplitudes(study, name, rom, outputs, n_cycle=int(n_cycle)))
         log.info("%s: from the fold at Omega = %.7f: %s", name, omega, branches[-1].message)
     return branches
@@ -191,14 +187,15 @@ def level_branch_through(study, rom, run: str, label: int, level: float, *, name
     e0 = float(point.params["eps"])
     lo, hi = sorted((e0, float(level)))
     span = hi - lo
-    probe = study.run(f"{name}_eps", periodic_orbit_at(rom.cartesian, point), ("eps", "T"),
-                      bounds={"eps": (lo - span, hi + span)}, uz={"eps": (float(level),)},
-                      settings=eps_step_settings or attrs.evolve(LEVEL_SETTINGS, max_steps=100),
-                      parent=(run, point.label))
+    probe = study.continue_from(run, point.label, name=f"{name}_eps", switch=False, active=("eps", "T"),
+                                problem=lambda at: periodic_orbit_at(rom.cartesian, at),
+                                bounds={"eps": (lo - span, hi + span)}, uz={"eps": (float(level),)}, stop={},
+                                settings=eps_step_settings or attrs.evolve(LEVEL_SETTINGS, max_steps=100))
     hits = [p for p in probe.special("UZ") if abs(p.params["eps"] - float(level)) < 1e-9]
     if not hits:
         raise ProblemSpecError(f"the cycle at label {label} of {run!r} did not reach eps = {level} in eps ({probe.message})")
     start = min(hits, key=lambda p: p.index)
-    study.run(name, periodic_orbit_at(rom.cartesian, start), ("Omega", "T"), bounds={"Omega": tuple(omega_range)},
-              settings=settings or LEVEL_SETTINGS, parent=(probe.name, start.label))
+    study.continue_from(probe.name, start.label, name=name, switch=False, active=("Omega", "T"),
+                        problem=lambda at: periodic_orbit_at(rom.cartesian, at), bounds={"Omega": tuple(omega_range)},
+                        uz={}, stop={}, settings=settings or LEVEL_SETTINGS)
     return add_torus_amplitudes(study, name, rom, outputs, n_cycle=int(n_cycle))
