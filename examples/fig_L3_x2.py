@@ -23,7 +23,6 @@ from contcore import Study
 from contcore_recipes.figures import fresh_study
 from contcore.plotting import plot_branch, save_figure
 from contcore_oscillators.two_dof import two_dof
-from contcore_po import doubled_cycles
 from contcore_recipes import add_torus_amplitudes, frc_po, frc_qo
 from contcore_recipes.frc import QO_SETTINGS
 from contcore_ssm import reduce
@@ -37,10 +36,11 @@ N_CYCLE = 256
 
 
 def doubled_branch(study: Study, rom, run: str, point, name: str, settings):
-    """Continue the cycles of doubled period born at PD ``point`` of ``run``."""
-    start = doubled_cycles(rom.cartesian, point, amplitude=1e-3, parent=(run, point.label))
-    study.run(name, start.problem, bounds={"Omega": OMEGA_RANGE}, settings=settings,
-              **start.study_arguments(ACTIVE))
+    """Continue the cycles of doubled period born at PD ``point`` of ``run`` (contcore_po's PD
+    switch; the parent's collapse test and torus outputs are carried onto the doubled cycles)."""
+    study.continue_from(run, point.label, name=name, active=ACTIVE,
+                        options={"field": rom.cartesian, "amplitude": 1e-3},
+                        bounds={"Omega": OMEGA_RANGE}, uz={}, stop={}, settings=settings)
     return add_torus_amplitudes(study, name, rom, n_cycle=N_CYCLE)
 
 

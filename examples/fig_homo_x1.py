@@ -27,7 +27,6 @@ from contcore import Study  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
 from contcore.plotting import plot_branch, save_figure  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
-from contcore_po import cycles_from_hopf  # noqa: E402
 from contcore_ep import equilibrium_problem  # noqa: E402
 from contcore_recipes import add_orbit_amplitudes, add_torus_amplitudes  # noqa: E402
 from contcore_recipes.frc import PO_SETTINGS, QO_SETTINGS  # noqa: E402
@@ -41,9 +40,9 @@ ACTIVE = ("Omega", "T")
 
 def cycles_until_long_period(study: Study, rom, hb, name: str, settings):
     """ROM cycles from HB point ``hb`` of ``frc_po`` until ``T`` reaches :data:`T_MAX`."""
-    start = cycles_from_hopf(rom.cartesian, hb, amplitude=1e-3, ntst=60, parent=("frc_po", hb.label))
-    study.run(name, start.problem, bounds={"Omega": OMEGA_RANGE, "T": (0.0, T_MAX)},
-              settings=settings, **start.study_arguments(ACTIVE))
+    study.continue_from("frc_po", hb.label, name=name, active=ACTIVE,
+                        options={"field": rom.cartesian, "amplitude": 1e-3, "ntst": 60},
+                        bounds={"Omega": OMEGA_RANGE, "T": (0.0, T_MAX)}, uz={}, stop={}, settings=settings)
     return add_torus_amplitudes(study, name, rom)
 
 

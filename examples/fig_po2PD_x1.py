@@ -31,7 +31,6 @@ from contcore.plotting import save_figure  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
 from contcore import Settings, Study  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
-from contcore_po import cycle_fold_curve, pd_curve  # noqa: E402
 from contcore_recipes import add_torus_amplitudes, frc_po, frc_qo  # noqa: E402
 from contcore_ssm import reduce  # noqa: E402
 
@@ -39,16 +38,14 @@ OMEGA_RANGE = (0.7, 1.1)
 EPS_RANGE = (1e-4, 0.03)
 # steps are arclengths in the whole discretised cycle (about 1000 unknowns), hence hmax = 1
 CURVE_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=1.0, max_steps=400, directions=(1, -1))
-CONSTRUCTORS = {"PD": pd_curve, "SN": cycle_fold_curve}
 COLORS = {"PD": "k", "SN": "r"}
 
 
 def curve(study: Study, rom, kind: str, point, settings):
     """The ``kind`` curve through ``point`` of run ``frc_qo`` in (Omega, eps)."""
-    start = CONSTRUCTORS[kind](rom.cartesian, point, ("Omega", "eps"), parent=("frc_qo", point.label))
     name = f"{kind.lower()}_curve_{point.label}"
-    study.run(name, start.problem, bounds={"Omega": OMEGA_RANGE, "eps": EPS_RANGE}, settings=settings,
-              **start.study_arguments())
+    study.continue_from("frc_qo", point.label, name=name, active=("Omega", "eps"), options={"field": rom.cartesian},
+                        bounds={"Omega": OMEGA_RANGE, "eps": EPS_RANGE}, uz={}, stop={}, settings=settings)
     return add_torus_amplitudes(study, name, rom, outputs=("x1",))
 
 

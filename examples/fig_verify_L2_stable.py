@@ -27,7 +27,6 @@ import numpy as np  # noqa: E402
 from contcore.plotting import save_figure  # noqa: E402
 from contcore_dynamics import stroboscopic_section  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
-from contcore_po import doubled_cycles  # noqa: E402
 from contcore_po.periodic_orbit import segment_of  # noqa: E402
 from contcore_recipes import frc_po, frc_qo  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
@@ -46,10 +45,9 @@ def period2_cycle(study, rom):
     frc_po(study, rom, OMEGA_RANGE)
     qo = frc_qo(study, rom, "frc_po", hb=0, ntst=40)
     pd9 = qo.special("PD")[PD_INDEX]
-    start = doubled_cycles(rom.cartesian, pd9, amplitude=1e-3, parent=("frc_qo", pd9.label))
-    study.run("period2", start.problem, bounds={"Omega": OMEGA_RANGE},
-              settings=attrs.evolve(QO_SETTINGS, max_steps=PERIOD2_STEPS, hmax=2.0),
-              **start.study_arguments(("Omega", "T")))
+    study.continue_from("frc_qo", pd9.label, name="period2", active=("Omega", "T"),
+                        options={"field": rom.cartesian, "amplitude": 1e-3}, bounds={"Omega": OMEGA_RANGE},
+                        uz={}, stop={}, settings=attrs.evolve(QO_SETTINGS, max_steps=PERIOD2_STEPS, hmax=2.0))
     period2 = study.load("period2")
     field = rom.cartesian
     tau = segment_of(field, period2.special_points[0].metadata).mesh.base_times
