@@ -16,6 +16,7 @@ import numpy as np
 from attrs import frozen
 
 from contcore.newton import determinant_sign, factorize
+from contcore.run_spec import on_bound
 from contcore.special_points import PointType
 
 
@@ -80,10 +81,12 @@ class EventLocator:
         names = system.names
         params0, params1 = system.params(U0), system.params(U1)
         for k, (lo, hi) in spec.bounds.items():
-            if not lo <= params1[k] <= hi and params0[k] in (lo, hi):
+            if not lo <= params1[k] <= hi and (on_bound(params0[k], lo) or on_bound(params0[k], hi)):
                 found.append(Event(kind=PointType.EP.value, s=0.0, U=U0, tangent=t0, located=True))
                 continue
             for bound in (lo, hi):
+                if on_bound(params0[k], bound):
+                    continue  # a start on the bound (up to rounding) going inside crosses nothing
                 if (params0[k] - bound) * (params1[k] - bound) < 0 or (params1[k] == bound != params0[k]):
                     j = names.index(k)
                     g = lambda U, j=j, b=bound: system.problem.monitor_values(system.split(U)[0])[j] - b

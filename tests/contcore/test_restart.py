@@ -122,3 +122,20 @@ def test_the_start_of_a_backward_run_continues_backward(tmp_path, how):
         new = study.continue_from("down", start.label, switch=False, plugins=pm)
     assert new.n_points == run.n_points
     np.testing.assert_allclose(new.columns["y"], run.columns["y"], atol=1e-12)
+
+
+@pytest.mark.parametrize("direction", [1, -1])
+def test_a_start_outside_its_bound_by_rounding_is_on_it(direction):
+    """A run's end located on a bound can come out a few ulps outside it (T = 220.00000000000003
+    on T <= 220); resumed from there, it leaves the window at once (+1) or runs inside it with no
+    second EP at its start (-1)."""
+    from contcore import continuation
+
+    y0 = np.nextafter(np.nextafter(1.9, 2.0), 2.0)
+    run = continuation(_circle(np.sqrt(4 - y0 ** 2), y0, 2.0), ["y"], bounds={"y": (-1.5, 1.9)},
+                       settings=Settings(h0=0.1, hmax=0.2, directions=(direction,)))
+    kinds = [p.kind for p in run.special_points]
+    if direction == 1:
+        assert run.n_points == 1 and run.ends == ("bound",) and "leaves the parameter bounds" in run.message
+    else:
+        assert kinds == ["EP", "EP"] and run.special_points[-1].params["y"] == pytest.approx(-1.5)

@@ -1,5 +1,5 @@
 """Every recipe of every problem, run from the command line, against its stored golden summary;
-``contcore resume`` from a middle label of one of its runs, and (slow) from a label of every run.
+``contcore resume`` from a middle label of one of its runs, and (slow) from every label of every run.
 
 The stored values are in ``golden.json`` (regenerate deliberately: ``python -m
 tests.golden.regenerate``, see README.md); tolerances per quantity are
@@ -11,6 +11,7 @@ import pytest
 
 from contcore.cli import main
 from contcore.plugin_manager import get_plugin_manager, recipes
+from contcore.restart import resumed_direction
 from contcore.study import Study
 
 from tests.golden.cases import CASES, SLOW, TOLERANCES, compare, load_golden, run_case
@@ -93,31 +94,48 @@ def test_resume_from_a_middle_label_continues_with_the_same_problem(ran, capsys)
         assert _close(following.params[key], value), (key, following.params[key], value)
 
 
-def _resumable_label(branch):
-    """The first labelled bifurcation of ``branch``, or its first label (the start) if it has none:
-    an end at a bound resumes along its tangent out of the bounds."""
-    inner = [p for p in branch.special_points if p.kind not in ("EP", "MX")]
-    return (inner or branch.special_points)[0]
+def _sweep(branch, point) -> int:
+    """The sweep a resumed run from ``point`` follows: the point's own, or -1 from the start of
+    a run that went backward only (:func:`contcore.restart.resumed_direction`)."""
+    return resumed_direction(point, branch.settings.get("directions")) * point.direction
+
+
+def _next_label(branch, point):
+    """The label after ``point`` on the sweep a resumed run follows, if it is a bifurcation or the
+    end at a parameter bound (an end by the step count or the collapse test moves when resumed)."""
+    sweep = _sweep(branch, point)
+    later = [q for q in branch.special_points if q.label > point.label and q.direction == sweep]
+    if later and (later[0].kind not in ("EP", "MX") or _at_bound(branch, later[0])):
+        return later[0]
+    return None
 
 
 @pytest.mark.slow
-def test_every_run_of_the_recipe_resumes_from_the_command_line(ran):
-    """``contcore resume STUDY/RUN --label N`` for every run the recipe wrote (orbits, tori, curves,
-    harmonic balance, shooting): rebuilt with the same rebuild specs and the same columns, and
-    continued by at least one step from a bifurcation label."""
+def test_every_label_of_every_run_of_the_recipe_resumes_from_the_command_line(ran):
+    """``contcore resume STUDY/RUN --label N`` for every label of every run the recipe wrote
+    (orbits, tori, curves, harmonic balance, shooting; the start label of a backward run
+    included): rebuilt with the same rebuild specs and the same columns, never failed, moving
+    on from every label but an end at a bound, and reaching the same next special point."""
     case, folder, _ = ran
     study = Study(folder)
-    for run in [r for r in study.runs if r != "resumed" and not r.endswith("-resumed")]:
+    for run in [r for r in study.runs if r != "resumed" and "-resumed" not in r]:
         original = study.load(run)
-        point = _resumable_label(original)
-        name = f"{run}-resumed"
-        assert main(["resume", f"{folder}/{run}", "--label", str(point.label), "--name", name,
-                     "--set", "max_steps=3"]) == 0, (case, run)
-        resumed = Study(folder).load(name)
-        assert study.manifest(name)["rebuild"] == study.manifest(run)["rebuild"], (case, run)
-        assert set(resumed.columns) == set(original.columns), (case, run)
-        assert resumed.status != "failed", (case, run, resumed.message)
-        if point.kind != "EP":
-            # (from a run's start or end at a bound the resumed run follows the label's tangent,
-            # which for a backward run's start points out of the window: it ends there at once)
-            assert resumed.n_points >= 2, (case, run, resumed.message)
+        for point in original.special_points:
+            later = _next_label(original, point)
+            steps = abs(later.index - point.index) + 10 if later is not None else 3
+            name = f"{run}-resumed{point.label}"
+            assert main(["resume", f"{folder}/{run}", "--label", str(point.label), "--name", name,
+                         "--set", f"max_steps={steps}"]) == 0, (case, run, point.label)
+            resumed = Study(folder).load(name)
+            where = (case, run, point.label, point.kind)
+            assert study.manifest(name)["rebuild"] == study.manifest(run)["rebuild"], where
+            assert set(resumed.columns) == set(original.columns), where
+            assert resumed.status != "failed", (*where, resumed.message)
+            if not (point.kind == "EP" and point.step != 0.0 and _at_bound(original, point)):
+                assert resumed.n_points >= 2, (*where, resumed.message)
+            if later is not None:
+                assert len(resumed.special_points) >= 2, (*where, resumed.message)
+                following = resumed.special_points[1]
+                assert following.kind == later.kind, (*where, resumed.special_points, later)
+                for key, value in later.params.items():
+                    assert _close(following.params[key], value), (*where, key, following.params[key], value)
