@@ -12,6 +12,7 @@ import pytest
 from contcore.cli import main
 from contcore.plugin_manager import get_plugin_manager, recipes
 from contcore.restart import resumed_direction
+from contcore.run_spec import on_bound
 from contcore.study import Study
 
 from tests.golden.cases import CASES, SLOW, TOLERANCES, compare, load_golden, run_case
@@ -48,7 +49,7 @@ def test_recipe_matches_its_golden_summary(ran):
 
 def _at_bound(branch, point) -> bool:
     bounds = branch.settings.get("bounds", {})
-    return any(point.params[k] in (lo, hi) for k, (lo, hi) in bounds.items())
+    return any(on_bound(point.params[k], lo) or on_bound(point.params[k], hi) for k, (lo, hi) in bounds.items())
 
 
 def _middle_label(study):
