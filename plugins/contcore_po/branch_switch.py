@@ -16,8 +16,9 @@ new run frees itself where the cycles are autonomous).
 * any label of a PD, fold or NS curve of cycles (``po.eigenfunction-curve``, or the metadata
   ``codim2.sign`` / ``codim2.ns``), one free parameter: the one-parameter family of cycles
   through the point's cycle (:func:`~contcore_po.periodic_orbit_at` of its orbit unknowns).  A
-  point of a fold curve is a fold of that family in its parameter, so the start hyperplane is
-  ``T = T_0`` (the kernel's default ``p = p_0`` is tangent to the family there);
+  point of a fold curve is a fold of that family in its parameter, where the kernel's default
+  start hyperplane ``p = p_0`` is tangent to the family: the run starts along the family's
+  tangent (oriented to growing ``T``);
 * ``GH`` (Bautin) of a Hopf curve of equilibria (``ep.hopf-curve``), two free parameters: the
   fold curve of cycles (LPC, :func:`~contcore_po.codim2.lpc_curve_from_bautin`); ``ZH`` of a
   Hopf or fold curve (``ep.fold-curve``): the Neimark-Sacker curve
@@ -47,8 +48,11 @@ import attrs
 import numpy as np
 
 from contcore.errors import ProblemSpecError
+from contcore.extended_system import ExtendedSystem
+from contcore.newton import WorkCounters
 from contcore.rebuild import rebuilt_argument
 from contcore.restart import BranchSwitch
+from contcore.step_control import generic_row
 from contcore_po.collocation.mesh_adaptation import MeshAdaptation
 from contcore_po.codim2 import (cycle_fold_curve, lpc_curve_from_bautin, ns_curve, ns_curve_from_zero_hopf,
                                 ns_curves_from_hopf_hopf, pd_curve)
@@ -121,12 +125,20 @@ def _cycles_through(point, rebuild, free, plugins, options):
     _, orbit = orbit_unknowns(field, point)
     problem = periodic_orbit_at(field, attrs.evolve(point, u=orbit), **chosen)
     active = _cycle_active(field, free)
-    row = None
-    if float(point.metadata.get("codim2.sign", 0.0)) > 0 and PERIOD in active:
-        # a fold of the family in its parameter: the hyperplane T = T_0 cuts it transversally
-        row = np.zeros(problem.dim + len(active))
-        row[problem.dim + active.index(PERIOD)] = 1.0
-    return BranchSwitch(problem=problem, active=active, start_tangent=row,
+    # a point of a fold curve is a fold of the family in its parameter, where the kernel's
+    # start hyperplane p = p_0 is tangent to the family: start along the family's tangent
+    # (the null vector of H_U, a regular point of the family), oriented to growing T
+    values = problem.parameter_values(problem.u0)
+    system = ExtendedSystem(problem, active, values, WorkCounters())
+    U = np.concatenate([problem.u0, [values[a] for a in active]])
+    tangent = system.tangent(U, generic_row(U.size))
+    if tangent is None:
+        raise ProblemSpecError(
+            f"label {point.label} ({point.kind}): the cycle is a singular point of its one-parameter "
+            f"family in {free} (a branch point); free another parameter")
+    if PERIOD in active and tangent[problem.dim + active.index(PERIOD)] < 0:
+        tangent = -tangent
+    return BranchSwitch(problem=problem, active=active, start_tangent=tangent,
                         kind="cycles through a point of a curve of cycles")
 
 

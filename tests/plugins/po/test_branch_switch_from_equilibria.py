@@ -104,3 +104,23 @@ def test_hh_of_a_hopf_curve_continues_either_torus_curve(study):
     np.testing.assert_allclose(m2, m1 / 2, atol=1e-9)
     with pytest.raises(ProblemSpecError, match="`curve` = 2"):
         study.continue_from("hopf", hh.label, name="bad", plugins=pm, options={"ntst": 10, "curve": 2})
+
+
+def test_a_point_of_the_fold_curve_of_cycles_continues_the_cycles_through_it(study):
+    """From the end of the LPC curve (a fold of the Bautin cycles r^4 - b2 r^2 = b1 at fixed b2, b1 smallest there)
+    with b1 alone free: the family through that cycle, on both sides of its fold, with the
+    period 2 pi of theta' = 1 (the start hyperplane b1 = b1_0 is tangent to the family there)."""
+    study, pm = study
+    gh = _codim2_label(study, pm, "bautin", [0.0, 0.0], [-0.1, -0.3], "b1", (-0.2, 0.1), ("b2", "b1"), {"b2": (-0.5, 0.05)},
+                       (1,), "GH")
+    lpc = study.continue_from("hopf", gh.label, name="lpc", plugins=pm, bounds={"b2": (0.005, 0.4)}, settings=CURVE)
+    fold = lpc.special_points[-1]
+    b2 = fold.params["b2"]
+    cycles = study.continue_from("lpc", fold.label, name="cycles", active=("b1",), plugins=pm,
+                                 bounds={"b1": (-1.0, 1.0)}, settings=Settings(h0=0.01, hmax=0.01, max_steps=4))
+    assert cycles.active == ("b1", "T") and cycles.parent == ("lpc", fold.label)
+    radius2 = np.array([np.max(np.sum(u[:-3].reshape(-1, 2) ** 2, axis=1)) for u in cycles.solutions])
+    b1 = cycles.columns["b1"]
+    np.testing.assert_allclose(b1 + b2 * radius2 - radius2 ** 2, 0.0, atol=1e-8)
+    np.testing.assert_allclose(cycles.columns["T"], 2 * np.pi, atol=1e-8)
+    assert np.all(b1 >= -b2 ** 2 / 4 - 1e-12) and radius2.min() < b2 / 2 < radius2.max()
