@@ -120,12 +120,16 @@ def tinf_curve(study: Study, rom, run: str, *, eps_range=(1e-4, 0.05), omega_ran
     lo, hi = map(float, eps_range)
     if not 0 < lo < hi:
         raise ProblemSpecError(f"`eps_range` = {eps_range} must satisfy 0 < lo < hi")
-    start = fixed_period_family(rom.cartesian, point, ("Omega", "eps"), parent=(run, point.label),
-                                adaptation=adaptation)
     omega = tuple(omega_range or branch.settings["bounds"]["Omega"])
-    return study.run(name, add_torus_outputs(start.problem, rom, outputs, omega_range=omega),
-                     bounds={"Omega": omega, "eps": (lo, hi)},
-                     settings=settings or FAMILY_SETTINGS, **start.study_arguments())
+
+    def family(at):
+        # the cycle at T = period with (Omega, eps) freed, T fixed, and its torus outputs
+        start = fixed_period_family(rom.cartesian, at, ("Omega", "eps"), adaptation=adaptation)
+        return add_torus_outputs(start.problem, rom, outputs, omega_range=omega)
+
+    return study.continue_from(run, point.label, name=name, switch=False, active=("Omega", "eps"), problem=family,
+                               extrema=("Omega", "eps"), bounds={"Omega": omega, "eps": (lo, hi)}, uz={},
+                               stop={}, settings=settings or FAMILY_SETTINGS)
 
 
 def critical_eps(branch) -> list:

@@ -176,10 +176,11 @@ def homoclinic_curve(study: Study, rom, approach: HomoclinicApproach, *, eps_ran
     if not 0 < lo < hi:
         raise ProblemSpecError(f"`eps_range` = {eps_range} must satisfy 0 < lo < hi")
     point = approach.samples[-1]
-    start = fixed_period_family(rom.cartesian, point, ("Omega", "eps"), parent=(approach.cycles.name, point.label),
-                                adaptation=adaptation)
-    return study.run(name, start.problem, bounds={"Omega": tuple(omega_range), "eps": (lo, hi)},
-                     settings=settings or CURVE_SETTINGS, **start.study_arguments())
+    return study.continue_from(
+        approach.cycles.name, point.label, name=name, switch=False, active=("Omega", "eps"),
+        problem=lambda at: fixed_period_family(rom.cartesian, at, ("Omega", "eps"), adaptation=adaptation).problem,
+        extrema=("Omega", "eps"), bounds={"Omega": tuple(omega_range), "eps": (lo, hi)}, uz={}, stop={},
+        settings=settings or CURVE_SETTINGS)
 
 
 def eps_level_crossings(branch: Branch, eps: float) -> np.ndarray:
