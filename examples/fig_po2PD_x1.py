@@ -80,7 +80,8 @@ def main(out_dir, quick: bool = False) -> dict:
     save_figure(fig, path)
     return {
         "figures": [path],
-        "start_omega": {kind: [float(b.column("Omega")[0]) for b in curves[kind]] for kind in curves},
+        # the start label (column 0 is the far end of the backward sweep of a two-way run)
+        "start_omega": {kind: [float(b.special_points[0].params["Omega"]) for b in curves[kind]] for kind in curves},
         "qo_omega": {kind: [p.params["Omega"] for p in qo.special(kind)[:count]] for kind in curves},
         "min_eps": {kind: [float(b.column("eps").min()) for b in curves[kind]] for kind in curves},
         "critical_error": {kind: [float(abs(b.columns["critical_error"]).max()) for b in curves[kind]

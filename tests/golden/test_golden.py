@@ -54,7 +54,8 @@ def _at_bound(branch, point) -> bool:
 
 def _middle_label(study):
     """``(run, point, next point)``: a labelled bifurcation followed on the same sweep by another
-    one or by the end at a parameter bound (an end by the step count moves when resumed)."""
+    one or by the end at a parameter bound (an end by the step count moves when resumed), else a
+    run's start label followed by such an end."""
     for name in study.runs:
         branch = study.load(name)
         labels = branch.special_points
@@ -64,6 +65,14 @@ def _middle_label(study):
             later = [q for q in labels[i + 1:] if q.direction == point.direction]
             if later and (later[0].kind not in ("EP", "MX") or _at_bound(branch, later[0])):
                 return name, point, later[0]
+    # no bifurcation at this size (the full system's short FRC-PO runs): the start label, followed
+    # by the end at a bound on the sweep a resumed run follows (backward, for a backward run)
+    for name in study.runs:
+        branch = study.load(name)
+        start = branch.special_points[0]
+        later = _next_label(branch, start) if start.step == 0.0 else None
+        if later is not None:
+            return name, start, later
     return None
 
 
