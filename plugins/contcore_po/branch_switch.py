@@ -17,8 +17,8 @@ new run frees itself where the cycles are autonomous).
   ``codim2.sign`` / ``codim2.ns``), one free parameter: the one-parameter family of cycles
   through the point's cycle (:func:`~contcore_po.periodic_orbit_at` of its orbit unknowns).  A
   point of a fold curve is a fold of that family in its parameter, where the kernel's default
-  start hyperplane ``p = p_0`` is tangent to the family: the run starts along the family's
-  tangent (oriented to growing ``T``);
+  start hyperplane ``p = p_0`` is tangent to the family: the run starts on ``T = T_0`` where
+  ``T`` moves along the family, else along the family's tangent (oriented to growing ``T``);
 * ``GH`` (Bautin) of a Hopf curve of equilibria (``ep.hopf-curve``), two free parameters: the
   fold curve of cycles (LPC, :func:`~contcore_po.codim2.lpc_curve_from_bautin`); ``ZH`` of a
   Hopf or fold curve (``ep.fold-curve``): the Neimark-Sacker curve
@@ -118,6 +118,11 @@ def _is_cycle_curve_run(point, rebuild) -> bool:
     return "codim2.sign" in point.metadata or "codim2.ns" in point.metadata
 
 
+#: below this T component of the unit tangent the family's period is taken as constant (a fold
+#: of cycles is then started along the tangent itself, not on the hyperplane T = T_0)
+FOLD_PERIOD_SLOPE = 1e-6
+
+
 def _cycles_through(point, rebuild, free, plugins, options):
     """The one-parameter family of cycles through the cycle of a point of a curve of cycles."""
     field = rebuilt_argument("field", rebuild, point, plugins, options)
@@ -136,8 +141,15 @@ def _cycles_through(point, rebuild, free, plugins, options):
         raise ProblemSpecError(
             f"label {point.label} ({point.kind}): the cycle is a singular point of its one-parameter "
             f"family in {free} (a branch point); free another parameter")
-    if PERIOD in active and tangent[problem.dim + active.index(PERIOD)] < 0:
-        tangent = -tangent
+    if PERIOD in active:
+        k = problem.dim + active.index(PERIOD)
+        if tangent[k] < 0:
+            tangent = -tangent
+        if float(point.metadata.get("codim2.sign", 0.0)) > 0 and tangent[k] > FOLD_PERIOD_SLOPE:
+            # where T moves along the family, the hyperplane T = T_0 (growing T) cuts it as well
+            # and is what the isola recipes have always started a fold's family with
+            tangent = np.zeros_like(tangent)
+            tangent[k] = 1.0
     return BranchSwitch(problem=problem, active=active, start_tangent=tangent,
                         kind="cycles through a point of a curve of cycles")
 
