@@ -46,9 +46,10 @@ from scipy.integrate import solve_ivp  # noqa: E402
 from contcore.atlas import Continuation, continuation  # noqa: E402
 from contcore.settings import Settings  # noqa: E402
 from contcore.switching import switch_at_branch_point  # noqa: E402
-from contcore_ep import equilibrium_problem  # noqa: E402
+from contcore_ep import equilibrium_problem, hopf_curve  # noqa: E402
 from contcore_model.vector_field import VectorField  # noqa: E402
-from contcore_po import cycles_from_branch_point, cycles_from_hopf, doubled_cycles, periodic_orbit  # noqa: E402
+from contcore_po.collocation.mesh_adaptation import MeshAdaptation  # noqa: E402
+from contcore_po import cycle_fold_curve, cycles_from_branch_point, cycles_from_hopf, doubled_cycles, periodic_orbit  # noqa: E402
 
 # AUTO-07p's published values (test/hyper.all): (what, AUTO value)
 AUTO_LOR = [("PD1 r", 229.407), ("PD1 T", 0.480867), ("PD2 r", 218.210), ("PD2 T", 0.987949),
@@ -58,6 +59,18 @@ AUTO_PP2 = [("BP quota", 0.600000), ("BP2 quota", 0.821904), ("LP quota", 0.8329
             ("UZ(T=36) quota", 0.707941), ("UZ T", 35.9999)]
 AUTO_ABC = [("HB1 D", 0.204185), ("HB2 D", 0.229836), ("HB3 D", 0.259957), ("HB4 D", 0.346208),
             ("LP1 D", 0.213697), ("LP2 D", 0.211903), ("LP3 D", 0.224962)]
+AUTO_AB = [("HB D (B=14)", 0.165042), ("HB D (B=15)", 0.146882), ("HB D (B=16)", 0.132538),
+           ("HB1 D (B=17)", 0.120866), ("LP1 D (B=17)", 0.121901), ("LP2 D (B=17)", 0.117015),
+           ("HB2 D (B=17)", 0.217079), ("HB1 D (B=18)", 0.111153), ("LP1 D (B=18)", 0.111565),
+           ("LP2 D (B=18)", 0.0995741), ("HB2 D (B=18)", 0.183833),
+           ("T at D=0.25 (B=14)", 2.22034), ("T at D=0.25 (B=15)", 1.72637), ("T at D=0.25 (B=16)", 1.23162),
+           ("D at T=1000 (B=17, HB1)", 0.120102), ("D at T=1000 (B=17, HB2)", 0.119455),
+           ("D at T=1000 (B=18, HB1)", 0.110829), ("D at T=1000 (B=18, HB2)", 0.110114)]
+AUTO_PLP = [("HB1 rho", 3.49995), ("HB2 rho", 4.65046), ("LP(cycles HB1) rho", 2.75969), ("LP(cycles HB1) T", 10.0064),
+            ("LP(cycles HB2) rho", 5.00784), ("LP(cycles HB2) T", 5.67658), ("rho=4 T (from HB1)", 6.73966),
+            ("rho=4 T (from HB2)", 6.73966), ("HB curve at S0=109 rho", 5.10967), ("HB curve at S0=109 rho (-)", 3.10386),
+            ("LPC curve at S0=109 rho", 5.24332), ("LPC curve at S0=109 T", 5.35315),
+            ("LPC curve at S0=109 rho (-)", 2.58264), ("LPC curve at S0=109 T (-)", 10.5394)]
 AUTO_TOR = [("HB nu", -0.589337), ("BP nu", -0.5), ("LP nu", -0.584335), ("BP(cycles) nu", -0.587029),
             ("TR nu", -0.591650), ("PD nu", -0.614955)]
 
@@ -252,6 +265,117 @@ def abc(start):
     return runs, [hb.params["D"] for hb in eq.special("HB")] + folds
 
 
+def _ab(x, p):
+    d, b, beta = p
+    e = np.exp(x[1])
+    return np.array([-x[0] + d * (1 - x[0]) * e, -x[1] + d * b * (1 - x[0]) * e - beta * x[1]])
+
+
+def _ab_dfdx(x, p):
+    d, b, beta = p
+    e, zero = np.exp(x[1]), np.zeros_like(x[0])
+    return np.array([[-1 - d * e, d * (1 - x[0]) * e], [-d * b * e + zero, -1 - beta + d * b * (1 - x[0]) * e]])
+
+
+AB = VectorField(dim=2, parameters=("D", "B", "beta"), f=_ab, dfdx=_ab_dfdx, name="ab")
+
+
+def ab(start):
+    """AUTO demo ab: equilibria in D from 0 to D = 0.25 for B = 8, 14, ..., 18 (AUTO's first run
+    labels them along the trivial solution at D = 0; DS 0.1, DSMAX 0.05, NMX 400: DS clipped to
+    DSMAX here), then cycles from every HB to D = 0.25 or T = 1000 (NTST 70, DS 0.01, DSMAX 0.5,
+    NMX 500; AUTO's IAD = 3 as a re-equidistribution of the fixed NTST every 3 steps).
+
+    AUTO leaves the period out of the arclength (THL = {11: 0}); here it is in it, so the cycles
+    reaching T = 1000 take more steps: NMX 800 instead of 500 (the last family needs about 560).
+    """
+    n = np.sqrt(70 * 4 + 1)  # AUTO_NORM of NTST 70
+    adaptation = MeshAdaptation(tol=1e-12, ntst_min=70, ntst_max=70, every=3)
+    runs, hbs, folds = [], [], []
+    for b in (8.0, 14.0, 15.0, 16.0, 17.0, 18.0):
+        eq = continuation(equilibrium_problem(AB, np.zeros(2), np.array([0.0, b, 3.0])), ("D",), stop={"D": 0.25},
+                          name=f"ab_B{b:g}",
+                          settings=Settings(h0=0.05, hmin=1e-3, hmax=0.05, max_steps=400, directions=(1,)))
+        runs.append(eq)
+        hbs += eq.special("HB")
+        folds += [pt.params["D"] for pt in eq.special("SN")]
+    ends = []
+    for k, hb in enumerate(hbs):
+        cycles = cycles_from_hopf(AB, hb, amplitude=1e-3, ntst=70, ncol=4, adaptation=adaptation)
+        run = _finished(cycles.continuation(("D", "T"), stop={"D": 0.25, "T": 1000.0}, name=f"ab_cycles{k}",
+                                            settings=Settings(h0=0.01 * n, hmin=1e-3, hmax=0.5 * n, max_steps=800,
+                                                              directions=(1,))))
+        runs.append(run)
+        ends.append(run.special("EP")[-1])
+    hb_d = [pt.params["D"] for pt in hbs]
+    # AUTO's order: the HB and LP of each B in the order they are met along D
+    values = hb_d[:3] + [hb_d[3], folds[0], folds[1], hb_d[4], hb_d[5], folds[2], folds[3], hb_d[6]]
+    values += [pt.params["T"] for pt in ends[:3]] + [pt.params["D"] for pt in ends[3:]]
+    return runs, values
+
+
+def _plp(x, p):
+    s0, a0, al, rh, rk = p
+    s, a = x
+    r = s * a / (1 + s + rk * s ** 2)
+    return np.array([(s0 - s) - rh * r, al * (a0 - a) - rh * r])
+
+
+def _plp_dfdx(x, p):
+    s0, a0, al, rh, rk = p
+    s, a = x
+    d = 1 + s + rk * s ** 2
+    drds, drda = (a * d - s * a * (1 + 2 * rk * s)) / d ** 2, s / d
+    return np.array([[-1 - rh * drds, -rh * drda], [-rh * drds, -al - rh * drda]])
+
+
+def _plp_dfdp(x, p):
+    s0, a0, al, rh, rk = p
+    s, a = x
+    d = 1 + s + rk * s ** 2
+    r, drdk = s * a / d, -s ** 3 * a / d ** 2
+    one, zero = np.ones_like(s), np.zeros_like(s)
+    return np.array([[one, zero, zero, -r, -rh * drdk], [zero, al * one, a0 - a, -r, -rh * drdk]])
+
+
+PLP = VectorField(dim=2, parameters=("S0", "A0", "alpha", "rho", "K"), f=_plp, dfdx=_plp_dfdx, dfdp=_plp_dfdp,
+                  name="plp")
+
+
+def plp(start):
+    """AUTO demo plp (runs ss, ps, hb, plp of its script; not its isola run iso): equilibria in
+    rho to 6 (EPSL 1e-9; 2 HB), cycles from each HB to rho = 4 (NTST 20, NMX 500; an LP each),
+    the Hopf curve from HB1 in (rho, S0) both ways to S0 = 109, the curve of folds of cycles
+    (LPC) from the first LP in (rho, S0) both ways to S0 = 109.  AUTO's DS/DSMAX of cycles in
+    its norm (:data:`AUTO_NORM` of NTST 20)."""
+    n = np.sqrt(20 * 4 + 1)
+    eq = continuation(equilibrium_problem(PLP, np.array([45.55974, 177.7987]), np.array([110., 500., 0.2, 2.021628, 0.1])),
+                      ("rho",), stop={"rho": 6.0}, name="plp_ss",
+                      settings=Settings(h0=0.1, hmin=0.01, hmax=3.0, max_steps=200, directions=(1,), newton_tol=1e-9))
+    runs, values = [eq], [pt.params["rho"] for pt in eq.special("HB")]
+    ends = []
+    for k, hb in enumerate(eq.special("HB")):
+        cycles = cycles_from_hopf(PLP, hb, amplitude=1e-2, ntst=20, ncol=4)
+        runs.append(_finished(cycles.continuation(("rho", "T"), stop={"rho": 4.0}, name=f"plp_ps{k}", settings=Settings(
+            h0=0.1, hmin=1e-4, hmax=3.0 * n, max_steps=500, directions=(1,)))))
+        lp = runs[-1].special("SN")[0]
+        values += [lp.params["rho"], lp.params["T"]]
+        ends.append(runs[-1].special("EP")[-1].params["T"])
+    values += ends
+    curve = hopf_curve(PLP, eq.special("HB")[0], ("rho", "S0"))
+    for d in (1, -1):
+        runs.append(_finished(curve.continuation(stop={"S0": 109.0}, name=f"plp_hb{d:+d}", settings=Settings(
+            h0=0.1, hmin=1e-4, hmax=3.0, max_steps=200, directions=(d,)))))
+        values.append(runs[-1].special("EP")[-1].params["rho"])
+    curve = cycle_fold_curve(PLP, runs[1].special("SN")[0], ("rho", "S0"))
+    for d in (1, -1):
+        runs.append(_finished(curve.continuation(stop={"S0": 109.0}, name=f"plp_lpc{d:+d}", settings=Settings(
+            h0=0.1, hmin=1e-4, hmax=3.0 * n, max_steps=200, directions=(d,)))))
+        end = runs[-1].special("EP")[-1]
+        values += [end.params["rho"], end.params["T"]]
+    return runs, values
+
+
 TOR_START = np.array([-0.9, 0.5, -0.6, 0.6, 0.328578, 0.933578])
 
 
@@ -300,8 +424,9 @@ def _finished(run):
 
 
 # demo: (analysis, its start data (None: none), AUTO's values)
-DEMOS = {"lor": (lor, _lor_start, AUTO_LOR), "chu": (chu, None, AUTO_CHU), "pp2": (pp2, None, AUTO_PP2),
-         "abc": (abc, None, AUTO_ABC), "tor": (tor, None, AUTO_TOR)}
+DEMOS = {"ab": (ab, None, AUTO_AB), "lor": (lor, _lor_start, AUTO_LOR), "chu": (chu, None, AUTO_CHU), "pp2": (pp2, None, AUTO_PP2),
+         "abc": (abc, None, AUTO_ABC), "tor": (tor, None, AUTO_TOR),
+         "plp": (plp, None, AUTO_PLP)}
 
 
 def main(names):
