@@ -173,10 +173,16 @@ class EigenfunctionEquations:
         try:
             lu = spla.splu(op)
         except RuntimeError:
-            raise ConvergenceError(
-                "the linearised collocation operator is exactly singular in more than one "
-                "direction at this point; start the curve from a nearby point"
-            ) from None
+            # a point located to rounding can make a pivot exactly zero: inverse iteration
+            # with a shift of the order of rounding converges to the same null vector
+            shift = 1e-14 * float(abs(op).max())
+            try:
+                lu = spla.splu(sp.csc_matrix(op + shift * sp.eye(op.shape[0], format="csc")))
+            except RuntimeError:
+                raise ConvergenceError(
+                    "the linearised collocation operator is exactly singular in more than one "
+                    "direction at this point; start the curve from a nearby point"
+                ) from None
         y = np.random.default_rng(2024).standard_normal(op.shape[0])
         for _ in range(3):
             y = lu.solve(y)
