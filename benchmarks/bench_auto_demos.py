@@ -9,19 +9,21 @@ them from a file; the Lorenz cycle at r = 280 comes here from a simulation); poi
 iterations and factorisations, and every checked value with its relative difference from
 AUTO's.
 
-Implemented: ``lor`` (Lorenz cycles from r = 280 down to r = 200 with the period-doubling
-cascade on NTST 20 / 40 / 80; AUTO uses 20 / 40 / 60), ``chu`` (Chua's circuit: HB of
-the nontrivial equilibria, cycles from it to their PD), ``pp2`` (predator-prey with a
-harvesting quota: BP, BP, LP and HB of equilibria with switching at both BPs, cycles from
-the HB to the period 36), ``abc`` (the A -> B -> C reactor: 4 HB of equilibria, cycles
-from each to D = 0.25 with their 3 folds) and ``tor`` (runs 1-3 of AUTO's script: HB and
-BP of equilibria, LP and BP of the cycles from the HB, TR and PD of the secondary family
-from that BP).  Not implemented: ``ab`` (its cycles reach T = 1000, which needs mesh
-adaptation at fixed NTST) and ``plp`` (Hopf and fold-of-cycles curves and an isola).
+Implemented, all seven: ``ab`` (the A -> B reaction: HB and LP of equilibria for B = 8, 14,
+..., 18, cycles from every HB to D = 0.25 or T = 1000), ``lor`` (Lorenz cycles from r = 280
+down to r = 200 with the period-doubling cascade on NTST 20 / 40 / 80; AUTO uses 20 / 40 / 60),
+``chu`` (Chua's circuit: HB of the nontrivial equilibria, cycles from it to their PD), ``pp2``
+(predator-prey with a harvesting quota: BP, BP, LP and HB of equilibria with switching at both
+BPs, cycles from the HB to the period 36), ``abc`` (the A -> B -> C reactor: 4 HB of
+equilibria, cycles from each to D = 0.25 with their 3 folds), ``tor`` (runs 1-3 of AUTO's
+script: HB and BP of equilibria, LP and BP of the cycles from the HB, TR and PD of the
+secondary family from that BP) and ``plp`` (runs ss, ps, hb, plp of AUTO's script: 2 HB,
+cycles with their LP, the Hopf curve and the curve of folds of cycles; not its isola run).
 AUTO's IAD = 3 adapts the mesh at fixed NTST; the runs here use AUTO's NTST on a fixed
-uniform mesh.  AUTO measures the steps of cycles in the L2 norm of the orbit, ``contcore``
-in the Euclidean norm of all base-point values, about ``sqrt(NTST NCOL + 1)`` times larger:
-abc and tor scale AUTO's DS and DSMAX by that factor (:data:`AUTO_NORM`).
+uniform mesh, except ab (see :func:`ab`).  AUTO measures the steps of cycles in the L2 norm
+of the orbit, ``contcore`` in the Euclidean norm of all base-point values, about
+``sqrt(NTST NCOL + 1)`` times larger: ab, abc, tor and plp scale AUTO's DS and DSMAX of cycles
+by that factor (:data:`AUTO_NORM`).
 
 Run: ``python benchmarks/bench_auto_demos.py [demo ...]``.  ``CONTCORE_TREE=/path`` imports
 contcore from another checkout (same-process before/after comparisons of two versions).
@@ -284,13 +286,16 @@ def ab(start):
     """AUTO demo ab: equilibria in D from 0 to D = 0.25 for B = 8, 14, ..., 18 (AUTO's first run
     labels them along the trivial solution at D = 0; DS 0.1, DSMAX 0.05, NMX 400: DS clipped to
     DSMAX here), then cycles from every HB to D = 0.25 or T = 1000 (NTST 70, DS 0.01, DSMAX 0.5,
-    NMX 500; AUTO's IAD = 3 as a re-equidistribution of the fixed NTST every 3 steps).
+    NMX 500).
 
-    AUTO leaves the period out of the arclength (THL = {11: 0}); here it is in it, so the cycles
-    reaching T = 1000 take more steps: NMX 800 instead of 500 (the last family needs about 560).
+    AUTO's IAD = 3 re-equidistributes the fixed NTST 70 every 3 steps; here the mesh is adapted
+    every step from NTST 70 up to at most 400 (:class:`MeshAdaptation`, tolerance 1e-7): on a
+    re-equidistributed fixed NTST 70 (every 1 or 3 steps) the corrector fails on the last family
+    at T = 333 and T = 663 (hmin reached).  AUTO leaves the period out of its step norm
+    (THL = {11: 0}); here it is in it.
     """
     n = np.sqrt(70 * 4 + 1)  # AUTO_NORM of NTST 70
-    adaptation = MeshAdaptation(tol=1e-12, ntst_min=70, ntst_max=70, every=3)
+    adaptation = MeshAdaptation(ntst_min=70, ntst_max=400)
     runs, hbs, folds = [], [], []
     for b in (8.0, 14.0, 15.0, 16.0, 17.0, 18.0):
         eq = continuation(equilibrium_problem(AB, np.zeros(2), np.array([0.0, b, 3.0])), ("D",), stop={"D": 0.25},
@@ -303,10 +308,10 @@ def ab(start):
     for k, hb in enumerate(hbs):
         cycles = cycles_from_hopf(AB, hb, amplitude=1e-3, ntst=70, ncol=4, adaptation=adaptation)
         run = _finished(cycles.continuation(("D", "T"), stop={"D": 0.25, "T": 1000.0}, name=f"ab_cycles{k}",
-                                            settings=Settings(h0=0.01 * n, hmin=1e-3, hmax=0.5 * n, max_steps=800,
+                                            settings=Settings(h0=0.01 * n, hmin=1e-3, hmax=0.5 * n, max_steps=500,
                                                               directions=(1,))))
         runs.append(run)
-        ends.append(run.special("EP")[-1])
+        ends.append(run.special("EP")[-1])  # the stop at D = 0.25 or T = 1000 (a failed run: its start)
     hb_d = [pt.params["D"] for pt in hbs]
     # AUTO's order: the HB and LP of each B in the order they are met along D
     values = hb_d[:3] + [hb_d[3], folds[0], folds[1], hb_d[4], hb_d[5], folds[2], folds[3], hb_d[6]]

@@ -180,8 +180,8 @@ class Continuation:
     def _label_point(self, kind, point, system):
         return self.state.label(kind, point, system.problem.metadata, self.spec.name)
 
-    def _bp_sign(self, system, U, tangent):
-        return bp_sign(system, U, tangent, self.spec.settings, self.state.counters)
+    def _bp_sign(self, system, U, tangent, solver=None):
+        return bp_sign(system, U, tangent, self.spec.settings, self.state.counters, solver)
 
     # -- the iterator ---------------------------------------------------------------------
     def __iter__(self):
@@ -250,7 +250,7 @@ class Continuation:
             U_new = res.x
             u_new = U_new[: system.problem.dim]
             tests_new, columns_new = evaluate_tests(system.problem, u_new)
-            bp_new = self._bp_sign(system, U_new, t_new)
+            bp_new = self._bp_sign(system, U_new, t_new, res.lu)  # t_new's factorisation
             events = self._locator.on_step(system, U, tangent, U_new, t_new, tests, tests_new, bp_sign_, bp_new)
             if step == 1 and spec.skip_start_events:
                 at_start = 10 * s.event_tol * (1 + abs(float(tangent @ (U_new - U))))

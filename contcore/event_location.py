@@ -44,12 +44,30 @@ def evaluate_tests(problem, u, outputs=True):
     return values, columns
 
 
-def bp_sign(system, U, tangent, settings, counters) -> int:
-    """Sign of ``det [H_U; t^T]`` (0 when BP detection is off or the matrix is singular)."""
+def bp_sign(system, U, tangent, settings, counters, solver=None) -> int:
+    """Sign of ``det [H_U; t^T]`` (0 when BP detection is off or the matrix is singular).
+
+    ``solver``: a factorisation of ``A_r = [H_U; r^T]`` (any last row ``r``) whose solution of
+    ``A_r y = e_last`` the unit tangent ``t = +-y / |y|`` was made from.  By Cramer's rule
+    ``y = c / det A_r`` with ``c`` the cofactors of the last row, which do not depend on that
+    row, so ``det [H_U; t^T] = t . c = (t . y) det A_r``: the sign comes without a second
+    factorisation (a SuperLU factorisation or a problem solver with ``determinant_sign``,
+    :mod:`contcore.linear_solver` point 8).
+    """
     if not settings.detect_bp:
         return 0
-    lu = factorize(system.bordered_jacobian(U, tangent), counters, system.ordering)
+    if solver is not None and (hasattr(solver, "determinant_sign") or hasattr(solver, "perm_r")):
+        rhs = np.zeros(U.size)
+        rhs[-1] = 1.0
+        along = 1 if float(tangent @ solver.solve(rhs)) > 0 else -1
+        own = solver.determinant_sign() if hasattr(solver, "determinant_sign") else determinant_sign(solver)
+        return along * own
     counters.jacobians += 1
+    if getattr(system.problem.linear_solver, "determinant_signs", False):
+        # the problem's own factorisation gives the sign (contcore.linear_solver, point 8)
+        solver = system.bordered_solver(U, tangent)
+        return 0 if solver is None else solver.determinant_sign()
+    lu = factorize(system.bordered_jacobian(U, tangent), counters, system.ordering)
     return 0 if lu is None else determinant_sign(lu)
 
 

@@ -31,6 +31,11 @@ Checklist for a factory (each point is what the atlas relies on):
 6. Deterministic: the same inputs give bit-identical results.
 7. Be tested against the default, :func:`contcore.newton.factorize` of
    ``system.bordered_jacobian(U, row)``, on the same matrices.
+8. Optional: a factory with the attribute ``determinant_signs = True`` promises solvers
+   with ``determinant_sign() -> +1 or -1``, the sign of ``det A``; the branch-point test
+   (``Settings.detect_bp``, :func:`contcore.event_location.bp_sign`) then uses it instead
+   of a sparse LU of the assembled matrix.  Test it against
+   :func:`contcore.newton.determinant_sign` too.
 """
 
 from __future__ import annotations
@@ -45,6 +50,8 @@ class BorderedSolver(Protocol):
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """``A^{-1} rhs``."""
+
+    # optional (checklist point 8): def determinant_sign(self) -> int
 
 
 class BorderedSolverFactory(Protocol):

@@ -27,6 +27,7 @@ import numpy as np
 from scipy.linalg import lapack
 
 from contcore.errors import ProblemSpecError
+from contcore.newton import permutation_sign
 from contcore_po.collocation.condensation import ChainReduction, interval_inverses
 from contcore_po.collocation.segment import CollocationSegment
 
@@ -44,8 +45,12 @@ class CondensedSolverFactory:
         Indices of the segment's unknowns ``v = (x, [T], p)`` in ``u``.
 
     The index maps depend only on the mesh and on the sizes of ``U`` and of the bordered
-    matrix; they are kept in a per-factory memo keyed by those sizes.
+    matrix; they are kept in a per-factory memo keyed by those sizes.  Its solvers give the
+    sign of the determinant (:meth:`CondensedSolver.determinant_sign`), which the kernel's
+    branch-point test uses (:mod:`contcore.linear_solver`, point 8).
     """
+
+    determinant_signs = True
 
     def __init__(self, segment: CollocationSegment, function: str, positions):
         self.segment = segment
@@ -88,7 +93,20 @@ class CondensedSolverFactory:
                 f"{2 * dim + free.size} end-point and free unknowns): the problem is not a "
                 "bordered continuation system")
         local = e_index[self.local]
+        # column order of the sign formula (:meth:`CondensedSolver.determinant_sign`): every
+        # interval's (interior points, next mesh point), then y_0, then the free unknowns
+        ncol = self.segment.mesh.ncol
+        points = self.positions[: self.segment.n_states].reshape(-1, dim)
+        pivot_columns = points[(ncol * np.arange(ntst)[:, None] + np.arange(1, ncol + 1)).ravel()].ravel()
+        order = np.concatenate([pivot_columns, self.mesh_points[0], free])
+        levels, k = 0, ntst
+        while k > 1:  # the pairs of every cyclic-reduction level
+            levels += k // 2
+            k = k // 2 + k % 2
+        structure = permutation_sign(order) * (-1) ** ((int(coll_rows[0]) * coll_rows.size) % 2) \
+            * (-1) ** ((ntst * dim + levels * dim) % 2)
         layout = {
+            "structure_sign": structure,
             "exterior": exterior,
             "mesh": e_index[self.mesh_points],
             "free": e_index[free],
@@ -147,11 +165,37 @@ class CondensedSolverFactory:
 
 
 class CondensedSolver:
-    """``solve(rhs)`` with a condensed factorisation (see the module docstring)."""
+    r"""``solve(rhs)`` with a condensed factorisation (see the module docstring).
+
+    :meth:`determinant_sign` gives the sign of ``det A`` from the same factors.  With the
+    rows ordered (collocation rows, border rows) and the columns (every interval's interior
+    points and next mesh point, ``y_0``, the free unknowns), ``A`` is ``[[L, E], [B, G]]``
+    with ``L`` block lower bidiagonal, ``det L = prod_i det C_{S,i}``, and
+    ``det A = s_R s_C det L det S`` (``s_R``, ``s_C`` the signs of the two orderings, ``S``
+    the Schur complement).  ``S`` is also the Schur complement of the mesh-point chain in
+    ``y_1 .. y_K`` (unit diagonal blocks), so ``det S = (-1)^{K d} det M`` for the chain
+    matrix ``M`` in the natural order ``(y_0, ..., y_K, t)``.  A reduction level multiplies
+    each pair of equations by ``Q^T`` and removes ``y_{2j+1}`` with its ``d`` pivot rows,
+    whose block is ``R_1``: by Laplace expansion ``det = (-1)^{P d} prod_j det Q_j det R_{1,j}``
+    times the next level's (``P`` pairs), down to the last LU.  All signs of orderings
+    depend only on the layout and are computed once.
+    """
 
     def __init__(self, lu, chain, inverse, first, b_i, coll_rows, layout, interior, size):
         self.lu, self.chain, self.inverse, self.first, self.b_i = lu, chain, inverse, first, b_i
         self.coll_rows, self.layout, self.interior, self.size = coll_rows, layout, interior, size
+
+    def determinant_sign(self) -> int:
+        """Sign (+1/-1) of ``det A`` of the factorised bordered matrix (see the class docstring)."""
+        lu, piv = self.lu
+        sign = self.layout["structure_sign"] * int(np.prod(np.sign(np.diag(lu))))
+        sign *= (-1) ** int(np.count_nonzero(piv != np.arange(piv.size)) % 2)
+        sign *= int(np.prod(np.linalg.slogdet(self.inverse)[0]))  # sign det C_S = sign det C_S^{-1}
+        for qt, r1_inv, *_ in self.chain.levels:
+            # det Q = +-1; R_1^{-1} is upper triangular with diagonal 1 / diag(R_1)
+            sign *= int(np.prod(np.sign(np.linalg.det(qt)))) * int(np.prod(np.sign(
+                np.diagonal(r1_inv, axis1=1, axis2=2))))
+        return sign
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """``A^{-1} rhs``: condensation, cyclic reduction, the last LU, back substitution."""

@@ -5,7 +5,7 @@ import pytest
 
 from contcore.errors import ProblemSpecError
 from contcore.extended_system import ExtendedSystem
-from contcore.newton import WorkCounters, factorize
+from contcore.newton import WorkCounters, determinant_sign, factorize
 from contcore.problem import ProblemBuilder
 from contcore_po.collocation.condensation import ChainReduction, end_pencil
 from contcore_model.vector_field import VectorField
@@ -70,6 +70,34 @@ def test_solves_and_tangents_equal_sparse_lu(case):
     for rhs in (rng.standard_normal(U.size), np.eye(U.size)[-1]):
         expected = lu.solve(rhs)
         assert np.max(np.abs(condensed.solve(rhs) - expected)) < 1e-10 * np.max(np.abs(expected))
+
+
+def _three_d(ntst, ncol):
+    """A 3-D orbit problem: the sign formula's terms in ``dim`` are odd here (even for dim 2)."""
+    field = VectorField(dim=3, parameters=("mu",), f=lambda x, p: np.array(
+        [x[1], p[0] * (1 - x[0] ** 2) * x[1] - x[0], -x[2] + x[0] ** 2]))
+    t = np.linspace(0.0, 2 * np.pi, 50)
+    return periodic_orbit(field, t, np.stack([2 * np.cos(t), -2 * np.sin(t), 1 + np.cos(2 * t)]), [1.0],
+                          ntst=ntst, ncol=ncol)
+
+
+SIGN_CASES = CASES + [(lambda: _three_d(7, 3), ("mu", "T")), (lambda: _three_d(8, 4), ("mu", "T")),
+                      (lambda: _three_d(5, 1), ("mu", "T"))]
+
+
+@pytest.mark.parametrize("case", range(len(SIGN_CASES)))
+def test_determinant_sign_equals_sparse_lu(case):
+    build, active = SIGN_CASES[case]
+    problem = build()
+    values = problem.parameter_values(problem.u0)
+    system = ExtendedSystem(problem, active, values, WorkCounters())
+    U = np.concatenate([problem.u0, [values[a] for a in active]])
+    rng = np.random.default_rng(100 + case)
+    for _ in range(3):
+        row = rng.standard_normal(U.size)
+        for last in (row, -row):  # the determinant is linear in the last row: both signs
+            expected = determinant_sign(factorize(system.bordered_jacobian(U, last), WorkCounters()))
+            assert problem.linear_solver(system, U, last, None).determinant_sign() == expected
 
 
 def test_a_problem_without_its_segment_is_refused():
