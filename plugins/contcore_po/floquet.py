@@ -317,6 +317,13 @@ def _iterated_multipliers(phi: np.ndarray):
     reduction gives them accurately.
     """
     k = phi.shape[1]
+    if k == 1:
+        # scalar factors (the deflated chain of a planar field): M is their product, whose
+        # log-modulus and sign the sweeps would give one factor at a time
+        factors = phi[:, 0, 0]
+        with np.errstate(divide="ignore"):
+            logs = np.array([np.sum(np.log(np.abs(factors)))])
+        return _polar(logs, np.array([np.prod(np.sign(factors))], complex)), logs
     q = np.eye(k)
     with np.errstate(divide="ignore"):
         diagonals = np.empty((phi.shape[0], k))
