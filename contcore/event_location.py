@@ -14,6 +14,7 @@ from __future__ import annotations
 import attrs
 import numpy as np
 from attrs import frozen
+from scipy.sparse.linalg import SuperLU
 
 from contcore.newton import determinant_sign, factorize
 from contcore.special_points import PointType
@@ -56,12 +57,12 @@ def bp_sign(system, U, tangent, settings, counters, solver=None) -> int:
     """
     if not settings.detect_bp:
         return 0
-    if solver is not None and (hasattr(solver, "determinant_sign") or hasattr(solver, "perm_r")):
+    superlu = isinstance(solver, SuperLU)
+    if superlu or hasattr(solver, "determinant_sign"):
         rhs = np.zeros(U.size)
         rhs[-1] = 1.0
         along = 1 if float(tangent @ solver.solve(rhs)) > 0 else -1
-        own = solver.determinant_sign() if hasattr(solver, "determinant_sign") else determinant_sign(solver)
-        return along * own
+        return along * (determinant_sign(solver) if superlu else solver.determinant_sign())
     counters.jacobians += 1
     if getattr(system.problem.linear_solver, "determinant_signs", False):
         # the problem's own factorisation gives the sign (contcore.linear_solver, point 8)

@@ -46,12 +46,10 @@ import numpy as np
 
 
 class BorderedSolver(Protocol):
-    """A factorised bordered Jacobian."""
+    """A factorised bordered Jacobian (it may also give ``determinant_sign()``, checklist point 8)."""
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """``A^{-1} rhs``."""
-
-    # optional (checklist point 8): def determinant_sign(self) -> int
 
 
 class BorderedSolverFactory(Protocol):

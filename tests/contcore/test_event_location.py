@@ -41,3 +41,41 @@ def test_an_event_keeps_the_steps_ends_where_the_corrector_fails_inside_the_step
     np.testing.assert_array_equal(event.U, U1)
     assert abs(np.linalg.norm(event.tangent) - 1.0) < 1e-12
     assert event.tangent @ t1 > 0.99
+
+
+def _bordered_case():
+    """A small problem without structure (sparse LU) and a point off its branch points."""
+    from contcore.extended_system import ExtendedSystem
+    from contcore.newton import WorkCounters
+    from contcore.problem import ProblemBuilder
+
+    b = ProblemBuilder(name="cubic")
+    iu = b.add_unknowns("u", [0.3, -0.2, 0.5])
+    ip = b.add_unknowns("p", [0.7])
+    b.add_zero("f", lambda v, d: np.array([v[0] ** 3 - v[3] * v[0] + v[1], v[1] - v[2] ** 2 * v[3],
+                                           v[2] + v[0] * v[1] - v[3]]), np.concatenate([iu, ip]), dim=3)
+    b.add_parameters(("p",), ip)
+    problem = b.build()
+    system = ExtendedSystem(problem, ("p",), problem.parameter_values(problem.u0), WorkCounters())
+    return system, np.concatenate([problem.u0, [0.7]])
+
+
+def test_bp_sign_from_the_tangents_factorisation_equals_a_fresh_one():
+    # det [H; t^T] = (t . y) det [H; r^T] for y = [H; r^T]^{-1} e_last: any r, either orientation of t
+    from contcore.event_location import bp_sign
+    from contcore.newton import WorkCounters
+
+    system, U = _bordered_case()
+    settings = Settings(detect_bp=True)
+    rng = np.random.default_rng(5)
+    e_last = np.eye(U.size)[-1]
+    seen = set()
+    for _ in range(4):
+        row = rng.standard_normal(U.size)
+        lu = system.bordered_solver(U, row)
+        y = lu.solve(e_last)
+        for t in (y / np.linalg.norm(y), -y / np.linalg.norm(y)):
+            fresh = bp_sign(system, U, t, settings, WorkCounters())
+            assert bp_sign(system, U, t, settings, WorkCounters(), lu) == fresh
+            seen.add(fresh)
+    assert seen == {-1, 1}
