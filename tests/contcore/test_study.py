@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from contcore import Settings, StorageError, Study
+from contcore import ContcoreError, Settings, StorageError, Study
 from contcore.errors import StudyLockedError
 from contcore.study import convert_study
 
@@ -152,6 +152,19 @@ SLOW_RUN = textwrap.dedent("""
 """)
 
 
+def _wait_for_saved_points(root, name, count, timeout=60.0):
+    """Until the run ``name`` has ``count`` points on disk (a fixed sleep is too short under load)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            if Study(root).load(name).n_points >= count:
+                return
+        except ContcoreError:
+            pass  # the run's first save has not landed yet
+        time.sleep(0.05)
+    raise AssertionError(f"run {name!r} saved fewer than {count} points in {timeout} s")
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_killed_run_leaves_a_consistent_resumable_study(tmp_path, sig, fold):
     script = tmp_path / "slow.py"
@@ -163,7 +176,7 @@ def test_killed_run_leaves_a_consistent_resumable_study(tmp_path, sig, fold):
                             preexec_fn=_sigint_as_in_a_terminal)
     try:
         assert proc.stdout.readline().strip() == "started"
-        time.sleep(1.5)
+        _wait_for_saved_points(tmp_path / "s", "slow", 12)
         proc.send_signal(sig)
         proc.wait(timeout=60)
     finally:
