@@ -22,6 +22,7 @@ import numpy as np
 from contcore.adapter import checked_adaptation
 from contcore.atlas_state import AtlasState, status_of
 from contcore.branch import Branch
+from contcore.dense_output import branch_slopes
 from contcore.errors import ConvergenceError, ProblemSpecError, StartPointError
 from contcore.event_location import EventLocator, bp_sign, evaluate_tests
 from contcore.extended_system import ExtendedSystem, unit_null_vector
@@ -173,7 +174,10 @@ class Continuation:
         return tangent
 
     # -- bookkeeping --------------------------------------------------------------------
-    def _record(self, direction, system, U, tangent, step, tests, columns, arclength):
+    def _record(self, direction, system, U, tangent, step, tests, columns, arclength, scale=1.0):
+        # the derivatives along the branch that its dense output interpolates with
+        # (contcore.dense_output); ``scale``: the arclength unit of a step after a mesh adaptation
+        columns = {**columns, **branch_slopes(system.problem, self.spec.active, U, tangent, columns, scale)}
         return self.state.add_point(direction, U[: system.problem.dim], tangent, system.params(U), columns,
                                     arclength, step, tests)
 
@@ -219,7 +223,7 @@ class Continuation:
         U_start, t_start = U.copy(), tangent.copy()
         for step in range(1, s.max_steps + 1):
             try:
-                system, U, tangent = self._adapt(system, U, tangent, step)
+                system, U, tangent, scale = self._adapt(system, U, tangent, step)
             except ConvergenceError as exc:
                 return self._fail(direction, system, U, tangent, h, f"adaptation failed: {exc}")
             accepted = None
@@ -266,7 +270,8 @@ class Continuation:
                     state.ends.append("bound")
                     break
                 if ev.kind == PointType.EP.value:
-                    pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s)
+                    pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s,
+                                      scale)
                     self._label_point(PointType.EP, pt, system)
                     stop = (f"{ev.source} at {pt.params}" if ev.source
                             else f"parameter bound reached at {pt.params}")
@@ -281,7 +286,9 @@ class Continuation:
                             or state.located_before(cls, ev.U[: system.problem.dim]):
                         continue
                     on_step[cls] = ev.located
-                pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s)
+                pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s,
+                                  scale)
+                scale = 1.0  # the step's later points share its arclength unit
                 if cls is not None:
                     self._label_point(cls, pt, system)
                 yield pt
@@ -289,7 +296,7 @@ class Continuation:
                 state.say(f"direction {direction:+d}: {stop}")
                 return False
             arclength += float(tangent @ (U_new - U))
-            pt = self._record(direction, system, U_new, t_new, h, tests_new, columns_new, arclength)
+            pt = self._record(direction, system, U_new, t_new, h, tests_new, columns_new, arclength, scale)
             problem = system.problem.updated(u_new)
             system = self._system(problem, system.params(U_new))
             state.current = (direction, system)
@@ -308,6 +315,9 @@ class Continuation:
         return False
 
     def _adapt(self, system, U, tangent, step):
+        """``(system, U, tangent, scale)`` after the problem's adapters: ``scale`` is the length
+        of the tangent moved onto the new mesh before it is normalised (the new arclength unit
+        relative to the old, :mod:`contcore.dense_output`), 1 where nothing adapted."""
         problem = system.problem
         for adapter in problem.adapters:
             if step % adapter.every:
@@ -323,9 +333,9 @@ class Continuation:
             new = self._system(problem, system.params(U))
             U = np.concatenate([u, mu])
             tangent = np.concatenate([t_u, t_mu])
-            tangent = tangent / np.linalg.norm(tangent)
-            return new, U, tangent
-        return system, U, tangent
+            scale = float(np.linalg.norm(tangent))
+            return new, U, tangent / scale, scale
+        return system, U, tangent, 1.0
 
     def _fail(self, direction, system, U, tangent, h, reason):
         state = self.state

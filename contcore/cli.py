@@ -201,8 +201,7 @@ def study_figures(study, branches, outputs, problem: str, recipe: str | None, un
     folder = study.folder / "figures"
     folder.mkdir(exist_ok=True)
     written = []
-    for name, fig in figures(branches, outputs, problem, recipe, parent_kinds(study, branches), units, order,
-                             study=study):
+    for name, fig in figures(branches, outputs, problem, recipe, parent_kinds(study, branches), units, order):
         save_figure(fig, folder / name)
         written.append(folder / name)
     return written
@@ -288,7 +287,7 @@ def cmd_show(args) -> int:
 
 
 def cmd_plot(args) -> int:
-    from contcore.plotting import dense_solutions, fixed_parameters, frc_figure, root_problem, save_figure, title_for
+    from contcore.plotting import fixed_parameters, frc_figure, root_problem, save_figure, title_for
 
     from contcore.plugin_manager import problems
 
@@ -301,10 +300,12 @@ def cmd_plot(args) -> int:
     x = args.x or (axes[0] if axes else (branches[0].active[0] if branches else None))
     y = args.y or (axes[1] if axes else None)
     if y is None:
+        from contcore.dense_output import bookkeeping
+
+        names = [c for c in branches[0].columns if not bookkeeping(c)] if branches else []
         raise ProblemSpecError(f"problem {problem!r} declares no default figure columns; give --y COLUMN "
-                               f"(columns: {', '.join(branches[0].columns) if branches else 'none'})")
-    fig = frc_figure(branches, x, y, title=title_for(problem, None, fixed_parameters(branches)),
-                     solutions=dense_solutions(study, branches, [x, y]))
+                               f"(columns: {', '.join(names) or 'none'})")
+    fig = frc_figure(branches, x, y, title=title_for(problem, None, fixed_parameters(branches)))
     if fig is None:
         raise ProblemSpecError(f"no run of {args.target!r} has columns {x!r} and {y!r}")
     # amp.x1 -> x1: the figure is named after the quantity, not its column prefix

@@ -1,38 +1,53 @@
-r"""Dense output of a run: its solution between the stored points, and quantities evaluated on it.
+r"""Dense output of a run: its parameters and outputs between the stored points.
 
-A run stores the unknowns ``u_k`` of its points.  Between two neighbours the solution curve
-is approximated by the cubic Hermite interpolant in the chord length
-``h_k = ||u_{k+1} - u_k||`` through the points and the curve's unit tangents ``t_k``:
+While a run progresses the atlas records at every point, besides the parameters and the
+outputs, their derivatives along the branch (:func:`branch_slopes`): the column
+``ds:<name>`` holds ``d name / ds``, with ``s`` the arclength along the point's unit tangent
+``t = (t_u, t_mu)`` over the unknowns and the active parameters (Keller's pseudo-arclength
+tangent, which the atlas has at every point):
+
+* a parameter: the tangent's component for an active one (``mu_k = g_k(u)`` is an unknown of
+  the continuation), ``0`` for a fixed one;
+* an output ``y(u)``: the forward difference ``(y(u + delta t_u) - y(u)) / delta`` with
+  ``delta = 1e-7 (1 + ||u||_inf)``, one extra evaluation of the outputs per point (error
+  ``O(delta)``, far below what a figure shows).
+
+Between neighbours ``k`` and ``k + 1`` of the branch, at signed arclengths ``s_k`` and
+``s_{k+1}`` (the column ``arclength``, ``Delta = s_{k+1} - s_k``), every such column ``c``
+is the cubic Hermite interpolant
 
 .. math::
 
-    u(\tau) = (2\tau^3 - 3\tau^2 + 1)\, u_k + (\tau^3 - 2\tau^2 + \tau)\, h_k t_k
-            + (-2\tau^3 + 3\tau^2)\, u_{k+1} + (\tau^3 - \tau^2)\, h_k t_{k+1},
+    c(\tau) = (2\tau^3 - 3\tau^2 + 1)\, c_k + (\tau^3 - 2\tau^2 + \tau)\, \Delta c'_k
+            + (-2\tau^3 + 3\tau^2)\, c_{k+1} + (\tau^3 - \tau^2)\, \Delta c'_{k+1},
     \qquad \tau \in [0, 1],
 
-whose distance to the curve is ``O(h^4)`` (the chord length differs from the arclength by
-``O(h^3)``; de Boor, *A Practical Guide to Splines*, ch. IV), against ``O(h^2)`` for the
-straight chord.  The tangent at a point is the unit null vector of the Jacobian of the
-run's defining system, the zero functions ``F(u) = 0`` and the monitors of its fixed
-parameters ``g_i(u) = const``, oriented along the run (Keller's pseudo-arclength tangent).
-The tangents the atlas saves belong to the labelled points only, so they are recomputed here
-from the problem rebuilt for the run.
+with ``c'_j = direction_j * ds:c_j`` the derivative in the signed arclength (a point of the
+backward sweep has its tangent pointing away from the start, towards decreasing ``s``).
+Its distance to the curve is ``O(h^4)`` in the step ``h``, against ``O(h^2)`` for the straight
+chord (de Boor, *A Practical Guide to Splines*, ch. IV): the pseudo-arclength of a step differs
+from the arclength by ``O(h^3)`` and the tangent's length in that parameter by ``O(h^2)``,
+errors along the curve that move the drawn point on it, not off it, to that order.
 
-The plotted quantities are then evaluated on ``u(tau)`` with the problem's own functions:
-continuation parameters by their monitors, outputs (``amp.<output>``, norms) by
-:meth:`~contcore.problem.Problem.output_values`, at as many values of ``tau`` as make every
-drawn piece short (:data:`VISIBLE`); intervals already that short keep their chord.  A run is not evaluated densely, and
-:class:`DenseOutputUnavailable` says why, where that is not exact: a problem whose mesh
-adapts along the run (the unknowns of two stored points need not share one mesh), a
-matrix-free problem (no assembled Jacobian to give the tangent) or a column that is
-neither a parameter nor an output (a test column such as ``multipliers``).
+A problem whose mesh adapts along the run is drawn the same way, exactly: the interpolation
+needs the columns and their derivatives only, never two solutions on one mesh.  Only the
+unit of arclength can change at an adaptation: the tangent moved onto the new mesh has a
+length ``r != 1`` there before the atlas normalises it, so the step that follows measures
+``s`` in units ``r`` times the old ones.  The first point recorded after that step stores
+``r`` in the column ``arclength-scale`` (``1`` without adaptation), and the derivatives of the
+point the step left from are divided by it.  Matrix-free problems need nothing more either
+(the tangent is the atlas's; no Jacobian is assembled here).
+
+The plotted columns are evaluated at as many values of ``tau`` as make every drawn piece
+short (:data:`VISIBLE`); intervals already that short keep their chord.  A column without
+derivatives (a test column such as ``multipliers``, a column added after the run, a run
+stored before contcore recorded them) has no dense output: :class:`DenseOutputUnavailable`
+says so, and the figures draw that run through its stored points with a note saying why.
 """
 
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from attrs import frozen
 
 from contcore.errors import ContcoreError
@@ -47,6 +62,20 @@ class DenseOutputUnavailable(ContcoreError):
 #: pieces evaluated on the solution; a chord that short is within a fraction of a pixel of the
 #: curve (its sagitta ``L^2 / 8 R`` is 0.25 pixel at a radius of curvature of 200 pixels).
 VISIBLE = 2e-2
+
+#: Prefix of the columns holding derivatives along the branch (``ds:Omega``, ``ds:amp.x1``).
+SLOPE = "ds:"
+#: Column holding the arclength unit of a step relative to its start point's (module docstring).
+SCALE = "arclength-scale"
+#: Relative step of the forward difference of the outputs: about the square root of the
+#: machine precision, which balances truncation and rounding errors.
+DIFFERENCE_STEP = 1e-7
+
+
+def bookkeeping(column: str) -> bool:
+    """Whether ``column`` is one of the dense output's own (``ds:<name>``, ``arclength-scale``),
+    which tables and displays leave out."""
+    return column.startswith(SLOPE) or column == SCALE
 
 
 @frozen(kw_only=True)
@@ -66,55 +95,54 @@ class DenseColumns:
         return self.pieces > 1
 
 
-def check_dense(branch, problem, names) -> None:
+def branch_slopes(problem, active, U: np.ndarray, tangent: np.ndarray, columns, scale: float = 1.0) -> dict:
+    """The columns ``ds:<name>`` of a point (module docstring) and its ``arclength-scale``.
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem the point was computed with.
+    active : tuple of str
+        The run's active parameters (their values follow ``problem.dim`` in ``U``).
+    U, tangent : ndarray
+        The point's unknowns and active parameters, and its unit tangent over them.
+    columns : mapping
+        The point's columns, holding the outputs' values at ``U``.
+    scale : float
+        Arclength unit of the step that reached the point relative to the point it left from
+        (``1`` where no mesh adaptation came between).
+    """
+    dim = problem.dim
+    slopes = {SLOPE + name: float(tangent[dim + active.index(name)]) if name in active else 0.0
+              for name in problem.parameters}
+    if problem.outputs:
+        u = np.asarray(U[:dim], float)
+        delta = DIFFERENCE_STEP * (1.0 + float(np.max(np.abs(u), initial=0.0)))
+        moved = problem.output_values(u + delta * np.asarray(tangent[:dim], float))
+        slopes.update({SLOPE + name: (value - float(columns[name])) / delta for name, value in moved.items()})
+    slopes[SCALE] = float(scale)
+    return slopes
+
+
+def check_dense(branch, names) -> None:
     """Raise :class:`DenseOutputUnavailable` unless ``names`` of ``branch`` can be evaluated densely."""
-    if problem is None:
-        raise DenseOutputUnavailable(f"run {branch.name!r} saved no rebuild specification (its problem cannot be "
-                                     "rebuilt)")
-    if problem.adapters:
-        raise DenseOutputUnavailable(f"run {branch.name!r} adapts its mesh along the run: its stored points need "
-                                     "not share one mesh")
-    if problem.matrix_free:
-        raise DenseOutputUnavailable(f"run {branch.name!r} is matrix-free: no assembled Jacobian for its tangents")
-    sizes = {u.size for u in branch.solutions}
-    if sizes != {problem.dim}:
-        raise DenseOutputUnavailable(f"run {branch.name!r} has solutions of {sorted(sizes)} unknowns, its rebuilt "
-                                     f"problem {problem.dim}")
-    known = set(problem.parameters) | set(problem.output_names)
-    missing = [n for n in names if n not in known]
+    missing = [n for n in names if SLOPE + n not in branch.columns]
     if missing:
         raise DenseOutputUnavailable(
-            f"column(s) {missing} of run {branch.name!r} are neither parameters nor outputs of its problem "
-            "(test columns are computed at the stored points only)")
+            f"run {branch.name!r} stores no derivative along the branch for {', '.join(map(repr, missing))} "
+            f"(only parameters and outputs recorded while a run progresses have one, in its columns "
+            f"'{SLOPE}<name>'; a test column, a column added after the run or a run stored before contcore "
+            "recorded them has none: rerun it to draw it from the solution)")
+    if SCALE not in branch.columns:
+        raise DenseOutputUnavailable(f"run {branch.name!r} has derivatives along the branch but no column "
+                                     f"{SCALE!r} (its arclength unit along mesh adaptations): rerun it")
 
 
-def curve_tangent(problem, active, u: np.ndarray, direction: np.ndarray) -> np.ndarray:
-    """Unit tangent at ``u`` of the curve ``F(u) = 0``, fixed monitors constant, along ``direction``."""
-    fixed = [i for i, name in enumerate(problem.parameters) if name not in active]
-    rows = [sp.csr_array(problem.jacobian(u))]
-    if fixed:
-        rows.append(sp.csr_array(problem.monitor_jacobian(u))[fixed])
-    d = direction / np.linalg.norm(direction)
-    matrix = sp.vstack(rows + [sp.csr_array(d[None, :])], format="csc")
-    if matrix.shape != (u.size, u.size):
-        raise DenseOutputUnavailable(
-            f"the defining system of the run has {matrix.shape[0] - 1} equations for {u.size} unknowns, not one "
-            "fewer: the run's active parameters do not match its problem")
-    rhs = np.zeros(u.size)
-    rhs[-1] = 1.0
-    t = spla.spsolve(matrix, rhs)
-    norm = np.linalg.norm(t)
-    if not np.isfinite(norm) or norm == 0.0:
-        raise DenseOutputUnavailable("the tangent of the run is not defined at a stored point (singular system)")
-    return t / norm
-
-
-def hermite(u0, t0, u1, t1, tau: np.ndarray) -> np.ndarray:
-    """Rows ``u(tau)`` of the cubic Hermite interpolant of the module docstring."""
-    h = np.linalg.norm(u1 - u0)
-    tau = np.asarray(tau, float)[:, None]
-    return ((2 * tau**3 - 3 * tau**2 + 1) * u0 + (tau**3 - 2 * tau**2 + tau) * h * t0
-            + (-2 * tau**3 + 3 * tau**2) * u1 + (tau**3 - tau**2) * h * t1)
+def hermite(c0, d0, c1, d1, delta: float, tau: np.ndarray) -> np.ndarray:
+    """Values at ``tau`` of the cubic Hermite interpolant of the module docstring."""
+    tau = np.asarray(tau, float)
+    return ((2 * tau**3 - 3 * tau**2 + 1) * c0 + (tau**3 - 2 * tau**2 + tau) * delta * d0
+            + (-2 * tau**3 + 3 * tau**2) * c1 + (tau**3 - tau**2) * delta * d1)
 
 
 def _pieces(branch, names, threshold: float, most: int) -> np.ndarray:
@@ -131,63 +159,38 @@ def _pieces(branch, names, threshold: float, most: int) -> np.ndarray:
     return np.clip(np.ceil(moves / threshold), 1, most).astype(int)
 
 
-def dense_columns(branch, problem, names, per_interval: int = 8, threshold: float = VISIBLE) -> DenseColumns:
-    """``names`` (parameters or outputs) of ``branch`` on its Hermite-interpolated solutions.
+def _interval_slopes(branch, name: str):
+    """Derivatives of column ``name`` in the signed arclength at the start and at the end of
+    every interval, each in the arclength unit of the step that computed the interval."""
+    s = np.asarray(branch.column("arclength"), float)
+    slope = np.asarray(branch.column("direction"), float) * np.asarray(branch.column(SLOPE + name), float)
+    scale = np.asarray(branch.column(SCALE), float)
+    start, end = slope[:-1].copy(), slope[1:].copy()
+    # the end computed later (farther from the run's start along its sweep) reached from the
+    # other one: a mesh adaptation before that step rescaled the other end's arclength
+    later_is_end = np.abs(s[1:]) >= np.abs(s[:-1])
+    start[later_is_end] /= scale[1:][later_is_end]
+    end[~later_is_end] /= scale[:-1][~later_is_end]
+    return start, end
 
-    ``problem`` is the run's problem rebuilt at one of its points (:func:`problem_of_run`).
+
+def dense_columns(branch, names, per_interval: int = 8, threshold: float = VISIBLE) -> DenseColumns:
+    """``names`` (parameters or outputs) of ``branch`` between its points (module docstring).
+
     An interval is cut into pieces over which no column moves by more than ``threshold`` of
     its range over the run, at most ``per_interval`` (``threshold = 0``: ``per_interval``
     pieces everywhere).  Raises :class:`DenseOutputUnavailable` (see :func:`check_dense`).
     """
-    check_dense(branch, problem, names)
-    U = np.vstack(branch.solutions)
-    n = U.shape[0]
+    check_dense(branch, names)
     pieces = _pieces(branch, names, threshold, int(per_interval))
-    values = {name: [] for name in names}
-    stored = {name: np.asarray(branch.column(name), float) for name in names}
-    if n < 2:
-        return DenseColumns(values=values, pieces=pieces)
-    needed = sorted({j for k in np.flatnonzero(pieces > 1) for j in (k, k + 1)})
-    tangents, problems = {}, {}
-    for k in needed:
-        # the problem as the run had it at this point (a phase condition refers to the point's
-        # own orbit); the chord through the neighbours orients the tangent along the run
-        here = problem.updated(U[k])
-        direction = U[min(k + 1, n - 1)] - U[max(k - 1, 0)]
-        tangents[k] = curve_tangent(here, branch.active, U[k], direction)
-        problems[k] = here
-    for k in range(n - 1):
-        ends = {name: stored[name][k:k + 2] for name in names}
-        if pieces[k] == 1:
-            for name in names:
-                values[name].append(ends[name])
-            continue
-        tau = np.linspace(0.0, 1.0, pieces[k] + 1)
-        rows = hermite(U[k], tangents[k], U[k + 1], tangents[k + 1], tau)
-        inner = {name: np.empty(tau.size) for name in names}
-        for j in range(1, tau.size - 1):
-            params = problems[k].parameter_values(rows[j])
-            outputs = problems[k].output_values(rows[j]) if problems[k].outputs else {}
-            for name in names:
-                inner[name][j] = params[name] if name in params else outputs[name]
-        for name in names:
-            inner[name][0], inner[name][-1] = ends[name]
-            values[name].append(inner[name])
+    delta = np.diff(np.asarray(branch.column("arclength"), float))
+    pieces[delta == 0] = 1  # a point recorded twice (an event at a step's end)
+    values = {}
+    for name in names:
+        c = np.asarray(branch.column(name), float)
+        start, end = _interval_slopes(branch, name)
+        values[name] = [hermite(c[k], start[k], c[k + 1], end[k], delta[k], np.linspace(0.0, 1.0, pieces[k] + 1))
+                        for k in range(c.size - 1)]
+        for k, row in enumerate(values[name]):  # the stored points themselves, to the last bit
+            row[0], row[-1] = c[k], c[k + 1]
     return DenseColumns(values=values, pieces=pieces)
-
-
-def problem_of_run(study, name: str, plugins=None):
-    """The problem of run ``name`` of ``study`` rebuilt at its first labelled point, or ``None``
-    if the run saved no rebuild specification (:mod:`contcore.rebuild`)."""
-    from contcore.plugin_manager import get_plugin_manager
-    from contcore.rebuild import RebuildSpec, rebuild_problem
-
-    specs = study.manifest(name).get("rebuild")
-    if not specs:
-        return None
-    branch = study.load(name)
-    if not branch.special_points:
-        return None
-    where = f"{study.folder}/{name}/run.json"
-    return rebuild_problem(plugins or get_plugin_manager(), [RebuildSpec.from_json(s, where) for s in specs],
-                           branch.special_points[0])

@@ -11,12 +11,13 @@ r"""Branch figures in the paper's style, one style for the CLI, ``contcore plot`
   families of points never pile into a blob; the legend says how many of each kind are
   drawn.
 * Curves are drawn from the solution (dense output, :mod:`contcore.dense_output`): between
-  stored points the run's unknowns are interpolated by cubic Hermite polynomials on the
-  curve's tangents and the plotted parameters and outputs are evaluated on them with the
-  run's own (rebuilt) problem.  Where a run cannot be evaluated that way (no rebuild
-  specification, an adapting mesh, a matrix-free problem, a test column) it is drawn through
-  its stored points by a shape-preserving cubic (PCHIP) in normalised chord length, and the
-  figure says so in a note under the axes and in the log.
+  stored points every plotted parameter and output is the cubic Hermite interpolant in the
+  arclength through its values and its derivatives along the branch, which the atlas
+  records at every point (also where the mesh adapts along the run, also matrix-free).
+  Where a run has no such derivatives (a test column, a column added after the run, a run
+  stored before they were recorded) it is drawn through its stored points by a
+  shape-preserving cubic (PCHIP) in normalised chord length, and the figure says so in a
+  note under the axes and in the log.
 * Labels in mathtext (:func:`axis_label`), a title naming problem, recipe and fixed
   parameters (:func:`title_for`), a legend explaining runs, line styles and markers.
 """
@@ -156,7 +157,7 @@ def dense_curve(xs: np.ndarray, ys: np.ndarray, per_interval: int = 8):
 
 
 def plot_branch(branch, x: str, y: str, ax=None, color=None, label=None, stability: str = "n_unstable",
-                markers: bool = True, dense: bool = True, units: dict | None = None, solution=None):
+                markers: bool = True, dense: bool = True, units: dict | None = None):
     """Draw column ``y`` against column ``x`` of ``branch``; return the axes.
 
     Parameters
@@ -175,24 +176,27 @@ def plot_branch(branch, x: str, y: str, ax=None, color=None, label=None, stabili
     markers : bool
         Mark the special points (placed by :func:`finish_figure`).
     dense : bool
-        Draw between the points: from ``solution`` when given, else with the PCHIP
-        interpolant of :func:`dense_curve`; ``False`` joins the points by straight lines.
+        Draw between the points from the solution (:func:`contcore.dense_output.dense_columns`),
+        or where the run cannot be drawn so with the PCHIP interpolant of :func:`dense_curve`
+        (the reason is logged and written under the axes when the figure is finished);
+        ``False`` joins the points by straight lines.
     units : dict or None
         Units of columns/outputs for the axis labels.
-    solution : DenseColumns, str or None
-        The run's dense output (:func:`contcore.dense_output.dense_columns`, with ``x`` and
-        ``y`` among its columns), or why it has none: that reason is logged and written
-        under the axes when the figure is finished, and the run is drawn by PCHIP.
     """
+    from contcore.dense_output import DenseOutputUnavailable, dense_columns
+
     ax = _axes(ax)
     color = color or branch_colour(branch)
     xs, ys = np.asarray(branch.column(x), float), np.asarray(branch.column(y), float)
     pieces = segment_stable(branch, stability)
     if pieces is None:
         pieces = np.ones(max(xs.size - 1, 0), dtype=bool)
-    if isinstance(solution, str):
-        _note(ax, f"{branch.name}: drawn through its stored points (PCHIP), not from the solution: {solution}")
-        solution = None
+    solution = None
+    if dense and xs.size > 1:
+        try:
+            solution = dense_columns(branch, [x, y])
+        except DenseOutputUnavailable as exc:
+            _note(ax, f"{branch.name}: drawn through its stored points (PCHIP), not from the solution: {exc}")
     first = True
     for start, stop, stable in _runs(pieces):
         px, py = xs[start:stop + 1], ys[start:stop + 1]
@@ -342,22 +346,17 @@ def save_figure(ax, path) -> None:
     plt.close(fig)
 
 
-def frc_figure(branches, x: str, y: str, title: str = "", units: dict | None = None, window=None,
-               solutions=None):
+def frc_figure(branches, x: str, y: str, title: str = "", units: dict | None = None, window=None):
     """One axes with every branch that has columns ``x`` and ``y``; ``None`` if none has.
 
     ``window`` = ``(lo, hi)`` zooms the x axis and fits the y axis to what lies inside.
-    ``solutions`` maps run names to their dense output or the reason they have none
-    (:func:`dense_solutions`).
     """
     ax = None
     inside = []
     for branch in branches:
         if x not in branch.columns or y not in branch.columns:
             continue
-        solution = (solutions.get(branch.name, "it has no dense output") if solutions is not None
-                    else "no dense output was given for the figure")
-        ax = plot_branch(branch, x, y, ax=ax, label=_run_label(branch), units=units, solution=solution)
+        ax = plot_branch(branch, x, y, ax=ax, label=_run_label(branch), units=units)
         if window is not None:
             xs = branch.columns[x]
             inside.append(branch.columns[y][(xs >= window[0]) & (xs <= window[1])])
@@ -381,7 +380,7 @@ def _run_label(branch) -> str:
 
 
 def curves_figure(branches, kinds: dict, x: str = "Omega", y: str = "eps", title: str = "",
-                  units: dict | None = None, solutions=None):
+                  units: dict | None = None):
     """Two-parameter curves in the ``(x, y)`` plane, one colour and one legend entry per kind.
 
     ``kinds`` maps a run name to the kind of the point it started from (``"PD"``, ``"SN"``);
@@ -397,7 +396,7 @@ def curves_figure(branches, kinds: dict, x: str = "Omega", y: str = "eps", title
         label = None if kind in seen else f"{kind or 'other'} curves ({totals[kind]})"
         seen.add(kind)
         ax = plot_branch(branch, x, y, ax=ax, color=branch_colour(branch, k, kind), markers=False,
-                         label=label, units=units, solution=(solutions or {}).get(branch.name))
+                         label=label, units=units)
     if ax is None:
         return None
     setattr(ax, _PENDING, [])
@@ -435,44 +434,18 @@ def zoom_window(branches, x: str):
     return lo - pad, hi + pad
 
 
-def dense_solutions(study, branches, names) -> dict:
-    """Run name -> its dense output of the columns ``names`` it has
-    (:func:`contcore.dense_output.dense_columns`, on its problem rebuilt from the study), or
-    the reason it cannot be evaluated densely."""
-    from contcore.dense_output import dense_columns, problem_of_run
-    from contcore.errors import ContcoreError
-
-    from contcore.plugin_manager import get_plugin_manager
-
-    plugins = get_plugin_manager()
-    out = {}
-    for branch in branches:
-        wanted = [n for n in dict.fromkeys(names) if n in branch.columns]
-        try:
-            out[branch.name] = dense_columns(branch, problem_of_run(study, branch.name, plugins), wanted)
-        except ContcoreError as exc:
-            out[branch.name] = str(exc)
-    return out
-
-
 def study_figures(branches, outputs, problem: str, recipe: str | None = None, kinds=None, units=None,
-                  order=None, x: str = "Omega", study=None) -> list:
+                  order=None, x: str = "Omega") -> list:
     """``(file name, Figure)`` of a study: one per output over every one-parameter run, a zoom
     on the narrowest run when it is much narrower (the FRC-QO), and the two-parameter curves
     in ``(Omega, eps)`` (``kinds``: run -> kind of its start point, :func:`parent_kinds`).
 
-    ``outputs`` ``None`` takes every ``amp.*`` column of the runs.  With the ``study`` the
-    runs are drawn from their solutions (:func:`dense_solutions`); without it through their
-    stored points, and each figure says so.
+    ``outputs`` ``None`` takes every ``amp.*`` column of the runs.
     """
     lines = [b for b in branches if solution_kind(b) != "curve"]
     curves = [b for b in branches if solution_kind(b) == "curve"]
     if outputs is None:
         outputs = list(dict.fromkeys(c[4:] for b in lines for c in b.columns if c.startswith("amp.")))
-    if study is not None:
-        solutions = dense_solutions(study, branches, [x, "eps", *(f"amp.{o}" for o in outputs)])
-    else:
-        solutions = {b.name: "no study to rebuild its problem from was given" for b in branches}
     head = problem + (f" O({order})" if order else "")
     title = title_for(head, recipe, fixed_parameters(lines))
     zoom = zoom_window(lines, x)
@@ -481,13 +454,12 @@ def study_figures(branches, outputs, problem: str, recipe: str | None = None, ki
         for suffix, window in (("", None), ("_zoom", zoom)):
             if suffix and window is None:
                 continue
-            fig = frc_figure(lines, x, f"amp.{output}", title=title, units=units, window=window,
-                             solutions=solutions)
+            fig = frc_figure(lines, x, f"amp.{output}", title=title, units=units, window=window)
             if fig is not None:
                 out.append((f"{x}_{output}{suffix}.png", fig))
     if curves:
         fig = curves_figure(curves, kinds or {}, x, "eps", title=title_for(head, recipe, fixed_parameters(curves)),
-                            units=units, solutions=solutions)
+                            units=units)
         if fig is not None:
             out.append((f"{x}_eps.png", fig))
     return out

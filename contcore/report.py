@@ -58,9 +58,13 @@ def points_html(rows) -> str:
 
 
 def point_html(point) -> str:
-    """Notebook display of one special point: label, type, index, parameters, scalar columns."""
+    """Notebook display of one special point: label, type, index, parameters, scalar columns
+    (not the derivatives along the branch that the dense output uses)."""
+    from contcore.dense_output import bookkeeping
+
     values = {**{k: float(v) for k, v in point.params.items()},
-              **{k: float(v) for k, v in point.columns.items() if getattr(v, "ndim", 1) == 0 or isinstance(v, float)}}
+              **{k: float(v) for k, v in point.columns.items()
+                 if (getattr(v, "ndim", 1) == 0 or isinstance(v, float)) and not bookkeeping(k)}}
     cells = "".join(f"<tr><th class=\"t\">{_e(k)}</th><td>{_cell(v)}</td></tr>" for k, v in values.items())
     return (f"<div><b>{_e(point.kind)} {point.label}</b> (point {point.index} of its run)"
             f"<table>{cells}</table></div>")
@@ -169,7 +173,7 @@ def report_html(study) -> str:
              "<h2>Branch graph</h2><p>Each box is a run (number of points); an arrow goes from the run "
              "and label a run started from. Click a box for its section.</p>", graph_svg(branches),
              "<h2>Figures</h2>"]
-    figures = study_figures(branches, None, problem, None, parent_kinds(study, branches), study=study)
+    figures = study_figures(branches, None, problem, None, parent_kinds(study, branches))
     for name, fig in figures:
         parts.append(f'<figure><img alt="{_e(name)}" src="data:image/png;base64,{_png(fig)}">'
                      f"<figcaption>{_e(name)}</figcaption></figure>")

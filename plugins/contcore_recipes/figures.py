@@ -15,7 +15,7 @@ from pathlib import Path
 import attrs
 
 from contcore import Study
-from contcore.plotting import PERIODIC, QUASI_PERIODIC, dense_solutions, plot_branch, save_figure
+from contcore.plotting import PERIODIC, QUASI_PERIODIC, plot_branch, save_figure
 from contcore_recipes.frc import PO_SETTINGS, QO_SETTINGS, frc_po, frc_qo
 
 
@@ -37,9 +37,8 @@ def frc_po_figures(rom, omega_range, outputs, out_dir, prefix: str, title: str, 
     settings = attrs.evolve(PO_SETTINGS, hmax=quick_hmax) if quick_hmax else PO_SETTINGS
     po = frc_po(study, rom, omega_range, settings=settings, name="frc_po", outputs=outputs)
     figures = []
-    dense = dense_solutions(study, [po], ["Omega", *(f"amp.{o}" for o in outputs)])
     for output in outputs:
-        ax = plot_branch(po, "Omega", f"amp.{output}", color=PERIODIC, label="periodic", solution=dense[po.name])
+        ax = plot_branch(po, "Omega", f"amp.{output}", color=PERIODIC, label="periodic")
         ax.set_title(title)
         path = out / f"{prefix}_{output}.png"
         save_figure(ax, path)
@@ -70,11 +69,9 @@ def frc_qo_figures(rom, omega_range, window, outputs, out_dir, prefix: str, titl
     settings = attrs.evolve(QO_SETTINGS, max_steps=60) if quick else QO_SETTINGS
     qo = frc_qo(study, rom, "frc_po", hb=0, settings=settings, ntst=40 if quick else 60, outputs=outputs)
     figures = []
-    dense = dense_solutions(study, [po, qo], ["Omega", *(f"amp.{o}" for o in outputs)])
     for output in outputs:
-        ax = plot_branch(po, "Omega", f"amp.{output}", color=PERIODIC, label="periodic", solution=dense[po.name])
-        plot_branch(qo, "Omega", f"amp.{output}", ax=ax, color=QUASI_PERIODIC, label="quasi-periodic",
-                    solution=dense[qo.name])
+        ax = plot_branch(po, "Omega", f"amp.{output}", color=PERIODIC, label="periodic")
+        plot_branch(qo, "Omega", f"amp.{output}", ax=ax, color=QUASI_PERIODIC, label="quasi-periodic")
         ax.set_xlim(*window)
         ax.set_ylim(0.0, 1.1 * window_maximum((po, qo), f"amp.{output}", window))
         ax.set_title(title)
