@@ -54,14 +54,19 @@ from contcore.errors import ContcoreError
 
 
 class DenseOutputUnavailable(ContcoreError):
-    """A run's curve cannot be evaluated between its points; the message says why."""
+    """Run ``run``'s curve cannot be evaluated between its points, for ``reason``."""
+
+    def __init__(self, run: str, reason: str):
+        super().__init__(f"run {run!r}: {reason}")
+        self.run, self.reason = run, reason
 
 
-#: Largest move of a drawn piece, as a fraction of each column's range over the run (20
-#: pixels of a 1000-pixel axis): an interval over which some column moves by more is cut into
-#: pieces evaluated on the solution; a chord that short is within a fraction of a pixel of the
-#: curve (its sagitta ``L^2 / 8 R`` is 0.25 pixel at a radius of curvature of 200 pixels).
-VISIBLE = 2e-2
+#: Largest move of a drawn piece, as a fraction of each column's range over the run: 2
+#: pixels of a 1000-pixel axis, 20 pixels where a figure zooms tenfold onto part of the run
+#: (the FRC-QO zoom).  An interval over which some column moves by more is cut into pieces;
+#: a chord of 20 pixels is within a fraction of a pixel of the curve (its sagitta ``L^2 / 8 R``
+#: is 0.25 pixel at a radius of curvature of 200 pixels).
+VISIBLE = 2e-3
 
 #: Prefix of the columns holding derivatives along the branch (``ds:Omega``, ``ds:amp.x1``).
 SLOPE = "ds:"
@@ -129,13 +134,12 @@ def check_dense(branch, names) -> None:
     missing = [n for n in names if SLOPE + n not in branch.columns]
     if missing:
         raise DenseOutputUnavailable(
-            f"run {branch.name!r} stores no derivative along the branch for {', '.join(map(repr, missing))} "
-            f"(only parameters and outputs recorded while a run progresses have one, in its columns "
-            f"'{SLOPE}<name>'; a test column, a column added after the run or a run stored before contcore "
-            "recorded them has none: rerun it to draw it from the solution)")
+            branch.name, f"no derivative along the branch for {', '.join(map(repr, missing))} (parameters and "
+            f"outputs get one, column '{SLOPE}<name>', while a run progresses; a test column, a column added "
+            "after the run and a run stored by an older contcore have none: rerun it)")
     if SCALE not in branch.columns:
-        raise DenseOutputUnavailable(f"run {branch.name!r} has derivatives along the branch but no column "
-                                     f"{SCALE!r} (its arclength unit along mesh adaptations): rerun it")
+        raise DenseOutputUnavailable(branch.name, f"derivatives along the branch but no column {SCALE!r} (its "
+                                     "arclength unit along mesh adaptations): rerun it")
 
 
 def hermite(c0, d0, c1, d1, delta: float, tau: np.ndarray) -> np.ndarray:
@@ -174,7 +178,7 @@ def _interval_slopes(branch, name: str):
     return start, end
 
 
-def dense_columns(branch, names, per_interval: int = 8, threshold: float = VISIBLE) -> DenseColumns:
+def dense_columns(branch, names, per_interval: int = 64, threshold: float = VISIBLE) -> DenseColumns:
     """``names`` (parameters or outputs) of ``branch`` between its points (module docstring).
 
     An interval is cut into pieces over which no column moves by more than ``threshold`` of

@@ -40,6 +40,7 @@ PERIODIC, QUASI_PERIODIC = "b", "m"
 CURVE_COLOURS = {"PD": "k", "SN": "r", "HB": "g", "Tinf": "c", "NS": "tab:orange"}
 OTHERS = ("tab:green", "tab:orange", "tab:brown", "tab:cyan", "tab:olive", "tab:purple", "tab:gray")
 MARKER_SIZE = 6.0  # points
+NOTE_SIZE = 6.0  # points: the notes under the axes
 #: Smallest distance between drawn markers' centres, in marker sizes: 1.5 leaves half a
 #: marker of the curve visible between two neighbours.
 MARKER_SPACING = 1.5
@@ -196,7 +197,7 @@ def plot_branch(branch, x: str, y: str, ax=None, color=None, label=None, stabili
         try:
             solution = dense_columns(branch, [x, y])
         except DenseOutputUnavailable as exc:
-            _note(ax, f"{branch.name}: drawn through its stored points (PCHIP), not from the solution: {exc}")
+            _note(ax, exc.run, exc.reason)
     first = True
     for start, stop, stable in _runs(pieces):
         px, py = xs[start:stop + 1], ys[start:stop + 1]
@@ -227,18 +228,27 @@ def _from_solution(solution, name: str, start: int, stop: int) -> np.ndarray:
     return np.concatenate([row[:-1] for row in rows] + [rows[-1][-1:]])
 
 
-def _note(ax, text: str) -> None:
-    """Record (and log) why a run of ``ax`` is not drawn from its solution."""
-    notes = getattr(ax, _NOTES, None) or []
-    if text not in notes:
-        log.warning("figure: %s", text)
-        notes.append(text)
+def _note(ax, run: str, reason: str) -> None:
+    """Record (and log) why run ``run`` of ``ax`` is not drawn from its solution."""
+    notes = getattr(ax, _NOTES, None) or {}
+    runs = notes.setdefault(reason, [])
+    if run not in runs:
+        log.warning("figure: run %r drawn through its stored points (PCHIP), not from the solution: %s", run, reason)
+        runs.append(run)
     setattr(ax, _NOTES, notes)
 
 
 def dense_notes(fig) -> list:
-    """The notes of every axes of ``fig``: the runs not drawn from their solution, and why."""
-    return [n for ax in fig.axes for n in (getattr(ax, _NOTES, None) or [])]
+    """The notes of every axes of ``fig``: the runs not drawn from their solution, and why
+    (one line per reason, naming its runs)."""
+    lines = []
+    for ax in fig.axes:
+        for reason, runs in (getattr(ax, _NOTES, None) or {}).items():
+            line = (f"{', '.join(runs)}: drawn through the stored points (PCHIP), not from the solution: "
+                    f"{reason}")
+            if line not in lines:
+                lines.append(line)
+    return lines
 
 
 def _runs(flags: np.ndarray):
@@ -320,12 +330,13 @@ def finish_figure(fig) -> None:
             kept[ax] = (list(existing.legend_handles), [t.get_text() for t in existing.get_texts()])
         else:
             kept[ax] = ax.get_legend_handles_labels()
-    notes = dense_notes(fig)
+    notes = _wrapped(dense_notes(fig), fig)
     if notes and not getattr(fig, "_contcore_noted", False):
-        fig.text(0.01, 0.005, "\n".join(notes), fontsize=6, va="bottom", ha="left", wrap=True,
-                 gid="dense-notes")
+        fig.text(0.01, 0.005, "\n".join(notes), fontsize=NOTE_SIZE, va="bottom", ha="left", gid="dense-notes")
         fig._contcore_noted = True
-    layout = {"rect": (0, 0.02 * (len(notes) + 1), 1, 1)} if notes else {}
+    # room under the axes for the notes' lines (1.25 line heights each) and a margin
+    height = (1.25 * NOTE_SIZE * len(notes) + 4.0) / (72.0 * fig.get_figheight())
+    layout = {"rect": (0, height, 1, 1)} if notes else {}
     fig.tight_layout(**layout)
     for ax in todo:
         _legend(ax, place_markers(ax), (list(kept[ax][0]), list(kept[ax][1])))
@@ -333,6 +344,14 @@ def finish_figure(fig) -> None:
     for ax in todo:
         _legend(ax, place_markers(ax), (list(kept[ax][0]), list(kept[ax][1])))
         setattr(ax, _PENDING, None)
+
+
+def _wrapped(notes, fig) -> list:
+    """The notes as lines that fit the figure's width (an average glyph is ~0.55 of the font size)."""
+    import textwrap
+
+    width = max(40, int(0.97 * 72.0 * fig.get_figwidth() / (0.55 * NOTE_SIZE)))
+    return [line for note in notes for line in textwrap.wrap(note, width, subsequent_indent="    ")]
 
 
 def save_figure(ax, path) -> None:

@@ -121,7 +121,7 @@ def test_intervals_are_cut_into_pieces_no_longer_than_the_threshold(coarse):
     dense = dense_columns(coarse, ["p", "y"], threshold=0.1)
     moves = np.maximum(np.abs(np.diff(coarse.column("p"))) / np.ptp(coarse.column("p")),
                        np.abs(np.diff(coarse.column("y"))) / np.ptp(coarse.column("y")))
-    assert list(dense.pieces) == list(np.clip(np.ceil(moves / 0.1), 1, 8).astype(int))
+    assert list(dense.pieces) == list(np.clip(np.ceil(moves / 0.1), 1, 64).astype(int))
     assert 1 in dense.pieces and dense.pieces.max() > 1
     assert [len(row) for row in dense.values["y"]] == list(dense.pieces + 1)
 
@@ -140,7 +140,7 @@ def test_a_column_without_derivatives_is_refused_with_its_reason(coarse):
         check_dense(coarse, ["p", "step"])
     # a run stored before the derivatives were recorded
     old = attrs.evolve(coarse, columns={k: v for k, v in coarse.columns.items() if not k.startswith("ds:")})
-    with pytest.raises(DenseOutputUnavailable, match="rerun it to draw it from the solution"):
+    with pytest.raises(DenseOutputUnavailable, match=r"for 'p', 'y' .*older contcore have none: rerun it"):
         check_dense(old, ["p", "y"])
 
 

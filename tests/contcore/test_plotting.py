@@ -178,3 +178,21 @@ def test_the_legend_counts_only_the_points_inside_a_zoom(figures):
     texts = legend_texts(fig.axes[0])
     # frc_po: HB at Omega = 0.971 (outside) and 0.995 (inside), SN at 0.80 (outside); frc_qo: 20 SN inside
     assert "HB (Hopf): 1" in texts and any(t.startswith("SN (fold): 20") for t in texts)
+
+
+def test_a_run_without_derivatives_is_noted_under_the_axes_without_covering_them():
+    import matplotlib.pyplot as plt
+
+    runs = [frc_po(), make_branch("frc_po_2", np.linspace(0.7, 1.1, 30), np.linspace(0.1, 0.3, 30), np.zeros(30))]
+    fig = dict(study_figures(runs, ("x1",), "two-dof", "frc-po"))["Omega_x1.png"]
+    finish_figure(fig)
+    note, = [t for t in fig.texts if t.get_gid() == "dense-notes"]
+    # one line per reason, naming both runs (these hand-made runs store no derivatives)
+    assert note.get_text().startswith("frc_po, frc_po_2: drawn through the stored points (PCHIP)")
+    renderer = fig.canvas.get_renderer()
+    box = note.get_window_extent(renderer)
+    ax, = fig.axes
+    assert box.x0 >= 0 and box.y0 >= 0 and box.x1 <= fig.bbox.x1
+    covered = [ax.xaxis.label, *ax.get_xticklabels()]
+    assert all(box.y1 < t.get_window_extent(renderer).y0 for t in covered if t.get_text())
+    plt.close(fig)
