@@ -107,7 +107,11 @@ def test_zoom_figure_shows_the_narrow_run_without_overlapping_markers(figures):
     ax, = fig.axes
     lo, hi = ax.get_xlim()
     assert lo < 0.98 and hi > 1.01 and hi - lo < 0.05
-    assert ax.get_title().startswith("two-dof O(3), frc-qo")
+    assert ax.get_title() == r"two-dof O(3), frc-qo: $\epsilon$ = 0.01"
+    assert ax.get_xlabel() == r"$\Omega$" and ax.get_ylabel() == r"$\Vert x_{\mathrm{1}} \Vert_\infty$"
+    texts = legend_texts(ax)
+    assert texts[:4] == ["frc_po (periodic)", "frc_qo (quasi-periodic)", "stable", "unstable"]
+    assert {t.split(":")[0] for t in texts[4:]} == {"HB (Hopf)", "PD (period doubling)", "SN (fold)"}
     assert_no_marker_overlaps_by_half(fig)
 
 
@@ -140,7 +144,9 @@ def test_two_parameter_curves_are_drawn_in_omega_eps_one_entry_per_kind():
     fig = curves_figure(curves, kinds, title="two-dof, pd-curves")
     finish_figure(fig)
     ax, = fig.axes
+    assert ax.get_title() == "two-dof, pd-curves"
     assert ax.get_xlabel() == r"$\Omega$" and ax.get_ylabel() == r"$\epsilon$"
+    assert special_markers(fig) == []  # the points along the curves are not marked
     assert legend_texts(ax) == ["PD curves (5)", "SN curves (4)"]
     assert {ln.get_color() for ln in ax.get_lines()} == {"k", "r"}
     plt.close(fig)

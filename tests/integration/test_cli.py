@@ -225,6 +225,63 @@ def test_the_figures_of_a_real_run_are_labelled_and_uncluttered(study):
         assert all(np.hypot(*(a - b)) >= size / 2 for a, b in itertools.combinations(centres, 2))
 
 
+def _capture_figures(monkeypatch) -> dict:
+    """File name -> what a saved figure shows (title, axis labels, legend, markers, notes),
+    recorded by the CLI's own save_figure before it writes the PNG."""
+    import contcore.plotting as plotting
+
+    shown, real = {}, plotting.save_figure
+
+    def capture(fig, path):
+        fig = getattr(fig, "figure", fig)
+        plotting.finish_figure(fig)
+        ax = fig.axes[0]
+        legend = ax.get_legend()
+        shown[Path(path).name] = {
+            "title": ax.get_title(), "x": ax.get_xlabel(), "y": ax.get_ylabel(),
+            "legend": [t.get_text() for t in legend.get_texts()] if legend else [],
+            "markers": [(ax.transData.transform(np.ravel(ln.get_data())), ln.get_markersize() * fig.dpi / 72)
+                        for ln in ax.get_lines() if (ln.get_gid() or "").startswith("special:")],
+            "notes": plotting.dense_notes(fig)}
+        real(fig, path)
+
+    monkeypatch.setattr(plotting, "save_figure", capture)
+    return shown
+
+
+def _no_marker_overlaps_by_half(markers) -> bool:
+    import itertools
+
+    return all(np.hypot(*(a - b)) >= 0.5 * max(sa, sb) for (a, sa), (b, sb) in itertools.combinations(markers, 2))
+
+
+def test_plot_draws_a_labelled_uncluttered_figure_from_the_solution(study, tmp_path, monkeypatch):
+    shown = _capture_figures(monkeypatch)
+    assert main(["plot", str(study), "--out", str(tmp_path / "frc.png")]) == 0
+    fig = shown["frc.png"]
+    assert fig["title"] == r"two-dof: $\epsilon$ = 0.01"
+    assert fig["x"] == r"$\Omega$" and fig["y"] == r"$\Vert x_{\mathrm{1}} \Vert_\infty$"
+    assert fig["legend"] == ["frc_po (periodic)", "stable", "unstable", "HB (Hopf): 2", "SN (fold): 4"]
+    assert len(fig["markers"]) == 6 and _no_marker_overlaps_by_half(fig["markers"])
+    assert fig["notes"] == []  # drawn from the solution, not through the stored points
+
+
+@pytest.mark.slow  # the demo: about 3 min on 2 busy cores
+def test_the_demo_figures_are_labelled_uncluttered_and_drawn_from_the_solution(tmp_path, monkeypatch, capsys):
+    shown = _capture_figures(monkeypatch)
+    assert main(["demo", "--out", str(tmp_path / "demo")]) == 0
+    assert sorted(shown) == ["Omega_x1.png", "Omega_x1_zoom.png", "Omega_x2.png", "Omega_x2_zoom.png"]
+    for name, fig in shown.items():
+        output = name.split("_")[1].removesuffix(".png")
+        assert fig["title"] == r"two-dof, frc-qo: $\epsilon$ = 0.01", name
+        assert fig["x"] == r"$\Omega$" and fig["y"] == rf"$\Vert x_{{\mathrm{{{output[1:]}}}}} \Vert_\infty$", name
+        assert fig["legend"][:4] == ["frc_po (periodic)", "frc_qo (quasi-periodic)", "stable", "unstable"], name
+        kinds = {t.split(":")[0] for t in fig["legend"][4:]}
+        assert {"HB (Hopf)", "PD (period doubling)", "SN (fold)"} <= kinds, name
+        assert _no_marker_overlaps_by_half(fig["markers"]), name
+        assert fig["notes"] == [], (name, fig["notes"])  # both runs drawn from the solution
+
+
 def test_report_command_writes_one_html_file(study, capsys):
     assert main(["report", str(study)]) == 0
     assert capsys.readouterr().out.strip() == f"report: {study / 'report.html'}"
