@@ -266,7 +266,7 @@ def test_plot_draws_a_labelled_uncluttered_figure_from_the_solution(study, tmp_p
     assert fig["notes"] == []  # drawn from the solution, not through the stored points
 
 
-@pytest.mark.slow  # the demo: about 3 min on 2 busy cores
+@pytest.mark.slow  # the demo: 3 to 8 min on 2 busy cores (473 s measured at load 7)
 def test_the_demo_figures_are_labelled_uncluttered_and_drawn_from_the_solution(tmp_path, monkeypatch, capsys):
     shown = _capture_figures(monkeypatch)
     assert main(["demo", "--out", str(tmp_path / "demo")]) == 0
