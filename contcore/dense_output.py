@@ -152,7 +152,7 @@ def hermite(c0, d0, c1, d1, delta: float, tau: np.ndarray) -> np.ndarray:
 def _pieces(branch, names, threshold: float, most: int) -> np.ndarray:
     """Pieces per interval: its largest move over ``threshold`` of a column's range, rounded up
     (at most ``most``; 1 where no column moves by more)."""
-    moves = np.zeros(max(branch.n_points - 1, 0))
+    moves = np.zeros(max(np.asarray(branch.column(SCALE)).size - 1, 0))
     for name in names:
         v = np.asarray(branch.column(name), float)
         span = np.nanmax(v) - np.nanmin(v) if np.isfinite(v).any() else 0.0

@@ -282,6 +282,16 @@ def test_the_demo_figures_are_labelled_uncluttered_and_drawn_from_the_solution(t
         assert fig["notes"] == [], (name, fig["notes"])  # both runs drawn from the solution
 
 
+def test_a_run_into_a_log_writes_progress_lines(capsys, tmp_path):
+    # stderr is captured here, not a terminal: one line per period, as in a log file
+    assert main(["run", "two-dof", "frc-po", "--set", "Omega=0.7:0.8", "--progress-every", "0.02",
+                 "--out", str(tmp_path / "s")]) == 0
+    lines = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("frc_po: step ")]
+    assert len(lines) >= 2 and "\r" not in "".join(lines)
+    assert all(" Omega=" in ln and " ds=" in ln and " special points [EP 1" in ln for ln in lines)
+    assert any("ETA " in ln and ln.endswith(" to Omega=0.8") for ln in lines)  # the window's far end
+
+
 def test_report_command_writes_one_html_file(study, capsys):
     assert main(["report", str(study)]) == 0
     assert capsys.readouterr().out.strip() == f"report: {study / 'report.html'}"
