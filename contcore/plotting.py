@@ -28,6 +28,7 @@ import logging
 
 import numpy as np
 
+from contcore.dense_output import DenseOutputUnavailable, dense_columns
 from contcore.stability import segment_stable
 
 MARKERS = {"SN": "o", "HB": "s", "PD": "D", "NS": "^", "BP": "x", "Tinf": "*", "UZ": "v", "EX": "P"}
@@ -184,8 +185,6 @@ def plot_branch(branch, x: str, y: str, ax=None, color=None, label=None, stabili
     units : dict or None
         Units of columns/outputs for the axis labels.
     """
-    from contcore.dense_output import DenseOutputUnavailable, dense_columns
-
     ax = _axes(ax)
     color = color or branch_colour(branch)
     xs, ys = np.asarray(branch.column(x), float), np.asarray(branch.column(y), float)
