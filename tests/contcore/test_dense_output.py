@@ -151,7 +151,7 @@ def _van_der_pol(hmax, h0=0.1):
     adapts (20 intervals at mu = 1, several times more at mu = 4), with the output ``rms``,
     the root mean square of ``x`` over the cycle (trapezoidal rule on the mesh's base points,
     re-read from every new mesh)."""
-    from contcore_coll import MeshAdaptation
+    from contcore_po.collocation import MeshAdaptation
     from contcore_model.vector_field import VectorField
     from contcore_po import periodic_orbit, segment_of
 
