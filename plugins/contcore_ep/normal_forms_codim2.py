@@ -40,17 +40,51 @@ here with plain coefficients ``g`` (at GH and ZH ``G_{21} = 2 g_{21}``, ``G_{32}
   of its nontrivial equilibrium exactly then).  ``E`` scales with ``q_0``; ``E / b^2`` does
   not.
 * **Hopf-Hopf (HH, double Hopf)**, variables ``(z_1, conj z_1, z_2, conj z_2)`` with
-  ``omega_1 > omega_2``:
-  ``z_1' = i omega_1 z_1 + g_{2100} z_1 |z_1|^2 + g_{1011} z_1 |z_2|^2``,
-  ``z_2' = i omega_2 z_2 + g_{1110} z_2 |z_1|^2 + g_{0021} z_2 |z_2|^2``;
-  ``p_11 = Re g_2100``, ``p_12 = Re g_1011``, ``p_21 = Re g_1110``, ``p_22 = Re g_0021``
-  (the amplitude system ``r_j' = r_j (mu_j + p_j1 r_1^2 + p_j2 r_2^2)``),
-  ``theta = p_12 / p_22``, ``delta = p_21 / p_11`` (Kuznetsov 2004, Ch. 8, Hopf-Hopf).  Simple case
+  ``omega_1 > omega_2``, to fifth order:
+
+  .. math:: z_1' = i\omega_1 z_1 + z_1 \big(g_{2100} |z_1|^2 + g_{1011} |z_2|^2
+            + g_{3200} |z_1|^4 + g_{2111} |z_1|^2 |z_2|^2 + g_{1022} |z_2|^4\big),
+
+            z_2' = i\omega_2 z_2 + z_2 \big(g_{1110} |z_1|^2 + g_{0021} |z_2|^2
+            + g_{2210} |z_1|^4 + g_{1121} |z_1|^2 |z_2|^2 + g_{0032} |z_2|^4\big)
+
+  (plain coefficients: BifurcationKit's ``G_{2100} = 2 g_{2100}``, ``G_{3200} = 12 g_{3200}``,
+  ``G_{2111} = 2 g_{2111}``, ``G_{1022} = 4 g_{1022}``, and so on; MATCONT's ``g`` are ours).
+  With ``p_11 = Re g_2100``, ``p_12 = Re g_1011``, ``p_21 = Re g_1110``, ``p_22 = Re g_0021``
+  the amplitudes obey ``r_j' = r_j (mu_j + p_j1 r_1^2 + p_j2 r_2^2 + O(r^4))``,
+  ``theta = p_12 / p_22``, ``delta = p_21 / p_11`` (Kuznetsov 2004, Sect. 8.6).  Simple case
   ``p_11 p_22 > 0``, difficult case ``p_11 p_22 < 0``; nondegenerate if every ``p_jk != 0``
-  and ``theta delta != 1`` (in the difficult case the fifth-order coefficients, not computed
-  here, decide further).  Two Neimark-Sacker curves emanate from a nondegenerate HH point
+  and ``theta delta != 1``.  Two Neimark-Sacker curves emanate from a nondegenerate HH point
   (the mixed-mode equilibrium of the amplitude system bifurcates from each single-mode one).
-  The strong resonances ``omega_1 : omega_2 = 1 : 1, 1 : 2`` are refused.
+
+  In the difficult case the fifth-order terms decide the unfolding further (the Hopf point
+  of the mixed-mode equilibrium of the amplitude system, whose criticality a cubic truncation
+  leaves undetermined: Kuznetsov 2004, Sect. 8.6.2).  In ``xi_j = r_j^2`` the fifth-order
+  amplitude terms are ``xi_1' = 2 xi_1 (... + a xi_1^2 + b xi_1 xi_2 + c xi_2^2)``,
+  ``xi_2' = 2 xi_2 (... + d xi_1^2 + e xi_1 xi_2 + f xi_2^2)`` with ``a = Re g_3200``,
+  ``b = Re g_2111``, ``c = Re g_1022``, ``d = Re g_2210``, ``e = Re g_1121``,
+  ``f = Re g_0032``.  The time change ``dt = (1 + k_1 xi_1 + k_2 xi_2) d tau`` and
+  ``xi_j -> xi_j (1 + beta_j xi_j)`` remove ``a, b, e, f`` (four linear equations in
+  ``k_1, k_2, beta_1, beta_2``, solved by hand and checked symbolically) and leave
+
+  .. math:: s_1 = c + p_{12} \Big(\frac{e}{p_{21}} - \frac{2 f}{p_{22}}
+            - \frac{a\, p_{22}}{p_{11} p_{21}}\Big), \qquad
+            s_2 = d + p_{21} \Big(\frac{b}{p_{12}} - \frac{2 a}{p_{11}}
+            - \frac{f\, p_{11}}{p_{22} p_{12}}\Big),
+
+  ``Theta = s_1 / p_22^2``, ``Delta = s_2 / p_11^2`` (independent of the eigenvector scaling):
+  the normal form ``xi_1' = xi_1 (mu_1 + p_11 xi_1 + p_12 xi_2 + s_1 xi_2^2)``,
+  ``xi_2' = xi_2 (mu_2 + p_21 xi_1 + p_22 xi_2 + s_2 xi_1^2)`` (time halved), the quantities
+  MATCONT's HH normal form reports besides ``sign(p_11 p_22), theta, delta``.  They are those
+  of the standard normalisation ``<p_i, h_alpha> = 0``: the resonant changes
+  ``z_1 -> z_1 (1 + gamma |z_2|^2)``, ``z_2 -> z_2 (1 + gamma' |z_1|^2)`` that another
+  normalisation may make move ``(s_1, s_2)`` along ``(p_12 - p_22, p_21 (p_11 - p_21) / p_12)``,
+  so the combination ``(s_1 p_21 (p_11 - p_21) / p_12 - s_2 (p_12 - p_22)) / (p_11^2 p_22)``
+  ``= Theta delta (1 - delta) / theta - Delta (theta - 1)``
+  (:attr:`HopfHopfCoefficients.invariant`) is the same in every coordinate system, while
+  ``Theta`` and ``Delta`` separately are the same under linear changes of coordinates.  (BifurcationKit computes only the cubic ``G_2100, G_1011, G_1110, G_0021``.)
+  The strong resonances ``omega_1 : omega_2 = 1 : 1, 1 : 2`` are refused; at ``1 : 3`` (a
+  resonant fourth-order monomial) the fifth-order coefficients are NaN.
 """
 
 from __future__ import annotations
@@ -156,7 +190,8 @@ class ZeroHopfCoefficients:
 
 @frozen(kw_only=True)
 class HopfHopfCoefficients:
-    """``omega_1 > omega_2`` and ``p_11, p_12, p_21, p_22`` of the module docstring."""
+    """``omega_1 > omega_2``, ``p_11, p_12, p_21, p_22`` and the fifth-order ``a .. f`` of the
+    module docstring."""
 
     omega1: float
     omega2: float
@@ -164,6 +199,8 @@ class HopfHopfCoefficients:
     p12: float
     p21: float
     p22: float
+    #: real parts of ``g_3200, g_2111, g_1022`` (first equation) and ``g_2210, g_1121, g_0032``
+    fifth: tuple = (np.nan,) * 6
     #: scales of ``p11, p12, p21, p22``
     scales: tuple = (0.0, 0.0, 0.0, 0.0)
 
@@ -181,6 +218,38 @@ class HopfHopfCoefficients:
         return self.p11 * self.p22 > 0.0
 
     @property
+    def s1(self) -> float:
+        """``s_1`` of the module docstring (NaN where a ``p_jk`` vanishes)."""
+        a, _, c, _, e, f = self.fifth
+        if 0.0 in (self.p11, self.p21, self.p22):
+            return float("nan")
+        return c + self.p12 * (e / self.p21 - 2.0 * f / self.p22 - a * self.p22 / (self.p11 * self.p21))
+
+    @property
+    def s2(self) -> float:
+        """``s_2`` of the module docstring (NaN where a ``p_jk`` vanishes)."""
+        a, b, _, d, _, f = self.fifth
+        if 0.0 in (self.p11, self.p12, self.p22):
+            return float("nan")
+        return d + self.p21 * (b / self.p12 - 2.0 * a / self.p11 - f * self.p11 / (self.p22 * self.p12))
+
+    @property
+    def Theta(self) -> float:
+        """``s_1 / p_22^2``."""
+        return _ratio(self.s1, self.p22 ** 2)
+
+    @property
+    def Delta(self) -> float:
+        """``s_2 / p_11^2``."""
+        return _ratio(self.s2, self.p11 ** 2)
+
+    @property
+    def invariant(self) -> float:
+        """``Theta delta (1 - delta) / theta - Delta (theta - 1)``: the fifth-order quantity that no
+        resonant change of the normal-form coordinates moves (module docstring)."""
+        return _ratio(self.Theta * self.delta * (1.0 - self.delta), self.theta) - self.Delta * (self.theta - 1.0)
+
+    @property
     def nondegenerate(self) -> bool:
         """Every ``p_jk`` nonzero (against its scale) and ``theta delta != 1``."""
         ps = (self.p11, self.p12, self.p21, self.p22)
@@ -192,6 +261,7 @@ class HopfHopfCoefficients:
         return {"nf.hh.omega1": self.omega1, "nf.hh.omega2": self.omega2, "nf.hh.p11": self.p11,
                 "nf.hh.p12": self.p12, "nf.hh.p21": self.p21, "nf.hh.p22": self.p22,
                 "nf.hh.theta": self.theta, "nf.hh.delta": self.delta,
+                "nf.hh.Theta": self.Theta, "nf.hh.Delta": self.Delta, "nf.hh.invariant": self.invariant,
                 "nf.hh.simple": float(self.simple), "nf.hh.nondegenerate": float(self.nondegenerate)}
 
 
@@ -292,20 +362,33 @@ def zero_hopf_coefficients(field: VectorField, x, p, *, q0=None, q1=None, forms=
 
 
 def hopf_hopf_coefficients(field: VectorField, x, p, *, q1=None, q2=None, forms=None) -> HopfHopfCoefficients:
-    """``p_11 .. p_22`` at a Hopf-Hopf point ``(x, p)`` (module docstring); ``q1``, ``q2``
-    optional eigenvectors of ``+ i omega_1`` and ``+ i omega_2`` (``omega_1 > omega_2``,
-    any scale), ``forms`` as in :func:`bautin_coefficients`."""
+    """``p_11 .. p_22`` and the fifth-order ``a .. f`` at a Hopf-Hopf point ``(x, p)`` (module
+    docstring); ``q1``, ``q2`` optional eigenvectors of ``+ i omega_1`` and ``+ i omega_2``
+    (``omega_1 > omega_2``, any scale), ``forms`` as in :func:`bautin_coefficients`."""
     A = _dense_jacobian(field, x, p)
     lam, vl, vr, _, (k1, k2) = _critical(A, "hopf_hopf_coefficients", 0, 2)
     w1, w2 = float(lam[k1].imag), float(lam[k2].imag)
     q1 = _unit(vr[:, k1]) if q1 is None else _checked_vector(q1, A, lam[k1], "hopf_hopf_coefficients")
     q2 = _unit(vr[:, k2]) if q2 is None else _checked_vector(q2, A, lam[k2], "hopf_hopf_coefficients")
     p1, p2 = _adjoint(vl[:, k1], q1), _adjoint(vl[:, k2], q2)
-    nf = expand(A, [1j * w1, -1j * w1, 1j * w2, -1j * w2],
-                np.stack([q1, np.conj(q1), q2, np.conj(q2)], 1),
-                np.stack([p1, np.conj(p1), p2, np.conj(p2)], 1),
-                [[1, 0], [-1, 0], [0, 1], [0, -1]], _forms(field, x, p, forms), 3)
+    forms = _forms(field, x, p, forms)
+
+    def expansion(order):
+        return expand(A, [1j * w1, -1j * w1, 1j * w2, -1j * w2],
+                      np.stack([q1, np.conj(q1), q2, np.conj(q2)], 1),
+                      np.stack([p1, np.conj(p1), p2, np.conj(p2)], 1),
+                      [[1, 0], [-1, 0], [0, 1], [0, -1]], forms, order)
+
     keys = [(0, (2, 1, 0, 0)), (0, (1, 0, 1, 1)), (2, (1, 1, 1, 0)), (2, (0, 0, 2, 1))]
+    fifth = [(0, (3, 2, 0, 0)), (0, (2, 1, 1, 1)), (0, (1, 0, 2, 2)),
+             (2, (2, 2, 1, 0)), (2, (1, 1, 2, 1)), (2, (0, 0, 3, 2))]
+    try:
+        nf = expansion(5)
+        values = tuple(float(nf.g[k].real) for k in fifth)
+    except ProblemSpecError:
+        # a fourth-order monomial is resonant (omega_1 = 3 omega_2): no fifth-order normal
+        # form there; the cubic one exists unless the resonance is 1:1 or 1:2 (raised here)
+        nf, values = expansion(3), (np.nan,) * 6
     p11, p12, p21, p22 = (nf.g[k].real for k in keys)
     return HopfHopfCoefficients(omega1=w1, omega2=w2, p11=p11, p12=p12, p21=p21, p22=p22,
-                                scales=tuple(nf.scale[k] for k in keys))
+                                fifth=values, scales=tuple(nf.scale[k] for k in keys))

@@ -13,8 +13,8 @@ added to the point's columns (``nf.<kind>.<name>``, NaN at the other points):
 ``GH``    ``nf.gh.l2``, ``nf.gh.l1``, ``nf.gh.omega``
 ``ZH``    ``nf.zh.b``, ``nf.zh.c``, ``nf.zh.s``, ``nf.zh.theta``, ``nf.zh.E``, ``nf.zh.torus``,
           ``nf.zh.omega``
-``HH``    ``nf.hh.p11``, ``p12``, ``p21``, ``p22``, ``theta``, ``delta``, ``simple``,
-          ``omega1``, ``omega2``
+``HH``    ``nf.hh.p11``, ``p12``, ``p21``, ``p22``, ``theta``, ``delta``, ``Theta``, ``Delta``,
+          ``invariant``, ``simple``, ``omega1``, ``omega2``
 ========  ==================================================================================
 
 (:mod:`contcore_ep.normal_forms_codim2`), each with ``nf.<kind>.nondegenerate`` (1 or 0).

@@ -209,17 +209,82 @@ def test_zero_hopf_coefficients_do_not_depend_on_the_eigenvector_scaling():
 
 # -- Hopf-Hopf --------------------------------------------------------------------------
 
-def _hopf_hopf_form(g2100, g1011, g1110, g0021, w1=2.3, w2=1.0):
-    """``z_1' = i w1 z_1 + g2100 z_1|z_1|^2 + g1011 z_1|z_2|^2``,
-    ``z_2' = i w2 z_2 + g1110 z_2|z_1|^2 + g0021 z_2|z_2|^2`` beside ``y_4' = -y_4``."""
+def _hopf_hopf_form(g2100, g1011, g1110, g0021, w1=2.3, w2=1.0, fifth=(0.0,) * 6):
+    """``z_1' = i w1 z_1 + z_1 (g2100 |z_1|^2 + g1011 |z_2|^2 + g3200 |z_1|^4 + g2111 |z_1 z_2|^2
+    + g1022 |z_2|^4)``, ``z_2' = i w2 z_2 + z_2 (g1110 |z_1|^2 + g0021 |z_2|^2 + g2210 |z_1|^4
+    + g1121 |z_1 z_2|^2 + g0032 |z_2|^4)`` beside ``y_4' = -y_4``; ``fifth = (g3200, g2111,
+    g1022, g2210, g1121, g0032)``."""
+    g3200, g2111, g1022, g2210, g1121, g0032 = fifth
     return PolynomialNormalForm(
         5, _block(rotation_block(w1), rotation_block(w2), -1.0), [("z", 0, 1), ("z", 2, 3), ("w", 4)],
         [(0, g2100, (2, 1, 0, 0, 0)), (0, g1011, (1, 0, 1, 1, 0)),
-         (1, g1110, (1, 1, 1, 0, 0)), (1, g0021, (0, 0, 2, 1, 0))])
+         (1, g1110, (1, 1, 1, 0, 0)), (1, g0021, (0, 0, 2, 1, 0)),
+         (0, g3200, (3, 2, 0, 0, 0)), (0, g2111, (2, 1, 1, 1, 0)), (0, g1022, (1, 0, 2, 2, 0)),
+         (1, g2210, (2, 2, 1, 0, 0)), (1, g1121, (1, 1, 2, 1, 0)), (1, g0032, (0, 0, 3, 2, 0))])
+
+
+#: a difficult case (p11 p22 < 0) with fifth-order terms
+HH_CUBIC = (-0.3 + 0.5j, 0.8 - 0.2j, -0.6 + 0.1j, 0.45 + 0.3j)
+HH_FIFTH = (0.2 - 0.1j, -0.35 + 0.4j, 0.15 + 0.05j, -0.25 + 0.3j, 0.3 - 0.2j, -0.4 + 0.1j)
+
+
+def _expected_fifth_order(cubic, fifth):
+    """``(Theta, Delta, invariant)`` of the model, from the real parts of its coefficients.
+
+    An independent route to the reduction of ``normal_forms_codim2`` (there a closed formula):
+    the time change ``dt = (1 + k1 xi1 + k2 xi2) d tau`` and ``xi_j -> xi_j (1 + beta_j xi_j)``
+    move the fifth-order amplitude coefficients ``(a, b, c, d, e, f)`` linearly (the
+    ``xi``-series of the transformed system, worked out by hand and checked symbolically):
+    ``a += p11 k1``, ``b += p12 k1 + p11 k2 - p12 beta1``, ``c += p12 k2 + p12 beta2``,
+    ``d += p21 k1 + p21 beta1``, ``e += p22 k1 + p21 k2 - p21 beta2``, ``f += p22 k2``;
+    ``a = b = e = f = 0`` is solved numerically here and leaves ``s1 = c``, ``s2 = d``.
+    """
+    p11, p12, p21, p22 = (g.real for g in cubic)
+    a, b, c, d, e, f = (g.real for g in fifth)
+    change = np.array([[p11, 0, 0, 0], [p12, p11, -p12, 0], [0, p12, 0, p12],
+                       [p21, 0, p21, 0], [p22, p21, 0, -p21], [0, p22, 0, 0]])
+    removed = [0, 1, 4, 5]
+    k = np.linalg.solve(change[removed], -np.array([a, b, e, f]))
+    s1, s2 = np.array([c, d]) + change[[2, 3]] @ k
+    theta, delta, big_theta, big_delta = p12 / p22, p21 / p11, s1 / p22 ** 2, s2 / p11 ** 2
+    return big_theta, big_delta, big_theta * delta * (1 - delta) / theta - big_delta * (theta - 1)
+
+
+def test_fifth_order_hopf_hopf_coefficients_of_a_linearly_changed_normal_form():
+    # a linear change keeps the normalisation <p, h> = 0: Theta and Delta are MATCONT's
+    S, _ = random_change(5, 4)
+    field = transformed(_hopf_hopf_form(*HH_CUBIC, fifth=HH_FIFTH), S, np.zeros((5, 5, 5)))
+    nf = hopf_hopf_coefficients(field, np.zeros(5), [0.0, 0.0])
+    big_theta, big_delta, invariant = _expected_fifth_order(HH_CUBIC, HH_FIFTH)
+    assert not nf.simple  # the difficult case, where the fifth order matters
+    # fifth derivatives by differences: ~2e-6 relative here (rounding-limited on a polynomial)
+    assert (nf.Theta, nf.Delta) == pytest.approx((big_theta, big_delta), rel=1e-5)
+    # the invariant is a difference of terms of size ~5 (Theta delta (1 - delta) / theta ~ -4.3)
+    assert nf.invariant == pytest.approx(invariant, abs=1e-4)
+    columns = nf.columns()
+    assert (columns["nf.hh.Theta"], columns["nf.hh.Delta"]) == (nf.Theta, nf.Delta)
+
+
+def test_fifth_order_hopf_hopf_invariant_survives_a_quadratic_change_of_coordinates():
+    # x = y + Q(y) shifts the normalisation by resonant terms z_1 |z_2|^2, z_2 |z_1|^2, which
+    # move Theta and Delta (3.10 and -5.50 here, against 3.81 and -6.53) but not the invariant
+    S, Q = random_change(5, 8)
+    nf = hopf_hopf_coefficients(transformed(_hopf_hopf_form(*HH_CUBIC, fifth=HH_FIFTH), S, Q),
+                                np.zeros(5), [0.0, 0.0])
+    assert nf.invariant == pytest.approx(_expected_fifth_order(HH_CUBIC, HH_FIFTH)[2], abs=1e-4)
+
+
+def test_hopf_hopf_fifth_order_is_nan_at_the_one_to_three_resonance():
+    form = _hopf_hopf_form(*HH_CUBIC, w1=3.0, w2=1.0)
+    field = VectorField(dim=5, parameters=("a", "b"), f=lambda x, p: form.rhs(x),
+                        dfdx=lambda x, p: form.jacobian(x))
+    nf = hopf_hopf_coefficients(field, np.zeros(5), [0.0, 0.0])
+    assert np.isnan(nf.Theta) and np.isnan(nf.Delta)
+    assert nf.theta == pytest.approx(HH_CUBIC[1].real / HH_CUBIC[3].real, rel=1e-9)
 
 
 def test_hopf_hopf_coefficients_of_a_transformed_normal_form():
-    g = (-0.3 + 0.5j, 0.8 - 0.2j, -0.6 + 0.1j, 0.45 + 0.3j)
+    g = HH_CUBIC
     S, Q = random_change(5, 8)
     nf = hopf_hopf_coefficients(transformed(_hopf_hopf_form(*g), S, Q), np.zeros(5), [0.0, 0.0])
     s1 = _sigma(S, np.array([1.0, -1j, 0, 0, 0]) / np.sqrt(2.0))
