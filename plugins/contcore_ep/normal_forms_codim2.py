@@ -83,8 +83,10 @@ here with plain coefficients ``g`` (at GH and ZH ``G_{21} = 2 g_{21}``, ``G_{32}
   ``= Theta delta (1 - delta) / theta - Delta (theta - 1)``
   (:attr:`HopfHopfCoefficients.invariant`) is the same in every coordinate system, while
   ``Theta`` and ``Delta`` separately are the same under linear changes of coordinates.  (BifurcationKit computes only the cubic ``G_2100, G_1011, G_1110, G_0021``.)
-  The strong resonances ``omega_1 : omega_2 = 1 : 1, 1 : 2`` are refused; at ``1 : 3`` (a
-  resonant fourth-order monomial) the fifth-order coefficients are NaN.
+  They are computed in the difficult case only (NaN in the simple case, where the cubic
+  coefficients decide; MATCONT computes them always).  The strong resonances
+  ``omega_1 : omega_2 = 1 : 1, 1 : 2`` are refused; at ``1 : 3`` (a resonant fourth-order
+  monomial) the fifth-order coefficients are NaN.
 """
 
 from __future__ import annotations
@@ -362,8 +364,9 @@ def zero_hopf_coefficients(field: VectorField, x, p, *, q0=None, q1=None, forms=
 
 
 def hopf_hopf_coefficients(field: VectorField, x, p, *, q1=None, q2=None, forms=None) -> HopfHopfCoefficients:
-    """``p_11 .. p_22`` and the fifth-order ``a .. f`` at a Hopf-Hopf point ``(x, p)`` (module
-    docstring); ``q1``, ``q2`` optional eigenvectors of ``+ i omega_1`` and ``+ i omega_2``
+    """``p_11 .. p_22`` and, in the difficult case ``p_11 p_22 < 0``, the fifth-order ``a .. f`` at
+    a Hopf-Hopf point ``(x, p)`` (module docstring; NaN in the simple case and at the 1:3
+    resonance); ``q1``, ``q2`` optional eigenvectors of ``+ i omega_1`` and ``+ i omega_2``
     (``omega_1 > omega_2``, any scale), ``forms`` as in :func:`bautin_coefficients`."""
     A = _dense_jacobian(field, x, p)
     lam, vl, vr, _, (k1, k2) = _critical(A, "hopf_hopf_coefficients", 0, 2)
@@ -382,13 +385,15 @@ def hopf_hopf_coefficients(field: VectorField, x, p, *, q1=None, q2=None, forms=
     keys = [(0, (2, 1, 0, 0)), (0, (1, 0, 1, 1)), (2, (1, 1, 1, 0)), (2, (0, 0, 2, 1))]
     fifth = [(0, (3, 2, 0, 0)), (0, (2, 1, 1, 1)), (0, (1, 0, 2, 2)),
              (2, (2, 2, 1, 0)), (2, (1, 1, 2, 1)), (2, (0, 0, 3, 2))]
-    try:
-        nf = expansion(5)
-        values = tuple(float(nf.g[k].real) for k in fifth)
-    except ProblemSpecError:
-        # a fourth-order monomial is resonant (omega_1 = 3 omega_2): no fifth-order normal
-        # form there; the cubic one exists unless the resonance is 1:1 or 1:2 (raised here)
-        nf, values = expansion(3), (np.nan,) * 6
+    nf = expansion(3)
     p11, p12, p21, p22 = (nf.g[k].real for k in keys)
+    values = (np.nan,) * 6
+    if p11 * p22 < 0.0:
+        # the difficult case, where the fifth order decides (about 15 times the cost of the
+        # cubic expansion, by differences of a 4-dimensional field)
+        try:
+            values = tuple(float(expansion(5).g[k].real) for k in fifth)
+        except ProblemSpecError:
+            pass  # a resonant fourth-order monomial (omega_1 = 3 omega_2): no fifth-order normal form
     return HopfHopfCoefficients(omega1=w1, omega2=w2, p11=p11, p12=p12, p21=p21, p22=p22,
                                 fifth=values, scales=tuple(nf.scale[k] for k in keys))

@@ -265,12 +265,10 @@ def test_fifth_order_hopf_hopf_coefficients_of_a_linearly_changed_normal_form():
     assert (columns["nf.hh.Theta"], columns["nf.hh.Delta"]) == (nf.Theta, nf.Delta)
 
 
-def test_fifth_order_hopf_hopf_invariant_survives_a_quadratic_change_of_coordinates():
+def test_fifth_order_hopf_hopf_invariant_survives_a_quadratic_change_of_coordinates(transformed_hopf_hopf):
     # x = y + Q(y) shifts the normalisation by resonant terms z_1 |z_2|^2, z_2 |z_1|^2, which
     # move Theta and Delta (3.10 and -5.50 here, against 3.81 and -6.53) but not the invariant
-    S, Q = random_change(5, 8)
-    nf = hopf_hopf_coefficients(transformed(_hopf_hopf_form(*HH_CUBIC, fifth=HH_FIFTH), S, Q),
-                                np.zeros(5), [0.0, 0.0])
+    _, nf = transformed_hopf_hopf
     assert nf.invariant == pytest.approx(_expected_fifth_order(HH_CUBIC, HH_FIFTH)[2], abs=1e-4)
 
 
@@ -283,10 +281,23 @@ def test_hopf_hopf_fifth_order_is_nan_at_the_one_to_three_resonance():
     assert nf.theta == pytest.approx(HH_CUBIC[1].real / HH_CUBIC[3].real, rel=1e-9)
 
 
-def test_hopf_hopf_coefficients_of_a_transformed_normal_form():
-    g = HH_CUBIC
+def test_hopf_hopf_fifth_order_is_left_out_in_the_simple_case():
+    nf = hopf_hopf_coefficients(_coupled_van_der_pol(((1.0, 0.5), (-0.7, 2.0))), np.zeros(4), [0.0, 0.0])
+    assert nf.simple and np.isnan(nf.Theta) and np.isnan(nf.Delta) and np.isnan(nf.invariant)
+
+
+@pytest.fixture(scope="module")
+def transformed_hopf_hopf():
+    """``(S, coefficients)`` of the difficult-case form with fifth-order terms after a random
+    linear and quadratic change of coordinates (the fifth-order terms leave the cubic ones be)."""
     S, Q = random_change(5, 8)
-    nf = hopf_hopf_coefficients(transformed(_hopf_hopf_form(*g), S, Q), np.zeros(5), [0.0, 0.0])
+    field = transformed(_hopf_hopf_form(*HH_CUBIC, fifth=HH_FIFTH), S, Q)
+    return S, hopf_hopf_coefficients(field, np.zeros(5), [0.0, 0.0])
+
+
+def test_hopf_hopf_coefficients_of_a_transformed_normal_form(transformed_hopf_hopf):
+    g = HH_CUBIC
+    S, nf = transformed_hopf_hopf
     s1 = _sigma(S, np.array([1.0, -1j, 0, 0, 0]) / np.sqrt(2.0))
     s2 = _sigma(S, np.array([0, 0, 1.0, -1j, 0]) / np.sqrt(2.0))
     assert (nf.omega1, nf.omega2) == pytest.approx((2.3, 1.0), rel=1e-12)

@@ -1,0 +1,140 @@
+"""Codim-2 points on LPC, PD and NS curves of cycles, by short runs started near them (default run).
+
+The cheap counterparts of ``test_codim2_cycle_points`` (slow): the same closed-form fields of
+``cycle_normal_form_fields`` on a coarse mesh (``ntst = 8``, ``ncol = 3``), each curve
+started from a one-parameter run beside its first point and continued only across its points.
+Along each curve the critical multiplier is fixed, a decoupled block brings a second
+multiplier to +1 and a pair to the unit circle at known parameters, and the curve's
+normal-form coefficient is a known linear function whose zero is the cusp of cycles (CPC),
+the generalized period doubling (GPD) or the Chenciner point (CH).  The criticality that
+the GPD separates is checked independently: the doubled cycles lie on the side of the PD
+that the sign of the flip coefficient says.
+"""
+
+import numpy as np
+import pytest
+
+from contcore import Settings, continuation
+from contcore_po import cycle_fold_curve, doubled_cycles, ns_curve, pd_curve, periodic_orbit
+from contcore_po.codim2.cycle_points import normal_form_coefficient
+from contcore_po.codim2.extended_orbit import orbit_unknowns
+from tests.plugins.po.cycle_normal_form_fields import CUSP, ROTATING, TWISTED
+
+NTST, NCOL = 8, 3
+
+
+def _circle(field, radius, p, ntst, ncol):
+    t = np.linspace(0, 2 * np.pi, 200)
+    x = np.zeros((field.dim, t.size))
+    x[0], x[1] = radius * np.cos(t), radius * np.sin(t)
+    return periodic_orbit(field, t, x, p, ntst=ntst, ncol=ncol)
+
+
+def _first(field, radius, p, free, window, kind, direction=1, ntst=NTST, ncol=NCOL):
+    """The first ``kind`` point of the cycles from the circle at ``p``, continued in ``free``."""
+    cycles = continuation(_circle(field, radius, p, ntst, ncol), (free, "T"), bounds={free: window},
+                          settings=Settings(h0=0.002, hmax=0.004, directions=(direction,)), name="cycles")
+    return cycles.special(kind)[0]
+
+
+def _run(start, bounds, hmax, directions=(1,)):
+    run = start.continuation(name="curve", bounds=bounds, extrema=(),
+                             settings=Settings(h0=0.01, hmax=hmax, directions=directions))
+    for _ in run:
+        pass
+    return run.branch()
+
+
+def _located(curve, kind, name):
+    return sorted(s.params[name] for s in curve.special_points if s.kind == kind)
+
+
+@pytest.fixture(scope="module")
+def pd_points():
+    pd = _first(TWISTED, 1.0, [-0.004, -0.33], "alpha", (-0.005, 0.005), "PD")
+    assert abs(pd.params["alpha"]) < 1e-8
+    return _run(pd_curve(TWISTED, pd, ("beta", "alpha")), {"beta": (-0.33, 0.23)}, 0.05)
+
+
+def test_pd_curve_has_the_fold_flip_and_flip_ns_points(pd_points):
+    curve = pd_points
+    assert curve.status == "ok" and np.max(np.abs(curve.columns["alpha"])) < 1e-8
+    np.testing.assert_allclose(_located(curve, "LPPD", "beta"), [-0.3], atol=1e-8)
+    np.testing.assert_allclose(_located(curve, "PDNS", "beta"), [0.2], atol=1e-8)
+    assert not _located(curve, "R2", "beta")
+
+
+def test_pd_curve_has_the_generalized_period_doubling(pd_points):
+    curve = pd_points
+    np.testing.assert_allclose(_located(curve, "GPD", "beta"), [0.0], atol=1e-8)
+    # c = -2 pi beta, to the coarse mesh's error
+    np.testing.assert_allclose(curve.columns["pd.c"], -2 * np.pi * curve.columns["beta"], atol=2e-5)
+
+
+@pytest.fixture(scope="module")
+def ns_points():
+    ns = _first(ROTATING, 1.0, [-0.004, -0.33], "alpha", (-0.005, 0.005), "NS")
+    assert abs(ns.params["alpha"]) < 1e-8
+    return _run(ns_curve(ROTATING, ns, ("beta", "alpha")), {"beta": (-0.33, 0.23)}, 0.05)
+
+
+def test_ns_curve_has_the_fold_ns_and_double_ns_points(ns_points):
+    curve = ns_points
+    assert curve.status == "ok" and np.max(np.abs(curve.columns["alpha"])) < 1e-8
+    np.testing.assert_allclose(_located(curve, "LPNS", "beta"), [-0.3], atol=1e-8)
+    np.testing.assert_allclose(_located(curve, "NSNS", "beta"), [0.2], atol=1e-8)
+    assert not _located(curve, "PDNS", "beta")
+
+
+def test_ns_curve_has_the_chenciner_point(ns_points):
+    curve = ns_points
+    np.testing.assert_allclose(_located(curve, "CH", "beta"), [0.0], atol=1e-8)
+    np.testing.assert_allclose(curve.columns["ns.d"], 4 * np.pi * curve.columns["beta"], atol=2e-5)
+
+
+@pytest.fixture(scope="module")
+def lpc_points():
+    # folds of cycles on nu = 3 sigma^2, mu = -2 sigma^3 (sigma = r^2 - 1); start beside the
+    # fold at nu = 0.5 (sigma = 0.408) and cross R1 (sigma = 0.4), LPNS (0.2) and the CPC (0)
+    sigma = float(np.max(np.roots([1.0, 0.0, -0.5, 0.13]).real))  # sigma^3 - nu sigma - mu = 0
+    # the mesh of the slow test: the radius enters through r^2 - 1, whose mesh error at
+    # ntst = 8, ncol = 3 (1e-5) would be the test's
+    sn = _first(CUSP, np.sqrt(1 + sigma), [-0.13, 0.5], "mu", (-0.14, -0.12), "SN", direction=-1,
+                ntst=10, ncol=4)
+    assert sn.params["mu"] == pytest.approx(-2 * (0.5 / 3) ** 1.5, abs=1e-8)
+    return _run(cycle_fold_curve(CUSP, sn, ("nu", "mu")), {"mu": (-0.14, 2e-4)}, 0.05, directions=(1, -1))
+
+
+def test_lpc_curve_has_the_resonance_and_the_fold_ns_point(lpc_points):
+    curve = lpc_points
+    assert curve.status == "ok"
+    np.testing.assert_allclose(_located(curve, "R1", "mu"), [-2 * 0.4 ** 3], atol=1e-8)
+    np.testing.assert_allclose(_located(curve, "LPNS", "mu"), [-2 * 0.2 ** 3], atol=1e-8)
+
+
+def test_lpc_curve_has_the_cusp_of_cycles(lpc_points):
+    curve = lpc_points
+    sigma = np.array([u[0] ** 2 + u[1] ** 2 - 1 for u in curve.solutions])  # r^2 - 1 at tau = 0
+    np.testing.assert_allclose(curve.columns["nu"], 3 * sigma ** 2, atol=1e-7)
+    np.testing.assert_allclose(_located(curve, "CPC", "mu"), [0.0], atol=1e-9)
+    b = curve.columns["lpc.b"]
+    np.testing.assert_allclose(np.abs(b), 24 * np.pi * np.abs(sigma) * (1 + sigma) ** 1.5, rtol=1e-4, atol=2e-5)
+    assert len(set(np.sign(b[np.abs(sigma) > 0.02] * sigma[np.abs(sigma) > 0.02]))) == 1  # b ~ sigma
+
+
+@pytest.mark.parametrize("beta", [0.3, -0.3])
+def test_doubled_cycles_lie_on_the_side_the_flip_coefficient_gives(beta):
+    # eta -> -(1 + eps) eta + c eta^3 (eps ~ 2 pi alpha) has the period-2 points eta^2 = eps / c:
+    # the doubled cycles lie where alpha c > 0, on opposite sides of the PD on either side of
+    # the GPD at beta = 0
+    pd = _first(TWISTED, 1.0, [-0.004, beta], "alpha", (-0.005, 0.005), "PD")
+    segment, v = orbit_unknowns(TWISTED, pd)
+    c = normal_form_coefficient(segment, v, "PD")
+    assert c == pytest.approx(-2 * np.pi * beta, rel=1e-4)
+    doubled = doubled_cycles(TWISTED, pd, amplitude=1e-2).continuation(
+        ("alpha", "T"), bounds={"alpha": (-0.01, 0.01)}, name="doubled",
+        settings=Settings(h0=1e-3, hmax=0.01, max_steps=6, directions=(1,)))
+    for _ in doubled:
+        pass
+    alpha = doubled.branch().columns["alpha"][1:]
+    assert alpha.size >= 3 and np.all(alpha * c > 0)
