@@ -124,3 +124,33 @@ def _cusp(x, p):
 #: circle at ``nu = 0.12``)
 CUSP = VectorField(dim=5, parameters=("mu", "nu"), f=_cusp, dfdx=complex_step_jacobian(_cusp),
                    name="cusp of cycles")
+
+
+def _jordan_pair(x, p, twisted):
+    """The unit cycle carrying ``eta' = [[alpha, 1], [beta, alpha]] eta - (eta_1^3, 0)``, twisted
+    into a Möbius band (``w = R(theta / 2) eta``) or not (``w = eta``)."""
+    alpha, beta = p
+    r2 = x[0] ** 2 + x[1] ** 2
+    if twisted:
+        th = np.arctan2(x[1], x[0])
+        c, s = np.cos(th / 2), np.sin(th / 2)
+    else:
+        c, s = 1.0 + 0.0 * x[0], 0.0 * x[0]
+    e1, e2 = c * x[2] + s * x[3], -s * x[2] + c * x[3]
+    g1, g2 = alpha * e1 + e2 - e1 ** 3, beta * e1 + alpha * e2
+    turn = 0.5 if twisted else 0.0
+    return np.array([x[0] * (1 - r2) - x[1], x[1] * (1 - r2) + x[0],
+                     -turn * x[3] + c * g1 - s * g2, turn * x[2] + s * g1 + c * g2])
+
+
+#: ``eta' = A eta``, ``A = [[alpha, 1], [beta, alpha]]`` (eigenvalues ``alpha +- sqrt(beta)``) on
+#: a Möbius band: the multipliers ``-exp(2 pi (alpha +- sqrt(beta)))``; PD curve ``beta = alpha^2``
+#: (one eigenvalue 0, the other ``2 alpha``), meeting the NS curve ``alpha = 0, beta < 0`` at the
+#: 1:2 resonance (a Jordan block at -1) at the origin
+FLIP_PAIR = VectorField(dim=4, parameters=("alpha", "beta"), f=lambda x, p: _jordan_pair(x, p, True),
+                        name="Jordan pair on a Möbius band")
+#: the same block untwisted: the multipliers ``exp(2 pi (alpha +- sqrt(beta)))``; NS curve
+#: ``alpha = 0, beta < 0`` with ``theta = 2 pi sqrt(-beta)``, ending at the 1:1 resonance (a
+#: Jordan block at +1) at the origin, where ``theta`` passes through 0
+FOLD_PAIR = VectorField(dim=4, parameters=("alpha", "beta"), f=lambda x, p: _jordan_pair(x, p, False),
+                        name="Jordan pair beside a cycle")

@@ -8,7 +8,9 @@ multiplier to +1 and a pair to the unit circle at known parameters, and the curv
 normal-form coefficient is a known linear function whose zero is the cusp of cycles (CPC),
 the generalized period doubling (GPD) or the Chenciner point (CH).  The criticality that
 the GPD separates is checked independently: the doubled cycles lie on the side of the PD
-that the sign of the flip coefficient says.
+that the sign of the flip coefficient says.  The strong resonances where a PD or NS curve
+ends on a Jordan block (R2 at -1, R1 at +1) come from ``FLIP_PAIR`` and ``FOLD_PAIR``; R1 on
+an LPC curve from ``CUSP``; R2..R4 on an NS curve are in ``test_codim2_ns_curve``.
 """
 
 import numpy as np
@@ -18,7 +20,7 @@ from contcore import Settings, continuation
 from contcore_po import cycle_fold_curve, doubled_cycles, ns_curve, pd_curve, periodic_orbit
 from contcore_po.codim2.cycle_points import normal_form_coefficient
 from contcore_po.codim2.extended_orbit import orbit_unknowns
-from tests.plugins.po.cycle_normal_form_fields import CUSP, ROTATING, TWISTED
+from tests.plugins.po.cycle_normal_form_fields import CUSP, FLIP_PAIR, FOLD_PAIR, ROTATING, TWISTED
 
 NTST, NCOL = 8, 3
 
@@ -138,3 +140,29 @@ def test_doubled_cycles_lie_on_the_side_the_flip_coefficient_gives(beta):
         pass
     alpha = doubled.branch().columns["alpha"][1:]
     assert alpha.size >= 3 and np.all(alpha * c > 0)
+
+
+def test_pd_curve_meets_the_one_to_two_resonance():
+    # the PD curve beta = alpha^2 (eigenvalues 0 and 2 alpha of the block) reaches the Jordan
+    # block at -1 at the origin, where the NS curve alpha = 0 (beta < 0) begins
+    pd = _first(FLIP_PAIR, 1.0, [0.046, 0.0025], "alpha", (0.04, 0.06), "PD")
+    curve = _run(pd_curve(FLIP_PAIR, pd, ("alpha", "beta")), {"alpha": (-0.03, 0.06)}, 0.05, directions=(-1,))
+    assert curve.status == "ok" and curve.columns["alpha"].min() == pytest.approx(-0.03)
+    # the coarse mesh shifts the discrete curve by 1.1e-6 in beta
+    np.testing.assert_allclose(curve.columns["beta"], curve.columns["alpha"] ** 2, atol=2e-6)
+    r2 = [s for s in curve.special_points if s.kind == "R2"]
+    assert len(r2) == 1 and abs(r2[0].params["alpha"]) < 1e-8
+    assert np.sort(np.abs(r2[0].columns["multipliers"] + 1))[1] < 1e-5  # -1 twice
+
+
+def test_ns_curve_ends_at_the_one_to_one_resonance():
+    # theta = 2 pi sqrt(-beta) on alpha = 0 falls to 0 at the Jordan block at +1 (beta = 0),
+    # where beta turns back and theta changes sign
+    ns = _first(FOLD_PAIR, 1.0, [-0.004, -0.0004], "alpha", (-0.005, 0.005), "NS")
+    curve = _run(ns_curve(FOLD_PAIR, ns, ("beta", "alpha")), {"beta": (-0.00041, 0.01)}, 0.05)
+    assert curve.status == "ok"
+    np.testing.assert_allclose(curve.columns["beta"], -(curve.columns["ns.theta"] / (2 * np.pi)) ** 2, atol=1e-8)
+    r1 = [s for s in curve.special_points if s.kind == "R1"]
+    # alpha at R1 to 1e-6 only: the NS equations are singular there (the pair's eigenfunctions
+    # join the flow direction), which Newton's last steps feel
+    assert len(r1) == 1 and abs(r1[0].params["beta"]) < 1e-9 and abs(r1[0].params["alpha"]) < 1e-6

@@ -12,8 +12,8 @@
   cycles ``r_2^2 = m2 / 1.5`` on ``m1 = 4 m2 / 3``.
 
 The slow tests run each curve far from its point; the default-run ones (``_near``) start the
-same switches with a coarser mesh and continue each curve a few steps, which is all the check
-of its closed form needs.
+same switches with a coarser mesh and shorter one-parameter runs (``NEAR``) and continue each
+curve a few steps, which is all the check of its closed form needs.
 """
 
 import numpy as np
@@ -50,6 +50,11 @@ ZERO_HOPF = VectorField(dim=3, parameters=("b1", "b2"), f=_zero_hopf, dfdx=compl
                         name="zero-Hopf")
 HOPF_HOPF = VectorField(dim=4, parameters=("m1", "m2"), f=_hopf_hopf, dfdx=complex_step_jacobian(_hopf_hopf),
                         name="Hopf-Hopf")
+
+
+#: the one-parameter cycle runs of the switches in the default-run tests (the small cycles
+#: reach their SN or NS within a few steps; the default 80 steps run on past it)
+NEAR = Settings(h0=0.02, hmax=0.05, max_steps=30, directions=(1,))
 
 
 def _codim2_point(field, x0, p0, first, params, bounds, kind):
@@ -109,7 +114,7 @@ def test_hopf_hopf_point_starts_both_torus_curves():
 
 def test_bautin_point_starts_the_fold_curve_of_cycles_near():
     gh = _codim2_point(BAUTIN, [0.0, 0.0], [-0.1, -0.3], "b1", ("b2", "b1"), {"b2": (-0.5, 0.5)}, "GH")
-    curve = _run(lpc_curve_from_bautin(BAUTIN, gh, ("b1", "b2"), ntst=10), {"b2": (0.005, 0.05)})
+    curve = _run(lpc_curve_from_bautin(BAUTIN, gh, ("b1", "b2"), ntst=10, settings=NEAR), {"b2": (0.005, 0.05)})
     b1, b2 = curve.columns["b1"], curve.columns["b2"]
     assert curve.status == "ok" and b2.min() == pytest.approx(0.005) and b2.max() == pytest.approx(0.05)
     np.testing.assert_allclose(b1, -b2 ** 2 / 4, atol=1e-10)
@@ -117,7 +122,9 @@ def test_bautin_point_starts_the_fold_curve_of_cycles_near():
 
 def test_zero_hopf_point_starts_the_torus_curve_near():
     zh = _codim2_point(ZERO_HOPF, [0.0, 0.0, 0.2], [-0.04, 0.1], "b2", ("b1", "b2"), {"b1": (-0.1, 0.1)}, "ZH")
-    curve = _run(ns_curve_from_zero_hopf(ZERO_HOPF, zh, ("b1", "b2"), ntst=10), {"b1": (-0.02, -0.005)})
+    # b1 fixed first: the cycles of the Hopf points at b1 = -+ 0.01 have the NS (module docstring)
+    curve = _run(ns_curve_from_zero_hopf(ZERO_HOPF, zh, ("b2", "b1"), ntst=10, settings=NEAR),
+                 {"b1": (-0.02, -0.005)})
     assert curve.status == "ok" and np.max(np.abs(curve.columns["b2"])) < 1e-8
     assert curve.columns["b1"].min() == pytest.approx(-0.02)
     radius = np.sqrt(-curve.columns["b1"])
@@ -127,7 +134,7 @@ def test_zero_hopf_point_starts_the_torus_curve_near():
 def test_hopf_hopf_point_starts_both_torus_curves_near():
     hh = _codim2_point(HOPF_HOPF, [0.0] * 4, [-0.1, 0.05], "m1", ("m2", "m1"), {"m2": (-0.2, 0.2)}, "HH")
     assert hh.columns["nf.hh.nondegenerate"] == 1.0
-    first, second = ns_curves_from_hopf_hopf(HOPF_HOPF, hh, ("m1", "m2"), ntst=10)
+    first, second = ns_curves_from_hopf_hopf(HOPF_HOPF, hh, ("m1", "m2"), ntst=10, settings=NEAR)
     one = _run(first, {"m1": (0.015, 0.03), "m2": (-0.5, 0.5)}, directions=(1,))
     two = _run(second, {"m1": (-0.5, 0.5), "m2": (0.0075, 0.02)}, directions=(1,))
     assert one.status == "ok" and two.status == "ok" and min(len(one.columns["m1"]), len(two.columns["m1"])) >= 3
