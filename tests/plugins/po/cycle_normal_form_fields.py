@@ -12,6 +12,10 @@
   w |w|^4``: Neimark-Sacker at ``alpha = 0`` with ``theta = 2 pi omega`` and ``d = 4 pi beta``
   (``z -> e^{i theta} z (1 + 4 pi beta |z|^2)`` for ``|q| = 1``); blocks ``z' = (beta + 0.3) z``
   and ``u' = (beta - 0.2) u + 0.3 J u``.
+* ``FLIP_PAIR`` and ``FOLD_PAIR``: the unit cycle carrying a Jordan pair
+  ``eta' = [[alpha, 1], [beta, alpha]] eta - (eta_1^3, 0)``, on a Möbius band (the 1:2
+  resonance where a PD curve meets an NS curve) or untwisted (the 1:1 resonance that ends an
+  NS curve).
 * ``transformed(f)``: ``f`` in coordinates ``x = y + Q(y)`` with ``Q`` quadratic in the
   transverse coordinates (``DQ = 0`` on the cycle): the normal-form coefficients are unchanged.
 """
