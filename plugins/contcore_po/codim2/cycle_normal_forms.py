@@ -35,10 +35,24 @@ from contcore.errors import ProblemSpecError
 from contcore_po.codim2.poincare_map import PoincareMap
 
 
+#: a second eigenvalue of the map closer than this to the critical one makes it double: at a
+#: located 1:1 or 1:2 resonance of a decoupled (semisimple) pair the two are ~1e-8 apart
+SIMPLE_GAP = 1e-6
+
+
 def _eigenpair(a: np.ndarray, target: complex):
-    """``(mu, q, p)``: the eigenvalue of ``a`` closest to ``target``, ``|q| = 1``, ``conj(p) q = 1``."""
+    """``(mu, q, p)``: the eigenvalue of ``a`` closest to ``target``, ``|q| = 1``, ``conj(p) q = 1``.
+
+    Raises :class:`ProblemSpecError` where that eigenvalue is not simple: another one within
+    :data:`SIMPLE_GAP` (a semisimple double eigenvalue, whose eigenvector ``eig`` picks at
+    random in the plane) or ``conj(p) q = 0`` (a Jordan block).
+    """
     lam, right = np.linalg.eig(a)
     k = int(np.argmin(np.abs(lam - target)))
+    others = np.delete(lam, k)
+    if others.size and np.min(np.abs(others - lam[k])) < SIMPLE_GAP * (1.0 + abs(lam[k])):
+        raise ProblemSpecError(f"the Poincaré map's eigenvalue {lam[k]:.6g} is double; no normal "
+                               "form of a codimension-one bifurcation of cycles exists there")
     q = right[:, k] / np.linalg.norm(right[:, k])
     lam_t, left = np.linalg.eig(a.T)
     j = int(np.argmin(np.abs(lam_t - np.conj(lam[k]))))

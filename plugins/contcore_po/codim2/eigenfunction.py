@@ -129,14 +129,24 @@ class EigenfunctionEquations:
             mesh.basis.values[None, :, None, :, None] * a[:, :, :, None, :]
         )
         vx = vx.reshape(mesh.ntst, mesh.ncol, dim, (mesh.ncol + 1) * dim)
-        base = self.collocation(v, w, beta)
+        # the (T, p) columns: only the node terms T f_x w + beta f depend on them (the w' part
+        # does not), differenced at the nodes without assembling r_v again
+        def node_terms(u):
+            _, period_u, p_u = seg.split(u)
+            t_u = period_u * mesh.node_times.ravel()
+            terms = period_u * np.einsum("dem,em->dm", np.asarray(seg.field.jacobian_x(xm, p_u, t_u)), wm)
+            if self.with_period:
+                terms = terms + beta * np.asarray(seg.field.rhs(xm, p_u, t_u))
+            return terms.T.reshape(mesh.ntst, mesh.ncol, dim)
+
+        base = node_terms(v)
         tail = []
         for j in range(seg.n_states, seg.n_unknowns):
             step = 1e-7 * max(1.0, abs(v[j]))
             shifted = v.copy()
             shifted[j] += step
-            tail.append((self.collocation(shifted, w, beta) - base) / step)
-        tail = np.stack(tail, axis=1).reshape(mesh.ntst, mesh.ncol, dim, -1)
+            tail.append(-mesh.h[:, None, None] * (node_terms(shifted) - base) / step)
+        tail = np.stack(tail, axis=-1)
         data = np.concatenate([vx, tail], axis=3).ravel()
         return sp.csr_matrix((data, self.pattern.indices, self.pattern.indptr), shape=self.pattern.shape)
 

@@ -158,3 +158,34 @@ FLIP_PAIR = VectorField(dim=4, parameters=("alpha", "beta"), f=lambda x, p: _jor
 #: Jordan block at +1) at the origin, where ``theta`` passes through 0
 FOLD_PAIR = VectorField(dim=4, parameters=("alpha", "beta"), f=lambda x, p: _jordan_pair(x, p, False),
                         name="Jordan pair beside a cycle")
+
+
+def _flip_block(x, rate):
+    """``w' = J w / 2 + R(theta / 2) diag(rate, -1) R(-theta / 2) w`` on the unit cycle of ``x[:2]``
+    (``theta' = 1``; ``eta = R(-theta / 2) w`` obeys ``eta' = diag(rate, -1) eta``): a multiplier
+    ``-exp(2 pi rate)``.  The conjugated matrix is ``(rate - 1) / 2 I + (rate + 1) / 2
+    [[cos theta, sin theta], [sin theta, -cos theta]]``, analytic in ``x`` (complex steps apply)."""
+    r = np.sqrt(x[0] ** 2 + x[1] ** 2)
+    cos, sin = x[0] / r, x[1] / r
+    w1, w2 = x[-2], x[-1]
+    mean, half = 0.5 * (rate - 1.0), 0.5 * (rate + 1.0)
+    return [-0.5 * w2 + mean * w1 + half * (cos * w1 + sin * w2),
+            0.5 * w1 + mean * w2 + half * (sin * w1 - cos * w2)]
+
+
+def _cusp_flip(x, p):
+    return np.concatenate([_cusp(x[:5], p), _flip_block(x, p[1] - 0.3)])
+
+
+def _rotating_flip(x, p):
+    return np.concatenate([_rotating(x[:7], p), _flip_block(x, p[1] + 0.1)])
+
+
+#: ``CUSP`` with a twisted block of multiplier ``-exp(2 pi (nu - 0.3))``: fold-flip (LPPD) on its
+#: LPC curve at ``nu = 0.3`` (``sigma = +- sqrt(0.1)``)
+CUSP_FLIP = VectorField(dim=7, parameters=("mu", "nu"), f=_cusp_flip, dfdx=complex_step_jacobian(_cusp_flip),
+                        name="cusp of cycles with a flip block")
+#: ``ROTATING`` with a twisted block of multiplier ``-exp(2 pi (beta + 0.1))``: flip-NS (PDNS) on its
+#: NS curve at ``beta = -0.1``
+ROTATING_FLIP = VectorField(dim=9, parameters=("alpha", "beta"), f=_rotating_flip,
+                            dfdx=complex_step_jacobian(_rotating_flip), name="rotating block with a flip block")

@@ -102,8 +102,13 @@ def test_points_on_an_lpc_curve(lpc_points):
     np.testing.assert_allclose(_located(curve, "LPNS", "mu"), sorted(-2 * np.array([0.2, -0.2]) ** 3), atol=1e-7)
     np.testing.assert_allclose(_located(curve, "CPC", "mu"), [0.0], atol=1e-9)
     b = curve.columns["lpc.b"]
+    # at the 1:1 resonances the multiplier +1 is double: no fold normal form, b is NaN there
+    double = np.isnan(b)
+    assert double.sum() == 2 and np.all(np.isin(curve.columns["mu"][double], _located(curve, "R1", "mu")))
     # sigma read from the radius carries the mesh's error (~1e-8 at ntst = 10), times 24 pi
-    np.testing.assert_allclose(np.abs(b), 24 * np.pi * np.abs(sigma) * (1 + sigma) ** 1.5, rtol=1e-5, atol=2e-6)
+    np.testing.assert_allclose(np.abs(b[~double]), 24 * np.pi * np.abs(sigma[~double]) * (1 + sigma[~double]) ** 1.5,
+                               rtol=1e-5, atol=2e-6)
+    b, sigma = b[~double], sigma[~double]
     assert len(set(np.sign(b[np.abs(sigma) > 0.05] * sigma[np.abs(sigma) > 0.05]))) == 1  # b ~ sigma, one sign
 
 

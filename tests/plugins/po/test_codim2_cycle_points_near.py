@@ -1,7 +1,8 @@
 """Codim-2 points on LPC, PD and NS curves of cycles, by short runs started near them (default run).
 
-The cheap counterparts of ``test_codim2_cycle_points`` (slow): the same closed-form fields of
-``cycle_normal_form_fields`` on a coarse mesh (``ntst = 8``, ``ncol = 3``), each curve
+The cheap counterparts of ``test_codim2_cycle_points`` (slow): the closed-form fields of
+``cycle_normal_form_fields`` (the LPC and NS ones with a twisted block added, whose multiplier
+-1 gives the LPPD on the LPC curve and the PDNS on the NS curve) on a coarse mesh (``ntst = 8``, ``ncol = 3``), each curve
 started from a one-parameter run beside its first point and continued only across its points.
 Along each curve the critical multiplier is fixed, a decoupled block brings a second
 multiplier to +1 and a pair to the unit circle at known parameters, and the curve's
@@ -20,7 +21,7 @@ from contcore import Settings, continuation
 from contcore_po import cycle_fold_curve, doubled_cycles, ns_curve, pd_curve, periodic_orbit
 from contcore_po.codim2.cycle_points import normal_form_coefficient
 from contcore_po.codim2.extended_orbit import orbit_unknowns
-from tests.plugins.po.cycle_normal_form_fields import CUSP, FLIP_PAIR, FOLD_PAIR, ROTATING, TWISTED
+from tests.plugins.po.cycle_normal_form_fields import CUSP_FLIP, FLIP_PAIR, FOLD_PAIR, ROTATING_FLIP, TWISTED
 
 NTST, NCOL = 8, 3
 
@@ -75,17 +76,17 @@ def test_pd_curve_has_the_generalized_period_doubling(pd_points):
 
 @pytest.fixture(scope="module")
 def ns_points():
-    ns = _first(ROTATING, 1.0, [-0.004, -0.33], "alpha", (-0.005, 0.005), "NS")
+    ns = _first(ROTATING_FLIP, 1.0, [-0.004, -0.33], "alpha", (-0.005, 0.005), "NS")
     assert abs(ns.params["alpha"]) < 1e-8
-    return _run(ns_curve(ROTATING, ns, ("beta", "alpha")), {"beta": (-0.33, 0.23)}, 0.05)
+    return _run(ns_curve(ROTATING_FLIP, ns, ("beta", "alpha")), {"beta": (-0.33, 0.23)}, 0.05)
 
 
-def test_ns_curve_has_the_fold_ns_and_double_ns_points(ns_points):
+def test_ns_curve_has_the_fold_ns_flip_ns_and_double_ns_points(ns_points):
     curve = ns_points
     assert curve.status == "ok" and np.max(np.abs(curve.columns["alpha"])) < 1e-8
     np.testing.assert_allclose(_located(curve, "LPNS", "beta"), [-0.3], atol=1e-8)
+    np.testing.assert_allclose(_located(curve, "PDNS", "beta"), [-0.1], atol=1e-8)
     np.testing.assert_allclose(_located(curve, "NSNS", "beta"), [0.2], atol=1e-8)
-    assert not _located(curve, "PDNS", "beta")
 
 
 def test_ns_curve_has_the_chenciner_point(ns_points):
@@ -97,31 +98,43 @@ def test_ns_curve_has_the_chenciner_point(ns_points):
 @pytest.fixture(scope="module")
 def lpc_points():
     # folds of cycles on nu = 3 sigma^2, mu = -2 sigma^3 (sigma = r^2 - 1); start beside the
-    # fold at nu = 0.5 (sigma = 0.408) and cross R1 (sigma = 0.4), LPNS (0.2) and the CPC (0)
+    # fold at nu = 0.5 (sigma = 0.408) and cross R1 (nu = 0.48), LPPD (0.3), LPNS (0.12) and
+    # the CPC (0); ncol = 4: the curve's mu(nu) to 2e-11 (1e-6 with ncol = 3)
     sigma = float(np.max(np.roots([1.0, 0.0, -0.5, 0.13]).real))  # sigma^3 - nu sigma - mu = 0
-    # the mesh of the slow test: the radius enters through r^2 - 1, whose mesh error at
-    # ntst = 8, ncol = 3 (1e-5) would be the test's
-    sn = _first(CUSP, np.sqrt(1 + sigma), [-0.13, 0.5], "mu", (-0.14, -0.12), "SN", direction=-1,
-                ntst=10, ncol=4)
-    assert sn.params["mu"] == pytest.approx(-2 * (0.5 / 3) ** 1.5, abs=1e-8)
-    return _run(cycle_fold_curve(CUSP, sn, ("nu", "mu")), {"mu": (-0.14, 2e-4)}, 0.05, directions=(1, -1))
+    sn = _first(CUSP_FLIP, np.sqrt(1 + sigma), [-0.13, 0.5], "mu", (-0.14, -0.12), "SN", direction=-1,
+                ncol=4)
+    assert sn.params["mu"] == pytest.approx(-2 * (0.5 / 3) ** 1.5, abs=1e-9)
+    return _run(cycle_fold_curve(CUSP_FLIP, sn, ("nu", "mu")), {"mu": (-0.14, 2e-4)}, 0.1, directions=(-1,))
 
 
-def test_lpc_curve_has_the_resonance_and_the_fold_ns_point(lpc_points):
+def _sigma(curve):
+    """``sigma`` from the curve's parameters, ``sqrt(nu / 3)`` with the sign of ``-mu``."""
+    return -np.sign(curve.columns["mu"]) * np.sqrt(curve.columns["nu"] / 3)
+
+
+def test_lpc_curve_has_the_resonance_the_fold_flip_and_the_fold_ns_point(lpc_points):
     curve = lpc_points
     assert curve.status == "ok"
-    np.testing.assert_allclose(_located(curve, "R1", "mu"), [-2 * 0.4 ** 3], atol=1e-8)
-    np.testing.assert_allclose(_located(curve, "LPNS", "mu"), [-2 * 0.2 ** 3], atol=1e-8)
+    np.testing.assert_allclose(curve.columns["mu"], -2 * _sigma(curve) ** 3, atol=1e-10)
+    np.testing.assert_allclose(_located(curve, "R1", "nu"), [0.48], atol=1e-9)
+    np.testing.assert_allclose(_located(curve, "LPPD", "nu"), [0.3], atol=1e-8)
+    np.testing.assert_allclose(_located(curve, "LPNS", "nu"), [0.12], atol=1e-9)
 
 
 def test_lpc_curve_has_the_cusp_of_cycles(lpc_points):
     curve = lpc_points
-    sigma = np.array([u[0] ** 2 + u[1] ** 2 - 1 for u in curve.solutions])  # r^2 - 1 at tau = 0
-    np.testing.assert_allclose(curve.columns["nu"], 3 * sigma ** 2, atol=1e-7)
-    np.testing.assert_allclose(_located(curve, "CPC", "mu"), [0.0], atol=1e-9)
+    sigma = _sigma(curve)
+    assert _located(curve, "CPC", "nu") == pytest.approx([0.0], abs=1e-10)
     b = curve.columns["lpc.b"]
-    np.testing.assert_allclose(np.abs(b), 24 * np.pi * np.abs(sigma) * (1 + sigma) ** 1.5, rtol=1e-4, atol=2e-5)
-    assert len(set(np.sign(b[np.abs(sigma) > 0.02] * sigma[np.abs(sigma) > 0.02]))) == 1  # b ~ sigma
+    # at the 1:1 resonance the multiplier +1 is double: no fold normal form, b is NaN there
+    double = np.isnan(b)
+    assert double.sum() == 1 and np.all(np.isin(curve.columns["nu"][double], _located(curve, "R1", "nu")))
+    # sigma = sqrt(nu / 3) turns the curve's 2e-11 in nu into 3e-6 at the CPC: compared apart
+    cusp = np.abs(sigma) < 1e-3
+    assert cusp.sum() == 1 and abs(b[cusp][0]) < 1e-9
+    b, sigma = b[~double & ~cusp], sigma[~double & ~cusp]
+    np.testing.assert_allclose(np.abs(b), 24 * np.pi * np.abs(sigma) * (1 + sigma) ** 1.5, rtol=2e-5)
+    assert len(set(np.sign(b * sigma))) == 1  # b ~ sigma, one sign on both sides of the CPC
 
 
 @pytest.mark.parametrize("beta", [0.3, -0.3])
