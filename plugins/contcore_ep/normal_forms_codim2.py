@@ -74,7 +74,7 @@ here with plain coefficients ``g`` (at GH and ZH ``G_{21} = 2 g_{21}``, ``G_{32}
 
   ``Theta = s_1 / p_22^2``, ``Delta = s_2 / p_11^2`` (independent of the eigenvector scaling):
   the normal form ``xi_1' = xi_1 (mu_1 + p_11 xi_1 + p_12 xi_2 + s_1 xi_2^2)``,
-  ``xi_2' = xi_2 (mu_2 + p_21 xi_1 + p_22 xi_2 + s_2 xi_1^2)`` (time halved), the quantities
+  ``xi_2' = xi_2 (mu_2 + p_21 xi_1 + p_22 xi_2 + s_2 xi_1^2)`` (in the time ``2 tau``), the quantities
   MATCONT's HH normal form reports besides ``sign(p_11 p_22), theta, delta``.  They are those
   of the standard normalisation ``<p_i, h_alpha> = 0``: the resonant changes
   ``z_1 -> z_1 (1 + gamma |z_2|^2)``, ``z_2 -> z_2 (1 + gamma' |z_1|^2)`` that another
@@ -82,9 +82,10 @@ here with plain coefficients ``g`` (at GH and ZH ``G_{21} = 2 g_{21}``, ``G_{32}
   so the combination ``(s_1 p_21 (p_11 - p_21) / p_12 - s_2 (p_12 - p_22)) / (p_11^2 p_22)``
   ``= Theta delta (1 - delta) / theta - Delta (theta - 1)``
   (:attr:`HopfHopfCoefficients.invariant`) is the same in every coordinate system, while
-  ``Theta`` and ``Delta`` separately are the same under linear changes of coordinates.  (BifurcationKit computes only the cubic ``G_2100, G_1011, G_1110, G_0021``.)
-  They are computed in the difficult case only (NaN in the simple case, where the cubic
-  coefficients decide; MATCONT computes them always).  The strong resonances
+  ``Theta`` and ``Delta`` separately are the same under linear changes of coordinates.
+  (BifurcationKit computes only the cubic ``G_2100, G_1011, G_1110, G_0021``.)  They are
+  computed in the difficult case only (NaN in the simple case, where the cubic coefficients
+  decide; MATCONT computes them always).  The strong resonances
   ``omega_1 : omega_2 = 1 : 1, 1 : 2`` are refused; at ``1 : 3`` (a resonant fourth-order
   monomial) the fifth-order coefficients are NaN.
 """

@@ -2,16 +2,17 @@
 
 The cheap counterparts of ``test_codim2_cycle_points`` (slow): the closed-form fields of
 ``cycle_normal_form_fields`` (the LPC and NS ones with a twisted block added, whose multiplier
--1 gives the LPPD on the LPC curve and the PDNS on the NS curve) on a coarse mesh (``ntst = 8``, ``ncol = 3``), each curve
-started from a one-parameter run beside its first point and continued only across its points.
-Along each curve the critical multiplier is fixed, a decoupled block brings a second
-multiplier to +1 and a pair to the unit circle at known parameters, and the curve's
-normal-form coefficient is a known linear function whose zero is the cusp of cycles (CPC),
-the generalized period doubling (GPD) or the Chenciner point (CH).  The criticality that
-the GPD separates is checked independently: the doubled cycles lie on the side of the PD
-that the sign of the flip coefficient says.  The strong resonances where a PD or NS curve
-ends on a Jordan block (R2 at -1, R1 at +1) come from ``FLIP_PAIR`` and ``FOLD_PAIR``; R1 on
-an LPC curve from ``CUSP``; R2..R4 on an NS curve are in ``test_codim2_ns_curve``.
+-1 gives the LPPD on the LPC curve and the PDNS on the NS curve) on a coarse mesh
+(``ntst = 8``, ``ncol = 3``; ``ncol = 4`` for the LPC curve), each curve started from a
+one-parameter run beside its first point and continued only across its points.  Along each
+curve the critical multiplier is fixed, decoupled blocks bring a second multiplier to +1 or
+-1 and a pair to the unit circle at known parameters, and the curve's normal-form
+coefficient is a known linear function whose zero is the cusp of cycles (CPC), the
+generalized period doubling (GPD) or the Chenciner point (CH).  The criticality that the GPD
+separates is checked independently: the doubled cycles lie on the side of the PD that the
+sign of the flip coefficient says.  The strong resonances where a PD or NS curve ends on a
+Jordan block (R2 at -1, R1 at +1) come from ``FLIP_PAIR`` and ``FOLD_PAIR``; R1 on an LPC
+curve from ``CUSP_FLIP``; R2..R4 on an NS curve are in ``test_codim2_ns_curve``.
 """
 
 import numpy as np
