@@ -99,13 +99,14 @@ class EventLocator:
         found = []
         names = system.names
         params0, params1 = system.params(U0), system.params(U1)
+        tol = spec.settings.event_tol
         for k, (lo, hi) in spec.bounds.items():
-            if not lo <= params1[k] <= hi and (on_bound(params0[k], lo) or on_bound(params0[k], hi)):
+            if not lo <= params1[k] <= hi and (on_bound(params0[k], lo, tol) or on_bound(params0[k], hi, tol)):
                 found.append(Event(kind=PointType.EP.value, s=0.0, U=U0, tangent=t0, located=True))
                 continue
             for bound in (lo, hi):
-                if on_bound(params0[k], bound):
-                    continue  # a start on the bound (up to rounding) going inside crosses nothing
+                if on_bound(params0[k], bound, tol):
+                    continue  # a start on the bound (to the event tolerance) going inside crosses nothing
                 if (params0[k] - bound) * (params1[k] - bound) < 0 or (params1[k] == bound != params0[k]):
                     j = names.index(k)
                     g = lambda U, j=j, b=bound: system.problem.monitor_values(system.split(U)[0])[j] - b

@@ -23,14 +23,11 @@ from contcore.problem import Problem
 from contcore.settings import Settings
 
 
-#: relative distance within which a parameter value is on a bound: a run's end located on a
-#: bound can come out a few units in the last place outside it, and is resumed from there
-BOUND_ROUNDING = 1e-12
-
-
-def on_bound(value: float, bound: float) -> bool:
-    """Whether ``value`` is the bound ``bound`` up to rounding (:data:`BOUND_ROUNDING`)."""
-    return abs(float(value) - float(bound)) <= BOUND_ROUNDING * max(1.0, abs(float(bound)))
+def on_bound(value: float, bound: float, tol: float) -> bool:
+    """Whether ``value`` is the bound ``bound`` to the event tolerance ``tol`` (relative to
+    ``max(1, |bound|)``): a run's end located on a bound lies within ``event_tol`` of it, on
+    either side, and is resumed from there."""
+    return abs(float(value) - float(bound)) <= float(tol) * max(1.0, abs(float(bound)))
 
 
 def _names(active) -> tuple:
@@ -175,7 +172,8 @@ class RunSpec:
         p.check_finite(p.u0)
         values = p.parameter_values(p.u0)
         for k, (lo, hi) in self.bounds.items():
-            if not (lo <= values[k] <= hi or on_bound(values[k], lo) or on_bound(values[k], hi)):
+            tol = self.settings.event_tol
+            if not (lo <= values[k] <= hi or on_bound(values[k], lo, tol) or on_bound(values[k], hi, tol)):
                 raise ProblemSpecError(
                     f"start value {k} = {values[k]:.6g} lies outside the bounds ({lo}, {hi}); "
                     "widen the bounds, start elsewhere, or pass the values as `stop` (AUTO's "

@@ -126,12 +126,12 @@ def test_the_start_of_a_backward_run_continues_backward(tmp_path, how):
 
 @pytest.mark.parametrize("direction", [1, -1])
 def test_a_start_outside_its_bound_by_rounding_is_on_it(direction):
-    """A run's end located on a bound can come out a few ulps outside it (T = 220.00000000000003
-    on T <= 220); resumed from there, it leaves the window at once (+1) or runs inside it with no
-    second EP at its start (-1)."""
+    """A run's end located on a bound lies within the event tolerance of it, possibly outside
+    (T = 220.00000000000003 on T <= 220, Omega = 39.19999999993646 on Omega >= 39.2); resumed from
+    there, it leaves the window at once (+1) or runs inside it with no second EP at its start (-1)."""
     from contcore import continuation
 
-    y0 = np.nextafter(np.nextafter(1.9, 2.0), 2.0)
+    y0 = 1.9 + 0.5e-9 * 1.9  # outside by half the event tolerance (1e-9, relative)
     run = continuation(_circle(np.sqrt(4 - y0 ** 2), y0, 2.0), ["y"], bounds={"y": (-1.5, 1.9)},
                        settings=Settings(h0=0.1, hmax=0.2, directions=(direction,)))
     kinds = [p.kind for p in run.special_points]

@@ -49,7 +49,8 @@ def test_recipe_matches_its_golden_summary(ran):
 
 def _at_bound(branch, point) -> bool:
     bounds = branch.settings.get("bounds", {})
-    return any(on_bound(point.params[k], lo) or on_bound(point.params[k], hi) for k, (lo, hi) in bounds.items())
+    tol = branch.settings.get("event_tol", 1e-9)
+    return any(on_bound(point.params[k], lo, tol) or on_bound(point.params[k], hi, tol) for k, (lo, hi) in bounds.items())
 
 
 def _middle_label(study):
