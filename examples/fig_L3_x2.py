@@ -8,7 +8,8 @@ finds the Period2 branch between PD9 and PD10 with PD points near Omega = 1.0025
 and two more PD points on Period4.
 
 Run ``python examples/fig_L3_x2.py --out figures`` (about 5 minutes on 2 cores); ``--quick``
-shortens the doubled branches only: the FRC-QO has to reach PD9 (about 3 minutes).
+shortens the doubled branches only (250 steps, past Period2's two PDs): the FRC-QO has to
+reach PD9 (about 4 minutes).
 """
 
 from __future__ import annotations
@@ -54,7 +55,10 @@ def main(out_dir, quick: bool = False) -> dict:
     frc_qo(study, rom, "frc_po", hb=0)
     qo = add_torus_amplitudes(study, "frc_qo", rom, n_cycle=N_CYCLE)
     pd9, pd10 = qo.special("PD")[PD_INDEX : PD_INDEX + 2]
-    steps = 120 if quick else 600
+    # the Period2 branch's PDs (paper: near 1.0025 and 1.003) come after about 190 and 235
+    # steps of hmax = 2 in the paper's gauge (1.002478 at step 190, 1.002953 at step 233), so
+    # quick mode must not stop before 250
+    steps = 250 if quick else 600
     settings = attrs.evolve(QO_SETTINGS, max_steps=steps, hmax=2.0)
     period2 = doubled_branch(study, rom, "frc_qo", pd9, "period2", settings)
     period4 = [doubled_branch(study, rom, "period2", p, f"period4_{p.label}", settings)
