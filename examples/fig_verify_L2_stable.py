@@ -1,15 +1,20 @@
 """Paper Fig. verify-L2-stable: the section of a stable Period2 quasi-periodic orbit, ROM vs full system.
 
-Two oscillators, O(3) reduced model, eps = 0.01. The FRC-QO from HB1 (as in Fig. HB2po_x1)
-is run to its end; at its ninth PD point (PD9) the cycles of doubled period are started and
-continued in Omega with T free ("Period2", as in Fig. L3_x2). The last cycle of that run is
-stable; mapped to the section t = 0 mod 2 pi / Omega by the SSM parametrisation it is a
-closed curve of the full system's period-2 pi / Omega map (blue line). The full system (eq.
-system1), started from one point of the curve, is integrated and sampled at t = k 2 pi /
-Omega (red circles): its points stay on the predicted curve.
+Two oscillators, O(3) reduced model in the paper's (SSMTool's) gauge with the forced terms
+of the SSM to eps q^2 (``forcing_order=2``: at leading order this gauge's ROM puts the Period2
+torus 2.7-7 % of its size off the full system's, which comes 0.5 % near it at eps q^2; see the
+numbers at ``FORCING_ORDER``), eps = 0.01. The FRC-PO is run from the upper end of the window
+(with the eps q^2 terms the branch from Omega = 0.7 folds at 0.9575 back to its start before
+the Hopf points); the FRC-QO from HB1 (as in Fig. HB2po_x1) is run to its end; at its ninth
+PD point (PD9) the cycles of doubled period are started and continued in Omega with T free
+("Period2", as in Fig. L3_x2). The last cycle of that run is stable; mapped to the section
+t = 0 mod 2 pi / Omega by the SSM parametrisation it is a closed curve of the full system's
+period-2 pi / Omega map (blue line). The full system (eq. system1), started from one point
+of the curve, is integrated and sampled at t = k 2 pi / Omega (red circles): its points stay
+on the predicted curve.
 
-Run ``python examples/fig_verify_L2_stable.py --out figures`` (about 40 s on 2 cores);
-``--quick`` records 100 instead of 400 forcing periods of the full system.
+Run ``python examples/fig_verify_L2_stable.py --out figures`` (about 4 minutes on a loaded
+2-core machine); ``--quick`` records 100 instead of 400 forcing periods of the full system.
 """
 
 from __future__ import annotations
@@ -28,9 +33,10 @@ from contcore.plotting import save_figure  # noqa: E402
 from contcore_dynamics import stroboscopic_section  # noqa: E402
 from contcore_oscillators.two_dof import two_dof  # noqa: E402
 from contcore_po.periodic_orbit import segment_of  # noqa: E402
-from contcore_recipes import frc_po, frc_qo  # noqa: E402
+from contcore_recipes import frc_qo  # noqa: E402
 from contcore_recipes.figures import fresh_study  # noqa: E402
 from contcore_recipes.frc import QO_SETTINGS  # noqa: E402
+from contcore_recipes.homoclinic import frc_po_from_above  # noqa: E402
 from contcore_ssm import reduce  # noqa: E402
 
 EPS = 0.01
@@ -38,12 +44,18 @@ OMEGA_RANGE = (0.7, 1.1)
 PD_INDEX = 8  # PD9 in the paper's numbering along the FRC-QO
 PERIOD2_STEPS = 60  # far enough from PD9 for a clearly doubled cycle, before Period2's own PD
 N_CURVE = 2000  # samples of the predicted section curve
+# Forced terms eps q^k of the SSM. Measured (quick mode, 100 periods, largest / median distance of
+# the full system's points to the ROM curve, relative to its size 0.71): k = 0 (the paper's
+# leading order) 7.3 % / 3.5 % after 60 steps (Omega = 1.00084) and still 2.7 % / 1.5 % after
+# 170 (1.00211); k = 2: 0.53 % / 0.23 % after 60 (1.00076), 0.49 % / 0.23 % after 170
+FORCING_ORDER = 2
 
 
 def period2_cycle(study, rom):
     """The last cycle of the Period2 run from PD9: (reduced states (4, k) over one period, Omega)."""
-    frc_po(study, rom, OMEGA_RANGE)
-    qo = frc_qo(study, rom, "frc_po", hb=0, ntst=40)
+    po = frc_po_from_above(study, rom, OMEGA_RANGE)
+    hb1 = int(np.argmin([p.params["Omega"] for p in po.special("HB")]))
+    qo = frc_qo(study, rom, "frc_po", hb=hb1, ntst=40)
     pd9 = qo.special("PD")[PD_INDEX]
     study.continue_from("frc_qo", pd9.label, name="period2", active=("Omega", "T"),
                         options={"field": rom.cartesian, "amplitude": 1e-3}, bounds={"Omega": OMEGA_RANGE},
@@ -62,7 +74,8 @@ def main(out_dir, quick: bool = False) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     system = two_dof(eps=EPS)
-    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
+    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool",
+                 forcing_order=FORCING_ORDER)
     states, omega, omega_pd9 = period2_cycle(fresh_study(out / "study_verify_L2_stable"), rom)
     curve = rom.poincare_points(states, omega, EPS)
     full = stroboscopic_section(system.first_order_field(), curve[:, 0], [omega, EPS],

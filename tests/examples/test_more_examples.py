@@ -71,7 +71,8 @@ def test_period2_torus_section_is_where_the_full_system_goes(tmp_path):
     assert result["Omega_PD9"] < result["Omega"] < 1.003
     size = np.ptp(result["rom_curve"], axis=1).max()
     distance = result["distance"]
-    # measured: at most 1.2e-2 (1.7 % of the curve's size 0.71), typically 3e-3, over 100 periods
+    # measured (eps q^2 forcing terms, Omega = 1.00076): at most 3.7e-3 (0.53 % of the curve's
+    # size 0.71), median 1.6e-3 over the second half, over 100 periods; at the paper's leading order 5.2e-2 (7.3 %)
     assert distance.max() < 0.03 * size
     # a stable torus: the full system does not drift off the predicted curve
     assert np.median(distance[len(distance) // 2 :]) < 0.01 * size
