@@ -88,7 +88,7 @@ def main(out_dir, quick: bool = False) -> dict:
     ax.set_xlabel(r"$\Omega$ [rad/s]")
     ax.set_ylabel(r"$\Vert z_{out1} \Vert_\infty$ [m]")
     ax.legend(loc="best", fontsize=8)
-    ax.set_title("PD cascade of tori, shallow shell, eps = 0.03, O(5)")
+    ax.set_title("PD cascade of tori, shallow shell, $\\epsilon$ = 0.03, O(5)")
     path = out / "PD2po_z1.png"
     save_figure(ax, path)
     pd2 = period2.special("PD")

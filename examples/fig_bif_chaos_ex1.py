@@ -62,7 +62,7 @@ def main(out_dir, quick: bool = False) -> dict:
     ax.ticklabel_format(axis="x", useOffset=False)
     ax.set_xlabel(r"$\Omega$")
     ax.set_ylabel(r"max $\rho_1 \cos\theta_1$ on the attractor")
-    ax.set_title("ROM attractors, two-dof, eps = 0.01, O(3)")
+    ax.set_title("ROM attractors, two-dof, $\\epsilon$ = 0.01, O(3)")
     path = out / "bif_chaos_ex1.png"
     save_figure(fig, path)
     distinct = {}

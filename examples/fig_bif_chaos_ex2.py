@@ -65,7 +65,7 @@ def main(out_dir, quick: bool = False) -> dict:
         ax.ticklabel_format(axis="x", useOffset=False)
         ax.set_xlabel(r"$\Omega$")
         ax.set_ylabel(label)
-    axes[0].set_title("ROM attractors, curved beam, eps = 0.01, O(3)")
+    axes[0].set_title("ROM attractors, curved beam, $\\epsilon$ = 0.01, O(3)")
     path = out / "bif_chaos_ex2.png"
     save_figure(fig, path)
     return {"figures": [path], "n_distinct": distinct}

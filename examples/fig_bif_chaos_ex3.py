@@ -77,7 +77,7 @@ def main(out_dir, quick: bool = False) -> dict:
     ax.ticklabel_format(axis="x", useOffset=False)
     ax.set_xlabel(r"$\Omega$ [rad/s]")
     ax.set_ylabel(r"max $\rho_1 \sin\theta_1$")
-    ax.set_title("ROM attractors, shallow shell, eps = 0.03, O(5) (blue up, red down)", fontsize=9)
+    ax.set_title("ROM attractors, shallow shell, $\\epsilon$ = 0.03, O(5) (blue up, red down)", fontsize=9)
     path = out / "bif_chaos_ex3.png"
     save_figure(fig, path)
     return {"figures": [path], "points": points, "n_distinct": distinct, "period2_omega": PERIOD2_OMEGA}

@@ -81,7 +81,7 @@ def main(out_dir, quick: bool = False) -> dict:
     upper.set_xlabel("")
     upper.set_ylabel(r"$\Vert x_2 \Vert_\infty$")
     upper.legend(loc="best", fontsize=8)
-    upper.set_title("two-dof, eps = 0.03, O(3)")
+    upper.set_title("two-dof, $\\epsilon$ = 0.03, O(3)")
     lower.set_yscale("log")
     lower.set_xlabel(r"$\Omega$")
     lower.set_ylabel(r"period $T_s$ of the ROM cycle")

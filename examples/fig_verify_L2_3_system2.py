@@ -118,7 +118,7 @@ def main(out_dir, quick: bool = False) -> dict:
         ax.legend(fontsize=7, loc="best")
         result[name] = {"run": run, "index": index, "Omega": omega, "T_s": period, "rom_curve": curve,
                         "full_points": full, "distance": distance / diameter}
-    fig.suptitle("Period-$2\\pi/\\Omega$ map sections of tori A-D, curved beam, eps = 0.01, O(3)")
+    fig.suptitle("Period-$2\\pi/\\Omega$ map sections of tori A-D, curved beam, $\\epsilon$ = 0.01, O(3)")
     path = out / "verify_L2_3_system2.png"
     save_figure(fig, path)
     result["figures"].append(path)

@@ -76,7 +76,7 @@ def main(out_dir, quick: bool = False) -> dict:
         ax.set_xlabel(r"$\Omega$")
         ax.set_ylabel(rf"$\Vert q_{output[1:]} \Vert_\infty$")
         ax.legend(loc="upper center", fontsize=8)
-        ax.set_title("FRC-PO, curved beam, eps = 0.01: SSM vs collocation")
+        ax.set_title("FRC-PO, curved beam, $\\epsilon$ = 0.01: SSM vs collocation")
         path = out / f"verify_PO_q1q2_{output}.png"
         save_figure(ax, path)
         figures.append(path)

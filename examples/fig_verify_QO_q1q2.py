@@ -86,7 +86,7 @@ def main(out_dir, quick: bool = False) -> dict:
         ax.set_xlabel(r"$\Omega$")
         ax.set_ylabel(rf"$\Vert q_{output[1:]} \Vert_\infty$")
         ax.legend(loc="lower right", fontsize=8)
-        ax.set_title("FRC-QO, curved beam, eps = 0.01, O(3) vs full tori")
+        ax.set_title("FRC-QO, curved beam, $\\epsilon$ = 0.01, O(3) vs full tori")
         path = out / f"verify_QO_q1q2_{output}.png"
         save_figure(ax, path)
         figures.append(path)

@@ -77,7 +77,7 @@ def main(out_dir, quick: bool = False) -> dict:
                         "rho_full": circle.rho, "max_distance": float(distance.max() / diameter),
                         "residual": circle.residual, "newton_iterations": len(circle.residual_history) - 1,
                         "full_points": circle.points, "rom_points": prediction["points"]}
-    fig.suptitle("Period-$2\\pi/\\Omega$ map sections, curved beam, eps = 0.01, O(3)")
+    fig.suptitle("Period-$2\\pi/\\Omega$ map sections, curved beam, $\\epsilon$ = 0.01, O(3)")
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=9)
     fig.tight_layout(rect=(0, 0.06, 1, 1))

@@ -20,10 +20,11 @@ from contcore.rebuild import RebuildSpec
 from contcore.settings import Settings
 from contcore.study import Study
 from contcore_ep import equilibrium_problem
+from contcore_recipes.options import QO_MAX_STEPS
 from contcore_recipes.outputs import add_orbit_outputs, add_torus_outputs
 
 PO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5e-2, max_steps=3000, directions=(1,))
-QO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5.0, max_steps=4000, directions=(1,), event_tol=1e-7)
+QO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5.0, max_steps=QO_MAX_STEPS, directions=(1,), event_tol=1e-7)
 
 
 def frc_po(study: Study, rom, omega_range, eps=None, name: str = "frc_po",

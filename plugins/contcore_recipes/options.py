@@ -214,8 +214,11 @@ def common_options(order: int, omega_range: tuple) -> tuple:
     )
 
 
-_QO_STEPS = Option(name="qo_steps", kind="int", default=None, minimum=1,
-                   help="maximum number of steps of the FRC-QO (default: that of QO_SETTINGS)")
+#: maximum number of steps of an FRC-QO (``contcore_recipes.frc.QO_SETTINGS``)
+QO_MAX_STEPS = 4000
+
+_QO_STEPS = Option(name="qo_steps", kind="int", default=QO_MAX_STEPS, minimum=1,
+                   help="maximum number of steps of the FRC-QO")
 _METHOD = Option(name="method", kind="str",
                  help="full-system FRC-PO method: hb for harmonic balance (default: forced collocation, "
                       "or the problem's own method, e.g. shooting for the shell)")

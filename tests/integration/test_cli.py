@@ -101,6 +101,16 @@ def test_run_help_lists_problem_parameters_and_recipe_options(capsys):
     assert "at: " in text and "default: the problem's" in text and "order: " in text and "default 3" in text
 
 
+@pytest.mark.parametrize("recipe", ["frc-qo", "pd-curves", "validate"])
+def test_run_help_states_defaults_as_values_not_source_constants(recipe, capsys):
+    import re
+
+    assert main(["run", "two-dof", recipe, "--help"]) == 0
+    text = capsys.readouterr().out
+    assert "qo_steps" not in text or "default 4000" in text
+    assert not re.findall(r"\b[A-Z][A-Z0-9]*_[A-Z0-9_]+\b", text), "a help line points to a constant in the source"
+
+
 @pytest.fixture(scope="module")
 def study(tmp_path_factory):
     folder = tmp_path_factory.mktemp("cli") / "study"
