@@ -107,6 +107,8 @@ class Branch:
         Why the run ended.
     parent : tuple or None
         ``(run name, label)`` this run was started from.
+    recipe : str or None
+        The analysis that wrote the run (``contcore run PROBLEM RECIPE``), if recorded.
     """
 
     name: str
@@ -120,6 +122,7 @@ class Branch:
     parent: tuple | None = None
     settings: Mapping[str, Any] = field(factory=dict)
     ends: tuple = field(default=(), converter=tuple)
+    recipe: str | None = None
 
     @property
     def n_points(self) -> int:

@@ -164,7 +164,7 @@ def _run_recipe(problem: str, recipe: str, settings: dict, out: Path, overwrite:
     from contcore.study import Study
 
     progress = Progress(every=every)
-    study = Study(out, progress=progress)
+    study = Study(out, progress=progress, recipe=recipe)
     try:
         # one writer for the whole recipe, so no second writer slips in between its runs
         with study.writing():
@@ -287,7 +287,7 @@ def cmd_show(args) -> int:
 
 
 def cmd_plot(args) -> int:
-    from contcore.plotting import fixed_parameters, frc_figure, root_problem, save_figure, title_for
+    from contcore.plotting import fixed_parameters, frc_figure, recipe_of, root_problem, save_figure, title_for
 
     from contcore.plugin_manager import problems
 
@@ -305,7 +305,7 @@ def cmd_plot(args) -> int:
         names = [c for c in branches[0].columns if not bookkeeping(c)] if branches else []
         raise ProblemSpecError(f"problem {problem!r} declares no default figure columns; give --y COLUMN "
                                f"(columns: {', '.join(names) or 'none'})")
-    fig = frc_figure(branches, x, y, title=title_for(problem, None, fixed_parameters(branches)))
+    fig = frc_figure(branches, x, y, title=title_for(problem, recipe_of(branches), fixed_parameters(branches)))
     if fig is None:
         raise ProblemSpecError(f"no run of {args.target!r} has columns {x!r} and {y!r}")
     # amp.x1 -> x1: the figure is named after the quantity, not its column prefix

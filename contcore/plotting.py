@@ -483,6 +483,13 @@ def study_figures(branches, outputs, problem: str, recipe: str | None = None, ki
     return out
 
 
+def recipe_of(branches) -> str | None:
+    """The one recipe that wrote ``branches`` (:attr:`Branch.recipe`; runs continued by hand
+    name none), or ``None`` where they name none or several."""
+    names = {b.recipe for b in branches} - {None}
+    return next(iter(names)) if len(names) == 1 else None
+
+
 def root_problem(study, branch) -> str:
     """The problem name (before any ``:``) of the run ``branch`` descends from: a run
     started from a labelled point is often named after its toolbox (``po``)."""

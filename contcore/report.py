@@ -161,7 +161,7 @@ def _png(fig) -> str:
 
 def report_html(study) -> str:
     """The whole report page of ``study`` as a string."""
-    from contcore.plotting import parent_kinds, root_problem, study_figures
+    from contcore.plotting import parent_kinds, recipe_of, root_problem, study_figures
 
     branches = [study.load(r) for r in study.runs]
     problem = root_problem(study, branches[0]) if branches else ""
@@ -173,7 +173,7 @@ def report_html(study) -> str:
              "<h2>Branch graph</h2><p>Each box is a run (number of points); an arrow goes from the run "
              "and label a run started from. Click a box for its section.</p>", graph_svg(branches),
              "<h2>Figures</h2>"]
-    figures = study_figures(branches, None, problem, None, parent_kinds(study, branches))
+    figures = study_figures(branches, None, problem, recipe_of(branches), parent_kinds(study, branches))
     for name, fig in figures:
         parts.append(f'<figure><img alt="{_e(name)}" src="data:image/png;base64,{_png(fig)}">'
                      f"<figcaption>{_e(name)}</figcaption></figure>")

@@ -70,16 +70,19 @@ class Study:
     :class:`contcore.errors.StudyLockedError` naming the holder's pid and host.
     """
 
-    def __init__(self, folder, save_every: int = 100, progress=None):
+    def __init__(self, folder, save_every: int = 100, progress=None, recipe: str | None = None):
         if not isinstance(folder, (str, os.PathLike)):
             raise ProblemSpecError(f"Study: `folder` = {folder!r} must be a path (str or pathlib.Path)")
         if isinstance(save_every, bool) or not isinstance(save_every, (int, np.integer)) or save_every < 1:
             raise ProblemSpecError(f"Study: `save_every` = {save_every!r} must be an integer >= 1")
         if progress is not None and not callable(progress):
             raise ProblemSpecError(f"Study: `progress` = {progress!r} must be a callable progress(run, point) or None")
+        if recipe is not None and not isinstance(recipe, str):
+            raise ProblemSpecError(f"Study: `recipe` = {recipe!r} must be the name of an analysis (str) or None")
         self.folder = Path(folder)
         self.save_every = int(save_every)
         self.progress = progress
+        self.recipe = recipe
         if self.folder.exists() and not self.folder.is_dir():
             raise StorageError(f"{self.folder}: is a file, not a study folder; pass the path of a folder "
                                "(it is created if missing)")
@@ -170,13 +173,15 @@ class Study:
         return folder
 
     # -- running ------------------------------------------------------------------------
-    def run(self, name, problem: Problem, active, *, overwrite=False, progress=None, **kwargs) -> Branch:
+    def run(self, name, problem: Problem, active, *, overwrite=False, progress=None, recipe=None,
+            **kwargs) -> Branch:
         """Run a continuation (see :class:`contcore.atlas.Continuation`) and save it here.
 
         Every accepted point is on disk when the run ends, fails, is interrupted by Ctrl-C
         or receives SIGTERM (the exception is re-raised after saving).  ``progress(run,
         point)`` is called after every accepted point (the CLI draws its progress line).
-        ``overwrite=True`` replaces a run of that name and removes its files.
+        ``overwrite=True`` replaces a run of that name and removes its files.  ``recipe``
+        (default: the study's) is the analysis recorded as the run's writer.
         """
         progress = progress or self.progress
         folder = self._run_dir(name)
@@ -188,7 +193,7 @@ class Study:
             if not known and os.path.lexists(folder):
                 raise ProblemSpecError(f"study folder {self.folder} holds {name!r}, which is not a run; "
                                        "pick another run name")
-            writer = RunWriter(folder, run, problem)
+            writer = RunWriter(folder, run, problem, recipe=recipe or self.recipe)
             writer.begin()
             self._register(run, problem)
             return self._drive(run, writer, progress)
@@ -215,6 +220,10 @@ class Study:
             except OSError as exc:
                 raise write_error(folder, exc) from None
             manifest = self.manifest(name)
+            if self.recipe is not None and manifest.get("recipe") is None:
+                # a worker's scratch study does not know the analysis it computes for
+                manifest["recipe"] = self.recipe
+                write_json(folder / "run.json", manifest)
             if name in self.graph:
                 self.graph.remove_edges_from(list(self.graph.in_edges(name)))
             self.graph.add_node(name, problem=manifest["problem"], status=manifest["status"])
@@ -402,7 +411,8 @@ class Study:
         return self.run(new_name or f"{name}-from{label}", problem, tuple(manifest["active"]),
                         bounds=bounds, uz=uz, stop=stop, settings=settings, parent=(name, int(label)),
                         start_tangent=point.tangent, start_step=min(max(step, settings.hmin), settings.hmax),
-                        extrema=tuple(saved.get("extrema", ())), skip_start_events=True, overwrite=True)
+                        extrema=tuple(saved.get("extrema", ())), skip_start_events=True, overwrite=True,
+                        recipe=manifest.get("recipe"))
 
     def continue_from(self, run: str, label: int, **kwargs) -> Branch:
         """Continue from label ``label`` of ``run`` in one call, branch switching included:
@@ -467,9 +477,10 @@ class RunWriter:
     a reader holding the old manifest never mixes the two.
     """
 
-    def __init__(self, folder: Path, run: Continuation, problem: Problem):
+    def __init__(self, folder: Path, run: Continuation, problem: Problem, recipe: str | None = None):
         self.folder = Path(folder)
         self.run = run
+        self.recipe = recipe
         self.data = "data-" + secrets.token_hex(6)
         self.chunks: list = []
         self.saved = {1: 0, -1: 0}
@@ -514,15 +525,16 @@ class RunWriter:
             name=run.name, problem=run.problem.name, active=run.active, parameters=self.parameters,
             status=status, ends=run.ends, message=message, parent=run.parent,
             n_points=n_back + self.saved[1], settings=run.settings_record(), rebuild=self.rebuild,
-            data=self.data, chunks=self.chunks, specials=specials))
+            data=self.data, chunks=self.chunks, specials=specials, recipe=self.recipe))
 
 
 def _manifest(*, name, problem, active, parameters, status, ends, message, parent, n_points,
-              settings, rebuild, data, chunks, specials) -> dict:
+              settings, rebuild, data, chunks, specials, recipe=None) -> dict:
     return {
         "schema": SCHEMA,
         "name": name,
         "problem": problem,
+        "recipe": recipe,
         "active": list(active),
         "parameters": list(parameters),
         "status": status,
@@ -676,7 +688,7 @@ def _load(folder: Path, manifest: dict) -> Branch:
                   columns=columns, solutions=solutions, special_points=tuple(specials),
                   status=manifest["status"], message=manifest["message"],
                   parent=tuple(parent) if parent else None, settings=manifest.get("settings", {}),
-                  ends=tuple(manifest.get("ends") or ()))
+                  ends=tuple(manifest.get("ends") or ()), recipe=manifest.get("recipe"))
 
 
 def _concatenate_columns(parts) -> dict:

@@ -368,3 +368,21 @@ def test_a_save_costs_the_new_points_only(tmp_path, fold):
     chunks = manifest["chunks"]
     assert len(chunks) >= 10 and sum(n for _, n in chunks) == br.n_points
     assert max(n for _, n in chunks) <= 5
+
+
+def test_the_recipe_is_recorded_with_each_run_and_kept_by_a_resume(tmp_path, fold):
+    study = Study(tmp_path / "s", recipe="frc-po")
+    first = study.run("a", fold, ["p"], bounds={"p": (-1, 2)}, settings=SETTINGS)
+    assert Study(tmp_path / "s").load("a").recipe == "frc-po"
+    # a resume from a study opened without a recipe (contcore resume) keeps the run's
+    resumed = Study(tmp_path / "s").resume("a", first.special_points[0].label, problem=fold, max_steps=2)
+    assert Study(tmp_path / "s").load(resumed.name).recipe == "frc-po"
+    # a run of a study opened by hand names none
+    Study(tmp_path / "s").run("b", fold, ["p"], bounds={"p": (-1, 2)}, settings=SETTINGS)
+    assert Study(tmp_path / "s").load("b").recipe is None
+
+
+def test_an_adopted_run_is_recorded_as_the_adopting_studys_recipe(tmp_path, fold):
+    Study(tmp_path / "scratch").run("a", fold, ["p"], bounds={"p": (-1, 2)}, settings=SETTINGS)
+    adopted = Study(tmp_path / "s", recipe="pd-curves").adopt(tmp_path / "scratch", "a")
+    assert adopted.recipe == "pd-curves"

@@ -269,7 +269,7 @@ def test_plot_draws_a_labelled_uncluttered_figure_from_the_solution(study, tmp_p
     shown = _capture_figures(monkeypatch)
     assert main(["plot", str(study), "--out", str(tmp_path / "frc.png")]) == 0
     fig = shown["frc.png"]
-    assert fig["title"] == r"two-dof: $\epsilon$ = 0.01"
+    assert fig["title"] == r"two-dof, frc-po: $\epsilon$ = 0.01"  # the recipe recorded with the runs
     assert fig["x"] == r"$\Omega$" and fig["y"] == r"$\Vert x_{\mathrm{1}} \Vert_\infty$"
     assert fig["legend"] == ["frc_po (periodic)", "stable", "unstable", "HB (Hopf): 2", "SN (fold): 4"]
     assert len(fig["markers"]) == 6 and _no_marker_overlaps_by_half(fig["markers"])
