@@ -26,8 +26,12 @@ Beam rows (``--problem beam``; the gauges coincide on the beam because its 1:2 r
 detuned by 1.3e-4, above ``EXACT_RESONANCE_TOL``): ``hb``, ``sn`` (FRC-PO over [39.2, 39.7]),
 ``qo`` (PD/SN counts of the FRC-QO, ``amplitude=3e-3, collapse=4e-3``, at ``--qo-eps``, default
 0.01; with the ``Omega`` turning points counted from the stored points, independently of the SN
-test) and ``mle`` (the two strange attractors at Omega = 39.4745 / 39.4834 from the basin starts
-of ``contcore_beam.coexisting_attractors``, 5000 time units after 3000; paper 0.0038 / 0.0041).
+test), ``mle`` (the two strange attractors at Omega = 39.4745 / 39.4834 from the basin starts
+of ``contcore_beam.coexisting_attractors``, 5000 time units after 3000; paper 0.0038 / 0.0041)
+and ``sb`` (eps_SBA / eps_SBB: the local minima of eps in (0.01, 0.011) along the fold curves of
+tori through SN1 of Isola1 and SN7 of Isola2, the kernel's EX events, as in
+``examples/fig_isolapo2SN_3D.py``; the isolas are the branches through the stable cycles E and F
+at eps = 0.01; paper: figure only, between its levels 0.01 and 0.011).
 
 Shell rows (``--problem shell``, eps = 0.03, gauges coincide, detuning 1.1e-3): ``hb``, ``sn``
 (FRC-PO over [144, 153]), ``qo`` (PD/SN counts of the FRC-QO from HB1 up to its first approach
@@ -59,6 +63,7 @@ import numpy as np  # noqa: E402
 from contcore import Study  # noqa: E402
 from contcore_recipes import frc_po, frc_qo, period_doubling_cascade  # noqa: E402
 from contcore_recipes.full_system import frc_po_full  # noqa: E402
+from contcore_recipes.isola_folds import distinct  # noqa: E402
 from contcore_recipes.homoclinic import (TINF_ADAPTATION, critical_eps, frc_po_from_above,  # noqa: E402
                                          large_period_cycles, tinf_curve)
 from contcore_ssm import reduce  # noqa: E402
@@ -68,10 +73,15 @@ PAPER = {
                 "qo": "10 / 20 / 22 PD and SN (O(7))", "Omega_homo": "0.9963", "eps_crit": "0.0232",
                 "cascade": "~1.0025, ~1.003", "mle": "0.001"},
     "beam": {"hb": "two (figure: in [39.44, 39.52])", "sn": "four (figure only)", "qo": "20 PD, 20 SN",
-             "mle": "0.0038, 0.0041"},
+             "mle": "0.0038, 0.0041", "sb": "figure only (in (0.01, 0.011))"},
     "shell": {"hb": "two (figure)", "sn": "four (figure)", "qo": "12 PD, 6 SN", "mle": "0.0534"},
 }
 QO_EPS = (0.005, 0.01, 0.0135)
+# the beam's isola fold curves: Omega windows of Isola1 / Isola2 and of the isola runs
+# (examples/fig_isolapo2SN_3D.py), and the eps interval the paper samples eps_SB in
+ISOLA_CURVE_WINDOWS = ((39.47, 39.476), (39.482, 39.486))
+ISOLA_WINDOW = (39.46, 39.50)
+SB_RANGE = (0.01, 0.011)
 
 
 def _study():
@@ -139,28 +149,36 @@ def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0):
     if problem == "shell":
         qo_eps = (0.03,)
         qo_options = {"outputs": ("z_out1",)}
+    qo_runs = {}  # eps -> (study, FRC-QO branch): the cascade row starts from the eps = 0.01 run
     if "qo" in rows:
         counts = []
         for eps in qo_eps:
             s = _study()
             run, hb = _po_through_the_hopf_points(s, rom, window, eps)
             qo = frc_qo(s, rom, run, hb=hb, **qo_options)
+            qo_runs[eps] = (s, qo)
             first = _first_pass(qo, [p.params["Omega"] for p in s.load(run).special("HB")])
             counts.append((eps, sum(p.kind == "PD" for p in first), sum(p.kind == "SN" for p in first)))
             out.setdefault("turning_points", []).append((eps, _turning_points(qo)))
         out["qo"] = counts
     if "mle" in rows and problem != "two-dof":
         out["mle"] = _mle(problem, rom)
+    if "sb" in rows and problem == "beam":
+        out["sb"], out["sb_extrema"] = _isola_merges(rom)
     if problem != "two-dof":
         return out
     if "cascade" in rows:
-        s = _study()
-        run, hb = _po_through_the_hopf_points(s, rom, window)
-        qo = frc_qo(s, rom, run, hb=hb)
+        if 0.01 in qo_runs:
+            s, qo = qo_runs[0.01]
+        else:
+            s = _study()
+            run, hb = _po_through_the_hopf_points(s, rom, window)
+            qo = frc_qo(s, rom, run, hb=hb)
         pds = qo.special("PD")
         start = min(pds, key=lambda p: abs(p.params["Omega"] - 1.0005))
-        runs = period_doubling_cascade(s, rom, "frc_qo", start.label, depth=1)
-        out["cascade"] = (start.params["Omega"], _omegas(s.load(runs[0]), ("PD",)))
+        runs = period_doubling_cascade(s, rom, qo.name, start.label, depth=1)
+        # the period-2 branch is run both ways from its start: each PD is found twice
+        out["cascade"] = (start.params["Omega"], distinct(_omegas(s.load(runs[0]), ("PD",)), tol=1e-8).tolist())
     if "tinf" in rows:
         rom03 = reduce(_build(problem, 0.03)[0], master=(0, 1), order=order, resonance=(1, 2), gauge=gauge,
                        forcing_order=forcing_order)
@@ -196,6 +214,29 @@ def _mle(problem, rom):
     return lyapunov_spectrum(rom.cartesian, x, p, t_total=1000.0, dt=1.0, rtol=1e-8, atol=1e-10).maximum
 
 
+def _isola_merges(rom):
+    """``({"SBA": [(Omega, eps)], "SBB": [...]}, extrema)`` of the beam's isola fold curves.
+
+    Each isola is continued from the stable cycle E (F) of ``rom`` at eps = 0.01, its first SN
+    is continued in ``(Omega, eps)`` (:func:`contcore_recipes.isola_folds.isola_fold_study`,
+    800 steps of at most 5 each way) and the curve's local minima of eps inside ``SB_RANGE``
+    are the simple bifurcations where two isolas merge; ``extrema`` lists every EX point of
+    the two curves.
+    """
+    import attrs
+    from contcore_beam.coexisting_attractors import EPS, OMEGA_E, OMEGA_F, attractor_start
+    from contcore_recipes.isola_folds import FOLD_CURVE_SETTINGS, eps_extrema, eps_minima, isola_fold_study
+    study = _study()
+    starts = [(w, attractor_start(w, "quasi-periodic"), window)
+              for w, window in zip((OMEGA_E, OMEGA_F), ISOLA_CURVE_WINDOWS)]
+    found = isola_fold_study(study, rom, starts, eps=EPS, isola_window=ISOLA_WINDOW, eps_range=(1e-4, 0.015),
+                             curve_settings=attrs.evolve(FOLD_CURVE_SETTINGS, hmax=5.0, max_steps=800))
+    curves = [study.load(item["curve"]) for item in found]
+    merges = {name: [(w, e) for w, e in eps_minima(c) if SB_RANGE[0] < e < SB_RANGE[1]]
+              for name, c in zip(("SBA", "SBB"), curves)}
+    return merges, {name: eps_extrema(c) for name, c in zip(("SBA", "SBB"), curves)}
+
+
 def full_rows(problem):
     """``{"hb": NS points, "sn": folds}`` of the full system's FRC-PO at eps = 0.01."""
     system, window = _build(problem, 0.01)
@@ -215,6 +256,9 @@ def _fmt(value):
         return " / ".join(f"{n}" for _, n in value)
     if isinstance(value, list) and value and isinstance(value[0], tuple):
         return " / ".join(f"{pd} PD, {sn} SN" for _, pd, sn in value)
+    if isinstance(value, dict):
+        return "; ".join(f"{name} " + (", ".join(f"{e:.7f} (Omega {w:.6f})" for w, e in found) or "none")
+                         for name, found in value.items())
     if isinstance(value, tuple):
         return f"from {value[0]:.6f}: " + ", ".join(f"{w:.6f}" for w in value[1])
     if isinstance(value, list):
@@ -227,7 +271,7 @@ def main(argv=None):
     parser.add_argument("--problem", default="two-dof", choices=("two-dof", "beam", "shell"))
     parser.add_argument("--orders", type=int, nargs="+", default=[3, 5, 7])
     parser.add_argument("--gauges", nargs="+", default=["ssmtool", "normal-form"])
-    parser.add_argument("--rows", nargs="+", default=["hb", "sn", "qo", "tinf", "cascade", "mle"])
+    parser.add_argument("--rows", nargs="+", default=["hb", "sn", "qo", "tinf", "cascade", "mle", "sb"])
     parser.add_argument("--forcing", type=int, nargs="+", default=[0],
                         help="non-autonomous orders k (eps q^k terms; k <= order - 1 is run)")
     parser.add_argument("--qo-eps", type=float, nargs="+", default=None,
@@ -250,7 +294,7 @@ def main(argv=None):
                     _dump(args.json, results, {}, timing)
     full = full_rows(args.problem) if args.full else {}
     columns = list(results)
-    quantities = [q for q in ("hb", "sn", "qo", "turning_points", "Omega_homo", "eps_crit", "cascade", "mle")
+    quantities = [q for q in ("hb", "sn", "qo", "turning_points", "Omega_homo", "eps_crit", "cascade", "mle", "sb")
                   if any(q in r for r in results.values())]
     print("| quantity | paper | full system | " + " | ".join(columns) + " |")
     print("|---" * (len(columns) + 3) + "|")
