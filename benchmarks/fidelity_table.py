@@ -17,6 +17,13 @@ Two-dof rows (``--problem two-dof``, all computed):
   10 / 20 / 22 of each);
 * ``tinf``: at eps = 0.03, Omega where the cycles from HB1 reach T = 5000 (Omega_homo, paper
   0.9963) and the smallest eps of the T = 5000 family (eps_crit, paper 0.0232);
+* ``curves``: the paper's way of counting the FRC-QO's PD / SN at eps = 0.005 and 0.0135 (its
+  PD and SN curves of tori are started from the eps = 0.01 points only, Fig. po2PD_x1): every
+  PD / SN point of the eps = 0.01 FRC-QO is continued in ``(Omega, eps)`` over eps in
+  [1e-4, 0.03] (``pd_curves`` / ``sn_curves``) and the curves' crossings of each level are
+  counted (``level_crossings``, repeats closer than 1e-5 merged), next to how many of them are
+  PD / SN points of that level's one-parameter FRC-QO from HB1 (within 1e-4) and how many
+  points that branch has;
 * ``cascade``: the two PDs of the period-2 branch from the FRC-QO's PD nearest Omega = 1.0005
   (paper: about 1.0025 and 1.003);
 * ``mle``: the maximum Lyapunov exponent at Omega = 1.0027, eps = 0.01 (paper 0.001), from the
@@ -149,18 +156,22 @@ def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0):
     if problem == "shell":
         qo_eps = (0.03,)
         qo_options = {"outputs": ("z_out1",)}
-    qo_runs = {}  # eps -> (study, FRC-QO branch): the cascade row starts from the eps = 0.01 run
+    qo_runs = {}  # eps -> (study, FRC-QO, its first pass): the cascade and curves rows start from eps = 0.01
     if "qo" in rows:
         counts = []
         for eps in qo_eps:
             s = _study()
             run, hb = _po_through_the_hopf_points(s, rom, window, eps)
             qo = frc_qo(s, rom, run, hb=hb, **qo_options)
-            qo_runs[eps] = (s, qo)
             first = _first_pass(qo, [p.params["Omega"] for p in s.load(run).special("HB")])
+            qo_runs[eps] = (s, qo, first)
             counts.append((eps, sum(p.kind == "PD" for p in first), sum(p.kind == "SN" for p in first)))
             out.setdefault("turning_points", []).append((eps, _turning_points(qo)))
         out["qo"] = counts
+    if "curves" in rows and problem == "two-dof":
+        if 0.01 not in qo_runs:
+            raise SystemExit("the curves row starts from the qo row's eps = 0.01 FRC-QO: pass --rows qo curves")
+        out["curves"] = _curve_crossings(rom, qo_runs, [e for e in qo_eps if e != 0.01])
     if "mle" in rows and problem != "two-dof":
         out["mle"] = _mle(problem, rom)
     if "sb" in rows and problem == "beam":
@@ -169,7 +180,7 @@ def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0):
         return out
     if "cascade" in rows:
         if 0.01 in qo_runs:
-            s, qo = qo_runs[0.01]
+            s, qo, _ = qo_runs[0.01]
         else:
             s = _study()
             run, hb = _po_through_the_hopf_points(s, rom, window)
@@ -214,6 +225,27 @@ def _mle(problem, rom):
     return lyapunov_spectrum(rom.cartesian, x, p, t_total=1000.0, dt=1.0, rtol=1e-8, atol=1e-10).maximum
 
 
+def _curve_crossings(rom, qo_runs, levels):
+    """``{kind: [(level, crossings, of them on the level's FRC-QO, that FRC-QO's points)]}``.
+
+    The PD / SN curves through every such point of the eps = 0.01 FRC-QO (the paper's curves)
+    cut at each level, against the one-parameter FRC-QO run at that level (``qo_runs``).
+    """
+    from contcore_recipes.curves import bifurcation_curves, level_crossings
+    study, qo, _ = qo_runs[0.01]
+    out = {}
+    for kind in ("PD", "SN"):
+        curves = [study.load(n) for n in bifurcation_curves(study, rom, qo.name, kind, eps_range=(1e-4, 0.03))]
+        rows = []
+        for level in levels:
+            cut = distinct(np.concatenate([level_crossings(c, level) for c in curves]), tol=1e-5)
+            points = np.array([p.params["Omega"] for p in qo_runs[level][2] if p.kind == kind])
+            on = int(sum(points.size and np.min(np.abs(points - w)) < 1e-4 for w in cut))
+            rows.append((level, int(cut.size), on, int(points.size)))
+        out[kind] = rows
+    return out
+
+
 def _isola_merges(rom):
     """``({"SBA": [(Omega, eps)], "SBB": [...]}, extrema)`` of the beam's isola fold curves.
 
@@ -256,6 +288,9 @@ def _fmt(value):
         return " / ".join(f"{n}" for _, n in value)
     if isinstance(value, list) and value and isinstance(value[0], tuple):
         return " / ".join(f"{pd} PD, {sn} SN" for _, pd, sn in value)
+    if isinstance(value, dict) and all(isinstance(v, list) and v and len(v[0]) == 4 for v in value.values()):
+        return "; ".join(f"{kind} at {lev:g}: {n} crossings, {on} on the FRC-QO (of its {m})"
+                         for kind, found in value.items() for lev, n, on, m in found)
     if isinstance(value, dict):
         return "; ".join(f"{name} " + (", ".join(f"{e:.7f} (Omega {w:.6f})" for w, e in found) or "none")
                          for name, found in value.items())
@@ -271,7 +306,7 @@ def main(argv=None):
     parser.add_argument("--problem", default="two-dof", choices=("two-dof", "beam", "shell"))
     parser.add_argument("--orders", type=int, nargs="+", default=[3, 5, 7])
     parser.add_argument("--gauges", nargs="+", default=["ssmtool", "normal-form"])
-    parser.add_argument("--rows", nargs="+", default=["hb", "sn", "qo", "tinf", "cascade", "mle", "sb"])
+    parser.add_argument("--rows", nargs="+", default=["hb", "sn", "qo", "curves", "tinf", "cascade", "mle", "sb"])
     parser.add_argument("--forcing", type=int, nargs="+", default=[0],
                         help="non-autonomous orders k (eps q^k terms; k <= order - 1 is run)")
     parser.add_argument("--qo-eps", type=float, nargs="+", default=None,
@@ -294,7 +329,7 @@ def main(argv=None):
                     _dump(args.json, results, {}, timing)
     full = full_rows(args.problem) if args.full else {}
     columns = list(results)
-    quantities = [q for q in ("hb", "sn", "qo", "turning_points", "Omega_homo", "eps_crit", "cascade", "mle", "sb")
+    quantities = [q for q in ("hb", "sn", "qo", "turning_points", "curves", "Omega_homo", "eps_crit", "cascade", "mle", "sb")
                   if any(q in r for r in results.values())]
     print("| quantity | paper | full system | " + " | ".join(columns) + " |")
     print("|---" * (len(columns) + 3) + "|")
