@@ -20,7 +20,9 @@ Two-dof rows (``--problem two-dof``, all computed):
 * ``curves``: the paper's way of counting the FRC-QO's PD / SN at eps = 0.005 and 0.0135 (its
   PD and SN curves of tori are started from the eps = 0.01 points only, Fig. po2PD_x1): every
   PD / SN point of the eps = 0.01 FRC-QO is continued in ``(Omega, eps)`` over eps in
-  [1e-4, 0.03] (``pd_curves`` / ``sn_curves``) and the curves' crossings of each level are
+  ``--curve-eps`` (default the paper's [1e-4, 0.03]; a narrower window around the levels is
+  cheaper, but a curve that leaves it and comes back is cut there) with ``pd_curves`` /
+  ``sn_curves``, and the curves' crossings of each level are
   counted (``level_crossings``, repeats closer than 1e-5 merged), next to how many of them are
   PD / SN points of that level's one-parameter FRC-QO from HB1 (within 1e-4) and how many
   points that branch has;
@@ -140,9 +142,10 @@ def _po_through_the_hopf_points(study, rom, window, eps=None):
     return po.name, int(np.argmin(hbs))
 
 
-def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0):
+def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0, curve_eps=(1e-4, 0.03)):
     """``{quantity: value}`` of the reduced model at one order, gauge and non-autonomous order
-    ``forcing_order`` (the ``eps q^k`` terms, ``k <= order - 1``; FRC-QO at ``qo_eps``)."""
+    ``forcing_order`` (the ``eps q^k`` terms, ``k <= order - 1``; FRC-QO at ``qo_eps``; the
+    curves of the ``curves`` row over ``eps in curve_eps``)."""
     out = {}
     system, window = _build(problem, 0.01)
     rom = reduce(system, master=(0, 1), order=order, resonance=(1, 2), gauge=gauge, forcing_order=forcing_order)
@@ -171,7 +174,7 @@ def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0):
     if "curves" in rows and problem == "two-dof":
         if 0.01 not in qo_runs:
             raise SystemExit("the curves row starts from the qo row's eps = 0.01 FRC-QO: pass --rows qo curves")
-        out["curves"] = _curve_crossings(rom, qo_runs, [e for e in qo_eps if e != 0.01])
+        out["curves"] = _curve_crossings(rom, qo_runs, [e for e in qo_eps if e != 0.01], curve_eps)
     if "mle" in rows and problem != "two-dof":
         out["mle"] = _mle(problem, rom)
     if "sb" in rows and problem == "beam":
@@ -225,7 +228,7 @@ def _mle(problem, rom):
     return lyapunov_spectrum(rom.cartesian, x, p, t_total=1000.0, dt=1.0, rtol=1e-8, atol=1e-10).maximum
 
 
-def _curve_crossings(rom, qo_runs, levels):
+def _curve_crossings(rom, qo_runs, levels, eps_range):
     """``{kind: [(level, crossings, of them on the level's FRC-QO, that FRC-QO's points)]}``.
 
     The PD / SN curves through every such point of the eps = 0.01 FRC-QO (the paper's curves)
@@ -235,7 +238,7 @@ def _curve_crossings(rom, qo_runs, levels):
     study, qo, _ = qo_runs[0.01]
     out = {}
     for kind in ("PD", "SN"):
-        curves = [study.load(n) for n in bifurcation_curves(study, rom, qo.name, kind, eps_range=(1e-4, 0.03))]
+        curves = [study.load(n) for n in bifurcation_curves(study, rom, qo.name, kind, eps_range=eps_range)]
         rows = []
         for level in levels:
             cut = distinct(np.concatenate([level_crossings(c, level) for c in curves]), tol=1e-5)
@@ -311,6 +314,8 @@ def main(argv=None):
                         help="non-autonomous orders k (eps q^k terms; k <= order - 1 is run)")
     parser.add_argument("--qo-eps", type=float, nargs="+", default=None,
                         help="eps levels of the qo row (two-dof default 0.005 0.01 0.0135, beam 0.01)")
+    parser.add_argument("--curve-eps", type=float, nargs=2, default=(1e-4, 0.03),
+                        help="eps window of the curves row's PD / SN curves (default the paper's)")
     parser.add_argument("--full", action="store_true", help="also the full system's FRC-PO (forced collocation)")
     parser.add_argument("--json", default=None, help="write the values here as well")
     args = parser.parse_args(argv)
@@ -322,7 +327,7 @@ def main(argv=None):
             for k in (k for k in args.forcing if k <= order - 1):
                 column = f"{gauge} O({order}) k={k}"
                 t0 = time.perf_counter()
-                results[column] = rom_rows(args.problem, order, gauge, set(args.rows), qo_eps, k)
+                results[column] = rom_rows(args.problem, order, gauge, set(args.rows), qo_eps, k, tuple(args.curve_eps))
                 timing[column] = time.perf_counter() - t0
                 print(f"# {column} done in {timing[column]:.0f} s: {results[column]}", file=sys.stderr, flush=True)
                 if args.json:  # after every column, so an interrupted run keeps what it has
