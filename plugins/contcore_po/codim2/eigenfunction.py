@@ -1,6 +1,6 @@
 r"""The Floquet eigenfunction of a collocated cycle as extra unknowns and equations.
 
-For the orbit ``v = (x, [T], p)`` of a :class:`~contcore_coll.segment.CollocationSegment`
+For the orbit ``v = (x, [T], p)`` of a :class:`~contcore_po.collocation.segment.CollocationSegment`
 with collocation residual ``r(v)``, the eigenfunction ``w`` (values at the ``N`` base points)
 and, for the fold of an autonomous cycle, the period component ``beta`` solve the
 linearised collocation problem
@@ -37,7 +37,7 @@ import scipy.sparse.linalg as spla
 from attrs import field, frozen
 
 from contcore.errors import ConvergenceError
-from contcore_coll.segment import CollocationSegment
+from contcore_po.collocation.segment import CollocationSegment
 from contcore_po.phase_condition import PhaseCondition
 
 
@@ -129,14 +129,24 @@ class EigenfunctionEquations:
             mesh.basis.values[None, :, None, :, None] * a[:, :, :, None, :]
         )
         vx = vx.reshape(mesh.ntst, mesh.ncol, dim, (mesh.ncol + 1) * dim)
-        base = self.collocation(v, w, beta)
+        # the (T, p) columns: only the node terms T f_x w + beta f depend on them (the w' part
+        # does not), differenced at the nodes without assembling r_v again
+        def node_terms(u):
+            _, period_u, p_u = seg.split(u)
+            t_u = period_u * mesh.node_times.ravel()
+            terms = period_u * np.einsum("dem,em->dm", np.asarray(seg.field.jacobian_x(xm, p_u, t_u)), wm)
+            if self.with_period:
+                terms = terms + beta * np.asarray(seg.field.rhs(xm, p_u, t_u))
+            return terms.T.reshape(mesh.ntst, mesh.ncol, dim)
+
+        base = node_terms(v)
         tail = []
         for j in range(seg.n_states, seg.n_unknowns):
             step = 1e-7 * max(1.0, abs(v[j]))
             shifted = v.copy()
             shifted[j] += step
-            tail.append((self.collocation(shifted, w, beta) - base) / step)
-        tail = np.stack(tail, axis=1).reshape(mesh.ntst, mesh.ncol, dim, -1)
+            tail.append(-mesh.h[:, None, None] * (node_terms(shifted) - base) / step)
+        tail = np.stack(tail, axis=-1)
         data = np.concatenate([vx, tail], axis=3).ravel()
         return sp.csr_matrix((data, self.pattern.indices, self.pattern.indptr), shape=self.pattern.shape)
 
@@ -173,10 +183,16 @@ class EigenfunctionEquations:
         try:
             lu = spla.splu(op)
         except RuntimeError:
-            raise ConvergenceError(
-                "the linearised collocation operator is exactly singular in more than one "
-                "direction at this point; start the curve from a nearby point"
-            ) from None
+            # a point located to rounding can make a pivot exactly zero: inverse iteration
+            # with a shift of the order of rounding converges to the same null vector
+            shift = 1e-14 * float(abs(op).max())
+            try:
+                lu = spla.splu(sp.csc_matrix(op + shift * sp.eye(op.shape[0], format="csc")))
+            except RuntimeError:
+                raise ConvergenceError(
+                    "the linearised collocation operator is exactly singular in more than one "
+                    "direction at this point; start the curve from a nearby point"
+                ) from None
         y = np.random.default_rng(2024).standard_normal(op.shape[0])
         for _ in range(3):
             y = lu.solve(y)

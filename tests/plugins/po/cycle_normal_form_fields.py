@@ -12,6 +12,10 @@
   w |w|^4``: Neimark-Sacker at ``alpha = 0`` with ``theta = 2 pi omega`` and ``d = 4 pi beta``
   (``z -> e^{i theta} z (1 + 4 pi beta |z|^2)`` for ``|q| = 1``); blocks ``z' = (beta + 0.3) z``
   and ``u' = (beta - 0.2) u + 0.3 J u``.
+* ``FLIP_PAIR`` and ``FOLD_PAIR``: the unit cycle carrying a Jordan pair
+  ``eta' = [[alpha, 1], [beta, alpha]] eta - (eta_1^3, 0)``, on a Möbius band (the 1:2
+  resonance where a PD curve meets an NS curve) or untwisted (the 1:1 resonance that ends an
+  NS curve).
 * ``transformed(f)``: ``f`` in coordinates ``x = y + Q(y)`` with ``Q`` quadratic in the
   transverse coordinates (``DQ = 0`` on the cycle): the normal-form coefficients are unchanged.
 """
@@ -124,3 +128,64 @@ def _cusp(x, p):
 #: circle at ``nu = 0.12``)
 CUSP = VectorField(dim=5, parameters=("mu", "nu"), f=_cusp, dfdx=complex_step_jacobian(_cusp),
                    name="cusp of cycles")
+
+
+def _jordan_pair(x, p, twisted):
+    """The unit cycle carrying ``eta' = [[alpha, 1], [beta, alpha]] eta - (eta_1^3, 0)``, twisted
+    into a Möbius band (``w = R(theta / 2) eta``) or not (``w = eta``)."""
+    alpha, beta = p
+    r2 = x[0] ** 2 + x[1] ** 2
+    if twisted:
+        th = np.arctan2(x[1], x[0])
+        c, s = np.cos(th / 2), np.sin(th / 2)
+    else:
+        c, s = 1.0 + 0.0 * x[0], 0.0 * x[0]
+    e1, e2 = c * x[2] + s * x[3], -s * x[2] + c * x[3]
+    g1, g2 = alpha * e1 + e2 - e1 ** 3, beta * e1 + alpha * e2
+    turn = 0.5 if twisted else 0.0
+    return np.array([x[0] * (1 - r2) - x[1], x[1] * (1 - r2) + x[0],
+                     -turn * x[3] + c * g1 - s * g2, turn * x[2] + s * g1 + c * g2])
+
+
+#: ``eta' = A eta``, ``A = [[alpha, 1], [beta, alpha]]`` (eigenvalues ``alpha +- sqrt(beta)``) on
+#: a Möbius band: the multipliers ``-exp(2 pi (alpha +- sqrt(beta)))``; PD curve ``beta = alpha^2``
+#: (one eigenvalue 0, the other ``2 alpha``), meeting the NS curve ``alpha = 0, beta < 0`` at the
+#: 1:2 resonance (a Jordan block at -1) at the origin
+FLIP_PAIR = VectorField(dim=4, parameters=("alpha", "beta"), f=lambda x, p: _jordan_pair(x, p, True),
+                        name="Jordan pair on a Möbius band")
+#: the same block untwisted: the multipliers ``exp(2 pi (alpha +- sqrt(beta)))``; NS curve
+#: ``alpha = 0, beta < 0`` with ``theta = 2 pi sqrt(-beta)``, ending at the 1:1 resonance (a
+#: Jordan block at +1) at the origin, where ``theta`` passes through 0
+FOLD_PAIR = VectorField(dim=4, parameters=("alpha", "beta"), f=lambda x, p: _jordan_pair(x, p, False),
+                        name="Jordan pair beside a cycle")
+
+
+def _flip_block(x, rate):
+    """``w' = J w / 2 + R(theta / 2) diag(rate, -1) R(-theta / 2) w`` on the unit cycle of ``x[:2]``
+    (``theta' = 1``; ``eta = R(-theta / 2) w`` obeys ``eta' = diag(rate, -1) eta``): a multiplier
+    ``-exp(2 pi rate)``.  The conjugated matrix is ``(rate - 1) / 2 I + (rate + 1) / 2
+    [[cos theta, sin theta], [sin theta, -cos theta]]``, analytic in ``x`` (complex steps apply)."""
+    r = np.sqrt(x[0] ** 2 + x[1] ** 2)
+    cos, sin = x[0] / r, x[1] / r
+    w1, w2 = x[-2], x[-1]
+    mean, half = 0.5 * (rate - 1.0), 0.5 * (rate + 1.0)
+    return [-0.5 * w2 + mean * w1 + half * (cos * w1 + sin * w2),
+            0.5 * w1 + mean * w2 + half * (sin * w1 - cos * w2)]
+
+
+def _cusp_flip(x, p):
+    return np.concatenate([_cusp(x[:5], p), _flip_block(x, p[1] - 0.3)])
+
+
+def _rotating_flip(x, p):
+    return np.concatenate([_rotating(x[:7], p), _flip_block(x, p[1] + 0.1)])
+
+
+#: ``CUSP`` with a twisted block of multiplier ``-exp(2 pi (nu - 0.3))``: fold-flip (LPPD) on its
+#: LPC curve at ``nu = 0.3`` (``sigma = +- sqrt(0.1)``)
+CUSP_FLIP = VectorField(dim=7, parameters=("mu", "nu"), f=_cusp_flip, dfdx=complex_step_jacobian(_cusp_flip),
+                        name="cusp of cycles with a flip block")
+#: ``ROTATING`` with a twisted block of multiplier ``-exp(2 pi (beta + 0.1))``: flip-NS (PDNS) on its
+#: NS curve at ``beta = -0.1``
+ROTATING_FLIP = VectorField(dim=9, parameters=("alpha", "beta"), f=_rotating_flip,
+                            dfdx=complex_step_jacobian(_rotating_flip), name="rotating block with a flip block")
