@@ -104,3 +104,38 @@ def test_unknown_settings_are_refused(circle):
     study, pm, _ = circle
     with pytest.raises(ProblemSpecError, match=r"unknown setting\(s\) \['hmaxx'\]"):
         study.continue_from("circle", 1, hmaxx=0.1, plugins=pm)
+
+
+@pytest.mark.parametrize("how", ["continue_from", "resume"])
+def test_the_start_of_a_backward_run_continues_backward(tmp_path, how):
+    """A run in direction -1 only saves its start with the forward tangent: continued (or resumed)
+    from that label it goes the way the run went, to the same end (y = -1.5 on x^2 + y^2 = 4)."""
+    pm = get_plugin_manager(load_entry_points=False, plugins=[Fake()])
+    study = Study(tmp_path / "s")
+    run = study.run("down", _circle(np.sqrt(4 - 1.5 ** 2), 1.5, 2.0), ["y"], bounds={"y": (-1.5, 1.9)},
+                    settings=Settings(h0=0.1, hmax=0.2, directions=(-1,)))
+    start, end = run.special_points
+    assert start.params["y"] == 1.5 and end.params["y"] == pytest.approx(-1.5)
+    if how == "resume":
+        new = study.resume("down", start.label, plugins=pm)
+    else:
+        new = study.continue_from("down", start.label, switch=False, plugins=pm)
+    assert new.n_points == run.n_points
+    np.testing.assert_allclose(new.columns["y"], run.columns["y"], atol=1e-12)
+
+
+@pytest.mark.parametrize("direction", [1, -1])
+def test_a_start_outside_its_bound_by_rounding_is_on_it(direction):
+    """A run's end located on a bound lies within the event tolerance of it, possibly outside
+    (T = 220.00000000000003 on T <= 220, Omega = 39.19999999993646 on Omega >= 39.2); resumed from
+    there, it leaves the window at once (+1) or runs inside it with no second EP at its start (-1)."""
+    from contcore import continuation
+
+    y0 = 1.9 + 0.5e-9 * 1.9  # outside by half the event tolerance (1e-9, relative)
+    run = continuation(_circle(np.sqrt(4 - y0 ** 2), y0, 2.0), ["y"], bounds={"y": (-1.5, 1.9)},
+                       settings=Settings(h0=0.1, hmax=0.2, directions=(direction,)))
+    kinds = [p.kind for p in run.special_points]
+    if direction == 1:
+        assert run.n_points == 1 and run.ends == ("bound",) and "leaves the parameter bounds" in run.message
+    else:
+        assert kinds == ["EP", "EP"] and run.special_points[-1].params["y"] == pytest.approx(-1.5)
