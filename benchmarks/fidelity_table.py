@@ -17,6 +17,15 @@ Two-dof rows (``--problem two-dof``, all computed):
   10 / 20 / 22 of each);
 * ``tinf``: at eps = 0.03, Omega where the cycles from HB1 reach T = 5000 (Omega_homo, paper
   0.9963) and the smallest eps of the T = 5000 family (eps_crit, paper 0.0232);
+* ``curves``: the paper's way of counting the FRC-QO's PD / SN at eps = 0.005 and 0.0135 (its
+  PD and SN curves of tori are started from the eps = 0.01 points only, Fig. po2PD_x1): every
+  PD / SN point of the eps = 0.01 FRC-QO is continued in ``(Omega, eps)`` over eps in
+  ``--curve-eps`` (default the paper's [1e-4, 0.03]; a narrower window around the levels is
+  cheaper, but a curve that leaves it and comes back is cut there) with ``pd_curves`` /
+  ``sn_curves``, and the curves' crossings of each level are
+  counted (``level_crossings``, repeats closer than 1e-5 merged), next to how many of them are
+  PD / SN points of that level's one-parameter FRC-QO from HB1 (within 1e-4) and how many
+  points that branch has;
 * ``cascade``: the two PDs of the period-2 branch from the FRC-QO's PD nearest Omega = 1.0005
   (paper: about 1.0025 and 1.003);
 * ``mle``: the maximum Lyapunov exponent at Omega = 1.0027, eps = 0.01 (paper 0.001), from the
@@ -26,8 +35,12 @@ Beam rows (``--problem beam``; the gauges coincide on the beam because its 1:2 r
 detuned by 1.3e-4, above ``EXACT_RESONANCE_TOL``): ``hb``, ``sn`` (FRC-PO over [39.2, 39.7]),
 ``qo`` (PD/SN counts of the FRC-QO, ``amplitude=3e-3, collapse=4e-3``, at ``--qo-eps``, default
 0.01; with the ``Omega`` turning points counted from the stored points, independently of the SN
-test) and ``mle`` (the two strange attractors at Omega = 39.4745 / 39.4834 from the basin starts
-of ``contcore_beam.coexisting_attractors``, 5000 time units after 3000; paper 0.0038 / 0.0041).
+test), ``mle`` (the two strange attractors at Omega = 39.4745 / 39.4834 from the basin starts
+of ``contcore_beam.coexisting_attractors``, 5000 time units after 3000; paper 0.0038 / 0.0041)
+and ``sb`` (eps_SBA / eps_SBB: the local minima of eps in (0.01, 0.011) along the fold curves of
+tori through SN1 of Isola1 and SN7 of Isola2, the kernel's EX events, as in
+``examples/fig_isolapo2SN_3D.py``; the isolas are the branches through the stable cycles E and F
+at eps = 0.01; paper: figure only, between its levels 0.01 and 0.011).
 
 Shell rows (``--problem shell``, eps = 0.03, gauges coincide, detuning 1.1e-3): ``hb``, ``sn``
 (FRC-PO over [144, 153]), ``qo`` (PD/SN counts of the FRC-QO from HB1 up to its first approach
@@ -59,6 +72,7 @@ import numpy as np  # noqa: E402
 from contcore import Study  # noqa: E402
 from contcore_recipes import frc_po, frc_qo, period_doubling_cascade  # noqa: E402
 from contcore_recipes.full_system import frc_po_full  # noqa: E402
+from contcore_recipes.isola_folds import distinct  # noqa: E402
 from contcore_recipes.homoclinic import (TINF_ADAPTATION, critical_eps, frc_po_from_above,  # noqa: E402
                                          large_period_cycles, tinf_curve)
 from contcore_ssm import reduce  # noqa: E402
@@ -68,10 +82,15 @@ PAPER = {
                 "qo": "10 / 20 / 22 PD and SN (O(7))", "Omega_homo": "0.9963", "eps_crit": "0.0232",
                 "cascade": "~1.0025, ~1.003", "mle": "0.001"},
     "beam": {"hb": "two (figure: in [39.44, 39.52])", "sn": "four (figure only)", "qo": "20 PD, 20 SN",
-             "mle": "0.0038, 0.0041"},
+             "mle": "0.0038, 0.0041", "sb": "figure only (in (0.01, 0.011))"},
     "shell": {"hb": "two (figure)", "sn": "four (figure)", "qo": "12 PD, 6 SN", "mle": "0.0534"},
 }
 QO_EPS = (0.005, 0.01, 0.0135)
+# the beam's isola fold curves: Omega windows of Isola1 / Isola2 and of the isola runs
+# (examples/fig_isolapo2SN_3D.py), and the eps interval the paper samples eps_SB in
+ISOLA_CURVE_WINDOWS = ((39.47, 39.476), (39.482, 39.486))
+ISOLA_WINDOW = (39.46, 39.50)
+SB_RANGE = (0.01, 0.011)
 
 
 def _study():
@@ -123,9 +142,10 @@ def _po_through_the_hopf_points(study, rom, window, eps=None):
     return po.name, int(np.argmin(hbs))
 
 
-def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0):
+def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0, curve_eps=(1e-4, 0.03)):
     """``{quantity: value}`` of the reduced model at one order, gauge and non-autonomous order
-    ``forcing_order`` (the ``eps q^k`` terms, ``k <= order - 1``; FRC-QO at ``qo_eps``)."""
+    ``forcing_order`` (the ``eps q^k`` terms, ``k <= order - 1``; FRC-QO at ``qo_eps``; the
+    curves of the ``curves`` row over ``eps in curve_eps``)."""
     out = {}
     system, window = _build(problem, 0.01)
     rom = reduce(system, master=(0, 1), order=order, resonance=(1, 2), gauge=gauge, forcing_order=forcing_order)
@@ -139,6 +159,7 @@ def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0):
     if problem == "shell":
         qo_eps = (0.03,)
         qo_options = {"outputs": ("z_out1",)}
+    qo_runs = {}  # eps -> (study, FRC-QO, its first pass): the cascade and curves rows start from eps = 0.01
     if "qo" in rows:
         counts = []
         for eps in qo_eps:
@@ -146,21 +167,32 @@ def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0):
             run, hb = _po_through_the_hopf_points(s, rom, window, eps)
             qo = frc_qo(s, rom, run, hb=hb, **qo_options)
             first = _first_pass(qo, [p.params["Omega"] for p in s.load(run).special("HB")])
+            qo_runs[eps] = (s, qo, first)
             counts.append((eps, sum(p.kind == "PD" for p in first), sum(p.kind == "SN" for p in first)))
             out.setdefault("turning_points", []).append((eps, _turning_points(qo)))
         out["qo"] = counts
+    if "curves" in rows and problem == "two-dof":
+        if 0.01 not in qo_runs:
+            raise SystemExit("the curves row starts from the qo row's eps = 0.01 FRC-QO: pass --rows qo curves")
+        out["curves"] = _curve_crossings(rom, qo_runs, [e for e in qo_eps if e != 0.01], curve_eps)
     if "mle" in rows and problem != "two-dof":
         out["mle"] = _mle(problem, rom)
+    if "sb" in rows and problem == "beam":
+        out["sb"], out["sb_extrema"] = _isola_merges(rom)
     if problem != "two-dof":
         return out
     if "cascade" in rows:
-        s = _study()
-        run, hb = _po_through_the_hopf_points(s, rom, window)
-        qo = frc_qo(s, rom, run, hb=hb)
+        if 0.01 in qo_runs:
+            s, qo, _ = qo_runs[0.01]
+        else:
+            s = _study()
+            run, hb = _po_through_the_hopf_points(s, rom, window)
+            qo = frc_qo(s, rom, run, hb=hb)
         pds = qo.special("PD")
         start = min(pds, key=lambda p: abs(p.params["Omega"] - 1.0005))
-        runs = period_doubling_cascade(s, rom, "frc_qo", start.label, depth=1)
-        out["cascade"] = (start.params["Omega"], _omegas(s.load(runs[0]), ("PD",)))
+        runs = period_doubling_cascade(s, rom, qo.name, start.label, depth=1)
+        # the period-2 branch is run both ways from its start: each PD is found twice
+        out["cascade"] = (start.params["Omega"], distinct(_omegas(s.load(runs[0]), ("PD",)), tol=1e-8).tolist())
     if "tinf" in rows:
         rom03 = reduce(_build(problem, 0.03)[0], master=(0, 1), order=order, resonance=(1, 2), gauge=gauge,
                        forcing_order=forcing_order)
@@ -196,6 +228,50 @@ def _mle(problem, rom):
     return lyapunov_spectrum(rom.cartesian, x, p, t_total=1000.0, dt=1.0, rtol=1e-8, atol=1e-10).maximum
 
 
+def _curve_crossings(rom, qo_runs, levels, eps_range):
+    """``{kind: [(level, crossings, of them on the level's FRC-QO, that FRC-QO's points)]}``.
+
+    The PD / SN curves through every such point of the eps = 0.01 FRC-QO (the paper's curves)
+    cut at each level, against the one-parameter FRC-QO run at that level (``qo_runs``).
+    """
+    from contcore_recipes.curves import bifurcation_curves, level_crossings
+    study, qo, _ = qo_runs[0.01]
+    out = {}
+    for kind in ("PD", "SN"):
+        curves = [study.load(n) for n in bifurcation_curves(study, rom, qo.name, kind, eps_range=eps_range)]
+        rows = []
+        for level in levels:
+            cut = distinct(np.concatenate([level_crossings(c, level) for c in curves]), tol=1e-5)
+            points = np.array([p.params["Omega"] for p in qo_runs[level][2] if p.kind == kind])
+            on = int(sum(points.size and np.min(np.abs(points - w)) < 1e-4 for w in cut))
+            rows.append((level, int(cut.size), on, int(points.size)))
+        out[kind] = rows
+    return out
+
+
+def _isola_merges(rom):
+    """``({"SBA": [(Omega, eps)], "SBB": [...]}, extrema)`` of the beam's isola fold curves.
+
+    Each isola is continued from the stable cycle E (F) of ``rom`` at eps = 0.01, its first SN
+    is continued in ``(Omega, eps)`` (:func:`contcore_recipes.isola_folds.isola_fold_study`,
+    800 steps of at most 5 each way) and the curve's local minima of eps inside ``SB_RANGE``
+    are the simple bifurcations where two isolas merge; ``extrema`` lists every EX point of
+    the two curves.
+    """
+    import attrs
+    from contcore_beam.coexisting_attractors import EPS, OMEGA_E, OMEGA_F, attractor_start
+    from contcore_recipes.isola_folds import FOLD_CURVE_SETTINGS, eps_extrema, eps_minima, isola_fold_study
+    study = _study()
+    starts = [(w, attractor_start(w, "quasi-periodic"), window)
+              for w, window in zip((OMEGA_E, OMEGA_F), ISOLA_CURVE_WINDOWS)]
+    found = isola_fold_study(study, rom, starts, eps=EPS, isola_window=ISOLA_WINDOW, eps_range=(1e-4, 0.015),
+                             curve_settings=attrs.evolve(FOLD_CURVE_SETTINGS, hmax=5.0, max_steps=800))
+    curves = [study.load(item["curve"]) for item in found]
+    merges = {name: [(w, e) for w, e in eps_minima(c) if SB_RANGE[0] < e < SB_RANGE[1]]
+              for name, c in zip(("SBA", "SBB"), curves)}
+    return merges, {name: eps_extrema(c) for name, c in zip(("SBA", "SBB"), curves)}
+
+
 def full_rows(problem):
     """``{"hb": NS points, "sn": folds}`` of the full system's FRC-PO at eps = 0.01."""
     system, window = _build(problem, 0.01)
@@ -215,6 +291,12 @@ def _fmt(value):
         return " / ".join(f"{n}" for _, n in value)
     if isinstance(value, list) and value and isinstance(value[0], tuple):
         return " / ".join(f"{pd} PD, {sn} SN" for _, pd, sn in value)
+    if isinstance(value, dict) and all(isinstance(v, list) and v and len(v[0]) == 4 for v in value.values()):
+        return "; ".join(f"{kind} at {lev:g}: {n} crossings, {on} on the FRC-QO (of its {m})"
+                         for kind, found in value.items() for lev, n, on, m in found)
+    if isinstance(value, dict):
+        return "; ".join(f"{name} " + (", ".join(f"{e:.7f} (Omega {w:.6f})" for w, e in found) or "none")
+                         for name, found in value.items())
     if isinstance(value, tuple):
         return f"from {value[0]:.6f}: " + ", ".join(f"{w:.6f}" for w in value[1])
     if isinstance(value, list):
@@ -227,11 +309,13 @@ def main(argv=None):
     parser.add_argument("--problem", default="two-dof", choices=("two-dof", "beam", "shell"))
     parser.add_argument("--orders", type=int, nargs="+", default=[3, 5, 7])
     parser.add_argument("--gauges", nargs="+", default=["ssmtool", "normal-form"])
-    parser.add_argument("--rows", nargs="+", default=["hb", "sn", "qo", "tinf", "cascade", "mle"])
+    parser.add_argument("--rows", nargs="+", default=["hb", "sn", "qo", "curves", "tinf", "cascade", "mle", "sb"])
     parser.add_argument("--forcing", type=int, nargs="+", default=[0],
                         help="non-autonomous orders k (eps q^k terms; k <= order - 1 is run)")
     parser.add_argument("--qo-eps", type=float, nargs="+", default=None,
                         help="eps levels of the qo row (two-dof default 0.005 0.01 0.0135, beam 0.01)")
+    parser.add_argument("--curve-eps", type=float, nargs=2, default=(1e-4, 0.03),
+                        help="eps window of the curves row's PD / SN curves (default the paper's)")
     parser.add_argument("--full", action="store_true", help="also the full system's FRC-PO (forced collocation)")
     parser.add_argument("--json", default=None, help="write the values here as well")
     args = parser.parse_args(argv)
@@ -243,14 +327,14 @@ def main(argv=None):
             for k in (k for k in args.forcing if k <= order - 1):
                 column = f"{gauge} O({order}) k={k}"
                 t0 = time.perf_counter()
-                results[column] = rom_rows(args.problem, order, gauge, set(args.rows), qo_eps, k)
+                results[column] = rom_rows(args.problem, order, gauge, set(args.rows), qo_eps, k, tuple(args.curve_eps))
                 timing[column] = time.perf_counter() - t0
                 print(f"# {column} done in {timing[column]:.0f} s: {results[column]}", file=sys.stderr, flush=True)
                 if args.json:  # after every column, so an interrupted run keeps what it has
                     _dump(args.json, results, {}, timing)
     full = full_rows(args.problem) if args.full else {}
     columns = list(results)
-    quantities = [q for q in ("hb", "sn", "qo", "turning_points", "Omega_homo", "eps_crit", "cascade", "mle")
+    quantities = [q for q in ("hb", "sn", "qo", "turning_points", "curves", "Omega_homo", "eps_crit", "cascade", "mle", "sb")
                   if any(q in r for r in results.values())]
     print("| quantity | paper | full system | " + " | ".join(columns) + " |")
     print("|---" * (len(columns) + 3) + "|")
