@@ -26,8 +26,10 @@ def contcore_register_toolboxes():
 
 @hookimpl
 def contcore_register_rebuilders():
-    """``po.orbit`` and ``po.eigenfunction-curve``: cycles and PD / fold curves at a saved point."""
+    """``po.orbit``, ``po.eigenfunction-curve``, ``po.ns-curve``: cycles, PD / fold and NS curves
+    at a saved point."""
     from contcore_po.codim2.extended_orbit import rebuild_eigenfunction_curve
+    from contcore_po.codim2.ns_curve import rebuild_ns_curve
     from contcore_po.periodic_orbit import rebuild_orbit
 
     return [
@@ -35,6 +37,8 @@ def contcore_register_rebuilders():
                        description="periodic orbits (autonomous or forced) on a saved point's mesh"),
         RebuilderEntry(name="po.eigenfunction-curve", build=rebuild_eigenfunction_curve,
                        description="PD and fold curves of cycles at a saved point"),
+        RebuilderEntry(name="po.ns-curve", build=rebuild_ns_curve,
+                       description="Neimark-Sacker (torus) curves of cycles at a saved point"),
     ]
 
 

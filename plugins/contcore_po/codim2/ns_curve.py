@@ -34,12 +34,12 @@ import numpy as np
 import scipy.sparse as sp
 from attrs import field, frozen
 
+from contcore.curve_start import CurveStart
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
+from contcore.rebuild import RebuildSpec, resolve
+from contcore_model.vector_field import VectorField, check_curve_parameters
 from contcore_po.collocation.segment import CollocationSegment
-from contcore_model.vector_field import check_curve_parameters
-from contcore.curve_start import CurveStart
-from contcore_model.vector_field import VectorField
 from contcore_po.codim2.eigenfunction import EigenfunctionEquations
 from contcore_po.codim2.cycle_points import EVENTS, classify_point, point_tests
 from contcore_po.codim2.extended_orbit import START_TOLERANCE, TRIVIAL_TOL, copy_orbit, orbit_unknowns
@@ -143,6 +143,25 @@ def _start_eigenfunction(segment: CollocationSegment, v: np.ndarray):
     return np.real(w), np.imag(w), float(np.angle(lam[k]))
 
 
+def _saved_eigenfunction(segment: CollocationSegment, point):
+    """``(w_r, w_i, theta)`` stored in a point of a Neimark-Sacker curve, else ``None``.
+
+    A curve rebuilt at one of its own points (resume) keeps that point's eigenfunction: a
+    fresh one is fixed only up to its sign, and the phase row would then start from the
+    opposite reference."""
+    nx, nv = segment.n_states, segment.n_unknowns
+    u = np.asarray(point.u, float)
+    if "codim2.ns" not in point.metadata or u.size != nv + 2 * nx + 1:
+        return None
+    return u[nv : nv + nx].copy(), u[nv + nx : nv + 2 * nx].copy(), float(u[nv + 2 * nx])
+
+
+def rebuild_ns_curve(point, base, plugins, *, field, params, name):
+    """Rebuilder ``po.ns-curve``: a Neimark-Sacker curve of cycles at a saved point of it."""
+    vf = resolve(plugins, RebuildSpec.from_json(field, "po.ns-curve"), point)
+    return ns_curve(vf, point, tuple(params), name=name).problem
+
+
 def _columns(segment: CollocationSegment, nx: int, z: np.ndarray) -> TestResult:
     nv = segment.n_unknowns
     v, theta = z[:nv], float(z[nv + 2 * nx])
@@ -194,7 +213,7 @@ def ns_curve(field: VectorField, point, params, *, name: str = "ns_curve", paren
     """
     params = check_curve_parameters(field, params)
     segment, v = orbit_unknowns(field, point)
-    wr, wi, theta = _start_eigenfunction(segment, v)
+    wr, wi, theta = _saved_eigenfunction(segment, point) or _start_eigenfunction(segment, v)
     x, period, p = segment.split(v)
     spec = OrbitSpec(field=field, ncol=segment.mesh.ncol, periods=segment.periods, name=name,
                      rotations=rotations_of(point.metadata))
@@ -216,5 +235,7 @@ def ns_curve(field: VectorField, point, params, *, name: str = "ns_curve", paren
                events=tuple(code for code, _ in RESONANCES) + EVENTS["NS"],
                classify=lambda z, d, event: _classify(segment, nx, z, event))
     b.set_metadata("codim2.ns", 1.0)
+    if field.rebuild is not None:
+        b.set_rebuild("po.ns-curve", field=field.rebuild.as_json(), params=list(params), name=name)
     active = params + ((PERIOD,) if field.autonomous else ())
     return CurveStart(problem=b.build(), active=active, curve_parameters=params, parent=parent)

@@ -86,6 +86,11 @@ def test_zh_of_a_hopf_curve_continues_the_torus_curve(study):
     b1 = curve.columns["b1"]
     assert np.ptp(b1) > 2e-4 and np.max(np.abs(curve.columns["b2"])) < 1e-8
     np.testing.assert_allclose(curve.columns["ns.theta"], 2 * np.pi * np.sqrt(2) * np.sqrt(-b1), atol=1e-8)
+    # the torus curve resumes from its start label with its rebuilder (po.ns-curve): the same points
+    assert study.manifest(curve.name)["rebuild"][0]["name"] == "po.ns-curve"
+    again = study.resume(curve.name, curve.special_points[0].label, plugins=pm)
+    assert again.n_points == curve.n_points
+    np.testing.assert_allclose(np.array(again.solutions), np.array(curve.solutions), rtol=0, atol=1e-8)
 
 
 def test_hh_of_a_hopf_curve_continues_either_torus_curve(study):
