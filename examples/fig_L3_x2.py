@@ -77,7 +77,7 @@ def main(out_dir, quick: bool = False) -> dict:
     ax.set_xlabel(r"$\Omega$")
     ax.set_ylabel(r"$\Vert x_2 \Vert_\infty$")
     ax.legend(loc="best", fontsize=8)
-    ax.set_title("PD cascade of tori, two-dof, eps = 0.01, O(3)")
+    ax.set_title("PD cascade of tori, two-dof, $\\epsilon$ = 0.01, O(3)")
     path = out / "L3_x2.png"
     save_figure(ax, path)
     return {
