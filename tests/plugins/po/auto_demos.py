@@ -8,6 +8,8 @@ here), with the special values AUTO-07p reports for them.
   at ``r = 13.926557`` (AUTO stops at ``r = 200``; the period grows without bound).
 * ``pen``: two coupled damped pendula driven by a torque ``I``; rotations (each angle grows
   by 2 pi per period) have a period doubling at ``I = 0.179163``, ``T = 3.70528``.
+* ``plp``: a substrate-inhibition reaction; its first family of cycles from the Hopf point in
+  ``rho`` has a fold (LP) at ``rho = 2.75968``, ``T = 10.0064``.
 """
 
 import numpy as np
@@ -75,3 +77,32 @@ def pendula() -> VectorField:
     """AUTO's ``pen`` demo field, parameters ``(gamma, eps, I)``."""
     return VectorField(dim=4, parameters=("gamma", "eps", "I"), f=_pendula, dfdx=_pendula_dfdx,
                        name="pen")
+
+
+def _plp(x, p):
+    s0, a0, al, rh, rk = p
+    r = x[0] * x[1] / (1 + x[0] + rk * x[0] ** 2)
+    return np.array([(s0 - x[0]) - rh * r, al * (a0 - x[1]) - rh * r])
+
+
+def _plp_dfdx(x, p):
+    s0, a0, al, rh, rk = p
+    s, a = x
+    d = 1 + s + rk * s ** 2
+    drds, drda = (a * d - s * a * (1 + 2 * rk * s)) / d ** 2, s / d
+    return np.array([[-1 - rh * drds, -rh * drda], [-rh * drds, -al - rh * drda]])
+
+
+def _plp_dfdp(x, p):
+    s0, a0, al, rh, rk = p
+    s, a = x
+    d = 1 + s + rk * s ** 2
+    r, drdk = s * a / d, -s ** 3 * a / d ** 2
+    one, zero = np.ones_like(s), np.zeros_like(s)
+    return np.array([[one, zero, zero, -r, -rh * drdk], [zero, al * one, a0 - a, -r, -rh * drdk]])
+
+
+def plp() -> VectorField:
+    """AUTO's ``plp`` demo field (with its analytic ``df/dp``), parameters ``(S0, A0, alpha, rho, K)``."""
+    return VectorField(dim=2, parameters=("S0", "A0", "alpha", "rho", "K"), f=_plp, dfdx=_plp_dfdx,
+                       dfdp=_plp_dfdp, name="plp")

@@ -12,52 +12,25 @@ import numpy as np
 
 from contcore import Settings, continuation
 from contcore_ep import equilibrium_problem
-from contcore_model import VectorField
 from contcore_po import cycle_fold_curve, cycles_from_hopf
 from contcore_po.codim2.eigenfunction import EigenfunctionEquations
 from contcore_po.codim2.extended_orbit import orbit_unknowns
 from contcore_po.phase_condition import PhaseCondition
-
-
-def _plp(x, p):
-    s0, a0, al, rh, rk = p
-    r = x[0] * x[1] / (1 + x[0] + rk * x[0] ** 2)
-    return np.array([(s0 - x[0]) - rh * r, al * (a0 - x[1]) - rh * r])
-
-
-def _plp_dfdx(x, p):
-    s0, a0, al, rh, rk = p
-    s, a = x
-    d = 1 + s + rk * s ** 2
-    drds, drda = (a * d - s * a * (1 + 2 * rk * s)) / d ** 2, s / d
-    return np.array([[-1 - rh * drds, -rh * drda], [-rh * drds, -al - rh * drda]])
-
-
-def _plp_dfdp(x, p):
-    s0, a0, al, rh, rk = p
-    s, a = x
-    d = 1 + s + rk * s ** 2
-    r, drdk = s * a / d, -s ** 3 * a / d ** 2
-    one, zero = np.ones_like(s), np.zeros_like(s)
-    return np.array([[one, zero, zero, -r, -rh * drdk], [zero, al * one, a0 - a, -r, -rh * drdk]])
-
-
-PLP = VectorField(dim=2, parameters=("S0", "A0", "alpha", "rho", "K"), f=_plp, dfdx=_plp_dfdx, dfdp=_plp_dfdp,
-                  name="plp")
+from tests.plugins.po.auto_demos import plp
 
 
 def test_fold_curve_starts_where_the_operator_is_singular_to_rounding():
-    eq = continuation(equilibrium_problem(PLP, [45.55974, 177.7987], [110.0, 500.0, 0.2, 2.021628, 0.1]),
+    eq = continuation(equilibrium_problem(plp(), [45.55974, 177.7987], [110.0, 500.0, 0.2, 2.021628, 0.1]),
                       ("rho",), stop={"rho": 6.0}, name="ss",
                       settings=Settings(h0=0.1, hmin=0.01, hmax=3.0, max_steps=200, directions=(1,), newton_tol=1e-9))
-    start = cycles_from_hopf(PLP, eq.special("HB")[0], amplitude=1e-2, ntst=20, ncol=4)
+    start = cycles_from_hopf(plp(), eq.special("HB")[0], amplitude=1e-2, ntst=20, ncol=4)
     run = start.continuation(("rho", "T"), stop={"rho": 4.0}, name="ps",
                              settings=Settings(h0=0.1, hmin=1e-4, hmax=3.0 * 9, max_steps=500, directions=(1,)))
     for _ in run:
         pass
     fold = run.branch().special("SN")[0]
     assert abs(fold.params["rho"] / 2.75969 - 1) < 1e-5  # AUTO's LP
-    segment, v = orbit_unknowns(PLP, fold)
+    segment, v = orbit_unknowns(plp(), fold)
     equations = EigenfunctionEquations(segment=segment, sign=1.0, with_period=True)
     phase = PhaseCondition.from_orbit(segment.mesh, segment.split(v)[0])
     op = equations.operator(v, phase).toarray()
@@ -65,5 +38,5 @@ def test_fold_curve_starts_where_the_operator_is_singular_to_rounding():
     assert singular[-1] < 1e-12 * singular[0] < singular[-2]  # singular to rounding, once
     w = equations.null_vector(v, phase)
     assert np.linalg.norm(op @ w) < 1e-10 * np.linalg.norm(op) * np.linalg.norm(w)
-    curve = cycle_fold_curve(PLP, fold, ("rho", "S0"))
+    curve = cycle_fold_curve(plp(), fold, ("rho", "S0"))
     assert "eig.w" in curve.problem.slices
