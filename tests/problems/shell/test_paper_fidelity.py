@@ -10,8 +10,9 @@ the SSM, by harmonic balance of the 1320-DOF equations (H = 3, 115 points over [
 149.78807), to 6e-6 / 8e-6 relative.  The bound 3e-5 is the largest difference of that run's
 six special points from the SSM's (at the 1.3 mm fold, where H = 3 is least converged).
 
-The shell's resonance is detuned (1.1e-3), so the two gauges give the same model here; the
-paper's one is used.  Cost: two reductions (0.6 s, 4.5 s CPU) and two short equilibrium runs.
+The shell's resonance is detuned (1.1e-3), so the two gauges give the same model here (tested
+below at O(3): ``W`` and ``R`` to 1e-10 of their size, measured 6e-12 / 7e-14); the paper's one
+is used.  Cost: three reductions (0.6 s, 0.6 s, 4.5 s CPU) and two short equilibrium runs.
 """
 
 import attrs
@@ -57,3 +58,13 @@ def test_shell_hopf_points_are_converged_in_the_ssm_order(hopf_points):
 @pytest.mark.parametrize("order", (3, 5))
 def test_shell_hopf_points_are_the_full_models_neimark_sacker_points(hopf_points, order):
     np.testing.assert_allclose(hopf_points[order], FULL_MODEL_NS, rtol=3e-5)
+
+
+def test_both_gauges_give_the_same_shell_model_on_the_detuned_resonance(paper_system):
+    """No resonant solve is singular on the detuned resonance: SSMTool's minimum-norm solve is the
+    regular one, which is the normal-form one (docs/fidelity.md, "Which gauge the resonances see")."""
+    ssm = {gauge: reduce(paper_system, master=(0, 1), order=3, resonance=(1, 2), gauge=gauge).ssm
+           for gauge in ("ssmtool", "normal-form")}
+    for part in ("W", "R"):
+        a, b = getattr(ssm["ssmtool"], part), getattr(ssm["normal-form"], part)
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-10 * np.abs(a).max())
