@@ -25,7 +25,15 @@ Two-dof rows (``--problem two-dof``, all computed):
   ``sn_curves``, and the curves' crossings of each level are
   counted (``level_crossings``, repeats closer than 1e-5 merged), next to how many of them are
   PD / SN points of that level's one-parameter FRC-QO from HB1 (within 1e-4) and how many
-  points that branch has;
+  points that branch has (``--curve-steps``, ``--curve-hmax``: the curves' step limit, default
+  400, and largest step, default 0.5; the steps are at ``hmax`` almost everywhere);
+* ``unreached`` (with ``curves``): every PD / SN point of a level's FRC-QO that no curve from
+  eps = 0.01 crosses is continued itself, over eps between the level and 0.01 (0.0005 beyond
+  each), and the script reports where its curve goes: the level's other points it passes
+  through, whether it reaches eps = 0.01, its eps extrema (``EX``) and cusps of cycles (``CPC``)
+  in between, and why each direction ended; a pair of such points joined by an eps extremum or
+  a cusp between 0.01 and the level is born (or dies) there, so no curve from eps = 0.01 can
+  reach it inside that band;
 * ``cascade``: the two PDs of the period-2 branch from the FRC-QO's PD nearest Omega = 1.0005
   (paper: about 1.0025 and 1.003);
 * ``mle``: the maximum Lyapunov exponent at Omega = 1.0027, eps = 0.01 (paper 0.001), from the
@@ -142,10 +150,12 @@ def _po_through_the_hopf_points(study, rom, window, eps=None):
     return po.name, int(np.argmin(hbs))
 
 
-def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0, curve_eps=(1e-4, 0.03)):
+def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0, curve_eps=(1e-4, 0.03),
+             curve_settings=None):
     """``{quantity: value}`` of the reduced model at one order, gauge and non-autonomous order
     ``forcing_order`` (the ``eps q^k`` terms, ``k <= order - 1``; FRC-QO at ``qo_eps``; the
-    curves of the ``curves`` row over ``eps in curve_eps``)."""
+    curves of the ``curves`` row over ``eps in curve_eps``, with ``curve_settings``, default
+    ``contcore_recipes.curves.CURVE_SETTINGS``)."""
     out = {}
     system, window = _build(problem, 0.01)
     rom = reduce(system, master=(0, 1), order=order, resonance=(1, 2), gauge=gauge, forcing_order=forcing_order)
@@ -174,7 +184,10 @@ def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0, curve_
     if "curves" in rows and problem == "two-dof":
         if 0.01 not in qo_runs:
             raise SystemExit("the curves row starts from the qo row's eps = 0.01 FRC-QO: pass --rows qo curves")
-        out["curves"] = _curve_crossings(rom, qo_runs, [e for e in qo_eps if e != 0.01], curve_eps)
+        out["curves"], cuts = _curve_crossings(rom, qo_runs, [e for e in qo_eps if e != 0.01], curve_eps,
+                                               curve_settings)
+        if "unreached" in rows:
+            out["unreached"] = _unreached(rom, qo_runs, cuts, curve_settings)
     if "mle" in rows and problem != "two-dof":
         out["mle"] = _mle(problem, rom)
     if "sb" in rows and problem == "beam":
@@ -228,24 +241,59 @@ def _mle(problem, rom):
     return lyapunov_spectrum(rom.cartesian, x, p, t_total=1000.0, dt=1.0, rtol=1e-8, atol=1e-10).maximum
 
 
-def _curve_crossings(rom, qo_runs, levels, eps_range):
-    """``{kind: [(level, crossings, of them on the level's FRC-QO, that FRC-QO's points)]}``.
+def _curve_crossings(rom, qo_runs, levels, eps_range, settings=None):
+    """``({kind: [(level, crossings, of them on the level's FRC-QO, that FRC-QO's points)]}, cuts)``.
 
     The PD / SN curves through every such point of the eps = 0.01 FRC-QO (the paper's curves)
-    cut at each level, against the one-parameter FRC-QO run at that level (``qo_runs``).
+    cut at each level, against the one-parameter FRC-QO run at that level (``qo_runs``);
+    ``cuts[(kind, level)]`` are the crossings' Omega.
     """
     from contcore_recipes.curves import bifurcation_curves, level_crossings
     study, qo, _ = qo_runs[0.01]
-    out = {}
+    out, cuts = {}, {}
     for kind in ("PD", "SN"):
-        curves = [study.load(n) for n in bifurcation_curves(study, rom, qo.name, kind, eps_range=eps_range)]
+        curves = [study.load(n) for n in bifurcation_curves(study, rom, qo.name, kind, eps_range=eps_range,
+                                                             settings=settings)]
         rows = []
         for level in levels:
             cut = distinct(np.concatenate([level_crossings(c, level) for c in curves]), tol=1e-5)
             points = np.array([p.params["Omega"] for p in qo_runs[level][2] if p.kind == kind])
             on = int(sum(points.size and np.min(np.abs(points - w)) < 1e-4 for w in cut))
             rows.append((level, int(cut.size), on, int(points.size)))
+            cuts[kind, level] = cut
         out[kind] = rows
+    return out, cuts
+
+
+def _unreached(rom, qo_runs, cuts, settings=None):
+    """``{f"{kind} at {level}": [record]}``: the curves through the level's points that no curve from 0.01 cuts.
+
+    Each crossing of the 0.01 curves is matched to its nearest point of the level's FRC-QO
+    (so of two points closer than the matching tolerance only one counts as reached); each
+    unmatched point's own curve is run over eps between the level and 0.01.  A record is
+    ``(label, Omega, the level's other points on the curve, reaches 0.01, [(kind, Omega, eps)]
+    of its EX / CPC points, end message)``.
+    """
+    from contcore_recipes.curves import bifurcation_curves, level_crossings
+    out = {}
+    for (kind, level), cut in cuts.items():
+        study, _, first = qo_runs[level]
+        points = [p for p in first if p.kind == kind]
+        omegas = np.array([p.params["Omega"] for p in points])
+        reached = {int(np.argmin(np.abs(omegas - w))) for w in cut if np.min(np.abs(omegas - w)) < 1e-4}
+        labels = [p.label for i, p in enumerate(points) if i not in reached]
+        window = (min(level, 0.01) - 5e-4, max(level, 0.01) + 5e-4)
+        names = bifurcation_curves(study, rom, "frc_qo", kind, labels=labels, eps_range=window, settings=settings,
+                                   prefix=f"unreached_{kind.lower()}_{level:g}_", outputs=())
+        records = []
+        for label, name in zip(labels, names):
+            curve = study.load(name)
+            mine = next(p.params["Omega"] for p in points if p.label == label)
+            through = [float(w) for w in distinct(level_crossings(curve, level), tol=1e-5)
+                       if abs(w - mine) > 1e-5 and np.min(np.abs(omegas - w)) < 1e-4]
+            marks = [(p.kind, p.params["Omega"], p.params["eps"]) for p in curve.special_points if p.kind in ("EX", "CPC")]
+            records.append((label, mine, through, bool(level_crossings(curve, 0.01).size), marks, curve.message))
+        out[f"{kind} at {level:g}"] = records
     return out
 
 
@@ -294,6 +342,13 @@ def _fmt(value):
     if isinstance(value, dict) and all(isinstance(v, list) and v and len(v[0]) == 4 for v in value.values()):
         return "; ".join(f"{kind} at {lev:g}: {n} crossings, {on} on the FRC-QO (of its {m})"
                          for kind, found in value.items() for lev, n, on, m in found)
+    if isinstance(value, dict) and all(isinstance(v, list) and (not v or len(v[0]) == 6) for v in value.values()):
+        return "; ".join(
+            f"{where}: " + (", ".join(
+                f"{label} ({w:.6f}: with " + (", ".join(f"{x:.6f}" for x in through) or "no other point")
+                + (", reaches 0.01" if reaches else "") + "; " + (", ".join(f"{k} {e:.6f}" for k, _, e in marks) or "no EX")
+                + ")" for label, w, through, reaches, marks, _ in found) or "none")
+            for where, found in value.items())
     if isinstance(value, dict):
         return "; ".join(f"{name} " + (", ".join(f"{e:.7f} (Omega {w:.6f})" for w, e in found) or "none")
                          for name, found in value.items())
@@ -316,25 +371,35 @@ def main(argv=None):
                         help="eps levels of the qo row (two-dof default 0.005 0.01 0.0135, beam 0.01)")
     parser.add_argument("--curve-eps", type=float, nargs=2, default=(1e-4, 0.03),
                         help="eps window of the curves row's PD / SN curves (default the paper's)")
+    parser.add_argument("--curve-steps", type=int, default=None,
+                        help="step limit of each PD / SN curve, each direction (default 400)")
+    parser.add_argument("--curve-hmax", type=float, default=None, help="largest step of the curves (default 0.5)")
     parser.add_argument("--full", action="store_true", help="also the full system's FRC-PO (forced collocation)")
     parser.add_argument("--json", default=None, help="write the values here as well")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.ERROR)
     results, timing = {}, {}
+    curve_settings = None
+    if args.curve_steps or args.curve_hmax:
+        import attrs
+        from contcore_recipes.curves import CURVE_SETTINGS
+        curve_settings = attrs.evolve(CURVE_SETTINGS, max_steps=args.curve_steps or CURVE_SETTINGS.max_steps,
+                                      hmax=args.curve_hmax or CURVE_SETTINGS.hmax)
     qo_eps = tuple(args.qo_eps) if args.qo_eps else (QO_EPS if args.problem == "two-dof" else (0.01,))
     for gauge in args.gauges:
         for order in args.orders:
             for k in (k for k in args.forcing if k <= order - 1):
                 column = f"{gauge} O({order}) k={k}"
                 t0 = time.perf_counter()
-                results[column] = rom_rows(args.problem, order, gauge, set(args.rows), qo_eps, k, tuple(args.curve_eps))
+                results[column] = rom_rows(args.problem, order, gauge, set(args.rows), qo_eps, k, tuple(args.curve_eps),
+                                           curve_settings)
                 timing[column] = time.perf_counter() - t0
                 print(f"# {column} done in {timing[column]:.0f} s: {results[column]}", file=sys.stderr, flush=True)
                 if args.json:  # after every column, so an interrupted run keeps what it has
                     _dump(args.json, results, {}, timing)
     full = full_rows(args.problem) if args.full else {}
     columns = list(results)
-    quantities = [q for q in ("hb", "sn", "qo", "turning_points", "curves", "Omega_homo", "eps_crit", "cascade", "mle", "sb")
+    quantities = [q for q in ("hb", "sn", "qo", "turning_points", "curves", "unreached", "Omega_homo", "eps_crit", "cascade", "mle", "sb")
                   if any(q in r for r in results.values())]
     print("| quantity | paper | full system | " + " | ".join(columns) + " |")
     print("|---" * (len(columns) + 3) + "|")
