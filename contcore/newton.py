@@ -136,22 +136,20 @@ def _singular_reason(system, x, row, res) -> str:
 
 
 def permutation_sign(perm: np.ndarray) -> int:
-    """Sign (+1/-1) of a permutation given as an index array."""
-    perm = np.asarray(perm)
-    visited = np.zeros(perm.size, dtype=bool)
-    sign = 1
-    for start in range(perm.size):
-        if visited[start]:
-            continue
-        length = 0
-        j = start
-        while not visited[j]:
-            visited[j] = True
-            j = perm[j]
-            length += 1
-        if length % 2 == 0:
-            sign = -sign
-    return sign
+    """Sign (+1/-1) of a permutation given as an index array: ``(-1)^(n - cycles)``.
+
+    Each element's cycle is labelled by the smallest index in it, found by pointer doubling
+    (after ``k`` rounds every label is the minimum over ``2^k`` steps along the cycle), so
+    the cost is ``log2 n`` vectorised passes instead of a Python loop over the elements.
+    """
+    perm = np.asarray(perm, dtype=np.int64).reshape(-1)
+    label = np.arange(perm.size)
+    jump = perm
+    for _ in range(max(int(perm.size - 1).bit_length(), 0)):
+        label = np.minimum(label, label[jump])
+        jump = jump[jump]
+    cycles = int(np.count_nonzero(label == np.arange(perm.size)))
+    return -1 if (perm.size - cycles) % 2 else 1
 
 
 def determinant_sign(lu) -> int:

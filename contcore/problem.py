@@ -115,7 +115,11 @@ class Function:
 
         A dense Jacobian (the small blocks of boundary, phase and monitor functions) gives its
         entries directly, the same ones in the same order as through the sparse matrix: two
-        scipy constructors per function and Jacobian are most of the cost of such blocks.
+        scipy constructors per function and Jacobian are most of the cost of such blocks.  A
+        CSR Jacobian gives its stored entries in storage order (what ``tocoo`` gives, without
+        constructing a COO matrix), and a COO Jacobian its triplets as they are: a function
+        whose Jacobian has a fixed pattern builds the rows and columns once and only fills the
+        values (duplicates are summed by every assembly, :mod:`contcore.assembly`).
         """
         if self.jac is not None and self.jvp is None:
             jac = self.jac(u[self.idx], self.data)
@@ -128,12 +132,14 @@ class Function:
             if not sp.issparse(jac):
                 rows, cols = np.nonzero(jac)
                 return rows, cols, jac[rows, cols]
+            if jac.dtype.kind not in "biuf":
+                raise ProblemSpecError(f"Jacobian of {self.name!r} has dtype {jac.dtype}; pass a real matrix")
+            if jac.format == "coo":
+                return jac.row, jac.col, jac.data
             block = jac if jac.format == "csr" else sp.csr_array(jac)
         else:
             block = self.jacobian(u, f0)
-        if not isinstance(block, sp.coo_array):
-            block = block.tocoo()
-        return block.row, block.col, block.data
+        return _csr_entries(block)
 
     def updated(self, u: np.ndarray) -> "Function":
         """Copy with ``data = update(u[idx], data)`` (no-op without an update)."""
@@ -338,6 +344,13 @@ def triplets(functions, u, residual=None, row_offset: int = 0):
         empty = np.zeros(0, dtype=np.int64)
         return empty, empty, np.zeros(0)
     return np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
+
+
+def _csr_entries(block):
+    """``(rows, cols, vals)`` of the stored entries of a CSR matrix, in storage order."""
+    indptr = block.indptr
+    rows = np.repeat(np.arange(indptr.size - 1), np.diff(indptr))
+    return rows, block.indices, block.data
 
 
 def _assemble(functions, u, dim, residual) -> sp.csr_array:

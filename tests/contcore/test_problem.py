@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from contcore import Continuation, ProblemSpecError
 from contcore.problem import ProblemBuilder
@@ -82,3 +83,20 @@ def test_extended_problem_keeps_its_functions_and_gains_a_test(fold):
     assert bigger.dim == fold.dim and bigger.parameters == fold.parameters
     assert bigger.events == fold.events + ("UZ",)
     np.testing.assert_array_equal(bigger.residual(np.array([2.0, 1.0])), fold.residual(np.array([2.0, 1.0])))
+
+
+@pytest.mark.parametrize("fmt", ["csr", "coo", "csc"])
+def test_sparse_jacobian_entries_are_its_stored_entries(fmt):
+    # a COO Jacobian with a duplicate entry: the triplets sum to the matrix in every format
+    rng = np.random.default_rng(3)
+    rows, cols = np.array([0, 2, 1, 2, 0]), np.array([1, 0, 2, 0, 3])
+    vals = rng.standard_normal(5)
+    block = sp.coo_array((vals, (rows, cols)), shape=(3, 4)).asformat(fmt)
+    b = ProblemBuilder()
+    ix = b.add_unknowns("x", np.zeros(4))
+    b.add_zero("f", lambda v, d: np.zeros(3), ix, dim=3, jac=lambda v, d: block)
+    f = b.build().zeros[0]
+    r, c, v = f.jacobian_entries(np.zeros(4))
+    got = sp.coo_array((v, (r, c)), shape=(3, 4)).toarray()
+    np.testing.assert_array_equal(got, block.toarray())
+    np.testing.assert_array_equal(got, f.jacobian(np.zeros(4)).toarray())

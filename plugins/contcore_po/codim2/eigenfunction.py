@@ -66,9 +66,26 @@ class EigenfunctionEquations:
     sign: float
     with_period: bool
     pattern: sp.csr_matrix = field(init=False)
+    _entries: dict = field(init=False, repr=False)
 
     def __attrs_post_init__(self):
-        object.__setattr__(self, "pattern", _pattern(self.segment))
+        pattern = _pattern(self.segment)
+        object.__setattr__(self, "pattern", pattern)
+        # rows and columns of the Jacobian's entries that do not depend on the point: the
+        # collocation rows in v (the pattern of r_v), in (w, [beta]) (its state [and T]
+        # columns) and the boundary rows; only their values are computed at each call
+        seg, wp = self.segment, int(self.with_period)
+        nv, nx, dim, n_eq = seg.n_unknowns, seg.n_states, seg.dim, seg.n_equations
+        rows_v = np.repeat(np.arange(n_eq), np.diff(pattern.indptr))
+        in_w = pattern.indices < nx + wp  # the columns of r_v that multiply (w, [beta])
+        bc_rows = n_eq + np.arange(dim)
+        object.__setattr__(self, "_entries", {
+            "in_w": in_w,
+            "rows": np.concatenate([rows_v, rows_v[in_w], bc_rows, bc_rows]),
+            "cols": np.concatenate([pattern.indices, nv + pattern.indices[in_w], nv + nx - dim + np.arange(dim),
+                                    nv + np.arange(dim)]).astype(np.int64),
+            "bc": np.concatenate([np.ones(dim), np.full(dim, -self.sign)]),
+        })
 
     @property
     def n_extra(self) -> int:
@@ -112,6 +129,11 @@ class EigenfunctionEquations:
         ``r_x w + beta r_T`` at node ``(i, k)`` is ``w'_ik - h_i (T f_x(x_ik) w_ik + beta f(x_ik))``;
         its ``x`` derivative is ``-h_i l_j(c_k) (T f_xx[w_ik] + beta f_x(x_ik))``.
         """
+        return sp.csr_matrix((self._orbit_derivative_values(v, w, beta), self.pattern.indices, self.pattern.indptr),
+                             shape=self.pattern.shape)
+
+    def _orbit_derivative_values(self, v: np.ndarray, w: np.ndarray, beta: float) -> np.ndarray:
+        """The entries of :meth:`orbit_derivative` in the order of the pattern's data."""
         seg = self.segment
         mesh, dim = seg.mesh, seg.dim
         x, period, p = seg.split(v)
@@ -147,34 +169,39 @@ class EigenfunctionEquations:
             shifted[j] += step
             tail.append(-mesh.h[:, None, None] * (node_terms(shifted) - base) / step)
         tail = np.stack(tail, axis=-1)
-        data = np.concatenate([vx, tail], axis=3).ravel()
-        return sp.csr_matrix((data, self.pattern.indices, self.pattern.indptr), shape=self.pattern.shape)
+        return np.concatenate([vx, tail], axis=3).ravel()
 
-    def jacobian(self, z: np.ndarray, phase: PhaseCondition | None) -> sp.csr_array:
-        """Sparse Jacobian over ``z = (v, w, [beta])``."""
+    def jacobian(self, z: np.ndarray, phase: PhaseCondition | None) -> sp.coo_array:
+        """Sparse Jacobian over ``z = (v, w, [beta])``, as COO entries on the fixed pattern.
+
+        The collocation rows are ``[d/dv (r_x w + beta r_T), r_x, [r_T]]``, the boundary rows
+        ``w(1) - sigma w(0)`` constant, the phase and normalisation rows dense; no sparse
+        matrix is stacked or converted (the kernel takes COO entries as they are).
+        """
         v, w, beta = self.split(z)
-        seg = self.segment
-        nx, dim, npts = seg.n_states, seg.dim, seg.mesh.npoints
-        jac_v = self.orbit_derivative(v, w, beta)
-        full = seg.jacobian(v)
-        coll_w = full[:, : nx + int(self.with_period)]
-        bc = sp.lil_array((dim, nx))
-        bc[:, nx - dim :] = np.eye(dim)
-        bc[:, :dim] = -self.sign * np.eye(dim)
-        extra_rows = [sp.hstack([bc, sp.csr_array((dim, int(self.with_period)))])]
+        seg, entries = self.segment, self._entries
+        nv, dim, npts = seg.n_unknowns, seg.dim, seg.mesh.npoints
+        rows, cols = [entries["rows"]], [entries["cols"]]
+        vals = [self._orbit_derivative_values(v, w, beta), seg.jacobian_values(v)[entries["in_w"]], entries["bc"]]
+        row = seg.n_equations + dim
         if self.with_period:
-            extra_rows.append(sp.csr_array(np.append(phase.weights, 0.0).reshape(1, -1)))
+            nz = np.flatnonzero(phase.weights)
+            rows.append(np.full(nz.size, row))
+            cols.append(nv + nz)
+            vals.append(phase.weights[nz])
+            row += 1
         norm = np.append(2.0 * w / npts, [2.0 * beta] if self.with_period else [])
-        extra_rows.append(sp.csr_array(norm.reshape(1, -1)))
-        bottom = sp.vstack(extra_rows)
-        left = sp.vstack([sp.csr_array(jac_v), sp.csr_array((bottom.shape[0], seg.n_unknowns))])
-        right = sp.vstack([sp.csr_array(coll_w), bottom])
-        return sp.csr_array(sp.hstack([left, right]))
+        nz = np.flatnonzero(norm)
+        rows.append(np.full(nz.size, row))
+        cols.append(nv + nz)
+        vals.append(norm[nz])
+        return sp.coo_array((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                            shape=(self.n_rows, nv + self.n_extra))
 
     def operator(self, v: np.ndarray, phase: PhaseCondition | None) -> sp.csc_matrix:
         """The square linear operator in ``(w, [beta])`` whose null vector is sought."""
         z = np.concatenate([v, np.zeros(self.n_extra)])
-        jac = self.jacobian(z, phase)
+        jac = sp.csr_array(self.jacobian(z, phase))
         return sp.csc_matrix(jac[:-1, self.segment.n_unknowns :])
 
     def null_vector(self, v: np.ndarray, phase: PhaseCondition | None) -> np.ndarray:

@@ -54,6 +54,7 @@ class CollocationSegment:
     periods: int = 1
     _indices: np.ndarray = field(init=False, repr=False)
     _indptr: np.ndarray = field(init=False, repr=False)
+    _fixed: dict = field(init=False, repr=False)
 
     def __attrs_post_init__(self):
         vf = self.field
@@ -75,6 +76,17 @@ class CollocationSegment:
         indptr = (np.arange(self.n_equations + 1) * per_row).astype(np.int32)
         object.__setattr__(self, "_indices", indices)
         object.__setattr__(self, "_indptr", indptr)
+        # arrays of the mesh that every residual and Jacobian reads: computed once (the mesh
+        # is immutable), where ``Mesh``'s properties would recompute them at every call
+        basis = self.mesh.basis
+        values = basis.values[None, :, None, :, None]
+        object.__setattr__(self, "_fixed", {
+            "interval": np.arange(ntst)[:, None] * ncol + np.arange(ncol + 1)[None, :],
+            "h": self.mesh.h,
+            "node_times": self.mesh.node_times.ravel(),
+            "values": values,
+            "derivative": basis.derivatives[None, :, None, :, None] * np.eye(dim)[None, None, :, None, :],
+        })
 
     @property
     def dim(self) -> int:
@@ -128,12 +140,12 @@ class CollocationSegment:
 
     def node_states(self, x: np.ndarray) -> np.ndarray:
         """States at the collocation nodes, ``(ntst, ncol, dim)``."""
-        return np.einsum("kj,ijd->ikd", self.mesh.basis.values, self.mesh.interval_states(x))
+        return np.einsum("kj,ijd->ikd", self.mesh.basis.values, x[self._fixed["interval"]])
 
     def _flat_nodes(self, x, T):
         xc = self.node_states(x)
         xm = xc.reshape(-1, self.dim).T  # (dim, m): the field's vectorised convention
-        tm = T * self.mesh.node_times.ravel()
+        tm = T * self._fixed["node_times"]
         return xc, xm, tm
 
     def residual(self, v: np.ndarray) -> np.ndarray:
@@ -141,8 +153,8 @@ class CollocationSegment:
         x, T, p = self.split(v)
         _, xm, tm = self._flat_nodes(x, T)
         f = self.field.rhs(xm, p, tm).T.reshape(self.mesh.ntst, self.mesh.ncol, self.dim)
-        dx = np.einsum("kj,ijd->ikd", self.mesh.basis.derivatives, self.mesh.interval_states(x))
-        return (dx - self.mesh.h[:, None, None] * T * f).ravel()
+        dx = np.einsum("kj,ijd->ikd", self.mesh.basis.derivatives, x[self._fixed["interval"]])
+        return (dx - self._fixed["h"][:, None, None] * T * f).ravel()
 
     def state_blocks(self, v: np.ndarray) -> np.ndarray:
         """``d r / d x`` per interval: ``(ntst, ncol dim, (ncol + 1) dim)``.
@@ -151,27 +163,25 @@ class CollocationSegment:
         ``l_j'(c_k) delta_{de} - h_i T l_j(c_k) df_d/dx_e(t_{ik}, x(c_k))``.
         """
         x, T, p = self.split(v)
-        return self._state_values(x, T, p).reshape(
+        return self._state_values(self._flat_nodes(x, T), T, p).reshape(
             self.mesh.ntst, self.mesh.ncol * self.dim, (self.mesh.ncol + 1) * self.dim
         )
 
-    def _state_values(self, x, T, p):
+    def _state_values(self, nodes, T, p):
+        """``d r / d x`` at the nodes ``nodes = _flat_nodes(x, T)``: ``(ntst, ncol, dim, (ncol + 1) dim)``."""
         ntst, ncol, dim = self.mesh.ntst, self.mesh.ncol, self.dim
-        _, xm, tm = self._flat_nodes(x, T)
+        _, xm, tm = nodes
         a = np.moveaxis(self.field.jacobian_x(xm, p, tm), 2, 0).reshape(ntst, ncol, dim, dim)
-        basis = self.mesh.basis
-        eye = np.eye(dim)
-        vx = basis.derivatives[None, :, None, :, None] * eye[None, None, :, None, :]
-        vx = vx - (self.mesh.h * T)[:, None, None, None, None] * (
-            basis.values[None, :, None, :, None] * a[:, :, :, None, :]
-        )
+        fixed = self._fixed
+        vx = fixed["derivative"] - (fixed["h"] * T)[:, None, None, None, None] * (fixed["values"] * a[:, :, :, None, :])
         return vx.reshape(ntst, ncol, dim, (ncol + 1) * dim)
 
-    def _tail_values(self, x, T, p):
-        """Columns ``d r / d T`` (autonomous) and ``d r / d p``: ``(ntst, ncol, dim, n_period + npar)``."""
+    def _tail_values(self, nodes, T, p):
+        """Columns ``d r / d T`` (autonomous) and ``d r / d p`` at the nodes ``nodes``:
+        ``(ntst, ncol, dim, n_period + npar)``."""
         ntst, ncol, dim, npar = self.mesh.ntst, self.mesh.ncol, self.dim, self.field.npar
-        _, xm, tm = self._flat_nodes(x, T)
-        h = self.mesh.h[:, None, None, None]
+        _, xm, tm = nodes
+        h = self._fixed["h"][:, None, None, None]
         cols = []
         if self.field.autonomous:
             f = self.field.rhs(xm, p, tm).T.reshape(ntst, ncol, dim, 1)
@@ -201,13 +211,19 @@ class CollocationSegment:
         ``(T, p)`` columns ``(ntst, ncol dim, n_period + npar)``."""
         x, T, p = self.split(v)
         ntst, nd = self.mesh.ntst, self.mesh.ncol * self.dim
-        state = self._state_values(x, T, p).reshape(ntst, nd, -1)
-        return state, self._tail_values(x, T, p).reshape(ntst, nd, -1)
+        nodes = self._flat_nodes(x, T)
+        state = self._state_values(nodes, T, p).reshape(ntst, nd, -1)
+        return state, self._tail_values(nodes, T, p).reshape(ntst, nd, -1)
+
+    def jacobian_values(self, v: np.ndarray) -> np.ndarray:
+        """The entries of :meth:`jacobian` in the order of its fixed pattern's data: per row,
+        the ``(ncol + 1) dim`` state columns of its interval, then the ``(T, p)`` columns."""
+        x, T, p = self.split(v)
+        nodes = self._flat_nodes(x, T)
+        return np.concatenate([self._state_values(nodes, T, p), self._tail_values(nodes, T, p)], axis=3).ravel()
 
     def jacobian(self, v: np.ndarray) -> sp.csr_matrix:
         """Sparse ``d r / d v`` of shape ``(n_equations, n_unknowns)`` on the fixed pattern."""
-        x, T, p = self.split(v)
-        data = np.concatenate([self._state_values(x, T, p), self._tail_values(x, T, p)], axis=3)
         return sp.csr_matrix(
-            (data.ravel(), self._indices, self._indptr), shape=(self.n_equations, self.n_unknowns)
+            (self.jacobian_values(v), self._indices, self._indptr), shape=(self.n_equations, self.n_unknowns)
         )
