@@ -29,7 +29,7 @@ import scipy.sparse as sp
 
 from contcore.krylov import BorderedKrylovSolver
 from contcore.newton import WorkCounters, factorize
-from contcore.problem import Problem, triplets
+from contcore.problem import Problem
 
 
 class ExtendedSystem:
@@ -112,33 +112,30 @@ class ExtendedSystem:
         """COO triplets of ``[[H_U], [row^T]]`` without the rows of the zero functions in ``skip``.
 
         Rows keep their numbers in the full matrix (a problem's own linear solver assembles
-        what it does not treat itself, :mod:`contcore.linear_solver`).
+        what it does not treat itself, :mod:`contcore.linear_solver`).  The entries come in
+        the order of :func:`~contcore.problem.triplets` over the zeros, then the monitors.
         """
         u, _ = self.split(U)
         problem = self.problem
         n_eq, n_par, dim = problem.n_equations, len(self.names), problem.dim
-        if skip:
-            parts, offset = [], 0
-            for f in problem.zeros:
-                if not any(f is g for g in skip):
-                    f_res = None if res is None else res[offset : offset + f.dim]
-                    parts.append(triplets((f,), u, f_res, row_offset=offset))
-                offset += f.dim
-            r1, c1, v1 = (np.concatenate([p[k] for p in parts]) if parts else np.zeros(0)
-                          for k in range(3))
-        else:
-            r1, c1, v1 = triplets(problem.zeros, u, None if res is None else res[:n_eq])
-        r2, c2, v2 = triplets(problem.monitors, u, None, row_offset=n_eq)
+        rows, cols, vals = [], [], []
+        offset = 0
+        for f in problem.zeros + problem.monitors:
+            if not any(f is g for g in skip):
+                f0 = None
+                if res is not None and f.jac is None and f.kind == "zero":
+                    f0 = res[offset : offset + f.dim]
+                r, c, v = f.jacobian_entries(u, f0)
+                rows.append(r + offset)
+                cols.append(f.idx[c])
+                vals.append(v)
+            offset += f.dim
         n_act = len(self.active)
-        r3 = n_eq + self.active_pos
-        c3 = dim + np.arange(n_act)
-        last = n_eq + n_par
-        r4 = np.full(U.size, last)
-        c4 = np.arange(U.size)
-        rows = np.concatenate([r1, r2, r3, r4]).astype(np.int64)
-        cols = np.concatenate([c1, c2, c3, c4]).astype(np.int64)
-        vals = np.concatenate([v1, v2, -np.ones(n_act), row])
-        return rows, cols, vals
+        rows += [n_eq + self.active_pos, np.full(U.size, n_eq + n_par)]
+        cols += [dim + np.arange(n_act), np.arange(U.size)]
+        vals += [-np.ones(n_act), row]
+        return (np.concatenate(rows).astype(np.int64), np.concatenate(cols).astype(np.int64),
+                np.concatenate(vals))
 
     def bordered_solver(self, U, row, res=None):
         """Something with ``solve(rhs)`` for ``[[H_U], [row^T]]``: its sparse LU (``None`` if
