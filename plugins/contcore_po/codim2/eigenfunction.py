@@ -26,7 +26,9 @@ eigenfunction at the collocation node; by the symmetry of second derivatives
 .. math:: \partial_{x_e} (f_x(x) u)_d = \partial_\varepsilon [f_x(x + \varepsilon u)]_{de},
 
 which two central differences of ``f_x`` at all nodes give at once (error ``O(eps^2)``).
-The few columns of ``T`` and ``p`` are forward differences of the whole residual.
+The column of ``T`` is exact (``f_x w``), those of ``p`` the same directional differences of
+``f_p`` (``partial_{p} (f_x u) = partial_eps f_p(x + eps u)``); for a forced field, whose
+node times move with ``Omega``, the ``p`` columns are forward differences of the node terms.
 """
 
 from __future__ import annotations
@@ -144,21 +146,37 @@ class EigenfunctionEquations:
         plus = seg.field.jacobian_x(xm + eps * wm, p, tm)
         minus = seg.field.jacobian_x(xm - eps * wm, p, tm)
         second = period * (np.asarray(plus) - np.asarray(minus)) / (2.0 * eps)
+        fx = np.asarray(seg.field.jacobian_x(xm, p, tm)) if self.with_period or seg.field.autonomous else None
         if self.with_period:
-            second = second + beta * np.asarray(seg.field.jacobian_x(xm, p, tm))
+            second = second + beta * fx
         a = np.moveaxis(second, 2, 0).reshape(mesh.ntst, mesh.ncol, dim, dim)
         vx = -mesh.h[:, None, None, None, None] * (
             mesh.basis.values[None, :, None, :, None] * a[:, :, :, None, :]
         )
         vx = vx.reshape(mesh.ntst, mesh.ncol, dim, (mesh.ncol + 1) * dim)
         # the (T, p) columns: only the node terms T f_x w + beta f depend on them (the w' part
-        # does not), differenced at the nodes without assembling r_v again
+        # does not)
+        h = mesh.h[:, None, None, None]
+        if seg.field.autonomous:
+            # exact in T (the terms are linear in it); in p by the same directional difference
+            # as in x: d/dp (f_x(x, p) w) = d/de f_p(x + e w, p), symmetry of second derivatives
+            terms = [np.einsum("dem,em->dm", fx, wm)[:, None, :]]
+            if seg.field.npar:
+                dp = period * (np.asarray(seg.field.jacobian_p(xm + eps * wm, p, tm))
+                               - np.asarray(seg.field.jacobian_p(xm - eps * wm, p, tm))) / (2.0 * eps)
+                if self.with_period:
+                    dp = dp + beta * np.asarray(seg.field.jacobian_p(xm, p, tm))
+                terms.append(dp)
+            terms = np.concatenate(terms, axis=1)  # (dim, 1 + npar, m)
+            tail = -h * np.moveaxis(terms, 2, 0).reshape(mesh.ntst, mesh.ncol, dim, -1)
+            return np.concatenate([vx, tail], axis=3).ravel()
+
+        # a forced field: T = periods 2 pi / Omega and the node times move with Omega, so the
+        # p columns are forward differences of the node terms in p
         def node_terms(u):
             _, period_u, p_u = seg.split(u)
             t_u = period_u * mesh.node_times.ravel()
             terms = period_u * np.einsum("dem,em->dm", np.asarray(seg.field.jacobian_x(xm, p_u, t_u)), wm)
-            if self.with_period:
-                terms = terms + beta * np.asarray(seg.field.rhs(xm, p_u, t_u))
             return terms.T.reshape(mesh.ntst, mesh.ncol, dim)
 
         base = node_terms(v)
@@ -167,7 +185,7 @@ class EigenfunctionEquations:
             step = 1e-7 * max(1.0, abs(v[j]))
             shifted = v.copy()
             shifted[j] += step
-            tail.append(-mesh.h[:, None, None] * (node_terms(shifted) - base) / step)
+            tail.append(-h[..., 0] * (node_terms(shifted) - base) / step)
         tail = np.stack(tail, axis=-1)
         return np.concatenate([vx, tail], axis=3).ravel()
 
