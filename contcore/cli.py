@@ -10,14 +10,13 @@ that need them, so ``contcore --help`` stays fast.
 from __future__ import annotations
 
 import argparse
-import difflib
 import json
 import logging
 import shutil
 import sys
 from pathlib import Path
 
-from contcore.errors import ContcoreError, ProblemSpecError
+from contcore.errors import ContcoreError, ProblemSpecError, did_you_mean
 
 
 class UsageError(ProblemSpecError):
@@ -57,9 +56,39 @@ def parse_settings(items) -> dict:
     return out
 
 
-def _suggest(name: str, known) -> str:
-    close = difflib.get_close_matches(name, list(known), n=3, cutoff=0.5)
-    return f"did you mean {' or '.join(repr(c) for c in close)}? " if close else ""
+def _event_values(name: str, text: str, pairs: bool) -> dict:
+    """``"Omega:0.9:1.0"`` -> ``{"Omega": (0.9, 1.0)}`` (``stop``, ``uz``; ``bounds`` with ``pairs``)."""
+    parts = [part.strip() for part in text.split(":")]
+    try:
+        values = tuple(float(v) for v in parts[1:])
+    except ValueError:
+        values = ()
+    if not parts[0] or not values or (pairs and len(values) != 2):
+        example = "Omega:0.9:1.05" if pairs else "Omega:1.05 (or amp.x1:0.2:0.3)"
+        raise ProblemSpecError(f"--set {name}={text!r}: expected NAME:{'lo:hi' if pairs else 'v1[:v2...]'}, "
+                               f"e.g. --set {name}={example}")
+    return {parts[0]: values}
+
+
+def run_arguments(texts: dict) -> tuple:
+    """``--set`` texts of ``resume`` / ``continue`` -> ``(run arguments, switch options)``.
+
+    Fields of :class:`~contcore.settings.Settings` (``max_steps=50``) are parsed by
+    :func:`parse_value`; ``stop``, ``uz`` (``NAME:v1:v2``) and ``bounds`` (``NAME:lo:hi``) become
+    the run's dictionaries; every other name is a switch option (``amplitude=2e-3``,
+    ``ntst=30``: :func:`contcore.restart.plan_from`), checked by the switch that takes it.
+    """
+    from contcore.restart import RUN_ARGUMENTS, run_argument_names
+
+    arguments, options = {}, {}
+    for name, text in texts.items():
+        if name in RUN_ARGUMENTS:
+            arguments[name] = _event_values(name, text, pairs=name == "bounds")
+        elif name in run_argument_names():
+            arguments[name] = parse_value(text)
+        else:
+            options[name] = parse_value(text)
+    return arguments, options
 
 
 def _plugin_manager():
@@ -78,13 +107,13 @@ def _lookup(pm, problem: str, recipe: str | None):
 
     known = problems(pm)
     if problem not in known:
-        raise ProblemSpecError(f"no problem {problem!r}; {_suggest(problem, known)}installed problems: "
+        raise ProblemSpecError(f"no problem {problem!r}; {did_you_mean(problem, known)}installed problems: "
                                f"{', '.join(sorted(known))}")
     if recipe is None:
         return known[problem], None
     own = {r: e for (p, r), e in recipes(pm).items() if p == problem}
     if recipe not in own:
-        raise ProblemSpecError(f"no recipe {recipe!r} for problem {problem!r}; {_suggest(recipe, own)}"
+        raise ProblemSpecError(f"no recipe {recipe!r} for problem {problem!r}; {did_you_mean(recipe, own)}"
                                f"its recipes: {', '.join(sorted(own))}")
     return known[problem], own[recipe]
 
@@ -338,7 +367,13 @@ def cmd_resume(args) -> int:
     label = args.label if args.label is not None else branch.special_points[-1].label
     progress = Progress(every=args.progress_every)
     study.progress = progress
-    overrides = {k: parse_value(v) for k, v in parse_settings(args.set).items()}
+    overrides, options = run_arguments(parse_settings(args.set))
+    if options:
+        from contcore.restart import run_argument_names
+
+        raise ProblemSpecError(
+            f"resume: unknown setting(s) {sorted(options)}; {did_you_mean(sorted(options), run_argument_names())}"
+            f"resume takes {sorted(run_argument_names())}; switch options go to `contcore continue`")
     new = study.resume(run, label, new_name=args.name, **overrides)
     progress.done()
     print(f"resumed {run} from label {label} as {new.name}: {new.status}, {new.n_points} points — {new.message}")
@@ -354,11 +389,11 @@ def cmd_continue(args) -> int:
     if run is None:
         raise ProblemSpecError("continue needs STUDY/RUN")
     active = None if args.active is None else tuple(a.strip() for a in args.active.split(",") if a.strip())
-    overrides = {k: parse_value(v) for k, v in parse_settings(args.set).items()}
+    overrides, options = run_arguments(parse_settings(args.set))
     progress = Progress(every=args.progress_every)
     study.progress = progress
     new = study.continue_from(run, args.label, name=args.name, active=active, switch=not args.no_switch,
-                              **overrides)
+                              options=options, **overrides)
     progress.done()
     print(f"continued {run} from label {args.label} as {new.name} ({', '.join(new.active)} free): "
           f"{new.status}, {new.n_points} points — {new.message}")
@@ -432,7 +467,8 @@ def build_parser() -> argparse.ArgumentParser:
     resume.add_argument("--label", type=int, default=None, help="default: the last label")
     resume.add_argument("--name", default=None)
     resume.add_argument("--set", action="append", metavar="NAME=VALUE",
-                        help="override a setting of the run, e.g. max_steps=50")
+                        help="override a setting of the run, e.g. max_steps=50, stop=Omega:1.05, "
+                             "bounds=Omega:0.9:1.1")
     resume.add_argument("--progress-every", type=_seconds, default=10.0, metavar="SECONDS")
     cont = add("continue", "start a new run at a labelled point, switching branches there (HB -> cycles, "
                "PD -> doubled, BP -> other branch, two parameters -> curves)", cmd_continue)
@@ -442,7 +478,9 @@ def build_parser() -> argparse.ArgumentParser:
     cont.add_argument("--name", default=None)
     cont.add_argument("--no-switch", action="store_true", help="continue the run's own branch")
     cont.add_argument("--set", action="append", metavar="NAME=VALUE",
-                      help="a setting of the new run, e.g. max_steps=50")
+                      help="a setting of the new run (max_steps=50, stop=Omega:1.05, bounds=Omega:0.9:1.1) or an "
+                           "option of the switch: amplitude (first cycle at an HB, perturbation at a PD), ntst and "
+                           "ncol (mesh of the new cycles), step (at a BP of equilibria), curve (HH: 0 or 1)")
     cont.add_argument("--progress-every", type=_seconds, default=10.0, metavar="SECONDS")
     return parser
 

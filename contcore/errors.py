@@ -8,6 +8,17 @@ status (see :class:`contcore.branch.Branch`).
 
 from __future__ import annotations
 
+import difflib
+
+
+def did_you_mean(names, known) -> str:
+    """``"did you mean 'max_steps'? "`` for the ``known`` names closest to the misspelt
+    ``names`` (empty where none is close), to start the rest of an error message."""
+    close = []
+    for name in [names] if isinstance(names, str) else names:
+        close += [c for c in difflib.get_close_matches(name, sorted(known), n=3, cutoff=0.5) if c not in close]
+    return f"did you mean {' or '.join(repr(c) for c in close)}? " if close else ""
+
 
 class ContcoreError(Exception):
     """Base class of every error raised by contcore."""

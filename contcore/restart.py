@@ -30,7 +30,7 @@ from attrs import field, frozen
 
 from contcore.arrays import readonly_float
 from contcore.branch import Branch
-from contcore.errors import ProblemSpecError
+from contcore.errors import ProblemSpecError, did_you_mean
 from contcore.problem import Problem
 from contcore.rebuild import RebuildSpec, resolve
 from contcore.settings import Settings
@@ -79,6 +79,33 @@ class BranchSwitch:
     kind: str = ""
 
 
+#: the keyword arguments of a new run besides the fields of Settings (:func:`plan_from`)
+RUN_ARGUMENTS = ("bounds", "uz", "stop")
+
+
+def run_argument_names() -> set:
+    """Every name a new run takes besides the switch options: fields of Settings, bounds, uz, stop."""
+    return {f.name for f in attrs.fields(Settings)} | set(RUN_ARGUMENTS)
+
+
+def switch_options(options: dict, allowed, what: str) -> dict:
+    """The entries of ``options`` (``options=`` of :func:`plan_from`) that the branch switch
+    ``what`` takes: the names ``allowed``; ``field`` (the vector field in hand) is taken by
+    every switch and handled by :func:`contcore.rebuild.rebuilt_argument`.
+
+    Raises :class:`ProblemSpecError` for any other name, with the closest names (of the switch
+    and of the run's settings: a misspelt ``max_steps`` from the command line lands here too)
+    and every name the switch takes.
+    """
+    names = set(allowed) | {"field"}
+    unknown = sorted(set(options) - names)
+    if unknown:
+        raise ProblemSpecError(
+            f"{what}: unknown switch option(s) {unknown}; {did_you_mean(unknown, names | run_argument_names())}"
+            f"it takes {sorted(names)}, and the settings of the new run")
+    return {k: options[k] for k in allowed if k in options}
+
+
 def resumed_direction(point, directions) -> int:
     """The direction (+1 or -1, relative to ``point.tangent``) in which a run resumed at its
     labelled ``point`` goes on: along the saved tangent, which points along the point's own
@@ -106,8 +133,9 @@ def _settings(saved: dict, settings, overrides: dict, directions) -> Settings:
     unknown = sorted(set(overrides) - fields)
     if unknown:
         raise ProblemSpecError(
-            f"continue_from: unknown setting(s) {unknown}; give `bounds`, `uz`, `stop`, `settings` "
-            f"or fields of Settings: {sorted(fields)}")
+            f"continue_from: unknown setting(s) {unknown}; {did_you_mean(unknown, fields | set(RUN_ARGUMENTS))}"
+            f"give `bounds`, `uz`, `stop`, `settings`, fields of Settings: {sorted(fields)}, or switch "
+            "options in `options`")
     if settings is not None:
         if not isinstance(settings, Settings):
             raise ProblemSpecError(f"continue_from: `settings` = {settings!r} must be a contcore.Settings")
@@ -199,8 +227,13 @@ def plan_from(study, run: str, label: int, *, name=None, active=None, switch: bo
         and tests) to the problem it starts with; without it a switch onto a branch of the
         same kind (``BranchSwitch.same_unknowns``) re-creates the parent's added functions.
     options : dict or None
-        Keyword arguments for the plugin's switch (``amplitude``, ``ntst``, ``step``, and
-        ``field``: the vector field in hand, instead of rebuilding it from the run's spec).
+        Keyword arguments for the plugin's switch: at an HB of equilibria ``amplitude`` (of the
+        first cycle), ``ntst`` and ``ncol`` (its mesh); at a PD ``amplitude`` (of the doubled
+        cycle's perturbation) and ``ntst``; at a BP of equilibria ``step``, of cycles
+        ``amplitude``; at HH ``curve``; and ``field``: the vector field in hand, instead of
+        rebuilding it from the run's spec.  Each switch refuses a name it does not take
+        (:func:`switch_options`); ``contcore continue --set`` passes every name that is not a
+        setting here.
     plugins : pluggy.PluginManager or None
         Where hooks and rebuilders are looked up (default :func:`contcore.get_plugin_manager`).
     bounds, uz, stop : dict or None
@@ -245,8 +278,9 @@ def plan_from(study, run: str, label: int, *, name=None, active=None, switch: bo
         if options:
             raise ProblemSpecError(
                 f"continue_from: no installed plugin switches branches at label {label} ({point.kind}) "
-                f"of run {run!r} with active parameters {wanted}, so `options` {sorted(options)} "
-                "would be ignored; leave them out for a plain continuation")
+                f"of run {run!r} with active parameters {wanted}, so the switch options {sorted(options)} "
+                f"would be ignored; {did_you_mean(sorted(options), run_argument_names())}leave them out "
+                "for a plain continuation")
         new = study._problem_at(problem, point, manifest, pm)
         if extend is not None:
             new = extend(new)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from contcore.errors import ProblemSpecError
 from contcore.rebuild import rebuilt_argument
-from contcore.restart import BranchSwitch
+from contcore.restart import BranchSwitch, switch_options
 from contcore.switching import switch_at_branch_point
 from contcore_ep.equilibrium import equilibrium_problem
 from contcore_ep.fold_curve import fold_curve
@@ -31,12 +31,6 @@ def is_equilibrium_run(point, rebuild) -> bool:
     return "ep.dim" in point.metadata
 
 
-def _check_options(options: dict, allowed: set, what: str) -> None:
-    unknown = sorted(set(options) - allowed)
-    if unknown:
-        raise ProblemSpecError(f"{what}: unknown switch option(s) {unknown}; it takes {sorted(allowed)}")
-
-
 def branch_switch(point, rebuild, active, run_active, plugins, options):
     """The :class:`~contcore.restart.BranchSwitch` at ``point`` of a run of equilibria, or ``None``."""
     if point.kind not in ("BP", "SN", "HB") or not is_equilibrium_run(point, rebuild):
@@ -44,19 +38,19 @@ def branch_switch(point, rebuild, active, run_active, plugins, options):
     kwargs = {k: v for k, v in rebuild[0].kwargs.items() if k != "field"} if rebuild else {}
     field = rebuilt_argument("field", rebuild, point, plugins, options)
     if point.kind == "BP":
-        _check_options(options, {"field", "step"}, "the crossing branch of equilibria")
+        chosen = switch_options(options, ("step",), "the crossing branch of equilibria")
         if tuple(active) != tuple(run_active):
             raise ProblemSpecError(
                 f"a branch point of equilibria switches onto the crossing branch with the run's active "
                 f"parameters {tuple(run_active)}, not {tuple(active)}")
         dim = field.dim
         problem = equilibrium_problem(field, point.u[:dim], point.u[dim:], **kwargs)
-        problem, tangent = switch_at_branch_point(problem, point, run_active, step=options.get("step", 1e-3))
+        problem, tangent = switch_at_branch_point(problem, point, run_active, step=chosen.get("step", 1e-3))
         return BranchSwitch(problem=problem, active=run_active, start_tangent=tangent, directions=(1, -1),
                             same_unknowns=True, kind="crossing branch of equilibria")
     if len(active) != 2 or not all(a in field.parameters for a in active):
         return None
-    _check_options(options, {"field"}, "fold curve" if point.kind == "SN" else "Hopf curve")
+    switch_options(options, (), "fold curve" if point.kind == "SN" else "Hopf curve")
     curve = fold_curve if point.kind == "SN" else hopf_curve
     dense_limit = kwargs.get("dense_limit", 200)
     start = curve(field, point, params=tuple(active), dense_limit=dense_limit)

@@ -51,7 +51,7 @@ from contcore.errors import ProblemSpecError
 from contcore.extended_system import ExtendedSystem
 from contcore.newton import WorkCounters
 from contcore.rebuild import rebuilt_argument
-from contcore.restart import BranchSwitch
+from contcore.restart import BranchSwitch, switch_options
 from contcore.step_control import generic_row
 from contcore_po.collocation.mesh_adaptation import MeshAdaptation
 from contcore_po.codim2 import (cycle_fold_curve, lpc_curve_from_bautin, ns_curve, ns_curve_from_zero_hopf,
@@ -94,7 +94,7 @@ def _curve_from_equilibria(point, rebuild, free, plugins, options):
     field = rebuilt_argument("field", rebuild, point, plugins, options)
     what = {"GH": "fold curve of cycles from a Bautin point", "ZH": "torus curve from a zero-Hopf point",
             "HH": "torus curve from a Hopf-Hopf point"}[point.kind]
-    chosen = _pick(options, _CODIM2_OPTIONS + (("curve",) if point.kind == "HH" else ()), what)
+    chosen = switch_options(options, _CODIM2_OPTIONS + (("curve",) if point.kind == "HH" else ()), what)
     if point.kind == "GH":
         start = lpc_curve_from_bautin(field, point, free, **chosen)
     elif point.kind == "ZH":
@@ -126,7 +126,7 @@ FOLD_PERIOD_SLOPE = 1e-6
 def _cycles_through(point, rebuild, free, plugins, options):
     """The one-parameter family of cycles through the cycle of a point of a curve of cycles."""
     field = rebuilt_argument("field", rebuild, point, plugins, options)
-    chosen = _pick(options, ORBIT_OPTIONS, "cycles through a point of a curve of cycles")
+    chosen = switch_options(options, ORBIT_OPTIONS, "cycles through a point of a curve of cycles")
     _, orbit = orbit_unknowns(field, point)
     problem = periodic_orbit_at(field, attrs.evolve(point, u=orbit), **chosen)
     active = _cycle_active(field, free)
@@ -179,21 +179,12 @@ def _cycle_active(field, free) -> tuple:
 ORBIT_OPTIONS = ("period_threshold", "adaptation", "unstable_tol", "trivial_tol", "name")
 
 
-def _pick(options: dict, names, what: str) -> dict:
-    """The switch options ``names`` (and ``field``) allow; any other is refused by name."""
-    unknown = sorted(set(options) - set(names) - {"field"})
-    if unknown:
-        raise ProblemSpecError(f"{what}: unknown switch option(s) {unknown}; it takes "
-                               f"{sorted(set(names) | {'field'})}")
-    return {k: options[k] for k in names if k in options}
-
-
 def branch_switch(point, rebuild, active, run_active, plugins, options):
     """The :class:`~contcore.restart.BranchSwitch` at ``point``, or ``None``."""
     free = tuple(a for a in active if a != PERIOD)
     if point.kind == "HB" and len(free) == 1 and _is_equilibrium_run(point, rebuild):
         field = rebuilt_argument("field", rebuild, point, plugins, options)
-        chosen = _pick(options, ("amplitude", "ntst", "ncol", *ORBIT_OPTIONS), "cycles from a Hopf point")
+        chosen = switch_options(options, ("amplitude", "ntst", "ncol", *ORBIT_OPTIONS), "cycles from a Hopf point")
         start = cycles_from_hopf(field, point, **chosen)
         new_active = (free[0], PERIOD)
         return BranchSwitch(problem=start.problem, active=new_active, start_tangent=start.start_tangent(new_active),
@@ -207,7 +198,7 @@ def branch_switch(point, rebuild, active, run_active, plugins, options):
     field = rebuilt_argument("field", rebuild, point, plugins, options)
     orbit = _orbit_options(rebuild)
     if point.kind == "PD" and len(free) == 1:
-        chosen = {**orbit, **_pick(options, ("amplitude", "ntst", *ORBIT_OPTIONS), "doubled cycles")}
+        chosen = {**orbit, **switch_options(options, ("amplitude", "ntst", *ORBIT_OPTIONS), "doubled cycles")}
         start = doubled_cycles(field, point, **chosen)
         new_active = _cycle_active(field, free)
         return BranchSwitch(problem=start.problem, active=new_active, start_tangent=start.start_tangent(new_active),
@@ -217,12 +208,12 @@ def branch_switch(point, rebuild, active, run_active, plugins, options):
             raise ProblemSpecError(
                 f"a branch point of cycles switches onto the second family with the run's active "
                 f"parameters {tuple(run_active)}, not {tuple(active)}")
-        chosen = {**orbit, **_pick(options, ("amplitude", *ORBIT_OPTIONS), "second family of cycles")}
+        chosen = {**orbit, **switch_options(options, ("amplitude", *ORBIT_OPTIONS), "second family of cycles")}
         start = cycles_from_branch_point(field, point, run_active, **chosen)
         return BranchSwitch(problem=start.problem, active=run_active, start_tangent=start.start_tangent(run_active),
                             same_unknowns=True, kind="second family of cycles")
     if len(free) == 2 and point.kind in _CURVES:
-        _pick(options, (), f"{point.kind} curve of cycles")
+        switch_options(options, (), f"{point.kind} curve of cycles")
         start = _CURVES[point.kind](field, point, free)
         return BranchSwitch(problem=start.problem, active=start.active, start_tangent=start.tangent,
                             extrema=start.curve_parameters, kind=f"{point.kind} curve of cycles")

@@ -162,6 +162,57 @@ def test_continue_from_an_sn_label_with_two_parameters_runs_its_fold_curve(study
     assert np.ptp(curve.columns["eps"]) > 0
 
 
+def _first_cycle_radius(study, run, hb):
+    """``max_tau |x(tau) - x_H|`` of the first cycle of ``run`` (what ``amplitude`` sets) and its mesh."""
+    branch = Study(study).load(run)
+    dim = len(hb["u"]) - 2  # the ROM's state; the HB point's u is (x, Omega, eps)
+    meta = branch.point(1).metadata
+    ntst, ncol = len(meta["coll.mesh"]) - 1, int(meta["coll.ncol"])
+    x = np.asarray(branch.solutions[0][: (ntst * ncol + 1) * dim]).reshape(-1, dim)
+    return float(np.max(np.linalg.norm(x - np.asarray(hb["u"][:dim]), axis=1))), ntst, ncol
+
+
+def test_continue_passes_switch_options_to_the_cycles_born_at_a_hopf_point(study, capsys, tmp_path):
+    """``--set amplitude=... ntst=... ncol=...`` reach cycles_from_hopf: the first cycle has the
+    requested size and mesh (the defaults: amplitude 1e-2, 20 x 4)."""
+    study = Path(shutil.copytree(study, tmp_path / "copy"))
+    manifest = json.loads((study / "frc_po" / "run.json").read_text())
+    hb = next(p for p in manifest["special_points"] if p["type"] == "HB")
+    hb["u"] = Study(study).load("frc_po").point(hb["label"]).u.tolist()
+    for name, extra in (("small", ["--set", "amplitude=2e-3", "--set", "ntst=8", "--set", "ncol=3"]), ("plain", [])):
+        assert main(["continue", str(study / "frc_po"), "--label", str(hb["label"]), "--name", name,
+                     "--set", "max_steps=1", *extra]) == 0
+    small, plain = _first_cycle_radius(study, "small", hb), _first_cycle_radius(study, "plain", hb)
+    assert small[1:] == (8, 3) and plain[1:] == (20, 4)
+    # near the Hopf point the cycles' size is linear in the amplitude of the start (the corrector
+    # moves both starts off their predicted size by the same ~20 %)
+    assert small[0] / plain[0] == pytest.approx(2e-3 / 1e-2, rel=0.02)
+    assert small[0] == pytest.approx(2e-3, rel=0.25) and plain[0] == pytest.approx(1e-2, rel=0.25)
+
+
+def test_a_misspelt_switch_option_is_refused_with_the_closest_name(study, capsys):
+    manifest = json.loads((study / "frc_po" / "run.json").read_text())
+    hb = next(p for p in manifest["special_points"] if p["type"] == "HB")
+    args = ["continue", str(study / "frc_po"), "--label", str(hb["label"]), "--set", "amplitdue=2e-3"]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("contcore: error: cycles from a Hopf point: unknown switch option(s) ['amplitdue']; "
+                          "did you mean 'amplitude'?")
+    assert "ntst" in err and "ncol" in err  # every option the switch takes is named
+    with pytest.raises(ProblemSpecError, match=r"\['amplitdue'\]; did you mean 'amplitude'"):
+        Study(study).continue_from("frc_po", hb["label"], options={"amplitdue": 2e-3})
+    assert Study(study).runs == ["frc_po"]  # nothing was written
+
+
+def test_a_misspelt_setting_of_a_plain_continuation_names_the_setting(study, capsys):
+    assert main(["continue", str(study / "frc_po"), "--label", "2", "--no-switch", "--set", "max_step=3"]) == 2
+    assert "would be ignored; did you mean 'max_steps'" in capsys.readouterr().err
+    assert main(["resume", str(study / "frc_po"), "--label", "2", "--set", "max_step=3"]) == 2
+    assert "resume: unknown setting(s) ['max_step']; did you mean 'max_steps'" in capsys.readouterr().err
+    assert main(["continue", str(study / "frc_po"), "--label", "2", "--set", "stop=Omega"]) == 2
+    assert "--set stop='Omega': expected NAME:v1[:v2...]" in capsys.readouterr().err
+
+
 def test_demo_is_the_recipe_a_problem_declares():
     from contcore.cli import demo_recipe
     from contcore.plugin_manager import get_plugin_manager

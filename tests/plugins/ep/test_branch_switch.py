@@ -85,7 +85,7 @@ def test_an_unknown_switch_option_is_refused_by_name(study):
     run = study.run("zero2", equilibrium_problem(_model("transcritical"), [0.0], [-0.5]), ["p"],
                     bounds={"p": (-0.5, 0.5)}, settings=Settings(h0=0.1, hmax=0.2, directions=(1,)))
     (bp,) = run.special("BP")
-    with pytest.raises(ProblemSpecError, match=r"unknown switch option\(s\) \['stepp'\]; it takes \['field', 'step'\]"):
+    with pytest.raises(ProblemSpecError, match=r"unknown switch option\(s\) \['stepp'\]; did you mean 'step'\? it takes \['field', 'step'\]"):
         study.continue_from("zero2", bp.label, options={"stepp": 1e-3}, plugins=pm)
 
 
