@@ -100,8 +100,10 @@ def switch_options(options: dict, allowed, what: str) -> dict:
     names = set(allowed) | {"field"}
     unknown = sorted(set(options) - names)
     if unknown:
+        # the switch's own names first; a misspelt setting of the run otherwise
+        hint = did_you_mean(unknown, names) or did_you_mean(unknown, run_argument_names())
         raise ProblemSpecError(
-            f"{what}: unknown switch option(s) {unknown}; {did_you_mean(unknown, names | run_argument_names())}"
+            f"{what}: unknown switch option(s) {unknown}; {hint}"
             f"it takes {sorted(names)}, and the settings of the new run")
     return {k: options[k] for k in allowed if k in options}
 

@@ -6,6 +6,7 @@ the stacked state ``z = (x, x')`` so that velocity-dependent terms are represent
 
 from __future__ import annotations
 
+import hashlib
 from typing import Mapping
 
 import numpy as np
@@ -371,6 +372,42 @@ class MechanicalSystem:
             jac = jac + tensor.jacobian(z)
         jac = sp.csr_array(jac)
         return jac[:, : self.n], jac[:, self.n :]
+
+    def fingerprint(self) -> str:
+        """A SHA-256 digest of the equations of motion: ``M``, ``C``, ``K``, every term of the
+        nonlinearity, the forcing shape, ``eps`` and the outputs (not ``name`` or ``parameters``).
+
+        Two systems with the same digest have the same equations bit for bit; a saved run
+        records it, so that a system rebuilt from its recorded problem and parameters is
+        checked to be the one the run was computed with (:mod:`contcore.rebuild`).
+        """
+        digest = hashlib.sha256()
+
+        def add(label: str, array) -> None:
+            if sp.issparse(array):
+                csr = sp.csr_array(array)
+                csr.sum_duplicates()
+                csr.sort_indices()
+                parts = (np.asarray(csr.shape), csr.indptr, csr.indices, csr.data)
+            else:
+                array = np.asarray(array)
+                parts = (np.asarray(array.shape), array)
+            digest.update(label.encode())
+            for part in parts:
+                digest.update(np.ascontiguousarray(part, dtype=np.float64 if part.dtype.kind == "f" else np.int64))
+
+        for label, matrix in (("M", self.M), ("C", self.C), ("K", self.K)):
+            add(label, matrix)
+        for k, tensor in enumerate(self.nonlinearity):
+            for label, array in (("rows", tensor.rows), ("cols", tensor.cols), ("values", tensor.values)):
+                add(f"f{k}.{label}", array)
+        if self.forcing is not None:
+            add("forcing.cos", self.forcing.amplitude_cos)
+            add("forcing.sin", self.forcing.amplitude_sin)
+        add("eps", np.array([self.eps]))
+        for name in sorted(self.outputs):
+            add(f"output.{name}", self.output_weights(name))
+        return digest.hexdigest()
 
     def forcing_at(self, phase, eps: float | None = None) -> np.ndarray:
         """``eps f_ext`` at ``Omega t = phase``."""

@@ -19,6 +19,7 @@ from contcore.settings import Settings
 from contcore.study import Study
 from contcore_recipes.concurrent_runs import RunJob, run_jobs
 from contcore_recipes.outputs import add_torus_outputs
+from contcore_recipes.rebuilders import resumable
 
 log = logging.getLogger(__name__)
 
@@ -78,6 +79,7 @@ def period_doubling_cascade(study: Study, rom, run: str, label: int, *, depth: i
     list of str
         New run names, level by level.
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     if depth < 1:
         raise ProblemSpecError(f"`depth` = {depth} must be >= 1")
     parents = [(run, _pd_point(study.load(run), int(label), run))]

@@ -23,6 +23,7 @@ from contcore.settings import Settings
 from contcore.study import Study
 from contcore_recipes.concurrent_runs import RunJob, run_jobs
 from contcore_recipes.outputs import add_torus_outputs
+from contcore_recipes.rebuilders import resumable
 
 CURVE_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=0.5, max_steps=400, directions=(1, -1))
 CURVE_PARAMETERS = ("Omega", "eps")
@@ -79,6 +80,7 @@ def bifurcation_curves(study: Study, rom, qo_run: str, kind: str, *, labels=None
     list of str
         The names of the new runs, in label order.
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     if kind not in KINDS:
         raise ProblemSpecError(f"`kind` = {kind!r} must be one of {sorted(KINDS)}")
     lo, hi = map(float, eps_range)

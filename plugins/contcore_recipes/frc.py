@@ -22,6 +22,7 @@ from contcore.study import Study
 from contcore_ep import equilibrium_problem
 from contcore_recipes.options import QO_MAX_STEPS
 from contcore_recipes.outputs import add_orbit_outputs, add_torus_outputs
+from contcore_recipes.rebuilders import resumable
 
 PO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5e-2, max_steps=3000, directions=(1,))
 QO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5.0, max_steps=QO_MAX_STEPS, directions=(1,), event_tol=1e-7)
@@ -36,6 +37,7 @@ def frc_po(study: Study, rom, omega_range, eps=None, name: str = "frc_po",
     :class:`~contcore.branch.Branch`, with ``amp.<output>`` columns of the full system's
     periodic orbits.
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     lo, hi = map(float, omega_range)
     if not lo < hi:
         raise ProblemSpecError(f"`omega_range` must be increasing, got {omega_range}")
@@ -108,6 +110,7 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
         User values (parameters or outputs such as ``amp.x1``) labelled UZ; parameter values
         that end the run.
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     po = study.load(po_run)
     hbs = po.special("HB")
     if hb >= len(hbs):

@@ -30,6 +30,7 @@ from contcore_model import hopf_data
 from contcore_po import fixed_period_family
 from contcore_recipes.outputs import add_orbit_outputs, add_torus_outputs
 from contcore_recipes.frc import PO_SETTINGS, add_collapse_test
+from contcore_recipes.rebuilders import resumable
 
 log = logging.getLogger(__name__)
 
@@ -48,6 +49,7 @@ def frc_po_from_above(study: Study, rom, omega_range, *, eps=None, name: str = "
     resonance (two-dof, ``eps = 0.03``: a fold at ``Omega = 0.9248`` and back to 0.7), so
     the run that passes the HB points starts above the resonance and decreases ``Omega``.
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     lo, hi = map(float, omega_range)
     if not lo < hi:
         raise ProblemSpecError(f"`omega_range` must be increasing, got {omega_range}")
@@ -74,6 +76,7 @@ def large_period_cycles(study: Study, rom, po_run: str, *, hb: int = 0, period: 
     the other HB point and shrink onto it, so the FRC-QO's collapse test (size below
     ``amplitude / 2`` or 5 % of the largest) ends the run there with an ``EP``.
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     po = study.load(po_run)
     hbs = po.special("HB")
     if hb >= len(hbs):
@@ -107,6 +110,7 @@ def tinf_curve(study: Study, rom, run: str, *, eps_range=(1e-4, 0.05), omega_ran
     the run, on the mesh of each point); its ``EX`` points in ``eps`` are the critical
     amplitudes.
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     branch = study.load(run)
     point = branch.special_points[-1]
     period = float(branch.settings["bounds"]["T"][1])

@@ -31,6 +31,7 @@ from contcore.study import Study
 from contcore_po.collocation.mesh_adaptation import MeshAdaptation
 from contcore_po import segment_of
 from contcore_recipes.homoclinic import APPROACH_SETTINGS, TINF_ADAPTATION, frc_po_from_above
+from contcore_recipes.rebuilders import resumable
 
 ADAPTATION = TINF_ADAPTATION
 
@@ -71,6 +72,7 @@ def homoclinic_approach(study: Study, rom, *, omega_range=(0.8, 1.3), period: fl
     several times while it winds through the SN/PD points of the FRC-QO).  The FRC-PO is
     the study's run ``frc_po`` if it has one, so a second call (the other HB point) reuses it.
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     sample_periods = tuple(float(t) for t in sample_periods)
     if any(not 0 < t < period for t in sample_periods):
         raise ProblemSpecError(f"`sample_periods` {sample_periods} must lie in (0, period = {period})")
@@ -170,6 +172,7 @@ def homoclinic_curve(study: Study, rom, approach: HomoclinicApproach, *, eps_ran
     (two-dof, O(3): the curves for ``T_s = 2000`` and ``5000`` agree to ``1e-8``).  Its
     ``EX`` points of ``eps`` bound the amplitudes with a homoclinic bifurcation.
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     from contcore_po import fixed_period_family
 
     lo, hi = map(float, eps_range)

@@ -30,6 +30,7 @@ from contcore.errors import ProblemSpecError
 from contcore.settings import Settings
 from contcore_po import periodic_orbit_at
 from contcore_recipes.amplitudes import add_torus_amplitudes
+from contcore_recipes.rebuilders import resumable
 
 log = logging.getLogger(__name__)
 
@@ -44,6 +45,7 @@ def fold_curve(study, rom, run: str, label: int, *, name: str, omega_range, eps_
     ``levels`` are ``eps`` values where UZ points are placed.  Returns the branch, with
     ``amp.<output>`` columns (``n_cycle`` samples per cycle).
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     point = study.load(run).point(int(label))
     if point.kind != "SN":
         raise ProblemSpecError(f"label {label} of run {run!r} is a {point.kind} point, not SN")
@@ -92,6 +94,7 @@ def level_branches(study, rom, curve_run: str, level: float, *, prefix: str, ome
     level is on that run already and starts nothing.  Returns the branches (with
     ``amp.<output>`` columns).
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     curve = study.load(curve_run)
     points = level_points(curve, level)
     if not points:
@@ -147,6 +150,7 @@ def isola_fold_study(study, rom, starts, *, eps: float, isola_window, levels=(),
         ``gap``, ``sn_label`` (the isola's first SN along the run), ``curve`` (run name),
         ``levels`` (``{level: [run names]}``).
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     from contcore_recipes.isola_loops import isola_turn
 
     found = []
@@ -183,6 +187,7 @@ def level_branch_through(study, rom, run: str, label: int, level: float, *, name
     Used where the level is not crossed by a fold curve with a UZ there, e.g. at an ``EX``
     value of ``eps`` (a simple bifurcation) found after the curve was run.
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     point = study.load(run).point(int(label))
     e0 = float(point.params["eps"])
     lo, hi = sorted((e0, float(level)))

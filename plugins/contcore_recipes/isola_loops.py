@@ -23,6 +23,7 @@ import attrs
 import numpy as np
 
 from contcore.errors import ProblemSpecError
+from contcore_recipes.rebuilders import resumable
 
 
 def _scaled_coordinates(branch) -> np.ndarray:
@@ -83,6 +84,7 @@ def isola_turn(study, rom, omega: float, x0, *, eps: float, name: str, omega_ran
         The first turn (None if the branch did not close within ``max_steps``), the closure
         gap (see the module docstring) and the report (``reference_distance`` to ``reference``).
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     from contcore_recipes.isolas import ISOLA_SETTINGS, isolas
 
     settings = attrs.evolve(ISOLA_SETTINGS, directions=(1,), max_steps=int(max_steps))

@@ -29,6 +29,7 @@ from contcore_dynamics import Observable, classify_steady_state, event_section, 
 from contcore_po import periodic_orbit
 from contcore_recipes.frc import add_collapse_test
 from contcore_recipes.outputs import add_torus_outputs
+from contcore_recipes.rebuilders import resumable
 
 log = logging.getLogger(__name__)
 
@@ -202,6 +203,7 @@ def isolas(study: Study, rom, omega_values, initial_states, *, eps=None, referen
     list of IsolaReport
         One per stable cycle found; a cycle already on a branch computed here is skipped.
     """
+    rom = resumable(rom)  # its runs resume from a label (a script's reduced model too)
     omega_values = np.atleast_1d(np.asarray(omega_values, float))
     if omega_values.size == 0 or len(initial_states) == 0:
         raise ProblemSpecError("`omega_values` and `initial_states` must both be non-empty")

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import attrs
 
-from contcore.errors import PluginError
+from contcore.errors import PluginError, ProblemSpecError
 from contcore.plugin_manager import problems
 from contcore.rebuild import RebuildSpec
 from contcore_ssm import reduce
@@ -28,6 +28,48 @@ def rom_spec(problem: str, parameters: dict, master, resonance, order: int, *, g
         "problem": problem, "parameters": dict(parameters), "master": list(master),
         "resonance": list(resonance), "order": int(order), "gauge": str(gauge),
         "forcing_order": int(forcing_order)})
+
+
+#: arguments of :func:`~contcore_ssm.reduce` that a ``recipes.rom`` spec may record besides those
+#: of :func:`rom_spec` (the specs the registered recipes write leave them at reduce's defaults)
+REDUCE_OPTIONS = ("formulation", "reltol", "frequency_tol", "spectral_method", "use_symmetry")
+
+#: what to do with a run whose reduced model cannot be rebuilt
+PASS_THE_PROBLEM = ("resume it in Python with the problem: study.resume(run, label, problem=lambda point: ...) "
+                    "(or study.continue_from(run, label, problem=...)), rebuilding the run's problem at the point")
+
+
+def script_rom_spec(rom) -> RebuildSpec | None:
+    """The ``recipes.rom`` spec of a reduced model made by :func:`~contcore_ssm.reduce` in a script.
+
+    It records the problem its system names (``system.name``: the registered problem's build
+    is expected to be what made it), the parameters it was built from (``system.parameters``),
+    the arguments of ``reduce`` and the system's :meth:`~contcore_model.MechanicalSystem.fingerprint`;
+    the rebuilder checks the problem is installed and builds the same system.  ``None``
+    where the model cannot be made again from saved data: modes passed to ``reduce``
+    (``spectrum=``: their normalisation fixes the reduced coordinates), or parameters that are
+    not JSON data.
+    """
+    arguments = dict(getattr(rom, "arguments", {}) or {})
+    if not arguments or arguments.get("spectrum"):
+        return None
+    try:
+        spec = rom_spec(rom.system.name, dict(rom.system.parameters), arguments["master"], arguments["resonance"],
+                        arguments["order"], gauge=arguments["gauge"], forcing_order=arguments["forcing_order"])
+        return RebuildSpec(name=spec.name, kwargs={**spec.kwargs, **{k: arguments[k] for k in REDUCE_OPTIONS},
+                                                   "fingerprint": rom.system.fingerprint()})
+    except ProblemSpecError:
+        return None  # parameters that are not JSON data: nothing to record them by
+
+
+def resumable(rom):
+    """``rom`` whose Cartesian field carries a rebuild spec where one can be made: its own (the
+    registered recipes' :func:`rom_spec`), else :func:`script_rom_spec`.  Every recipe function
+    that continues a reduced model calls it first, so that its runs resume from a label."""
+    if rom.cartesian.rebuild is not None:
+        return rom
+    spec = script_rom_spec(rom)
+    return rom if spec is None else with_rebuild(rom, spec)
 
 
 def with_rebuild(rom, spec: RebuildSpec):
@@ -45,21 +87,31 @@ def full_system_spec(problem: str, parameters: dict) -> RebuildSpec:
     return RebuildSpec(name="recipes.full-system", kwargs={"problem": problem, "parameters": dict(parameters)})
 
 
-def _system(plugins, problem: str, parameters: dict):
+def _system(plugins, problem: str, parameters: dict, fingerprint: str | None = None):
+    """The registered ``problem`` built with ``parameters``; where the run recorded its system's
+    ``fingerprint``, checked to be that system."""
     known = problems(plugins)
     if problem not in known:
-        raise PluginError(f"the run was computed for problem {problem!r}, which no installed package "
-                          f"registers; installed problems: {sorted(known)}")
-    return known[problem].build(**parameters)
+        raise PluginError(f"the run was computed for a system named {problem!r}, which no installed package "
+                          f"registers as a problem (installed problems: {sorted(known)}); install the package that "
+                          f"registers it, or {PASS_THE_PROBLEM}")
+    system = known[problem].build(**parameters)
+    if fingerprint is not None and system.fingerprint() != fingerprint:
+        raise ProblemSpecError(
+            f"problem {problem!r} built with the run's recorded parameters {parameters} is not the system the run "
+            f"was computed with (its matrices, nonlinearity, forcing or eps differ: the system was changed after it "
+            f"was built, or the package changed); {PASS_THE_PROBLEM}")
+    return system
 
 
 def reduced_model(plugins, source: dict):
     """The reduced model a ``recipes.rom`` spec (as JSON) describes, its field carrying the spec."""
     spec = RebuildSpec.from_json(source, "recipes.rom")
     kw = spec.kwargs
-    rom = reduce(_system(plugins, kw["problem"], kw["parameters"]), master=tuple(kw["master"]),
-                 order=int(kw["order"]), resonance=tuple(kw["resonance"]), gauge=str(kw["gauge"]),
-                 forcing_order=int(kw["forcing_order"]))
+    system = _system(plugins, kw["problem"], kw["parameters"], kw.get("fingerprint"))
+    rom = reduce(system, master=tuple(kw["master"]), order=int(kw["order"]), resonance=tuple(kw["resonance"]),
+                 gauge=str(kw["gauge"]), forcing_order=int(kw["forcing_order"]),
+                 **{k: kw[k] for k in REDUCE_OPTIONS if k in kw})
     return with_rebuild(rom, spec)
 
 

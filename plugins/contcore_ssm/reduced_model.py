@@ -11,7 +11,7 @@ from __future__ import annotations
 import logging
 
 import numpy as np
-from attrs import frozen
+from attrs import field, frozen
 
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore_model.vector_field import VectorField
@@ -61,6 +61,10 @@ class ReducedModel:
     forced : ForcedSSM or None
         Forced terms ``eps p^m`` (``1 <= |m| <= forcing_order``) of the time-periodic SSM and of the
         reduced dynamics, computed at ``Omega_ref = base_frequency``; ``None`` at leading order.
+    arguments : dict
+        The keyword arguments :func:`reduce` was called with besides ``system`` (``master``,
+        ``order``, ``resonance``, ``gauge``, ...; ``spectrum`` is whether modes were passed in),
+        so that the model can be made again from ``system`` (a saved run's rebuild specification).
     """
 
     system: object
@@ -74,6 +78,7 @@ class ReducedModel:
     eps: float
     base_frequency: float
     forced: ForcedSSM | None = None
+    arguments: dict = field(factory=dict)
 
     @property
     def order(self) -> int:
@@ -404,6 +409,7 @@ def reduce(system, master, order: int, resonance=None, *, formulation: str = "se
             f"reduce: `resonance` = {resonance} must give one m_i per master mode {master} with some "
             "m_i = 1: the forcing frequency Omega is near omega_i / m_i and drives the modes with m_i = 1"
         )
+    given_spectrum = spectrum is not None
     if spectrum is None:
         # exactly the modes up to the highest master: clustered extra modes only slow ARPACK down
         spectrum = linear_spectrum(system, n_modes=max(master) + 1, method=spectral_method)
@@ -424,8 +430,12 @@ def reduce(system, master, order: int, resonance=None, *, formulation: str = "se
     polar, cartesian = dynamics.vector_fields(system.name)
     logger.info("reduced %s over modes %s to order %d (forcing order %d)", system.name, master, order,
                 forcing_order)
+    arguments = {"master": list(master), "order": int(order), "resonance": list(resonance), "gauge": gauge,
+                 "forcing_order": int(forcing_order), "formulation": formulation, "reltol": reltol,
+                 "frequency_tol": frequency_tol, "spectral_method": spectral_method, "use_symmetry": use_symmetry,
+                 "spectrum": given_spectrum}
     return ReducedModel(system, spectrum, master, resonance, ssm, dynamics, polar, cartesian,
-                        float(system.eps), base, forced)
+                        float(system.eps), base, forced, arguments)
 
 
 def _check_stable_origin(eigenvalues, master) -> None:
