@@ -437,8 +437,10 @@ class Study:
         if not spec:
             raise ProblemSpecError(
                 f"run {manifest['name']!r} saved no rebuild specification (a function added to its "
-                "problem has no `rebuild` spec, or its toolbox registers no rebuilder); pass the "
-                "problem (or a callable point -> Problem) to resume it"
+                "problem has no `rebuild` spec, or its base problem was built from a field or model "
+                "without one), so `contcore resume` cannot rebuild it; resume it in Python with the "
+                f"problem: study.resume({manifest['name']!r}, {point.label}, problem=lambda point: ...) "
+                "(a Problem, or a callable point -> Problem)"
             )
         if not isinstance(spec, list):
             # e.g. {"function": "module:name"}: a manifest is data, and a module it names is
