@@ -16,7 +16,9 @@ SSM (:func:`contcore_ssm.reduce`):
 * :func:`frc_po_full` — the full system's FRC-PO by forced collocation;
 * :func:`validate` — full-system checks of a torus and of the FRC-PO bifurcations;
 * :func:`add_orbit_amplitudes` / :func:`add_torus_amplitudes` — the ``||output||_inf``
-  columns of the full system along a run.
+  columns of the full system along a run;
+* :func:`resumable` — a reduced model made in a script, its field carrying how to make it
+  again (what every recipe function above applies to the model it is given).
 
 Problem packages register them with their own defaults through
 ``contcore_register_recipes`` (see :mod:`contcore_recipes.registry`).
@@ -30,11 +32,12 @@ from contcore_recipes.frc import frc_po, frc_qo
 from contcore_recipes.full_system import frc_po_full
 from contcore_recipes.homoclinic import frc_po_from_above, large_period_cycles, tinf_curve
 from contcore_recipes.isolas import isolas, simulated_cycle
+from contcore_recipes.rebuilders import resumable
 from contcore_recipes.validation import validate
 
 __all__ = [
     "add_orbit_amplitudes", "add_torus_amplitudes", "attractors", "bifurcation_curves", "frc_po",
     "frc_po_from_above", "frc_po_full", "frc_qo", "isolas", "large_period_cycles", "level_crossings",
-    "pd_curves", "period_doubling_cascade", "rom_attractors", "simulated_cycle", "sn_curves",
+    "pd_curves", "period_doubling_cascade", "resumable", "rom_attractors", "simulated_cycle", "sn_curves",
     "tinf_curve", "validate",
 ]
