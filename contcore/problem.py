@@ -191,7 +191,6 @@ class Problem:
     slices: Mapping[str, np.ndarray] = field(factory=dict)
     rebuild: RebuildSpec | None = None
     outputs: tuple = ()
-    rebuild: Any = None
     linear_solver: Any = None
     assembly: CscAssembly = field(factory=CscAssembly, repr=False)
 
