@@ -27,6 +27,7 @@ from contcore.errors import ConvergenceError, ProblemSpecError, StartPointError
 from contcore.event_location import EventLocator, bp_sign, evaluate_tests
 from contcore.extended_system import ExtendedSystem, unit_null_vector
 from contcore.newton import sparsest_ordering
+from contcore.parameters import described
 from contcore.run_spec import RunSpec
 from contcore.special_points import PointType
 from contcore.step_control import closes, fold_guard_resolution, generic_row, next_step, turns_twice
@@ -273,8 +274,8 @@ class Continuation:
                     pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s,
                                       scale)
                     self._label_point(PointType.EP, pt, system)
-                    stop = (f"{ev.source} at {pt.params}" if ev.source
-                            else f"parameter bound reached at {pt.params}")
+                    stop = (f"{ev.source} at {described(pt.params)}" if ev.source
+                            else f"parameter bound reached at {described(pt.params)}")
                     state.ends.append("terminal-event" if ev.source else "bound")
                     break
                 cls = self._locator.classify(system, ev)
@@ -345,7 +346,7 @@ class Continuation:
         state.ends.append("adaptation" if reason.startswith("adaptation") else "corrector")
         what = (f"corrector failed in direction {direction:+d} at step size {h:.2e} <= hmin ({reason})"
                 if not reason.startswith("adaptation") else f"direction {direction:+d}: {reason}")
-        state.say(f"{what} near {last.params}")
+        state.say(f"{what} near {described(last.params)}")
         log.warning("run %s: %s", self.spec.name, state.message)
         return False
 

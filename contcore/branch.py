@@ -152,7 +152,9 @@ class Branch:
     def column(self, name: str) -> np.ndarray:
         """Column ``name``; a clear error lists the available ones."""
         if name not in self.columns:
-            raise ProblemSpecError(f"run {self.name!r} has no column {name!r}; columns: {sorted(self.columns)}")
+            named = sorted(c for c in self.columns if not c.startswith("ds:"))
+            derivatives = " (and their ds: derivatives along the arclength)" if len(named) < len(self.columns) else ""
+            raise ProblemSpecError(f"run {self.name!r} has no column {name!r}; columns: {named}{derivatives}")
         return self.columns[name]
 
     def table(self) -> list:

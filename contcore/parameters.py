@@ -79,3 +79,13 @@ def with_overrides(params, cls, overrides: dict):
             f"unknown parameter(s) {unknown} for {cls.__name__}; known parameters: {known}"
         )
     return attrs.evolve(params, **overrides)
+
+
+def described(params: dict) -> str:
+    """``Omega=1.024507, eps=0.01``: parameter values to 7 significant digits for messages.
+
+    Messages name where a run stopped; full float precision (``0.7000000000000002``) hides
+    the value a reader is looking for, and the stored points keep every digit.
+    """
+    return ", ".join(f"{name}={float(value):.7g}" for name, value in params.items())
+

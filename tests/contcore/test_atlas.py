@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 from contcore import Continuation, Settings, StartPointError, continuation
+from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder
 
 
@@ -235,3 +236,19 @@ def test_no_steps_keeps_the_corrected_start_point_only(fold):
     assert br.n_points == 1
     assert [s.kind for s in br.special_points] == ["EP"]
     assert br.status == "stopped" and "maximum number of steps (0)" in br.message
+
+
+def test_stop_message_gives_parameters_to_seven_digits(fold):
+    high = 1.3 + 2e-16
+    assert repr(high) == "1.3000000000000003"
+    br = continuation(fold, ["p"], bounds={"p": (-1, high)}, settings=Settings(h0=0.1, hmax=0.2))
+    assert "parameter bound reached at p=1.3" in br.message
+    assert "1.30000000" not in br.message
+
+
+def test_missing_column_error_names_the_columns_without_their_derivatives(fold):
+    br = continuation(fold, ["p"], bounds={"p": (-1, 2)}, settings=Settings(h0=0.1, hmax=0.2))
+    with pytest.raises(ProblemSpecError) as err:
+        br.column("q")
+    text = str(err.value)
+    assert "'p'" in text and "ds:" in text and "'ds:" not in text
