@@ -95,7 +95,11 @@ def _system(plugins, problem: str, parameters: dict, fingerprint: str | None = N
         raise PluginError(f"the run was computed for a system named {problem!r}, which no installed package "
                           f"registers as a problem (installed problems: {sorted(known)}); install the package that "
                           f"registers it, or {PASS_THE_PROBLEM}")
-    system = known[problem].build(**parameters)
+    try:
+        system = known[problem].build(**parameters)
+    except (TypeError, ProblemSpecError) as exc:  # recorded parameters its build does not take
+        raise ProblemSpecError(f"problem {problem!r} cannot be built from the run's recorded parameters "
+                               f"{parameters} ({exc}); {PASS_THE_PROBLEM}") from None
     if fingerprint is not None and system.fingerprint() != fingerprint:
         raise ProblemSpecError(
             f"problem {problem!r} built with the run's recorded parameters {parameters} is not the system the run "

@@ -67,6 +67,14 @@ def test_a_system_changed_after_it_was_built_is_not_replaced_by_the_registered_o
         study.resume("frc_po", 1)
 
 
+def test_parameters_the_problem_does_not_take_are_refused_with_what_to_do(tmp_path):
+    system = attrs.evolve(two_dof(), parameters={**attrs.asdict(TwoDOFParameters()), "mass_ratio": 0.1})
+    study = _short_run(tmp_path, _reduced(system))
+    with pytest.raises(ProblemSpecError, match=r"problem 'two-dof' cannot be built from the run's recorded "
+                                               r"parameters .*mass_ratio.*problem=lambda point"):
+        study.resume("frc_po", 1)
+
+
 def test_a_model_reduced_on_given_modes_saves_no_spec_and_resume_says_what_to_do(tmp_path, capsys):
     system = two_dof()
     study = _short_run(tmp_path, _reduced(system, spectrum=linear_spectrum(system, n_modes=2)))
