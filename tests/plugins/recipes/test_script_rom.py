@@ -22,28 +22,41 @@ def _reduced(system, **options):
     return reduce(system, master=(0, 1), order=3, resonance=(1, 2), **options)
 
 
-@pytest.mark.parametrize("run, label", [("frc_po", 2), pytest.param("frc_qo", 2, marks=pytest.mark.slow)])
-def test_a_script_reduced_model_of_a_registered_problem_resumes_from_the_command_line(qo_study, run, label,
-                                                                                     tmp_path, capsys):
-    """The shared study is made by ``frc_po(study, reduce(two_dof(), ...))`` in a script (conftest);
-    a middle label resumes through the CLI with the run's columns and finds its next special point."""
-    folder = Path(shutil.copytree(qo_study.folder, tmp_path / "copy"))
+def _resumes_from_the_command_line(folder, run, label):
+    """``contcore resume FOLDER/RUN --label LABEL``: the run's columns and rebuild specs, and the
+    next special point after the label found again (parameters and amplitudes)."""
     study = Study(folder)
-    source = study.manifest(run)["rebuild"][0]["kwargs"]["field"]
-    assert source["name"] == "recipes.rom"
-    assert source["kwargs"]["problem"] == "two-dof" and source["kwargs"]["parameters"] == attrs.asdict(
-        TwoDOFParameters())
-    assert source["kwargs"]["gauge"] == "normal-form"  # reduce's own default, not the recipes' ssmtool
     branch = study.load(run)
-    start = branch.point(label)
-    after = next(p for p in branch.special_points if p.index > start.index)
+    after = next(p for p in branch.special_points if p.index > branch.point(label).index)
     assert main(["resume", str(folder / run), "--label", str(label), "--set", "max_steps=150"]) == 0
     resumed = study.load(f"{run}-from{label}")
     assert set(resumed.columns) == set(branch.columns)
-    assert [t for t in study.manifest(f"{run}-from{label}")["rebuild"]] == study.manifest(run)["rebuild"]
-    again = next(p for p in resumed.special_points if p.kind == after.kind)
-    assert again.params["Omega"] == pytest.approx(after.params["Omega"], abs=1e-6)
+    assert study.manifest(f"{run}-from{label}")["rebuild"] == study.manifest(run)["rebuild"]
+    again = next(p for p in resumed.special_points if p.index > 0)  # its start is not labelled again
+    assert again.kind == after.kind and again.params["Omega"] == pytest.approx(after.params["Omega"], abs=1e-6)
     assert again.columns["amp.x1"] == pytest.approx(after.columns["amp.x1"], rel=1e-5)
+
+
+def test_a_script_reduced_model_of_a_registered_problem_resumes_from_the_command_line(tmp_path, capsys):
+    study = Study(tmp_path / "s")
+    frc_po(study, _reduced(two_dof(eps=0.01), gauge="ssmtool"), (0.7, 1.1))
+    source = study.manifest("frc_po")["rebuild"][0]["kwargs"]["field"]
+    assert source["name"] == "recipes.rom"
+    assert source["kwargs"]["problem"] == "two-dof" and source["kwargs"]["parameters"] == attrs.asdict(
+        TwoDOFParameters())
+    assert source["kwargs"]["gauge"] == "ssmtool"  # an argument the script gave reduce
+    assert [p.kind for p in study.load("frc_po").special_points][:3] == ["EP", "SN", "SN"]
+    _resumes_from_the_command_line(tmp_path / "s", "frc_po", 2)  # SN -> the next SN
+
+
+@pytest.mark.slow  # the shared FRC-QO of the recipe tests and a resume of its collocation cycles
+def test_the_cycles_of_a_script_reduced_model_resume_with_their_collapse_test_and_amplitudes(qo_study, tmp_path,
+                                                                                            capsys):
+    """conftest's study is ``frc_po`` / ``frc_qo`` of ``reduce(two_dof(), ...)`` made in a script."""
+    folder = Path(shutil.copytree(qo_study.folder, tmp_path / "copy"))
+    names = [s["name"] for s in Study(folder).manifest("frc_qo")["rebuild"]]
+    assert names == ["po.orbit", "recipes.collapse", "recipes.torus-amplitudes"]
+    _resumes_from_the_command_line(folder, "frc_qo", 2)
 
 
 def _short_run(tmp_path, rom):
