@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from contcore import ProblemSpecError, Study, __version__
-from contcore.cli import main, parse_settings, parse_value
+from contcore.cli import main, parse_settings, parse_value, run_arguments
 
 
 def run_cli(*args):
@@ -109,6 +109,16 @@ def test_run_help_states_defaults_as_values_not_source_constants(recipe, capsys)
     text = capsys.readouterr().out
     assert "qo_steps" not in text or "default 4000" in text
     assert not re.findall(r"\b[A-Z][A-Z0-9]*_[A-Z0-9_]+\b", text), "a help line points to a constant in the source"
+
+
+def test_resume_and_continue_settings_are_split_from_switch_options():
+    texts = {"max_steps": "5", "stop": "Omega:1.05", "uz": "amp.x1:0.2:0.3", "bounds": "Omega:0.9:1.1",
+             "amplitude": "2e-3", "curve": "1"}
+    assert run_arguments(texts) == (
+        {"max_steps": 5, "stop": {"Omega": (1.05,)}, "uz": {"amp.x1": (0.2, 0.3)}, "bounds": {"Omega": (0.9, 1.1)}},
+        {"amplitude": 2e-3, "curve": 1})
+    with pytest.raises(ProblemSpecError, match=r"--set bounds='Omega:0.9': expected NAME:lo:hi"):
+        run_arguments({"bounds": "Omega:0.9"})
 
 
 @pytest.fixture(scope="module")
