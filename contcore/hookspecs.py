@@ -88,7 +88,9 @@ def contcore_branch_switch(point, rebuild, active, run_active, plugins, options)
     :class:`~contcore.rebuild.RebuildSpec` (base problem first; ``None`` if it saved none),
     ``active`` the parameters the caller asks for (the run's by default), ``run_active`` the
     run's, ``plugins`` the plugin manager (for :func:`contcore.rebuild.resolve`), ``options``
-    the caller's switch options (``amplitude``, ``ntst``, ``field``, ...).  A plugin answers
+    the caller's switch options (``amplitude``, ``ntst``, ``field``, ...: from the command line,
+    every ``contcore continue --set`` name that is not a setting), which a switch checks with
+    :func:`contcore.restart.switch_options` (an unknown name is refused).  A plugin answers
     only for runs its own toolbox built (its rebuilder names ``rebuild[0]``) and point kinds
     it switches at; the first non-None result wins, and ``None`` from every plugin means a
     plain continuation of the run's problem.  An impossible request (a BP with a different
