@@ -7,6 +7,7 @@ tests.golden.regenerate``, see README.md); tolerances per quantity are
 the problem's defaults plus the case's CI-sized settings.
 """
 
+import networkx as nx
 import pytest
 
 from contcore.cli import main
@@ -53,11 +54,23 @@ def _at_bound(branch, point) -> bool:
     return any(on_bound(point.params[k], lo, tol) or on_bound(point.params[k], hi, tol) for k, (lo, hi) in bounds.items())
 
 
+def _newest_first(study) -> list:
+    """The study's runs, deepest in the branch graph first (a run started from another's label
+    is its child)."""
+    graph = study.graph
+    depth = {name: max((len(nx.shortest_path(graph, root, name)) for root in graph.nodes
+                        if graph.in_degree(root) == 0 and nx.has_path(graph, root, name)), default=1)
+             for name in graph.nodes}
+    return sorted(graph.nodes, key=lambda name: (-depth[name], name))
+
+
 def _middle_label(study):
     """``(run, point, next point)``: a labelled bifurcation followed on the same sweep by another
     one or by the end at a parameter bound (an end by the step count moves when resumed), else a
-    run's start label followed by such an end."""
-    for name in study.runs:
+    run's start label followed by such an end.  The runs are tried newest first, so that a recipe
+    is resumed on its own runs (the FRC-QO, the curves, the cascade's doubled cycles) and not on
+    the FRC-PO it starts from."""
+    for name in _newest_first(study):
         branch = study.load(name)
         labels = branch.special_points
         for i, point in enumerate(labels):
@@ -68,7 +81,7 @@ def _middle_label(study):
                 return name, point, later[0]
     # no bifurcation at this size (the full system's short FRC-PO runs): the start label, followed
     # by the end at a bound on the sweep a resumed run follows (backward, for a backward run)
-    for name in study.runs:
+    for name in _newest_first(study):
         branch = study.load(name)
         start = branch.special_points[0]
         later = _next_label(branch, start) if start.step == 0.0 else None
