@@ -26,7 +26,9 @@ eigenfunction at the collocation node; by the symmetry of second derivatives
 .. math:: \partial_{x_e} (f_x(x) u)_d = \partial_\varepsilon [f_x(x + \varepsilon u)]_{de},
 
 which two central differences of ``f_x`` at all nodes give at once (error ``O(eps^2)``).
-The few columns of ``T`` and ``p`` are forward differences of the whole residual.
+The column of ``T`` is exact (``f_x w``), those of ``p`` the same directional differences of
+``f_p`` (``partial_{p} (f_x u) = partial_eps f_p(x + eps u)``); for a forced field, whose
+node times move with ``Omega``, the ``p`` columns are forward differences of the node terms.
 """
 
 from __future__ import annotations
@@ -66,9 +68,26 @@ class EigenfunctionEquations:
     sign: float
     with_period: bool
     pattern: sp.csr_matrix = field(init=False)
+    _entries: dict = field(init=False, repr=False)
 
     def __attrs_post_init__(self):
-        object.__setattr__(self, "pattern", _pattern(self.segment))
+        pattern = _pattern(self.segment)
+        object.__setattr__(self, "pattern", pattern)
+        # rows and columns of the Jacobian's entries that do not depend on the point: the
+        # collocation rows in v (the pattern of r_v), in (w, [beta]) (its state [and T]
+        # columns) and the boundary rows; only their values are computed at each call
+        seg, wp = self.segment, int(self.with_period)
+        nv, nx, dim, n_eq = seg.n_unknowns, seg.n_states, seg.dim, seg.n_equations
+        rows_v = np.repeat(np.arange(n_eq), np.diff(pattern.indptr))
+        in_w = pattern.indices < nx + wp  # the columns of r_v that multiply (w, [beta])
+        bc_rows = n_eq + np.arange(dim)
+        object.__setattr__(self, "_entries", {
+            "in_w": in_w,
+            "rows": np.concatenate([rows_v, rows_v[in_w], bc_rows, bc_rows]),
+            "cols": np.concatenate([pattern.indices, nv + pattern.indices[in_w], nv + nx - dim + np.arange(dim),
+                                    nv + np.arange(dim)]).astype(np.int64),
+            "bc": np.concatenate([np.ones(dim), np.full(dim, -self.sign)]),
+        })
 
     @property
     def n_extra(self) -> int:
@@ -112,6 +131,11 @@ class EigenfunctionEquations:
         ``r_x w + beta r_T`` at node ``(i, k)`` is ``w'_ik - h_i (T f_x(x_ik) w_ik + beta f(x_ik))``;
         its ``x`` derivative is ``-h_i l_j(c_k) (T f_xx[w_ik] + beta f_x(x_ik))``.
         """
+        return sp.csr_matrix((self._orbit_derivative_values(v, w, beta), self.pattern.indices, self.pattern.indptr),
+                             shape=self.pattern.shape)
+
+    def _orbit_derivative_values(self, v: np.ndarray, w: np.ndarray, beta: float) -> np.ndarray:
+        """The entries of :meth:`orbit_derivative` in the order of the pattern's data."""
         seg = self.segment
         mesh, dim = seg.mesh, seg.dim
         x, period, p = seg.split(v)
@@ -122,21 +146,37 @@ class EigenfunctionEquations:
         plus = seg.field.jacobian_x(xm + eps * wm, p, tm)
         minus = seg.field.jacobian_x(xm - eps * wm, p, tm)
         second = period * (np.asarray(plus) - np.asarray(minus)) / (2.0 * eps)
+        fx = np.asarray(seg.field.jacobian_x(xm, p, tm)) if self.with_period or seg.field.autonomous else None
         if self.with_period:
-            second = second + beta * np.asarray(seg.field.jacobian_x(xm, p, tm))
+            second = second + beta * fx
         a = np.moveaxis(second, 2, 0).reshape(mesh.ntst, mesh.ncol, dim, dim)
         vx = -mesh.h[:, None, None, None, None] * (
             mesh.basis.values[None, :, None, :, None] * a[:, :, :, None, :]
         )
         vx = vx.reshape(mesh.ntst, mesh.ncol, dim, (mesh.ncol + 1) * dim)
         # the (T, p) columns: only the node terms T f_x w + beta f depend on them (the w' part
-        # does not), differenced at the nodes without assembling r_v again
+        # does not)
+        h = mesh.h[:, None, None, None]
+        if seg.field.autonomous:
+            # exact in T (the terms are linear in it); in p by the same directional difference
+            # as in x: d/dp (f_x(x, p) w) = d/de f_p(x + e w, p), symmetry of second derivatives
+            terms = [np.einsum("dem,em->dm", fx, wm)[:, None, :]]
+            if seg.field.npar:
+                dp = period * (np.asarray(seg.field.jacobian_p(xm + eps * wm, p, tm))
+                               - np.asarray(seg.field.jacobian_p(xm - eps * wm, p, tm))) / (2.0 * eps)
+                if self.with_period:
+                    dp = dp + beta * np.asarray(seg.field.jacobian_p(xm, p, tm))
+                terms.append(dp)
+            terms = np.concatenate(terms, axis=1)  # (dim, 1 + npar, m)
+            tail = -h * np.moveaxis(terms, 2, 0).reshape(mesh.ntst, mesh.ncol, dim, -1)
+            return np.concatenate([vx, tail], axis=3).ravel()
+
+        # a forced field: T = periods 2 pi / Omega and the node times move with Omega, so the
+        # p columns are forward differences of the node terms in p
         def node_terms(u):
             _, period_u, p_u = seg.split(u)
             t_u = period_u * mesh.node_times.ravel()
             terms = period_u * np.einsum("dem,em->dm", np.asarray(seg.field.jacobian_x(xm, p_u, t_u)), wm)
-            if self.with_period:
-                terms = terms + beta * np.asarray(seg.field.rhs(xm, p_u, t_u))
             return terms.T.reshape(mesh.ntst, mesh.ncol, dim)
 
         base = node_terms(v)
@@ -145,36 +185,41 @@ class EigenfunctionEquations:
             step = 1e-7 * max(1.0, abs(v[j]))
             shifted = v.copy()
             shifted[j] += step
-            tail.append(-mesh.h[:, None, None] * (node_terms(shifted) - base) / step)
+            tail.append(-h[..., 0] * (node_terms(shifted) - base) / step)
         tail = np.stack(tail, axis=-1)
-        data = np.concatenate([vx, tail], axis=3).ravel()
-        return sp.csr_matrix((data, self.pattern.indices, self.pattern.indptr), shape=self.pattern.shape)
+        return np.concatenate([vx, tail], axis=3).ravel()
 
-    def jacobian(self, z: np.ndarray, phase: PhaseCondition | None) -> sp.csr_array:
-        """Sparse Jacobian over ``z = (v, w, [beta])``."""
+    def jacobian(self, z: np.ndarray, phase: PhaseCondition | None) -> sp.coo_array:
+        """Sparse Jacobian over ``z = (v, w, [beta])``, as COO entries on the fixed pattern.
+
+        The collocation rows are ``[d/dv (r_x w + beta r_T), r_x, [r_T]]``, the boundary rows
+        ``w(1) - sigma w(0)`` constant, the phase and normalisation rows dense; no sparse
+        matrix is stacked or converted (the kernel takes COO entries as they are).
+        """
         v, w, beta = self.split(z)
-        seg = self.segment
-        nx, dim, npts = seg.n_states, seg.dim, seg.mesh.npoints
-        jac_v = self.orbit_derivative(v, w, beta)
-        full = seg.jacobian(v)
-        coll_w = full[:, : nx + int(self.with_period)]
-        bc = sp.lil_array((dim, nx))
-        bc[:, nx - dim :] = np.eye(dim)
-        bc[:, :dim] = -self.sign * np.eye(dim)
-        extra_rows = [sp.hstack([bc, sp.csr_array((dim, int(self.with_period)))])]
+        seg, entries = self.segment, self._entries
+        nv, dim, npts = seg.n_unknowns, seg.dim, seg.mesh.npoints
+        rows, cols = [entries["rows"]], [entries["cols"]]
+        vals = [self._orbit_derivative_values(v, w, beta), seg.jacobian_values(v)[entries["in_w"]], entries["bc"]]
+        row = seg.n_equations + dim
         if self.with_period:
-            extra_rows.append(sp.csr_array(np.append(phase.weights, 0.0).reshape(1, -1)))
+            nz = np.flatnonzero(phase.weights)
+            rows.append(np.full(nz.size, row))
+            cols.append(nv + nz)
+            vals.append(phase.weights[nz])
+            row += 1
         norm = np.append(2.0 * w / npts, [2.0 * beta] if self.with_period else [])
-        extra_rows.append(sp.csr_array(norm.reshape(1, -1)))
-        bottom = sp.vstack(extra_rows)
-        left = sp.vstack([sp.csr_array(jac_v), sp.csr_array((bottom.shape[0], seg.n_unknowns))])
-        right = sp.vstack([sp.csr_array(coll_w), bottom])
-        return sp.csr_array(sp.hstack([left, right]))
+        nz = np.flatnonzero(norm)
+        rows.append(np.full(nz.size, row))
+        cols.append(nv + nz)
+        vals.append(norm[nz])
+        return sp.coo_array((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                            shape=(self.n_rows, nv + self.n_extra))
 
     def operator(self, v: np.ndarray, phase: PhaseCondition | None) -> sp.csc_matrix:
         """The square linear operator in ``(w, [beta])`` whose null vector is sought."""
         z = np.concatenate([v, np.zeros(self.n_extra)])
-        jac = self.jacobian(z, phase)
+        jac = sp.csr_array(self.jacobian(z, phase))
         return sp.csc_matrix(jac[:-1, self.segment.n_unknowns :])
 
     def null_vector(self, v: np.ndarray, phase: PhaseCondition | None) -> np.ndarray:
