@@ -268,8 +268,15 @@ def bordered_multipliers(jacobian, periodicity_rows: slice, dim: int) -> np.ndar
 
 
 # log-modulus range of a spectrum up to which the pencil's multipliers are accurate to about
-# 1e-10 relative; wider spectra (long periods) go to the orthogonal iteration
+# 1e-10 relative; wider spectra (long periods) are split by :func:`_peeled_multipliers`
 PENCIL_SPREAD = 30.0
+# dominant-subspace split: the windows of :func:`_dominant_split` span this many periods; a split
+# is taken where sigma_{r+1} / sigma_r of every window is below SPLIT_RATIO (the subspace is then
+# converged to about that), and kept where the transformed factors' coupling of the remaining
+# directions into it stays below SPLIT_COUPLING relative to the factor
+WINDOW_PERIODS = 4
+SPLIT_RATIO = 1e-13
+SPLIT_COUPLING = 1e-10
 # orthogonal iteration: sweeps that align Q with the Schur vectors before the measured one, and
 # the log-modulus gap they close to below rounding (e^-36) between clusters of multipliers
 BURN_IN_SWEEPS = 3
@@ -280,10 +287,87 @@ def _chain_multipliers(a: np.ndarray, b: np.ndarray):
     """``(mu, log|mu|)`` of the chain ``a_i y_i + b_i y_{i+1} = 0``, ``y_n = mu y_0``, by decreasing modulus."""
     if a.shape[1] == 0:
         return np.zeros(0, complex), np.zeros(0)
+    if a.shape[1] == 1:
+        return _scalar_multiplier(-a[:, 0, 0] / b[:, 0, 0])
     mu, logs = _pencil_multipliers(a, b)
     if np.all(np.isfinite(logs)) and logs[0] - logs[-1] <= PENCIL_SPREAD:
         return mu, logs
-    return _iterated_multipliers(np.linalg.solve(b, -a))
+    phi = np.linalg.solve(b, -a)
+    peeled = _peeled_multipliers(phi)
+    return _iterated_multipliers(phi) if peeled is None else peeled
+
+
+def _peeled_multipliers(phi: np.ndarray):
+    r"""Multipliers of ``M = Phi_{n-1} \cdots Phi_0`` with a wide spectrum, dominant cluster first.
+
+    :func:`_dominant_split` gives at every mesh point ``i`` an orthonormal basis
+    ``[U_i, V_i]`` whose first ``r`` columns span the invariant subspace of the ``r`` largest
+    multipliers (``Phi_i U_i = U_{i+1} T_i``).  In these bases the factors are block upper
+    triangular, ``[U_{i+1}, V_{i+1}]^T Phi_i [U_i, V_i] = [[T_i, C_i], [0, D_i]]``, so the
+    multipliers are those of the cluster chain ``T_i`` (``r = 1``: the product of the scalars
+    ``T_i``, summed as logarithms, and its sign; else the pencil of the chain scaled interval by
+    interval, whose spread is small) and those of the quotient chain ``D_i``, which
+    :func:`_chain_multipliers` treats again (pencil or a further split).  Every step is a stacked
+    ``numpy`` call over the intervals.  Returns ``None`` where no cluster separates below
+    rounding in the windows (then :func:`_iterated_multipliers` sweeps interval by interval).
+    """
+    split = _dominant_split(phi)
+    if split is None:
+        return None
+    basis, r = split
+    t = np.swapaxes(np.roll(basis, -1, axis=0), 1, 2) @ phi @ basis
+    coupling = np.max(np.abs(t[:, r:, :r]), axis=(1, 2)) / np.max(np.abs(t), axis=(1, 2))
+    if not np.all(coupling <= SPLIT_COUPLING):
+        return None
+    top = t[:, :r, :r]
+    if r == 1:
+        mu_c, logs_c = _scalar_multiplier(top[:, 0, 0])
+    else:
+        scale = np.linalg.norm(top, axis=(1, 2))
+        chain = top / scale[:, None, None]
+        mu_c, logs_c = _pencil_multipliers(-chain, np.broadcast_to(np.eye(r), chain.shape))
+        logs_c = logs_c + float(np.sum(np.log(scale)))
+        mu_c = _polar(logs_c, mu_c / np.abs(mu_c))
+    rest = t[:, r:, r:]
+    mu_r, logs_r = _chain_multipliers(-rest, np.broadcast_to(np.eye(rest.shape[1]), rest.shape))
+    mu, logs = np.concatenate([mu_c, mu_r]), np.concatenate([logs_c, logs_r])
+    order = np.argsort(-logs, kind="stable")
+    return mu[order], logs[order]
+
+
+def _dominant_split(phi: np.ndarray):
+    r"""Orthonormal bases ``(n, k, k)`` at the mesh points whose first ``r`` columns span the
+    dominant invariant subspace of the periodic chain, and ``r``; ``None`` where there is none.
+
+    The window products ``W_i = Phi_{i-1} Phi_{i-2} \cdots Phi_{i-L}`` (indices modulo ``n``)
+    of :data:`WINDOW_PERIODS` periods are formed by doubling, ``W_i^{(2L)} = W_i^{(L)}
+    W_{i-L}^{(L)}``: ``log2 L`` stacked products, each rescaled to unit largest entry (their
+    size does not matter, their range does).  Over ``L`` the subspace of the ``r`` largest
+    multipliers at ``i`` is stretched ``(|mu_r| / |mu_{r+1}|)^{L / n}`` times more than the
+    rest, so the leading ``r`` left singular vectors of ``W_i`` span it to
+    ``sigma_{r+1} / sigma_r`` once this is below :data:`SPLIT_RATIO` at every ``i`` (it is
+    rounding-limited there, the computed ``sigma_{r+1}`` being about ``eps sigma_1``).  The
+    smallest such ``r`` is taken.  This is orthogonal (subspace) iteration run on all mesh
+    points at once instead of interval by interval.
+    """
+    n, k = phi.shape[0], phi.shape[1]
+    w = np.roll(phi, 1, axis=0)  # w[i] = Phi_{i-1}, from mesh point i - 1 to i
+    length = 1
+    with np.errstate(all="ignore"):
+        while length < WINDOW_PERIODS * n:
+            w = w @ np.roll(w, length, axis=0)
+            size = np.max(np.abs(w), axis=(1, 2))
+            if not np.all(np.isfinite(size) & (size > 0)):
+                return None
+            w = w / size[:, None, None]
+            length *= 2
+    u, sigma, _ = np.linalg.svd(w)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.max(sigma[:, 1:] / sigma[:, :-1], axis=0)
+    cuts = np.flatnonzero(ratio < SPLIT_RATIO)
+    if cuts.size == 0:
+        return None
+    return u, int(cuts[0]) + 1
 
 
 def _pencil_multipliers(a: np.ndarray, b: np.ndarray):
@@ -317,13 +401,6 @@ def _iterated_multipliers(phi: np.ndarray):
     reduction gives them accurately.
     """
     k = phi.shape[1]
-    if k == 1:
-        # scalar factors (the deflated chain of a planar field): M is their product, whose
-        # log-modulus and sign the sweeps would give one factor at a time
-        factors = phi[:, 0, 0]
-        with np.errstate(divide="ignore"):
-            logs = np.array([np.sum(np.log(np.abs(factors)))])
-        return _polar(logs, np.array([np.prod(np.sign(factors))], complex)), logs
     q = np.eye(k)
     with np.errstate(divide="ignore"):
         diagonals = np.empty((phi.shape[0], k))
@@ -354,6 +431,15 @@ def _iterated_multipliers(phi: np.ndarray):
     mu, logs = np.concatenate(mu), np.concatenate(out)
     order = np.argsort(-logs, kind="stable")
     return mu[order], logs[order]
+
+
+def _scalar_multiplier(factors: np.ndarray):
+    """``(mu, log|mu|)`` of a chain of scalar transfers (the deflated chain of a planar field,
+    a split-off real multiplier): their product, summed as logarithms with its sign apart, so
+    that it neither over- nor underflows."""
+    with np.errstate(divide="ignore"):
+        logs = np.array([np.sum(np.log(np.abs(factors)))])
+    return _polar(logs, np.array([np.prod(np.sign(factors))], complex)), logs
 
 
 def _qr(m: np.ndarray):
