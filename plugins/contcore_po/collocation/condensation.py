@@ -56,10 +56,19 @@ class ChainReduction:
     decaying solutions, unlike forward substitution (shooting); each level is a few stacked
     ``numpy.linalg`` calls.
 
+    The pair ``(2j, 2j + 1)`` of a level reads the points ``(y_{2j}, y_{2j+1}, y_{2j+2})``
+    and ``t``; all its coefficients are transformed by one stacked product with ``Q^T``, its
+    right-hand sides by one stacked matrix-vector product, and the back substitution of the
+    level is one more (``R_1^{-1}`` is applied to the pivot rows' coefficients once, in
+    :meth:`reduce`).
+
     Attributes
     ----------
     levels : tuple
-        Per level: ``(qt, r1_inv, left, right, tail, x, odd)`` of its pairs.
+        Per level: ``(qt, r1_inv, g, w_mid, odd)`` of its pairs: ``Q^T`` ``(P, 2d, 2d)``,
+        ``R_1^{-1}`` ``(P, d, d)``, ``g = R_1^{-1} [L, R, T]`` ``(P, d, 2d + n_F)`` (the pivot
+        rows' coefficients on ``y_{2j}``, ``y_{2j+2}`` and ``t``), the border coefficients on the
+        removed points ``(m, P d)``, and whether the last equation waits.
     a, b, t : arrays
         The last equation ``a y_0 + b y_K + t t = z`` (``(d, d)``, ``(d, d)``, ``(d, n_F)``).
     w0, wk, v : arrays
@@ -85,24 +94,29 @@ class ChainReduction:
         # border coefficients kept point-major, (K + 1, m, d), so every update is a matmul
         w = np.zeros((k + 1, 0, d)) if w is None else np.ascontiguousarray(np.swapaxes(w, 0, 1))
         v = np.zeros((w.shape[1], t.shape[2])) if v is None else v
+        n_f = t.shape[2]
         levels = []
         while a.shape[0] > 1:
             k = a.shape[0]
             pairs, odd = k // 2, bool(k % 2)
             end = 2 * pairs
-            q, r = np.linalg.qr(np.concatenate([b[0:end:2], a[1:end:2]], axis=1), mode="complete")
+            # the pair's rows on (y_{2j}, y_{2j+2}, t), shared point y_{2j+1} first
+            pair = np.zeros((pairs, 2 * d, 3 * d + n_f))
+            pair[:, :d, :d], pair[:, d:, :d] = b[0:end:2], a[1:end:2]
+            pair[:, :d, d : 2 * d], pair[:, d:, 2 * d : 3 * d] = a[0:end:2], b[1:end:2]
+            pair[:, :, 3 * d :] = t[:end].reshape(pairs, 2 * d, n_f)
+            q, r = np.linalg.qr(pair[:, :, :d], mode="complete")
             qt = np.swapaxes(q, 1, 2)
-            left = qt[:, :, :d] @ a[0:end:2]
-            right = qt[:, :, d:] @ b[1:end:2]
-            tail = qt[:, :, :d] @ t[0:end:2] + qt[:, :, d:] @ t[1:end:2]
+            rest = qt @ pair[:, :, d:]  # (pairs, 2d, 2d + n_F): [left, right, tail]
             r1_inv = np.linalg.inv(r[:, :d, :])
-            x = w[1:end:2] @ r1_inv  # W_mid R_1^{-1}, (pairs, m, d)
+            g = r1_inv @ rest[:, :d]
+            w_mid = w[1:end:2]  # (pairs, m, d)
             kept = w[0 : end + 1 : 2].copy()
-            kept[:pairs] -= x @ left[:, :d]
-            kept[1:] -= x @ right[:, :d]
-            v = v - np.sum(x @ tail[:, :d], axis=0)
-            levels.append((qt, r1_inv, left[:, :d], right[:, :d], tail[:, :d], x, odd))
-            new_a, new_b, new_t = left[:, d:], right[:, d:], tail[:, d:]
+            kept[:pairs] -= w_mid @ g[:, :, :d]
+            kept[1:] -= w_mid @ g[:, :, d : 2 * d]
+            v = v - np.sum(w_mid @ g[:, :, 2 * d :], axis=0)
+            levels.append((qt, r1_inv, g, np.swapaxes(w_mid, 0, 1).reshape(w.shape[1], pairs * d), odd))
+            new_a, new_b, new_t = rest[:, d:, :d], rest[:, d:, d : 2 * d], rest[:, d:, 2 * d :]
             if odd:  # the last equation and point wait for the next level
                 new_a = np.concatenate([new_a, a[-1:]])
                 new_b = np.concatenate([new_b, b[-1:]])
@@ -115,31 +129,30 @@ class ChainReduction:
         """Right-hand sides ``z: (K, d)`` and ``r: (m,)`` through the reduction.
 
         Returns ``(z_last, r_reduced, pivots)``: the last equation's and the border rows'
-        right-hand sides and the pivot rows' right-hand sides of every level.
+        right-hand sides and ``R_1^{-1}`` times the pivot rows' right-hand sides of every level.
         """
         d = z.shape[1]
         pivots = []
-        for qt, _, _, _, _, x, odd in self.levels:
-            end = 2 * qt.shape[0]
-            zz = np.einsum("pij,pj->pi", qt[:, :, :d], z[0:end:2]) + \
-                np.einsum("pij,pj->pi", qt[:, :, d:], z[1:end:2])
-            r = r - np.einsum("pmd,pd->m", x, zz[:, :d])
-            pivots.append(zz[:, :d])
+        for qt, r1_inv, _, w_mid, odd in self.levels:
+            pairs = qt.shape[0]
+            zz = (qt @ z[: 2 * pairs].reshape(pairs, 2 * d, 1))[:, :, 0]
+            pivot = (r1_inv @ zz[:, :d, None])[:, :, 0]
+            r = r - w_mid @ pivot.ravel()
+            pivots.append(pivot)
             z = np.concatenate([zz[:, d:], z[-1:]]) if odd else zz[:, d:]
         return z[0], r, pivots
 
     def back(self, y0: np.ndarray, yk: np.ndarray, t: np.ndarray, pivots) -> np.ndarray:
         """All points ``(K + 1, d)`` from the end points, the free unknowns and the pivots."""
         y = np.stack([y0, yk])
-        for (qt, r1_inv, left, right, tail, _, odd), zp in zip(self.levels[::-1], pivots[::-1]):
+        d = y.shape[1]
+        for (qt, _, g, _, odd), zp in zip(self.levels[::-1], pivots[::-1]):
             pairs = qt.shape[0]
-            even = y[: pairs + 1]
-            rhs = zp - np.einsum("pij,pj->pi", left, even[:-1]) - \
-                np.einsum("pij,pj->pi", right, even[1:]) - tail @ t
-            mid = np.einsum("pij,pj->pi", r1_inv, rhs)
-            full = np.empty((2 * pairs + 1 + odd, y.shape[1]))
-            full[0 : 2 * pairs + 1 : 2] = even
-            full[1 : 2 * pairs : 2] = mid
+            known = np.empty((pairs, 2 * d + t.size))
+            known[:, :d], known[:, d : 2 * d], known[:, 2 * d :] = y[:pairs], y[1 : pairs + 1], t
+            full = np.empty((2 * pairs + 1 + odd, d))
+            full[0 : 2 * pairs + 1 : 2] = y[: pairs + 1]
+            full[1 : 2 * pairs : 2] = zp - (g @ known[:, :, None])[:, :, 0]
             if odd:
                 full[-1] = y[-1]
             y = full

@@ -147,7 +147,7 @@ class CondensedSolverFactory:
             b_i = dense[:, self.interior.ravel()].reshape(m, ntst, -1)
             n_e = lay["exterior"].size
             b_e = dense[:, lay["exterior"]] - np.bincount(
-                lay["scatter"], weights=np.einsum("mip,ipq->miq", b_i, first[:, :-dim]).ravel(),
+                lay["scatter"], weights=np.swapaxes(np.swapaxes(b_i, 0, 1) @ first[:, :-dim], 0, 1).ravel(),
                 minlength=m * n_e).reshape(m, n_e)
             t = np.zeros((ntst, dim, lay["free"].size))
             t[:, :, lay["tail"]] = first[:, -dim:, dim:]
@@ -202,8 +202,8 @@ class CondensedSolver:
         rhs = np.asarray(rhs, dtype=float)
         lay, dim = self.layout, self.chain.a.shape[0]
         r_c = rhs[self.coll_rows].reshape(self.inverse.shape[0], -1)
-        h_r = np.einsum("ipq,iq->ip", self.inverse, r_c)
-        r_b = rhs[lay["border_rows"]] - np.einsum("mip,ip->m", self.b_i, h_r[:, :-dim])
+        h_r = (self.inverse @ r_c[:, :, None])[:, :, 0]
+        r_b = rhs[lay["border_rows"]] - self.b_i.reshape(self.b_i.shape[0], -1) @ h_r[:, :-dim].ravel()
         z, r_b, pivots = self.chain.forward(h_r[:, -dim:], r_b)
         ends, _ = lapack.dgetrs(self.lu[0], self.lu[1], np.concatenate([z, r_b]))
         free = ends[2 * dim :]
@@ -212,5 +212,5 @@ class CondensedSolver:
         y_e[lay["free"]] = free
         y = np.empty(self.size)
         y[lay["exterior"]] = y_e
-        y[self.interior] = h_r[:, :-dim] - np.einsum("ipq,iq->ip", self.first, y_e[lay["local"]])
+        y[self.interior] = h_r[:, :-dim] - (self.first @ y_e[lay["local"]][:, :, None])[:, :, 0]
         return y
