@@ -27,8 +27,13 @@ of the quotient by the flow direction (the last ``dim - 1`` rows after a Househo
 reflection that makes the flow column of ``Phi_i``'s pencil upper triangular).  This stays
 well conditioned at a fold of cycles, where the multiplier 1 becomes double with a Jordan
 block.  The accuracy indicator of the trivial multiplier is AUTO's: the distance from 1 of
-the multiplier closest to 1 of the chain without deflation (computed in the same product-free
-way, so that it does not grow with the other multipliers as ``|M q - q|`` does).
+the multiplier closest to 1 of the chain without deflation, from its pencil (so that it does
+not grow with the other multipliers as ``|M q - q|`` does).  Only the multipliers of that
+pencil near 1 are used (here and in :func:`_near_one_from_chain`): on wide spectra its large
+and small generalized eigenvalues lose their relative accuracy, or over- and underflow,
+while those near 1 keep an absolute accuracy of about 1e-10 (measured against the orthogonal
+iteration on AUTO's demo ab at ``T`` up to 1000, log-moduli up to 95, and on the tilted
+circle of the tests, whose perturbations grow by ``e^400`` within the period).
 """
 
 from __future__ import annotations
@@ -159,7 +164,7 @@ def periodic_multipliers(a: np.ndarray, b: np.ndarray, flows: np.ndarray | None 
         b_t = b @ np.roll(basis, -1, axis=0)
         house = np.swapaxes(np.linalg.qr(b_t[:, :, :1], mode="complete")[0], 1, 2)
         a_h, b_h = house @ a_t, house @ b_t  # b_h[:, 1:, 0] = 0
-        all_mu = _chain_multipliers(a, b)[0]
+        all_mu = _pencil_multipliers(a, b)[0]
         trivial = float(np.min(np.abs(all_mu - 1.0)))
         a, b = a_h[:, 1:, 1:], b_h[:, 1:, 1:]
         mu, logs = _chain_multipliers(a, b)

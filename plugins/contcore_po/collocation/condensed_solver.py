@@ -18,7 +18,7 @@ reduction (:class:`~contcore_po.collocation.condensation.ChainReduction`) to one
 unknowns (``T``, ``p``, the active parameters, any others), factorised by LU with partial
 pivoting.  No sparse matrix is formed: the index maps are computed once per problem and
 ``U`` size, and each factorisation is a fixed sequence of stacked dense operations,
-``O(log2 ntst)`` numpy calls.
+``O(log ntst)`` numpy calls (:data:`~contcore_po.collocation.condensation.GROUP`).
 """
 
 from __future__ import annotations
@@ -99,12 +99,9 @@ class CondensedSolverFactory:
         points = self.positions[: self.segment.n_states].reshape(-1, dim)
         pivot_columns = points[(ncol * np.arange(ntst)[:, None] + np.arange(1, ncol + 1)).ravel()].ravel()
         order = np.concatenate([pivot_columns, self.mesh_points[0], free])
-        levels, k = 0, ntst
-        while k > 1:  # the pairs of every cyclic-reduction level
-            levels += k // 2
-            k = k // 2 + k % 2
+        # the reduction removes ntst - 1 mesh points in all, each contributing (-1)^dim
         structure = permutation_sign(order) * (-1) ** ((int(coll_rows[0]) * coll_rows.size) % 2) \
-            * (-1) ** ((ntst * dim + levels * dim) % 2)
+            * (-1) ** ((ntst * dim + (ntst - 1) * dim) % 2)
         layout = {
             "structure_sign": structure,
             "exterior": exterior,
@@ -175,10 +172,13 @@ class CondensedSolver:
     the Schur complement).  ``S`` is also the Schur complement of the mesh-point chain in
     ``y_1 .. y_K`` (unit diagonal blocks), so ``det S = (-1)^{K d} det M`` for the chain
     matrix ``M`` in the natural order ``(y_0, ..., y_K, t)``.  A reduction level multiplies
-    each pair of equations by ``Q^T`` and removes ``y_{2j+1}`` with its ``d`` pivot rows,
-    whose block is ``R_1``: by Laplace expansion ``det = (-1)^{P d} prod_j det Q_j det R_{1,j}``
-    times the next level's (``P`` pairs), down to the last LU.  All signs of orderings
-    depend only on the layout and are computed once.
+    each group of ``g`` equations by ``Q^T`` and removes its ``g - 1`` interior points with
+    its ``(g - 1) d`` pivot rows, whose block is ``R_1``: moving the pivot rows and interior
+    columns of the ``G`` groups to the front and Laplace expansion give
+    ``det = (-1)^{(g - 1) d G} prod_j det Q_j det R_{1,j}`` times the next level's, down to
+    the last LU.  ``(g - 1) G`` is the number of points the level removes, so the orderings
+    contribute ``(-1)^{(K - 1) d}`` over all levels, whatever the grouping.  All signs of
+    orderings depend only on the layout and are computed once.
     """
 
     def __init__(self, lu, chain, inverse, first, b_i, coll_rows, layout, interior, size):

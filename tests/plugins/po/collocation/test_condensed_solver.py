@@ -129,10 +129,13 @@ def test_chain_reduction_is_stable_where_forward_substitution_is_not():
 
 
 def test_end_pencil_is_the_last_equation_of_the_chain_reduction():
-    """The border-free reduction ends in the same pencil as the full one (odd levels included)."""
+    """The border-free reduction ends in an equation equivalent to the full one's (the same rows
+    up to an invertible left factor, as it rescales its rows), waiting equations included."""
     rng = np.random.default_rng(7)
     a, b = rng.standard_normal((13, 3, 3)), rng.standard_normal((13, 3, 3))
     full = ChainReduction.reduce(a, b)
-    end_a, end_b = end_pencil(a, b)
-    assert np.allclose(end_a, full.a, rtol=0, atol=1e-13 * np.abs(full.a).max())
-    assert np.allclose(end_b, full.b, rtol=0, atol=1e-13 * np.abs(full.b).max())
+    end = np.concatenate(end_pencil(a, b), axis=1)
+    rows = np.concatenate([full.a, full.b], axis=1)
+    left = end @ np.linalg.pinv(rows)
+    assert np.allclose(left @ rows, end, rtol=0, atol=1e-13)
+    assert np.allclose(np.linalg.norm(end, axis=1), 1.0)
