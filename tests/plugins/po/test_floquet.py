@@ -187,3 +187,77 @@ def test_a_flow_that_vanishes_everywhere_is_refused():
     a, b, flows = _circle_chain(8, lam=0.3)
     with pytest.raises(ConvergenceError, match="equilibrium"):
         periodic_multipliers(a, b, np.zeros_like(flows))
+
+
+def _tilted_circle_with_decay(rate):
+    """The tilted circle (:func:`_tilted_circle`) times ``z' = -rate z``: the unit circle at
+    ``z = 0`` is a cycle with the nontrivial multipliers ``exp(-2 c T)`` and ``exp(-rate T)``."""
+    planar = _tilted_circle()
+
+    def f(x, p):
+        return np.concatenate([planar.f(x[:2], p), [-rate * x[2]]])
+
+    def dfdx(x, p):
+        j = np.zeros((3, 3) + np.shape(x[0]))
+        j[:2, :2] = planar.dfdx(x[:2], p)
+        j[2, 2] = -rate
+        return j
+
+    return VectorField(dim=3, parameters=("a", "c", "w"), f=f, dfdx=dfdx)
+
+
+def test_multipliers_of_a_1000_period_cycle_in_three_dimensions_are_the_closed_forms():
+    # two nontrivial multipliers, e^-100 and e^-20 (their deflated chain is a 2 x 2 one with a
+    # log-modulus spread of 80, beyond the pencil's), while the radial perturbations grow by
+    # e^400 within the period
+    from contcore_po import multipliers_at
+
+    period, a, c, rate = 1000.0, 0.63, 0.05, 0.02
+    segment = CollocationSegment(_tilted_circle_with_decay(rate), Mesh.uniform(1000, 7))
+    theta = np.pi + 2 * np.pi * segment.mesh.base_times
+    x = np.stack([np.cos(theta), np.sin(theta), np.zeros_like(theta)], axis=1)
+    res = multipliers_at(segment, np.concatenate([x.ravel(), [period, a, c, 2 * np.pi / period]]))
+    assert res.multipliers.size == 2 and np.all(np.isfinite(res.multipliers))
+    np.testing.assert_allclose(res.log_moduli, [-rate * period, -2 * c * period], rtol=1e-10)
+    assert np.all(res.multipliers.real > 0) and np.all(res.multipliers.imag == 0)
+    assert res.trivial_error < 1e-8 and res.count_unstable() == 0
+
+
+def _conjugated_chain(n, blocks, seed=0):
+    """``Phi_i = G_{i+1} B G_i^{-1}`` (random ``G_i``, ``G_n = G_0``): ``M`` is similar to ``B^n``."""
+    k = blocks.shape[0]
+    g = np.random.default_rng(seed).standard_normal((n, k, k)) + 2 * np.eye(k)
+    return np.roll(g, -1, axis=0) @ blocks @ np.linalg.inv(g)
+
+
+def test_a_dominant_complex_pair_splits_off_a_wide_spectrum():
+    # B = diag(e^0.2 R(0.3), e^-0.4): multipliers e^(0.2 n +- 0.3 n i) and e^(-0.4 n), n = 400;
+    # the pair is split off as a 2-dimensional dominant subspace (no interval-by-interval sweep)
+    from contcore_po.floquet import _peeled_multipliers
+
+    n, angle = 400, 0.3
+    rotation = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+    blocks = np.zeros((3, 3))
+    blocks[:2, :2], blocks[2, 2] = np.exp(0.2) * rotation, np.exp(-0.4)
+    mu, logs = _peeled_multipliers(_conjugated_chain(n, blocks))
+    np.testing.assert_allclose(logs, [0.2 * n, 0.2 * n, -0.4 * n], rtol=1e-10)
+    phases = np.sort(np.angle(mu[:2]))
+    exact = np.angle(np.exp(1j * angle * n))
+    np.testing.assert_allclose(phases, np.sort([exact, -exact]), atol=1e-8)
+    assert mu[2].real > 0 and mu[2].imag == 0
+
+
+def test_without_a_split_the_orthogonal_iteration_gives_the_multipliers():
+    # ten log-moduli 3.5 apart (spread 31.5, beyond the pencil's): over windows of 4 periods no
+    # subspace separates below rounding (e^-14), so _peeled_multipliers declines and
+    # periodic_multipliers sweeps interval by interval; orthogonal G_i keep the chain well
+    # conditioned
+    from contcore_po.floquet import _peeled_multipliers, periodic_multipliers
+
+    n, k = 16, 10
+    logs = -3.5 * np.arange(k)
+    g = np.linalg.qr(np.random.default_rng(3).standard_normal((n, k, k)))[0]
+    phi = np.roll(g, -1, axis=0) @ np.diag(np.exp(logs / n)) @ np.swapaxes(g, 1, 2)
+    assert _peeled_multipliers(phi) is None
+    res = periodic_multipliers(-phi, np.broadcast_to(np.eye(k), phi.shape))
+    np.testing.assert_allclose(res.log_moduli, logs, rtol=1e-10, atol=1e-10)
