@@ -31,9 +31,10 @@ the multiplier closest to 1 of the chain without deflation, from its pencil (so 
 not grow with the other multipliers as ``|M q - q|`` does).  Only the multipliers of that
 pencil near 1 are used (here and in :func:`_near_one_from_chain`): on wide spectra its large
 and small generalized eigenvalues lose their relative accuracy, or over- and underflow,
-while those near 1 keep an absolute accuracy of about 1e-10 (measured against the orthogonal
-iteration on AUTO's demo ab at ``T`` up to 1000, log-moduli up to 95, and on the tilted
-circle of the tests, whose perturbations grow by ``e^400`` within the period).
+while those near 1 stay accurate, to about 1e-10 at 1e-7 from 1 and 1e-5 at 0.2 from 1
+(against the orthogonal iteration on AUTO's demo ab at ``T`` up to 1000, log-moduli up to
+95; on the tilted circle of the tests, whose perturbations grow by ``e^400`` within the
+period, the pencil finds the trivial multiplier and the orthogonal iteration does not).
 """
 
 from __future__ import annotations
@@ -314,7 +315,10 @@ def _peeled_multipliers(phi: np.ndarray):
     interval, whose spread is small) and those of the quotient chain ``D_i``, which
     :func:`_chain_multipliers` treats again (pencil or a further split).  Every step is a stacked
     ``numpy`` call over the intervals.  Returns ``None`` where no cluster separates below
-    rounding in the windows (then :func:`_iterated_multipliers` sweeps interval by interval).
+    rounding in the windows, or where the lower-left blocks of the transformed factors exceed
+    :data:`SPLIT_COUPLING` relative to the factor (strongly non-normal factors, whose explicit
+    window products lose the subspace to cancellation: AUTO's ab near its homoclinic orbits);
+    then :func:`_iterated_multipliers` sweeps interval by interval.
     """
     split = _dominant_split(phi)
     if split is None:
