@@ -44,7 +44,6 @@ from attrs import frozen
 from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.problem import Problem, ProblemBuilder
 from contcore.rebuild import RebuildSpec, resolve
-from contcore_po.collocation.condensation import interval_inverses
 from contcore_po.collocation.condensed_solver import CondensedSolverFactory
 from contcore_po.collocation.mesh import Mesh
 from contcore_po.collocation.mesh_adaptation import MeshAdaptation, adapted_mesh, error_estimate, transfer
@@ -52,7 +51,7 @@ from contcore_po.collocation.segment import CollocationSegment
 from contcore_model.cycle_stability import CYCLE_EVENTS, CycleStability
 from contcore_model.periodic_orbit_method import PeriodicOrbitMethod
 from contcore_model.vector_field import VectorField
-from contcore_po.floquet import bordered_multipliers, periodic_multipliers
+from contcore_po.floquet import bordered_multipliers, interval_propagators, periodic_multipliers
 from contcore_po.phase_condition import PhaseCondition
 
 PERIOD = "T"
@@ -396,7 +395,7 @@ def multipliers_at(segment: CollocationSegment, v: np.ndarray):
     x, period, p = segment.split(v)
     dim, mesh = segment.dim, segment.mesh
     state = segment.state_blocks(v)
-    condensed = (interval_inverses(state, dim) @ state[:, :, :dim])[:, -dim:, :]
+    condensed = -interval_propagators(state, dim)[:, -dim:, :]  # C_S^{-1} C_0: one stacked solve
     flows = bordered = None
     if segment.field.autonomous:
         xm = x[:-1 : mesh.ncol]  # mesh points 0 .. ntst - 1
