@@ -40,14 +40,12 @@ period, the pencil finds the trivial multiplier and the orthogonal iteration doe
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from scipy.linalg import lapack
 from attrs import field, frozen
 
 from contcore.arrays import readonly
 from contcore.errors import ConvergenceError
-from contcore_po.collocation.condensation import end_pencil
+from contcore_po.collocation.condensation import ChainReduction, end_pencil
 
 
 def interval_propagators(blocks: np.ndarray, dim: int) -> np.ndarray:
@@ -244,31 +242,63 @@ def _near_one_from_chain(mu: np.ndarray, logs: np.ndarray, chain_mu: np.ndarray,
     return mu[order], logs[order]
 
 
-def bordered_multipliers(jacobian, periodicity_rows: slice, dim: int) -> np.ndarray:
+def bordered_multipliers(state: np.ndarray, period_column: np.ndarray, phase_weights: np.ndarray) -> np.ndarray:
     r"""Multipliers of the discretised periodic problem bordered by its period and phase condition.
 
-    ``jacobian`` is the square Jacobian ``J`` of collocation, periodicity ``-y_0 + y_n`` (rows
-    ``periodicity_rows``) and phase condition with respect to the states and the period.
-    Replacing periodicity by ``y_n = mu y_0`` gives ``J(mu) = J - (mu - 1) U V^T`` (``U`` the
-    periodicity rows, ``V^T`` the columns of ``y_0``) and
-    ``det J(mu) = det J det(I - (mu - 1) K)``, ``K = V^T J^{-1} U`` (``dim x dim``): the roots
-    are ``1 + 1 / kappa`` for the eigenvalues ``kappa`` of ``K``.  In the continuous limit, with
-    ``M q = q`` (``q = f(x_0)``), the period's column ``q`` and the phase row
-    ``(phi^T, phi_T)``, ``det [[M - mu, q], [phi^T, phi_T]] = det(M_{22} - mu)
-    ((1 - mu) phi_T - phi^T q)``: the ``dim - 1`` nontrivial multipliers and one root
-    ``1 - phi^T q / phi_T`` of the border.  A root is 1 exactly where ``J``, the zero problem's
-    Jacobian, is singular (the discretised problem's folds and branch points), and near them
-    ``J^{-1} U`` is computed as accurately as in inverse iteration (a shift away from 1, e.g.
-    ``y_n = 0``, is ill conditioned on strongly contracting cycles).  Only for the cluster near
-    1 (:func:`_near_one_from_chain`): ``J`` takes a sparse LU of the whole system.
+    ``J`` is the square Jacobian of collocation, periodicity ``-y_0 + y_n`` and phase
+    condition with respect to the states and the period.  Replacing periodicity by
+    ``y_n = mu y_0`` gives ``J(mu) = J - (mu - 1) U V^T`` (``U`` the periodicity rows, ``V^T``
+    the columns of ``y_0``) and ``det J(mu) = det J det(I - (mu - 1) K)``,
+    ``K = V^T J^{-1} U`` (``dim x dim``): the roots are ``1 + 1 / kappa`` for the eigenvalues
+    ``kappa`` of ``K``.  In the continuous limit, with ``M q = q`` (``q = f(x_0)``), the
+    period's column ``q`` and the phase row ``(phi^T, phi_T)``, ``det [[M - mu, q], [phi^T,
+    phi_T]] = det(M_{22} - mu) ((1 - mu) phi_T - phi^T q)``: the ``dim - 1`` nontrivial
+    multipliers and one root ``1 - phi^T q / phi_T`` of the border.  A root is 1 exactly
+    where ``J``, the zero problem's Jacobian, is singular (the discretised problem's folds and
+    branch points), and near them ``J^{-1} U`` is computed as accurately as in inverse
+    iteration (a shift away from 1, e.g. ``y_n = 0``, is ill conditioned on strongly
+    contracting cycles).  Only for the cluster near 1 (:func:`_near_one_from_chain`).
+
+    ``J`` is never assembled: condensation of the intervals (one stacked solve) and the
+    chain reduction (:class:`~contcore_po.collocation.condensation.ChainReduction`) with the
+    periodicity and phase rows as borders and ``T`` as the free unknown leave the
+    ``(2 dim + 1)``-square system in ``(y_0, y_n, T)``.  The right-hand sides ``U`` sit on
+    border rows only, so they pass the reduction unchanged and ``K`` is a block of that
+    system's inverse.
+
+    Parameters
+    ----------
+    state : (ntst, ncol dim, (ncol + 1) dim) array
+        Collocation state blocks (:meth:`~contcore_po.collocation.segment.CollocationSegment.state_blocks`).
+    period_column : (ntst, ncol dim) array
+        Their derivatives with respect to ``T``.
+    phase_weights : (ntst ncol + 1, dim) array
+        The phase condition's weights on the base points.
     """
+    ntst, rows = state.shape[0], state.shape[1]
+    dim = state.shape[2] - rows
+    ncol = rows // dim
+    first = np.linalg.solve(state[:, :, dim:], np.concatenate([state[:, :, :dim], period_column[:, :, None]], axis=2))
+    # interior base points: y_I = -first_I (y_i, T); the phase row condensed onto (y_i, T)
+    interior = phase_weights[:-1].reshape(ntst, ncol, dim)[:, 1:].reshape(ntst, 1, -1)
+    on_interior = -(interior @ first[:, :-dim])[:, 0]  # (ntst, dim + 1)
+    phase = np.zeros((ntst + 1, dim))
+    phase[:] = phase_weights[::ncol]
+    phase[:-1] += on_interior[:, :dim]
+    borders = np.zeros((dim + 1, ntst + 1, dim))
+    borders[np.arange(dim), 0, np.arange(dim)] = -1.0
+    borders[np.arange(dim), ntst, np.arange(dim)] = 1.0
+    borders[dim] = phase
+    free = np.zeros((dim + 1, 1))
+    free[dim, 0] = np.sum(on_interior[:, dim])
     try:
-        lu = spla.splu(sp.csc_matrix(jacobian))
-    except RuntimeError:  # exactly singular: 1 is a root
+        chain = ChainReduction.reduce(first[:, -dim:, :dim], np.broadcast_to(np.eye(dim), (ntst, dim, dim)),
+                                      first[:, -dim:, dim:], borders, free)
+        last = np.block([[chain.a, chain.b, chain.t], [chain.w0, chain.wk, chain.v]])
+        k = np.linalg.solve(last, np.eye(2 * dim + 1)[:, dim : 2 * dim])[:dim]
+    except np.linalg.LinAlgError:  # exactly singular: 1 is a root
         return np.ones(1)
-    unit = np.zeros((jacobian.shape[0], dim))
-    unit[periodicity_rows] = np.eye(dim)
-    kappa = np.linalg.eigvals(lu.solve(unit)[:dim])
+    kappa = np.linalg.eigvals(k)
     with np.errstate(divide="ignore"):
         return 1.0 + 1.0 / kappa[kappa != 0]
 

@@ -400,9 +400,8 @@ def multipliers_at(segment: CollocationSegment, v: np.ndarray):
     if segment.field.autonomous:
         xm = x[:-1 : mesh.ncol]  # mesh points 0 .. ntst - 1
         flows = segment.field.rhs(xm.T, p, period * mesh.breaks[:-1]).T
-        n, rows = segment.n_states, segment.n_states - dim  # collocation rows, then periodicity
         bordered = lambda: bordered_multipliers(  # noqa: E731
-            zero_jacobian(segment, v)[:, : n + 1], slice(rows, rows + dim), dim)
+            state, segment.jacobian_blocks(v)[1][:, :, 0], PhaseCondition.from_orbit(mesh, x).weights.reshape(-1, dim))
     return periodic_multipliers(condensed, np.broadcast_to(np.eye(dim), condensed.shape), flows,
                                 bordered=bordered)
 

@@ -134,20 +134,49 @@ def test_bordered_multipliers_contain_the_nontrivial_closed_form():
     # tilted circle with c = 0.002, T = 2 pi: the nontrivial multiplier exp(-2 c T) = 0.975 lies
     # within NEAR_ONE of 1, where multipliers_at takes it from the bordered discretised problem
     from contcore_po import multipliers_at
-    from contcore_po.floquet import bordered_multipliers
-    from contcore_po.periodic_orbit import zero_jacobian
 
     period, a, c = 2 * np.pi, 0.3, 0.002
     segment = CollocationSegment(_tilted_circle(), Mesh.uniform(40, 4))
     theta = np.pi + 2 * np.pi * segment.mesh.base_times
     x = np.stack([np.cos(theta), np.sin(theta)], axis=1)
     v = np.concatenate([x.ravel(), [period, a, c, 2 * np.pi / period]])
-    n = segment.n_states
-    roots = bordered_multipliers(zero_jacobian(segment, v)[:, : n + 1], slice(n - 2, n), 2)
+    roots = _bordered_roots(segment, v)
     exact = np.exp(-2 * c * period)
     assert np.min(np.abs(roots - exact)) < 1e-9  # the other root is the border's
     res = multipliers_at(segment, v)
     assert res.multipliers.size == 1 and abs(res.multipliers[0] - exact) < 1e-9
+
+
+def _bordered_roots(segment, v):
+    from contcore_po.floquet import bordered_multipliers
+    from contcore_po.phase_condition import PhaseCondition
+
+    state, tail = segment.jacobian_blocks(v)
+    x = segment.split(v)[0]
+    weights = PhaseCondition.from_orbit(segment.mesh, x).weights.reshape(-1, segment.dim)
+    return bordered_multipliers(state, tail[:, :, 0], weights)
+
+
+@pytest.mark.parametrize("ntst", [40, 13])  # 13: equations wait for the next reduction level
+def test_bordered_multipliers_are_the_roots_of_the_assembled_bordered_jacobian(ntst):
+    # against det J(mu) = 0 by a sparse LU of the assembled zero problem's Jacobian
+    # (collocation, periodicity, phase condition; states and period), J(mu) = J - (mu - 1) U V^T
+    import scipy.sparse.linalg as spla
+
+    from contcore_po.periodic_orbit import zero_jacobian
+
+    period, a, c = 2 * np.pi, 0.3, 0.2
+    segment = CollocationSegment(_tilted_circle_with_decay(0.1), Mesh.uniform(ntst, 4))
+    theta = np.pi + 2 * np.pi * segment.mesh.base_times
+    x = np.stack([np.cos(theta), 1.1 * np.sin(theta), 0.05 * np.cos(2 * theta)], axis=1)  # off the cycle
+    v = np.concatenate([x.ravel(), [period, a, c, 2 * np.pi / period]])
+    n, dim = segment.n_states, 3
+    jac = zero_jacobian(segment, v)[:, : n + 1].tocsc()
+    unit = np.zeros((n + 1, dim))
+    unit[n - dim : n] = np.eye(dim)
+    kappa = np.linalg.eigvals(spla.splu(jac).solve(unit)[:dim])
+    expected = np.sort_complex(1.0 + 1.0 / kappa)
+    np.testing.assert_allclose(np.sort_complex(_bordered_roots(segment, v)), expected, rtol=1e-10)
 
 
 def _circle_chain(n, lam, period=2 * np.pi):
