@@ -7,20 +7,33 @@ units of ``L``), and ``Omega``. The zero function is the scaled shooting residua
 .. math:: r(s, \Omega) = S^{-1}\bigl(\Phi(S s; \Omega) - S s\bigr) = 0,
 
 ``Phi`` the discrete period map (:mod:`contcore_dynamics.period_map`, ``N`` Newmark steps per
-period ``2 pi / Omega``). The function is *matrix-free* (:mod:`contcore.krylov`): its products
-``r' w`` are forward differences of the period map replayed with the base run's schedule
-(smooth in ``(s, Omega)``), and its preconditioner is the exact modal inverse of
-``Phi_lin' - I`` of the linear model at the current ``Omega``
-(:class:`~contcore_dynamics.krylov_shooting.ModalPeriodPreconditioner`).
+period ``2 pi / Omega``). The function is *matrix-free* (:mod:`contcore.krylov`): every
+residual is a march with the exact linearisation of its step map
+(:func:`~contcore_dynamics.period_tangent.tangent_march`: each step's effective matrix
+factorised once, at the step's converged state), and its products ``r' w`` are exact
+(:meth:`~contcore_dynamics.period_tangent.PeriodTangent.apply`, the ``Omega`` column
+included: one triangular solve per step, no finite-difference step). The preconditioner is
+the exact modal inverse of ``Phi_lin' - I`` of the linear model at the current ``Omega``
+(:class:`~contcore_dynamics.krylov_shooting.ModalPeriodPreconditioner`). (On the 1320-DOF shell
+an exact product costs 0.26-0.46 s against 0.7-1.4 s for a replayed march, and the march of
+the accepted point serves its stability as well.)
 
-Stability: the Floquet multipliers are the Ritz values of the monodromy on the span ``V_k`` of
-the first ``k`` linear modes (displacement and velocity), ``W_k^T Phi' V_k`` with ``W_k`` the
-modal coordinates; ``2k`` products per point. The column ``floquet_leak`` records
-``|(I - V_k W_k) Phi' V_k| / |Phi' V_k|``, the part of the image outside the subspace: the
-Ritz values are the multipliers to about that size. The remaining multipliers lie near the
-linear ones, inside the unit disc for a damped model. :class:`ShootingModel` implements the
-periodic-orbit interface (:class:`~contcore_model.periodic_orbit_method.PeriodicOrbitMethod`)
-with these multipliers, and its shared Floquet test gives the PD, SN and NS events.
+Stability: at every point the ``k`` dominant Floquet multipliers of the exact monodromy of the
+point's last corrector march are computed by ARPACK in the energy coordinates of the linear
+model, with a residual bound per multiplier
+(:func:`~contcore_dynamics.floquet_arnoldi.dominant_multipliers`), starting from the previous
+point's dominant eigenvectors. The columns
+``floquet_bounds`` (the bounds), ``floquet_margin`` (``min_i ||mu_i| - 1| - bound_i``:
+positive where every bound separates its multiplier from the unit circle) and
+``floquet_products`` are recorded; ``n_unstable`` counts the multipliers outside the circle
+by more than their bound. The test values (PD, SN, NS) are NaN at a point where ARPACK did
+not converge or a bound does not separate its multiplier from the circle, so the kernel
+reports a stability change only between points whose bounds separate it; a located event is
+kept only where ARPACK converged with every bound below ``bound_tol``.
+:class:`ShootingModel` implements the periodic-orbit interface
+(:class:`~contcore_model.periodic_orbit_method.PeriodicOrbitMethod`) with these multipliers,
+and its shared Floquet test gives the PD, SN and NS events. The output amplitudes come from
+the same march.
 """
 
 from __future__ import annotations
@@ -34,10 +47,37 @@ from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
 from contcore.rebuild import RebuildSpec, resolve
 from contcore_dynamics.implicit_schemes import ImplicitScheme, newmark
+from contcore_dynamics.floquet_arnoldi import EnergyCoordinates, dominant_multipliers
 from contcore_dynamics.krylov_shooting import LinearModes, ModalPeriodPreconditioner
-from contcore_dynamics.period_map import StepMarcher, march
-from contcore_model.cycle_stability import CycleStability
+from contcore_dynamics.period_map import StepMarcher
+from contcore_dynamics.period_tangent import PeriodTangent, tangent_march
+from contcore_model.cycle_stability import CycleStability, is_neimark_sacker
 from contcore_model.periodic_orbit_method import PeriodicOrbitMethod
+
+
+@frozen(kw_only=True)
+class FloquetSettings:
+    """How :func:`~contcore_dynamics.floquet_arnoldi.dominant_multipliers` runs at every point.
+
+    Parameters
+    ----------
+    k : int
+        Dominant multipliers computed (complex pairs count twice; at most ``2n``).
+    ncv : int
+        Arnoldi basis size (from ``2n`` on, the dense exact monodromy is diagonalised).
+    tol : float
+        ARPACK's relative accuracy.
+    maxiter : int
+        Implicit restarts allowed.
+    bound_tol : float
+        A located event is kept only where every bound is below this.
+    """
+
+    k: int = 12
+    ncv: int = 60
+    tol: float = 1e-8
+    maxiter: int = 100
+    bound_tol: float = 1e-6
 
 
 @frozen(kw_only=True, eq=False)
@@ -55,14 +95,14 @@ class ShootingModel(PeriodicOrbitMethod):
     modes : LinearModes
     scale : (2n,) array
         ``diag(S)``.
-    n_floquet_modes : int
-        ``k`` of the Floquet Ritz subspace.
-    fd_step : float
-        Relative size of the finite-difference perturbations.
+    floquet : FloquetSettings
+        How the dominant multipliers are computed.
     step_tol : float
         Per-step balance tolerance of the converged marches.
     cache : dict
-        The last converged march ``{key: (final, schedule)}`` (one entry).
+        The last march and its exact linearisation (``key``, ``tangent``).
+    spectra : dict
+        The last point's states and spectrum (``key``, ``states``, ``spectrum``).
     """
 
     system: object
@@ -71,20 +111,49 @@ class ShootingModel(PeriodicOrbitMethod):
     scheme: ImplicitScheme
     modes: LinearModes
     scale: np.ndarray
-    n_floquet_modes: int
-    fd_step: float
+    floquet: FloquetSettings
     step_tol: float
     cache: dict
+    spectra: dict
     method = "krylov-shooting"
 
     def multipliers(self, v) -> np.ndarray:
-        """The Ritz multipliers on the first ``n_floquet_modes`` modes (:func:`ritz_multipliers`)."""
-        return ritz_multipliers(v, self)[0]
+        """The dominant multipliers of the exact monodromy (:meth:`spectrum`)."""
+        return self.spectrum(v)[1].multipliers
+
+    def spectrum(self, v) -> tuple:
+        """``(states, FloquetSpectrum)`` of the orbit ``v`` (cached for one point): the states
+        ``(x_j, x'_j)`` at every step and the dominant multipliers."""
+        key = v.tobytes()
+        if self.spectra.get("key") != key:
+            tangent = self.linearisation(v)
+            f = self.floquet
+            # Arnoldi starts from the last orbit's dominant eigenvectors: measured 40-50 % fewer
+            # products than a random start one continuation step further (shell panel)
+            last = self.spectra.get("spectrum")
+            spectrum = dominant_multipliers(tangent.apply, EnergyCoordinates.of(self.modes), f.k, ncv=f.ncv,
+                                            tol=f.tol, maxiter=f.maxiter,
+                                            v0=None if last is None else last.start_vector())
+            self.spectra.update(key=key, states=tangent.states, spectrum=spectrum)
+        return self.spectra["states"], self.spectra["spectrum"]
 
     def stability(self, v) -> CycleStability:
-        """The Ritz multipliers, with the column ``floquet_leak``."""
-        mu, leak = ritz_multipliers(v, self)
-        return CycleStability.of(mu, self.unstable_tol, columns={"floquet_leak": leak})
+        """The dominant multipliers with their bounds (module docstring)."""
+        spectrum = self.spectrum(v)[1]
+        margin = float(np.min(spectrum.margins)) if spectrum.multipliers.size else np.nan
+        return CycleStability(multipliers=spectrum.multipliers, n_unstable=spectrum.n_unstable,
+                              reliable=spectrum.separated,
+                              columns={"floquet_bounds": spectrum.bounds, "floquet_margin": margin,
+                                       "floquet_products": spectrum.n_products})
+
+    def classify(self, v, event: str) -> str | None:
+        """A located event is kept where ARPACK converged with every bound below ``bound_tol``."""
+        spectrum = self.spectrum(v)[1]
+        if not spectrum.converged or np.max(spectrum.bounds, initial=0.0) > self.floquet.bound_tol:
+            return None
+        if event == "NS":
+            return "NS" if is_neimark_sacker(spectrum.multipliers) else None
+        return event
 
     def period(self, v) -> float:
         """``2 pi / Omega``."""
@@ -98,44 +167,22 @@ class ShootingModel(PeriodicOrbitMethod):
         """A step marcher at ``Omega``."""
         return StepMarcher(self.system, Omega, self.eps, self.steps_per_period, self.scheme, tol=self.step_tol)
 
-    def base(self, v):
-        """``(final, schedule)`` of the converged march from ``v = (s, Omega)`` (cached)."""
+    def linearisation(self, v) -> PeriodTangent:
+        """The period march from ``v = (s, Omega)`` with its exact linearisation (cached for one ``v``)."""
         key = v.tobytes()
-        if key not in self.cache:
-            marcher = self.marcher(float(v[-1]))
-            final, _, schedule = march(marcher, self.scale * v[:-1], self.steps_per_period)
+        if self.cache.get("key") != key:
+            # drop the old factorisations before making new ones (about 0.7 GB for the shell)
             self.cache.clear()
-            self.cache[key] = (final, schedule)
-        return self.cache[key]
-
-    def replayed(self, v, schedule) -> np.ndarray:
-        """The period map from ``v`` replaying ``schedule`` (same factors and iteration counts)."""
-        final, _, _ = march(self.marcher(float(v[-1])), self.scale * v[:-1], self.steps_per_period,
-                            schedule=schedule)
-        return final
-
-    def _difference_step(self, v, w):
-        """Step perturbing the state and ``Omega`` each by at most ``fd_step`` relative."""
-        steps = []
-        size_s, size_w = np.linalg.norm(w[:-1]), abs(w[-1])
-        if size_s > 0:
-            steps.append(max(np.linalg.norm(v[:-1]), 1.0) / size_s)
-        if size_w > 0:
-            steps.append(abs(v[-1]) / size_w)
-        return self.fd_step * min(steps) if steps else None
+            self.cache.update(key=key, tangent=tangent_march(self.marcher(float(v[-1])), self.scale * v[:-1]))
+        return self.cache["tangent"]
 
     def product(self, v, w) -> np.ndarray:
-        """``(d/dv) S^{-1} Phi(S s; Omega) w`` by a forward difference of the replayed map."""
-        delta = self._difference_step(v, w)
-        if delta is None:
-            return np.zeros(v.size - 1)
-        final, schedule = self.base(v)
-        return (self.replayed(v + delta * w, schedule) - final) / (delta * self.scale)
+        """``(d/dv) S^{-1} Phi(S s; Omega) w``: the exact product, the ``Omega`` column included."""
+        return self.linearisation(v).apply(self.scale * w[:-1], w[-1]) / self.scale
 
 
 def _residual(v, model: ShootingModel):
-    final, _ = model.base(v)
-    return final / model.scale - v[:-1]
+    return model.linearisation(v).final / model.scale - v[:-1]
 
 
 def _jvp(v, w, model: ShootingModel):
@@ -149,33 +196,18 @@ def _preconditioner(v, model: ShootingModel):
     return np.arange(D.size), lambda r: inverse.solve(D * r) / D
 
 
-def ritz_multipliers(v, model: ShootingModel):
-    """Floquet multipliers on the first ``k`` modes and the leak (module docstring)."""
-    n, k = model.system.n, model.n_floquet_modes
-    phi, left = model.modes.modes[:, :k], model.modes.mass_modes[:k]
-    D = model.scale
-    basis = np.zeros((2 * n, 2 * k))
-    basis[:n, :k], basis[n:, k:] = phi, phi
-    image = np.column_stack([model.product(v, np.append(col / D, 0.0)) * D for col in basis.T])
-    coordinates = np.vstack([left @ image[:n], left @ image[n:]])
-    outside = image - basis @ coordinates
-    leak = float(np.linalg.norm(outside) / max(np.linalg.norm(image), np.finfo(float).tiny))
-    return np.linalg.eigvals(coordinates), leak
-
-
 def _amplitudes(v, model: ShootingModel):
-    """``max_t |output|`` over the steps of the period (a column per output)."""
-    marcher = model.marcher(float(v[-1]))
-    _, saved, _ = march(marcher, model.scale * v[:-1], model.steps_per_period, save_every=1)
+    """``max_t |output|`` over the steps of the period (a column per output), from the stability march."""
+    states = model.spectrum(v)[0]
     n = model.system.n
-    columns = {f"amp.{name}": float(np.max(np.abs(model.system.output_weights(name) @ saved[:n])))
+    columns = {f"amp.{name}": float(np.max(np.abs(model.system.output_weights(name) @ states[:n])))
                for name in model.system.outputs}
     return TestResult(values=np.zeros(0), columns=columns)
 
 
 def krylov_shooting_problem(system, z0, Omega: float, eps: float | None = None, *, steps_per_period: int = 200,
                            scheme: ImplicitScheme | None = None, length: float | None = None,
-                           n_floquet_modes: int = 4, fd_step: float = 1e-7, step_tol: float = 1e-11,
+                           floquet: FloquetSettings | None = None, step_tol: float = 1e-11,
                            modes: LinearModes | None = None, name: str = "shooting",
                            source: RebuildSpec | None = None):
     """Continuation problem of forced periodic orbits of ``system`` by matrix-free Newmark shooting.
@@ -197,10 +229,11 @@ def krylov_shooting_problem(system, z0, Omega: float, eps: float | None = None, 
         Default Newmark's average acceleration.
     length : float or None
         ``L`` [m] of the scaling (default the largest displacement of ``z0``, or 1 mm).
-    n_floquet_modes : int
-        ``k`` of the Floquet Ritz subspace (``2k`` products per point).
-    fd_step, step_tol : float
-        Finite-difference size and per-step balance tolerance.
+    floquet : FloquetSettings or None
+        How the dominant multipliers and their bounds are computed at every point (default
+        :class:`FloquetSettings`: 12 multipliers, a 60-vector Arnoldi basis).
+    step_tol : float
+        Per-step balance tolerance of the marches.
     modes : LinearModes or None
         Precomputed modes (default: computed here, a dense eigenproblem).
     source : RebuildSpec or None
@@ -215,14 +248,16 @@ def krylov_shooting_problem(system, z0, Omega: float, eps: float | None = None, 
     n = system.n
     if z0.shape != (2 * n,) or not np.all(np.isfinite(z0)):
         raise ProblemSpecError(f"`z0` must be a finite state (x, x') of shape ({2 * n},), got {z0.shape}")
-    if not 1 <= int(n_floquet_modes) <= n:
-        raise ProblemSpecError(f"`n_floquet_modes` = {n_floquet_modes} must lie in [1, {n}]")
+    floquet = FloquetSettings() if floquet is None else floquet
+    if not 1 <= floquet.k < floquet.ncv:
+        raise ProblemSpecError(f"Floquet settings k = {floquet.k}, ncv = {floquet.ncv} must satisfy "
+                               "1 <= k < ncv (an Arnoldi basis larger than the multipliers wanted)")
     L = float(length) if length else (float(np.max(np.abs(z0[:n]))) or 1e-3)
     scale = np.concatenate([np.full(n, L), np.full(n, L * float(Omega))])
     model = ShootingModel(system=system, eps=system.eps if eps is None else float(eps),
                           steps_per_period=int(steps_per_period), scheme=scheme or newmark(),
                           modes=modes or LinearModes.of(system), scale=scale,
-                          n_floquet_modes=int(n_floquet_modes), fd_step=fd_step, step_tol=step_tol, cache={})
+                          floquet=floquet, step_tol=step_tol, cache={}, spectra={})
     b = ProblemBuilder(name=name)
     i_s = b.add_unknowns("shooting.s", z0 / scale)
     i_w = b.add_unknowns("shooting.Omega", [Omega])
@@ -237,11 +272,11 @@ def krylov_shooting_problem(system, z0, Omega: float, eps: float | None = None, 
         # the scaling is that of the start frequency: a rebuilt problem must keep it
         b.set_rebuild("dynamics.krylov-shooting", system=source.as_json(), eps=model.eps, start_omega=float(Omega),
                       length=L, steps_per_period=model.steps_per_period, scheme=attrs.asdict(model.scheme),
-                      n_floquet_modes=model.n_floquet_modes, fd_step=fd_step, step_tol=step_tol, name=name)
+                      floquet=attrs.asdict(floquet), step_tol=step_tol, name=name)
     return b.build()
 
 
-def rebuild_krylov_shooting(point, base, plugins, *, system, start_omega, length, scheme, **options):
+def rebuild_krylov_shooting(point, base, plugins, *, system, start_omega, length, scheme, floquet, **options):
     """Rebuilder ``dynamics.krylov-shooting``: the shooting problem at a saved point.
 
     The unknowns are scaled by ``S = diag(L, L Omega_0)`` of the run's start frequency
@@ -254,7 +289,8 @@ def rebuild_krylov_shooting(point, base, plugins, *, system, start_omega, length
     u = np.asarray(point.u, float)
     scale = np.concatenate([np.full(n, float(length)), np.full(n, float(length) * float(start_omega))])
     problem = krylov_shooting_problem(model, u[:-1] * scale, float(start_omega), length=float(length),
-                                      scheme=ImplicitScheme(**scheme), source=source, **options)
+                                      scheme=ImplicitScheme(**scheme), floquet=FloquetSettings(**floquet),
+                                      source=source, **options)
     return attrs.evolve(problem, u0=readonly(u))
 
 

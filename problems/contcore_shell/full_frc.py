@@ -6,8 +6,9 @@ Newton-Krylov shooting (:func:`~contcore_dynamics.krylov_shooting.shoot_krylov`)
 forced response ``(K - Omega^2 M + i Omega C) X = eps (a_c - i a_s)``, far from resonance
 where that guess is within Newton's reach, then continued in ``Omega`` by the atlas with the
 matrix-free problem of :mod:`contcore_dynamics.krylov_shooting_continuation` (GMRES corrector, modal
-preconditioner, Floquet multipliers by Ritz values on the lowest modes). SN points are folds
-of the curve and NS points correspond to the ROM's HB points.
+preconditioner; the dominant Floquet multipliers of the exact discrete monodromy by ARPACK,
+with a residual bound per multiplier). SN points are folds of the curve and NS points
+correspond to the ROM's HB points.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from contcore.rebuild import RebuildSpec
 from contcore.settings import Settings
 from contcore.study import Study
 from contcore_dynamics.krylov_shooting import LinearModes, shoot_krylov
-from contcore_dynamics.krylov_shooting_continuation import krylov_shooting_problem
+from contcore_dynamics.krylov_shooting_continuation import FloquetSettings, krylov_shooting_problem
 
 log = logging.getLogger(__name__)
 
@@ -40,7 +41,7 @@ def linear_response_state(system, Omega: float, eps: float) -> np.ndarray:
 
 
 def frc_po_shooting(study: Study, system, omega_range, *, eps: float | None = None, name: str = "frc_po_full",
-                    steps_per_period: int = 200, length: float = 2e-2, n_floquet_modes: int = 4,
+                    steps_per_period: int = 200, length: float = 2e-2, floquet: FloquetSettings | None = None,
                     settings: Settings | None = None, ends: tuple = ("lo",), source: RebuildSpec | None = None,
                     max_steps: int | None = None) -> list:
     """Periodic orbits of ``system`` over ``Omega in omega_range`` by shooting (module docstring).
@@ -59,8 +60,8 @@ def frc_po_shooting(study: Study, system, omega_range, *, eps: float | None = No
         ``L`` [m] of the state scaling: arclength steps are in units of ``L``. The Euclidean
         norm of the shell's state is about 40 times the amplitude of ``z_out1``, so the
         default 2 cm weighs a 1 mm amplitude change like a 2 rad/s frequency change.
-    n_floquet_modes : int
-        Modes of the Floquet Ritz subspace.
+    floquet : FloquetSettings or None
+        How the dominant multipliers and their bounds are computed at every point.
     settings : Settings or None
         Continuation settings (default :data:`SHOOTING_SETTINGS`; the direction is set per run).
     ends : tuple of {"lo", "hi"}
@@ -74,8 +75,8 @@ def frc_po_shooting(study: Study, system, omega_range, *, eps: float | None = No
     Returns
     -------
     list of str
-        The run names; each has ``amp.<output>``, ``multipliers``, ``n_unstable`` and
-        ``floquet_leak`` columns.
+        The run names; each has ``amp.<output>``, ``multipliers``, ``n_unstable``,
+        ``floquet_bounds``, ``floquet_margin`` and ``floquet_products`` columns.
     """
     lo, hi = map(float, omega_range)
     if not 0 < lo < hi:
@@ -93,7 +94,7 @@ def frc_po_shooting(study: Study, system, omega_range, *, eps: float | None = No
         orbit = shoot_krylov(system, linear_response_state(system, start, eps), start, eps,
                              steps_per_period=steps_per_period, tol=1e-10)
         problem = krylov_shooting_problem(system, orbit.initial_state, start, eps, steps_per_period=steps_per_period,
-                                         length=length, n_floquet_modes=n_floquet_modes, modes=modes,
+                                         length=length, floquet=floquet, modes=modes,
                                          name=f"{system.name}:full-po-shooting", source=source)
         run = f"{name}.{suffix}"
         branch = study.run(run, problem, ("Omega",), bounds={"Omega": (lo, hi)},

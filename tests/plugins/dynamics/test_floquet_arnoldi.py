@@ -1,0 +1,98 @@
+"""Dominant Floquet multipliers by ARPACK with residual bounds (``contcore_dynamics.floquet_arnoldi``).
+
+Independent reference: every eigenvalue of the dense monodromy of the same discrete map,
+assembled column by column by :func:`contcore_dynamics.structural_integration.integrate_with_sensitivities`
+(another marcher, its own Newton iteration and derivative code) and diagonalised by LAPACK.
+"""
+
+import numpy as np
+import pytest
+
+from contcore.errors import ProblemSpecError
+from contcore_dynamics.floquet_arnoldi import EnergyCoordinates, FloquetSpectrum, dominant_multipliers
+from contcore_dynamics.implicit_schemes import newmark
+from contcore_dynamics.krylov_shooting import LinearModes, shoot_krylov
+from contcore_dynamics.period_map import StepMarcher
+from contcore_dynamics.period_tangent import tangent_march
+from contcore_dynamics.structural_integration import NewtonSettings, integrate_with_sensitivities
+from contcore_beam import beam
+from contcore_shell.shell_model import shell
+
+N, OMEGA = 20, 146.0
+
+
+def _energy_eigenvalues(system, coordinates, z, Omega, steps):
+    n = system.n
+    flow = integrate_with_sensitivities(system, z[:n], z[n:], Omega=Omega, steps_per_period=steps, scheme=newmark(),
+                                        newton=NewtonSettings(tol=1e-12))
+    eigenvalues = np.linalg.eigvals(coordinates.to_energy(flow.jacobian @ coordinates.from_energy(np.eye(2 * n))))
+    return eigenvalues[np.argsort(-np.abs(eigenvalues))]
+
+
+def test_beam_multipliers_on_one_circle_are_within_their_bounds():
+    """The beam's modal damping is mass-proportional: all ten multipliers share one modulus
+    in the linear limit (0.9984 at 39.3, within 6e-5 of each other on the orbit)."""
+    system = beam()
+    steps, Omega = 50, 39.3
+    coordinates = EnergyCoordinates.of(LinearModes.of(system))
+    z = shoot_krylov(system, np.zeros(2 * system.n), Omega, steps_per_period=steps, tol=1e-11,
+                     max_newton=20).initial_state
+    tangent = tangent_march(StepMarcher(system, Omega, system.eps, steps, newmark(), tol=1e-13), z)
+    spectrum = dominant_multipliers(tangent.apply, coordinates, k=8, ncv=10, tol=1e-12)
+    eigenvalues = _energy_eigenvalues(system, coordinates, z, Omega, steps)
+    distance = np.array([np.min(np.abs(eigenvalues - mu)) for mu in spectrum.multipliers])
+    # measured: distances 3e-16 - 4e-15, bounds 3e-15 - 4e-15
+    assert spectrum.converged and np.all(distance <= spectrum.bounds + spectrum.noise)
+    assert np.allclose(np.abs(spectrum.multipliers), np.abs(eigenvalues[:8]), rtol=0, atol=1e-12)
+
+
+@pytest.fixture(scope="module")
+def panel():
+    """A 72-DOF shell panel's orbit near its first mode, its exact tangent and dense monodromy."""
+    system = shell(n_width=2, n_length=4)
+    n = system.n
+    coordinates = EnergyCoordinates.of(LinearModes.of(system))
+    z = shoot_krylov(system, np.zeros(2 * n), OMEGA, steps_per_period=N, tol=1e-11).initial_state
+    tangent = tangent_march(StepMarcher(system, OMEGA, system.eps, N, newmark(), tol=1e-12), z)
+    spectrum = dominant_multipliers(tangent.apply, coordinates, k=12, ncv=60, tol=1e-12)
+    return tangent, coordinates, _energy_eigenvalues(system, coordinates, z, OMEGA, N), spectrum
+
+
+def test_every_multiplier_is_within_its_bound_of_the_dense_spectrum(panel):
+    _, _, eigenvalues, spectrum = panel
+    assert spectrum.converged and spectrum.multipliers.size == 12
+    distance = np.array([np.min(np.abs(eigenvalues - mu)) for mu in spectrum.multipliers])
+    # the dense reference carries the same product round-off: allowed once more (measured:
+    # distances 1e-11 - 5e-11, bounds 3e-11 - 6e-11, noise 3e-11)
+    assert np.all(distance <= spectrum.bounds + spectrum.noise)
+    assert np.max(spectrum.bounds) < 1e-9
+
+
+def test_the_computed_multipliers_are_the_dominant_ones(panel):
+    _, _, eigenvalues, spectrum = panel
+    assert np.allclose(np.abs(spectrum.multipliers), np.abs(eigenvalues[:12]), rtol=0, atol=1e-9)
+
+
+def test_energy_coordinates_make_the_monodromy_nearly_normal(panel):
+    tangent, coordinates, _, _ = panel
+    n = tangent.n
+    physical = tangent.dense()
+    energy = coordinates.to_energy(physical @ coordinates.from_energy(np.eye(2 * n)))
+    # Bauer-Fike's kappa(X): measured 1.09 here against 4.5e5 in (x, x')
+    assert np.linalg.cond(np.linalg.eig(energy)[1]) < 1.5
+    assert np.linalg.cond(np.linalg.eig(physical)[1]) > 1e4
+
+
+def test_separation_and_instability_count_use_the_bounds():
+    spectrum = FloquetSpectrum(multipliers=[1.1, 1.0 + 1e-9, 0.5], bounds=[1e-8, 1e-8, 1e-8], converged=True,
+                               n_products=0)
+    assert spectrum.n_unstable == 1 and not spectrum.separated
+    clear = FloquetSpectrum(multipliers=[1.1, 0.9], bounds=[1e-8, 1e-8], converged=True, n_products=0)
+    assert clear.separated and clear.n_unstable == 1
+    assert not FloquetSpectrum(multipliers=[1.1, 0.9], bounds=[1e-8, 1e-8], converged=False, n_products=0).separated
+
+
+def test_bad_requests_are_named(panel):
+    tangent, coordinates, _, _ = panel
+    with pytest.raises(ProblemSpecError, match="`k`"):
+        dominant_multipliers(tangent.apply, coordinates, k=0)
