@@ -6,8 +6,8 @@ unstable, computed by one of
 
 * ``--method shooting`` (default, the paper's reference): Newmark shooting (200 steps per
   period) continued in Omega by contcore's atlas with the matrix-free Krylov corrector
-  (contcore_shell.full_frc.frc_po_shooting; Floquet multipliers by Ritz values on the lowest
-  modes). The shooting orbits carry Newmark's O(h^2) error: near 144 the response's
+  (contcore_shell.full_frc.frc_po_shooting; the dominant Floquet multipliers of the exact
+  discrete monodromy by ARPACK, each with a residual bound). The shooting orbits carry Newmark's O(h^2) error: near 144 the response's
   sensitivity to the frequency makes it about 1e-2 at 100 steps per period and 2.5e-3 at 200
   (the paper's choice);
 * ``--method hb``: harmonic balance with ``--harmonics`` H (contcore_hb.frc_po_hb, one sparse
