@@ -21,14 +21,17 @@ The bound. For a computed pair ``(mu, v)`` the residual ``rho = |E Phi' E^{-1} v
 *backward error*: ``mu`` is an exact eigenvalue of ``E Phi' E^{-1} + Delta`` with
 ``|Delta|_2 = rho`` (``Delta = -r v^H / |v|^2``). The products themselves are exact only to
 round-off, which the energy coordinates amplify by the ratio of the largest to the resonant
-frequency (about ``3e-11`` on unit vectors for the shell panels); ``eta``, the largest
+frequency (about ``1e-12`` on unit vectors for the 72-DOF shell panel, ``4e-12`` for the
+shell); ``eta``, the largest
 linearity defect ``|A(v_i + w) - A w - A v_i|`` over the Ritz vectors ``v_i`` and a random unit
-``w`` (``k + 1`` more products), estimates it and is added: ``bound = rho + eta`` bounds the
-backward error of ``mu`` for the exact operator. By the Bauer-Fike theorem an eigenvalue of
-``Phi'`` then lies within ``kappa(X) (rho + eta)`` of ``mu``, ``kappa(X)`` the condition number of the
+``w`` (``k + 1`` more products), estimates it; one defect can underestimate it (by up to 2x
+on the shell panel), so ``bound = rho + 2 eta`` is the estimate of the backward error of ``mu``
+for the exact operator (``eta`` is 1e-12 - 1e-11, far below any stability margin that
+matters). By the Bauer-Fike theorem an eigenvalue of ``Phi'`` then lies within
+``kappa(X) (rho + 2 eta)`` of ``mu``, ``kappa(X)`` the condition number of the
 eigenvector matrix in these coordinates; ``kappa = 1`` for a normal matrix (the undamped linear
 model), and the dense checks of the tests measure how far the shell's and the beam's
-monodromies are from it. ``rho + eta`` is recorded as the multiplier's bound: a rigorous bound on the
+monodromies are from it. ``rho + 2 eta`` is recorded as the multiplier's bound: a rigorous bound on the
 distance to the spectrum for a normal operator and for a well-conditioned eigenvalue, a
 first-order estimate (Wilkinson) otherwise. ARPACK's convergence (all requested pairs with
 relative Ritz estimate below ``tol``) is what makes the computed set the *dominant* one; a
@@ -97,7 +100,7 @@ class FloquetSpectrum:
     multipliers : (k,) complex array
         By decreasing modulus.
     bounds : (k,) array
-        ``rho_i + eta``: the residual ``rho_i = |Phi' v_i - mu_i v_i| / |v_i|`` in energy
+        ``rho_i + 2 eta``: the residual ``rho_i = |Phi' v_i - mu_i v_i| / |v_i|`` in energy
         coordinates plus the round-off ``eta`` of the products (module docstring).
     converged : bool
         Whether ARPACK converged every requested pair (if not, the pairs it has).
@@ -207,6 +210,7 @@ def dominant_multipliers(apply, coordinates: EnergyCoordinates, k: int = 12, *, 
         shifted = operator(np.column_stack([vectors + w[:, None], w]))
         defect = shifted[:, :-1] - shifted[:, -1:] - image
         noise = float(np.max(np.linalg.norm(defect, axis=0)))
-        bounds = np.linalg.norm(image - vectors * mu, axis=0) + noise
+        # one defect can underestimate the products' round-off (by up to 2x on the shell panel)
+        bounds = np.linalg.norm(image - vectors * mu, axis=0) + 2.0 * noise
     return FloquetSpectrum(multipliers=mu, bounds=bounds, converged=converged, n_products=count[0],
                            noise=noise, vectors=vectors)

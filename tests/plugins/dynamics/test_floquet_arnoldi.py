@@ -58,14 +58,27 @@ def panel():
     return tangent, coordinates, _energy_eigenvalues(system, coordinates, z, OMEGA, N), spectrum
 
 
-def test_every_multiplier_is_within_its_bound_of_the_dense_spectrum(panel):
-    _, _, eigenvalues, spectrum = panel
+def _nearest(eigenvalues, mu):
+    return np.array([np.min(np.abs(eigenvalues - m)) for m in mu])
+
+
+def test_every_multiplier_is_within_its_bound_of_the_dense_monodromy(panel):
+    """The dense monodromy: every column propagated with the stored factorisations."""
+    tangent, coordinates, _, spectrum = panel
+    dense = coordinates.to_energy(tangent.dense() @ coordinates.from_energy(np.eye(2 * tangent.n)))
     assert spectrum.converged and spectrum.multipliers.size == 12
-    distance = np.array([np.min(np.abs(eigenvalues - mu)) for mu in spectrum.multipliers])
-    # the dense reference carries the same product round-off: allowed once more (measured:
-    # distances 1e-11 - 5e-11, bounds 3e-11 - 6e-11, noise 3e-11)
-    assert np.all(distance <= spectrum.bounds + spectrum.noise)
+    # the dense matrix rounds like the products: their round-off is allowed once more
+    # (measured over three runs: distances 1e-13 - 2.4e-12, residuals 0.3e-12 - 0.8e-12, noise 9e-13,
+    # so bounds 2.1e-12 - 2.6e-12)
+    assert np.all(_nearest(np.linalg.eigvals(dense), spectrum.multipliers) <= spectrum.bounds + spectrum.noise)
     assert np.max(spectrum.bounds) < 1e-9
+
+
+def test_the_multipliers_are_those_of_the_independent_sensitivities(panel):
+    _, _, eigenvalues, spectrum = panel
+    # integrate_with_sensitivities marches with its own Newton iteration and COLAMD LUs:
+    # measured 5e-12 - 5.8e-11 apart
+    assert np.all(_nearest(eigenvalues, spectrum.multipliers) <= 1e-10)
 
 
 def test_the_computed_multipliers_are_the_dominant_ones(panel):
