@@ -11,8 +11,9 @@ method                            implementation                       multiplie
                                   (on ``contcore_po.collocation``)               condensed collocation blocks
 ``"shooting"``                    ``contcore_dynamics.ShootingOrbits`` eigenvalues of the monodromy
                                                                        of the integration
-``"krylov-shooting"``             ``contcore_dynamics.ShootingModel``  Ritz values of the
-                                  (matrix-free, large FE models)       matrix-free monodromy
+``"krylov-shooting"``             ``contcore_dynamics.ShootingModel``  dominant eigenvalues of the
+                                  (matrix-free, large FE models)       exact monodromy (ARPACK),
+                                                                       with residual bounds
 ``"harmonic-balance"``            ``contcore_hb.HarmonicBalanceOrbit`` ``exp(lambda T)`` of Hill's
                                   (``FieldBalanceOrbit`` for a         exponents
                                   forced ``VectorField``)
