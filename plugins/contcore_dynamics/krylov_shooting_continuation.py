@@ -14,9 +14,10 @@ factorised once, at the step's converged state), and its products ``r' w`` are e
 (:meth:`~contcore_dynamics.period_tangent.PeriodTangent.apply`, the ``Omega`` column
 included: one triangular solve per step, no finite-difference step). The preconditioner is
 the exact modal inverse of ``Phi_lin' - I`` of the linear model at the current ``Omega``
-(:class:`~contcore_dynamics.krylov_shooting.ModalPeriodPreconditioner`). (On the 1320-DOF shell
-an exact product costs 0.26-0.46 s against 0.7-1.4 s for a replayed march, and the march of
-the accepted point serves its stability as well.)
+(:class:`~contcore_dynamics.krylov_shooting.ModalPeriodPreconditioner`). (Measured on the
+72-DOF panel at 20 steps, same load: 0.043 s per exact product against 0.137 s per replayed
+march of the finite differences used before; a march costs ``N`` factorisations more, and the
+last march of an accepted point serves its stability as well.)
 
 Stability: at every point the ``k`` dominant Floquet multipliers of the exact monodromy of the
 point's last corrector march are computed by ARPACK in the energy coordinates of the linear
