@@ -22,20 +22,24 @@ The bound. For a computed pair ``(mu, v)`` the residual ``rho = |E Phi' E^{-1} v
 ``|Delta|_2 = rho`` (``Delta = -r v^H / |v|^2``). The products themselves are exact only to
 round-off, which the energy coordinates amplify by the ratio of the largest to the resonant
 frequency (about ``1e-12`` on unit vectors for the 72-DOF shell panel, ``4e-12`` for the
-shell); ``eta``, the largest
-linearity defect ``|A(v_i + w) - A w - A v_i|`` over the Ritz vectors ``v_i`` and a random unit
-``w`` (``k + 1`` more products), estimates it; one defect can underestimate it (by up to 2x
-on the shell panel), so ``bound = rho + 2 eta`` is the estimate of the backward error of ``mu``
-for the exact operator (``eta`` is 1e-12 - 1e-11, far below any stability margin that
-matters). By the Bauer-Fike theorem an eigenvalue of ``Phi'`` then lies within
-``kappa(X) (rho + 2 eta)`` of ``mu``, ``kappa(X)`` the condition number of the
-eigenvector matrix in these coordinates; ``kappa = 1`` for a normal matrix (the undamped linear
-model), and the dense checks of the tests measure how far the shell's and the beam's
-monodromies are from it. ``rho + 2 eta`` is recorded as the multiplier's bound: a rigorous bound on the
-distance to the spectrum for a normal operator and for a well-conditioned eigenvalue, a
-first-order estimate (Wilkinson) otherwise. ARPACK's convergence (all requested pairs with
-relative Ritz estimate below ``tol``) is what makes the computed set the *dominant* one; a
-missed eigenvalue of larger modulus is not excluded by any bound.
+shell); ``eta``, the largest linearity defect ``|A(v_i + w) - A w - A v_i|`` over the Ritz
+vectors ``v_i`` and a random unit ``w`` (``k + 1`` more products), estimates it. One defect can
+underestimate it (by up to 2x on the shell panel), so ``bound = rho + 2 eta`` is recorded as
+the multiplier's bound: the estimate of its backward error for the exact operator (``eta`` is
+1e-13 - 1e-11, far below any stability margin that matters).
+
+What the bound means. By the Bauer-Fike theorem an eigenvalue of ``Phi'`` lies within
+``kappa(X) bound`` of ``mu``, ``kappa(X)`` the condition number of the eigenvector matrix in
+these coordinates, and to first order (Wilkinson) eigenvalue ``i`` lies within
+``kappa_i bound``, ``kappa_i = |x_i| |y_i| / |y_i^H x_i|`` with its right and left
+eigenvectors. ``kappa = 1`` for a normal matrix (the undamped linear model); the dense checks
+measure the rest: on the full shell's middle sheet at 145.2, ``kappa_i`` is 1.00-1.12 for the
+complex multipliers and 5.8 for the two real ones the nonlinear coupling makes (``kappa(X)``
+12.8), and one of those real ones was once found at twice its bound from the dense
+eigenvalue. So the bound is rigorous for the well-conditioned multipliers and within a small
+factor for the others. ARPACK's convergence (all requested pairs with relative Ritz estimate
+below ``tol``) is what makes the computed set the *dominant* one; a missed eigenvalue of
+larger modulus is not excluded by any bound.
 
 A stability decision uses only multipliers whose bound separates them from the unit circle:
 :attr:`FloquetSpectrum.separated` and :attr:`FloquetSpectrum.n_unstable`.
