@@ -286,6 +286,10 @@ class Continuation:
                             or state.located_before(cls, ev.U[: system.problem.dim]):
                         continue
                     on_step[cls] = ev.located
+                if not ev.located:
+                    log.warning("run %s: %s event kept at s = %.6g of a step of length %.6g, not located to "
+                                "event_tol (the corrector or the test function failed inside the step)",
+                                spec.name, cls or ev.kind, ev.s, float(tangent @ (U_new - U)))
                 pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s,
                                   scale)
                 scale = 1.0  # the step's later points share its arclength unit

@@ -180,18 +180,35 @@ class EventLocator:
         ``U1`` is the step's accepted end, on ``t0 . (U - U0) = s_end`` by definition of
         ``s_end``: it brackets the event as it is (correcting it again from ``U0 + s_end t0``
         can fail where the step's corrector just converged, and the event would have no end).
+
+        The bracket ``[a, b]`` always has finite values of opposite signs at its ends.  A
+        trial point whose value is not finite (a test paused there, e.g. a Floquet test whose
+        multipliers are not accurate enough near a fold of cycles) tells nothing of the side
+        of the zero: it is kept as *unknown*, and while unknown points lie inside the bracket
+        the next trial is the midpoint of the widest interval between the bracket's ends and
+        them (a bisection search for a finite value), after which the Illinois steps resume.
+        Where the test is not finite around its zero the bracket cannot shrink, and the event
+        is returned unlocated.
         """
         a, b = 0.0, s_end
         ga = g(U0) if ga is None else ga
         gb = g(U1) if gb is None else gb
         Ua, Ub = U0, U1
         side = 0
+        unknown = []  # arclengths inside the bracket where g is not finite
         for _ in range(60):
             if abs(b - a) <= self.settings.event_tol * (1 + abs(s_end)):
                 break
-            c = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
-            if not min(a, b) < c < max(a, b):
-                c = 0.5 * (a + b)
+            lo, hi = min(a, b), max(a, b)
+            unknown = [u for u in unknown if lo < u < hi]
+            if unknown:
+                ends = np.array([lo, *sorted(unknown), hi])
+                k = int(np.argmax(np.diff(ends)))
+                c = 0.5 * (ends[k] + ends[k + 1])
+            else:
+                c = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
+                if not lo < c < hi:
+                    c = 0.5 * (a + b)
             Uc = self.point_at(system, U0, t0, c)
             if Uc is None:  # exactly singular at c (e.g. a branch point): bisect instead
                 c = 0.5 * (a + b) if c != 0.5 * (a + b) else a + 0.25 * (b - a)
@@ -199,6 +216,10 @@ class EventLocator:
             if Uc is None:
                 break
             gc = g(Uc)
+            if not np.isfinite(gc):
+                unknown.append(c)
+                side = 0
+                continue
             if gc == 0:
                 a = b = c
                 Ua = Ub = Uc
