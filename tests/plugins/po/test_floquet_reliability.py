@@ -88,3 +88,37 @@ def test_lorenz_cycles_reach_the_homoclinic_orbit_without_spurious_labels():
     assert np.max(largest) > 1e12
     assert np.all(cycles.columns["floquet.error"][np.argmax(largest):] > 0.05)
     assert cycles.columns["floquet.error"][-1] > 0.05
+
+
+def _bautin_with_a_paused_band(x, p):
+    """``z' = (mu + i) z + |z|^2 z - |z|^4 z`` and a decoupled ``w' = g(|z|^2) w``.
+
+    Cycles ``|z|^2 = rho`` with ``mu = rho^2 - rho``, ``T = 2 pi``: a fold at ``mu = -1/4``,
+    ``rho = 1/2`` (radial multiplier ``exp(2 pi 2 rho (1 - 2 rho))``).  The multiplier
+    ``exp(2 pi g)`` of ``w`` is above 1 everywhere (no second SN) and beyond the rounding limit
+    2.25e11 (``g > 4.16``) only on ``0.4700 < rho < 0.4950``: the Floquet tests pause on that
+    band of cycles just past the fold, not at the fold.
+    """
+    r2 = x[0] ** 2 + x[1] ** 2
+    a = p[0] + r2 - r2 ** 2
+    g = 1.0 + 8.0 * np.exp(-(((r2 - 0.4825) / 0.013) ** 2))
+    return np.array([a * x[0] - x[1], x[0] + a * x[1], g * x[2]])
+
+
+def test_a_fold_of_cycles_is_located_past_trial_points_where_the_tests_pause():
+    # one step from rho = 0.6 over the fold; its first trial point lies in the paused band.
+    # The old locator took the NaN there for the sign of the step's end and labelled the SN
+    # at the step's start, mu = -0.24 (the beam isola's SN 2e-6 off its turning point)
+    from contcore.atlas import Continuation
+    from contcore_model.vector_field import VectorField
+
+    field = VectorField(dim=3, parameters=("mu",), f=_bautin_with_a_paused_band, name="paused Bautin")
+    t = np.linspace(0.0, 2 * np.pi, 64)
+    rho = 0.6
+    problem = periodic_orbit(field, t, np.sqrt(rho) * np.array([np.cos(t), np.sin(t), 0 * t]), [rho * rho - rho],
+                             ntst=10, ncol=4)
+    run = Continuation(problem, ("mu", "T"), settings=Settings(h0=1.0, hmax=1.0, max_steps=2, directions=(-1,)))
+    for _ in run:
+        pass
+    (sn,) = run.branch().special("SN")
+    assert sn.params["mu"] == pytest.approx(-0.25, abs=1e-10)  # closed form; measured 1e-12
