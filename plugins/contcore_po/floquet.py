@@ -27,21 +27,25 @@ of the quotient by the flow direction (the last ``dim - 1`` rows after a Househo
 reflection that makes the flow column of ``Phi_i``'s pencil upper triangular).  This stays
 well conditioned at a fold of cycles, where the multiplier 1 becomes double with a Jordan
 block.  The accuracy indicator of the trivial multiplier is AUTO's: the distance from 1 of
-the multiplier closest to 1 of the chain without deflation (computed in the same product-free
-way, so that it does not grow with the other multipliers as ``|M q - q|`` does).
+the multiplier closest to 1 of the chain without deflation, from its pencil (so that it does
+not grow with the other multipliers as ``|M q - q|`` does).  Only the multipliers of that
+pencil near 1 are used (here and in :func:`_near_one_from_chain`): on wide spectra its large
+and small generalized eigenvalues lose their relative accuracy, or over- and underflow,
+while those near 1 stay accurate, to about 1e-10 at 1e-7 from 1 and 1e-5 at 0.2 from 1
+(against the orthogonal iteration on AUTO's demo ab at ``T`` up to 1000, log-moduli up to
+95; on the tilted circle of the tests, whose perturbations grow by ``e^400`` within the
+period, the pencil finds the trivial multiplier and the orthogonal iteration does not).
 """
 
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from scipy.linalg import lapack
 from attrs import field, frozen
 
 from contcore.arrays import readonly
 from contcore.errors import ConvergenceError
-from contcore_po.collocation.condensation import end_pencil
+from contcore_po.collocation.condensation import ChainReduction, end_pencil
 
 
 def interval_propagators(blocks: np.ndarray, dim: int) -> np.ndarray:
@@ -159,7 +163,7 @@ def periodic_multipliers(a: np.ndarray, b: np.ndarray, flows: np.ndarray | None 
         b_t = b @ np.roll(basis, -1, axis=0)
         house = np.swapaxes(np.linalg.qr(b_t[:, :, :1], mode="complete")[0], 1, 2)
         a_h, b_h = house @ a_t, house @ b_t  # b_h[:, 1:, 0] = 0
-        all_mu = _chain_multipliers(a, b)[0]
+        all_mu = _pencil_multipliers(a, b)[0]
         trivial = float(np.min(np.abs(all_mu - 1.0)))
         a, b = a_h[:, 1:, 1:], b_h[:, 1:, 1:]
         mu, logs = _chain_multipliers(a, b)
@@ -238,38 +242,77 @@ def _near_one_from_chain(mu: np.ndarray, logs: np.ndarray, chain_mu: np.ndarray,
     return mu[order], logs[order]
 
 
-def bordered_multipliers(jacobian, periodicity_rows: slice, dim: int) -> np.ndarray:
+def bordered_multipliers(state: np.ndarray, period_column: np.ndarray, phase_weights: np.ndarray) -> np.ndarray:
     r"""Multipliers of the discretised periodic problem bordered by its period and phase condition.
 
-    ``jacobian`` is the square Jacobian ``J`` of collocation, periodicity ``-y_0 + y_n`` (rows
-    ``periodicity_rows``) and phase condition with respect to the states and the period.
-    Replacing periodicity by ``y_n = mu y_0`` gives ``J(mu) = J - (mu - 1) U V^T`` (``U`` the
-    periodicity rows, ``V^T`` the columns of ``y_0``) and
-    ``det J(mu) = det J det(I - (mu - 1) K)``, ``K = V^T J^{-1} U`` (``dim x dim``): the roots
-    are ``1 + 1 / kappa`` for the eigenvalues ``kappa`` of ``K``.  In the continuous limit, with
-    ``M q = q`` (``q = f(x_0)``), the period's column ``q`` and the phase row
-    ``(phi^T, phi_T)``, ``det [[M - mu, q], [phi^T, phi_T]] = det(M_{22} - mu)
-    ((1 - mu) phi_T - phi^T q)``: the ``dim - 1`` nontrivial multipliers and one root
-    ``1 - phi^T q / phi_T`` of the border.  A root is 1 exactly where ``J``, the zero problem's
-    Jacobian, is singular (the discretised problem's folds and branch points), and near them
-    ``J^{-1} U`` is computed as accurately as in inverse iteration (a shift away from 1, e.g.
-    ``y_n = 0``, is ill conditioned on strongly contracting cycles).  Only for the cluster near
-    1 (:func:`_near_one_from_chain`): ``J`` takes a sparse LU of the whole system.
+    ``J`` is the square Jacobian of collocation, periodicity ``-y_0 + y_n`` and phase
+    condition with respect to the states and the period.  Replacing periodicity by
+    ``y_n = mu y_0`` gives ``J(mu) = J - (mu - 1) U V^T`` (``U`` the periodicity rows, ``V^T``
+    the columns of ``y_0``) and ``det J(mu) = det J det(I - (mu - 1) K)``,
+    ``K = V^T J^{-1} U`` (``dim x dim``): the roots are ``1 + 1 / kappa`` for the eigenvalues
+    ``kappa`` of ``K``.  In the continuous limit, with ``M q = q`` (``q = f(x_0)``), the
+    period's column ``q`` and the phase row ``(phi^T, phi_T)``, ``det [[M - mu, q], [phi^T,
+    phi_T]] = det(M_{22} - mu) ((1 - mu) phi_T - phi^T q)``: the ``dim - 1`` nontrivial
+    multipliers and one root ``1 - phi^T q / phi_T`` of the border.  A root is 1 exactly
+    where ``J``, the zero problem's Jacobian, is singular (the discretised problem's folds and
+    branch points), and near them ``J^{-1} U`` is computed as accurately as in inverse
+    iteration (a shift away from 1, e.g. ``y_n = 0``, is ill conditioned on strongly
+    contracting cycles).  Only for the cluster near 1 (:func:`_near_one_from_chain`).
+
+    ``J`` is never assembled: condensation of the intervals (one stacked solve) and the
+    chain reduction (:class:`~contcore_po.collocation.condensation.ChainReduction`) with the
+    periodicity and phase rows as borders and ``T`` as the free unknown leave the
+    ``(2 dim + 1)``-square system in ``(y_0, y_n, T)``.  The right-hand sides ``U`` sit on
+    border rows only, so they pass the reduction unchanged and ``K`` is a block of that
+    system's inverse.
+
+    Parameters
+    ----------
+    state : (ntst, ncol dim, (ncol + 1) dim) array
+        Collocation state blocks (:meth:`~contcore_po.collocation.segment.CollocationSegment.state_blocks`).
+    period_column : (ntst, ncol dim) array
+        Their derivatives with respect to ``T``.
+    phase_weights : (ntst ncol + 1, dim) array
+        The phase condition's weights on the base points.
     """
+    ntst, rows = state.shape[0], state.shape[1]
+    dim = state.shape[2] - rows
+    ncol = rows // dim
+    first = np.linalg.solve(state[:, :, dim:], np.concatenate([state[:, :, :dim], period_column[:, :, None]], axis=2))
+    # interior base points: y_I = -first_I (y_i, T); the phase row condensed onto (y_i, T)
+    interior = phase_weights[:-1].reshape(ntst, ncol, dim)[:, 1:].reshape(ntst, 1, -1)
+    on_interior = -(interior @ first[:, :-dim])[:, 0]  # (ntst, dim + 1)
+    phase = np.zeros((ntst + 1, dim))
+    phase[:] = phase_weights[::ncol]
+    phase[:-1] += on_interior[:, :dim]
+    borders = np.zeros((dim + 1, ntst + 1, dim))
+    borders[np.arange(dim), 0, np.arange(dim)] = -1.0
+    borders[np.arange(dim), ntst, np.arange(dim)] = 1.0
+    borders[dim] = phase
+    free = np.zeros((dim + 1, 1))
+    free[dim, 0] = np.sum(on_interior[:, dim])
     try:
-        lu = spla.splu(sp.csc_matrix(jacobian))
-    except RuntimeError:  # exactly singular: 1 is a root
+        chain = ChainReduction.reduce(first[:, -dim:, :dim], np.broadcast_to(np.eye(dim), (ntst, dim, dim)),
+                                      first[:, -dim:, dim:], borders, free)
+        last = np.block([[chain.a, chain.b, chain.t], [chain.w0, chain.wk, chain.v]])
+        k = np.linalg.solve(last, np.eye(2 * dim + 1)[:, dim : 2 * dim])[:dim]
+    except np.linalg.LinAlgError:  # exactly singular: 1 is a root
         return np.ones(1)
-    unit = np.zeros((jacobian.shape[0], dim))
-    unit[periodicity_rows] = np.eye(dim)
-    kappa = np.linalg.eigvals(lu.solve(unit)[:dim])
+    kappa = np.linalg.eigvals(k)
     with np.errstate(divide="ignore"):
         return 1.0 + 1.0 / kappa[kappa != 0]
 
 
 # log-modulus range of a spectrum up to which the pencil's multipliers are accurate to about
-# 1e-10 relative; wider spectra (long periods) go to the orthogonal iteration
+# 1e-10 relative; wider spectra (long periods) are split by :func:`_peeled_multipliers`
 PENCIL_SPREAD = 30.0
+# dominant-subspace split: the windows of :func:`_dominant_split` span this many periods; a split
+# is taken where sigma_{r+1} / sigma_r of every window is below SPLIT_RATIO (the subspace is then
+# converged to about that), and kept where the transformed factors' coupling of the remaining
+# directions into it stays below SPLIT_COUPLING relative to the factor
+WINDOW_PERIODS = 4
+SPLIT_RATIO = 1e-13
+SPLIT_COUPLING = 1e-10
 # orthogonal iteration: sweeps that align Q with the Schur vectors before the measured one, and
 # the log-modulus gap they close to below rounding (e^-36) between clusters of multipliers
 BURN_IN_SWEEPS = 3
@@ -280,10 +323,90 @@ def _chain_multipliers(a: np.ndarray, b: np.ndarray):
     """``(mu, log|mu|)`` of the chain ``a_i y_i + b_i y_{i+1} = 0``, ``y_n = mu y_0``, by decreasing modulus."""
     if a.shape[1] == 0:
         return np.zeros(0, complex), np.zeros(0)
+    if a.shape[1] == 1:
+        return _scalar_multiplier(-a[:, 0, 0] / b[:, 0, 0])
     mu, logs = _pencil_multipliers(a, b)
     if np.all(np.isfinite(logs)) and logs[0] - logs[-1] <= PENCIL_SPREAD:
         return mu, logs
-    return _iterated_multipliers(np.linalg.solve(b, -a))
+    phi = np.linalg.solve(b, -a)
+    peeled = _peeled_multipliers(phi)
+    return _iterated_multipliers(phi) if peeled is None else peeled
+
+
+def _peeled_multipliers(phi: np.ndarray):
+    r"""Multipliers of ``M = Phi_{n-1} \cdots Phi_0`` with a wide spectrum, dominant cluster first.
+
+    :func:`_dominant_split` gives at every mesh point ``i`` an orthonormal basis
+    ``[U_i, V_i]`` whose first ``r`` columns span the invariant subspace of the ``r`` largest
+    multipliers (``Phi_i U_i = U_{i+1} T_i``).  In these bases the factors are block upper
+    triangular, ``[U_{i+1}, V_{i+1}]^T Phi_i [U_i, V_i] = [[T_i, C_i], [0, D_i]]``, so the
+    multipliers are those of the cluster chain ``T_i`` (``r = 1``: the product of the scalars
+    ``T_i``, summed as logarithms, and its sign; else the pencil of the chain scaled interval by
+    interval, whose spread is small) and those of the quotient chain ``D_i``, which
+    :func:`_chain_multipliers` treats again (pencil or a further split).  Every step is a stacked
+    ``numpy`` call over the intervals.  Returns ``None`` where no cluster separates below
+    rounding in the windows, or where the lower-left blocks of the transformed factors exceed
+    :data:`SPLIT_COUPLING` relative to the factor (strongly non-normal factors, whose explicit
+    window products lose the subspace to cancellation: AUTO's ab near its homoclinic orbits);
+    then :func:`_iterated_multipliers` sweeps interval by interval.
+    """
+    split = _dominant_split(phi)
+    if split is None:
+        return None
+    basis, r = split
+    t = np.swapaxes(np.roll(basis, -1, axis=0), 1, 2) @ phi @ basis
+    coupling = np.max(np.abs(t[:, r:, :r]), axis=(1, 2)) / np.max(np.abs(t), axis=(1, 2))
+    if not np.all(coupling <= SPLIT_COUPLING):
+        return None
+    top = t[:, :r, :r]
+    if r == 1:
+        mu_c, logs_c = _scalar_multiplier(top[:, 0, 0])
+    else:
+        scale = np.linalg.norm(top, axis=(1, 2))
+        chain = top / scale[:, None, None]
+        mu_c, logs_c = _pencil_multipliers(-chain, np.broadcast_to(np.eye(r), chain.shape))
+        logs_c = logs_c + float(np.sum(np.log(scale)))
+        mu_c = _polar(logs_c, mu_c / np.abs(mu_c))
+    rest = t[:, r:, r:]
+    mu_r, logs_r = _chain_multipliers(-rest, np.broadcast_to(np.eye(rest.shape[1]), rest.shape))
+    mu, logs = np.concatenate([mu_c, mu_r]), np.concatenate([logs_c, logs_r])
+    order = np.argsort(-logs, kind="stable")
+    return mu[order], logs[order]
+
+
+def _dominant_split(phi: np.ndarray):
+    r"""Orthonormal bases ``(n, k, k)`` at the mesh points whose first ``r`` columns span the
+    dominant invariant subspace of the periodic chain, and ``r``; ``None`` where there is none.
+
+    The window products ``W_i = Phi_{i-1} Phi_{i-2} \cdots Phi_{i-L}`` (indices modulo ``n``)
+    of :data:`WINDOW_PERIODS` periods are formed by doubling, ``W_i^{(2L)} = W_i^{(L)}
+    W_{i-L}^{(L)}``: ``log2 L`` stacked products, each rescaled to unit largest entry (their
+    size does not matter, their range does).  Over ``L`` the subspace of the ``r`` largest
+    multipliers at ``i`` is stretched ``(|mu_r| / |mu_{r+1}|)^{L / n}`` times more than the
+    rest, so the leading ``r`` left singular vectors of ``W_i`` span it to
+    ``sigma_{r+1} / sigma_r`` once this is below :data:`SPLIT_RATIO` at every ``i`` (it is
+    rounding-limited there, the computed ``sigma_{r+1}`` being about ``eps sigma_1``).  The
+    smallest such ``r`` is taken.  This is orthogonal (subspace) iteration run on all mesh
+    points at once instead of interval by interval.
+    """
+    n, k = phi.shape[0], phi.shape[1]
+    w = np.roll(phi, 1, axis=0)  # w[i] = Phi_{i-1}, from mesh point i - 1 to i
+    length = 1
+    with np.errstate(all="ignore"):
+        while length < WINDOW_PERIODS * n:
+            w = w @ np.roll(w, length, axis=0)
+            size = np.max(np.abs(w), axis=(1, 2))
+            if not np.all(np.isfinite(size) & (size > 0)):
+                return None
+            w = w / size[:, None, None]
+            length *= 2
+    u, sigma, _ = np.linalg.svd(w)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.max(sigma[:, 1:] / sigma[:, :-1], axis=0)
+    cuts = np.flatnonzero(ratio < SPLIT_RATIO)
+    if cuts.size == 0:
+        return None
+    return u, int(cuts[0]) + 1
 
 
 def _pencil_multipliers(a: np.ndarray, b: np.ndarray):
@@ -317,13 +440,6 @@ def _iterated_multipliers(phi: np.ndarray):
     reduction gives them accurately.
     """
     k = phi.shape[1]
-    if k == 1:
-        # scalar factors (the deflated chain of a planar field): M is their product, whose
-        # log-modulus and sign the sweeps would give one factor at a time
-        factors = phi[:, 0, 0]
-        with np.errstate(divide="ignore"):
-            logs = np.array([np.sum(np.log(np.abs(factors)))])
-        return _polar(logs, np.array([np.prod(np.sign(factors))], complex)), logs
     q = np.eye(k)
     with np.errstate(divide="ignore"):
         diagonals = np.empty((phi.shape[0], k))
@@ -354,6 +470,15 @@ def _iterated_multipliers(phi: np.ndarray):
     mu, logs = np.concatenate(mu), np.concatenate(out)
     order = np.argsort(-logs, kind="stable")
     return mu[order], logs[order]
+
+
+def _scalar_multiplier(factors: np.ndarray):
+    """``(mu, log|mu|)`` of a chain of scalar transfers (the deflated chain of a planar field,
+    a split-off real multiplier): their product, summed as logarithms with its sign apart, so
+    that it neither over- nor underflows."""
+    with np.errstate(divide="ignore"):
+        logs = np.array([np.sum(np.log(np.abs(factors)))])
+    return _polar(logs, np.array([np.prod(np.sign(factors))], complex)), logs
 
 
 def _qr(m: np.ndarray):
