@@ -149,11 +149,18 @@ class VectorField:
             return self._check_shape("dfdx", jac, x, self.dim)
         return _central_difference(lambda xx: self.rhs(xx, p, t), np.asarray(x, float))
 
-    def jacobian_p(self, x, p, t=0.0) -> np.ndarray:
-        """``df/dp``, analytic if provided, else central differences (vectorized)."""
+    def jacobian_p(self, x, p, t=0.0, columns=None) -> np.ndarray:
+        """``df/dp``, analytic if provided, else central differences (vectorized).
+
+        ``columns`` (parameter indices, default all) selects the columns ``df/dp_j`` returned,
+        in that order: a continuation needs only those of its free parameters.  Central
+        differences are then taken in those parameters only (each column is the same as in
+        the full Jacobian); an analytic ``dfdp`` is evaluated whole and sliced.
+        """
         if self.dfdp is not None:
-            return self._check_shape("dfdp", self._checked("dfdp", self.dfdp(*self._args(t, x, p))), x, self.npar)
-        return _central_difference(lambda pp: self.rhs(x, pp, t), np.asarray(p, float))
+            jac = self._check_shape("dfdp", self._checked("dfdp", self.dfdp(*self._args(t, x, p))), x, self.npar)
+            return jac if columns is None else jac[:, np.asarray(columns, dtype=np.int64)]
+        return _central_difference(lambda pp: self.rhs(x, pp, t), np.asarray(p, float), columns)
 
 
 def real_vector(value, label: str) -> np.ndarray:
@@ -167,10 +174,11 @@ def real_vector(value, label: str) -> np.ndarray:
     return arr.astype(float).reshape(-1)
 
 
-def _central_difference(fun, y: np.ndarray) -> np.ndarray:
-    """Columns ``(fun(y + h e_j) - fun(y - h e_j)) / 2h``; ``y`` is ``(k,)`` or ``(k, m)``."""
+def _central_difference(fun, y: np.ndarray, columns=None) -> np.ndarray:
+    """Columns ``(fun(y + h e_j) - fun(y - h e_j)) / 2h`` for ``j`` in ``columns`` (default
+    all); ``y`` is ``(k,)`` or ``(k, m)``."""
     cols = []
-    for j in range(y.shape[0]):
+    for j in range(y.shape[0]) if columns is None else columns:
         h = 1e-6 * max(1.0, float(np.max(np.abs(y[j]))))
         yp, ym = y.copy(), y.copy()
         yp[j] += h

@@ -320,7 +320,7 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
     if spec.adaptation is not None:
         b.add_adapter(lambda problem, u, tu: _remesh(spec, segment, problem, u, tu),
                       every=spec.adaptation.every)
-    b.set_linear_solver(CondensedSolverFactory(segment, "coll.collocation", iall))
+    b.set_linear_solver(CondensedSolverFactory(segment, "coll.collocation", iall, field.parameters))
     b.set_metadata("coll.mesh", mesh.breaks)
     b.set_metadata("coll.ncol", mesh.ncol)
     b.set_metadata("po.periods", spec.periods)

@@ -43,6 +43,11 @@ class CondensedSolverFactory:
         Name of that zero function in the problem.
     positions : (n,) int array
         Indices of the segment's unknowns ``v = (x, [T], p)`` in ``u``.
+    parameters : tuple of str
+        The continuation parameters that are the segment's ``p``, in order, each the value of
+        its unknown (:meth:`~contcore.problem.ProblemBuilder.add_parameters`).  An inactive
+        one is pinned by its monitor row, so its columns ``d r / d p_j`` are not evaluated
+        (:meth:`CollocationSegment.jacobian_blocks`): only the free parameters' are.
 
     The index maps depend only on the mesh and on the sizes of ``U`` and of the bordered
     matrix; they are kept in a per-factory memo keyed by those sizes.  Its solvers give the
@@ -52,10 +57,15 @@ class CondensedSolverFactory:
 
     determinant_signs = True
 
-    def __init__(self, segment: CollocationSegment, function: str, positions):
+    def __init__(self, segment: CollocationSegment, function: str, positions, parameters):
         self.segment = segment
         self.function = function
         self.positions = np.asarray(positions, dtype=np.int64)
+        self.parameters = tuple(parameters)
+        if len(self.parameters) != segment.field.npar:
+            raise ProblemSpecError(
+                f"CondensedSolverFactory: {len(self.parameters)} parameter names for the "
+                f"{segment.field.npar} parameters of the segment's field; pass one per parameter")
         mesh, dim = segment.mesh, segment.dim
         ntst, ncol = mesh.ntst, mesh.ncol
         states = self.positions[: segment.n_states].reshape(mesh.npoints, dim)
@@ -133,7 +143,10 @@ class CondensedSolverFactory:
         n_rows = problem.n_equations + len(system.names) + 1
         coll_rows = offset + np.arange(seg.n_equations)
         lay = self._layout(U.size, n_rows, coll_rows)
-        state, tail = seg.jacobian_blocks(U[: problem.dim][self.positions])
+        free = [j for j, name in enumerate(self.parameters) if name in system.active]
+        pinned = [j for j, name in enumerate(self.parameters) if name not in system.active]
+        v = U[: problem.dim][self.positions]
+        state, tail = seg.jacobian_blocks(v, free)
         rows, cols, vals = system.bordered_triplets(U, row, residual, skip=(coll,))
         m = lay["border_rows"].size
         dense = np.bincount(lay["b_index"][rows] * U.size + cols, weights=vals,
@@ -156,9 +169,39 @@ class CondensedSolverFactory:
         lu, piv, info = lapack.dgetrf(last)
         if info != 0 or not np.all(np.isfinite(lu)):
             return None
+        pins = PinnedParameters(
+            rows=problem.n_equations + np.array([system.names.index(self.parameters[j]) for j in pinned],
+                                                dtype=np.int64),
+            columns=lambda: seg.parameter_columns(v, pinned).reshape(seg.n_equations, len(pinned)))
         return CondensedSolver(lu=(lu, piv), chain=chain, inverse=inverse, first=first[:, :-dim],
                                b_i=b_i, coll_rows=coll_rows, layout=lay, interior=self.interior,
-                               size=U.size)
+                               size=U.size, pinned=pins)
+
+
+class PinnedParameters:
+    r"""The inactive parameters of the segment, whose collocation columns the factorisation omits.
+
+    An inactive ``p_j`` is pinned by its monitor row ``e_j^T`` (row ``m_j``).  With ``C`` the
+    omitted collocation columns (zero in the monitor rows), the full matrix is
+    ``A = (I + C E_m^T) A'`` for the factorised ``A'``, so ``det A = det A'`` and
+    ``A^{-1} b = A'^{-1} (b - C b_m)``: the columns are needed only for a right-hand side
+    with ``b_m != 0``, and are then evaluated once (``columns()``, ``(n_coll, n_pinned)``).
+    Newton steps and tangents have ``b_m = 0`` (the pinned values are exact).
+    """
+
+    def __init__(self, rows: np.ndarray, columns):
+        self.rows = rows
+        self._evaluate = columns
+        self._columns = None
+
+    def correction(self, rhs: np.ndarray) -> np.ndarray | None:
+        """``C b_m`` on the collocation rows, or ``None`` where ``b_m = 0``."""
+        b_m = rhs[self.rows]
+        if not np.any(b_m):
+            return None
+        if self._columns is None:
+            self._columns = self._evaluate()
+        return self._columns @ b_m
 
 
 class CondensedSolver:
@@ -181,9 +224,10 @@ class CondensedSolver:
     orderings depend only on the layout and are computed once.
     """
 
-    def __init__(self, lu, chain, inverse, first, b_i, coll_rows, layout, interior, size):
+    def __init__(self, lu, chain, inverse, first, b_i, coll_rows, layout, interior, size, pinned):
         self.lu, self.chain, self.inverse, self.first, self.b_i = lu, chain, inverse, first, b_i
         self.coll_rows, self.layout, self.interior, self.size = coll_rows, layout, interior, size
+        self.pinned = pinned
 
     def determinant_sign(self) -> int:
         """Sign (+1/-1) of ``det A`` of the factorised bordered matrix (see the class docstring)."""
@@ -201,7 +245,11 @@ class CondensedSolver:
         """``A^{-1} rhs``: condensation, cyclic reduction, the last LU, back substitution."""
         rhs = np.asarray(rhs, dtype=float)
         lay, dim = self.layout, self.chain.a.shape[0]
-        r_c = rhs[self.coll_rows].reshape(self.inverse.shape[0], -1)
+        r_c = rhs[self.coll_rows]
+        correction = self.pinned.correction(rhs)
+        if correction is not None:
+            r_c = r_c - correction
+        r_c = r_c.reshape(self.inverse.shape[0], -1)
         h_r = (self.inverse @ r_c[:, :, None])[:, :, 0]
         r_b = rhs[lay["border_rows"]] - self.b_i.reshape(self.b_i.shape[0], -1) @ h_r[:, :-dim].ravel()
         z, r_b, pivots = self.chain.forward(h_r[:, -dim:], r_b)

@@ -176,9 +176,13 @@ class CollocationSegment:
         vx = fixed["derivative"] - (fixed["h"] * T)[:, None, None, None, None] * (fixed["values"] * a[:, :, :, None, :])
         return vx.reshape(ntst, ncol, dim, (ncol + 1) * dim)
 
-    def _tail_values(self, nodes, T, p):
+    def _tail_values(self, nodes, T, p, parameters=None):
         """Columns ``d r / d T`` (autonomous) and ``d r / d p`` at the nodes ``nodes``:
-        ``(ntst, ncol, dim, n_period + npar)``."""
+        ``(ntst, ncol, dim, n_period + npar)``.
+
+        ``parameters`` (indices into ``p``, default all) are the columns ``d r / d p_j``
+        evaluated; the others are left zero (see :meth:`jacobian_blocks`).
+        """
         ntst, ncol, dim, npar = self.mesh.ntst, self.mesh.ncol, self.dim, self.field.npar
         _, xm, tm = nodes
         h = self._fixed["h"][:, None, None, None]
@@ -187,9 +191,12 @@ class CollocationSegment:
             f = self.field.rhs(xm, p, tm).T.reshape(ntst, ncol, dim, 1)
             cols.append(-h * f)
         if npar:
-            fp = np.moveaxis(self.field.jacobian_p(xm, p, tm), 2, 0).reshape(ntst, ncol, dim, npar)
-            dp = -h * T * fp
-            if not self.field.autonomous:
+            chosen = np.arange(npar) if parameters is None else np.asarray(parameters, dtype=np.int64)
+            dp = np.zeros((ntst, ncol, dim, npar))
+            if chosen.size:
+                fp = self.field.jacobian_p(xm, p, tm, None if parameters is None else chosen)
+                dp[..., chosen] = -h * T * np.moveaxis(fp, 2, 0).reshape(ntst, ncol, dim, chosen.size)
+            if not self.field.autonomous and self.omega_index in chosen:
                 j = self.omega_index
                 dp[..., j] += (-h[..., 0] * (-T / p[j]) * self._time_rescaling(xm, p, tm, T))
             cols.append(dp)
@@ -206,14 +213,28 @@ class CollocationSegment:
         g = self.field.rhs(xm, p, tm) + tm[None, :] * ft
         return g.T.reshape(self.mesh.ntst, self.mesh.ncol, self.dim)
 
-    def jacobian_blocks(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def jacobian_blocks(self, v: np.ndarray, parameters=None) -> tuple[np.ndarray, np.ndarray]:
         """Dense Jacobian blocks per interval: states ``(ntst, ncol dim, (ncol + 1) dim)`` and
-        ``(T, p)`` columns ``(ntst, ncol dim, n_period + npar)``."""
+        ``(T, p)`` columns ``(ntst, ncol dim, n_period + npar)``.
+
+        ``parameters`` (indices into ``p``, default all): only these columns ``d r / d p_j``
+        are evaluated, the others are zero.  A solver may ask for the free parameters only
+        where every other ``p_j`` is pinned by a row ``e_j^T`` (an inactive parameter's
+        monitor): row operations with that row clear column ``j`` elsewhere, so solutions
+        and the determinant are those of the full Jacobian.
+        """
         x, T, p = self.split(v)
         ntst, nd = self.mesh.ntst, self.mesh.ncol * self.dim
         nodes = self._flat_nodes(x, T)
         state = self._state_values(nodes, T, p).reshape(ntst, nd, -1)
-        return state, self._tail_values(nodes, T, p).reshape(ntst, nd, -1)
+        return state, self._tail_values(nodes, T, p, parameters).reshape(ntst, nd, -1)
+
+    def parameter_columns(self, v: np.ndarray, parameters) -> np.ndarray:
+        """The columns ``d r / d p_j``, ``j`` in ``parameters``: ``(ntst, ncol dim, len(parameters))``."""
+        x, T, p = self.split(v)
+        chosen = np.asarray(parameters, dtype=np.int64)
+        tail = self._tail_values(self._flat_nodes(x, T), T, p, chosen)
+        return tail[..., self.n_period + chosen].reshape(self.mesh.ntst, self.mesh.ncol * self.dim, chosen.size)
 
     def jacobian_values(self, v: np.ndarray) -> np.ndarray:
         """The entries of :meth:`jacobian` in the order of its fixed pattern's data: per row,

@@ -1,12 +1,15 @@
 """The condensed collocation solver against sparse LU of the assembled bordered Jacobian."""
 
+import attrs
 import numpy as np
 import pytest
 
+from contcore.atlas import continuation
 from contcore.errors import ProblemSpecError
 from contcore.extended_system import ExtendedSystem
 from contcore.newton import WorkCounters, determinant_sign, factorize
 from contcore.problem import ProblemBuilder
+from contcore.settings import Settings
 from contcore_po.collocation.condensation import ChainReduction, end_pencil
 from contcore_model.vector_field import VectorField
 from contcore_po import forced_periodic_orbit, periodic_orbit
@@ -139,3 +142,47 @@ def test_end_pencil_is_the_last_equation_of_the_chain_reduction():
     left = end @ np.linalg.pinv(rows)
     assert np.allclose(left @ rows, end, rtol=0, atol=1e-13)
     assert np.allclose(np.linalg.norm(end, axis=1), 1.0)
+
+
+def _counting_forced():
+    """The forced Duffing problem with ``F`` inactive, and a counter of field evaluations."""
+    calls = []
+
+    def f(t, x, p):
+        calls.append(1)
+        return _forced(t, x, p)
+
+    field = VectorField(dim=2, parameters=("Omega", "F"), f=f, autonomous=False, period_parameter="Omega")
+    t = np.arange(40) * 2 * np.pi / 40
+    return forced_periodic_orbit(field, 0.5 * np.stack([np.cos(t), -np.sin(t)]), [1.2, 0.3], ntst=16, ncol=4), calls
+
+
+def test_inactive_parameter_columns_are_evaluated_only_for_a_right_hand_side_that_needs_them():
+    problem, calls = _counting_forced()
+    values = problem.parameter_values(problem.u0)
+    system = ExtendedSystem(problem, ("Omega",), values, WorkCounters())
+    U = np.concatenate([problem.u0, [values["Omega"]]])
+    rng = np.random.default_rng(3)
+    row = rng.standard_normal(U.size)
+    lu = factorize(system.bordered_jacobian(U, row), WorkCounters())
+    condensed = problem.linear_solver(system, U, row, None)
+    pinned_row = problem.n_equations + system.names.index("F")
+    for pinned_value in (0.0, 1.0):  # b_m = 0 (Newton steps, tangents), then b_m != 0
+        rhs = rng.standard_normal(U.size)
+        rhs[pinned_row] = pinned_value
+        before = len(calls)
+        expected = lu.solve(rhs)
+        got = condensed.solve(rhs)
+        assert np.max(np.abs(got - expected)) < 1e-10 * np.max(np.abs(expected))
+        assert (len(calls) > before) == (pinned_value != 0.0)
+
+
+def test_continuation_with_inactive_parameters_equals_sparse_lu(sl_field, sl_samples):
+    t, x = sl_samples(1.0, 1.0, 0.0)
+    problem = periodic_orbit(sl_field, t, 1.05 * x, {"mu": 1.0, "omega": 1.0, "beta": 0.3, "lam": 0.5},
+                             ntst=10, ncol=4)
+    runs = [continuation(p, active=("mu", "T"), bounds={"mu": (0.5, 1.5)}, settings=Settings(h0=0.1, hmax=0.3))
+            for p in (problem, attrs.evolve(problem, linear_solver=None))]
+    condensed, sparse = runs
+    assert condensed.n_points == sparse.n_points > 5
+    assert np.max(np.abs(np.array(condensed.solutions) - np.array(sparse.solutions))) < 1e-10

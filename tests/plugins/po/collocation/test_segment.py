@@ -69,3 +69,33 @@ def test_pattern_is_fixed_across_evaluations():
     j2 = segment.jacobian(rng.random(segment.n_unknowns))
     assert np.array_equal(j1.indices, j2.indices) and np.array_equal(j1.indptr, j2.indptr)
     assert j1.nnz == 6 * 4 * 2 * (5 * 2 + 1 + 2)
+
+
+def _brusselator_dfdp(x, p):
+    return np.array([np.ones_like(x[0]), -x[0], np.zeros_like(x[0]), x[0]]).reshape((2, 2) + np.shape(x[0]))
+
+
+@pytest.mark.parametrize(
+    "field",
+    [
+        VectorField(dim=2, parameters=("a", "b"), f=_brusselator),
+        VectorField(dim=2, parameters=("a", "b"), f=_brusselator, dfdp=_brusselator_dfdp),
+        VectorField(dim=2, parameters=("Omega", "c"), f=_forced_duffing, autonomous=False,
+                    period_parameter="Omega"),
+    ],
+    ids=["differences", "analytic", "forced"],
+)
+def test_blocks_of_chosen_parameters_equal_the_full_blocks_on_those_columns(field):
+    segment = CollocationSegment(field, Mesh(np.array([0.0, 0.2, 0.5, 0.55, 1.0]), Mesh.uniform(1, 3).basis))
+    v = 0.5 + np.random.default_rng(1).random(segment.n_unknowns)
+    state, tail = segment.jacobian_blocks(v)
+    first = segment.n_period
+    for chosen in ([0], [1], []):
+        part_state, part_tail = segment.jacobian_blocks(v, chosen)
+        columns = first + np.array(chosen, dtype=np.int64)
+        others = np.setdiff1d(np.arange(first, first + field.npar), columns)
+        assert np.array_equal(part_state, state)
+        assert np.array_equal(part_tail[..., :first], tail[..., :first])  # d r / d T
+        assert np.array_equal(part_tail[..., columns], tail[..., columns])
+        assert not np.any(part_tail[..., others])
+        assert np.array_equal(segment.parameter_columns(v, chosen), tail[..., columns])
