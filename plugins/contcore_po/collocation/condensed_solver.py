@@ -142,6 +142,12 @@ class CondensedSolverFactory:
         dim, ncol, ntst = seg.dim, seg.mesh.ncol, seg.mesh.ntst
         n_rows = problem.n_equations + len(system.names) + 1
         coll_rows = offset + np.arange(seg.n_equations)
+        missing = sorted(set(self.parameters).difference(system.names))
+        if missing:
+            raise ProblemSpecError(
+                f"problem {problem.name!r} has no monitors of the segment's parameters {missing}; "
+                "its condensed linear solver pins inactive parameters by those monitors (add them "
+                "with ProblemBuilder.add_parameters)")
         lay = self._layout(U.size, n_rows, coll_rows)
         free = [j for j, name in enumerate(self.parameters) if name in system.active]
         pinned = [j for j, name in enumerate(self.parameters) if name not in system.active]

@@ -186,3 +186,17 @@ def test_continuation_with_inactive_parameters_equals_sparse_lu(sl_field, sl_sam
     condensed, sparse = runs
     assert condensed.n_points == sparse.n_points > 5
     assert np.max(np.abs(np.array(condensed.solutions) - np.array(sparse.solutions))) < 1e-10
+
+
+def test_a_problem_without_its_parameter_monitors_is_refused():
+    problem = _vdp_problem(10, 4)
+    other = ProblemBuilder("other")
+    other.add_unknowns("x", problem.u0)
+    other.set_linear_solver(problem.linear_solver)
+    coll = problem.zeros[0]
+    other.add_zero(coll.name, coll.fn, coll.idx, dim=coll.dim, jac=coll.jac)
+    other.add_parameters(("T",), [problem.slices["po.T"][0]])
+    stranger = other.build()
+    system = ExtendedSystem(stranger, ("T",), stranger.parameter_values(stranger.u0), WorkCounters())
+    with pytest.raises(ProblemSpecError, match="no monitors of the segment's parameters"):
+        stranger.linear_solver(system, np.append(stranger.u0, 1.0), np.ones(stranger.dim + 1), None)
