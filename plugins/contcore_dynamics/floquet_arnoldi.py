@@ -170,7 +170,8 @@ def dominant_multipliers(apply, coordinates: EnergyCoordinates, k: int = 12, *, 
         Implicit restarts allowed.
     v0 : (2n,) array or None
         Start vector in energy coordinates (e.g. a combination of the last orbit's dominant
-        eigenvectors along a continuation); default ARPACK's random one.
+        eigenvectors along a continuation); default a fixed pseudo-random vector (seed 1), so
+        that a run gives the same multipliers every time (ARPACK's own start is random).
     """
     size = 2 * coordinates.frequencies.size
     if int(k) < 1:
@@ -196,6 +197,8 @@ def dominant_multipliers(apply, coordinates: EnergyCoordinates, k: int = 12, *, 
         converged = True
     else:
         op = spla.LinearOperator((size, size), matvec=operator, matmat=operator, dtype=float)
+        if v0 is None:
+            v0 = np.random.default_rng(1).standard_normal(size)
         try:
             mu, vectors = spla.eigs(op, k=k, ncv=ncv, tol=tol, which="LM", maxiter=maxiter, v0=v0)
             converged = True

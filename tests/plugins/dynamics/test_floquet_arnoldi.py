@@ -6,6 +6,7 @@ assembled column by column by :func:`contcore_dynamics.structural_integration.in
 """
 
 import numpy as np
+import scipy.linalg
 import pytest
 
 from contcore.errors import ProblemSpecError
@@ -67,10 +68,19 @@ def test_every_multiplier_is_within_its_bound_of_the_dense_monodromy(panel):
     tangent, coordinates, _, spectrum = panel
     dense = coordinates.to_energy(tangent.dense() @ coordinates.from_energy(np.eye(2 * tangent.n)))
     assert spectrum.converged and spectrum.multipliers.size == 12
-    # the dense matrix rounds like the products: their round-off is allowed once more
-    # (measured over three runs: distances 1e-13 - 2.4e-12, residuals 0.3e-12 - 0.8e-12, noise 9e-13,
-    # so bounds 2.1e-12 - 2.6e-12)
-    assert np.all(_nearest(np.linalg.eigvals(dense), spectrum.multipliers) <= spectrum.bounds + spectrum.noise)
+    # a bound is a backward error: the multiplier is within kappa_i times it of the dense
+    # eigenvalue (Bauer-Fike, first order), kappa_i = 1 / |y_i^H x_i| for unit left and right
+    # eigenvectors.  The dense reference is itself 2n products, each column off by about the
+    # products' round-off `noise`, so its own error is ||E||_2 <= ||E||_F ~ sqrt(2n) noise
+    # (measured: distances 1e-13 - 2.8e-12, bounds 1.8e-12 - 2.6e-12, noise 7.5e-13 - 9e-13,
+    # kappa 1.00 - 1.0005; with the reference's error counted once, as a single product's, it
+    # failed one run in six)
+    eigenvalues, left, right = scipy.linalg.eig(dense, left=True, right=True)
+    nearest = np.array([np.argmin(np.abs(eigenvalues - m)) for m in spectrum.multipliers])
+    kappa = 1.0 / np.abs(np.sum(left[:, nearest].conj() * right[:, nearest], axis=0))
+    distance = np.abs(eigenvalues[nearest] - spectrum.multipliers)
+    reference_error = np.sqrt(dense.shape[0]) * spectrum.noise
+    assert np.all(distance <= kappa * (spectrum.bounds + reference_error)), (distance, kappa, spectrum.bounds)
     assert np.max(spectrum.bounds) < 1e-9
 
 
