@@ -354,8 +354,10 @@ def test_the_demo_figures_are_labelled_uncluttered_and_drawn_from_the_solution(t
 
 
 def test_a_run_into_a_log_writes_progress_lines(capsys, tmp_path):
-    # stderr is captured here, not a terminal: one line per period, as in a log file
-    assert main(["run", "two-dof", "frc-po", "--set", "Omega=0.7:0.8", "--progress-every", "0.02",
+    # stderr is captured here, not a terminal: one line per period, as in a log file; a period of
+    # 1 ns writes a line at every step, however fast the machine (at 0.02 s a quick machine
+    # finished the run within one period)
+    assert main(["run", "two-dof", "frc-po", "--set", "Omega=0.7:0.8", "--progress-every", "1e-9",
                  "--out", str(tmp_path / "s")]) == 0
     lines = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("frc_po: step ")]
     assert len(lines) >= 2 and "\r" not in "".join(lines)
