@@ -6,8 +6,9 @@ import pytest
 from contcore.problem import ProblemBuilder
 
 
-def fold_problem(x0=1.0, with_test=True):
-    """``p - x^2 = 0`` with the test function ``x`` (zero at the fold ``p = 0``)."""
+def fold_problem(x0=1.0, with_test=True, test=None):
+    """``p - x^2 = 0`` with the SN test function ``test(v, data)`` (default ``x``, zero at the
+    fold ``p = 0``)."""
     b = ProblemBuilder("fold")
     ix = b.add_unknowns("x", [x0])
     ip = b.add_unknowns("p", [x0 * x0])
@@ -15,7 +16,7 @@ def fold_problem(x0=1.0, with_test=True):
                jac=lambda v, d: np.array([[-2 * v[0], 1.0]]))
     b.add_parameters(["p"], ip)
     if with_test:
-        b.add_test("t", lambda v, d: [v[0]], ix, events=["SN"])
+        b.add_test("t", test or (lambda v, d: [v[0]]), ix, events=["SN"])
     return b.build()
 
 
@@ -32,6 +33,12 @@ def circle_problem():
 @pytest.fixture
 def fold():
     return fold_problem()
+
+
+@pytest.fixture
+def make_fold():
+    """:func:`fold_problem` itself, for tests that choose the start or the test function."""
+    return fold_problem
 
 
 @pytest.fixture

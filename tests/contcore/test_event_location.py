@@ -82,28 +82,20 @@ def test_bp_sign_from_the_tangents_factorisation_equals_a_fresh_one():
 
 
 
-def _fold_paused_near_its_zero(x0, paused=(0.05, 0.3)):
-    """``p - x^2 = 0`` (a fold at ``p = 0``) from ``x = x0``, with the SN test ``x`` paused
-    (NaN) on ``paused[0] < x < paused[1]``: the way a Floquet test pauses where the multipliers are not
-    accurate enough near a fold of cycles, but not at the zero itself (beam isola: a
-    trivial-multiplier error of 0.059 > ``trivial_tol`` at the first trial point of the
-    step over its fold)."""
-    from contcore.problem import ProblemBuilder, TestResult
+def _paused(interval):
+    """The SN test ``x``, paused (NaN) on ``interval[0] < x < interval[1]``: the way a Floquet
+    test pauses where the multipliers are not accurate enough near a fold of cycles, but not
+    at the zero itself (beam isola: a trivial-multiplier error of 0.059 > ``trivial_tol`` at
+    the first trial point of the step over its fold)."""
+    from contcore.problem import TestResult
 
-    b = ProblemBuilder("paused fold")
-    ix = b.add_unknowns("x", [x0])
-    ip = b.add_unknowns("p", [x0 * x0])
-    b.add_zero("f", lambda v, d: [v[1] - v[0] ** 2], np.r_[ix, ip], dim=1,
-               jac=lambda v, d: np.array([[-2 * v[0], 1.0]]))
-    b.add_parameters(["p"], ip)
-    b.add_test("t", lambda v, d: TestResult(values=np.array([np.nan if paused[0] < v[0] < paused[1] else v[0]])),
-               ix, events=["SN"])
-    return b.build()
+    return lambda v, d: TestResult(values=np.array([np.nan if interval[0] < v[0] < interval[1] else v[0]]))
 
 
-def _step_over_the_fold(paused):
-    """The one event of the step from ``x = 0.5`` to ``x = -0.4`` over the fold."""
-    run = Continuation(_fold_paused_near_its_zero(0.5, paused), ("p",))
+def _step_over_the_fold(make_fold, paused):
+    """The one event of the step from ``x = 0.5`` to ``x = -0.4`` over the fold of
+    ``p - x^2 = 0``, its test paused on ``paused``."""
+    run = Continuation(make_fold(0.5, test=_paused(paused)), ("p",))
     system, U0, t0 = run._start()
     t0 = -t0  # towards the fold
     U1 = np.array([-0.4, 0.16, 0.16])  # (x, p, mu = p) on the curve past the fold
@@ -112,20 +104,20 @@ def _step_over_the_fold(paused):
     return event
 
 
-def test_a_fold_is_located_past_trial_points_where_its_test_is_paused():
+def test_a_fold_is_located_past_trial_points_where_its_test_is_paused(make_fold):
     # the step from x = 0.5 to x = -0.4 over the fold: its first secant trial lands at
     # x = 0.17, where the test has no value. The old locator took that NaN for the sign of
     # the step's end, bisected down to the step's start and reported the SN at x = 0.5
     # (p = 0.25) as located
-    event = _step_over_the_fold(paused=(0.05, 0.3))
+    event = _step_over_the_fold(make_fold, paused=(0.05, 0.3))
     assert event.kind == "SN" and event.located
     assert abs(event.U[0]) < 1e-8  # closed form: the fold is at x = 0, p = 0
     assert abs(event.U[1]) < 1e-15
 
 
-def test_a_fold_whose_test_is_paused_around_its_zero_is_kept_unlocated():
+def test_a_fold_whose_test_is_paused_around_its_zero_is_kept_unlocated(make_fold):
     # no finite value closer to the zero than |x| = 0.1: the bracket cannot shrink below
     # that, and the event says so instead of claiming a location
-    event = _step_over_the_fold(paused=(-0.1, 0.1))
+    event = _step_over_the_fold(make_fold, paused=(-0.1, 0.1))
     assert event.kind == "SN" and not event.located
     assert abs(event.U[0]) >= 0.1
