@@ -16,15 +16,17 @@ to compare on a shared machine (wall time includes the other processes' share).
 Measured (docs/benchmarks.md): ``3 600 factorised`` runs the whole window, 115 points, 4 SN and
 2 NS, in 550 s of wall time (366 s CPU) at load 4-7.
 
-Run: ``nice python benchmarks/bench_shell_hb.py [H] [max_steps] [solver] [hmax]``, e.g.
+Run: ``nice python benchmarks/bench_shell_hb.py [H] [max_steps] [solver] [hmax] [folder]``, e.g.
 ``... 3 5 factorised`` and ``... 3 5 matrix-free`` for an A/B pair of the first five steps
-(about 2 GB of memory).
+(about 2 GB of memory).  With ``folder`` the study is kept there (run ``frc_po_hb.up``, read
+by ``examples/fig_verify_PO_z1z2.py --hb FOLDER/frc_po_hb.up``); without it, it is discarded.
 """
 
 import os
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+import contextlib  # noqa: E402
 import sys  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
@@ -43,14 +45,15 @@ SETTINGS = Settings(h0=0.05, hmin=1e-6, hmax=1.0, max_steps=600, newton_tol=1e-8
                     max_krylov=100)
 
 
-def main(harmonics: int = 3, max_steps: int = 600, solver: str = "factorised", hmax: float = 1.0):
+def main(harmonics: int = 3, max_steps: int = 600, solver: str = "factorised", hmax: float = 1.0,
+         folder: str | None = None):
     system = shell()
     wall0, cpu0 = time.perf_counter(), time.process_time()
     counters = {}
 
     def progress(run, point):
         c = point.columns
-        linear = run.problem0.linear_solver
+        linear = run.spec.problem.linear_solver
         extra = (f"  LU {linear.factorisations}  Hill {linear.hill_solves}  solves {linear.solves}  "
                  f"products {linear.gmres_products}") if linear is not None else ""
         counters["last"] = extra
@@ -58,8 +61,9 @@ def main(harmonics: int = 3, max_steps: int = 600, solver: str = "factorised", h
               f"Omega {point.params['Omega']:.5f}  amp {c['amp.z_out1']:.4e}  unstable {c['n_unstable']}  "
               f"top {c['hb.top']:.2e}{extra}", flush=True)
 
-    with tempfile.TemporaryDirectory() as folder:
-        study = Study(folder, save_every=10_000, progress=progress)
+    # a kept study is written every 10 points, so that a run cut short keeps its points
+    with (contextlib.nullcontext(folder) if folder else tempfile.TemporaryDirectory()) as where:
+        study = Study(where, save_every=10 if folder else 10_000, progress=progress)
         length = 4 * default_length(system, (144.0, 153.0), system.eps)
         runs = frc_po_hb(study, system, (144.0, 153.0), harmonics=harmonics, ends=("lo",), length=length,
                          n_eigs=8, solver=solver, settings=attrs.evolve(SETTINGS, max_steps=max_steps, hmax=hmax))
@@ -73,4 +77,4 @@ def main(harmonics: int = 3, max_steps: int = 600, solver: str = "factorised", h
 
 if __name__ == "__main__":
     args = sys.argv[1:]
-    main(*(int(a) for a in args[:2]), *args[2:3], *(float(a) for a in args[3:4]))
+    main(*(int(a) for a in args[:2]), *args[2:3], *(float(a) for a in args[3:4]), *args[4:5])
