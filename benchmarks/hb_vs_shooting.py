@@ -34,16 +34,18 @@ from contcore_shell.shell_model import shell  # noqa: E402
 WINDOW = (144.0, 153.0)
 
 
-def sheet_start(branch, omega: float, sheet: int, n: int, length: float) -> np.ndarray:
-    """Coefficients ``(2 H + 1, n)`` of the stored point nearest ``omega`` on the ``sheet``-th
-    pass of the run through ``omega``."""
+def sheet_start(branch, omega: float, sheet: int, n: int, length: float):
+    """``(coefficients (2 H + 1, n), Omega, amp.z_out1, n_unstable)`` of the stored point nearest
+    ``omega`` on the ``sheet``-th pass of the run through ``omega`` (near a fold Newton at the
+    fixed ``omega`` may land on the neighbouring sheet: compare the printed start with the orbit)."""
     w = branch.column("Omega")
     crossings = np.flatnonzero((w[:-1] - omega) * (w[1:] - omega) <= 0)
     if sheet > crossings.size:
         raise SystemExit(f"the run passes Omega = {omega} {crossings.size} times; no sheet {sheet}")
     k = crossings[sheet - 1]
     k = k if abs(w[k] - omega) <= abs(w[k + 1] - omega) else k + 1
-    return np.asarray(branch.solutions[k][:-2], float).reshape(-1, n) * length
+    return (np.asarray(branch.solutions[k][:-2], float).reshape(-1, n) * length, float(w[k]),
+            float(branch.column("amp.z_out1")[k]), int(branch.column("n_unstable")[k]))
 
 
 def main(run: str, *targets):
@@ -56,8 +58,10 @@ def main(run: str, *targets):
     for target in targets:
         omega, sheet = float(target.split(":")[0]), int(target.split(":")[1])
         cpu0, wall0 = time.process_time(), time.perf_counter()
+        start, at, amplitude, unstable = sheet_start(branch, omega, sheet, system.n, length)
+        print(f"start: the stored orbit at Omega = {at:.5f}, amp {amplitude:.4e}, unstable {unstable}")
         check = newmark_check(system, omega, steps=steps, harmonics=harmonics, output="z_out1",
-                              coefficients=sheet_start(branch, omega, sheet, system.n, length), length=length,
+                              coefficients=start, length=length,
                               n_eigs=8, solver="factorised", tol=1e-10, krylov_rtol=1e-6, max_krylov=100)
         print(f"Omega = {omega} (sheet {sheet}): {time.process_time() - cpu0:.0f} s CPU, "
               f"{time.perf_counter() - wall0:.0f} s wall", flush=True)
