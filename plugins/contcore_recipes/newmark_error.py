@@ -27,7 +27,7 @@ import numpy as np
 from attrs import field, frozen
 
 from contcore.atlas import continuation
-from contcore.errors import ProblemSpecError
+from contcore.errors import ConvergenceError, ProblemSpecError
 from contcore.settings import Settings
 from contcore_dynamics.krylov_shooting import shoot_krylov
 from contcore_hb import FourierBasis, harmonic_balance_orbit, peak
@@ -142,6 +142,9 @@ def balance_at(system, omega: float, harmonics: int, *, coefficients=None, eps: 
                output: str, length: float = 1.0, n_eigs: int = 8, solver: str | None = None) -> HarmonicBalancePoint:
     """The harmonic-balance orbit at ``Omega = omega`` (``Omega`` fixed), by the atlas's corrector.
 
+    Raises :class:`~contcore.errors.ConvergenceError` where the corrector does not converge at
+    that ``Omega`` (the atlas then corrects the start elsewhere on the curve).
+
     ``coefficients`` (any number of harmonics) start Newton: near a large orbit give a
     converged neighbour (e.g. a point of a stored :func:`contcore_hb.frc_po_hb` run);
     default the linear forced response.  ``length``, ``n_eigs`` and ``solver`` as in
@@ -150,6 +153,12 @@ def balance_at(system, omega: float, harmonics: int, *, coefficients=None, eps: 
     problem = harmonic_balance_orbit(system, omega, eps, harmonics=harmonics, coefficients=coefficients,
                                      length=length, n_eigs=n_eigs, solver=solver)
     point = continuation(problem, ("Omega",), settings=_START_ONLY)
+    corrected = float(point.column("Omega")[0])
+    if abs(corrected - omega) > 1e-12 * abs(omega):
+        # the atlas corrects a start it cannot reach at fixed Omega on a generic hyperplane
+        raise ConvergenceError(f"harmonic balance (H = {harmonics}) did not converge at the fixed Omega = {omega} "
+                               f"(the start point was corrected to Omega = {corrected}); start from a closer orbit "
+                               "(`coefficients` of a converged neighbour)")
     v = np.asarray(point.solutions[0], float)
     X = v[:-2].reshape(-1, system.n) * length
     k = np.arange(1, harmonics + 1)
