@@ -164,7 +164,7 @@ def special_points(run: StoredRun, output: str) -> list:
 
 def title(rom: StoredRun, full: list, missing: list) -> str:
     """``FRC-PO of the shell: SSM O(5) vs full-system ...``, naming what is missing."""
-    text = f"FRC-PO of the shell: {rom.name} vs full-system " + " and ".join(r.name for r in full)
+    text = f"FRC-PO of the shell: {rom.name} vs the full system by\n" + ";\n".join(r.name for r in full)
     if missing:
         text += "\n(no " + " and no ".join(f"{METHODS[m]} run" for m in missing) + " given)"
     return text
@@ -196,7 +196,8 @@ def axes(rom: StoredRun, full: list, missing: list, output: str):
     ax.set_xlabel(r"$\Omega$ [rad/s]")
     ax.set_ylabel(LABELS[output])
     ax.set_title(title(rom, full, missing), fontsize=9)
-    ax.legend(loc="best", fontsize=7)
+    ax.figure.set_size_inches(11.0, 5.0)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=7, frameon=False)
     return ax
 
 

@@ -60,7 +60,7 @@ def test_figure_from_a_stored_hb_run_marks_its_ns_points_and_names_the_missing_s
     assert [p.name for p in result["figures"]] == ["verify_PO_z1z2_z_out1.png", "verify_PO_z1z2_z_out2.png"]
     assert all(p.stat().st_size > 1000 for p in result["figures"])
     assert result["missing"] == ["shooting"]
-    assert result["titles"] == ["FRC-PO of the shell: SSM O(3) vs full-system harmonic balance (H = 3)\n"
+    assert result["titles"] == ["FRC-PO of the shell: SSM O(3) vs the full system by\nharmonic balance (H = 3)\n"
                                 "(no shooting run given)"]
     assert "no shooting run given" in caplog.text and f"figure source hb: {hb}" in caplog.text
     for output in ("z_out1", "z_out2"):
