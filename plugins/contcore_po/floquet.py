@@ -100,8 +100,8 @@ class FloquetMultipliers:
     log_moduli : (k,) array
         ``log |mu|`` of each multiplier, finite also where ``|mu|`` over- or underflows.
     trivial_error : float
-        ``|mu_1 - 1|`` for the multiplier ``mu_1`` closest to 1 of the undeflated problem
-        (module docstring), ``nan`` for forced orbits.
+        The trivial multiplier's error from the pair of undeflated multipliers nearest 1
+        (:func:`trivial_multiplier_error`), ``nan`` for forced orbits.
     transfers : (n, dim, dim) array
         The interval transfer matrices ``Phi_i`` (one matrix, ``M`` itself, when the
         multipliers were computed from a given monodromy).
@@ -164,14 +164,61 @@ def periodic_multipliers(a: np.ndarray, b: np.ndarray, flows: np.ndarray | None 
         house = np.swapaxes(np.linalg.qr(b_t[:, :, :1], mode="complete")[0], 1, 2)
         a_h, b_h = house @ a_t, house @ b_t  # b_h[:, 1:, 0] = 0
         all_mu = _pencil_multipliers(a, b)[0]
-        trivial = float(np.min(np.abs(all_mu - 1.0)))
         a, b = a_h[:, 1:, 1:], b_h[:, 1:, 1:]
         mu, logs = _chain_multipliers(a, b)
+        trivial = trivial_multiplier_error(all_mu, mu)
         mu, logs = _near_one_from_chain(mu, logs, all_mu, bordered)
     else:
         mu, logs = _chain_multipliers(a, b)
     return FloquetMultipliers(multipliers=mu, log_moduli=logs, trivial_error=trivial,
                               transfers=transfers)
+
+
+def trivial_multiplier_error(undeflated: np.ndarray, deflated: np.ndarray) -> float:
+    r"""Error of the trivial multiplier, read from the pair of multipliers nearest 1.
+
+    ``undeflated`` are the multipliers of the chain with the flow direction kept (its
+    trivial multiplier should be exactly 1), ``deflated`` those of its quotient by the flow
+    direction.  Let ``m_1, m_2`` be the two undeflated multipliers nearest 1 and ``d`` the
+    deflated one nearest 1.  The estimate is
+
+    .. math:: e = \min\bigl(|m_1 - 1|,\; |m_1 + m_2 - 1 - d|\bigr).
+
+    Why the pair: the discretised monodromy is ``M + E`` with ``|E|`` of the size of the
+    discretisation error, and ``M`` has the pair ``{1, lambda}``; in an orthonormal Schur
+    basis ``[q, z]`` of their invariant subspace (``q`` the flow direction) ``M`` acts as
+    ``[[1, gamma], [0, lambda]]``.  Each eigenvalue of the pair moves by ``kappa |E|``
+    with the eigenvalue condition number ``kappa ~ 1 + |gamma / (lambda - 1)|``, and at a
+    fold of cycles, where ``lambda = 1`` and the pair is a Jordan block (``gamma != 0``),
+    by ``sqrt(|gamma E_{zq}|)``: AUTO's indicator ``|m_1 - 1|`` grows like the square
+    root of the discretisation error there (the beam's isola folds: 0.057-0.059, above the
+    0.05 that pauses the tests).  The
+    *sum* of the pair, the trace of ``M + E`` on the perturbed invariant subspace, moves by
+    ``tr(P E) + O(|E|^2)`` with ``P`` the pair's spectral projector, whose norm depends on
+    the pair's distance from the other multipliers and not on ``lambda - 1``: no
+    ``kappa``, no square root.  The deflated multiplier ``d`` is ``lambda`` to ``O(|E|)``
+    as well (the quotient by ``q`` is well conditioned at the fold; module docstring), so
+    ``m_1 + m_2 - 1 - d = tr(P E) - (d - lambda)`` is first order in ``|E|`` at and near a
+    fold.  Both terms of the minimum estimate the same first-order quantity; away from a
+    fold (``kappa ~ 1``) they agree in size, near one the first is inflated by ``kappa``
+    and the second is taken.  Where ``m_2`` is far from 1 (no fold near) the trace carries
+    the errors of a large multiplier and is the larger.  Without a deflated multiplier
+    (``dim = 1``) the estimate is ``|m_1 - 1|``.
+
+    Measured on a fold of sheared Bautin cycles (``tests/plugins/po/test_floquet_fold.py``,
+    10 x 4 mesh): ``|m_1 - 1| = 7.5e-6`` at the fold, ``1e-9 - 6e-8`` elsewhere; the pair
+    term ``2e-8`` at the fold.
+    """
+    undeflated = np.asarray(undeflated, complex)
+    order = np.argsort(np.abs(undeflated - 1.0), kind="stable")
+    single = float(np.abs(undeflated[order[0]] - 1.0))
+    deflated = np.asarray(deflated, complex)
+    if undeflated.size < 2 or deflated.size == 0:
+        return single
+    d = deflated[np.argmin(np.abs(deflated - 1.0))]
+    with np.errstate(invalid="ignore", over="ignore"):  # an overflowed (inf) multiplier: no pair
+        pair = float(np.abs(undeflated[order[0]] + undeflated[order[1]] - 1.0 - d))
+    return min(single, pair) if np.isfinite(pair) else single
 
 
 def _flow_directions(flows: np.ndarray, transfers: np.ndarray) -> np.ndarray:

@@ -122,3 +122,66 @@ def test_a_fold_of_cycles_is_located_past_trial_points_where_the_tests_pause():
         pass
     (sn,) = run.branch().special("SN")
     assert sn.params["mu"] == pytest.approx(-0.25, abs=1e-10)  # closed form; measured 1e-12
+
+
+def test_the_trivial_error_at_a_jordan_block_is_first_order_in_the_perturbation():
+    # M = [[1, 1], [0, 1]] (+ a decoupled 0.3) perturbed by eps E: the pair nearest 1 splits to
+    # 1 +- sqrt(eps E_21) = 1 +- 1e-4, while the pair's trace and the deflated multiplier
+    # (the quotient by the flow direction e_1) move by O(eps) = 1e-8
+    from contcore_po.floquet import floquet_multipliers
+
+    eps = 1e-8
+    e = np.random.default_rng(3).uniform(0.5, 1.0, (3, 3))
+    m = np.array([[1.0, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.3]]) + eps * e
+    single = np.min(np.abs(np.linalg.eigvals(m) - 1.0))
+    res = floquet_multipliers(m, flow_direction=np.array([1.0, 0.0, 0.0]))
+    assert single > 5e-5  # AUTO's indicator |mu_1 - 1|: the square root
+    assert res.trivial_error < 5 * eps
+
+
+def _sheared_bautin(x, p):
+    """``r' = r (mu + r^2 - r^4)``, ``theta' = 1 + 3 r^2 + 0.95 cos(theta)`` in Cartesian form.
+
+    Cycles ``r^2 = rho`` with ``mu = rho^2 - rho``: a fold at ``mu = -1/4``, ``rho = 1/2``.
+    The period ``2 pi / sqrt((1 + 3 rho)^2 - 0.95^2)`` changes along the family (shear), so
+    the fold's multiplier pair at 1 is a Jordan block; the phase speed varies by a factor
+    39 over the cycle, so a coarse mesh leaves a discretisation error in the monodromy.
+    """
+    r2 = x[0] ** 2 + x[1] ** 2
+    a = p[0] + r2 - r2 ** 2
+    w = 1.0 + 3.0 * r2 + 0.95 * x[0] / np.sqrt(r2)
+    return np.array([a * x[0] - w * x[1], a * x[1] + w * x[0]])
+
+
+def test_a_jordan_fold_of_cycles_is_located_under_a_tight_trivial_tol(caplog):
+    # on a 10 x 4 mesh the trivial multiplier's own error is 1e-10 - 1e-8 along the family but
+    # sqrt-sized (1e-6 - 1e-5) at the fold's Jordan block; with trivial_tol = 1e-6 between the two
+    # the per-multiplier indicator paused the tests at the fold and left the SN unlocated
+    # (2026-12-18); the pair's estimate keeps them on and the SN is located at the closed form
+    from scipy.integrate import solve_ivp
+
+    from contcore.atlas import Continuation
+    from contcore_model.vector_field import VectorField
+    from contcore_po.periodic_orbit import multipliers_at, segment_of
+
+    field = VectorField(dim=2, parameters=("mu",), f=_sheared_bautin, name="sheared Bautin")
+    rho = 0.6
+    period = 2 * np.pi / np.sqrt((1 + 3 * rho) ** 2 - 0.95 ** 2)
+    phase = solve_ivp(lambda t, th: 1 + 3 * rho + 0.95 * np.cos(th), (0, period), [0.0], dense_output=True,
+                      rtol=1e-12, atol=1e-12)
+    t = np.linspace(0, period, 200)
+    theta = phase.sol(t)[0]
+    problem = periodic_orbit(field, t, np.sqrt(rho) * np.array([np.cos(theta), np.sin(theta)]), [rho * rho - rho],
+                             ntst=10, ncol=4, trivial_tol=1e-6)
+    run = Continuation(problem, ("mu", "T"), settings=Settings(h0=0.04, hmax=0.04, max_steps=18, directions=(-1,)))
+    with caplog.at_level(logging.WARNING):
+        for _ in run:
+            pass
+    branch = run.branch()
+    (sn,) = branch.special("SN")
+    assert sn.params["mu"] == pytest.approx(-0.25, abs=1e-9)  # measured 4.2e-10 (the mesh's fold)
+    assert not [r for r in caplog.records if "not located" in r.getMessage() or "paused" in r.getMessage()]
+    assert np.all(branch.column("floquet.trivial_error") < 1e-7)  # measured at most 5.1e-9
+    # at the fold the monodromy's multiplier nearest 1, AUTO's indicator, is above trivial_tol
+    floquet = multipliers_at(segment_of(field, branch.special_points[0].metadata), branch.solutions[sn.index])
+    assert np.min(np.abs(np.linalg.eigvals(floquet.monodromy) - 1.0)) > 1e-6
