@@ -205,9 +205,9 @@ def trivial_multiplier_error(undeflated: np.ndarray, deflated: np.ndarray) -> fl
     the errors of a large multiplier and is the larger.  Without a deflated multiplier
     (``dim = 1``) the estimate is ``|m_1 - 1|``.
 
-    Measured on a fold of sheared Bautin cycles (``tests/plugins/po/test_floquet_fold.py``,
-    10 x 4 mesh): ``|m_1 - 1| = 7.5e-6`` at the fold, ``1e-9 - 6e-8`` elsewhere; the pair
-    term ``2e-8`` at the fold.
+    Measured on a fold of sheared Bautin cycles (``tests/plugins/po/test_floquet_reliability.py``,
+    10 x 4 mesh): ``|m_1 - 1| = 1.4e-5`` at the fold and ``2e-11 - 3e-8`` elsewhere; the
+    estimate ``1.3e-9`` at the fold, at most ``5e-9`` along the run.
     """
     undeflated = np.asarray(undeflated, complex)
     order = np.argsort(np.abs(undeflated - 1.0), kind="stable")
