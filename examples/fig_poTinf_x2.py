@@ -7,14 +7,15 @@ period T_s = 5000 are continued with (Omega, eps) free (red, "Tinf curve"): it d
 smallest eps (eps_crit: below it the FRC-QO has no homoclinic bifurcation) and returns to
 eps = 0.03 at C. Upper panel: the Tinf curve and the FRC-QOs on the level eps = 0.03
 (magenta); lower panel: the period T_s along the two FRC-QOs (log scale), which grows
-without bound at A and C. The paper finds eps_crit = 0.0232; here the arc A -> C has its
-lowest eps at 0.0279 (O(3); 0.0279 at O(5), 0.0280 at O(7); the same for T_s = 1000, 2000,
-5000 on an adapted mesh). Continued past C (full run) the curve winds up to eps ~ 0.039 and
-down again to 0.0273 (open triangle), still above the paper's value.
+without bound at A and C. The paper finds eps_crit = 0.0232; in the paper's gauge
+(``gauge="ssmtool"``, leading-order forcing, as here) the arc A -> C has its lowest eps at
+0.02323 (T_s = 1000; 0.023246 at T_s = 5000), the paper's value; the normal-form gauge gives
+0.0278, and with the forced terms raised both give 0.0271 (docs/fidelity.md, "Tinf critical
+eps").
 
 Run ``python examples/fig_poTinf_x2.py --out figures`` (about 4 minutes on 2 cores);
-``--quick`` ends both FRC-QOs at T_s = 1000 and follows the Tinf curve for 80 steps each
-way (enough to pass eps_crit and reach C).
+``--quick`` ends both FRC-QOs at T_s = 1000 and follows the Tinf curve for ``QUICK_STEPS``
+steps each way (enough to pass eps_crit and reach C).
 """
 
 from __future__ import annotations
@@ -43,6 +44,9 @@ from contcore_recipes.homoclinic_tori import (  # noqa: E402
 from contcore_ssm import reduce  # noqa: E402
 
 EPS = 0.03
+#: Tinf steps each way with ``--quick``: in the paper's gauge the arc A -> C turns at eps 0.0232
+#: and is back at eps = 0.03 (point C) after about 130 steps; 80 ended it at eps 0.0248
+QUICK_STEPS = 160
 
 
 def main(out_dir, quick: bool = False) -> dict:
@@ -54,7 +58,7 @@ def main(out_dir, quick: bool = False) -> dict:
     period = 1000.0 if quick else 5000.0
     from_hb1 = homoclinic_approach(study, rom, period=period, sample_periods=(), hb=0, name="qo_hb1")
     from_hb2 = homoclinic_approach(study, rom, period=period, sample_periods=(), hb=1, name="qo_hb2")
-    settings = attrs.evolve(CURVE_SETTINGS, max_steps=80 if quick else 800)
+    settings = attrs.evolve(CURVE_SETTINGS, max_steps=QUICK_STEPS if quick else 800)
     curve = homoclinic_curve(study, rom, from_hb1, settings=settings)
     omega_a = float(from_hb1.samples[-1].params["Omega"])
     omega_c_qo = float(from_hb2.samples[-1].params["Omega"])
@@ -104,7 +108,7 @@ def main(out_dir, quick: bool = False) -> dict:
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="figures", help="folder for the PNG and the study")
-    parser.add_argument("--quick", action="store_true", help="T_s = 1000, 80 steps along the Tinf curve")
+    parser.add_argument("--quick", action="store_true", help=f"T_s = 1000, {QUICK_STEPS} steps along the Tinf curve")
     args = parser.parse_args()
     r = main(args.out, quick=args.quick)
     print(f"A: Omega = {r['Omega_A']:.6f}; C (end of FRC-QO from HB2): Omega = {r['Omega_C_from_HB2']:.6f}")

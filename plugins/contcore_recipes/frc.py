@@ -6,23 +6,26 @@ SN points folds and their HB points Neimark-Sacker bifurcations of the full syst
 
 FRC-QO: limit cycles of the reduced model born at an HB point, continued in ``Omega`` with
 the period free; each is an invariant 2-torus of the full system.  The run ends where the
-cycles collapse onto a fixed point again (typically the other HB point), detected as the
-cycle's peak-to-peak size falling below ``collapse``.
+cycles collapse onto a fixed point again (typically the other HB point): the last cycles are
+those whose peak-to-peak size falls below ``collapse`` (or ``collapse_fraction`` of the
+largest), and the collapse point is extrapolated from them and matched with the FRC-PO's HB
+points (:mod:`contcore_recipes.collapse`).
 """
 
 from __future__ import annotations
 
-import numpy as np
+import logging
 
 from contcore.errors import ProblemSpecError
-from contcore.problem import ProblemBuilder, TestResult
-from contcore.rebuild import RebuildSpec
 from contcore.settings import Settings
 from contcore.study import Study
 from contcore_ep import equilibrium_problem
+from contcore_recipes.collapse import add_collapse_test, collapse_of
 from contcore_recipes.options import QO_MAX_STEPS
 from contcore_recipes.outputs import add_orbit_outputs, add_torus_outputs
 from contcore_recipes.rebuilders import resumable
+
+log = logging.getLogger(__name__)
 
 PO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5e-2, max_steps=3000, directions=(1,))
 QO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5.0, max_steps=QO_MAX_STEPS, directions=(1,), event_tol=1e-7)
@@ -48,46 +51,6 @@ def frc_po(study: Study, rom, omega_range, eps=None, name: str = "frc_po",
                      settings=settings or PO_SETTINGS, parent=parent, uz=uz, stop=stop)
 
 
-def _cycle_size(x, dim):
-    """Largest peak-to-peak range of a state over the base points ``x`` (flattened, ``(N, dim)``)."""
-    return float(np.max(np.ptp(x.reshape(-1, dim), axis=0)))
-
-
-def add_collapse_test(problem, dim: int, threshold: float, fraction: float, largest: float | None = None):
-    """EP where the cycle's size falls below ``max(threshold, fraction * largest size so far)``.
-
-    The relative part matters on large models, whose continuation can step across the
-    collapse at HB2 and retrace the family; the largest size is carried in the test's data
-    and updated at every accepted point.  The test reads the base-point states ``po.x``
-    whatever their number, so it survives mesh adaptation (``remesh``) and is rebuilt at a
-    saved point by the registered rebuilder ``recipes.collapse``.
-    """
-    def size(x, largest):
-        return TestResult(values=[_cycle_size(x, dim) - max(threshold, fraction * largest)])
-
-    def track(x, largest):
-        return max(largest, _cycle_size(x, dim))
-
-    states = problem.slices["po.x"]
-    b = ProblemBuilder.extend(problem)
-    b.add_test("recipes.collapse", size, states, events=("EP",),
-               data=_cycle_size(problem.u0[states], dim) if largest is None else float(largest), update=track,
-               remesh=lambda new, largest: (new.slices["po.x"], largest),
-               rebuild=RebuildSpec(name="recipes.collapse",
-                                   kwargs={"dim": dim, "threshold": threshold, "fraction": fraction}))
-    return b.build()
-
-
-def rebuild_collapse_test(point, base, plugins, *, dim, threshold, fraction):
-    """Rebuilder ``recipes.collapse``: the collapse test on a rebuilt cycle problem.
-
-    The largest size so far is that of the saved point's cycle (the saved run's own maximum
-    is not stored), so a resumed run ends where its cycles shrink below the fraction of the
-    start's size.
-    """
-    return add_collapse_test(base, dim, threshold, fraction)
-
-
 def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: str = "frc_qo",
            settings: Settings | None = None, ntst: int = 60, amplitude: float = 1e-3,
            collapse: float | None = None, collapse_fraction: float = 0.05, outputs=None, uz=None, stop=None):
@@ -106,6 +69,9 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
         ``amplitude / 2``): the cycles have shrunk back onto a fixed point.
     collapse_fraction : float
         Also end it where the size falls below this fraction of the largest size so far.
+        Where the run ends there, the collapse point (the ``Omega`` of zero size, extrapolated
+        from the last cycles) is recorded in the EP's columns and matched with the HB points
+        of ``po_run`` (:func:`contcore_recipes.collapse.collapse_of` reads it; logged).
     uz, stop : dict or None
         User values (parameters or outputs such as ``amp.x1``) labelled UZ; parameter values
         that end the run.
@@ -119,11 +85,17 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
     field = rom.cartesian
     bounds = omega_range or tuple(po.settings["bounds"]["Omega"])
 
+    hopf = [(p.label, p.params["Omega"]) for p in hbs]
+
     def extend(problem):
         return add_torus_outputs(add_collapse_test(problem, field.dim, collapse or amplitude / 2,
-                                                   collapse_fraction), rom, outputs, omega_range=bounds)
+                                                   collapse_fraction, hopf=hopf), rom, outputs, omega_range=bounds)
 
-    return study.continue_from(po_run, point.label, name=name, active=("Omega", "T"), extend=extend,
-                               options={"field": field, "amplitude": amplitude, "ntst": ntst},
-                               bounds={"Omega": tuple(bounds)}, uz=uz or {}, stop=stop or {},
-                               settings=settings or QO_SETTINGS)
+    branch = study.continue_from(po_run, point.label, name=name, active=("Omega", "T"), extend=extend,
+                                 options={"field": field, "amplitude": amplitude, "ntst": ntst},
+                                 bounds={"Omega": tuple(bounds)}, uz=uz or {}, stop=stop or {},
+                                 settings=settings or QO_SETTINGS)
+    end = collapse_of(branch)
+    if end is not None:
+        (log.info if end.hopf is not None else log.warning)("run %s: %s", name, end.describe())
+    return branch

@@ -29,7 +29,8 @@ from contcore_ep import equilibrium_problem
 from contcore_model import hopf_data
 from contcore_po import fixed_period_family
 from contcore_recipes.outputs import add_orbit_outputs, add_torus_outputs
-from contcore_recipes.frc import PO_SETTINGS, add_collapse_test
+from contcore_recipes.collapse import add_collapse_test
+from contcore_recipes.frc import PO_SETTINGS
 from contcore_recipes.rebuilders import resumable
 
 log = logging.getLogger(__name__)

@@ -27,7 +27,7 @@ from contcore.settings import Settings
 from contcore.study import Study
 from contcore_dynamics import Observable, classify_steady_state, event_section, integrate, run_batch
 from contcore_po import periodic_orbit
-from contcore_recipes.frc import add_collapse_test
+from contcore_recipes.collapse import add_collapse_test
 from contcore_recipes.outputs import add_torus_outputs
 from contcore_recipes.rebuilders import resumable
 
@@ -187,7 +187,7 @@ def isolas(study: Study, rom, omega_values, initial_states, *, eps=None, referen
     outputs : sequence of str or None
         Outputs of the ``amp.<output>`` torus columns.
     collapse, collapse_fraction : float
-        The FRC-QO's collapse test (:func:`contcore_recipes.frc.add_collapse_test`): a run
+        The FRC-QO's collapse test (:func:`contcore_recipes.collapse.add_collapse_test`): a run
         ends (EP) where its cycle's peak-to-peak size drops below ``collapse`` or below
         ``collapse_fraction`` of its largest size so far.  A simulated cycle on the FRC-QO
         family follows it into the HB point where the cycles shrink onto a fixed point; past

@@ -116,7 +116,7 @@ def add_torus_outputs(problem, rom, outputs=None, n_phase: int = 24, n_cycle: in
                 f"torus outputs: the cycle at Omega = {omega:.6g} is degenerate (period T = {period:.6g}, "
                 f"largest peak-to-peak size {np.ptp(x, axis=0).max():.3g}): the cycles have collapsed onto "
                 "a fixed point; end the run there (the FRC-QO's collapse test, "
-                "contcore_recipes.frc.add_collapse_test)")
+                "contcore_recipes.collapse.add_collapse_test)")
         states = np.stack([np.interp(uniform, tau, x[:, i]) for i in range(dim)])
         series = rom.torus_output_series(outputs, uniform * period, states, omega, eps, period=period,
                                          n_phase=n_phase + 1, x0=x0(omega))

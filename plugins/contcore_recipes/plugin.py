@@ -29,7 +29,7 @@ def contcore_register_recipes(problem_defaults):
 @hookimpl
 def contcore_register_rebuilders():
     """Field sources, the collapse test and the amplitude outputs of the recipes."""
-    from contcore_recipes.frc import rebuild_collapse_test
+    from contcore_recipes.collapse import rebuild_collapse_test
     from contcore_recipes.outputs import rebuild_full_orbit_outputs, rebuild_orbit_outputs, rebuild_torus_outputs
     from contcore_recipes.rebuilders import rebuild_full_field, rebuild_full_system, rebuild_rom
 

@@ -58,7 +58,7 @@ def test_saddle_orbit_b_matches_full_system_shooting(tmp_path):
     assert rom == pytest.approx(full, rel=5e-3)  # measured: within 1.4e-3
 
 
-@pytest.mark.slow  # about 3 minutes on 2 busy cores: FRC-QOs from HB1 and HB2 to T_s = 1000, 2 x 80 Tinf steps
+@pytest.mark.slow  # about 5 minutes on 2 busy cores: FRC-QOs from HB1 and HB2 to T_s = 1000, 2 x 160 Tinf steps
 def test_tinf_curve_returns_to_eps_003_where_the_hb2_frc_qo_ends(tmp_path):
     result = run("fig_poTinf_x2", tmp_path)
     # point C two ways: the end (T_s = 1000) of the FRC-QO from HB2 at eps = 0.03, and the
@@ -66,7 +66,8 @@ def test_tinf_curve_returns_to_eps_003_where_the_hb2_frc_qo_ends(tmp_path):
     crossings = result["Tinf_crossings_at_eps"]
     assert crossings.size >= 1
     omega_c = crossings[np.argmin(np.abs(crossings - result["Omega_C_from_HB2"]))]
-    assert omega_c == pytest.approx(result["Omega_C_from_HB2"], abs=1e-6)  # measured 6e-8 (3e-8 at T_s = 5000)
-    assert omega_c < result["Omega_A"] - 5e-4
-    # the arc A -> C dips below eps = 0.03 (paper: eps_crit = 0.0232; here 0.02783, 0.02785 at T_s = 5000)
+    assert omega_c == pytest.approx(result["Omega_C_from_HB2"], abs=1e-6)  # measured 3e-8 (C at 0.995847)
+    assert omega_c < result["Omega_A"] - 5e-4  # measured 5.5e-4 (A at 0.996399)
+    # the arc A -> C dips below eps = 0.03 (paper: eps_crit = 0.0232; here, in the paper's gauge,
+    # 0.023226 at Omega = 0.997837; 0.023246 at T_s = 5000)
     assert 0.02 < result["eps_crit"] < 0.03
