@@ -24,9 +24,10 @@ point is the degree-``d`` fit at ``A = 0``, its error estimate the difference of
 there (the error of the lower degree, which bounds the higher one's where the series
 converges), and the rms residual of the degree-``d`` fit is kept.
 
-**Match.**  Given the Hopf points of the fixed points (``hopf``: ``(label, Omega)`` of each HB
-point of the FRC-PO), the collapse *is onto* the nearest one when the two agree within
-``MATCH_FACTOR`` times the error estimate (and the residual).  Every point records the
+**Match.**  Given the Hopf points of the fixed points (``hopf``: ``(label, Omega, tol)`` of
+each HB point of the FRC-PO, ``tol`` its location accuracy), the collapse *is onto* the
+nearest one when the two agree within ``MATCH_FACTOR`` times the error estimate (and the
+residual) plus ``tol``.  Every point records the
 columns ``collapse.size`` (peak-to-peak), ``collapse.Omega``, ``collapse.error``,
 ``collapse.residual`` and ``collapse.hopf`` (the matched HB label, -1 for none);
 :func:`collapse_of` reads them at a run's end.
@@ -123,11 +124,18 @@ def extrapolate(omega, amp2):
 
 
 def matched_hopf(omega, error, residual, hopf):
-    """``(label, Omega)`` of the HB point within ``MATCH_FACTOR`` estimates of ``omega``, or ``(-1, nan)``."""
+    """``(label, Omega)`` of the HB point that ``omega`` matches, or ``(-1, nan)``.
+
+    ``hopf`` holds ``(label, Omega, tol)`` per HB point, ``tol`` the accuracy of its location
+    (the FRC-PO's ``event_tol``); the nearest one matches if it lies within
+    ``MATCH_FACTOR * max(error, residual) + tol`` of ``omega``.
+    """
     if not hopf or not np.isfinite(omega):
         return -1, float("nan")
-    label, at = min(hopf, key=lambda h: abs(h[1] - omega))
-    return (int(label), float(at)) if abs(at - omega) <= MATCH_FACTOR * max(error, residual) else (-1, float("nan"))
+    label, at, tol = min(hopf, key=lambda h: abs(h[1] - omega))
+    if abs(at - omega) <= MATCH_FACTOR * max(error, residual) + tol:
+        return int(label), float(at)
+    return -1, float("nan")
 
 
 @frozen(eq=False)
@@ -154,12 +162,13 @@ def add_collapse_test(problem, dim: int, threshold: float, fraction: float, larg
     The relative part matters on large models, whose continuation can step across the
     collapse at HB2 and retrace the family; the largest size is carried in the test's data
     and updated at every accepted point, with the points of the extrapolation (module
-    docstring).  ``hopf``: ``(label, Omega)`` of the HB points the collapse may match.  The
+    docstring).  ``hopf``: ``(label, Omega, tol)`` of the HB points the collapse may match
+(:func:`matched_hopf`).  The
     test reads the base-point states ``po.x`` whatever their number and ``parameter``, so it
     survives mesh adaptation (``remesh``) and is rebuilt at a saved point by the registered
     rebuilder ``recipes.collapse``.
     """
-    hopf = tuple((int(label), float(at)) for label, at in hopf)
+    hopf = tuple((int(label), float(at), float(tol)) for label, at, tol in hopf)
 
     def evaluate(v, state):
         x, omega = v[:-1], float(v[-1])

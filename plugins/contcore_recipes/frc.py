@@ -85,7 +85,8 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
     field = rom.cartesian
     bounds = omega_range or tuple(po.settings["bounds"]["Omega"])
 
-    hopf = [(p.label, p.params["Omega"]) for p in hbs]
+    located = float(po.settings.get("event_tol", Settings().event_tol))  # how well the HB points are known
+    hopf = [(p.label, p.params["Omega"], located) for p in hbs]
 
     def extend(problem):
         return add_torus_outputs(add_collapse_test(problem, field.dim, collapse or amplitude / 2,

@@ -30,7 +30,7 @@ def shrinking():
     t = np.linspace(0, period, 100)
     cycle = np.sqrt(r2) * np.array([np.cos(2 * np.pi * t / period), np.sin(2 * np.pi * t / period)])
     problem = add_collapse_test(periodic_orbit(field, t, cycle, [1.04], ntst=10, ncol=4), 2, 1e-6, 0.05,
-                                hopf=[(7, 1.0), (9, 1.1)])
+                                hopf=[(7, 1.0, 1e-12), (9, 1.1, 1e-12)])
     run = Continuation(problem, ("Omega", "T"), settings=Settings(h0=0.01, hmax=0.05, max_steps=200, directions=(-1,)))
     for _ in run:
         pass
@@ -48,6 +48,7 @@ def test_the_end_of_a_shrinking_family_is_extrapolated_onto_its_hopf_point(shrin
 
 def test_an_extrapolated_end_far_from_every_hopf_point_matches_none(shrinking):
     end = collapse_of(shrinking)
-    assert matched_hopf(end.omega, end.error, end.residual, [(7, 1.0 + 1e-6)]) == (-1, pytest.approx(np.nan, nan_ok=True))
-    # the estimate is taken at face value: 10 estimates away still matches
-    assert matched_hopf(end.omega, end.error, end.residual, [(7, end.omega + 9 * end.error)])[0] == 7
+    label, at = matched_hopf(end.omega, end.error, end.residual, [(7, 1.0 + 1e-6, 1e-12)])
+    assert label == -1 and np.isnan(at)
+    # within 10 error estimates plus the HB point's own accuracy it matches
+    assert matched_hopf(end.omega, end.error, end.residual, [(7, end.omega + 9 * end.error + 1e-7, 1e-7)])[0] == 7

@@ -18,6 +18,7 @@ from contcore_dynamics import stroboscopic_section
 from contcore_dynamics.torus_reference import curve_distance
 from contcore_po.periodic_orbit import segment_of
 from contcore_recipes import frc_po, frc_qo
+from contcore_recipes.collapse import collapse_of
 from contcore_ssm import reduce
 
 
@@ -65,10 +66,14 @@ def _torus_near(branch, omega, unstable):
 
 @pytest.mark.slow
 def test_frc_qo_from_hb1_ends_at_hb2(qo):
+    # the run ends (EP) on its last cycles; their extrapolated collapse point
+    # (contcore_recipes.collapse) is the FRC-PO's HB2, found by the fixed points' HB test
     _, po, branch = qo
-    hb2 = max(p.params["Omega"] for p in po.special("HB"))
+    hb2 = max(po.special("HB"), key=lambda p: p.params["Omega"])
+    end = collapse_of(branch)
     assert branch.special_points[-1].kind == "EP"
-    assert branch.special_points[-1].params["Omega"] == pytest.approx(hb2, abs=1e-6)
+    assert end.hopf == hb2.label
+    assert end.omega == pytest.approx(hb2.params["Omega"], abs=1e-6)
 
 
 @pytest.mark.slow

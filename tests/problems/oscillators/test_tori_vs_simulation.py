@@ -20,6 +20,7 @@ from contcore_dynamics.torus_reference import curve_distance
 from contcore_oscillators.two_dof import two_dof
 from contcore_po.periodic_orbit import segment_of
 from contcore_recipes import frc_po, frc_qo
+from contcore_recipes.collapse import collapse_of
 from contcore_recipes.frc import QO_SETTINGS
 from contcore_ssm import reduce
 
@@ -96,12 +97,20 @@ def test_unstable_torus_is_left_by_full_system_trajectories(rom5, first_tori):
 
 @pytest.mark.slow
 def test_frc_qo_from_hb1_ends_at_hb2_with_20_pd_and_20_sn(tmp_path):
-    """Paper Fig. HB2po_x1 (O(3), eps = 0.01): 20 PD and 20 SN, the run reaches HB2."""
+    """Paper Fig. HB2po_x1 (O(3), eps = 0.01): 20 PD and 20 SN, the cycles collapse onto HB2.
+
+    The run ends (EP) on the last cycles, 5 % of the largest size (3.7e-5 before HB2); the
+    collapse point is extrapolated from them along the Hopf law (``contcore_recipes.collapse``)
+    and must be the FRC-PO's HB2, found independently by the fixed points' HB test.
+    """
     rom = reduce(two_dof(), master=(0, 1), order=3, resonance=(1, 2))
     study = Study(tmp_path)
     po = frc_po(study, rom, (0.7, 1.1))
     qo = frc_qo(study, rom, "frc_po")
-    hb2 = max(p.params["Omega"] for p in po.special("HB"))
+    hb2 = max(po.special("HB"), key=lambda p: p.params["Omega"])
+    end = collapse_of(qo)
     assert qo.special_points[-1].kind == "EP"
-    assert qo.special_points[-1].params["Omega"] == pytest.approx(hb2, abs=1e-6)
+    assert end.hopf == hb2.label
+    # measured 6.9e-8 (error estimate 3.8e-7, fit residual 1.2e-8), extrapolated over 3.7e-5
+    assert end.omega == pytest.approx(hb2.params["Omega"], abs=1e-6)
     assert len(qo.special("PD")) == 20 and len(qo.special("SN")) == 20
