@@ -41,6 +41,7 @@ from attrs import frozen
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
 from contcore.rebuild import RebuildSpec
+from contcore.settings import Settings
 
 #: points of the extrapolation fit (the evaluated point and the accepted ones before it)
 COLLAPSE_POINTS = 5
@@ -136,6 +137,12 @@ def matched_hopf(omega, error, residual, hopf):
     if abs(at - omega) <= MATCH_FACTOR * max(error, residual) + tol:
         return int(label), float(at)
     return -1, float("nan")
+
+
+def hopf_points(branch) -> list:
+    """``(label, Omega, tol)`` of the HB points of a fixed-point run, ``tol`` its ``event_tol``."""
+    located = float(branch.settings.get("event_tol", Settings().event_tol))
+    return [(p.label, p.params["Omega"], located) for p in branch.special("HB")]
 
 
 @frozen(eq=False)

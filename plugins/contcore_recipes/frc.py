@@ -20,7 +20,7 @@ from contcore.errors import ProblemSpecError
 from contcore.settings import Settings
 from contcore.study import Study
 from contcore_ep import equilibrium_problem
-from contcore_recipes.collapse import add_collapse_test, collapse_of
+from contcore_recipes.collapse import add_collapse_test, collapse_of, hopf_points
 from contcore_recipes.options import QO_MAX_STEPS
 from contcore_recipes.outputs import add_orbit_outputs, add_torus_outputs
 from contcore_recipes.rebuilders import resumable
@@ -85,8 +85,7 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
     field = rom.cartesian
     bounds = omega_range or tuple(po.settings["bounds"]["Omega"])
 
-    located = float(po.settings.get("event_tol", Settings().event_tol))  # how well the HB points are known
-    hopf = [(p.label, p.params["Omega"], located) for p in hbs]
+    hopf = hopf_points(po)
 
     def extend(problem):
         return add_torus_outputs(add_collapse_test(problem, field.dim, collapse or amplitude / 2,

@@ -29,7 +29,7 @@ from contcore_ep import equilibrium_problem
 from contcore_model import hopf_data
 from contcore_po import fixed_period_family
 from contcore_recipes.outputs import add_orbit_outputs, add_torus_outputs
-from contcore_recipes.collapse import add_collapse_test
+from contcore_recipes.collapse import add_collapse_test, hopf_points
 from contcore_recipes.frc import PO_SETTINGS
 from contcore_recipes.rebuilders import resumable
 
@@ -94,8 +94,9 @@ def large_period_cycles(study: Study, rom, po_run: str, *, hb: int = 0, period: 
     bounds = {"Omega": tuple(omega_range or po.settings["bounds"]["Omega"]), "T": (0.0, float(period))}
     return study.continue_from(
         po_run, point.label, name=name, active=("Omega", "T"),
-        extend=lambda problem: add_torus_outputs(add_collapse_test(problem, field.dim, amplitude / 2, 0.05), rom,
-                                                 outputs, omega_range=bounds["Omega"]),
+        extend=lambda problem: add_torus_outputs(add_collapse_test(problem, field.dim, amplitude / 2, 0.05,
+                                                                   hopf=hopf_points(po)),
+                                                 rom, outputs, omega_range=bounds["Omega"]),
         options={"field": field, "amplitude": amplitude, "ntst": ntst, "period_threshold": 0.999 * period,
                  "adaptation": adaptation},
         bounds=bounds, uz={}, stop={}, settings=settings or APPROACH_SETTINGS)
