@@ -47,6 +47,9 @@ from contcore.settings import Settings
 COLLAPSE_POINTS = 5
 #: the collapse is onto a Hopf point within this many error estimates of the extrapolation
 MATCH_FACTOR = 10.0
+#: relative size below which a "cycle" is the fixed point (measured 3e-13 / 0.59 where a step
+#: of the two-dof's FRC-QO crossed HB2)
+DEGENERATE = 1e-8
 
 
 @frozen
@@ -170,10 +173,11 @@ def add_collapse_test(problem, dim: int, threshold: float, fraction: float, larg
     collapse at HB2 and retrace the family; the largest size is carried in the test's data
     and updated at every accepted point, with the points of the extrapolation (module
     docstring).  ``hopf``: ``(label, Omega, tol)`` of the HB points the collapse may match
-(:func:`matched_hopf`).  The
-    test reads the base-point states ``po.x`` whatever their number and ``parameter``, so it
-    survives mesh adaptation (``remesh``) and is rebuilt at a saved point by the registered
-    rebuilder ``recipes.collapse``.
+    (:func:`matched_hopf`).  A "cycle" of size below :data:`DEGENERATE` times the largest is
+    the fixed point itself (a step across the collapse lands there): no extrapolation from it.
+    The test reads the base-point states ``po.x`` whatever their number and ``parameter``,
+    so it survives mesh adaptation (``remesh``) and is rebuilt at a saved point by the
+    registered rebuilder ``recipes.collapse``.
     """
     hopf = tuple((int(label), float(at), float(tol)) for label, at, tol in hopf)
 
@@ -182,7 +186,7 @@ def add_collapse_test(problem, dim: int, threshold: float, fraction: float, larg
         size = _cycle_size(x, dim)
         amp2 = _rms_squared(x, dim, state.weights)
         tail = state.tail if state.tail and amp2 < state.tail[-1][1] else ()
-        points = tail + ((omega, amp2),)
+        points = tail + ((omega, amp2),) if size > DEGENERATE * state.largest else ()
         at, error, residual = extrapolate([p[0] for p in points], [p[1] for p in points])
         label, hopf_omega = matched_hopf(at, error, residual, hopf)
         limit = max(threshold, fraction * state.largest)

@@ -96,6 +96,8 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
                                  bounds={"Omega": tuple(bounds)}, uz=uz or {}, stop=stop or {},
                                  settings=settings or QO_SETTINGS)
     end = collapse_of(branch)
-    if end is not None:
+    if end is None:
+        log.warning("run %s: the cycles do not end on a collapse onto a fixed point (%s)", name, branch.message)
+    else:
         (log.info if end.hopf is not None else log.warning)("run %s: %s", name, end.describe())
     return branch
