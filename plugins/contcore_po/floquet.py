@@ -26,9 +26,11 @@ orthonormal basis ``[q_i, Z_i]`` with ``q_i = f(x_i) / |f(x_i)|`` and keeping th
 of the quotient by the flow direction (the last ``dim - 1`` rows after a Householder
 reflection that makes the flow column of ``Phi_i``'s pencil upper triangular).  This stays
 well conditioned at a fold of cycles, where the multiplier 1 becomes double with a Jordan
-block.  The accuracy indicator of the trivial multiplier is AUTO's: the distance from 1 of
+block.  The accuracy indicator of the trivial multiplier is AUTO's, the distance from 1 of
 the multiplier closest to 1 of the chain without deflation, from its pencil (so that it does
-not grow with the other multipliers as ``|M q - q|`` does).  Only the multipliers of that
+not grow with the other multipliers as ``|M q - q|`` does), or where smaller the error of the
+pair of multipliers nearest 1, which stays first order at a fold's Jordan block
+(:func:`trivial_multiplier_error`).  Only the multipliers of that
 pencil near 1 are used (here and in :func:`_near_one_from_chain`): on wide spectra its large
 and small generalized eigenvalues lose their relative accuracy, or over- and underflow,
 while those near 1 stay accurate, to about 1e-10 at 1e-7 from 1 and 1e-5 at 0.2 from 1
