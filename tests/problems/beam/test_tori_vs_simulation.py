@@ -73,6 +73,7 @@ def test_frc_qo_from_hb1_ends_at_hb2(qo):
     end = collapse_of(branch)
     assert branch.special_points[-1].kind == "EP"
     assert end.hopf == hb2.label
+    # measured 4.3e-9 (error estimate 3.4e-7, fit residual 4.6e-10), extrapolated over 5.1e-5
     assert end.omega == pytest.approx(hb2.params["Omega"], abs=1e-6)
 
 
