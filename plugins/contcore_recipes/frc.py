@@ -95,9 +95,7 @@ def frc_qo(study: Study, rom, po_run: str, hb: int = 0, omega_range=None, name: 
                                  options={"field": field, "amplitude": amplitude, "ntst": ntst},
                                  bounds={"Omega": tuple(bounds)}, uz=uz or {}, stop=stop or {},
                                  settings=settings or QO_SETTINGS)
-    end = collapse_of(branch)
-    if end is None:
-        log.warning("run %s: the cycles do not end on a collapse onto a fixed point (%s)", name, branch.message)
-    else:
+    end = collapse_of(branch)  # None where the run ended otherwise (bound, step count): its message says how
+    if end is not None:
         (log.info if end.hopf is not None else log.warning)("run %s: %s", name, end.describe())
     return branch
