@@ -34,6 +34,14 @@ Two-dof rows (``--problem two-dof``, all computed):
   in between, and why each direction ended; a pair of such points joined by an eps extremum or
   a cusp between 0.01 and the level is born (or dies) there, so no curve from eps = 0.01 can
   reach it inside that band;
+* ``upper`` (with ``qo``): every PD / SN point of a level's FRC-QO (the levels other than
+  0.01) continued upward, over eps from just below the level to the top of ``--curve-eps``
+  (the paper's 0.03): the crossings of the level that are not points of the branch from HB1
+  (more than 1e-4 from each of its points of that kind) are folds / PDs of other families that
+  the paper's curves, run to its eps = 0.03, cross and count: the paper's count at the level
+  is the branch points that the ``curves`` row's curves reach plus the off-branch crossings
+  of the arms above those points (its eps = 0.0135 SN: 20 + 2, ``docs/fidelity.md``); also
+  the arms' EX / CPC points and why each ended;
 * ``cascade``: the two PDs of the period-2 branch from the FRC-QO's PD nearest Omega = 1.0005
   (paper: about 1.0025 and 1.003);
 * ``mle``: the maximum Lyapunov exponent at Omega = 1.0027, eps = 0.01 (paper 0.001), from the
@@ -188,6 +196,10 @@ def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0, curve_
                                                curve_settings)
         if "unreached" in rows:
             out["unreached"] = _unreached(rom, qo_runs, cuts, curve_settings)
+    if "upper" in rows and problem == "two-dof":
+        if not qo_runs:
+            raise SystemExit("the upper row starts from the qo row's FRC-QOs: pass --rows qo upper")
+        out["upper"] = _upper_arms(rom, qo_runs, [e for e in qo_eps if e != 0.01], curve_eps, curve_settings)
     if "mle" in rows and problem != "two-dof":
         out["mle"] = _mle(problem, rom)
     if "sb" in rows and problem == "beam":
@@ -297,6 +309,48 @@ def _unreached(rom, qo_runs, cuts, settings=None):
     return out
 
 
+def _upper_arms(rom, qo_runs, levels, eps_range, settings=None):
+    """``{f"{kind} at {level}": [record]}``: where the arms above each point of a level's FRC-QO go.
+
+    Each PD / SN point of the level's FRC-QO (``qo_runs``) is continued over eps in
+    ``(level - 1e-4, eps_range[1])``: the arm below stops at once, the one above runs to the
+    top or turns in eps and comes back through the level; an arm that comes back is resumed
+    from its end below the level down to ``eps_range[0]`` (it may turn and cross the level
+    again).  A record is ``(label, Omega, [Omega of its crossings of the level more than 1e-4
+    from every point of that kind of the FRC-QO], [(kind, Omega, eps)] of its EX / CPC points,
+    end messages)``.
+    """
+    from contcore_recipes.curves import bifurcation_curves, level_crossings
+    out = {}
+    for level in levels:
+        study, _, first = qo_runs[level]
+        for kind in ("PD", "SN"):
+            points = [p for p in first if p.kind == kind]
+            if not points:
+                out[f"{kind} at {level:g}"] = []
+                continue
+            omegas = np.array([p.params["Omega"] for p in points])
+            names = bifurcation_curves(study, rom, "frc_qo", kind, labels=[p.label for p in points],
+                                       eps_range=(level - 1e-4, eps_range[1]), settings=settings, outputs=(),
+                                       prefix=f"upper_{kind.lower()}_{level:g}_")
+            records = []
+            for point, name in zip(points, names):
+                pieces = [study.load(name)]
+                eps, direction = pieces[0].column("eps"), pieces[0].column("direction")
+                for end in pieces[0].special("EP"):
+                    arm = direction == direction[end.index]
+                    if end.params["eps"] < level and eps[arm].max() > level + 1e-4:  # went up and came back
+                        bounds = {**study.manifest(name)["settings"]["bounds"], "eps": tuple(eps_range)}
+                        pieces.append(study.resume(name, end.label, new_name=f"{name}_on", bounds=bounds))
+                cut = distinct(np.concatenate([level_crossings(c, level) for c in pieces]), tol=1e-5)
+                off = [float(w) for w in cut if np.min(np.abs(omegas - w)) > 1e-4]
+                marks = [(p.kind, p.params["Omega"], p.params["eps"]) for c in pieces for p in c.special_points
+                         if p.kind in ("EX", "CPC")]
+                records.append((point.label, point.params["Omega"], off, marks, "; ".join(c.message for c in pieces)))
+            out[f"{kind} at {level:g}"] = records
+    return out
+
+
 def _isola_merges(rom):
     """``({"SBA": [(Omega, eps)], "SBB": [...]}, extrema)`` of the beam's isola fold curves.
 
@@ -342,6 +396,13 @@ def _fmt(value):
     if isinstance(value, dict) and all(isinstance(v, list) and v and len(v[0]) == 4 for v in value.values()):
         return "; ".join(f"{kind} at {lev:g}: {n} crossings, {on} on the FRC-QO (of its {m})"
                          for kind, found in value.items() for lev, n, on, m in found)
+    if (isinstance(value, dict) and any(value.values())
+            and all(isinstance(v, list) and (not v or len(v[0]) == 5) for v in value.values())):
+        return "; ".join(
+            f"{where}: " + str(sum(len(off) for _, _, off, _, _ in found)) + " off-branch crossings ("
+            + (", ".join(f"{label} ({w:.6f}) -> " + ", ".join(f"{x:.6f}" for x in off)
+                         for label, w, off, _, _ in found if off) or "none") + ")"
+            for where, found in value.items())
     if isinstance(value, dict) and all(isinstance(v, list) and (not v or len(v[0]) == 6) for v in value.values()):
         return "; ".join(
             f"{where}: " + (", ".join(
@@ -399,7 +460,7 @@ def main(argv=None):
                     _dump(args.json, results, {}, timing)
     full = full_rows(args.problem) if args.full else {}
     columns = list(results)
-    quantities = [q for q in ("hb", "sn", "qo", "turning_points", "curves", "unreached", "Omega_homo", "eps_crit", "cascade", "mle", "sb")
+    quantities = [q for q in ("hb", "sn", "qo", "turning_points", "curves", "unreached", "upper", "Omega_homo", "eps_crit", "cascade", "mle", "sb")
                   if any(q in r for r in results.values())]
     print("| quantity | paper | full system | " + " | ".join(columns) + " |")
     print("|---" * (len(columns) + 3) + "|")
