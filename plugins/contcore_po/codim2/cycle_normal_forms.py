@@ -64,6 +64,23 @@ def _eigenpair(a: np.ndarray, target: complex):
     return lam[k], q, p / np.conj(scale)
 
 
+def _solve_off_resonance(a: np.ndarray, shift: complex, rhs: np.ndarray, point: str) -> np.ndarray:
+    """``(shift I - a)^{-1} rhs``, the centre-manifold correction of a normal form.
+
+    ``shift`` is ``1`` (the quadratic correction ``h``) or ``e^{2 i theta}`` (``h20``); the
+    matrix is singular where ``shift`` is itself a multiplier, i.e. at the codimension-two
+    point ``point`` (fold-flip, fold-Neimark-Sacker, the 1:2 resonance), where the
+    codimension-one coefficient does not exist.  Raises :class:`ProblemSpecError` there.
+    """
+    try:
+        return np.linalg.solve(shift * np.eye(a.shape[0]) - a, rhs)
+    except np.linalg.LinAlgError as err:
+        raise ProblemSpecError(
+            f"the Poincaré map has the multiplier {complex(shift):.6g} as well: the cycle is at a "
+            f"{point} point, where this normal-form coefficient does not exist; continue past it "
+            "or start the curve elsewhere") from err
+
+
 def fold_coefficient(jets: PoincareMap, orientation: np.ndarray | None = None) -> float:
     """``b`` of the fold of cycles (multiplier ``+1``).
 
@@ -83,7 +100,7 @@ def flip_coefficient(jets: PoincareMap) -> float:
     _, q, p = _eigenpair(a, -1.0)
     q, p = np.real(q), np.real(p)
     _, bqq, cqqq = jets.jets(q, order=3)
-    h = np.linalg.solve(np.eye(a.shape[0]) - a, bqq)
+    h = _solve_off_resonance(a, 1.0, bqq, "fold-flip")
     return float(p @ cqqq / 6.0 + 0.5 * p @ np.real(jets.second(q, h)))
 
 
@@ -110,9 +127,8 @@ def neimark_sacker_coefficient(jets: PoincareMap, theta: float | None = None) ->
     cqqq_bar = d3[:, 0] + c_abb + 1j * (c_aab + d3[:, 1])
     b_ab = (d2[:, 2] - d2[:, 3]) / 4.0
     bqq, bqq_bar = d2[:, 0] - d2[:, 1] + 2j * b_ab, d2[:, 0] + d2[:, 1]
-    eye = np.eye(a.shape[0])
-    h11 = np.linalg.solve(eye - a, bqq_bar)
-    h20 = np.linalg.solve(np.exp(2j * theta) * eye - a, bqq)
+    h11 = _solve_off_resonance(a, 1.0, bqq_bar, "fold-Neimark-Sacker")
+    h20 = _solve_off_resonance(a, np.exp(2j * theta), bqq, "strong-resonance")
     bq_h11, bqbar_h20 = jets.second_many([(q, h11), (np.conj(q), h20)])
     total = np.vdot(p, cqqq_bar) + 2.0 * np.vdot(p, bq_h11) + np.vdot(p, bqbar_h20)
     return float(0.5 * np.real(np.exp(-1j * theta) * total))

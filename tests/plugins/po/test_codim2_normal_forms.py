@@ -11,6 +11,7 @@ import pytest
 from numpy.polynomial import polynomial as poly
 from scipy.integrate import solve_ivp
 
+from contcore.errors import ProblemSpecError
 from contcore_po.collocation.mesh import Mesh
 from contcore_po.collocation.segment import CollocationSegment
 from contcore_po.codim2.cycle_normal_forms import (flip_coefficient, fold_coefficient,
@@ -95,3 +96,18 @@ def test_flip_coefficient_is_invariant_under_a_change_of_coordinates():
 def test_neimark_sacker_coefficient_is_invariant_under_a_change_of_coordinates():
     ns = neimark_sacker_coefficient(_jets_at(transformed(ROTATING), 1.0, 2 * np.pi, [0.0, 0.5], ntst=12))
     assert ns == pytest.approx(4 * np.pi * 0.5, rel=1e-5)
+
+
+class _FoldFlipMap:
+    """A Poincaré map with the multipliers -1 and +1: a fold-flip point."""
+
+    def linear(self):
+        return np.diag([-1.0, 1.0])
+
+    def jets(self, q, order):
+        return q, np.array([0.0, 1.0]), np.array([1.0, 0.0])
+
+
+def test_flip_coefficient_at_a_fold_flip_point_raises_a_named_error():
+    with pytest.raises(ProblemSpecError, match="fold-flip"):
+        flip_coefficient(_FoldFlipMap())
