@@ -1,6 +1,8 @@
 """The shell's full-system FRC-PO over [144, 153] by harmonic balance (Hill stability).
 
-``contcore_hb.frc_po_hb`` on the 1320-DOF shell from 144 upwards with ``H`` harmonics
+``contcore_shell.hb_frc.frc_po_balance`` (the shell's ``frc-po-full --set method=hb``:
+``contcore_hb.frc_po_hb`` in the shell's setting) on the 1320-DOF shell from 144 upwards with
+``H`` harmonics
 (alias-free ``N = 4 H + 1`` samples for the cubic force) and the linear algebra ``solver``:
 
 * ``factorised`` (default for this size): one sparse LU of ``Q(sigma)`` per orbit in the
@@ -31,18 +33,9 @@ import sys  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
 
-import attrs  # noqa: E402
-
-from contcore import Settings, Study  # noqa: E402
-from contcore_hb import frc_po_hb  # noqa: E402
-from contcore_hb.frc import default_length  # noqa: E402
+from contcore import Study  # noqa: E402
+from contcore_shell.hb_frc import frc_po_balance  # noqa: E402
 from contcore_shell.shell_model import shell  # noqa: E402
-
-#: Larger steps than frc_po_hb's default, and ``L`` 4x its default (the peak is two decades above
-#: the response at the window's ends); 8 Hill exponents near the axis (modes 1 and 2 and their
-#: nearest neighbours).
-SETTINGS = Settings(h0=0.05, hmin=1e-6, hmax=1.0, max_steps=600, newton_tol=1e-8, krylov_rtol=1e-8,
-                    max_krylov=100)
 
 
 def main(harmonics: int = 3, max_steps: int = 600, solver: str = "factorised", hmax: float = 1.0,
@@ -64,9 +57,8 @@ def main(harmonics: int = 3, max_steps: int = 600, solver: str = "factorised", h
     # a kept study is written every 10 points, so that a run cut short keeps its points
     with (contextlib.nullcontext(folder) if folder else tempfile.TemporaryDirectory()) as where:
         study = Study(where, save_every=10 if folder else 10_000, progress=progress)
-        length = 4 * default_length(system, (144.0, 153.0), system.eps)
-        runs = frc_po_hb(study, system, (144.0, 153.0), harmonics=harmonics, ends=("lo",), length=length,
-                         n_eigs=8, solver=solver, settings=attrs.evolve(SETTINGS, max_steps=max_steps, hmax=hmax))
+        runs = frc_po_balance(study, system, (144.0, 153.0), harmonics=harmonics, max_steps=max_steps,
+                              hmax=hmax, solver=solver)
         branch = study.load(runs[0])
         print(f"H = {harmonics}, {solver}: {branch.n_points} points in {time.perf_counter() - wall0:.0f} s wall, "
               f"{time.process_time() - cpu0:.0f} s CPU; {branch.status}: {branch.message}")

@@ -5,8 +5,9 @@ ep_z1_z2; its SN and HB points filled blue). Markers: periodic orbits of the 132
 circles stable, squares unstable, with their SN (down triangles) and NS (up triangles) at the
 positions the runs stored, from two independent methods:
 
-* harmonic balance (green; ``contcore_hb.frc_po_hb``, H harmonics, stability by Hill's method),
-  e.g. ``nice python benchmarks/bench_shell_hb.py 3 600 factorised 1.0 STUDY`` (about 10 minutes);
+* harmonic balance (green; ``contcore_shell.hb_frc.frc_po_balance``, H harmonics, stability by
+  Hill's method), e.g. ``contcore run shell frc-po-full --set method=hb --out STUDY`` (about 10
+  minutes; the same as ``nice python benchmarks/bench_shell_hb.py 3 600 factorised 1.0 STUDY``);
 * Newmark shooting (black, the paper's reference; ``contcore_shell.full_frc.frc_po_shooting``,
   N steps per period, the dominant Floquet multipliers by ARPACK with a residual bound each),
   e.g. ``contcore run shell frc-po-full --out STUDY``.
@@ -41,13 +42,12 @@ import numpy as np
 from contcore.errors import ProblemSpecError, StorageError
 from contcore.plotting import plot_branch, save_figure
 from contcore.study import Study
-from contcore_hb import frc_po_hb
-from contcore_hb.frc import HB_SETTINGS, default_length
 from contcore_recipes.figures import fresh_study
 from contcore_recipes.frc import PO_SETTINGS, frc_po
 from contcore_recipes.full_system import frc_gap
 from contcore_shell import shell
 from contcore_shell.full_frc import SHOOTING_SETTINGS, frc_po_shooting
+from contcore_shell.hb_frc import frc_po_balance
 from contcore_ssm import reduce
 
 log = logging.getLogger("fig_verify_PO_z1z2")
@@ -257,11 +257,9 @@ def compute(out_dir, quick: bool = False, methods=("shooting",), harmonics: int 
             settings = attrs.evolve(SHOOTING_SETTINGS, max_steps=2) if quick else SHOOTING_SETTINGS
             (runs[method],) = frc_po_shooting(study, system, window, steps_per_period=200, settings=settings)
         else:
-            settings = attrs.evolve(HB_SETTINGS, h0=0.05, hmax=1.0, max_steps=2 if quick else 600)
-            # the peak is two decades above the response at 144: L = 4 x the default keeps the steps long
-            length = 4 * default_length(system, window, system.eps)
-            (runs[method],) = frc_po_hb(study, system, window, harmonics=harmonics, n_eigs=8, length=length,
-                                        settings=settings, ends=("lo",))
+            # the shell's own setting, that of `contcore run shell frc-po-full --set method=hb`
+            (runs[method],) = frc_po_balance(study, system, window, harmonics=harmonics,
+                                             max_steps=2 if quick else None)
         seconds[method] = time.perf_counter() - started
     result = figure(out, study.folder / "frc_po", dofs=system.n,
                     **{m: study.folder / r for m, r in runs.items()})

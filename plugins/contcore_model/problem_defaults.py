@@ -49,6 +49,13 @@ class ProblemDefaults:
         :class:`~contcore.rebuild.RebuildSpec` that re-creates ``system``: set it on the
         problems (their rebuild spec) so that every run can be resumed from a label;
         ``max_steps`` (``None``: the method's own) bounds the steps of each run.
+    full_hb : callable or None
+        ``full_hb(study, system, omega_range, *, source, harmonics, max_steps) -> run names``:
+        the full system's periodic orbits by harmonic balance (``frc-po-full`` and ``validate``
+        with ``method=hb``) in the problem's own setting: its number of harmonics when
+        ``harmonics`` is ``None``, its steps, ends of the window and linear algebra (``None``:
+        :func:`contcore_hb.frc_po_hb` with its defaults, both ends and ``H = 7``, which suits
+        small models).
     gauge : str
         Default parametrisation gauge of the SSM: ``"ssmtool"`` (the paper's) or ``"normal-form"``.
     at : float or tuple of float
@@ -69,6 +76,7 @@ class ProblemDefaults:
     omega_range: tuple = (0.7, 1.1)
     outputs: tuple = ()
     full_frc: Callable | None = None
+    full_hb: Callable | None = None
     gauge: str = "ssmtool"
     at: tuple = field(default=(), converter=_omega_values)
     per_analysis: dict = field(factory=dict)

@@ -222,8 +222,8 @@ _QO_STEPS = Option(name="qo_steps", kind="int", default=QO_MAX_STEPS, minimum=1,
 _METHOD = Option(name="method", kind="str",
                  help="full-system FRC-PO method: hb for harmonic balance (default: forced collocation, "
                       "or the problem's own method, e.g. shooting for the shell)")
-_HARMONICS = Option(name="harmonics", kind="int", default=7, minimum=1, maximum=200,
-                    help="harmonics of method=hb")
+_HARMONICS = Option(name="harmonics", kind="int", minimum=1, maximum=200,
+                    help="harmonics of method=hb (default: the problem's own, e.g. 3 for the shell; else 7)")
 _FULL_STEPS = Option(name="full_steps", kind="int", minimum=1,
                      help="maximum steps of each full-system FRC-PO run (default: that of its method)")
 _STEPS = {n: Option(name="steps", kind="int", default=n, minimum=1, help="maximum steps per direction")

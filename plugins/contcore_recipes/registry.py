@@ -259,10 +259,15 @@ def run_attractors(defaults: ProblemDefaults, study: Study, **settings) -> list:
 
 def _full_method(defaults: ProblemDefaults, settings: dict, params: dict) -> Callable:
     """``full(study, system, omega_range) -> runs``: ``method=hb`` (harmonic balance with
-    ``harmonics`` harmonics) or the default, the problem's own method or forced collocation."""
+    ``harmonics`` harmonics, in the problem's own setting ``ProblemDefaults.full_hb`` where it
+    has one) or the default, the problem's own method or forced collocation."""
     method = settings.get("method", "default")
     source = full_system_spec(defaults.problem, {**defaults.parameters, **params})
     steps = recipe_option(settings, "full_steps", None, int)
+    if method == "hb" and defaults.full_hb is not None:
+        harmonics = recipe_option(settings, "harmonics", None, int)
+        return lambda study, system, omega: defaults.full_hb(study, system, omega, source=source,
+                                                             harmonics=harmonics, max_steps=steps)
     if method == "hb":
         harmonics = recipe_option(settings, "harmonics", 7, int)
         hb = HB_SETTINGS if steps is None else attrs.evolve(HB_SETTINGS, max_steps=steps)

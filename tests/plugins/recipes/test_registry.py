@@ -60,6 +60,22 @@ def test_full_system_recipe_uses_the_problems_own_method(tmp_path):
                                                     "kwargs": {"problem": "two-dof", "parameters": {"eps": 0.01}}})]
 
 
+@pytest.mark.parametrize(("settings", "harmonics"), [({}, None), ({"harmonics": "5"}, 5)])
+def test_harmonic_balance_recipe_uses_the_problems_own_setting(tmp_path, settings, harmonics):
+    calls = []
+
+    def balance(study, system, omega_range, *, source, harmonics, max_steps):
+        calls.append((omega_range, harmonics, max_steps, source.as_json()["name"]))
+        return ["by_balance"]
+
+    defaults = ProblemDefaults(problem="two-dof", build=two_dof, parameters={"eps": 0.01},
+                               outputs=("x1", "x2"), full_hb=balance)
+    entry = {e.name: e for e in recipe_entries(defaults)}["frc-po-full"]
+    assert entry.run(Study(tmp_path), Omega=(1.0, 1.1), method="hb", **settings) == ["by_balance"]
+    # the problem's own H unless the user gives one
+    assert calls == [((1.0, 1.1), harmonics, None, "recipes.full-system")]
+
+
 class _Reduced(Exception):
     """Raised by the spy once ``reduce`` was called (nothing after it matters here)."""
 
