@@ -39,30 +39,39 @@ def interval_inverses(state_blocks: np.ndarray, dim: int) -> np.ndarray:
     return np.linalg.inv(state_blocks[:, :, dim:])
 
 
-# equations eliminated together by one level of the reduction: a level removes the
-# GROUP - 1 points inside every group of GROUP consecutive equations, so about log_GROUP K
-# levels remain (each a fixed number of stacked calls); the QR of a group costs
-# O((GROUP d)^3), which for GROUP = 4 is still below the call overhead at d <= 4
-GROUP = 4
+# largest number of rows of one group's QR.  A level of ``k`` equations takes groups of about
+# ``sqrt(k)`` equations (at most GROUP_ROWS / d of them), all ``k`` in one group where ``k d``
+# fits, so the full reduction of a chain of collocation (``ntst`` up to about 500) takes two or
+# three levels.  A level costs a fixed number of stacked numpy calls (their overhead, about
+# 0.1 ms a level, is above the flops of groups this small); a group ``O((g d)^3)`` flops
+GROUP_ROWS = 48
 
 
-def _groups(k: int):
-    """``(g, groups, used)`` of a level of ``k`` equations: groups of ``g`` equations (all
-    ``k`` in one where ``k < GROUP``), ``used = g groups``; the last ``k - used`` wait."""
-    g = GROUP if k >= GROUP else k
-    return g, k // g, (k // g) * g
+def _group_size(k: int, d: int, rows: int, m: int) -> int:
+    """Equations per group of a level of ``k`` equations of ``d`` rows with ``m`` border rows.
+
+    ``rows = 0`` (reduction to one equation): about ``sqrt(k)``, all ``k`` where ``k d`` is at
+    most :data:`GROUP_ROWS`.  ``rows > 0`` (reduction to a system of at most ``rows`` rows):
+    the smallest group that brings the ``k / g`` new equations (plus those that wait) within
+    ``rows``, as small groups cost fewer flops.  Always ``2 <= g <= max(2, GROUP_ROWS / d)``.
+    """
+    largest = max(2, GROUP_ROWS // d)
+    if rows == 0:
+        return k if k * d <= GROUP_ROWS else max(2, min(largest, int(np.ceil(np.sqrt(k)))))
+    for g in range(2, min(largest, k) + 1):
+        if (k // g + k % g) * d + m <= rows:
+            return g
+    return min(largest, k)
 
 
-def _group_columns(a: np.ndarray, b: np.ndarray, g: int, groups: int) -> np.ndarray:
-    """The point columns of every group's ``g d`` rows, interior points first, then the
-    group's first and last point: ``(groups, g d, (g + 1) d)``."""
+def _group_points(a: np.ndarray, b: np.ndarray, g: int, groups: int) -> np.ndarray:
+    """Every group's ``g d`` rows on its ``g + 1`` points in order: ``(groups, g d, (g + 1) d)``."""
     d = a.shape[1]
     points = np.zeros((groups, g, d, g + 1, d))
     e = np.arange(g)
     points[:, e, :, e, :] = np.swapaxes(a[: g * groups].reshape(groups, g, d, d), 0, 1)
     points[:, e, :, e + 1, :] = np.swapaxes(b[: g * groups].reshape(groups, g, d, d), 0, 1)
-    points = points.reshape(groups, g * d, (g + 1) * d)
-    return np.concatenate([points[:, :, d : g * d], points[:, :, :d], points[:, :, g * d :]], axis=2)
+    return points.reshape(groups, g * d, (g + 1) * d)
 
 
 @frozen(eq=False)
@@ -72,47 +81,51 @@ class ChainReduction:
     The chain has ``K`` equations of ``d`` rows between ``K + 1`` points ``y_k`` (each of
     size ``d``), couples to ``n_F`` free unknowns ``t``, and ``m`` border rows
     ``sum_k W_k y_k + V t = r`` read every point.  One level takes the equations in groups of
-    ``g`` (:data:`GROUP`; the last ``K mod g`` wait for the next level) and removes the
+    ``g`` (:func:`_group_size`; the last ``K mod g`` wait for the next level) and removes the
     ``g - 1`` points inside each with a complete QR factorisation of their columns,
-    ``C_I = Q [R_1; 0]`` (``g d x (g - 1) d``): the first ``(g - 1) d`` rows of ``Q^T`` (pivot
-    rows) give the interior points in terms of the group's end points and ``t``, the last
-    ``d`` a new equation between the end points; the border rows lose their interior
-    coefficients by the pivot rows.  After about ``log_g K`` levels one equation between
-    ``y_0`` and ``y_K`` remains.  Every operation is orthogonal or a back substitution with
-    ``R_1``, which keeps the reduction stable for chains with exponentially growing and
-    decaying solutions, unlike forward substitution (shooting).  A level is a fixed number
-    of stacked ``numpy`` calls: all coefficients of a group are transformed by one product
-    with ``Q^T``, its right-hand sides by one matrix-vector product, and its back
-    substitution is one more (``R_1^{-1}`` is applied to the pivot rows' coefficients once,
-    in :meth:`reduce`).
+    ``C_I = Q [R_1; 0]`` (``g d x (g - 1) d``): the first ``(g - 1) d`` rows of ``Q^T``, solved
+    with ``R_1`` (the rows of ``R_1^{-1} Q_1^T``), give the interior points in terms of the
+    group's end points and ``t``, the last ``d`` rows (``Q_2^T``) a new equation between the end
+    points; the border rows lose their interior coefficients by the pivot rows.  Levels follow
+    until one equation between ``y_0`` and ``y_K`` remains, or (``rows > 0``) until the
+    remaining ``K'`` equations and the borders, ``K' d + m`` rows, are at most ``rows``: that
+    system is small enough for one dense factorisation (:meth:`system`).  Every operation is
+    orthogonal or a back substitution with ``R_1``, which keeps the reduction stable for chains
+    with exponentially growing and decaying solutions, unlike forward substitution (shooting).
+    A level is a fixed number of stacked ``numpy`` calls: the groups' transforms
+    ``[R_1^{-1} Q_1^T; Q_2^T]`` are formed once, and all coefficients of a group (and, in
+    :meth:`forward`, its right-hand sides) pass through its transform in one product.
 
     Attributes
     ----------
     levels : tuple
-        Per level: ``(qt, r1_inv, g_mat, w_int, g, used)`` of its groups: ``Q^T``
-        ``(G, g d, g d)``, ``R_1^{-1}`` ``(G, (g - 1) d, (g - 1) d)``, ``g_mat = R_1^{-1}
-        [L, R, T]`` ``(G, (g - 1) d, 2d + n_F)`` (the pivot rows' coefficients on the group's
-        first and last point and on ``t``), the border coefficients on the removed points
-        ``(m, G (g - 1) d)``, the group size and the number of equations in groups.
-    a, b, t : arrays
-        The last equation ``a y_0 + b y_K + t t = z`` (``(d, d)``, ``(d, d)``, ``(d, n_F)``).
-    w0, wk, v : arrays
-        The border rows' coefficients on ``y_0``, ``y_K`` and ``t`` after the reduction.
+        Per level: ``(transform, g_mat, w_int, g, used)`` of its groups: the transform
+        ``[R_1^{-1} Q_1^T; Q_2^T]`` ``(G, g d, g d)`` (its determinant has the sign of
+        ``det Q det R_1``), ``g_mat = R_1^{-1} Q_1^T [L, R, T]`` ``(G, (g - 1) d, 2d + n_F)`` (the
+        pivot rows' coefficients on the group's first and last point and on ``t``), the border
+        coefficients on the removed points ``(m, G (g - 1) d)``, the group size and the number
+        of equations in groups.
+    chain_a, chain_b, chain_t : arrays
+        The remaining equations ``a_j y'_j + b_j y'_{j+1} + t_j t = z'_j``, ``(K', d, d)``,
+        ``(K', d, d)``, ``(K', d, n_F)``, between the kept points ``y'_0 = y_0, ..., y'_{K'} = y_K``.
+    borders, v : arrays
+        The border rows' coefficients on the kept points, ``(K' + 1, m, d)``, and on ``t``.
     """
 
     levels: tuple
-    a: np.ndarray
-    b: np.ndarray
-    t: np.ndarray
-    w0: np.ndarray
-    wk: np.ndarray
+    chain_a: np.ndarray
+    chain_b: np.ndarray
+    chain_t: np.ndarray
+    borders: np.ndarray
     v: np.ndarray
 
     @classmethod
-    def reduce(cls, a, b, t=None, w=None, v=None) -> "ChainReduction":
+    def reduce(cls, a, b, t=None, w=None, v=None, rows: int = 0) -> "ChainReduction":
         """Reduce the chain ``a, b: (K, d, d)``, ``t: (K, d, n_F)``, borders ``w: (m, K + 1, d)``, ``v: (m, n_F)``.
 
-        Raises ``numpy.linalg.LinAlgError`` when a pivot block ``R_1`` is singular.
+        ``rows = 0``: down to one equation; ``rows > 0``: until the remaining system has at
+        most ``rows`` rows (or one equation is left).  Raises ``numpy.linalg.LinAlgError`` when
+        a pivot block ``R_1`` is singular.
         """
         k, d = a.shape[0], a.shape[1]
         t = np.zeros((k, d, 0)) if t is None else t
@@ -121,52 +134,106 @@ class ChainReduction:
         v = np.zeros((w.shape[1], t.shape[2])) if v is None else v
         m, n_f = w.shape[1], t.shape[2]
         levels = []
-        while a.shape[0] > 1:
-            g, groups, used = _groups(a.shape[0])
-            n_i = (g - 1) * d
-            block = np.concatenate([_group_columns(a, b, g, groups), t[:used].reshape(groups, g * d, n_f)], axis=2)
-            q, r = np.linalg.qr(block[:, :, :n_i], mode="complete")
+        while a.shape[0] > 1 and (rows == 0 or a.shape[0] * d + m > rows):
+            k = a.shape[0]
+            g = _group_size(k, d, rows, m)
+            groups, n_i = k // g, (g - 1) * d
+            used = groups * g
+            points = _group_points(a, b, g, groups)
+            q, r = np.linalg.qr(points[:, :, d : g * d], mode="complete")
             qt = np.swapaxes(q, 1, 2)
-            rest = qt @ block[:, :, n_i:]  # (groups, g d, 2d + n_F): [first, last, t]
-            r1_inv = np.linalg.inv(r[:, :n_i, :])
-            g_mat = r1_inv @ rest[:, :n_i]
+            transform = np.concatenate([np.linalg.inv(r[:, :n_i]) @ qt[:, :n_i], qt[:, n_i:]], axis=1)
+            outer = np.concatenate([points[:, :, :d], points[:, :, g * d :], t[:used].reshape(groups, g * d, n_f)],
+                                   axis=2)
+            coefficients = transform @ outer  # (groups, g d, 2d + n_F): [first, last, t]
+            g_mat = coefficients[:, :n_i]
             # the border coefficients on every group's interior points, (groups, m, (g - 1) d)
             w_int = np.swapaxes(w[:used].reshape(groups, g, m, d)[:, 1:], 1, 2).reshape(groups, m, n_i)
+            update = w_int @ g_mat
             kept = w[0 : used + 1 : g].copy()
-            kept[:groups] -= w_int @ g_mat[:, :, :d]
-            kept[1:] -= w_int @ g_mat[:, :, d : 2 * d]
-            v = v - np.sum(w_int @ g_mat[:, :, 2 * d :], axis=0)
-            levels.append((qt, r1_inv, g_mat, np.swapaxes(w_int, 0, 1).reshape(m, groups * n_i), g, used))
+            kept[:groups] -= update[:, :, :d]
+            kept[1:] -= update[:, :, d : 2 * d]
+            v = v - np.sum(update[:, :, 2 * d :], axis=0)
+            levels.append((transform, g_mat, np.swapaxes(w_int, 0, 1).reshape(m, groups * n_i), g, used))
             # the groups' new equations, then those that wait, on the kept points
-            a = np.concatenate([rest[:, n_i:, :d], a[used:]])
-            b = np.concatenate([rest[:, n_i:, d : 2 * d], b[used:]])
-            t = np.concatenate([rest[:, n_i:, 2 * d :], t[used:]])
+            new = coefficients[:, n_i:]
+            a = np.concatenate([new[:, :, :d], a[used:]])
+            b = np.concatenate([new[:, :, d : 2 * d], b[used:]])
+            t = np.concatenate([new[:, :, 2 * d :], t[used:]])
             w = np.concatenate([kept, w[used + 1 :]])
-        return cls(levels=tuple(levels), a=a[0], b=b[0], t=t[0], w0=w[0], wk=w[-1], v=v)
+        return cls(levels=tuple(levels), chain_a=a, chain_b=b, chain_t=t, borders=w, v=v)
+
+    @property
+    def a(self) -> np.ndarray:
+        """``a`` of the last equation ``a y_0 + b y_K + t t = z`` of a full reduction."""
+        return self._last()[0]
+
+    @property
+    def b(self) -> np.ndarray:
+        """``b`` of the last equation of a full reduction."""
+        return self._last()[1]
+
+    @property
+    def t(self) -> np.ndarray:
+        """``t`` of the last equation of a full reduction."""
+        return self._last()[2]
+
+    @property
+    def w0(self) -> np.ndarray:
+        """The border rows' coefficients on ``y_0`` after the reduction, ``(m, d)``."""
+        return self.borders[0]
+
+    @property
+    def wk(self) -> np.ndarray:
+        """The border rows' coefficients on ``y_K`` after the reduction, ``(m, d)``."""
+        return self.borders[-1]
+
+    def _last(self):
+        if self.chain_a.shape[0] != 1:
+            raise ValueError(f"ChainReduction: {self.chain_a.shape[0]} equations remain, not one; "
+                             "reduce with rows=0 for the last equation")
+        return self.chain_a[0], self.chain_b[0], self.chain_t[0]
+
+    def system(self) -> np.ndarray:
+        """The remaining system, rows (its ``K'`` equations, the ``m`` border rows) and columns
+        (the kept points in order, then ``t``): ``(K' d + m, (K' + 1) d + n_F)``."""
+        a, b, tt = self.chain_a, self.chain_b, self.chain_t
+        k, d, n_f = a.shape[0], a.shape[1], tt.shape[2]
+        m = self.borders.shape[1]
+        out = np.zeros((k * d + m, (k + 1) * d + n_f))
+        points = out[: k * d, : (k + 1) * d].reshape(k, d, k + 1, d)
+        e = np.arange(k)
+        points[e, :, e, :] = a
+        points[e, :, e + 1, :] = b
+        out[: k * d, (k + 1) * d :] = tt.reshape(k * d, n_f)
+        out[k * d :, : (k + 1) * d] = np.swapaxes(self.borders, 0, 1).reshape(m, (k + 1) * d)
+        out[k * d :, (k + 1) * d :] = self.v
+        return out
 
     def forward(self, z: np.ndarray, r: np.ndarray):
         """Right-hand sides ``z: (K, d)`` and ``r: (m,)`` through the reduction.
 
-        Returns ``(z_last, r_reduced, pivots)``: the last equation's and the border rows'
-        right-hand sides and ``R_1^{-1}`` times the pivot rows' right-hand sides of every level.
+        Returns ``(z_rest, r_reduced, pivots)``: the remaining equations' right-hand sides
+        ``(K', d)``, the border rows' and ``R_1^{-1} Q_1^T`` times the right-hand sides of every
+        level's groups.
         """
         d = z.shape[1]
         pivots = []
-        for qt, r1_inv, _, w_int, g, used in self.levels:
-            groups, n_i = qt.shape[0], (g - 1) * d
-            zz = (qt @ z[:used].reshape(groups, g * d, 1))[:, :, 0]
-            pivot = (r1_inv @ zz[:, :n_i, None])[:, :, 0]
+        for transform, _, w_int, g, used in self.levels:
+            groups, n_i = transform.shape[0], (g - 1) * d
+            zz = (transform @ z[:used].reshape(groups, g * d, 1))[:, :, 0]
+            pivot = zz[:, :n_i]
             r = r - w_int @ pivot.ravel()
             pivots.append(pivot)
             z = np.concatenate([zz[:, n_i:], z[used:]])
-        return z[0], r, pivots
+        return z, r, pivots
 
-    def back(self, y0: np.ndarray, yk: np.ndarray, t: np.ndarray, pivots) -> np.ndarray:
-        """All points ``(K + 1, d)`` from the end points, the free unknowns and the pivots."""
-        y = np.stack([y0, yk])
+    def back(self, kept: np.ndarray, t: np.ndarray, pivots) -> np.ndarray:
+        """All points ``(K + 1, d)`` from the kept points ``(K' + 1, d)``, the free unknowns and the pivots."""
+        y = kept
         d = y.shape[1]
-        for (qt, _, g_mat, _, g, used), zp in zip(self.levels[::-1], pivots[::-1]):
-            groups = qt.shape[0]
+        for (transform, g_mat, _, g, used), zp in zip(self.levels[::-1], pivots[::-1]):
+            groups = transform.shape[0]
             known = np.empty((groups, 2 * d + t.size))
             known[:, :d], known[:, d : 2 * d], known[:, 2 * d :] = y[:groups], y[1 : groups + 1], t
             full = np.empty((used + 1 + y.shape[0] - groups - 1, d))
@@ -187,12 +254,14 @@ def end_pencil(a: np.ndarray, b: np.ndarray):
     """
     d = a.shape[1]
     while a.shape[0] > 1:
-        g, groups, used = _groups(a.shape[0])
-        n_i = (g - 1) * d
-        block = _group_columns(a, b, g, groups)
-        q = np.linalg.qr(block[:, :, :n_i], mode="complete")[0]
+        k = a.shape[0]
+        g = _group_size(k, d, 0, 0)
+        groups, n_i = k // g, (g - 1) * d
+        used = groups * g
+        points = _group_points(a, b, g, groups)
+        q = np.linalg.qr(points[:, :, d : g * d], mode="complete")[0]
         # the rows of Q^T that leave the interior points out
-        new = np.swapaxes(q[:, :, n_i:], 1, 2) @ block[:, :, n_i:]
+        new = np.swapaxes(q[:, :, n_i:], 1, 2) @ np.concatenate([points[:, :, :d], points[:, :, g * d :]], axis=2)
         # every row to unit length (an equation may be scaled freely): over many levels the
         # products of wide spectra would overflow
         size = np.linalg.norm(new, axis=2, keepdims=True)

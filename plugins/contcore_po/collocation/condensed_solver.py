@@ -13,12 +13,13 @@ next mesh point from the first mesh point and the parameters,
 so the interior unknowns leave the border rows (``B_I`` times the expression above) and
 what remains is a chain ``-\Phi_i y_i + y_{i+1} + \Psi_i t = z_i`` over the ``ntst + 1``
 mesh points with ``m`` dense border rows.  The chain is reduced by stable block cyclic
-reduction (:class:`~contcore_po.collocation.condensation.ChainReduction`) to one
-``(dim + m) x (2 dim + n_F)`` dense system in ``y_0``, ``y_ntst`` and the ``n_F`` free
-unknowns (``T``, ``p``, the active parameters, any others), factorised by LU with partial
-pivoting.  No sparse matrix is formed: the index maps are computed once per problem and
-``U`` size, and each factorisation is a fixed sequence of stacked dense operations,
-``O(log ntst)`` numpy calls (:data:`~contcore_po.collocation.condensation.GROUP`).
+reduction (:class:`~contcore_po.collocation.condensation.ChainReduction`, one or two levels
+on the usual meshes) until the remaining equations between the kept mesh points and the
+border rows are at most :data:`DENSE_ROWS` rows: a square dense system in the kept points and
+the ``n_F`` free unknowns (``T``, ``p``, the active parameters, any others), factorised by
+Householder QR (backward stable, whatever the growth along the chain).  No sparse matrix is
+formed: the index maps are computed once per problem and ``U`` size, and each factorisation
+is a fixed sequence of stacked dense operations.
 """
 
 from __future__ import annotations
@@ -30,6 +31,11 @@ from contcore.errors import ProblemSpecError
 from contcore.newton import permutation_sign
 from contcore_po.collocation.condensation import ChainReduction, interval_inverses
 from contcore_po.collocation.segment import CollocationSegment
+
+# the chain is reduced until its remaining system (equations between the kept mesh points and
+# the border rows) has at most this many rows, then factorised by one dense QR: a level of
+# stacked calls costs more than the flops of that QR
+DENSE_ROWS = 64
 
 
 class CondensedSolverFactory:
@@ -109,9 +115,9 @@ class CondensedSolverFactory:
         points = self.positions[: self.segment.n_states].reshape(-1, dim)
         pivot_columns = points[(ncol * np.arange(ntst)[:, None] + np.arange(1, ncol + 1)).ravel()].ravel()
         order = np.concatenate([pivot_columns, self.mesh_points[0], free])
-        # the reduction removes ntst - 1 mesh points in all, each contributing (-1)^dim
+        # (-1)^(K d) of the Schur complement's order (the reduction's levels: the solver's)
         structure = permutation_sign(order) * (-1) ** ((int(coll_rows[0]) * coll_rows.size) % 2) \
-            * (-1) ** ((ntst * dim + (ntst - 1) * dim) % 2)
+            * (-1) ** ((ntst * dim) % 2)
         layout = {
             "structure_sign": structure,
             "exterior": exterior,
@@ -168,18 +174,17 @@ class CondensedSolverFactory:
             t = np.zeros((ntst, dim, lay["free"].size))
             t[:, :, lay["tail"]] = first[:, -dim:, dim:]
             chain = ChainReduction.reduce(first[:, -dim:, :dim], np.broadcast_to(np.eye(dim), (ntst, dim, dim)),
-                                          t, b_e[:, lay["mesh"]], b_e[:, lay["free"]])
+                                          t, b_e[:, lay["mesh"]], b_e[:, lay["free"]], rows=DENSE_ROWS)
         except np.linalg.LinAlgError:  # a singular interval or pivot block
             return None
-        last = np.block([[chain.a, chain.b, chain.t], [chain.w0, chain.wk, chain.v]])
-        lu, piv, info = lapack.dgetrf(last)
-        if info != 0 or not np.all(np.isfinite(lu)):
+        qr, tau, _, info = lapack.dgeqrf(chain.system())
+        if info != 0 or not np.all(np.isfinite(qr)) or not np.all(np.diagonal(qr)):
             return None
         pins = PinnedParameters(
             rows=problem.n_equations + np.array([system.names.index(self.parameters[j]) for j in pinned],
                                                 dtype=np.int64),
             columns=lambda: seg.parameter_columns(v, pinned).reshape(seg.n_equations, len(pinned)))
-        return CondensedSolver(lu=(lu, piv), chain=chain, inverse=inverse, first=first[:, :-dim],
+        return CondensedSolver(qr=(qr, tau), chain=chain, inverse=inverse, first=first[:, :-dim],
                                b_i=b_i, coll_rows=coll_rows, layout=lay, interior=self.interior,
                                size=U.size, pinned=pins)
 
@@ -225,32 +230,36 @@ class CondensedSolver:
     its ``(g - 1) d`` pivot rows, whose block is ``R_1``: moving the pivot rows and interior
     columns of the ``G`` groups to the front and Laplace expansion give
     ``det = (-1)^{(g - 1) d G} prod_j det Q_j det R_{1,j}`` times the next level's, down to
-    the last LU.  ``(g - 1) G`` is the number of points the level removes, so the orderings
-    contribute ``(-1)^{(K - 1) d}`` over all levels, whatever the grouping.  All signs of
-    orderings depend only on the layout and are computed once.
+    the remaining system in its natural order (:meth:`ChainReduction.system`), factorised by
+    Householder QR: ``det = (-1)^{#reflectors} prod diag R``.  ``(g - 1) G`` is the number of
+    points the level removes, so the orderings contribute ``(-1)^{(K - K') d}`` over all levels
+    (``K'`` equations remain), whatever the grouping.  The signs of the other orderings depend
+    only on the layout and are computed once.
     """
 
-    def __init__(self, lu, chain, inverse, first, b_i, coll_rows, layout, interior, size, pinned):
-        self.lu, self.chain, self.inverse, self.first, self.b_i = lu, chain, inverse, first, b_i
+    def __init__(self, qr, chain, inverse, first, b_i, coll_rows, layout, interior, size, pinned):
+        self.qr, self.chain, self.inverse, self.first, self.b_i = qr, chain, inverse, first, b_i
         self.coll_rows, self.layout, self.interior, self.size = coll_rows, layout, interior, size
         self.pinned = pinned
 
     def determinant_sign(self) -> int:
         """Sign (+1/-1) of ``det A`` of the factorised bordered matrix (see the class docstring)."""
-        lu, piv = self.lu
-        sign = self.layout["structure_sign"] * int(np.prod(np.sign(np.diag(lu))))
-        sign *= (-1) ** int(np.count_nonzero(piv != np.arange(piv.size)) % 2)
+        qr, tau = self.qr
+        chain = self.chain
+        removed = self.inverse.shape[0] - chain.chain_a.shape[0]
+        sign = self.layout["structure_sign"] * (-1) ** ((removed * chain.chain_a.shape[1]) % 2)
+        # each Householder reflector with tau != 0 has determinant -1
+        sign *= int(np.prod(np.sign(np.diag(qr)))) * (-1) ** int(np.count_nonzero(tau) % 2)
         sign *= int(np.prod(np.linalg.slogdet(self.inverse)[0]))  # sign det C_S = sign det C_S^{-1}
-        for qt, r1_inv, *_ in self.chain.levels:
-            # det Q = +-1; R_1^{-1} is upper triangular with diagonal 1 / diag(R_1)
-            sign *= int(np.prod(np.sign(np.linalg.det(qt)))) * int(np.prod(np.sign(
-                np.diagonal(r1_inv, axis1=1, axis2=2))))
+        for transform, *_ in chain.levels:
+            # the transform [R_1^{-1} Q_1^T; Q_2^T] has the determinant's sign of det Q det R_1
+            sign *= int(np.prod(np.linalg.slogdet(transform)[0]))
         return sign
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
-        """``A^{-1} rhs``: condensation, cyclic reduction, the last LU, back substitution."""
+        """``A^{-1} rhs``: condensation, cyclic reduction, the remaining QR, back substitution."""
         rhs = np.asarray(rhs, dtype=float)
-        lay, dim = self.layout, self.chain.a.shape[0]
+        lay, dim = self.layout, self.chain.chain_a.shape[1]
         r_c = rhs[self.coll_rows]
         correction = self.pinned.correction(rhs)
         if correction is not None:
@@ -259,10 +268,13 @@ class CondensedSolver:
         h_r = (self.inverse @ r_c[:, :, None])[:, :, 0]
         r_b = rhs[lay["border_rows"]] - self.b_i.reshape(self.b_i.shape[0], -1) @ h_r[:, :-dim].ravel()
         z, r_b, pivots = self.chain.forward(h_r[:, -dim:], r_b)
-        ends, _ = lapack.dgetrs(self.lu[0], self.lu[1], np.concatenate([z, r_b]))
-        free = ends[2 * dim :]
+        qr, tau = self.qr
+        c, _, _ = lapack.dormqr("L", "T", qr, tau, np.concatenate([z.ravel(), r_b])[:, None], qr.shape[0])
+        x, _ = lapack.dtrtrs(qr, c)
+        n_kept = (z.shape[0] + 1) * dim
+        free = x[n_kept:, 0]
         y_e = np.empty(lay["exterior"].size)
-        y_e[lay["mesh"]] = self.chain.back(ends[:dim], ends[dim : 2 * dim], free, pivots)
+        y_e[lay["mesh"]] = self.chain.back(x[:n_kept, 0].reshape(-1, dim), free, pivots)
         y_e[lay["free"]] = free
         y = np.empty(self.size)
         y[lay["exterior"]] = y_e

@@ -56,6 +56,7 @@ CASES = [
     (lambda: _vdp_problem(5, 1), ("mu", "T")),  # ncol = 1: no interior unknowns
     (lambda: _forced_problem(16, 4), ("Omega",)),
     (lambda: _extended(12, 4), ("mu", "T", "mean")),
+    (lambda: _vdp_problem(70, 4), ("mu", "T")),  # reduced by levels before the dense QR
 ]
 
 
@@ -85,7 +86,7 @@ def _three_d(ntst, ncol):
 
 
 SIGN_CASES = CASES + [(lambda: _three_d(7, 3), ("mu", "T")), (lambda: _three_d(8, 4), ("mu", "T")),
-                      (lambda: _three_d(5, 1), ("mu", "T"))]
+                      (lambda: _three_d(5, 1), ("mu", "T")), (lambda: _three_d(41, 2), ("mu", "T"))]
 
 
 @pytest.mark.parametrize("case", range(len(SIGN_CASES)))
@@ -125,10 +126,31 @@ def test_chain_reduction_is_stable_where_forward_substitution_is_not():
     chain = ChainReduction.reduce(a, b, w=np.zeros((1, k + 1, d)))
     z_last, _, pivots = chain.forward(z, np.zeros(1))
     # the last equation a y_0 + b y_K = z_last with y_0 + y_K = 1
-    ends = np.linalg.solve(np.array([[chain.a[0, 0], chain.b[0, 0]], [1.0, 1.0]]), [z_last[0], 1.0])
-    y = chain.back(ends[:1], ends[1:], np.zeros(0), pivots)[:, 0]
+    ends = np.linalg.solve(np.array([[chain.a[0, 0], chain.b[0, 0]], [1.0, 1.0]]), [z_last[0, 0], 1.0])
+    y = chain.back(ends.reshape(2, 1), np.zeros(0), pivots)[:, 0]
     residual = np.abs(-3.0 * y[:-1] + y[1:] - z[:, 0])
     assert np.max(residual / (1 + np.abs(y[1:]))) < 1e-12 and abs(y[0] + y[-1] - 1) < 1e-12
+
+
+@pytest.mark.parametrize("rows", [0, 40])
+def test_a_reduced_chain_solves_as_the_assembled_system(rows):
+    """Down to one equation (rows 0) or to a remaining system of at most 40 rows: the points
+    from the remaining system, back substituted, solve the chain with its borders."""
+    rng = np.random.default_rng(3)
+    k, d, n_f = 150, 2, 2
+    m = d + n_f
+    a, b, t = rng.standard_normal((k, d, d)), rng.standard_normal((k, d, d)), rng.standard_normal((k, d, n_f))
+    w, v = rng.standard_normal((m, k + 1, d)), rng.standard_normal((m, n_f))
+    z, r = rng.standard_normal((k, d)), rng.standard_normal(m)
+    chain = ChainReduction.reduce(a, b, t, w, v, rows=rows)
+    assert len(chain.levels) >= 1 and chain.system().shape[0] <= max(rows, d + m)
+    z_rest, r_rest, pivots = chain.forward(z, r)
+    x = np.linalg.solve(chain.system(), np.concatenate([z_rest.ravel(), r_rest]))
+    kept = chain.chain_a.shape[0] + 1
+    y = chain.back(x[: kept * d].reshape(kept, d), x[kept * d :], pivots)
+    chain_residual = (a @ y[:-1, :, None] + b @ y[1:, :, None])[:, :, 0] + t @ x[kept * d :] - z
+    border_residual = np.einsum("mkd,kd->m", w, y) + v @ x[kept * d :] - r
+    assert np.max(np.abs(chain_residual)) < 1e-10 and np.max(np.abs(border_residual)) < 1e-10
 
 
 def test_end_pencil_is_the_last_equation_of_the_chain_reduction():
