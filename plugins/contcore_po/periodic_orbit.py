@@ -598,8 +598,9 @@ def _remesh(spec: OrbitSpec, segment: CollocationSegment, problem: Problem, u: n
     new = adapted_mesh(mesh, x, spec.adaptation)
     if new is None:
         return None
-    x_new = transfer(mesh, new, x)
-    tx_new = transfer(mesh, new, tu[:n].reshape(-1, segment.dim))
+    # the orbit and its tangent in one evaluation of the piecewise polynomials
+    both = transfer(mesh, new, np.concatenate([x, tu[:n].reshape(-1, segment.dim)], axis=1))
+    x_new, tx_new = both[:, : segment.dim], both[:, segment.dim :]
     rest, trest = u[n:], tu[n:]
     period = float(rest[0]) if spec.field.autonomous else 0.0
     p = rest[segment.n_period :]

@@ -42,12 +42,14 @@ class PhaseCondition:
         intervals sharing a base point (``d tau`` and the ``1 / h_i`` of the derivative cancel).
         """
         basis = mesh.basis
-        xi = mesh.interval_states(x_prev)
-        slope = np.einsum("kj,ijd->ikd", basis.derivatives, xi)
-        local = np.einsum("k,kj,ikd->ijd", basis.weights, basis.values, slope)
+        ntst, ncol = mesh.ntst, mesh.ncol
+        slope = basis.derivatives @ mesh.interval_states(x_prev)  # (ntst, ncol, dim)
+        local = (basis.values.T * basis.weights) @ slope  # (ntst, ncol + 1, dim)
         weights = np.zeros_like(x_prev)
-        idx = np.arange(mesh.ntst)[:, None] * mesh.ncol + np.arange(mesh.ncol + 1)[None, :]
-        np.add.at(weights, idx, local)
+        # base points 0 .. ncol - 1 of every interval, then each interval's last point, which
+        # is the next interval's first (two terms: the sum does not depend on their order)
+        weights[:-1].reshape(ntst, ncol, -1)[...] = local[:, :ncol]
+        weights[ncol::ncol] += local[:, ncol]
         weights = weights.ravel()
         return cls(weights, float(weights @ x_prev.ravel()))
 

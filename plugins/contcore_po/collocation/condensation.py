@@ -39,25 +39,29 @@ def interval_inverses(state_blocks: np.ndarray, dim: int) -> np.ndarray:
     return np.linalg.inv(state_blocks[:, :, dim:])
 
 
-# largest number of rows of one group's QR.  A level of ``k`` equations takes groups of about
-# ``sqrt(k)`` equations (at most GROUP_ROWS / d of them), all ``k`` in one group where ``k d``
-# fits, so the full reduction of a chain of collocation (``ntst`` up to about 500) takes two or
-# three levels.  A level costs a fixed number of stacked numpy calls (their overhead, about
-# 0.1 ms a level, is above the flops of groups this small); a group ``O((g d)^3)`` flops
+# equations eliminated together by one level of a full reduction (to one equation, the Floquet
+# pencil's): a level removes the GROUP - 1 points inside every group of GROUP consecutive
+# equations, so about log_GROUP K levels remain (each a fixed number of stacked calls).  The
+# groups stay this small there: on the 1000-period test cycle of ``test_floquet`` (transient
+# growth e^401 along the orbit) the trivial multiplier of the pencil is accurate to 5e-11 with
+# groups of 4 and lost (error 1) with groups of 24 then 8
+GROUP = 4
+# a partial reduction (the linear solver's, ``rows > 0``) takes groups of at most this many
+# rows: its groups are sized to bring the remaining system within ``rows`` rows
 GROUP_ROWS = 48
 
 
 def _group_size(k: int, d: int, rows: int, m: int) -> int:
     """Equations per group of a level of ``k`` equations of ``d`` rows with ``m`` border rows.
 
-    ``rows = 0`` (reduction to one equation): about ``sqrt(k)``, all ``k`` where ``k d`` is at
-    most :data:`GROUP_ROWS`.  ``rows > 0`` (reduction to a system of at most ``rows`` rows):
-    the smallest group that brings the ``k / g`` new equations (plus those that wait) within
-    ``rows``, as small groups cost fewer flops.  Always ``2 <= g <= max(2, GROUP_ROWS / d)``.
+    ``rows = 0`` (reduction to one equation): :data:`GROUP`, all ``k`` where fewer.  ``rows > 0``
+    (reduction to a system of at most ``rows`` rows): the smallest group that brings the
+    ``k / g`` new equations (plus those that wait) within ``rows`` (small groups cost fewer
+    flops), at most :data:`GROUP_ROWS` rows; always ``2 <= g <= k``.
     """
-    largest = max(2, GROUP_ROWS // d)
     if rows == 0:
-        return k if k * d <= GROUP_ROWS else max(2, min(largest, int(np.ceil(np.sqrt(k)))))
+        return GROUP if k >= GROUP else k
+    largest = max(2, GROUP_ROWS // d)
     for g in range(2, min(largest, k) + 1):
         if (k // g + k % g) * d + m <= rows:
             return g
@@ -87,7 +91,8 @@ class ChainReduction:
     with ``R_1`` (the rows of ``R_1^{-1} Q_1^T``), give the interior points in terms of the
     group's end points and ``t``, the last ``d`` rows (``Q_2^T``) a new equation between the end
     points; the border rows lose their interior coefficients by the pivot rows.  Levels follow
-    until one equation between ``y_0`` and ``y_K`` remains, or (``rows > 0``) until the
+    until one equation between ``y_0`` and ``y_K`` remains (about ``log_4 K`` levels), or
+    (``rows > 0``, one or two levels on collocation meshes) until the
     remaining ``K'`` equations and the borders, ``K' d + m`` rows, are at most ``rows``: that
     system is small enough for one dense factorisation (:meth:`system`).  Every operation is
     orthogonal or a back substitution with ``R_1``, which keeps the reduction stable for chains

@@ -83,8 +83,11 @@ def equidistributed_mesh(mesh: Mesh, x: np.ndarray, ntst: int, periodic: bool = 
 
     ``phi`` is floored at 1 % of its mean so that flat stretches still get intervals.
     """
-    m = mesh.ncol
-    phi = derivative_density(mesh, x, periodic) ** (1.0 / (m + 1))
+    return _equidistributed(mesh, derivative_density(mesh, x, periodic) ** (1.0 / (mesh.ncol + 1)), ntst)
+
+
+def _equidistributed(mesh: Mesh, phi: np.ndarray, ntst: int) -> Mesh:
+    """:func:`equidistributed_mesh` from ``phi`` per interval."""
     phi = np.maximum(phi, 1e-2 * max(float(np.mean(phi)), 1e-300))
     cumulative = np.concatenate([[0.0], np.cumsum(phi * mesh.h)])
     targets = np.linspace(0.0, cumulative[-1], ntst + 1)
@@ -97,21 +100,24 @@ def adapted_mesh(mesh: Mesh, x: np.ndarray, settings: MeshAdaptation, periodic: 
     """The new mesh for ``x``, or ``None`` when the current one meets ``settings.tol``.
 
     ``ntst`` changes when the equidistributed prediction needs more intervals than now, or
-    fewer than half of them (hysteresis avoids remeshing back and forth).
+    fewer than half of them (hysteresis avoids remeshing back and forth).  The derivative
+    density is computed once for the error indicators, the prediction and the new mesh.
     """
     m = mesh.ncol
-    err = error_estimate(mesh, x, periodic)
-    phi = derivative_density(mesh, x, periodic) ** (1.0 / (m + 1))
-    total = float(np.sum(phi * mesh.h))
+    h = mesh.h
+    density = derivative_density(mesh, x, periodic)
     scale = mesh.basis.nodal_bound / factorial(m + 1)
+    err = scale * h ** (m + 1) * density
+    phi = density ** (1.0 / (m + 1))
+    total = float(np.sum(phi * h))
     need = int(np.ceil(total * (scale / settings.tol) ** (1.0 / (m + 1))))
     ntst = mesh.ntst
     if need > ntst or need < ntst // 2:
         ntst = need
-    ntst = int(np.clip(ntst, settings.ntst_min, settings.ntst_max))
+    ntst = min(max(ntst, settings.ntst_min), settings.ntst_max)
     if ntst == mesh.ntst and float(np.max(err)) <= settings.tol:
         return None
-    return equidistributed_mesh(mesh, x, ntst, periodic)
+    return _equidistributed(mesh, phi, ntst)
 
 
 def transfer(old: Mesh, new: Mesh, x: np.ndarray) -> np.ndarray:
