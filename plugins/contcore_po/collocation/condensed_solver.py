@@ -83,6 +83,7 @@ class CondensedSolverFactory:
         self.local = np.concatenate(
             [self.mesh_points[:-1], np.broadcast_to(self.tail, (ntst, self.tail.size))], axis=1)
         self._layouts: dict = {}
+        self._system = None
 
     def _layout(self, size: int, n_rows: int, coll_rows: np.ndarray) -> dict:
         key = (size, n_rows)
@@ -99,7 +100,9 @@ class CondensedSolverFactory:
         free = np.flatnonzero(~is_interior & ~is_mesh)  # T, p, active parameters, others
         f_index = np.full(size, -1, dtype=np.int64)
         f_index[free] = np.arange(free.size)
-        border_rows = np.setdiff1d(np.arange(n_rows), coll_rows)
+        is_border = np.ones(n_rows, dtype=bool)
+        is_border[coll_rows] = False
+        border_rows = np.flatnonzero(is_border)
         b_index = np.full(n_rows, -1, dtype=np.int64)
         b_index[border_rows] = np.arange(border_rows.size)
         m = border_rows.size
@@ -132,7 +135,14 @@ class CondensedSolverFactory:
         self._layouts[key] = layout
         return layout
 
-    def __call__(self, system, U, row, residual=None):
+    def _checked(self, system) -> tuple:
+        """``(coll, coll_rows, n_rows, free, pinned, pinned_rows)`` of ``system``: its problem's
+        collocation function and rows, the bordered size, the segment's free and pinned
+        parameters and the monitor rows of the pinned.  Kept for the last system asked (a run
+        factorises many times with one), as the checks cost as much as a level of the reduction.
+        """
+        if self._system is not None and self._system[0] is system:
+            return self._system[1]
         problem = system.problem
         offset, coll = 0, None
         for f in problem.zeros:
@@ -144,19 +154,27 @@ class CondensedSolverFactory:
             raise ProblemSpecError(
                 f"problem {problem.name!r} has no zero function {self.function!r} on the unknowns "
                 "of its collocation segment; its condensed linear solver does not apply")
-        seg = self.segment
-        dim, ncol, ntst = seg.dim, seg.mesh.ncol, seg.mesh.ntst
-        n_rows = problem.n_equations + len(system.names) + 1
-        coll_rows = offset + np.arange(seg.n_equations)
         missing = sorted(set(self.parameters).difference(system.names))
         if missing:
             raise ProblemSpecError(
                 f"problem {problem.name!r} has no monitors of the segment's parameters {missing}; "
                 "its condensed linear solver pins inactive parameters by those monitors (add them "
                 "with ProblemBuilder.add_parameters)")
-        lay = self._layout(U.size, n_rows, coll_rows)
         free = [j for j, name in enumerate(self.parameters) if name in system.active]
         pinned = [j for j, name in enumerate(self.parameters) if name not in system.active]
+        pinned_rows = problem.n_equations + np.array([system.names.index(self.parameters[j]) for j in pinned],
+                                                     dtype=np.int64)
+        checked = (coll, offset + np.arange(self.segment.n_equations), problem.n_equations + len(system.names) + 1,
+                   free, pinned, pinned_rows)
+        self._system = (system, checked)
+        return checked
+
+    def __call__(self, system, U, row, residual=None):
+        problem = system.problem
+        coll, coll_rows, n_rows, free, pinned, pinned_rows = self._checked(system)
+        seg = self.segment
+        dim, ntst = seg.dim, seg.mesh.ntst
+        lay = self._layout(U.size, n_rows, coll_rows)
         v = U[: problem.dim][self.positions]
         state, tail = seg.jacobian_blocks(v, free)
         rows, cols, vals = system.bordered_triplets(U, row, residual, skip=(coll,))
@@ -181,8 +199,7 @@ class CondensedSolverFactory:
         if info != 0 or not np.all(np.isfinite(qr)) or not np.all(np.diagonal(qr)):
             return None
         pins = PinnedParameters(
-            rows=problem.n_equations + np.array([system.names.index(self.parameters[j]) for j in pinned],
-                                                dtype=np.int64),
+            rows=pinned_rows,
             columns=lambda: seg.parameter_columns(v, pinned).reshape(seg.n_equations, len(pinned)))
         return CondensedSolver(qr=(qr, tau), chain=chain, inverse=inverse, first=first[:, :-dim],
                                b_i=b_i, coll_rows=coll_rows, layout=lay, interior=self.interior,

@@ -55,6 +55,7 @@ class CollocationSegment:
     _indices: np.ndarray = field(init=False, repr=False)
     _indptr: np.ndarray = field(init=False, repr=False)
     _fixed: dict = field(init=False, repr=False)
+    _last: dict = field(init=False, repr=False)
 
     def __attrs_post_init__(self):
         vf = self.field
@@ -87,6 +88,7 @@ class CollocationSegment:
             "values": values,
             "derivative": basis.derivatives[None, :, None, :, None] * np.eye(dim)[None, None, :, None, :],
         })
+        object.__setattr__(self, "_last", {})
 
     @property
     def dim(self) -> int:
@@ -148,11 +150,33 @@ class CollocationSegment:
         tm = T * self._fixed["node_times"]
         return xc, xm, tm
 
+    def _at(self, v: np.ndarray, with_field: bool):
+        """``(x, T, p, nodes, f)`` at ``v``: the split, :meth:`_flat_nodes` and the field at the
+        nodes ``(dim, m)`` (``None`` unless ``with_field``).
+
+        The last ``v``'s are kept (a copy of ``v`` is the key, replaced in one assignment): a
+        Newton iteration evaluates the residual and then the Jacobian at the same point, and
+        the node states and the field values of the residual are those of the Jacobian's
+        period column.  The values do not depend on whether they were kept.
+        """
+        last = self._last.get("v")
+        if last is not None and np.array_equal(last[0], v):
+            key, x, T, p, nodes, f = last
+            if f is None and with_field:
+                f = self.field.rhs(nodes[1], p, nodes[2])
+                self._last["v"] = (key, x, T, p, nodes, f)
+            return x, T, p, nodes, f
+        key = np.array(v, dtype=float)
+        x, T, p = self.split(key)
+        nodes = self._flat_nodes(x, T)
+        f = self.field.rhs(nodes[1], p, nodes[2]) if with_field else None
+        self._last["v"] = (key, x, T, p, nodes, f)
+        return x, T, p, nodes, f
+
     def residual(self, v: np.ndarray) -> np.ndarray:
         """The collocation residuals ``r_{ik}``, flattened to ``(ntst ncol dim,)``."""
-        x, T, p = self.split(v)
-        _, xm, tm = self._flat_nodes(x, T)
-        f = self.field.rhs(xm, p, tm).T.reshape(self.mesh.ntst, self.mesh.ncol, self.dim)
+        x, T, p, _, f = self._at(v, True)
+        f = f.T.reshape(self.mesh.ntst, self.mesh.ncol, self.dim)
         dx = np.einsum("kj,ijd->ikd", self.mesh.basis.derivatives, x[self._fixed["interval"]])
         return (dx - self._fixed["h"][:, None, None] * T * f).ravel()
 
@@ -173,23 +197,27 @@ class CollocationSegment:
         _, xm, tm = nodes
         a = np.moveaxis(self.field.jacobian_x(xm, p, tm), 2, 0).reshape(ntst, ncol, dim, dim)
         fixed = self._fixed
-        vx = fixed["derivative"] - (fixed["h"] * T)[:, None, None, None, None] * (fixed["values"] * a[:, :, :, None, :])
+        # -h_i T l_j(c_k) per interval (small), times the field's Jacobian, plus the derivative
+        # matrix: one pass over the block and one in-place addition
+        vx = (-(fixed["h"] * T)[:, None, None, None, None] * fixed["values"]) * a[:, :, :, None, :]
+        vx += fixed["derivative"]
         return vx.reshape(ntst, ncol, dim, (ncol + 1) * dim)
 
-    def _tail_values(self, nodes, T, p, parameters=None):
+    def _tail_values(self, nodes, T, p, parameters=None, f=None):
         """Columns ``d r / d T`` (autonomous) and ``d r / d p`` at the nodes ``nodes``:
         ``(ntst, ncol, dim, n_period + npar)``.
 
         ``parameters`` (indices into ``p``, default all) are the columns ``d r / d p_j``
-        evaluated; the others are left zero (see :meth:`jacobian_blocks`).
+        evaluated; the others are left zero (see :meth:`jacobian_blocks`).  ``f``: the field
+        at the nodes where known.
         """
         ntst, ncol, dim, npar = self.mesh.ntst, self.mesh.ncol, self.dim, self.field.npar
         _, xm, tm = nodes
         h = self._fixed["h"][:, None, None, None]
         cols = []
         if self.field.autonomous:
-            f = self.field.rhs(xm, p, tm).T.reshape(ntst, ncol, dim, 1)
-            cols.append(-h * f)
+            f = self.field.rhs(xm, p, tm) if f is None else f
+            cols.append(-h * f.T.reshape(ntst, ncol, dim, 1))
         if npar:
             chosen = np.arange(npar) if parameters is None else np.asarray(parameters, dtype=np.int64)
             dp = np.zeros((ntst, ncol, dim, npar))
@@ -223,11 +251,10 @@ class CollocationSegment:
         monitor): row operations with that row clear column ``j`` elsewhere, so solutions
         and the determinant are those of the full Jacobian.
         """
-        x, T, p = self.split(v)
+        x, T, p, nodes, f = self._at(v, self.field.autonomous)
         ntst, nd = self.mesh.ntst, self.mesh.ncol * self.dim
-        nodes = self._flat_nodes(x, T)
         state = self._state_values(nodes, T, p).reshape(ntst, nd, -1)
-        return state, self._tail_values(nodes, T, p, parameters).reshape(ntst, nd, -1)
+        return state, self._tail_values(nodes, T, p, parameters, f).reshape(ntst, nd, -1)
 
     def parameter_columns(self, v: np.ndarray, parameters) -> np.ndarray:
         """The columns ``d r / d p_j``, ``j`` in ``parameters``: ``(ntst, ncol dim, len(parameters))``."""
