@@ -13,6 +13,7 @@ from contcore.settings import Settings
 from contcore_po.collocation.condensation import ChainReduction, end_pencil
 from contcore_model.vector_field import VectorField
 from contcore_po import forced_periodic_orbit, periodic_orbit
+from tests.plugins.po.test_floquet import _tilted_circle
 
 
 def _vdp(x, p):
@@ -102,6 +103,29 @@ def test_determinant_sign_equals_sparse_lu(case):
         for last in (row, -row):  # the determinant is linear in the last row: both signs
             expected = determinant_sign(factorize(system.bordered_jacobian(U, last), WorkCounters()))
             assert problem.linear_solver(system, U, last, None).determinant_sign() == expected
+
+
+def test_solves_of_a_1000_period_cycle_are_backward_stable():
+    """The tilted circle of ``test_floquet`` at T = 1000: radial perturbations grow by e^401
+    along the orbit.  The backward error ``|A x - b| / (|A|_max |x| + |b|)`` of the condensed
+    solve stays at rounding (1.8e-16 measured; 1.8e-6 where the chain was reduced to one
+    equation in groups of 4 and the last system factorised by LU)."""
+    period = 1000.0
+    t = np.linspace(0, period, 2001)
+    theta = np.pi + 2 * np.pi * t / period
+    problem = periodic_orbit(_tilted_circle(), t, np.stack([np.cos(theta), np.sin(theta)]),
+                             [0.63, 0.05, 2 * np.pi / period], ntst=300, ncol=4)
+    values = problem.parameter_values(problem.u0)
+    system = ExtendedSystem(problem, ("c", "T"), values, WorkCounters())
+    U = np.concatenate([problem.u0, [values["c"], values["T"]]])
+    rng = np.random.default_rng(0)
+    row = rng.standard_normal(U.size)
+    matrix = system.bordered_jacobian(U, row)
+    solver = problem.linear_solver(system, U, row, None)
+    rhs = rng.standard_normal(U.size)
+    x = solver.solve(rhs)
+    scale = abs(matrix).max() * np.linalg.norm(x) + np.linalg.norm(rhs)
+    assert np.linalg.norm(matrix @ x - rhs) / scale < 1e-14
 
 
 def test_a_problem_without_its_segment_is_refused():
