@@ -118,7 +118,8 @@ class CondensedSolverFactory:
         points = self.positions[: self.segment.n_states].reshape(-1, dim)
         pivot_columns = points[(ncol * np.arange(ntst)[:, None] + np.arange(1, ncol + 1)).ravel()].ravel()
         order = np.concatenate([pivot_columns, self.mesh_points[0], free])
-        # (-1)^(K d) of the Schur complement's order (the reduction's levels: the solver's)
+        # det S = (-1)^(K d) det M (CondensedSolver); the levels' (-1)^((K - K') d) depends on
+        # the factorisation's grouping and is applied by CondensedSolver.determinant_sign
         structure = permutation_sign(order) * (-1) ** ((int(coll_rows[0]) * coll_rows.size) % 2) \
             * (-1) ** ((ntst * dim) % 2)
         layout = {
@@ -139,7 +140,7 @@ class CondensedSolverFactory:
         """``(coll, coll_rows, n_rows, free, pinned, pinned_rows)`` of ``system``: its problem's
         collocation function and rows, the bordered size, the segment's free and pinned
         parameters and the monitor rows of the pinned.  Kept for the last system asked (a run
-        factorises many times with one), as the checks cost as much as a level of the reduction.
+        factorises many times with one): the checks cost about 60 us, 5 % of a factorisation.
         """
         if self._system is not None and self._system[0] is system:
             return self._system[1]
