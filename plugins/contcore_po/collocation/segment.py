@@ -157,19 +157,20 @@ class CollocationSegment:
         The last ``v``'s are kept (a copy of ``v`` is the key, replaced in one assignment): a
         Newton iteration evaluates the residual and then the Jacobian at the same point, and
         the node states and the field values of the residual are those of the Jacobian's
-        period column.  The values do not depend on whether they were kept.
+        period column.  The values do not depend on whether they were kept (``f`` is kept as a
+        copy, in case the field returns a buffer that it reuses).
         """
         last = self._last.get("v")
         if last is not None and np.array_equal(last[0], v):
             key, x, T, p, nodes, f = last
             if f is None and with_field:
-                f = self.field.rhs(nodes[1], p, nodes[2])
+                f = np.array(self.field.rhs(nodes[1], p, nodes[2]), dtype=float)
                 self._last["v"] = (key, x, T, p, nodes, f)
             return x, T, p, nodes, f
         key = np.array(v, dtype=float)
         x, T, p = self.split(key)
         nodes = self._flat_nodes(x, T)
-        f = self.field.rhs(nodes[1], p, nodes[2]) if with_field else None
+        f = np.array(self.field.rhs(nodes[1], p, nodes[2]), dtype=float) if with_field else None
         self._last["v"] = (key, x, T, p, nodes, f)
         return x, T, p, nodes, f
 

@@ -99,3 +99,35 @@ def test_blocks_of_chosen_parameters_equal_the_full_blocks_on_those_columns(fiel
         assert np.array_equal(part_tail[..., columns], tail[..., columns])
         assert not np.any(part_tail[..., others])
         assert np.array_equal(segment.parameter_columns(v, chosen), tail[..., columns])
+
+
+def test_the_jacobian_after_the_residual_at_one_point_reuses_its_field_values():
+    """Residual then Jacobian blocks at the same point (a Newton iteration): the period column
+    takes the residual's field values (no evaluation for it; the state blocks come from
+    ``dfdx`` and ``d r / d b`` from two differences), and the blocks equal those of a fresh
+    segment, where nothing is kept."""
+    calls = []
+
+    def f(x, p):
+        calls.append(1)
+        return _brusselator(x, p)
+
+    def dfdx(x, p):
+        a, b = p[0], p[1]
+        return np.array([[-(b + 1) + 2 * x[0] * x[1], x[0] ** 2], [b - 2 * x[0] * x[1], -x[0] ** 2]])
+
+    field = VectorField(dim=2, parameters=("a", "b"), f=f, dfdx=dfdx)
+    mesh = Mesh.uniform(6, 3)
+    v = np.random.default_rng(2).standard_normal(mesh.npoints * 2 + 3)
+    seg = CollocationSegment(field, mesh)
+    seg.residual(v)
+    assert len(calls) == 1
+    state, tail = seg.jacobian_blocks(v, [1])
+    assert len(calls) == 3
+    fresh_state, fresh_tail = CollocationSegment(field, mesh).jacobian_blocks(v.copy(), [1])
+    assert np.array_equal(state, fresh_state) and np.array_equal(tail, fresh_tail)
+    assert len(calls) == 6  # the fresh segment: the period column's evaluation and two differences
+    moved = v.copy()
+    moved[0] += 1e-3  # another point: evaluated anew
+    seg.residual(moved)
+    assert len(calls) == 7
