@@ -7,7 +7,14 @@
 * the paper's shell (1320 DOF): one period march at 200 steps, one dense-sensitivity
   evaluation at 20 steps (extrapolated to 200), and the cost of one continuation step.
 
-Run: ``python benchmarks/bench_shooting.py``.
+* ``window FOLDER [MAX_STEPS]``: the shell's whole FRC-PO window [144, 153] by
+  ``contcore_shell.full_frc.frc_po_shooting`` (the recipe's own settings) into the study
+  ``FOLDER``, with progress lines, the run's CPU and wall time, its work counters and its
+  special points;
+* ``resolution OMEGA``: one orbit re-shot at 400 steps per period against 200 (the Newmark
+  discretisation error of the amplitude and of the dominant multipliers).
+
+Run: ``python benchmarks/bench_shooting.py [window FOLDER [MAX_STEPS] | resolution OMEGA]``.
 """
 
 import os
@@ -21,7 +28,7 @@ import numpy as np  # noqa: E402
 from contcore import Settings, continuation  # noqa: E402
 from contcore_dynamics.implicit_schemes import newmark  # noqa: E402
 from contcore_dynamics.krylov_shooting import LinearModes, shoot_krylov  # noqa: E402
-from contcore_dynamics.krylov_shooting_continuation import krylov_shooting_problem  # noqa: E402
+from contcore_dynamics.krylov_shooting_continuation import FloquetSettings, krylov_shooting_problem  # noqa: E402
 from contcore_dynamics.period_map import StepMarcher, march  # noqa: E402
 from contcore_dynamics.shooting import StructuralShooting  # noqa: E402
 from contcore_dynamics.shooting_continuation import shooting_problem  # noqa: E402
@@ -69,6 +76,54 @@ def paper():
           f"({work['newton_iterations']} Newton iterations, {work['krylov_iterations']} GMRES products)")
 
 
+def window(folder, max_steps=None, method="block"):
+    import sys
+
+    from contcore import Study
+    from contcore.progress import Progress
+    from contcore_shell.full_frc import frc_po_shooting
+
+    system = shell()
+    study = Study(folder, save_every=1, progress=Progress(stream=sys.stdout, every=30.0))
+    wall, cpu = time.perf_counter(), time.process_time()
+    (run,) = frc_po_shooting(study, system, (144.0, 153.0), max_steps=max_steps,
+                             floquet=FloquetSettings(method=method))
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+    branch = study.load(run)
+    work = branch.settings["work"]
+    print(f"{run}: {branch.n_points} points, {branch.message}; wall {wall:.0f} s, CPU {cpu:.0f} s; work {work}")
+    products = branch.column("floquet_products")
+    print(f"Floquet product columns per point: median {np.median(products):.0f}, max {np.max(products):.0f}; "
+          f"max bound {np.max(np.concatenate([np.ravel(b) for b in branch.columns['floquet_bounds']])):.2e}; "
+          f"smallest margin {np.nanmin(branch.column('floquet_margin')):.2e}")
+    for p in branch.special_points:
+        if p.kind != "EP":
+            print(f"  {p.kind} Omega = {p.params['Omega']:.8f}")
+
+
+def resolution(Omega):
+    from contcore_dynamics.floquet_arnoldi import EnergyCoordinates, block_dominant_multipliers
+    from contcore_dynamics.period_tangent import tangent_march
+    from contcore_shell.full_frc import linear_response_state
+
+    system = shell()
+    modes = LinearModes.of(system)
+    z = linear_response_state(system, Omega, system.eps)
+    for N in (200, 400):
+        z = shoot_krylov(system, z, Omega, steps_per_period=N, tol=1e-10).initial_state
+        tangent = tangent_march(StepMarcher(system, Omega, system.eps, N, newmark(), tol=1e-11), z)
+        spectrum = block_dominant_multipliers(tangent.apply, EnergyCoordinates.of(modes), 12, block=16, max_dim=192)
+        amp = np.max(np.abs(system.output_weights("z_out1") @ tangent.states[: system.n]))
+        print(f"N = {N}: amp.z_out1 = {amp:.8e}, |mu| = {np.round(np.abs(spectrum.multipliers[:4]), 7)}")
+
+
 if __name__ == "__main__":
-    coarse()
-    paper()
+    import sys
+
+    if len(sys.argv) > 1 and sys.argv[1] == "window":
+        window(sys.argv[2], int(sys.argv[3]) if len(sys.argv) > 3 else None, *sys.argv[4:5])
+    elif len(sys.argv) > 1 and sys.argv[1] == "resolution":
+        resolution(float(sys.argv[2]))
+    else:
+        coarse()
+        paper()

@@ -48,6 +48,7 @@ A stability decision uses only multipliers whose bound separates them from the u
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.sparse.linalg as spla
 from attrs import field, frozen
 
@@ -122,6 +123,14 @@ class FloquetSpectrum:
     n_products: int
     noise: float = 0.0
     vectors: np.ndarray | None = None
+
+    def start_block(self) -> np.ndarray | None:
+        """Real start vectors for the next orbit's block method: the real and imaginary parts of
+        the eigenvectors (``None`` without vectors)."""
+        if self.vectors is None or not self.vectors.shape[1]:
+            return None
+        parts = np.column_stack([self.vectors.real, self.vectors.imag])
+        return parts[:, np.linalg.norm(parts, axis=0) > 1e-12]
 
     def start_vector(self) -> np.ndarray | None:
         """A real start vector for the next orbit of a continuation: the sum of the unit
@@ -209,15 +218,155 @@ def dominant_multipliers(apply, coordinates: EnergyCoordinates, k: int = 12, *, 
     bounds, noise = np.zeros(mu.size), 0.0
     if mu.size:
         vectors = vectors / np.linalg.norm(vectors, axis=0)
-        image = operator(vectors)
         # linearity defect A(v + w) - A(w) - A(v) with a fixed random unit w: the round-off of
-        # the products (a random w makes the three roundings independent)
+        # the products (a random w makes the three roundings independent); all 2k + 1 products
+        # in one block (one multi-column solve per time step)
         w = np.random.default_rng(0).standard_normal(size)
         w /= np.linalg.norm(w)
-        shifted = operator(np.column_stack([vectors + w[:, None], w]))
+        images = operator(np.column_stack([vectors, vectors + w[:, None], w]))
+        m = mu.size
+        image, shifted = images[:, :m], images[:, m:]
         defect = shifted[:, :-1] - shifted[:, -1:] - image
         noise = float(np.max(np.linalg.norm(defect, axis=0)))
         # one defect can underestimate the products' round-off (by up to 2x on the shell panel)
         bounds = np.linalg.norm(image - vectors * mu, axis=0) + 2.0 * noise
     return FloquetSpectrum(multipliers=mu, bounds=bounds, converged=converged, n_products=count[0],
                            noise=noise, vectors=vectors)
+
+
+def block_dominant_multipliers(apply, coordinates: EnergyCoordinates, k: int = 12, *, block: int = 16,
+                               max_dim: int | None = None, tol: float = 1e-10, separation: float = 0.0,
+                               max_products: int = 2000, start: np.ndarray | None = None) -> FloquetSpectrum:
+    r"""The ``k`` multipliers of largest modulus by a thick-restarted block Arnoldi method.
+
+    The same operator, coordinates, bounds and result as :func:`dominant_multipliers`, but the
+    monodromy is applied to blocks of ``block`` vectors, one multi-column triangular solve per
+    time step (on the shell a 16-column block costs 5.3 single products: a third per column).
+
+    The method (block Krylov-Schur, Stewart 2001, with blocks): an orthonormal basis ``Q``
+    with its stored images ``A Q`` and a *pending* block ``P``, the orthonormalised part of
+    the last images outside ``span Q`` (two passes of classical Gram-Schmidt), so that
+    ``A Q = Q H + P B`` is a block Krylov decomposition. Each iteration applies ``A`` to
+    ``P``, appends it to ``Q``, and takes the Ritz pairs of ``H = Q^T (A Q)``; a pair
+    ``(mu, u = Q y)`` has the residual ``(A Q) y - mu u``, computed from the stored images
+    (not from the decomposition, so lost orthogonality cannot make it look small). When
+    ``Q`` would exceed ``max_dim`` columns it is restarted on the real Schur vectors of ``H``
+    whose eigenvalues have the largest moduli (complex pairs kept whole): ``Q Z``, ``(A Q) Z``,
+    and the pending block stays, which keeps the decomposition. Converged when each of the top
+    ``k`` residuals is below ``tol |mu_i|`` or below ``separation ||mu_i| - 1|``: a stability
+    decision needs a multiplier only to the accuracy that separates it from the unit circle,
+    so far from a stability change a few blocks suffice, and the accuracy asked for rises to
+    ``tol`` as a multiplier approaches the circle (where an event is located). The bounds are
+    those of :func:`dominant_multipliers`:
+    the residual of one more product of each Ritz vector, plus twice the round-off ``eta``,
+    here the largest difference between that product and the same vector's image formed
+    from the stored products (two roundings of one product).
+
+    Parameters
+    ----------
+    apply, coordinates, k
+        As :func:`dominant_multipliers`.
+    block : int
+        Columns per product (the start block may be wider).
+    max_dim : int or None
+        Largest basis before a restart (default ``max(6 block, 3 k + block)``).
+    tol : float
+        Relative residual of the Ritz pairs asked for.
+    separation : float
+        A pair is also converged when its residual is below ``separation`` times its
+        multiplier's distance from the unit circle (0: only ``tol``; below 1, so that such a
+        pair's bound still separates it).
+    max_products : int
+        Product columns allowed (a run that reaches it returns ``converged=False``).
+    start : (2n, m) array or None
+        Start vectors in energy coordinates (e.g. :meth:`FloquetSpectrum.start_block` of the
+        last orbit); filled up to ``block`` columns with fixed pseudo-random ones (seed 1).
+    """
+    size = 2 * coordinates.frequencies.size
+    if int(k) < 1:
+        raise ProblemSpecError(f"`k` = {k} must be at least 1")
+    if int(block) < 1:
+        raise ProblemSpecError(f"`block` = {block} must be at least 1")
+    if not 0.0 <= float(separation) < 1.0:
+        raise ProblemSpecError(f"`separation` = {separation} must lie in [0, 1) (a fraction of the distance "
+                               "from the unit circle)")
+    k, block = min(int(k), size), min(int(block), size)
+    max_dim = min(size, max(6 * block, 3 * k + block) if max_dim is None else int(max_dim))
+    if max_dim < k + 2 * block and max_dim < size:
+        raise ProblemSpecError(f"`max_dim` = {max_dim} must hold the k = {k} kept vectors and two blocks "
+                               f"of {block} (at least {k + 2 * block})")
+    rng = np.random.default_rng(1)
+    count = [0]
+
+    def operator(y):
+        count[0] += y.shape[1]
+        return coordinates.to_energy(apply(coordinates.from_energy(y)))
+
+    Q, AQ = np.zeros((size, 0)), np.zeros((size, 0))
+    first = rng.standard_normal((size, block))
+    if start is not None:
+        start = np.asarray(start, float).reshape(size, -1)
+        first = np.column_stack([start, first[:, : max(0, block - start.shape[1])]])
+    pending = _orthonormal_block(first, Q, rng)
+    converged = False
+    while True:
+        images = operator(pending)
+        Q, AQ = np.column_stack([Q, pending]), np.column_stack([AQ, images])
+        H = Q.T @ AQ
+        mu, Y = np.linalg.eig(H)
+        top = np.argsort(-np.abs(mu))[:k]
+        mu, Y = mu[top], Y[:, top]
+        U = Q @ Y
+        norms = np.linalg.norm(U, axis=0)
+        residuals = np.linalg.norm(AQ @ Y - U * mu, axis=0) / norms
+        if np.all(residuals <= np.maximum(tol * np.abs(mu), separation * np.abs(np.abs(mu) - 1.0))):
+            converged = True
+            break
+        if count[0] >= max_products or Q.shape[1] >= size:
+            break
+        pending = _orthonormal_block(images, Q, rng)
+        width = pending.shape[1]
+        if Q.shape[1] + width > max_dim:
+            # keep about half the basis (at least k and half a block), so that a cycle adds blocks
+            keep = min(max(k + width // 2, max_dim // 2), max_dim - 2 * width)
+            Z = _dominant_schur_vectors(H, max(keep, k))
+            Q, AQ = Q @ Z, AQ @ Z
+    U, images_stored = U / norms, (AQ @ Y) / norms
+    block_u = np.column_stack([U.real, U.imag])
+    image = operator(block_u)
+    image = image[:, :k] + 1j * image[:, k:]
+    noise = float(np.max(np.linalg.norm(image - images_stored, axis=0)))
+    bounds = np.linalg.norm(image - U * mu, axis=0) + 2.0 * noise
+    return FloquetSpectrum(multipliers=mu, bounds=bounds, converged=converged, n_products=count[0],
+                           noise=noise, vectors=U)
+
+
+def _orthonormal_block(W, Q, rng):
+    """An orthonormal basis of ``W`` with ``span Q`` removed (two Gram-Schmidt passes); columns
+    lost to rank deficiency (an invariant subspace found) are replaced by random ones."""
+    W = np.array(W, float)
+    for _ in range(2):
+        W -= Q @ (Q.T @ W)
+    basis, R = np.linalg.qr(W)
+    scale = np.max(np.abs(np.diag(R)), initial=0.0)
+    weak = np.abs(np.diag(R)) <= 1e-10 * max(scale, np.finfo(float).tiny)
+    if np.any(weak):
+        basis = basis[:, ~weak]
+        fill = rng.standard_normal((W.shape[0], int(np.sum(weak))))
+        for _ in range(2):
+            fill -= Q @ (Q.T @ fill) + basis @ (basis.T @ fill)
+        basis = np.column_stack([basis, np.linalg.qr(fill)[0]])
+    return basis
+
+
+def _dominant_schur_vectors(H, keep: int) -> np.ndarray:
+    """Orthonormal real Schur vectors of ``H`` spanning its ``keep`` (or ``keep + 1``, to keep a
+    complex pair whole) eigenvalues of largest modulus."""
+    moduli = np.sort(np.abs(np.linalg.eigvals(H)))[::-1]
+    keep = max(1, min(int(keep), moduli.size - 1))
+    # the cut lies between two different moduli (a conjugate pair has one)
+    while keep < moduli.size - 1 and moduli[keep - 1] - moduli[keep] <= 1e-14 * moduli[0]:
+        keep += 1
+    cut = 0.5 * (moduli[keep - 1] + moduli[keep])
+    _, Z, kept = sla.schur(H, output="real", sort=lambda re, im: re * re + im * im > cut * cut)
+    return Z[:, :kept]

@@ -48,7 +48,7 @@ from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder, TestResult
 from contcore.rebuild import RebuildSpec, resolve
 from contcore_dynamics.implicit_schemes import ImplicitScheme, newmark
-from contcore_dynamics.floquet_arnoldi import EnergyCoordinates, dominant_multipliers
+from contcore_dynamics.floquet_arnoldi import EnergyCoordinates, block_dominant_multipliers, dominant_multipliers
 from contcore_dynamics.krylov_shooting import LinearModes, ModalPeriodPreconditioner
 from contcore_dynamics.period_map import StepMarcher
 from contcore_dynamics.period_tangent import PeriodTangent, tangent_march
@@ -65,20 +65,36 @@ class FloquetSettings:
     k : int
         Dominant multipliers computed (complex pairs count twice; at most ``2n``).
     ncv : int
-        Arnoldi basis size (from ``2n`` on, the dense exact monodromy is diagonalised).
+        Basis size: the block method's ``max_dim``, or ARPACK's Arnoldi basis (from ``2n`` on,
+        the dense exact monodromy is diagonalised; 60 is enough for ARPACK on the shell).
     tol : float
-        ARPACK's relative accuracy.
+        Relative accuracy of the Ritz values (ARPACK's ``tol``; the block method's relative
+        residual).
     maxiter : int
-        Implicit restarts allowed.
+        ARPACK's implicit restarts allowed (the block method: ``maxiter * ncv`` product columns).
     bound_tol : float
         A located event is kept only where every bound is below this.
+    method : {"block", "arpack"}
+        :func:`~contcore_dynamics.floquet_arnoldi.block_dominant_multipliers` (products on
+        blocks of ``block`` columns: measured 3x cheaper per column on the shell) or
+        :func:`~contcore_dynamics.floquet_arnoldi.dominant_multipliers` (ARPACK, one column
+        per product).
+    block : int
+        Columns per product of the block method.
+    separation : float
+        The block method also accepts a multiplier whose residual is below this fraction of
+        its distance from the unit circle (``separation`` of
+        :func:`~contcore_dynamics.floquet_arnoldi.block_dominant_multipliers`).
     """
 
     k: int = 12
-    ncv: int = 60
+    ncv: int = 192
     tol: float = 1e-8
     maxiter: int = 100
     bound_tol: float = 1e-6
+    method: str = attrs.field(default="block", validator=attrs.validators.in_(("block", "arpack")))
+    block: int = 16
+    separation: float = 0.1
 
 
 @frozen(kw_only=True, eq=False)
@@ -129,12 +145,18 @@ class ShootingModel(PeriodicOrbitMethod):
         if self.spectra.get("key") != key:
             tangent = self.linearisation(v)
             f = self.floquet
-            # Arnoldi starts from the last orbit's dominant eigenvectors: measured 40-50 % fewer
-            # products than a random start one continuation step further (shell panel)
+            # the eigen-solver starts from the last orbit's dominant eigenvectors: measured 40-50 %
+            # fewer products than a random start one continuation step further (shell panel)
             last = self.spectra.get("spectrum")
-            spectrum = dominant_multipliers(tangent.apply, EnergyCoordinates.of(self.modes), f.k, ncv=f.ncv,
-                                            tol=f.tol, maxiter=f.maxiter,
-                                            v0=None if last is None else last.start_vector())
+            coordinates = EnergyCoordinates.of(self.modes)
+            if f.method == "block":
+                spectrum = block_dominant_multipliers(tangent.apply, coordinates, f.k, block=f.block, max_dim=f.ncv,
+                                                      tol=f.tol, separation=f.separation,
+                                                      max_products=f.maxiter * f.ncv,
+                                                      start=None if last is None else last.start_block())
+            else:
+                spectrum = dominant_multipliers(tangent.apply, coordinates, f.k, ncv=f.ncv, tol=f.tol,
+                                                maxiter=f.maxiter, v0=None if last is None else last.start_vector())
             self.spectra.update(key=key, states=tangent.states, spectrum=spectrum)
         return self.spectra["states"], self.spectra["spectrum"]
 
@@ -148,9 +170,11 @@ class ShootingModel(PeriodicOrbitMethod):
                                        "floquet_products": spectrum.n_products})
 
     def classify(self, v, event: str) -> str | None:
-        """A located event is kept where ARPACK converged with every bound below ``bound_tol``."""
+        """A located event is kept where the eigen-solver converged and every multiplier's bound
+        is below ``bound_tol`` or separates it from the unit circle (the block method's
+        ``separation`` leaves the multipliers far from the circle less accurate)."""
         spectrum = self.spectrum(v)[1]
-        if not spectrum.converged or np.max(spectrum.bounds, initial=0.0) > self.floquet.bound_tol:
+        if not spectrum.converged or not np.all((spectrum.bounds <= self.floquet.bound_tol) | (spectrum.margins > 0)):
             return None
         if event == "NS":
             return "NS" if is_neimark_sacker(spectrum.multipliers) else None

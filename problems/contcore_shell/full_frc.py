@@ -1,13 +1,16 @@
 r"""FRC of periodic orbits of a finite-element model by Newmark shooting and the kernel's continuation.
 
 The paper's shell reference (Appendix C: COCO's shooting toolbox, Newmark, 200 steps per
-period, maximal step 0.5, about two days): the orbit at the start frequency is found by
-Newton-Krylov shooting (:func:`~contcore_dynamics.krylov_shooting.shoot_krylov`) from the linear
-forced response ``(K - Omega^2 M + i Omega C) X = eps (a_c - i a_s)``, far from resonance
-where that guess is within Newton's reach, then continued in ``Omega`` by the atlas with the
-matrix-free problem of :mod:`contcore_dynamics.krylov_shooting_continuation` (GMRES corrector, modal
-preconditioner; the dominant Floquet multipliers of the exact discrete monodromy by ARPACK,
-with a residual bound per multiplier). SN points are folds of the curve and NS points
+period, maximal step 0.5, about two days): the matrix-free problem of
+:mod:`contcore_dynamics.krylov_shooting_continuation` (GMRES corrector with the exact products of
+the discrete period map, modal preconditioner; the dominant Floquet multipliers of the exact
+discrete monodromy by a block Krylov method, with a residual bound per multiplier) starts from
+the linear forced response ``(K - Omega^2 M + i Omega C) X = eps (a_c - i a_s)`` at the start
+frequency, far from resonance where that guess is within Newton's reach; the atlas's start
+correction at fixed ``Omega`` is then Newton-Krylov shooting with exact products (on the
+shell at 144: 4 iterations, against 368 s for
+:func:`~contcore_dynamics.krylov_shooting.shoot_krylov`'s finite-difference products). The
+orbits are continued in ``Omega`` by the atlas. SN points are folds of the curve and NS points
 correspond to the ROM's HB points.
 """
 
@@ -22,7 +25,7 @@ from contcore.errors import ProblemSpecError
 from contcore.rebuild import RebuildSpec
 from contcore.settings import Settings
 from contcore.study import Study
-from contcore_dynamics.krylov_shooting import LinearModes, shoot_krylov
+from contcore_dynamics.krylov_shooting import LinearModes
 from contcore_dynamics.krylov_shooting_continuation import FloquetSettings, krylov_shooting_problem
 
 log = logging.getLogger(__name__)
@@ -91,9 +94,8 @@ def frc_po_shooting(study: Study, system, omega_range, *, eps: float | None = No
     names = []
     for end in ends:
         start, direction, suffix = (lo, 1, "up") if end == "lo" else (hi, -1, "down")
-        orbit = shoot_krylov(system, linear_response_state(system, start, eps), start, eps,
-                             steps_per_period=steps_per_period, tol=1e-10)
-        problem = krylov_shooting_problem(system, orbit.initial_state, start, eps, steps_per_period=steps_per_period,
+        problem = krylov_shooting_problem(system, linear_response_state(system, start, eps), start, eps,
+                                         steps_per_period=steps_per_period,
                                          length=length, floquet=floquet, modes=modes,
                                          name=f"{system.name}:full-po-shooting", source=source)
         run = f"{name}.{suffix}"

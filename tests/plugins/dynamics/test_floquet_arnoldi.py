@@ -1,4 +1,5 @@
-"""Dominant Floquet multipliers by ARPACK with residual bounds (``contcore_dynamics.floquet_arnoldi``).
+"""Dominant Floquet multipliers by ARPACK and by block Krylov-Schur, with residual bounds
+(``contcore_dynamics.floquet_arnoldi``).
 
 Independent reference: every eigenvalue of the dense monodromy of the same discrete map,
 assembled column by column by :func:`contcore_dynamics.structural_integration.integrate_with_sensitivities`
@@ -10,7 +11,8 @@ import scipy.linalg
 import pytest
 
 from contcore.errors import ProblemSpecError
-from contcore_dynamics.floquet_arnoldi import EnergyCoordinates, FloquetSpectrum, dominant_multipliers
+from contcore_dynamics.floquet_arnoldi import (EnergyCoordinates, FloquetSpectrum, block_dominant_multipliers,
+                                              dominant_multipliers)
 from contcore_dynamics.implicit_schemes import newmark
 from contcore_dynamics.krylov_shooting import LinearModes, shoot_krylov
 from contcore_dynamics.period_map import StepMarcher
@@ -63,9 +65,7 @@ def _nearest(eigenvalues, mu):
     return np.array([np.min(np.abs(eigenvalues - m)) for m in mu])
 
 
-def test_every_multiplier_is_within_its_bound_of_the_dense_monodromy(panel):
-    """The dense monodromy: every column propagated with the stored factorisations."""
-    tangent, coordinates, _, spectrum = panel
+def _assert_within_bounds_of_the_dense_monodromy(tangent, coordinates, spectrum):
     dense = coordinates.to_energy(tangent.dense() @ coordinates.from_energy(np.eye(2 * tangent.n)))
     assert spectrum.converged and spectrum.multipliers.size == 12
     # a bound is a backward error: the multiplier is within kappa_i times it of the dense
@@ -81,7 +81,43 @@ def test_every_multiplier_is_within_its_bound_of_the_dense_monodromy(panel):
     distance = np.abs(eigenvalues[nearest] - spectrum.multipliers)
     reference_error = np.sqrt(dense.shape[0]) * spectrum.noise
     assert np.all(distance <= kappa * (spectrum.bounds + reference_error)), (distance, kappa, spectrum.bounds)
+
+
+def test_every_multiplier_is_within_its_bound_of_the_dense_monodromy(panel):
+    """The dense monodromy: every column propagated with the stored factorisations."""
+    tangent, coordinates, _, spectrum = panel
+    _assert_within_bounds_of_the_dense_monodromy(tangent, coordinates, spectrum)
     assert np.max(spectrum.bounds) < 1e-9
+
+
+@pytest.fixture(scope="module")
+def block_spectrum(panel):
+    tangent, coordinates, _, _ = panel
+    return block_dominant_multipliers(tangent.apply, coordinates, k=12, block=8, max_dim=48, tol=1e-12)
+
+
+def test_every_block_multiplier_is_within_its_bound_of_the_dense_monodromy(panel, block_spectrum):
+    """The block method restarts (a 48-vector basis on a 144-dimensional space) and meets the
+    same statement."""
+    tangent, coordinates, _, _ = panel
+    _assert_within_bounds_of_the_dense_monodromy(tangent, coordinates, block_spectrum)
+    assert np.max(block_spectrum.bounds) < 1e-9 and block_spectrum.n_products > 48
+
+
+def test_the_block_multipliers_are_the_dominant_ones(panel, block_spectrum):
+    _, _, eigenvalues, _ = panel
+    assert np.allclose(np.abs(block_spectrum.multipliers), np.abs(eigenvalues[:12]), rtol=0, atol=1e-9)
+
+
+def test_separation_stops_the_block_method_once_every_bound_separates_its_multiplier(panel, block_spectrum):
+    tangent, coordinates, eigenvalues, _ = panel
+    loose = block_dominant_multipliers(tangent.apply, coordinates, k=12, block=8, max_dim=48, tol=1e-12,
+                                       separation=0.1, start=block_spectrum.start_block())
+    assert loose.converged and loose.separated
+    assert loose.n_products < block_spectrum.n_products
+    # the bounds are still backward errors: each multiplier within its bound of the dense one
+    # (the operator is normal to 1e-3 here: kappa_i <= 1.001)
+    assert np.all(_nearest(eigenvalues, loose.multipliers) <= 1.001 * loose.bounds + 1e-10)
 
 
 def test_the_multipliers_are_those_of_the_independent_sensitivities(panel):
@@ -119,3 +155,7 @@ def test_bad_requests_are_named(panel):
     tangent, coordinates, _, _ = panel
     with pytest.raises(ProblemSpecError, match="`k`"):
         dominant_multipliers(tangent.apply, coordinates, k=0)
+    with pytest.raises(ProblemSpecError, match="`separation`"):
+        block_dominant_multipliers(tangent.apply, coordinates, k=4, separation=1.0)
+    with pytest.raises(ProblemSpecError, match="`max_dim`"):
+        block_dominant_multipliers(tangent.apply, coordinates, k=12, block=8, max_dim=20)
