@@ -11,10 +11,11 @@
   ``contcore_shell.full_frc.frc_po_shooting`` (the recipe's own settings) into the study
   ``FOLDER``, with progress lines, the run's CPU and wall time, its work counters and its
   special points;
-* ``resolution OMEGA``: one orbit re-shot at 400 steps per period against 200 (the Newmark
-  discretisation error of the amplitude and of the dominant multipliers).
+* ``resolution FOLDER INDEX``: point ``INDEX`` of that run corrected again at its ``Omega``
+  with 200 and 400 steps per period (the Newmark discretisation error of the amplitude and of
+  the dominant multipliers).
 
-Run: ``python benchmarks/bench_shooting.py [window FOLDER [MAX_STEPS] | resolution OMEGA]``.
+Run: ``python benchmarks/bench_shooting.py [window FOLDER [MAX_STEPS [METHOD]] | resolution FOLDER INDEX]``.
 """
 
 import os
@@ -101,20 +102,36 @@ def window(folder, max_steps=None, method="block"):
             print(f"  {p.kind} Omega = {p.params['Omega']:.8f}")
 
 
-def resolution(Omega):
-    from contcore_dynamics.floquet_arnoldi import EnergyCoordinates, block_dominant_multipliers
-    from contcore_dynamics.period_tangent import tangent_march
-    from contcore_shell.full_frc import linear_response_state
+def resolution(folder, index):
+    """Point ``index`` of the window run in ``folder`` corrected again at fixed ``Omega`` with
+    200 and 400 steps per period, and the linear modes' discrete frequency error."""
+    from contcore import Study
+    from contcore_dynamics.krylov_shooting import modal_period_maps
+    from contcore_dynamics.krylov_shooting_continuation import initial_state
 
     system = shell()
     modes = LinearModes.of(system)
-    z = linear_response_state(system, Omega, system.eps)
+    study = Study(folder)
+    branch = study.load("frc_po_full.up")
+    Omega = float(branch.column("Omega")[index])
+    saved = krylov_shooting_problem(system, np.zeros(2 * system.n), 144.0, modes=modes, length=2e-2)
+    z = initial_state(branch, index, saved)
     for N in (200, 400):
-        z = shoot_krylov(system, z, Omega, steps_per_period=N, tol=1e-10).initial_state
-        tangent = tangent_march(StepMarcher(system, Omega, system.eps, N, newmark(), tol=1e-11), z)
-        spectrum = block_dominant_multipliers(tangent.apply, EnergyCoordinates.of(modes), 12, block=16, max_dim=192)
-        amp = np.max(np.abs(system.output_weights("z_out1") @ tangent.states[: system.n]))
-        print(f"N = {N}: amp.z_out1 = {amp:.8e}, |mu| = {np.round(np.abs(spectrum.multipliers[:4]), 7)}")
+        # Newmark's average-acceleration rule lengthens a period by (omega h)^2 / 12 to leading order
+        angles = np.max(np.abs(np.angle(np.linalg.eigvals(modal_period_maps(modes, Omega, N, newmark())[:2]))),
+                        axis=1)
+        exact = np.sqrt(modes.stiffness[:2]) * 2 * np.pi / Omega
+        # the multiplier's angle is omega_d T modulo 2 pi
+        discrete = angles + 2 * np.pi * np.round((exact - angles) / (2 * np.pi))
+        problem = krylov_shooting_problem(system, z, Omega, steps_per_period=N, modes=modes, length=2e-2)
+        settings = Settings(max_steps=0, newton_tol=1e-9, krylov_rtol=1e-5, max_krylov=60)
+        cpu = time.process_time()
+        point = continuation(problem, ("Omega",), settings=settings)
+        cpu = time.process_time() - cpu
+        mu = np.abs(point.columns["multipliers"][0])
+        print(f"Omega = {Omega:.6f}, N = {N}: amp.z_out1 = {point.column('amp.z_out1')[0]:.8e}, "
+              f"largest |mu| = {np.round(np.sort(mu)[::-1][:4], 7)}, linear modes 1-2 discrete frequency "
+              f"error {discrete / exact - 1}; CPU {cpu:.0f} s")
 
 
 if __name__ == "__main__":
@@ -123,7 +140,7 @@ if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "window":
         window(sys.argv[2], int(sys.argv[3]) if len(sys.argv) > 3 else None, *sys.argv[4:5])
     elif len(sys.argv) > 1 and sys.argv[1] == "resolution":
-        resolution(float(sys.argv[2]))
+        resolution(sys.argv[2], int(sys.argv[3]))
     else:
         coarse()
         paper()

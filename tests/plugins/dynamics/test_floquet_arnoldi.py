@@ -93,15 +93,16 @@ def test_every_multiplier_is_within_its_bound_of_the_dense_monodromy(panel):
 @pytest.fixture(scope="module")
 def block_spectrum(panel):
     tangent, coordinates, _, _ = panel
-    return block_dominant_multipliers(tangent.apply, coordinates, k=12, block=8, max_dim=48, tol=1e-12)
+    return block_dominant_multipliers(tangent.apply, coordinates, k=12, block=4, max_dim=120, tol=1e-12)
 
 
 def test_every_block_multiplier_is_within_its_bound_of_the_dense_monodromy(panel, block_spectrum):
-    """The block method restarts (a 48-vector basis on a 144-dimensional space) and meets the
-    same statement."""
+    """The block method restarts (a 120-vector basis on a 144-dimensional space; the panel's
+    20-step multipliers spread round a ring, the hardest case: 1280 products against ARPACK's
+    596) and meets the same statement."""
     tangent, coordinates, _, _ = panel
     _assert_within_bounds_of_the_dense_monodromy(tangent, coordinates, block_spectrum)
-    assert np.max(block_spectrum.bounds) < 1e-9 and block_spectrum.n_products > 48
+    assert np.max(block_spectrum.bounds) < 1e-9 and block_spectrum.n_products > 120
 
 
 def test_the_block_multipliers_are_the_dominant_ones(panel, block_spectrum):
@@ -111,7 +112,7 @@ def test_the_block_multipliers_are_the_dominant_ones(panel, block_spectrum):
 
 def test_separation_stops_the_block_method_once_every_bound_separates_its_multiplier(panel, block_spectrum):
     tangent, coordinates, eigenvalues, _ = panel
-    loose = block_dominant_multipliers(tangent.apply, coordinates, k=12, block=8, max_dim=48, tol=1e-12,
+    loose = block_dominant_multipliers(tangent.apply, coordinates, k=12, block=4, max_dim=120, tol=1e-12,
                                        separation=0.1, start=block_spectrum.start_block())
     assert loose.converged and loose.separated
     assert loose.n_products < block_spectrum.n_products

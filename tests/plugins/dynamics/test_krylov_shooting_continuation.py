@@ -35,8 +35,8 @@ def coarse():
 @pytest.fixture(scope="module")
 def free_branch(coarse):
     system, modes, z0 = coarse
-    # an Arnoldi basis of the whole space (144 vectors): one pass, no restarts (those are
-    # tested on the same panel in test_floquet_arnoldi)
+    # the default block method (separation 0.1) with a basis of the whole space (144
+    # vectors): no restarts (those are tested on the same panel in test_floquet_arnoldi)
     floquet = FloquetSettings(k=12, ncv=2 * system.n)
     problem = krylov_shooting_problem(system, z0, OMEGA, steps_per_period=N, modes=modes, length=1e-4,
                                       floquet=floquet)
@@ -71,9 +71,12 @@ def test_recorded_multipliers_are_within_their_bounds_of_the_dense_monodromy(coa
         mu, bounds = branch.columns["multipliers"][k], branch.columns["floquet_bounds"][k]
         distance = np.array([np.min(np.abs(dense - m)) for m in mu])
         # the reference rounds like the products (noise ~3e-11) and the states differ by the
-        # step tolerance: measured distances below 1e-10, bounds 1e-9 - 1e-8 (ARPACK tol 1e-8)
+        # step tolerance (1e-10); the separation stop leaves bounds of ~1e-4 (0.1 of the
+        # distance from the unit circle)
         assert np.all(distance <= bounds + 1e-10)
-        assert np.allclose(np.sort(np.abs(mu)), np.sort(np.abs(dense))[::-1][: mu.size][::-1], atol=1e-8)
+        # and they are the dominant ones, each within its bound
+        top = np.sort(np.abs(dense))[::-1][: mu.size]
+        assert np.all(np.abs(np.abs(mu)[np.argsort(-np.abs(mu))] - top) <= np.max(bounds) + 1e-10)
 
 
 def test_stability_columns_separate_every_multiplier_from_the_circle(free_branch):
@@ -84,9 +87,12 @@ def test_stability_columns_separate_every_multiplier_from_the_circle(free_branch
     assert np.all(columns["floquet_products"] > 0)
 
 
-def test_unconverged_arnoldi_decides_nothing(coarse, free_branch):
+@pytest.mark.parametrize("floquet", [FloquetSettings(k=12, ncv=14, maxiter=1, method="arpack"),
+                                     FloquetSettings(k=12, ncv=44, block=16, maxiter=1, separation=0.0)],
+                         ids=["arpack", "block"])
+def test_unconverged_eigen_solver_decides_nothing(coarse, free_branch, floquet):
     problem, branch = free_branch
-    model = attrs.evolve(problem.zeros[0].data, floquet=FloquetSettings(k=12, ncv=14, maxiter=1), spectra={})
+    model = attrs.evolve(problem.zeros[0].data, floquet=floquet, spectra={})
     v = branch.solutions[-1]
     stability = model.stability(v)
     assert not stability.reliable and np.all(np.isnan(stability.values()[:3]))
