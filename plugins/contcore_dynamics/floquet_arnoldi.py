@@ -43,6 +43,17 @@ larger modulus is not excluded by any bound.
 
 A stability decision uses only multipliers whose bound separates them from the unit circle:
 :attr:`FloquetSpectrum.separated` and :attr:`FloquetSpectrum.n_unstable`.
+
+Two eigen-solvers give the same :class:`FloquetSpectrum`: ARPACK, one product per Arnoldi
+vector (:func:`dominant_multipliers`), and a thick-restarted block Arnoldi (Krylov-Schur)
+method whose products act on blocks of vectors with one multi-column triangular solve per
+time step, and which can stop each multiplier once its residual separates it from the unit
+circle (:func:`block_dominant_multipliers`). Measured on the shell at 147.1 from the
+eigenvectors at 147.0 (one BLAS thread, CPU): ARPACK 86 products, 6.5 s; the block method
+with 16-column blocks and a 192-vector basis 216 product columns, 5.7 s, and with the
+separation stop (0.1) 120 columns, 3.4 s. On a ring of multipliers (the 72-DOF panel at 20
+steps) the block method needs more products than ARPACK (1280 against 596 at ``tol`` 1e-12):
+each restart cycle raises the Krylov polynomial's degree by only ``(max_dim - kept) / block``.
 """
 
 from __future__ import annotations

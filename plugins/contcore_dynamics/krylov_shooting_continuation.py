@@ -20,17 +20,20 @@ march of the finite differences used before; a march costs ``N`` factorisations 
 last march of an accepted point serves its stability as well.)
 
 Stability: at every point the ``k`` dominant Floquet multipliers of the exact monodromy of the
-point's last corrector march are computed by ARPACK in the energy coordinates of the linear
-model, with a residual bound per multiplier
-(:func:`~contcore_dynamics.floquet_arnoldi.dominant_multipliers`), starting from the previous
-point's dominant eigenvectors. The columns
+orbit are computed in the energy coordinates of the linear model, with a residual bound per
+multiplier, by a block Krylov-Schur method on blocks of 16 products
+(:func:`~contcore_dynamics.floquet_arnoldi.block_dominant_multipliers`, the default; each pair
+converged to ``tol`` or until its residual is a tenth of its distance from the unit circle) or
+by ARPACK (:func:`~contcore_dynamics.floquet_arnoldi.dominant_multipliers`), starting from the
+previous point's dominant eigenvectors. The columns
 ``floquet_bounds`` (the bounds), ``floquet_margin`` (``min_i ||mu_i| - 1| - bound_i``:
 positive where every bound separates its multiplier from the unit circle) and
 ``floquet_products`` are recorded; ``n_unstable`` counts the multipliers outside the circle
 by more than their bound. The test values (PD, SN, NS) are NaN at a point where ARPACK did
 not converge or a bound does not separate its multiplier from the circle, so the kernel
 reports a stability change only between points whose bounds separate it; a located event is
-kept only where ARPACK converged with every bound below ``bound_tol``.
+kept only where the eigen-solver converged with every bound below ``bound_tol`` or separating
+its multiplier from the circle.
 :class:`ShootingModel` implements the periodic-orbit interface
 (:class:`~contcore_model.periodic_orbit_method.PeriodicOrbitMethod`) with these multipliers,
 and its shared Floquet test gives the PD, SN and NS events. The output amplitudes come from
