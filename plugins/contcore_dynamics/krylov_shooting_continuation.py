@@ -280,6 +280,10 @@ def krylov_shooting_problem(system, z0, Omega: float, eps: float | None = None, 
     if not 1 <= floquet.k < floquet.ncv:
         raise ProblemSpecError(f"Floquet settings k = {floquet.k}, ncv = {floquet.ncv} must satisfy "
                                "1 <= k < ncv (an Arnoldi basis larger than the multipliers wanted)")
+    if floquet.method == "block" and floquet.ncv < min(floquet.k + 2 * floquet.block, 2 * n):
+        raise ProblemSpecError(f"Floquet settings ncv = {floquet.ncv} cannot hold the block method's k = {floquet.k} "
+                               f"kept vectors and two blocks of {floquet.block}: use ncv >= "
+                               f"{floquet.k + 2 * floquet.block} or a smaller block")
     L = float(length) if length else (float(np.max(np.abs(z0[:n]))) or 1e-3)
     scale = np.concatenate([np.full(n, L), np.full(n, L * float(Omega))])
     model = ShootingModel(system=system, eps=system.eps if eps is None else float(eps),

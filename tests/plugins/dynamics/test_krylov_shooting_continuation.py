@@ -113,3 +113,6 @@ def test_bad_state_is_named(coarse):
     with pytest.raises(ProblemSpecError, match="ncv"):
         krylov_shooting_problem(system, np.zeros(2 * system.n), OMEGA, modes=modes,
                                 floquet=FloquetSettings(k=12, ncv=12))
+    with pytest.raises(ProblemSpecError, match="two blocks"):
+        krylov_shooting_problem(system, np.zeros(2 * system.n), OMEGA, modes=modes,
+                                floquet=FloquetSettings(k=12, ncv=40, block=16))
