@@ -7,7 +7,15 @@
 * the paper's shell (1320 DOF): one period march at 200 steps, one dense-sensitivity
   evaluation at 20 steps (extrapolated to 200), and the cost of one continuation step.
 
-Run: ``python benchmarks/bench_shooting.py``.
+* ``window FOLDER [MAX_STEPS]``: the shell's whole FRC-PO window [144, 153] by
+  ``contcore_shell.full_frc.frc_po_shooting`` (the recipe's own settings) into the study
+  ``FOLDER``, with progress lines, the run's CPU and wall time, its work counters and its
+  special points;
+* ``resolution FOLDER INDEX``: point ``INDEX`` of that run corrected again at its ``Omega``
+  with 200 and 400 steps per period (the Newmark discretisation error of the amplitude and of
+  the dominant multipliers).
+
+Run: ``python benchmarks/bench_shooting.py [window FOLDER [MAX_STEPS [METHOD]] | resolution FOLDER INDEX]``.
 """
 
 import os
@@ -21,7 +29,7 @@ import numpy as np  # noqa: E402
 from contcore import Settings, continuation  # noqa: E402
 from contcore_dynamics.implicit_schemes import newmark  # noqa: E402
 from contcore_dynamics.krylov_shooting import LinearModes, shoot_krylov  # noqa: E402
-from contcore_dynamics.krylov_shooting_continuation import krylov_shooting_problem  # noqa: E402
+from contcore_dynamics.krylov_shooting_continuation import FloquetSettings, krylov_shooting_problem  # noqa: E402
 from contcore_dynamics.period_map import StepMarcher, march  # noqa: E402
 from contcore_dynamics.shooting import StructuralShooting  # noqa: E402
 from contcore_dynamics.shooting_continuation import shooting_problem  # noqa: E402
@@ -69,6 +77,70 @@ def paper():
           f"({work['newton_iterations']} Newton iterations, {work['krylov_iterations']} GMRES products)")
 
 
+def window(folder, max_steps=None, method="block"):
+    import sys
+
+    from contcore import Study
+    from contcore.progress import Progress
+    from contcore_shell.full_frc import frc_po_shooting
+
+    system = shell()
+    study = Study(folder, save_every=1, progress=Progress(stream=sys.stdout, every=30.0))
+    wall, cpu = time.perf_counter(), time.process_time()
+    (run,) = frc_po_shooting(study, system, (144.0, 153.0), max_steps=max_steps,
+                             floquet=FloquetSettings(method=method))
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+    branch = study.load(run)
+    work = branch.settings["work"]
+    print(f"{run}: {branch.n_points} points, {branch.message}; wall {wall:.0f} s, CPU {cpu:.0f} s; work {work}")
+    products = branch.column("floquet_products")
+    print(f"Floquet product columns per point: median {np.median(products):.0f}, max {np.max(products):.0f}; "
+          f"max bound {np.max(np.concatenate([np.ravel(b) for b in branch.columns['floquet_bounds']])):.2e}; "
+          f"smallest margin {np.nanmin(branch.column('floquet_margin')):.2e}")
+    for p in branch.special_points:
+        if p.kind != "EP":
+            print(f"  {p.kind} Omega = {p.params['Omega']:.8f}")
+
+
+def resolution(folder, index):
+    """Point ``index`` of the window run in ``folder`` corrected again at fixed ``Omega`` with
+    200 and 400 steps per period, and the linear modes' discrete frequency error."""
+    from contcore import Study
+    from contcore_dynamics.krylov_shooting import modal_period_maps
+    from contcore_dynamics.krylov_shooting_continuation import initial_state
+
+    system = shell()
+    modes = LinearModes.of(system)
+    study = Study(folder)
+    branch = study.load("frc_po_full.up")
+    Omega = float(branch.column("Omega")[index])
+    saved = krylov_shooting_problem(system, np.zeros(2 * system.n), 144.0, modes=modes, length=2e-2)
+    z = initial_state(branch, index, saved)
+    for N in (200, 400):
+        # Newmark's average-acceleration rule lengthens a period by (omega h)^2 / 12 to leading order
+        angles = np.max(np.abs(np.angle(np.linalg.eigvals(modal_period_maps(modes, Omega, N, newmark())[:2]))),
+                        axis=1)
+        exact = np.sqrt(modes.stiffness[:2]) * 2 * np.pi / Omega
+        # the multiplier's angle is omega_d T modulo 2 pi
+        discrete = angles + 2 * np.pi * np.round((exact - angles) / (2 * np.pi))
+        problem = krylov_shooting_problem(system, z, Omega, steps_per_period=N, modes=modes, length=2e-2)
+        settings = Settings(max_steps=0, newton_tol=1e-9, krylov_rtol=1e-5, max_krylov=60)
+        cpu = time.process_time()
+        point = continuation(problem, ("Omega",), settings=settings)
+        cpu = time.process_time() - cpu
+        mu = np.abs(point.columns["multipliers"][0])
+        print(f"Omega = {Omega:.6f}, N = {N}: amp.z_out1 = {point.column('amp.z_out1')[0]:.8e}, "
+              f"largest |mu| = {np.round(np.sort(mu)[::-1][:4], 7)}, linear modes 1-2 discrete frequency "
+              f"error {discrete / exact - 1}; CPU {cpu:.0f} s")
+
+
 if __name__ == "__main__":
-    coarse()
-    paper()
+    import sys
+
+    if len(sys.argv) > 1 and sys.argv[1] == "window":
+        window(sys.argv[2], int(sys.argv[3]) if len(sys.argv) > 3 else None, *sys.argv[4:5])
+    elif len(sys.argv) > 1 and sys.argv[1] == "resolution":
+        resolution(sys.argv[2], int(sys.argv[3]))
+    else:
+        coarse()
+        paper()
