@@ -84,18 +84,30 @@ def bordered(jac: sp.csr_array, row: np.ndarray) -> sp.csc_matrix:
     return sp.csc_matrix(sp.vstack([sp.csr_matrix(jac), sp.csr_matrix(row.reshape(1, -1))]))
 
 
-def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10):
-    r"""Solve ``H(x) = 0, row . x = target`` by Newton's method.
+def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10, reuse=1e-6):
+    r"""Solve ``H(x) = 0, row . x = target`` by Newton's method, finishing with chord steps.
 
     ``system`` provides ``residual(x)`` and ``bordered_solver(x, row, residual)``: the
-    bordered Jacobian ``[[H_x], [row^T]]`` factorised once per iteration (sparse LU, or a
-    preconditioned GMRES solver for matrix-free problems, :mod:`contcore.krylov`).
+    bordered Jacobian ``[[H_x], [row^T]]`` factorised (sparse LU, or a preconditioned GMRES
+    solver for matrix-free problems, :mod:`contcore.krylov`).
     Convergence: ``|dx|_inf <= tol (1 + |x|_inf)`` and ``|H|_inf <= sqrt(tol)``;
     divergence (residual growing by 1e6 or non-finite) stops early.
+
+    An iterate within ``reuse (1 + |x|_inf)`` of the point of the last factorisation takes its
+    update from that factorisation instead of a new one (a chord step, Kelley, *Solving
+    Nonlinear Equations with Newton's Method*, SIAM 2003, sec. 2.3).  With ``d`` that distance
+    the chord update is the Newton update to a relative ``O(d)``, so once Newton's quadratic
+    convergence has brought the update to ``d <= reuse`` the remaining update (of size ``d^2``)
+    needs no new factorisation: a typical correction ``1e-2 -> 1e-6 -> 1e-12`` does two
+    factorisations instead of three, with the same iterates to rounding and the same
+    iteration count (the step control reads it).  The returned ``lu`` is then that of a point
+    within ``reuse (1 + |x|_inf)`` of the solution (the tangent from it is accurate to a
+    relative ``O(reuse)``).  ``reuse = 0`` is Newton's method, one factorisation per iteration.
     """
     x = np.array(x0, dtype=float)
     history = []
     lu = None
+    drift = np.inf  # |x - the point of lu|_inf
     for it in range(1, max_iter + 1):
         res = system.residual(x)
         counters.residuals += 1
@@ -107,11 +119,14 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10):
         if it > 2 and rnorm > 1e6 * max(history[0], 1e-12):
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
                                 message="Newton diverged", lu=lu)
-        counters.jacobians += 1
-        lu = system.bordered_solver(x, row, res)
-        if lu is None:
-            return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
-                                message=_singular_reason(system, x, row, res), lu=None)
+        xnorm = float(np.max(np.abs(x))) if x.size else 0.0
+        if drift > reuse * (1.0 + xnorm):
+            counters.jacobians += 1
+            lu = system.bordered_solver(x, row, res)
+            drift = 0.0
+            if lu is None:
+                return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
+                                    message=_singular_reason(system, x, row, res), lu=None)
         rhs = -np.concatenate([res, [row @ x - target]])
         dx = lu.solve(rhs)
         counters.newton_iterations += 1
@@ -119,7 +134,9 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10):
         if not np.all(np.isfinite(x)):
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
                                 message="Newton update is NaN or inf", lu=lu)
-        if np.max(np.abs(dx)) <= tol * (1.0 + np.max(np.abs(x))) and rnorm <= np.sqrt(tol):
+        step = float(np.max(np.abs(dx)))
+        drift += step
+        if step <= tol * (1.0 + float(np.max(np.abs(x)))) and rnorm <= np.sqrt(tol):
             return NewtonResult(converged=True, x=x, iterations=it, history=tuple(history),
                                 message="converged", lu=lu)
     return NewtonResult(converged=False, x=x, iterations=max_iter, history=tuple(history),
