@@ -25,7 +25,7 @@ from contcore.branch import Branch
 from contcore.dense_output import branch_slopes
 from contcore.errors import ConvergenceError, ProblemSpecError, StartPointError
 from contcore.event_location import EventLocator, bp_sign, evaluate_tests
-from contcore.extended_system import ExtendedSystem, unit_null_vector
+from contcore.extended_system import ExtendedSystem
 from contcore.newton import sparsest_ordering
 from contcore.parameters import described
 from contcore.run_spec import RunSpec
@@ -232,8 +232,8 @@ class Continuation:
                 U_pred = U + h * tangent
                 res = spec.correct(system, U_pred, tangent, tangent @ U + h, state.counters)
                 if res.converged:
-                    # the last corrector factorisation is within newton_tol of the solution
-                    t_new = unit_null_vector(res.lu, res.x.size)
+                    # from the last corrector factorisation, refined at the solution after chord steps
+                    t_new = system.step_tangent(res, tangent, s.newton_tol)
                     if t_new @ tangent < 0:
                         t_new = -t_new
                     angle = float(np.arccos(np.clip(t_new @ tangent, -1.0, 1.0)))

@@ -20,8 +20,10 @@ that:
 2. returns a :class:`~contcore.newton.NewtonResult`: ``converged``, the solution ``x``,
    ``iterations`` (the step control reads it: few iterations grow the step), the residual
    ``history``, a ``message`` saying why it stopped, and ``lu``, the solver of the last
-   bordered matrix, with ``solve(rhs)`` (the atlas takes the new tangent from it, so it must
-   be within ``tol`` of the solution);
+   bordered matrix, with ``solve(rhs)`` (the atlas takes the new tangent from it), and
+   ``lu_at``, the point whose matrix ``lu`` factorises: ``None`` says within ``tol`` of the
+   solution; another point (a chord step's, :func:`~contcore.newton.bordered_newton`) makes
+   the atlas refine the tangent at the solution;
 3. never raises for a numerical failure (non-convergence, a singular matrix, NaN): it
    returns ``converged=False`` with the reason, and the atlas halves the step or ends the
    run with an ``MX`` point;

@@ -148,6 +148,23 @@ class ExtendedSystem:
             return self.problem.linear_solver(self, U, row, res)
         return factorize(self.bordered_jacobian(U, row, res), self.counters, self.ordering)
 
+    def bordered_product(self, U, row):
+        """``v -> [[H_U], [row^T]] v`` at ``U`` (assembled once; for a matrix-free problem its
+        products), without a factorisation."""
+        if self.problem.matrix_free:
+            return BorderedKrylovSolver(self, U, row, None, *self.krylov).matvec
+        matrix = self.bordered_jacobian(U, row)
+        return lambda v: matrix @ v
+
+    def step_tangent(self, result, row, tol: float) -> np.ndarray:
+        """The unit tangent at a corrector's solution ``result.x`` (a
+        :class:`~contcore.newton.NewtonResult` on the hyperplane of ``row``) from its
+        factorisation ``result.lu``: refined at ``result.x`` (:func:`unit_null_vector`) when
+        that factorises the matrix at ``result.lu_at``, more than ``tol (1 + |x|_inf)`` away."""
+        x, at = result.x, result.lu_at
+        far = at is not None and float(np.max(np.abs(x - at))) > tol * (1.0 + float(np.max(np.abs(x))))
+        return unit_null_vector(result.lu, x.size, self.bordered_product(x, row) if far else None)
+
     def tangent(self, U, row) -> np.ndarray | None:
         """The unit null vector ``t`` of ``H_U`` with ``row . t > 0``, from ``[H_U; row^T] t =
         e_last``; ``None`` where that matrix is exactly singular (a branch point)."""
@@ -160,9 +177,20 @@ class ExtendedSystem:
         return dict(zip(self.names, self.problem.monitor_values(self.split(U)[0]).tolist()))
 
 
-def unit_null_vector(lu, size: int) -> np.ndarray:
-    """Solve ``[H_U; row^T] t = e_last`` with a factorised bordered matrix; normalise."""
+def unit_null_vector(lu, size: int, product=None, sweeps: int = 2) -> np.ndarray:
+    r"""Solve ``A t = e_last``, ``A = [H_U; row^T]``, with a factorised bordered matrix; normalise.
+
+    ``product``: ``v -> A v`` at the point where ``t`` is wanted, when ``lu`` factorises the
+    bordered matrix ``A_0`` of a nearby point instead (the chord steps of
+    :func:`contcore.newton.bordered_newton`).  Then ``sweeps`` steps of iterative refinement
+    ``t <- t + A_0^{-1} (e_last - A t)`` follow; each multiplies the error by
+    ``I - A_0^{-1} A = O(|U - U_0|)``, so two sweeps from ``|U - U_0| <= 1e-6`` leave the
+    tangent of a fresh factorisation to rounding.
+    """
     rhs = np.zeros(size)
     rhs[-1] = 1.0
     t = lu.solve(rhs)
+    if product is not None:
+        for _ in range(sweeps):
+            t = t + lu.solve(rhs - product(t))
     return t / np.linalg.norm(t)

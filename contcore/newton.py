@@ -34,7 +34,8 @@ class NewtonResult:
     """Outcome of a bordered Newton solve.
 
     ``lu`` is the factorisation of the last bordered matrix (reused for the tangent),
-    ``history`` the residual norms, ``message`` why it stopped.
+    ``lu_at`` the point whose bordered matrix it is (``None``: a point within the corrector's
+    tolerance of ``x``), ``history`` the residual norms, ``message`` why it stopped.
     """
 
     converged: bool
@@ -43,6 +44,7 @@ class NewtonResult:
     history: tuple
     message: str
     lu: object = None
+    lu_at: np.ndarray | None = None
 
 
 ORDERINGS = ("COLAMD", "MMD_AT_PLUS_A")
@@ -100,13 +102,14 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10, r
     convergence has brought the update to ``d <= reuse`` the remaining update (of size ``d^2``)
     needs no new factorisation: a typical correction ``1e-2 -> 1e-6 -> 1e-12`` does two
     factorisations instead of three, with the same iterates to rounding and the same
-    iteration count (the step control reads it).  The returned ``lu`` is then that of a point
-    within ``reuse (1 + |x|_inf)`` of the solution (the tangent from it is accurate to a
-    relative ``O(reuse)``).  ``reuse = 0`` is Newton's method, one factorisation per iteration.
+    iteration count (the step control reads it).  The returned ``lu`` is then that of the
+    point ``lu_at``, within ``reuse (1 + |x|_inf)`` of the solution: a tangent solved with it
+    is refined at the solution (:func:`contcore.extended_system.unit_null_vector`).
+    ``reuse = 0`` is Newton's method, one factorisation per iteration.
     """
     x = np.array(x0, dtype=float)
     history = []
-    lu = None
+    lu = at = None
     drift = np.inf  # |x - the point of lu|_inf
     for it in range(1, max_iter + 1):
         res = system.residual(x)
@@ -115,15 +118,15 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10, r
         history.append(rnorm)
         if not np.isfinite(rnorm):
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
-                                message="residual is NaN or inf", lu=lu)
+                                message="residual is NaN or inf", lu=lu, lu_at=at)
         if it > 2 and rnorm > 1e6 * max(history[0], 1e-12):
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
-                                message="Newton diverged", lu=lu)
+                                message="Newton diverged", lu=lu, lu_at=at)
         xnorm = float(np.max(np.abs(x))) if x.size else 0.0
         if drift > reuse * (1.0 + xnorm):
             counters.jacobians += 1
             lu = system.bordered_solver(x, row, res)
-            drift = 0.0
+            at, drift = x, 0.0
             if lu is None:
                 return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
                                     message=_singular_reason(system, x, row, res), lu=None)
@@ -133,14 +136,14 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10, r
         x = x + dx
         if not np.all(np.isfinite(x)):
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
-                                message="Newton update is NaN or inf", lu=lu)
+                                message="Newton update is NaN or inf", lu=lu, lu_at=at)
         step = float(np.max(np.abs(dx)))
         drift += step
         if step <= tol * (1.0 + float(np.max(np.abs(x)))) and rnorm <= np.sqrt(tol):
             return NewtonResult(converged=True, x=x, iterations=it, history=tuple(history),
-                                message="converged", lu=lu)
+                                message="converged", lu=lu, lu_at=at)
     return NewtonResult(converged=False, x=x, iterations=max_iter, history=tuple(history),
-                        message=f"no convergence in {max_iter} iterations", lu=lu)
+                        message=f"no convergence in {max_iter} iterations", lu=lu, lu_at=at)
 
 
 def _singular_reason(system, x, row, res) -> str:

@@ -112,7 +112,9 @@ def test_kernel_branch_point_detection_on_crossing_lines():
 def test_work_counters_recorded(fold):
     br = continuation(fold, ["p"], bounds={"p": (-1, 2)}, settings=Settings(h0=0.1, hmax=0.2))
     work = br.settings["work"]
-    assert work["factorizations"] >= work["newton_iterations"] > 0
+    # every iteration evaluates a residual; chord steps (contcore.newton) reuse factorisations
+    assert work["residuals"] >= work["newton_iterations"] > 0
+    assert work["factorizations"] > 0
 
 
 def test_extrema_of_a_parameter_along_a_curve_are_labelled(circle):
