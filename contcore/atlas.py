@@ -232,8 +232,8 @@ class Continuation:
                 U_pred = U + h * tangent
                 res = spec.correct(system, U_pred, tangent, tangent @ U + h, state.counters)
                 if res.converged:
-                    # from the last corrector factorisation, refined at the solution after chord steps
-                    t_new = system.step_tangent(res, tangent, s.newton_tol)
+                    # from the last corrector factorisation, or at the solution after chord steps
+                    t_new, solver = system.step_tangent(res, tangent, s.newton_tol, sign=s.detect_bp)
                     if t_new @ tangent < 0:
                         t_new = -t_new
                     angle = float(np.arccos(np.clip(t_new @ tangent, -1.0, 1.0)))
@@ -242,7 +242,7 @@ class Continuation:
                         U, tangent, res.x, t_new, j,
                         resolution=fold_guard_resolution(s.newton_tol, h, U[j], res.x[j]))
                     if (angle <= s.max_angle and not hidden_folds) or h <= s.hmin:
-                        accepted = (res, t_new)
+                        accepted = (res, t_new, solver)
                         break
                     reason = (f"angle between tangents {angle:.3f} > max_angle" if angle > s.max_angle
                               else "the first active parameter turns twice inside the step")
@@ -251,11 +251,11 @@ class Continuation:
                 if h <= s.hmin:
                     return self._fail(direction, system, U, tangent, h, reason)
                 h = max(0.5 * h, s.hmin)
-            res, t_new = accepted
+            res, t_new, solver = accepted
             U_new = res.x
             u_new = U_new[: system.problem.dim]
             tests_new, columns_new = evaluate_tests(system.problem, u_new)
-            bp_new = self._bp_sign(system, U_new, t_new, res.lu)  # t_new's factorisation
+            bp_new = self._bp_sign(system, U_new, t_new, solver)  # t_new's factorisation
             events = self._locator.on_step(system, U, tangent, U_new, t_new, tests, tests_new, bp_sign_, bp_new)
             if step == 1 and spec.skip_start_events:
                 at_start = 10 * s.event_tol * (1 + abs(float(tangent @ (U_new - U))))

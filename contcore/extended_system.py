@@ -148,22 +148,30 @@ class ExtendedSystem:
             return self.problem.linear_solver(self, U, row, res)
         return factorize(self.bordered_jacobian(U, row, res), self.counters, self.ordering)
 
-    def bordered_product(self, U, row):
-        """``v -> [[H_U], [row^T]] v`` at ``U`` (assembled once; for a matrix-free problem its
-        products), without a factorisation."""
-        if self.problem.matrix_free:
-            return BorderedKrylovSolver(self, U, row, None, *self.krylov).matvec
-        matrix = self.bordered_jacobian(U, row)
-        return lambda v: matrix @ v
+    def step_tangent(self, result, row, tol: float, sign: bool = False):
+        """``(t, solver)``: the unit tangent at a corrector's solution ``result.x`` (a
+        :class:`~contcore.newton.NewtonResult` on the hyperplane of ``row``) and a solver whose
+        ``A_r y = e_last`` it is made from (for :func:`~contcore.event_location.bp_sign`).
 
-    def step_tangent(self, result, row, tol: float) -> np.ndarray:
-        """The unit tangent at a corrector's solution ``result.x`` (a
-        :class:`~contcore.newton.NewtonResult` on the hyperplane of ``row``) from its
-        factorisation ``result.lu``: refined at ``result.x`` (:func:`unit_null_vector`) when
-        that factorises the matrix at ``result.lu_at``, more than ``tol (1 + |x|_inf)`` away."""
+        That is ``result.lu`` where it factorises the matrix of a point within
+        ``tol (1 + |x|_inf)`` of ``x`` (``result.lu_at`` ``None`` or that close).  After chord
+        steps it is of a point farther away: then a problem on the kernel's sparse LU whose
+        ``sign`` is not asked for refines the tangent at ``x`` with the assembled matrix
+        (:func:`unit_null_vector`; an assembly costs less than its LU), any other factorises
+        the matrix at ``x`` (a problem's own solver is faster than the generic assembly, a
+        matrix-free problem has none, and the branch-point sign is that of ``x``).
+        """
         x, at = result.x, result.lu_at
-        far = at is not None and float(np.max(np.abs(x - at))) > tol * (1.0 + float(np.max(np.abs(x))))
-        return unit_null_vector(result.lu, x.size, self.bordered_product(x, row) if far else None)
+        if at is None or float(np.max(np.abs(x - at))) <= tol * (1.0 + float(np.max(np.abs(x)))):
+            return unit_null_vector(result.lu, x.size), result.lu
+        if not (sign or self.problem.matrix_free or self.problem.linear_solver is not None):
+            matrix = self.bordered_jacobian(x, row)
+            return unit_null_vector(result.lu, x.size, lambda v: matrix @ v), result.lu
+        self.counters.jacobians += 1
+        solver = self.bordered_solver(x, row)
+        if solver is None:  # exactly singular at x (a branch point): the nearby point's tangent
+            return unit_null_vector(result.lu, x.size), result.lu
+        return unit_null_vector(solver, x.size), solver
 
     def tangent(self, U, row) -> np.ndarray | None:
         """The unit null vector ``t`` of ``H_U`` with ``row . t > 0``, from ``[H_U; row^T] t =

@@ -62,7 +62,12 @@ def test_the_tangent_after_chord_steps_is_refined_to_the_fresh_tangent(fold):
     # along p = mu_p = x^2 the tangent of (x, p, mu_p) is (1, 2x, 2x) up to its length
     x = res.x[0]
     assert fresh == pytest.approx(np.array([1.0, 2 * x, 2 * x]) / np.sqrt(1.0 + 8.0 * x * x), abs=1e-15)
-    assert system.step_tangent(res, row, 1e-10) == pytest.approx(fresh, abs=1e-15)
+    refined, solver = system.step_tangent(res, row, 1e-10)
+    assert refined == pytest.approx(fresh, abs=1e-15)
+    assert solver is res.lu  # the sparse LU path refines instead of factorising again
+    resolved, solver = system.step_tangent(res, row, 1e-10, sign=True)
+    assert resolved == pytest.approx(fresh, abs=1e-15)
+    assert solver is not res.lu  # the branch-point sign is that of the solution's matrix
     unrefined = unit_null_vector(res.lu, res.x.size)
     assert np.max(np.abs(unrefined - fresh)) > 1e-9
 
