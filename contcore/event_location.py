@@ -110,7 +110,7 @@ class EventLocator:
                 if (params0[k] - bound) * (params1[k] - bound) < 0 or (params1[k] == bound != params0[k]):
                     j = names.index(k)
                     g = lambda U, j=j, b=bound: system.problem.monitor_values(system.split(U)[0])[j] - b
-                    found.append(self.locate(system, U0, t0, U1, s_end, g, PointType.EP.value))
+                    found.append(self.locate(system, U0, t0, U1, t1, s_end, g, PointType.EP.value))
         for k, vals in spec.uz.items():
             if k in names:
                 j = names.index(k)
@@ -121,20 +121,20 @@ class EventLocator:
             for val in vals:
                 if (v0 - val) * (v1 - val) < 0:
                     g = lambda U, v=val, value=value: value(U) - v
-                    found.append(self.locate(system, U0, t0, U1, s_end, g, PointType.UZ.value))
+                    found.append(self.locate(system, U0, t0, U1, t1, s_end, g, PointType.UZ.value))
         for k, vals in spec.stop.items():
             j = names.index(k)
             for val in vals:
                 if (params0[k] - val) * (params1[k] - val) < 0:
                     g = lambda U, j=j, v=val: system.problem.monitor_values(system.split(U)[0])[j] - v
-                    ev = self.locate(system, U0, t0, U1, s_end, g, PointType.EP.value)
+                    ev = self.locate(system, U0, t0, U1, t1, s_end, g, PointType.EP.value)
                     found.append(attrs.evolve(ev, source=f"stop value {k} = {val:g}"))
         sources = [t.name for t in system.problem.tests for _ in t.events]
         for j, kind in enumerate(system.problem.events):
             a, b = tests0[j], tests1[j]
             if np.isfinite(a) and np.isfinite(b) and a * b < 0:
                 g = lambda U, j=j: evaluate_tests(system.problem, system.split(U)[0], outputs=False)[0][j]
-                ev = self.locate(system, U0, t0, U1, s_end, g, kind, ga=a, gb=b)
+                ev = self.locate(system, U0, t0, U1, t1, s_end, g, kind, ga=a, gb=b)
                 found.append(attrs.evolve(ev, source=f"terminal event of test {sources[j]!r}")
                              if kind == PointType.EP.value else ev)
         for k in spec.extrema:
@@ -145,10 +145,10 @@ class EventLocator:
             resolved = moved > self.settings.newton_tol * (1.0 + abs(params1[k]))
             if t0[j] * t1[j] < 0 and resolved:
                 g = lambda U, j=j: self.tangent(system, U, t0)[j]
-                found.append(self.locate(system, U0, t0, U1, s_end, g, PointType.EX.value, ga=t0[j], gb=t1[j]))
+                found.append(self.locate(system, U0, t0, U1, t1, s_end, g, PointType.EX.value, ga=t0[j], gb=t1[j]))
         if bp0 and bp1 and bp0 != bp1:
             g = lambda U: float(bp_sign(system, U, t0, self.settings, self.counters))
-            found.append(self.locate(system, U0, t0, U1, s_end, g, PointType.BP.value, ga=bp0, gb=bp1))
+            found.append(self.locate(system, U0, t0, U1, t1, s_end, g, PointType.BP.value, ga=bp0, gb=bp1))
         found = [self.along_step(ev, t0, t1, s_end) for ev in found]
         found.sort(key=lambda ev: ev.s)
         return found
@@ -169,13 +169,19 @@ class EventLocator:
             return ev
         return attrs.evolve(ev, tangent=ref)
 
-    def point_at(self, system, U0, t0, s):
-        """The curve point on the hyperplane ``t0 . (U - U0) = s`` (``None`` if not found)."""
-        res = self.spec.correct(system, U0 + s * t0, t0, t0 @ U0 + s, self.counters)
+    def point_at(self, system, U0, t0, s, guess=None):
+        """The curve point on the hyperplane ``t0 . (U - U0) = s`` (``None`` if not found),
+        corrected from ``guess`` (default the tangent's ``U0 + s t0``)."""
+        res = self.spec.correct(system, U0 + s * t0 if guess is None else guess, t0, t0 @ U0 + s,
+                                self.counters)
         return res.x if res.converged else None
 
-    def locate(self, system, U0, t0, U1, s_end, g, kind, ga=None, gb=None) -> Event:
+    def locate(self, system, U0, t0, U1, t1, s_end, g, kind, ga=None, gb=None) -> Event:
         """Illinois (modified regula falsi) on the arclength ``s`` of the step.
+
+        Every trial point is corrected from the step's cubic Hermite predictor
+        (:func:`step_predictor`), ``O(s_end^4)`` from the curve instead of the tangent's
+        ``O(s^2)``: the corrector starts close to its solution.
 
         ``U1`` is the step's accepted end, on ``t0 . (U - U0) = s_end`` by definition of
         ``s_end``: it brackets the event as it is (correcting it again from ``U0 + s_end t0``
@@ -191,6 +197,7 @@ class EventLocator:
         is returned unlocated.
         """
         a, b = 0.0, s_end
+        predict = step_predictor(U0, t0, U1, t1, s_end)
         ga = g(U0) if ga is None else ga
         gb = g(U1) if gb is None else gb
         Ua, Ub = U0, U1
@@ -209,10 +216,10 @@ class EventLocator:
                 c = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
                 if not lo < c < hi:
                     c = 0.5 * (a + b)
-            Uc = self.point_at(system, U0, t0, c)
+            Uc = self.point_at(system, U0, t0, c, predict(c))
             if Uc is None:  # exactly singular at c (e.g. a branch point): bisect instead
                 c = 0.5 * (a + b) if c != 0.5 * (a + b) else a + 0.25 * (b - a)
-                Uc = self.point_at(system, U0, t0, c)
+                Uc = self.point_at(system, U0, t0, c, predict(c))
             if Uc is None:
                 break
             gc = g(Uc)
@@ -252,3 +259,27 @@ class EventLocator:
             if ev.kind in test.events and test.classify is not None:
                 return test.classify(u[test.idx], test.data, ev.kind)
         return ev.kind
+
+
+def step_predictor(U0, t0, U1, t1, s_end):
+    r"""``s -> U(s)``: the cubic Hermite interpolant of a step on its hyperplanes.
+
+    With ``sigma = t0 . (U - U0)`` (the step's arclength coordinate, ``s_end`` at ``U1``) the
+    curve is ``U(sigma)`` with ``U'(0) = t0`` and ``U'(s_end) = t1 / (t0 . t1)``; the cubic
+    Hermite interpolant of these end values and slopes is ``O(s_end^4)`` from the curve (de
+    Boor, *A Practical Guide to Splines*, ch. IV) and lies on the hyperplane ``t0 . (U - U0) = s``
+    exactly (``sigma`` itself is interpolated without error).  Where the tangents turn by more
+    than 60 degrees over the step (accepted at ``hmin``) the straight ``U0 + s t0`` is used.
+    """
+    along = float(t0 @ t1)
+    if along <= 0.5 or s_end == 0.0:
+        return lambda s: U0 + s * t0
+    m1 = t1 / along
+
+    def predict(s):
+        tau = s / s_end
+        h00, h10 = 2 * tau**3 - 3 * tau**2 + 1, tau**3 - 2 * tau**2 + tau
+        h01, h11 = -2 * tau**3 + 3 * tau**2, tau**3 - tau**2
+        return h00 * U0 + h10 * s_end * t0 + h01 * U1 + h11 * s_end * m1
+
+    return predict

@@ -2,6 +2,7 @@
 
 import attrs
 import numpy as np
+import pytest
 
 from contcore.atlas import Continuation
 from contcore.event_location import EventLocator
@@ -121,3 +122,22 @@ def test_a_fold_whose_test_is_paused_around_its_zero_is_kept_unlocated(make_fold
     event = _step_over_the_fold(make_fold, paused=(-0.1, 0.1))
     assert event.kind == "SN" and not event.located
     assert abs(event.U[0]) >= 0.1
+
+
+def test_the_step_predictor_lies_on_the_hyperplanes_fourth_order_close_to_the_curve():
+    # the unit circle U(theta) = (cos, sin) over a step of theta = h from (1, 0)
+    from contcore.event_location import step_predictor
+
+    errors = []
+    for h in (0.4, 0.2):
+        U0, t0 = np.array([1.0, 0.0]), np.array([0.0, 1.0])
+        U1, t1 = np.array([np.cos(h), np.sin(h)]), np.array([-np.sin(h), np.cos(h)])
+        s_end = float(t0 @ (U1 - U0))
+        predict = step_predictor(U0, t0, U1, t1, s_end)
+        s = 0.5 * s_end
+        P = predict(s)
+        assert t0 @ (P - U0) == pytest.approx(s, abs=1e-15)  # on the corrector's hyperplane
+        on_curve = np.array([np.sqrt(1.0 - s * s), s])  # the curve's point on that hyperplane
+        errors.append(float(np.linalg.norm(P - on_curve)))
+        assert errors[-1] < 0.02 * float(np.linalg.norm(U0 + s * t0 - on_curve))  # the tangent's
+    assert errors[0] / errors[1] == pytest.approx(16.0, rel=0.1)  # O(h^4)
