@@ -110,7 +110,7 @@ class EventLocator:
                 if (params0[k] - bound) * (params1[k] - bound) < 0 or (params1[k] == bound != params0[k]):
                     j = names.index(k)
                     g = lambda U, j=j, b=bound: system.problem.monitor_values(system.split(U)[0])[j] - b
-                    found.append(self.locate(system, U0, t0, U1, t1, s_end, g, PointType.EP.value))
+                    found.append(self.locate(system, U0, t0, U1, None, s_end, g, PointType.EP.value))
         for k, vals in spec.uz.items():
             if k in names:
                 j = names.index(k)
@@ -121,13 +121,13 @@ class EventLocator:
             for val in vals:
                 if (v0 - val) * (v1 - val) < 0:
                     g = lambda U, v=val, value=value: value(U) - v
-                    found.append(self.locate(system, U0, t0, U1, t1, s_end, g, PointType.UZ.value))
+                    found.append(self.locate(system, U0, t0, U1, None, s_end, g, PointType.UZ.value))
         for k, vals in spec.stop.items():
             j = names.index(k)
             for val in vals:
                 if (params0[k] - val) * (params1[k] - val) < 0:
                     g = lambda U, j=j, v=val: system.problem.monitor_values(system.split(U)[0])[j] - v
-                    ev = self.locate(system, U0, t0, U1, t1, s_end, g, PointType.EP.value)
+                    ev = self.locate(system, U0, t0, U1, None, s_end, g, PointType.EP.value)
                     found.append(attrs.evolve(ev, source=f"stop value {k} = {val:g}"))
         sources = [t.name for t in system.problem.tests for _ in t.events]
         for j, kind in enumerate(system.problem.events):
@@ -179,9 +179,13 @@ class EventLocator:
     def locate(self, system, U0, t0, U1, t1, s_end, g, kind, ga=None, gb=None) -> Event:
         """Illinois (modified regula falsi) on the arclength ``s`` of the step.
 
-        Every trial point is corrected from the step's cubic Hermite predictor
-        (:func:`step_predictor`), ``O(s_end^4)`` from the curve instead of the tangent's
-        ``O(s^2)``: the corrector starts close to its solution.
+        With the end tangent ``t1`` every trial point is corrected from the step's cubic
+        Hermite predictor (:func:`step_predictor`), ``O(s_end^4)`` from the curve instead of the
+        tangent's ``O(s^2)``: the corrector starts close to its solution (the events of test
+        functions, branch points and extrema).  ``t1 = None`` corrects from ``U0 + s t0``: the
+        crossings of bounds, user and stop values, whose event function is a parameter or an
+        output, nearly linear over the step, are located from it as before, to the same
+        rounding (a run's end lands exactly on its bound where it did).
 
         ``U1`` is the step's accepted end, on ``t0 . (U - U0) = s_end`` by definition of
         ``s_end``: it brackets the event as it is (correcting it again from ``U0 + s_end t0``
@@ -197,7 +201,7 @@ class EventLocator:
         is returned unlocated.
         """
         a, b = 0.0, s_end
-        predict = step_predictor(U0, t0, U1, t1, s_end)
+        predict = (lambda s: U0 + s * t0) if t1 is None else step_predictor(U0, t0, U1, t1, s_end)
         ga = g(U0) if ga is None else ga
         gb = g(U1) if gb is None else gb
         Ua, Ub = U0, U1

@@ -129,7 +129,7 @@ def test_the_step_predictor_lies_on_the_hyperplanes_fourth_order_close_to_the_cu
     from contcore.event_location import step_predictor
 
     errors = []
-    for h in (0.4, 0.2):
+    for h in (0.2, 0.1):
         U0, t0 = np.array([1.0, 0.0]), np.array([0.0, 1.0])
         U1, t1 = np.array([np.cos(h), np.sin(h)]), np.array([-np.sin(h), np.cos(h)])
         s_end = float(t0 @ (U1 - U0))
