@@ -232,7 +232,8 @@ class Continuation:
                 U_pred = U + h * tangent
                 res = spec.correct(system, U_pred, tangent, tangent @ U + h, state.counters)
                 if res.converged:
-                    # from the last corrector factorisation, or at the solution after chord steps
+                    # from the last corrector factorisation, or made at the solution when that is
+                    # of an earlier iterate (a corrector's chord steps)
                     t_new, solver = system.step_tangent(res, tangent, s.newton_tol, sign=s.detect_bp)
                     if t_new @ tangent < 0:
                         t_new = -t_new

@@ -29,7 +29,11 @@ that:
    run with an ``MX`` point;
 4. converges to ``|dx|_inf <= tol (1 + |x|_inf)``: events are located to the run's
    ``event_tol`` on top of it;
-5. is deterministic (same inputs, bit-identical result) and keeps no state between calls.
+5. is deterministic (same inputs, bit-identical result) and keeps no state between calls;
+6. optionally takes a keyword ``reuse``: then callers that use only the solution, not ``lu``
+   (the trial points of event location), pass a relative distance within which it may solve
+   with an earlier iterate's factorisation (chord steps, :func:`~contcore.newton.bordered_newton`);
+   the solution must meet item 4 all the same.
 
 :func:`check_corrector` refuses, with a :class:`~contcore.errors.ProblemSpecError`, an
 object that cannot be such a callable; a result that is not a ``NewtonResult`` is refused
@@ -76,6 +80,14 @@ def check_corrector(corrector) -> Corrector:
     except ValueError:  # a builtin without a signature: trust it, the result is checked
         pass
     return corrector
+
+
+def takes_reuse(corrector) -> bool:
+    """Whether ``corrector`` takes the optional keyword ``reuse`` (checklist item 6)."""
+    try:
+        return "reuse" in inspect.signature(corrector).parameters
+    except (TypeError, ValueError):  # a builtin without a signature
+        return False
 
 
 def checked_result(result, corrector) -> NewtonResult:

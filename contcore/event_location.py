@@ -73,6 +73,11 @@ def bp_sign(system, U, tangent, settings, counters, solver=None) -> int:
     return 0 if lu is None else determinant_sign(lu)
 
 
+# chord steps of a trial point's corrector (contcore.newton.bordered_newton): only its solution
+# is used, so it may finish on the factorisation of an iterate this close (relative)
+TRIAL_REUSE = 1e-6
+
+
 class EventLocator:
     """Finds and locates every event of one run's steps.
 
@@ -173,7 +178,7 @@ class EventLocator:
         """The curve point on the hyperplane ``t0 . (U - U0) = s`` (``None`` if not found),
         corrected from ``guess`` (default the tangent's ``U0 + s t0``)."""
         res = self.spec.correct(system, U0 + s * t0 if guess is None else guess, t0, t0 @ U0 + s,
-                                self.counters)
+                                self.counters, reuse=TRIAL_REUSE)
         return res.x if res.converged else None
 
     def locate(self, system, U0, t0, U1, t1, s_end, g, kind, ga=None, gb=None) -> Event:

@@ -86,7 +86,7 @@ def bordered(jac: sp.csr_array, row: np.ndarray) -> sp.csc_matrix:
     return sp.csc_matrix(sp.vstack([sp.csr_matrix(jac), sp.csr_matrix(row.reshape(1, -1))]))
 
 
-def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10, reuse=1e-6):
+def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10, reuse=0.0):
     r"""Solve ``H(x) = 0, row . x = target`` by Newton's method, finishing with chord steps.
 
     ``system`` provides ``residual(x)`` and ``bordered_solver(x, row, residual)``: the
@@ -95,7 +95,7 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10, r
     Convergence: ``|dx|_inf <= tol (1 + |x|_inf)`` and ``|H|_inf <= sqrt(tol)``;
     divergence (residual growing by 1e6 or non-finite) stops early.
 
-    An iterate within ``reuse (1 + |x|_inf)`` of the point of the last factorisation takes its
+    With ``reuse > 0`` an iterate within ``reuse (1 + |x|_inf)`` of the point of the last factorisation takes its
     update from that factorisation instead of a new one (a chord step, Kelley, *Solving
     Nonlinear Equations with Newton's Method*, SIAM 2003, sec. 2.3).  With ``d`` that distance
     the chord update is the Newton update to a relative ``O(d)``, so once Newton's quadratic
@@ -105,7 +105,9 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10, r
     iteration count (the step control reads it).  The returned ``lu`` is then that of the
     point ``lu_at``, within ``reuse (1 + |x|_inf)`` of the solution: a tangent solved with it
     is refined at the solution (:func:`contcore.extended_system.unit_null_vector`).
-    ``reuse = 0`` is Newton's method, one factorisation per iteration.
+    ``reuse = 0`` (the default, every step of the atlas) is Newton's method, one factorisation
+    per iteration; event location passes ``reuse`` for its trial points, whose factorisation
+    it does not use (:mod:`contcore.corrector`, point 6).
     """
     x = np.array(x0, dtype=float)
     history = []

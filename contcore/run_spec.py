@@ -16,7 +16,7 @@ from typing import Mapping
 import numpy as np
 from attrs import asdict, field, frozen
 
-from contcore.corrector import Corrector, check_corrector, checked_result
+from contcore.corrector import Corrector, check_corrector, checked_result, takes_reuse
 from contcore.errors import ProblemSpecError
 from contcore.newton import bordered_newton
 from contcore.problem import Problem
@@ -180,12 +180,14 @@ class RunSpec:
                     "UZSTOP: the run ends where they are crossed, from either side)"
                 )
 
-    def correct(self, system, x0, row, target, counters, max_iter: int | None = None):
+    def correct(self, system, x0, row, target, counters, max_iter: int | None = None, reuse: float = 0.0):
         """The run's corrector from ``x0`` on ``row . U = target`` with its tolerance and
         ``max_iter`` iterations (default ``settings.max_newton``); a checked
-        :class:`~contcore.newton.NewtonResult`."""
+        :class:`~contcore.newton.NewtonResult`.  ``reuse`` (a caller that does not use the
+        result's ``lu``) goes to a corrector that takes it (:mod:`contcore.corrector`, item 6)."""
+        extra = {"reuse": reuse} if reuse and takes_reuse(self.corrector) else {}
         result = self.corrector(system, x0, row, target, counters, tol=self.settings.newton_tol,
-                                max_iter=self.settings.max_newton if max_iter is None else max_iter)
+                                max_iter=self.settings.max_newton if max_iter is None else max_iter, **extra)
         return checked_result(result, self.corrector)
 
     def settings_record(self, counters) -> dict:
