@@ -141,3 +141,23 @@ def test_a_non_conforming_executor_is_named():
         make_executor(pm, "broken")
     with pytest.raises(PluginError, match="no installed plugin registers the executor 'gone'"):
         make_executor(pm, "gone")
+
+
+def test_a_corrector_taking_reuse_gets_it_for_event_trials_only(make_fold):
+    from contcore.event_location import TRIAL_REUSE
+    from contcore.newton import bordered_newton
+
+    seen = []
+
+    def recording(system, x0, row, target, counters, tol=1e-10, max_iter=10, reuse=0.0):
+        seen.append(reuse)
+        return bordered_newton(system, x0, row, target, counters, tol=tol, max_iter=max_iter, reuse=reuse)
+
+    settings = Settings(h0=0.2, hmax=0.4, directions=(-1,))
+    own = continuation(make_fold(), ["p"], bounds={"p": (-0.5, 1.5)}, settings=settings, corrector=recording)
+    default = continuation(make_fold(), ["p"], bounds={"p": (-0.5, 1.5)}, settings=settings)
+    steps = own.n_points - len(own.special_points) + 1  # the start's correction and one per step
+    assert seen.count(0.0) >= steps and seen.count(TRIAL_REUSE) > 0
+    assert set(seen) == {0.0, TRIAL_REUSE}
+    (fold,), (reference,) = own.special("SN"), default.special("SN")
+    assert fold.params["p"] == pytest.approx(reference.params["p"], abs=1e-12)
