@@ -23,7 +23,8 @@ that:
    bordered matrix, with ``solve(rhs)`` (the atlas takes the new tangent from it), and
    ``lu_at``, the point whose matrix ``lu`` factorises: ``None`` says within ``tol`` of the
    solution; another point (a chord step's, :func:`~contcore.newton.bordered_newton`) makes
-   the atlas refine the tangent at the solution;
+   the atlas make the tangent at the solution
+   (:meth:`~contcore.extended_system.ExtendedSystem.step_tangent`);
 3. never raises for a numerical failure (non-convergence, a singular matrix, NaN): it
    returns ``converged=False`` with the reason, and the atlas halves the step or ends the
    run with an ``MX`` point;
