@@ -20,14 +20,21 @@ that:
 2. returns a :class:`~contcore.newton.NewtonResult`: ``converged``, the solution ``x``,
    ``iterations`` (the step control reads it: few iterations grow the step), the residual
    ``history``, a ``message`` saying why it stopped, and ``lu``, the solver of the last
-   bordered matrix, with ``solve(rhs)`` (the atlas takes the new tangent from it, so it must
-   be within ``tol`` of the solution);
+   bordered matrix, with ``solve(rhs)`` (the atlas takes the new tangent from it), and
+   ``lu_at``, the point whose matrix ``lu`` factorises: ``None`` says within ``tol`` of the
+   solution; another point (a chord step's, :func:`~contcore.newton.bordered_newton`) makes
+   the atlas make the tangent at the solution
+   (:meth:`~contcore.extended_system.ExtendedSystem.step_tangent`);
 3. never raises for a numerical failure (non-convergence, a singular matrix, NaN): it
    returns ``converged=False`` with the reason, and the atlas halves the step or ends the
    run with an ``MX`` point;
 4. converges to ``|dx|_inf <= tol (1 + |x|_inf)``: events are located to the run's
    ``event_tol`` on top of it;
-5. is deterministic (same inputs, bit-identical result) and keeps no state between calls.
+5. is deterministic (same inputs, bit-identical result) and keeps no state between calls;
+6. optionally takes a keyword ``reuse``: then callers that use only the solution, not ``lu``
+   (the trial points of event location), pass a relative distance within which it may solve
+   with an earlier iterate's factorisation (chord steps, :func:`~contcore.newton.bordered_newton`);
+   the solution must meet item 4 all the same.
 
 :func:`check_corrector` refuses, with a :class:`~contcore.errors.ProblemSpecError`, an
 object that cannot be such a callable; a result that is not a ``NewtonResult`` is refused
@@ -74,6 +81,14 @@ def check_corrector(corrector) -> Corrector:
     except ValueError:  # a builtin without a signature: trust it, the result is checked
         pass
     return corrector
+
+
+def takes_reuse(corrector) -> bool:
+    """Whether ``corrector`` takes the optional keyword ``reuse`` (checklist item 6)."""
+    try:
+        return "reuse" in inspect.signature(corrector).parameters
+    except (TypeError, ValueError):  # a builtin without a signature
+        return False
 
 
 def checked_result(result, corrector) -> NewtonResult:

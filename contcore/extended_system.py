@@ -148,6 +148,31 @@ class ExtendedSystem:
             return self.problem.linear_solver(self, U, row, res)
         return factorize(self.bordered_jacobian(U, row, res), self.counters, self.ordering)
 
+    def step_tangent(self, result, row, tol: float, sign: bool = False):
+        """``(t, solver)``: the unit tangent at a corrector's solution ``result.x`` (a
+        :class:`~contcore.newton.NewtonResult` on the hyperplane of ``row``) and a solver whose
+        ``A_r y = e_last`` it is made from (for :func:`~contcore.event_location.bp_sign`).
+
+        That is ``result.lu`` where it factorises the matrix of a point within
+        ``tol (1 + |x|_inf)`` of ``x`` (``result.lu_at`` ``None`` or that close).  After chord
+        steps it is of a point farther away: then a problem on the kernel's sparse LU whose
+        ``sign`` is not asked for refines the tangent at ``x`` with the assembled matrix
+        (:func:`unit_null_vector`; an assembly costs less than its LU), any other factorises
+        the matrix at ``x`` (a problem's own solver is faster than the generic assembly, a
+        matrix-free problem has none, and the branch-point sign is that of ``x``).
+        """
+        x, at = result.x, result.lu_at
+        if at is None or float(np.max(np.abs(x - at))) <= tol * (1.0 + float(np.max(np.abs(x)))):
+            return unit_null_vector(result.lu, x.size), result.lu
+        if not (sign or self.problem.matrix_free or self.problem.linear_solver is not None):
+            matrix = self.bordered_jacobian(x, row)
+            return unit_null_vector(result.lu, x.size, lambda v: matrix @ v), result.lu
+        self.counters.jacobians += 1
+        solver = self.bordered_solver(x, row)
+        if solver is None:  # exactly singular at x (a branch point): the nearby point's tangent
+            return unit_null_vector(result.lu, x.size), result.lu
+        return unit_null_vector(solver, x.size), solver
+
     def tangent(self, U, row) -> np.ndarray | None:
         """The unit null vector ``t`` of ``H_U`` with ``row . t > 0``, from ``[H_U; row^T] t =
         e_last``; ``None`` where that matrix is exactly singular (a branch point)."""
@@ -160,9 +185,20 @@ class ExtendedSystem:
         return dict(zip(self.names, self.problem.monitor_values(self.split(U)[0]).tolist()))
 
 
-def unit_null_vector(lu, size: int) -> np.ndarray:
-    """Solve ``[H_U; row^T] t = e_last`` with a factorised bordered matrix; normalise."""
+def unit_null_vector(lu, size: int, product=None, sweeps: int = 2) -> np.ndarray:
+    r"""Solve ``A t = e_last``, ``A = [H_U; row^T]``, with a factorised bordered matrix; normalise.
+
+    ``product``: ``v -> A v`` at the point where ``t`` is wanted, when ``lu`` factorises the
+    bordered matrix ``A_0`` of a nearby point instead (the chord steps of
+    :func:`contcore.newton.bordered_newton`).  Then ``sweeps`` steps of iterative refinement
+    ``t <- t + A_0^{-1} (e_last - A t)`` follow; each multiplies the error by
+    ``I - A_0^{-1} A = O(|U - U_0|)``, so two sweeps from ``|U - U_0| <= 1e-6`` leave the
+    tangent of a fresh factorisation to rounding.
+    """
     rhs = np.zeros(size)
     rhs[-1] = 1.0
     t = lu.solve(rhs)
+    if product is not None:
+        for _ in range(sweeps):
+            t = t + lu.solve(rhs - product(t))
     return t / np.linalg.norm(t)

@@ -34,7 +34,8 @@ class NewtonResult:
     """Outcome of a bordered Newton solve.
 
     ``lu`` is the factorisation of the last bordered matrix (reused for the tangent),
-    ``history`` the residual norms, ``message`` why it stopped.
+    ``lu_at`` the point whose bordered matrix it is (``None``: a point within the corrector's
+    tolerance of ``x``), ``history`` the residual norms, ``message`` why it stopped.
     """
 
     converged: bool
@@ -43,6 +44,7 @@ class NewtonResult:
     history: tuple
     message: str
     lu: object = None
+    lu_at: np.ndarray | None = None
 
 
 ORDERINGS = ("COLAMD", "MMD_AT_PLUS_A")
@@ -84,18 +86,33 @@ def bordered(jac: sp.csr_array, row: np.ndarray) -> sp.csc_matrix:
     return sp.csc_matrix(sp.vstack([sp.csr_matrix(jac), sp.csr_matrix(row.reshape(1, -1))]))
 
 
-def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10):
-    r"""Solve ``H(x) = 0, row . x = target`` by Newton's method.
+def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10, reuse=0.0):
+    r"""Solve ``H(x) = 0, row . x = target`` by Newton's method, finishing with chord steps.
 
     ``system`` provides ``residual(x)`` and ``bordered_solver(x, row, residual)``: the
-    bordered Jacobian ``[[H_x], [row^T]]`` factorised once per iteration (sparse LU, or a
-    preconditioned GMRES solver for matrix-free problems, :mod:`contcore.krylov`).
+    bordered Jacobian ``[[H_x], [row^T]]`` factorised (sparse LU, or a preconditioned GMRES
+    solver for matrix-free problems, :mod:`contcore.krylov`).
     Convergence: ``|dx|_inf <= tol (1 + |x|_inf)`` and ``|H|_inf <= sqrt(tol)``;
     divergence (residual growing by 1e6 or non-finite) stops early.
+
+    With ``reuse > 0`` an iterate within ``reuse (1 + |x|_inf)`` of the point of the last factorisation takes its
+    update from that factorisation instead of a new one (a chord step, Kelley, *Solving
+    Nonlinear Equations with Newton's Method*, SIAM 2003, sec. 2.3).  With ``d`` that distance
+    the chord update is the Newton update to a relative ``O(d)``, so once Newton's quadratic
+    convergence has brought the update to ``d <= reuse`` the remaining update (of size ``d^2``)
+    needs no new factorisation: a typical correction ``1e-2 -> 1e-6 -> 1e-12`` does two
+    factorisations instead of three, with the same iterates to rounding and the same
+    iteration count (the step control reads it).  The returned ``lu`` is then that of the
+    point ``lu_at``, within ``reuse (1 + |x|_inf)`` of the solution: a tangent solved with it
+    is refined at the solution (:func:`contcore.extended_system.unit_null_vector`).
+    ``reuse = 0`` (the default, every step of the atlas) is Newton's method, one factorisation
+    per iteration; event location passes ``reuse`` for its trial points, whose factorisation
+    it does not use (:mod:`contcore.corrector`, point 6).
     """
     x = np.array(x0, dtype=float)
     history = []
-    lu = None
+    lu = at = None
+    drift = np.inf  # |x - the point of lu|_inf
     for it in range(1, max_iter + 1):
         res = system.residual(x)
         counters.residuals += 1
@@ -103,27 +120,32 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10):
         history.append(rnorm)
         if not np.isfinite(rnorm):
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
-                                message="residual is NaN or inf", lu=lu)
+                                message="residual is NaN or inf", lu=lu, lu_at=at)
         if it > 2 and rnorm > 1e6 * max(history[0], 1e-12):
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
-                                message="Newton diverged", lu=lu)
-        counters.jacobians += 1
-        lu = system.bordered_solver(x, row, res)
-        if lu is None:
-            return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
-                                message=_singular_reason(system, x, row, res), lu=None)
+                                message="Newton diverged", lu=lu, lu_at=at)
+        xnorm = float(np.max(np.abs(x))) if x.size else 0.0
+        if drift > reuse * (1.0 + xnorm):
+            counters.jacobians += 1
+            lu = system.bordered_solver(x, row, res)
+            at, drift = x, 0.0
+            if lu is None:
+                return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
+                                    message=_singular_reason(system, x, row, res), lu=None)
         rhs = -np.concatenate([res, [row @ x - target]])
         dx = lu.solve(rhs)
         counters.newton_iterations += 1
         x = x + dx
         if not np.all(np.isfinite(x)):
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
-                                message="Newton update is NaN or inf", lu=lu)
-        if np.max(np.abs(dx)) <= tol * (1.0 + np.max(np.abs(x))) and rnorm <= np.sqrt(tol):
+                                message="Newton update is NaN or inf", lu=lu, lu_at=at)
+        step = float(np.max(np.abs(dx)))
+        drift += step
+        if step <= tol * (1.0 + float(np.max(np.abs(x)))) and rnorm <= np.sqrt(tol):
             return NewtonResult(converged=True, x=x, iterations=it, history=tuple(history),
-                                message="converged", lu=lu)
+                                message="converged", lu=lu, lu_at=at)
     return NewtonResult(converged=False, x=x, iterations=max_iter, history=tuple(history),
-                        message=f"no convergence in {max_iter} iterations", lu=lu)
+                        message=f"no convergence in {max_iter} iterations", lu=lu, lu_at=at)
 
 
 def _singular_reason(system, x, row, res) -> str:
