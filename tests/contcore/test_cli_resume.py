@@ -3,6 +3,7 @@
 saved with the forward tangent, and the resumed run goes the way the run went."""
 
 import numpy as np
+import pytest
 
 from contcore.cli import main
 from contcore.study import Study
@@ -16,7 +17,10 @@ def test_the_start_label_of_a_backward_run_resumes_backward(tmp_path, capsys):
     original = study.load("frc_po_full.down")
     start, end = original.special_points
     assert study.manifest("frc_po_full.down")["settings"]["directions"] == [-1]
-    assert start.params["Omega"] == 1.06 and end.params["Omega"] == 1.05 and original.n_points > 3
+    # the start is the window's end as given; the end is located on the bound to the event
+    # tolerance (contcore.run_spec.on_bound), here to rounding
+    assert start.params["Omega"] == 1.06 and original.n_points > 3
+    assert end.params["Omega"] == pytest.approx(1.05, rel=0, abs=1e-12)
     assert main(["resume", f"{folder}/frc_po_full.down", "--label", str(start.label), "--name", "resumed"]) == 0
     resumed = Study(folder).load("resumed")
     assert set(resumed.columns) == set(original.columns)
