@@ -54,6 +54,13 @@ def _at_bound(branch, point) -> bool:
     return any(on_bound(point.params[k], lo, tol) or on_bound(point.params[k], hi, tol) for k, (lo, hi) in bounds.items())
 
 
+def _ahead(label, sweep) -> bool:
+    """Whether ``label`` lies on ``sweep`` beyond its start.  A sweep that leaves the bounds at
+    the start point ends with the start labelled EP again, saved as the start is (direction
+    +1, step 0): that label ends the other sweep and is ahead of no point."""
+    return label.direction == sweep and label.step != 0.0
+
+
 def _newest_first(study) -> list:
     """The study's runs, deepest in the branch graph first (a run started from another's label
     is its child)."""
@@ -76,7 +83,7 @@ def _middle_label(study):
         for i, point in enumerate(labels):
             if point.kind in ("EP", "MX"):
                 continue
-            later = [q for q in labels[i + 1:] if q.direction == point.direction]
+            later = [q for q in labels[i + 1:] if _ahead(q, point.direction)]
             if later and (later[0].kind not in ("EP", "MX") or _at_bound(branch, later[0])):
                 return name, point, later[0]
     # no bifurcation at this size (the full system's short FRC-PO runs): the start label, followed
@@ -128,7 +135,7 @@ def _next_label(branch, point):
     """The label after ``point`` on the sweep a resumed run follows, if it is a bifurcation or the
     end at a parameter bound (an end by the step count or the collapse test moves when resumed)."""
     sweep = _sweep(branch, point)
-    later = [q for q in branch.special_points if q.label > point.label and q.direction == sweep]
+    later = [q for q in branch.special_points if q.label > point.label and _ahead(q, sweep)]
     if later and (later[0].kind not in ("EP", "MX") or _at_bound(branch, later[0])):
         return later[0]
     return None
