@@ -54,15 +54,31 @@ def test_the_recipe_runs_with_its_defaults_from_the_command_line(problem, recipe
     _finished(folder)
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("recipe", [r for r in RECIPES if r not in ("frc-po", "attractors")])
-def test_the_shell_recipe_starts_from_its_defaults_with_its_step_counts_cut(recipe, tmp_path):
+def _cut_steps_command(recipe, folder) -> list:
+    """``contcore run shell RECIPE`` with every step-count option the recipe declares cut."""
     entry = recipes(get_plugin_manager())[("shell", recipe)]
-    cut = [f"{k}={v}" for k, v in SHELL_STEPS.items() if f"{k}:" in entry.help]
+    # an option's line of the help is "  name: ..." ("steps:" alone would match "qo_steps:")
+    cut = [f"{k}={v}" for k, v in SHELL_STEPS.items() if f"\n  {k}:" in entry.help]
     assert cut, f"shell {recipe} has no step-count option"
-    folder = tmp_path / "study"
     args = ["run", "shell", recipe, "--out", str(folder)]
     for item in cut:
         args += ["--set", item]
-    assert main(args) == 0
+    return args
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("recipe", [r for r in RECIPES if r not in ("frc-po", "attractors", "cascade")])
+def test_the_shell_recipe_starts_from_its_defaults_with_its_step_counts_cut(recipe, tmp_path):
+    folder = tmp_path / "study"
+    assert main(_cut_steps_command(recipe, folder)) == 0
     _finished(folder)
+
+
+@pytest.mark.slow
+def test_the_shell_cascade_with_its_steps_cut_names_the_missing_pd_point(tmp_path, capsys):
+    # two FRC-QO steps from HB1 reach none of its PD points: the cascade has nothing to double
+    # and says so by name (exit 2) after the FRC-PO and FRC-QO ran from their defaults
+    folder = tmp_path / "study"
+    assert main(_cut_steps_command("cascade", folder)) == 2
+    assert "the FRC-QO has no PD point" in capsys.readouterr().err
+    assert {"frc_po", "frc_qo"} <= set(Study(folder).runs)
