@@ -279,28 +279,37 @@ def _ab_dfdx(x, p):
     return np.array([[-1 - d * e, d * (1 - x[0]) * e], [-d * b * e + zero, -1 - beta + d * b * (1 - x[0]) * e]])
 
 
-AB = VectorField(dim=2, parameters=("D", "B", "beta"), f=_ab, dfdx=_ab_dfdx, name="ab")
+def _ab_dfdp(x, p):
+    d, b, _ = p
+    g, zero = (1 - x[0]) * np.exp(x[1]), np.zeros_like(x[0])
+    return np.array([[g, zero, zero], [b * g, d * g, -x[1]]])
+
+
+AB = VectorField(dim=2, parameters=("D", "B", "beta"), f=_ab, dfdx=_ab_dfdx, dfdp=_ab_dfdp, name="ab")
 
 
 def ab(start):
     """AUTO demo ab: equilibria in D from 0 to D = 0.25 for B = 8, 14, ..., 18 (AUTO's first run
     labels them along the trivial solution at D = 0; DS 0.1, DSMAX 0.05, NMX 400: DS clipped to
     DSMAX here), then cycles from every HB to D = 0.25 or T = 1000 (NTST 70, DS 0.01, DSMAX 0.5,
-    NMX 500).
+    NMX 500; EPSL = EPSU = 1e-7 in both, the corrector's tolerance here).
 
     AUTO's IAD = 3 re-equidistributes the fixed NTST 70 every 3 steps; here the mesh is adapted
-    every step from NTST 70 up to at most 400 (:class:`MeshAdaptation`, tolerance 1e-7): on a
+    every 3 steps from NTST 70 up to at most 400 (:class:`MeshAdaptation`, tolerance 1e-7): on a
     re-equidistributed fixed NTST 70 (every 1 or 3 steps) the corrector fails on the last family
     at T = 333 and T = 663 (hmin reached).  AUTO leaves the period out of its step norm
-    (THL = {11: 0}); here it is in it.
+    (THL = {11: 0}); here it is in it.  AUTO's cycle runs detect no bifurcations (ILP = 0,
+    ISP = 1: Floquet multipliers computed, no LP, PD or TR located); here the multipliers and
+    their SN/PD/NS tests are evaluated at every point as in every other run.
     """
     n = np.sqrt(70 * 4 + 1)  # AUTO_NORM of NTST 70
-    adaptation = MeshAdaptation(ntst_min=70, ntst_max=400)
+    adaptation = MeshAdaptation(ntst_min=70, ntst_max=400, every=3)
     runs, hbs, folds = [], [], []
     for b in (8.0, 14.0, 15.0, 16.0, 17.0, 18.0):
         eq = continuation(equilibrium_problem(AB, np.zeros(2), np.array([0.0, b, 3.0])), ("D",), stop={"D": 0.25},
                           name=f"ab_B{b:g}",
-                          settings=Settings(h0=0.05, hmin=1e-3, hmax=0.05, max_steps=400, directions=(1,)))
+                          settings=Settings(h0=0.05, hmin=1e-3, hmax=0.05, max_steps=400, directions=(1,),
+                                            newton_tol=1e-7))
         runs.append(eq)
         hbs += eq.special("HB")
         folds += [pt.params["D"] for pt in eq.special("SN")]
@@ -309,7 +318,7 @@ def ab(start):
         cycles = cycles_from_hopf(AB, hb, amplitude=1e-3, ntst=70, ncol=4, adaptation=adaptation)
         run = _finished(cycles.continuation(("D", "T"), stop={"D": 0.25, "T": 1000.0}, name=f"ab_cycles{k}",
                                             settings=Settings(h0=0.01 * n, hmin=1e-3, hmax=0.5 * n, max_steps=500,
-                                                              directions=(1,))))
+                                                              newton_tol=1e-7, directions=(1,))))
         runs.append(run)
         ends.append(run.special("EP")[-1])  # the stop at D = 0.25 or T = 1000 (a failed run: its start)
     hb_d = [pt.params["D"] for pt in hbs]
