@@ -3,9 +3,10 @@
 Unknowns of the continuation are ``U = (u, mu_active)``; equations ``F(u) = 0`` and
 ``g_k(u) - mu_k = 0`` for every parameter (``mu_k`` fixed unless active), the
 :class:`~contcore.extended_system.ExtendedSystem`.  Each step is a tangent predictor
-``U + h t`` followed by a corrector (:mod:`contcore.corrector`) on ``t . (U - U_prev) = h``;
-events are located on the step (:mod:`contcore.event_location`); the step size follows
-:mod:`contcore.step_control`.
+``U + h t`` followed by a corrector (:mod:`contcore.corrector`) on ``t . (U - U_prev) = h``
+(``(W t) . (U - U_prev) = h`` with weights of the active parameters in the step norm,
+:mod:`contcore.step_norm`); events are located on the step (:mod:`contcore.event_location`);
+the step size follows :mod:`contcore.step_control`.
 
 A run is three things: its fixed :class:`~contcore.run_spec.RunSpec`, its mutable
 :class:`~contcore.atlas_state.AtlasState`, and the :class:`~contcore.branch.Branch` it
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 import logging
 
+import attrs
 import numpy as np
 
 from contcore.adapter import checked_adaptation
@@ -40,8 +42,8 @@ class Continuation:
 
     The arguments are those of :class:`~contcore.run_spec.RunSpec` (``problem``, ``active``,
     ``bounds``, ``uz``, ``stop``, ``settings``, ``name``, ``parent``, ``start_tangent``,
-    ``start_step``, ``extrema``, ``skip_start_events``, ``corrector``); they are checked
-    against the problem before anything is computed.
+    ``start_step``, ``extrema``, ``skip_start_events``, ``corrector``, ``parameter_weights``);
+    they are checked against the problem before anything is computed.
 
     Attributes
     ----------
@@ -55,12 +57,12 @@ class Continuation:
 
     def __init__(self, problem, active, bounds=None, uz=None, settings=None, name="run",
                  parent=None, start_tangent=None, start_step=None, extrema=(), stop=None,
-                 skip_start_events=False, corrector=None):
+                 skip_start_events=False, corrector=None, parameter_weights=None):
         extra = {} if corrector is None else {"corrector": corrector}
         self.spec = RunSpec(problem=problem, active=active, bounds=bounds, uz=uz, stop=stop,
                             settings=settings, name=name, parent=parent, start_tangent=start_tangent,
                             start_step=start_step, extrema=extrema, skip_start_events=skip_start_events,
-                            **extra)
+                            parameter_weights=parameter_weights, **extra)
         self.state = AtlasState()
         self._locator = EventLocator(self.spec, self.state.counters, self._tangent)
 
@@ -157,7 +159,12 @@ class Continuation:
             tangent = -tangent
         if spec.start_tangent is not None and tangent @ row < 0:
             tangent = -tangent
-        return system, U, tangent
+        unit = self._norm(system).unit(tangent)
+        if unit is None:
+            raise StartPointError(
+                f"run {spec.name!r}: the tangent at the start point lies along parameters of weight 0 in "
+                f"`parameter_weights` {dict(spec.parameter_weights)}; give them a weight > 0")
+        return system, U, unit
 
     def _tangent(self, system, U, row, strict=True):
         """Unit null vector of ``H_U`` with ``row . t = 1`` (then normalised).
@@ -173,6 +180,10 @@ class Continuation:
                 "contcore.switching.switch_at_branch_point"
             )
         return tangent
+
+    def _norm(self, system):
+        """The step norm on ``system``'s unknowns (:mod:`contcore.step_norm`)."""
+        return self.spec.step_norm(system.problem)
 
     # -- bookkeeping --------------------------------------------------------------------
     def _record(self, direction, system, U, tangent, step, tests, columns, arclength, scale=1.0):
@@ -228,20 +239,28 @@ class Continuation:
             except ConvergenceError as exc:
                 return self._fail(direction, system, U, tangent, h, f"adaptation failed: {exc}")
             accepted = None
+            norm = self._norm(system)
+            row = norm.row(tangent)  # the arclength condition's row, ``W t``
             while accepted is None:
                 U_pred = U + h * tangent
-                res = spec.correct(system, U_pred, tangent, tangent @ U + h, state.counters)
+                res = spec.correct(system, U_pred, row, row @ U + h, state.counters)
                 if res.converged:
                     # from the last corrector factorisation, or made at the solution when that is
                     # of an earlier iterate (a corrector's chord steps)
-                    t_new, solver = system.step_tangent(res, tangent, s.newton_tol, sign=s.detect_bp)
-                    if t_new @ tangent < 0:
+                    t_new, solver = system.step_tangent(res, row, s.newton_tol, sign=s.detect_bp)
+                    t_new = norm.unit(t_new)
+                    if t_new is None:
+                        return self._fail(direction, system, U, tangent, h,
+                                          "the tangent lies along parameters of weight 0 in `parameter_weights` "
+                                          f"{dict(spec.parameter_weights)}")
+                    if norm.inner(t_new, tangent) < 0:
                         t_new = -t_new
-                    angle = float(np.arccos(np.clip(t_new @ tangent, -1.0, 1.0)))
+                    angle = float(np.arccos(np.clip(norm.inner(t_new, tangent), -1.0, 1.0)))
                     j = system.problem.dim
                     hidden_folds = s.guard_folds and turns_twice(
                         U, tangent, res.x, t_new, j,
-                        resolution=fold_guard_resolution(s.newton_tol, h, U[j], res.x[j]))
+                        resolution=fold_guard_resolution(s.newton_tol, h, U[j], res.x[j]),
+                        chord=norm.norm(res.x - U) if norm.weighted else None)
                     if (angle <= s.max_angle and not hidden_folds) or h <= s.hmin:
                         accepted = (res, t_new, solver)
                         break
@@ -257,9 +276,9 @@ class Continuation:
             u_new = U_new[: system.problem.dim]
             tests_new, columns_new = evaluate_tests(system.problem, u_new)
             bp_new = self._bp_sign(system, U_new, t_new, solver)  # t_new's factorisation
-            events = self._locator.on_step(system, U, tangent, U_new, t_new, tests, tests_new, bp_sign_, bp_new)
+            events = self._events(system, U, tangent, U_new, t_new, tests, tests_new, bp_sign_, bp_new, row)
             if step == 1 and spec.skip_start_events:
-                at_start = 10 * s.event_tol * (1 + abs(float(tangent @ (U_new - U))))
+                at_start = 10 * s.event_tol * (1 + abs(float(row @ (U_new - U))))
                 events = [ev for ev in events if ev.kind == PointType.EP.value or ev.s > at_start]
             arc0 = arclength
             stop = None
@@ -291,7 +310,7 @@ class Continuation:
                 if not ev.located:
                     log.warning("run %s: %s event kept at s = %.6g of a step of length %.6g, not located to "
                                 "event_tol (the corrector or the test function failed inside the step)",
-                                spec.name, cls or ev.kind, ev.s, float(tangent @ (U_new - U)))
+                                spec.name, cls or ev.kind, ev.s, float(row @ (U_new - U)))
                 pt = self._record(direction, system, ev.U, ev.tangent, h, tests_ev, columns_ev, arc0 + ev.s,
                                   scale)
                 scale = 1.0  # the step's later points share its arclength unit
@@ -301,13 +320,15 @@ class Continuation:
             if stop:
                 state.say(f"direction {direction:+d}: {stop}")
                 return False
-            arclength += float(tangent @ (U_new - U))
+            arclength += float(row @ (U_new - U))
             pt = self._record(direction, system, U_new, t_new, h, tests_new, columns_new, arclength, scale)
             problem = system.problem.updated(u_new)
             system = self._system(problem, system.params(U_new))
             state.current = (direction, system)
             yield pt
-            if s.close_loops and step >= 3 and closes(U, U_new, U_start, t_start, h):
+            # a loop closes in the Euclidean distance, which no weight 0 can blind to a parameter
+            if s.close_loops and step >= 3 and closes(U, U_new, U_start, t_start,
+                                                      float(np.linalg.norm(U_new - U)) if norm.weighted else h):
                 self._label_point(PointType.EP, pt, system)
                 state.say("closed loop: the curve returned to its start point")
                 state.ends.append("closed-loop")
@@ -319,6 +340,29 @@ class Continuation:
         state.say(f"maximum number of steps ({s.max_steps}) reached in direction {direction:+d}")
         state.ends.append("max-steps")
         return False
+
+    def _events(self, system, U, tangent, U_new, t_new, tests, tests_new, bp0, bp1, row):
+        """The located events of the step ``U -> U_new`` (:class:`EventLocator`), their ``s`` and
+        tangents in the run's step norm.
+
+        The locator parametrises the step by the hyperplanes normal to its Euclidean unit
+        tangent, any family transversal to the step serving; with weights the events it finds
+        are brought back to the run's measure: ``s = (W t) . (U_ev - U)`` on the step's
+        arclength condition and the tangent scaled to ``||t||_W = 1``.
+        """
+        norm = self._norm(system)
+        events = self._locator.on_step(system, U, norm.euclidean(tangent), U_new, norm.euclidean(t_new),
+                                       tests, tests_new, bp0, bp1)
+        if not norm.weighted:
+            return events
+        out = []
+        for ev in events:
+            t_ev = norm.unit(ev.tangent)
+            # an event whose tangent is all but along parameters of weight 0 records the step's
+            # (the run goes on from the step's end, whose own tangent :meth:`_sweep` checks)
+            out.append(attrs.evolve(ev, s=float(row @ (ev.U - U)), tangent=tangent if t_ev is None else t_ev))
+        out.sort(key=lambda ev: ev.s)
+        return out
 
     def _adapt(self, system, U, tangent, step):
         """``(system, U, tangent, scale)`` after the problem's adapters: ``scale`` is the length
@@ -339,7 +383,7 @@ class Continuation:
             new = self._system(problem, system.params(U))
             U = np.concatenate([u, mu])
             tangent = np.concatenate([t_u, t_mu])
-            scale = float(np.linalg.norm(tangent))
+            scale = self._norm(new).norm(tangent)
             return new, U, tangent / scale, scale
         return system, U, tangent, 1.0
 

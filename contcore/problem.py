@@ -9,6 +9,7 @@ forward differences with column grouping (:mod:`contcore.colouring`).
 
 from __future__ import annotations
 
+from types import MappingProxyType
 from typing import Any, Callable, Mapping
 
 import attrs
@@ -219,6 +220,13 @@ class Problem:
     def parameters(self) -> tuple:
         """Names of all continuation parameters, in order."""
         return tuple(name for mon in self.monitors for name in mon.params)
+
+    @property
+    def parameter_unknowns(self) -> Mapping:
+        """``{name: index in u}`` of the parameters that are unknowns of ``u``, their monitors the
+        identity (:meth:`ProblemBuilder.add_parameters`)."""
+        return MappingProxyType({name: int(i) for mon in self.monitors if mon.fn is _identity
+                                 for name, i in zip(mon.params, mon.idx)})
 
     @property
     def events(self) -> tuple:

@@ -21,6 +21,7 @@ from contcore.errors import ProblemSpecError
 from contcore.newton import bordered_newton
 from contcore.problem import Problem
 from contcore.settings import Settings
+from contcore.step_norm import StepNorm, check_weights, parameter_weights
 
 
 def on_bound(value: float, bound: float, tol: float) -> bool:
@@ -99,6 +100,11 @@ class RunSpec:
     corrector : Corrector
         Newton's method on the bordered system (:mod:`contcore.corrector`; default
         :func:`contcore.newton.bordered_newton`).
+    parameter_weights : dict
+        ``{name: w}``: the weight ``w >= 0`` of an active parameter in the step norm
+        (:mod:`contcore.step_norm`; AUTO's ``THL``), 1 for every parameter not named; e.g.
+        ``{"T": 0.0}`` measures the steps of a cycle family without its period.  At least one
+        active parameter keeps a weight > 0.
     """
 
     problem: Problem
@@ -114,6 +120,7 @@ class RunSpec:
     extrema: tuple = field(default=(), converter=tuple)
     skip_start_events: bool = field(default=False, converter=bool)
     corrector: Corrector = field(default=bordered_newton, validator=_corrector)
+    parameter_weights: Mapping = field(default=None, converter=parameter_weights)
 
     def __attrs_post_init__(self):
         self._check_problem()
@@ -127,6 +134,7 @@ class RunSpec:
         for k in self.extrema:
             if k not in self.active:
                 raise ProblemSpecError(f"`extrema` names {k!r}, which is not an active parameter {self.active}")
+        check_weights(self.parameter_weights, self.active, names)
         for k in self.bounds:
             if k not in names:
                 raise ProblemSpecError(f"`bounds` names unknown parameter {k!r}; parameters are {names}")
@@ -180,6 +188,11 @@ class RunSpec:
                     "UZSTOP: the run ends where they are crossed, from either side)"
                 )
 
+    def step_norm(self, problem) -> StepNorm:
+        """The norm the run's steps on ``problem`` (the run's, or its remeshed successor) are
+        measured in (:mod:`contcore.step_norm`)."""
+        return StepNorm.of(self.parameter_weights, self.active, problem)
+
     def correct(self, system, x0, row, target, counters, max_iter: int | None = None, reuse: float = 0.0):
         """The run's corrector from ``x0`` on ``row . U = target`` with its tolerance and
         ``max_iter`` iterations (default ``settings.max_newton``); a checked
@@ -199,5 +212,7 @@ class RunSpec:
         d["uz"] = {k: list(v) for k, v in self.uz.items()}
         d["stop"] = {k: list(v) for k, v in self.stop.items()}
         d["extrema"] = list(self.extrema)
+        if self.parameter_weights:  # runs without weights keep the manifest they always had
+            d["parameter_weights"] = dict(self.parameter_weights)
         d["work"] = counters.as_dict()
         return d

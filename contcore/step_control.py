@@ -28,11 +28,13 @@ def closes(U_prev, U_new, U_start, t_start, h) -> bool:
     return dist < 0.25 * h and lam < 1.0 and (seg @ t_start) > 0
 
 
-def turns_twice(U0, t0, U1, t1, j: int, resolution: float = 0.0) -> bool:
+def turns_twice(U0, t0, U1, t1, j: int, resolution: float = 0.0, chord: float | None = None) -> bool:
     r"""Whether component ``j`` probably has two turning points between two curve points.
 
-    With the chord length ``h = ||U1 - U0||`` and ``tau = s / h``, the cubic Hermite
-    interpolant of ``U_j`` through the ends and their unit tangents has the slope
+    With the chord length ``h = ||U1 - U0||`` (``chord``: its length in the run's step norm,
+    where the tangents are unit vectors of that norm, :mod:`contcore.step_norm`) and
+    ``tau = s / h``, the cubic Hermite interpolant of ``U_j`` through the ends and their unit
+    tangents has the slope
 
     .. math:: g(\tau) = d_0 + (6m - 4d_0 - 2d_1)\tau + 3(d_0 + d_1 - 2m)\tau^2,
               \qquad d_k = t_{k,j}, \quad m = (U_{1,j} - U_{0,j}) / h .
@@ -49,7 +51,7 @@ def turns_twice(U0, t0, U1, t1, j: int, resolution: float = 0.0) -> bool:
     reading that noise as fold pairs halved every step down to ``hmin`` (AUTO demos ab, lor).
     """
     d0, d1 = float(t0[j]), float(t1[j])
-    h = float(np.linalg.norm(U1 - U0))
+    h = float(np.linalg.norm(U1 - U0)) if chord is None else float(chord)
     if h == 0.0 or d0 * d1 <= 0.0 or h * max(abs(d0), abs(d1)) <= resolution:
         return False
     m = (float(U1[j]) - float(U0[j])) / h

@@ -387,7 +387,8 @@ class Study:
         plugins : pluggy.PluginManager or None
             Where the rebuilders are looked up (default :func:`contcore.get_plugin_manager`).
         overrides : dict
-            Replace settings fields (``max_steps``, ``hmax``, ...) or ``bounds``/``uz``/``stop``.
+            Replace settings fields (``max_steps``, ``hmax``, ...) or ``bounds``/``uz``/``stop``/
+            ``parameter_weights`` (each kept from the run otherwise).
         """
         branch = self.load(name)
         point = branch.point(int(label))
@@ -397,19 +398,21 @@ class Study:
         bounds = overrides.pop("bounds", saved.pop("bounds", {}))
         uz = overrides.pop("uz", saved.pop("uz", {}))
         stop = overrides.pop("stop", saved.pop("stop", {}))
+        weights = overrides.pop("parameter_weights", saved.pop("parameter_weights", {}))
         saved.pop("work", None)
         step = point.step if np.isfinite(point.step) and point.step > 0 else float(saved.get("h0", 1e-2))
         fields = {f.name for f in attrs.fields(Settings)}
         unknown = sorted(set(overrides) - fields)
         if unknown:
             raise ProblemSpecError(
-                f"resume: unknown setting(s) {unknown}; overrides are `bounds`, `uz`, `stop` or fields of "
-                f"Settings: {sorted(fields)}"
+                f"resume: unknown setting(s) {unknown}; overrides are `bounds`, `uz`, `stop`, "
+                f"`parameter_weights` or fields of Settings: {sorted(fields)}"
             )
         settings = Settings(**{**{k: v for k, v in saved.items() if k in fields},
                                "directions": (resumed_direction(point, saved.get("directions")),), **overrides})
         return self.run(new_name or f"{name}-from{label}", problem, tuple(manifest["active"]),
-                        bounds=bounds, uz=uz, stop=stop, settings=settings, parent=(name, int(label)),
+                        bounds=bounds, uz=uz, stop=stop, parameter_weights=weights, settings=settings,
+                        parent=(name, int(label)),
                         start_tangent=point.tangent, start_step=min(max(step, settings.hmin), settings.hmax),
                         extrema=tuple(saved.get("extrema", ())), skip_start_events=True, overwrite=True,
                         recipe=manifest.get("recipe"))
