@@ -298,7 +298,8 @@ def ab(start):
     every 3 steps from NTST 70 up to at most 400 (:class:`MeshAdaptation`, tolerance 1e-7): on a
     re-equidistributed fixed NTST 70 (every 1 or 3 steps) the corrector fails on the last family
     at T = 333 and T = 663 (hmin reached).  AUTO leaves the period out of its step norm
-    (THL = {11: 0}); here it is in it.  AUTO's cycle runs detect no bifurcations (ILP = 0,
+    (THL = {11: 0}), and so do the runs here (``parameter_weights={"T": 0.0}``,
+    :mod:`contcore.step_norm`).  AUTO's cycle runs detect no bifurcations (ILP = 0,
     ISP = 1: Floquet multipliers computed, no LP, PD or TR located); here the multipliers and
     their SN/PD/NS tests are evaluated at every point as in every other run.
     """
@@ -317,6 +318,7 @@ def ab(start):
     for k, hb in enumerate(hbs):
         cycles = cycles_from_hopf(AB, hb, amplitude=1e-3, ntst=70, ncol=4, adaptation=adaptation)
         run = _finished(cycles.continuation(("D", "T"), stop={"D": 0.25, "T": 1000.0}, name=f"ab_cycles{k}",
+                                            parameter_weights={"T": 0.0},
                                             settings=Settings(h0=0.01 * n, hmin=1e-3, hmax=0.5 * n, max_steps=500,
                                                               newton_tol=1e-7, directions=(1,))))
         runs.append(run)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from contcore import Settings, Study, continuation
+from contcore import Settings, StartPointError, Study, continuation
 from contcore.errors import ProblemSpecError
 from contcore.problem import ProblemBuilder
 from contcore.step_norm import StepNorm
@@ -102,3 +102,13 @@ def test_step_norm_weights_the_parameter_in_u_and_in_the_tail():
     assert norm.norm(v) == pytest.approx(np.sqrt(1 + 4 + 0.5 * 9 + 16 + 0.5 * 25))
     np.testing.assert_array_equal(norm.row(v), [1.0, 2.0, 1.5, 4.0, 2.5])
     assert not StepNorm.of({}, ("p", "T"), period_problem()).weighted
+
+
+def test_a_curve_along_parameters_of_weight_zero_has_no_start():
+    # x = 0, p = 0: only T moves, and T has no length in the weighted norm
+    b = ProblemBuilder("flat")
+    iv = b.add_unknowns("v", [0.0, 0.0, 1.0])
+    b.add_zero("f", lambda v, d: [v[0], v[1]], iv, dim=2, jac=lambda v, d: np.array([[1.0, 0, 0], [0, 1.0, 0]]))
+    b.add_parameters(["p", "T"], iv[1:])
+    with pytest.raises(StartPointError, match="weight 0"):
+        continuation(b.build(), ["p", "T"], parameter_weights={"T": 0.0}, settings=FIXED)
