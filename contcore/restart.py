@@ -205,7 +205,7 @@ def planned_job(folder, run: str, label: int, kwargs: dict):
 
 def plan_from(study, run: str, label: int, *, name=None, active=None, switch: bool = True,
               problem=None, extend=None, options=None, plugins=None, bounds=None, uz=None,
-              stop=None, extrema=None, settings=None, **overrides) -> PlannedRun:
+              stop=None, extrema=None, settings=None, parameter_weights=None, **overrides) -> PlannedRun:
     """The run :func:`continue_from` starts at label ``label`` of run ``run`` of ``study``.
 
     Parameters
@@ -246,6 +246,10 @@ def plan_from(study, run: str, label: int, *, name=None, active=None, switch: bo
     settings : Settings or None
         The new run's settings; by default the run's, with ``overrides`` (fields of
         :class:`~contcore.settings.Settings`) applied.
+    parameter_weights : dict or None
+        Weights of the active parameters in the new run's step norm (:mod:`contcore.step_norm`);
+        by default the run's for a plain continuation with its active parameters, none for a
+        switch or other active parameters (the weights name the run's).
     """
     from contcore.plugin_manager import get_plugin_manager
 
@@ -288,7 +292,8 @@ def plan_from(study, run: str, label: int, *, name=None, active=None, switch: bo
             new = extend(new)
         same = wanted == run_active
         kwargs = {"start_tangent": point.tangent if same else None, "skip_start_events": True,
-                  "extrema": tuple(saved.get("extrema", ())) if same else ()}
+                  "extrema": tuple(saved.get("extrema", ())) if same else (),
+                  "parameter_weights": saved.get("parameter_weights") if same else None}
         step = point.step if np.isfinite(point.step) and point.step > 0 else None
         if same and step is not None:
             kwargs["start_step"] = step
@@ -296,6 +301,8 @@ def plan_from(study, run: str, label: int, *, name=None, active=None, switch: bo
         default_name = f"{run}-from{label}"
     if extrema is not None:
         kwargs["extrema"] = _names(extrema)
+    if parameter_weights is not None:
+        kwargs["parameter_weights"] = parameter_weights
     settings = _settings(saved, settings, overrides, directions)
     if "start_step" in kwargs:
         kwargs["start_step"] = min(max(kwargs["start_step"], settings.hmin), settings.hmax)

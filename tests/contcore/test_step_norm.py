@@ -5,6 +5,7 @@ import pytest
 
 from contcore import Settings, StartPointError, Study, continuation
 from contcore.errors import ProblemSpecError
+from contcore.plugin_manager import get_plugin_manager
 from contcore.problem import ProblemBuilder
 from contcore.step_norm import StepNorm
 
@@ -76,6 +77,16 @@ def test_weights_are_kept_in_the_manifest_and_on_resume(tmp_path):
     x = np.array([u[0] for u in resumed.solutions])
     np.testing.assert_allclose(np.diff(x), H / np.sqrt(3), rtol=1e-10)
     assert study.manifest("b")["settings"]["parameter_weights"] == {"T": 0.0}
+
+
+def test_a_plain_continuation_from_a_label_keeps_the_weights(tmp_path):
+    study = Study(tmp_path / "s")
+    br = study.run("a", period_problem(), ["p", "T"], parameter_weights={"T": 0.0}, settings=FIXED)
+    pm = get_plugin_manager(load_entry_points=False)
+    new = study.continue_from("a", br.special("EP")[-1].label, problem=period_problem(), name="c", plugins=pm)
+    x = np.array([u[0] for u in new.solutions])
+    np.testing.assert_allclose(np.diff(x), H / np.sqrt(3), rtol=1e-10)
+    assert study.manifest("c")["settings"]["parameter_weights"] == {"T": 0.0}
 
 
 @pytest.mark.parametrize("weights, message", [
