@@ -1,7 +1,8 @@
 r"""The step norm of the atlas: weights of the active parameters in the arclength.
 
 Pseudo-arclength continuation (Keller 1977; Doedel, *Lecture notes on numerical analysis of
-nonlinear equations*, 2007, sec. 2) measures the curve of ``H(U) = 0``, ``U = (u, mu)``, in a
+nonlinear equations*, in Krauskopf, Osinga, Galán-Vioque (eds.), *Numerical continuation
+methods for dynamical systems*, Springer 2007) measures the curve of ``H(U) = 0``, ``U = (u, mu)``, in a
 norm of the unknowns.  By default that is the Euclidean norm of ``U``.  With weights
 ``w_k >= 0`` on the active parameters ``mu_k`` it is the weighted (semi-)norm
 
@@ -13,8 +14,9 @@ its entry in the tail ``mu_active`` and, for a parameter that is an unknown of t
 that unknown of ``u`` (:attr:`~contcore.problem.Problem.parameter_unknowns`); ``P`` is their
 union.  Every other component keeps the weight 1.
 
-AUTO-07p's ``THL`` (a weight per parameter, 0 and 1 the common values; the constant ``THL``
-of the AUTO-07p manual) and COCO's weighted projection condition.  Every quantity of a step follows it:
+This is AUTO-07p's ``THL`` (a weight per parameter, 0 and 1 the common values; the constant
+``THL`` of the AUTO-07p manual) and COCO's weighted projection condition.  Every quantity of a
+step follows the norm:
 
 * the tangent ``t`` spans the null space of ``H_U`` and is normalised to ``t^T W t = 1``;
 * the corrector solves ``H(U) = 0`` with the arclength condition ``(W t_0)^T (U - U_0) = h``
@@ -28,11 +30,12 @@ of the AUTO-07p manual) and COCO's weighted projection condition.  Every quantit
 A parameter of weight 0 is left out of the step size: where a family's period grows without
 bound as the cycle approaches a homoclinic orbit, the steps are taken in the orbit alone and
 the period moves as far as the orbit's change allows (AUTO's demo ``ab`` sets ``THL = {11: 0}``
-for its period).  Every active parameter of weight 0 is refused, with the state then the only
-measure of a step: a curve along which only the parameters move (the trivial branch ``u = 0``
-of a pitchfork) would have no length.  A tangent that is all but along parameters of weight 0
-(``\|t\|_W < 10^{-8} \|t\|``: a unit step would move them by ``10^8``) ends the run as failed,
-saying so (:data:`DEGENERATE`).
+for its period).  The weight 0 for every active parameter is refused: the state would then be
+the only measure of a step, and a curve along which only the parameters move (the trivial
+branch ``u = 0`` of a pitchfork) would have no length.  A tangent that is all but along
+parameters of weight 0 (``\|t\|_W < 10^{-8} \|t\|``: a unit step would move them by
+``10^8``, :data:`DEGENERATE`) is refused at the start point
+(:class:`~contcore.errors.StartPointError`) and ends the run as failed, saying so, on a step.
 
 Without weights (the default) every formula is the Euclidean one, evaluated exactly as before
 (:attr:`StepNorm.weighted` false).
