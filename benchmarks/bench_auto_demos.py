@@ -77,6 +77,13 @@ AUTO_TOR = [("HB nu", -0.589337), ("BP nu", -0.5), ("LP nu", -0.584335), ("BP(cy
             ("TR nu", -0.591650), ("PD nu", -0.614955)]
 
 
+# AUTO's demos leave the period out of the step norm of their cycle runs (THL = {11: 0.0} in
+# c.lor.*, c.chu, c.abc.*, c.ab.*, c.plp.ps, c.tor.*; c.pp2 has it commented out and c.plp.plp,
+# the LPC curve, sets none): the same runs here weigh T by 0 (:mod:`contcore.step_norm`), except
+# tor's (see :func:`tor`)
+PERIOD_OUT = {"T": 0.0}
+
+
 def _lorenz(x, p):
     r, b, s = p
     return np.array([s * (x[1] - x[0]), r * x[0] - x[1] - x[0] * x[2], x[0] * x[1] - b * x[2]])
@@ -114,7 +121,8 @@ def lor(start):
     settings = Settings(h0=0.5, hmax=25.0, hmin=1e-4, max_steps=50, directions=(-1,))
     bounds = {"r": (200.0, 281.0)}
     first = continuation(periodic_orbit(LORENZ, t, x, p, ntst=20, ncol=4),
-                         active=("r", "T"), bounds=bounds, settings=settings, name="lor1")
+                         active=("r", "T"), bounds=bounds, settings=settings, name="lor1",
+                         parameter_weights=PERIOD_OUT)
     runs, found = [first], []
     for k in range(2):
         pd = runs[-1].special("PD")[0]
@@ -122,7 +130,7 @@ def lor(start):
         start = doubled_cycles(LORENZ, pd, amplitude=1e-2)
         run = Continuation(start.problem, active=("r", "T"), bounds=bounds, name=f"lor{k + 2}",
                            settings=Settings(h0=0.1, hmax=25.0, hmin=1e-4, max_steps=50),
-                           start_tangent=start.start_tangent(("r", "T")))
+                           start_tangent=start.start_tangent(("r", "T")), parameter_weights=PERIOD_OUT)
         for _ in run:
             pass
         runs.append(run.branch())
@@ -168,7 +176,7 @@ def chu(start):
                       settings=Settings(h0=0.01, hmax=0.1, hmin=1e-4, max_steps=100, directions=(1,)))
     hb = eq.special("HB")[0]
     start = cycles_from_hopf(CHUA, hb, amplitude=1e-3, ntst=25, ncol=4)
-    run = Continuation(start.problem, active=("alpha", "T"), name="chu2",
+    run = Continuation(start.problem, active=("alpha", "T"), name="chu2", parameter_weights=PERIOD_OUT,
                        settings=Settings(h0=0.01, hmax=0.5, hmin=1e-4, max_steps=100, directions=(1,)),
                        start_tangent=start.start_tangent(("alpha", "T")))
     for _ in run:
@@ -257,6 +265,7 @@ def abc(start):
     for k, hb in enumerate(eq.special("HB")):
         cycles = cycles_from_hopf(ABC, hb, amplitude=1e-3, ntst=25, ncol=4)
         run = Continuation(cycles.problem, active=("D", "T"), stop={"D": 0.25}, name=f"abc{k + 2}",
+                           parameter_weights=PERIOD_OUT,
                            settings=Settings(h0=0.02 * AUTO_NORM, hmin=1e-3, hmax=0.1 * AUTO_NORM, max_steps=200,
                                              directions=(1,)),
                            start_tangent=cycles.start_tangent(("D", "T")))
@@ -318,7 +327,7 @@ def ab(start):
     for k, hb in enumerate(hbs):
         cycles = cycles_from_hopf(AB, hb, amplitude=1e-3, ntst=70, ncol=4, adaptation=adaptation)
         run = _finished(cycles.continuation(("D", "T"), stop={"D": 0.25, "T": 1000.0}, name=f"ab_cycles{k}",
-                                            parameter_weights={"T": 0.0},
+                                            parameter_weights=PERIOD_OUT,
                                             settings=Settings(h0=0.01 * n, hmin=1e-3, hmax=0.5 * n, max_steps=500,
                                                               newton_tol=1e-7, directions=(1,))))
         runs.append(run)
@@ -372,7 +381,8 @@ def plp(start):
     ends = []
     for k, hb in enumerate(eq.special("HB")):
         cycles = cycles_from_hopf(PLP, hb, amplitude=1e-2, ntst=20, ncol=4)
-        runs.append(_finished(cycles.continuation(("rho", "T"), stop={"rho": 4.0}, name=f"plp_ps{k}", settings=Settings(
+        runs.append(_finished(cycles.continuation(("rho", "T"), stop={"rho": 4.0}, name=f"plp_ps{k}",
+                                                  parameter_weights=PERIOD_OUT, settings=Settings(
             h0=0.1, hmin=1e-4, hmax=3.0 * n, max_steps=500, directions=(1,)))))
         lp = runs[-1].special("SN")[0]
         values += [lp.params["rho"], lp.params["T"]]
@@ -416,7 +426,10 @@ TOR = VectorField(dim=3, parameters=("nu", "beta", "gamma", "r", "a3", "b3"), f=
 def tor(start):
     """AUTO demo tor, runs 1-3: equilibria in nu on [-0.9, -0.4] (HB, BP; DS 0.001, DSMAX 0.01,
     NMX 125), cycles from the HB (NMX 125; LP, BP), the secondary family from the BP (NMX 90;
-    TR, PD); NTST 25.  AUTO's DS, DSMAX of cycles in its norm (:data:`AUTO_NORM`)."""
+    TR, PD); NTST 25.  AUTO's DS, DSMAX of cycles in its norm (:data:`AUTO_NORM`).  AUTO's THL =
+    {11: 0} is not applied: both cycle families run towards long periods (multipliers up to 1e4),
+    and on this fixed uniform NTST 25 mesh (AUTO adapts it, IAD = 3) steps blind to T take 1754
+    Newton iterations instead of 997 and leave SN/PD/BP events unlocated (same special points)."""
     eq = continuation(equilibrium_problem(TOR, np.zeros(3), TOR_START), ("nu",), bounds={"nu": (-0.9, -0.4)},
                       name="tor1", settings=Settings(h0=1e-3, hmin=1e-5, hmax=0.01, max_steps=125, directions=(1,),
                                                      detect_bp=True))
