@@ -14,6 +14,18 @@ from typing import Callable
 import attrs
 from attrs import field, frozen
 
+from contcore.errors import ProblemSpecError
+
+
+#: The full-system simulators of :attr:`ProblemDefaults.integrator`.
+INTEGRATORS = ("dop853", "newmark")
+
+
+def _known_integrator(instance, attribute, value) -> None:
+    if value not in INTEGRATORS:
+        raise ProblemSpecError(f"ProblemDefaults of {instance.problem!r}: `integrator` = {value!r} is not known; "
+                               f"use one of {', '.join(INTEGRATORS)}")
+
 
 def _omega_values(value) -> tuple:
     """``at`` as a tuple of floats: one value or several."""
@@ -58,6 +70,12 @@ class ProblemDefaults:
         small models).
     gauge : str
         Default parametrisation gauge of the SSM: ``"ssmtool"`` (the paper's) or ``"normal-form"``.
+    integrator : str
+        How the analyses simulate the full system (the torus check of ``validate``):
+        ``"dop853"``, adaptive Runge-Kutta on the first-order field (small, non-stiff models),
+        or ``"newmark"``, the average-acceleration rule with a fixed number of steps per
+        forcing period, the scheme of the shell's shooting (finite-element models, whose stiff
+        high modes would hold an explicit method to steps far below the forcing period's).
     at : float or tuple of float
         ``Omega`` value(s) between the two HB points where simulating the reduced model
         reaches a stable cycle (a torus); the isola search starts there.
@@ -78,6 +96,7 @@ class ProblemDefaults:
     full_frc: Callable | None = None
     full_hb: Callable | None = None
     gauge: str = "ssmtool"
+    integrator: str = field(default="dop853", validator=_known_integrator)
     at: tuple = field(default=(), converter=_omega_values)
     per_analysis: dict = field(factory=dict)
 

@@ -18,6 +18,7 @@ from typing import Any
 from attrs import frozen
 
 from contcore.errors import ProblemSpecError
+from contcore_model.problem_defaults import INTEGRATORS
 from contcore_ssm.homological import GAUGES
 
 #: What each kind of option accepts, in words (the ``allowed`` part of an error message).
@@ -281,6 +282,12 @@ RECIPES = {
         Option(name="periods", kind="int", default=200, minimum=1, help="simulated forcing periods"),
         Option(name="transient_periods", kind="int", default=20, minimum=0,
                help="forcing periods simulated and discarded before the torus check records"),
+        Option(name="integrator", kind="str", choices=INTEGRATORS,
+               help="full-system simulator of the torus check: dop853 (adaptive Runge-Kutta) or "
+                    "newmark (average acceleration, fixed steps; default: the problem's, "
+                    "newmark for the shell's FE model, else dop853)"),
+        Option(name="steps_per_period", kind="int", default=500, minimum=8,
+               help="steps per forcing period of integrator=newmark (second-order error)"),
         _QO_STEPS),
 }
 

@@ -301,7 +301,9 @@ def run_validate(defaults: ProblemDefaults, study: Study, **settings) -> list:
     index = recipe_option(settings, "index", None, int)
     validate(study, rom, qo_run="frc_qo", index=index, po_run="frc_po", full_runs=full,
              n_periods=recipe_option(settings, "periods", 200, int),
-             n_transient=recipe_option(settings, "transient_periods", 20, int))
+             n_transient=recipe_option(settings, "transient_periods", 20, int),
+             integrator=recipe_option(settings, "integrator", defaults.integrator, str),
+             steps_per_period=recipe_option(settings, "steps_per_period", 500, int))
     return ["frc_po", "frc_qo", *full]
 
 

@@ -32,7 +32,9 @@ def contcore_problem_defaults():
     ``frc-po`` continues the reduced fixed points (2 SN + 2 HB + 2 SN at eps = 0.03);
     ``frc-qo`` adds the quasi-periodic orbits born at HB1; ``frc-po-full`` traces the full
     model's orbits by Newmark shooting (200 steps per period) continued by the kernel, or with
-    ``method=hb`` by harmonic balance in the shell's own setting (``H = 3``, one LU per orbit).
+    ``method=hb`` by harmonic balance in the shell's own setting (``H = 3``, one LU per orbit);
+    ``validate`` simulates the FE model by Newmark's average-acceleration rule (an explicit method would need
+    steps far below the forcing period to stay stable on its high modes).
     """
     from contcore_shell.full_frc import frc_po_shooting
     from contcore_shell.hb_frc import frc_po_balance
@@ -41,4 +43,5 @@ def contcore_problem_defaults():
         problem="shell", build=shell, parameters=attrs.asdict(ShellParameters()),
         master=(0, 1), resonance=(1, 2), order=5, omega_range=(144.0, 153.0),
         outputs=tuple(OUTPUT_POINTS), full_frc=frc_po_shooting, full_hb=frc_po_balance, at=149.4,
+        integrator="newmark",
     )]
