@@ -198,12 +198,15 @@ class EventLocator:
 
         The bracket ``[a, b]`` always has finite values of opposite signs at its ends.  A
         trial point whose value is not finite (a test paused there, e.g. a Floquet test whose
-        multipliers are not accurate enough near a fold of cycles) tells nothing of the side
-        of the zero: it is kept as *unknown*, and while unknown points lie inside the bracket
-        the next trial is the midpoint of the widest interval between the bracket's ends and
-        them (a bisection search for a finite value), after which the Illinois steps resume.
-        Where the test is not finite around its zero the bracket cannot shrink, and the event
-        is returned unlocated.
+        multipliers are not accurate enough near a fold of cycles, or not separated by their
+        error bounds from the unit circle right at the zero) tells nothing of the side of the
+        zero: it is kept as *unknown*, and while unknown points lie inside the bracket the
+        next trial is chosen by :func:`past_unknown` (just past a narrow undecided zone,
+        else a bisection search for a finite value), after which the Illinois steps resume.
+        Where the test is not finite around its zero the bracket cannot shrink below that
+        zone: the search ends once both gaps between the zone and the bracket's ends are
+        within the tolerance, and the event is located if the bracket is within ten
+        tolerances (else returned unlocated).
         """
         a, b = 0.0, s_end
         predict = (lambda s: U0 + s * t0) if t1 is None else step_predictor(U0, t0, U1, t1, s_end)
@@ -211,16 +214,17 @@ class EventLocator:
         gb = g(U1) if gb is None else gb
         Ua, Ub = U0, U1
         side = 0
+        tol = self.settings.event_tol * (1 + abs(s_end))
         unknown = []  # arclengths inside the bracket where g is not finite
         for _ in range(60):
-            if abs(b - a) <= self.settings.event_tol * (1 + abs(s_end)):
+            if abs(b - a) <= tol:
                 break
             lo, hi = min(a, b), max(a, b)
             unknown = [u for u in unknown if lo < u < hi]
             if unknown:
-                ends = np.array([lo, *sorted(unknown), hi])
-                k = int(np.argmax(np.diff(ends)))
-                c = 0.5 * (ends[k] + ends[k + 1])
+                c = past_unknown(lo, hi, unknown, tol)
+                if c is None:  # the bracket is resolved up to where the test has no value
+                    break
             else:
                 c = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
                 if not lo < c < hi:
@@ -247,7 +251,7 @@ class EventLocator:
                 ga = ga * 0.5 if side == 1 else ga
                 side = 1
             b, gb, Ub = c, gc, Uc
-        located = abs(b - a) <= 10 * self.settings.event_tol * (1 + abs(s_end))
+        located = abs(b - a) <= 10 * tol
         U = Ub if abs(gb) <= abs(ga) else Ua
         s = b if U is Ub else a
         tangent = self.tangent(system, U, t0, strict=False)
@@ -268,6 +272,41 @@ class EventLocator:
             if ev.kind in test.events and test.classify is not None:
                 return test.classify(u[test.idx], test.data, ev.kind)
         return ev.kind
+
+
+#: an undecided zone up to this many event tolerances wide is probed past its edges (wider ones
+#: are bisected): with both edges found the bracket is within ten tolerances, a located event
+NARROW_ZONE = 8.0
+
+
+def past_unknown(lo, hi, unknown, tol):
+    """The next trial of the bracket ``(lo, hi)`` with trial points ``unknown`` inside it where
+    the event function has no value, or ``None`` when both gaps between them and the
+    bracket's ends are within ``tol`` (nothing left to learn).
+
+    A test guarded by error bounds (Floquet multipliers that must be separated from the unit
+    circle) has no value exactly around its zero, in a zone about as wide as its bounds: the
+    secant steps aim at the zero and land in it.  While the unknown points span at most
+    :data:`NARROW_ZONE` tolerances, the trial is just past the edge of that span on the side
+    of the wider gap, at a distance doubling from ``tol / 2`` with every unknown trial
+    (``tol / 2``, then the span's width): a zone narrower than ``tol`` costs two trials and
+    leaves a bracket within ``tol``, one of a few tolerances a few more (a bisection of the
+    bracket toward it gains a bit a trial: about 25 trials from a bracket of ``1e-6`` measured
+    at the shell's first fold).  Past that width the trial is the midpoint of the widest
+    interval between the bracket's ends and the unknown points (a bisection search for a
+    finite value, which finds the zero where the paused zone is away from it).
+    """
+    ul, uh = min(unknown), max(unknown)
+    gaps = (ul - lo, hi - uh)
+    if max(gaps) <= tol:
+        return None
+    width = uh - ul
+    if width <= NARROW_ZONE * tol:
+        d = max(0.5 * tol, width)
+        return uh + min(d, 0.5 * gaps[1]) if gaps[1] >= gaps[0] else ul - min(d, 0.5 * gaps[0])
+    ends = np.array([lo, *sorted(unknown), hi])
+    k = int(np.argmax(np.diff(ends)))
+    return 0.5 * (ends[k] + ends[k + 1])
 
 
 def step_predictor(U0, t0, U1, t1, s_end):

@@ -124,6 +124,39 @@ def test_a_fold_whose_test_is_paused_around_its_zero_is_kept_unlocated(make_fold
     assert abs(event.U[0]) >= 0.1
 
 
+def _trials_over_the_fold(make_fold, half_width):
+    """The event and the number of test evaluations of :func:`_step_over_the_fold` with the
+    test paused on ``|x| < half_width``."""
+    from contcore.problem import TestResult
+
+    calls = []
+
+    def test(v, d):
+        calls.append(v[0])
+        return TestResult(values=np.array([np.nan if abs(v[0]) < half_width else v[0]]))
+
+    run = Continuation(make_fold(0.5, test=test), ("p",))
+    system, U0, t0 = run._start()
+    t0 = -t0
+    U1 = np.array([-0.4, 0.16, 0.16])
+    t1 = system.tangent(U1, t0)
+    n = len(calls)
+    (event,) = run._locator.on_step(system, U0, t0, U1, t1, np.array([0.5]), np.array([-0.4]), 0, 0)
+    return event, len(calls) - n
+
+
+def test_a_fold_whose_test_is_undecided_a_few_tolerances_around_its_zero_is_located_in_a_few_more_trials(make_fold):
+    # a Floquet test guarded by error bounds has no value where the multiplier is within its
+    # bound of +1, i.e. right at the zero: the shell's first fold by shooting (issue 19), where
+    # the old locator bisected toward that zone and spent 29 trials (a march and a spectrum
+    # each) at a zone narrower than the tolerance, and all 60 at one of a few tolerances (here)
+    _, plain = _trials_over_the_fold(make_fold, 0.0)
+    event, trials = _trials_over_the_fold(make_fold, 3e-9)  # event_tol 1e-9 (x 1.9 for the step)
+    assert event.kind == "SN" and event.located
+    assert 3e-9 <= abs(event.U[0]) < 1e-8  # closed form: the zero at x = 0 is inside the zone
+    assert trials <= plain + 4
+
+
 def test_the_step_predictor_lies_on_the_hyperplanes_fourth_order_close_to_the_curve():
     # the unit circle U(theta) = (cos, sin) over a step of theta = h from (1, 0)
     from contcore.event_location import step_predictor
