@@ -177,8 +177,9 @@ def dominant_multipliers(apply, coordinates: EnergyCoordinates, k: int = 12, *, 
         :meth:`~contcore_dynamics.period_tangent.PeriodTangent.apply`).
     coordinates : EnergyCoordinates
     k : int
-        Multipliers wanted (complex pairs count twice; ARPACK may return one more to keep a
-        pair whole, and the extra one is dropped); at most ``2n``.
+        Multipliers wanted (complex pairs count twice; at most ``2n``): the ``k`` of largest
+        modulus, and one more where the ``k``-th is complex and its conjugate would be cut off
+        (:func:`whole_pairs`).
     ncv : int or None
         Arnoldi basis size (default ``max(3k, k + 20)``): a larger basis separates the
         clustered multipliers of lightly damped modes in fewer restarts. Where it would reach
@@ -225,7 +226,7 @@ def dominant_multipliers(apply, coordinates: EnergyCoordinates, k: int = 12, *, 
         except spla.ArpackNoConvergence as failure:
             mu, vectors, converged = failure.eigenvalues, failure.eigenvectors, False
     order = np.argsort(-np.abs(mu))[:k]
-    mu, vectors = mu[order], vectors[:, order]
+    mu, vectors = whole_pairs(mu[order], vectors[:, order])
     bounds, noise = np.zeros(mu.size), 0.0
     if mu.size:
         vectors = vectors / np.linalg.norm(vectors, axis=0)
@@ -342,14 +343,38 @@ def block_dominant_multipliers(apply, coordinates: EnergyCoordinates, k: int = 1
             keep = min(max(k + width // 2, max_dim // 2), max_dim - 2 * width)
             Z = _dominant_schur_vectors(H, max(keep, k))
             Q, AQ = Q @ Z, AQ @ Z
+    mu, Y = whole_pairs(mu, Y)
+    U = Q @ Y
+    norms = np.linalg.norm(U, axis=0)
     U, images_stored = U / norms, (AQ @ Y) / norms
     block_u = np.column_stack([U.real, U.imag])
     image = operator(block_u)
-    image = image[:, :k] + 1j * image[:, k:]
+    m = mu.size
+    image = image[:, :m] + 1j * image[:, m:]
     noise = float(np.max(np.linalg.norm(image - images_stored, axis=0)))
     bounds = np.linalg.norm(image - U * mu, axis=0) + 2.0 * noise
     return FloquetSpectrum(multipliers=mu, bounds=bounds, converged=converged, n_products=count[0],
                            noise=noise, vectors=U)
+
+
+def whole_pairs(mu: np.ndarray, vectors: np.ndarray) -> tuple:
+    """``(mu, vectors)`` with the conjugate of the last multiplier appended where the cut at
+    ``k`` by modulus split a complex pair (its conjugate and conjugate eigenvector are an exact
+    eigenpair of the real monodromy, with the same residual).
+
+    The bifurcation tests of cycles (:func:`contcore_model.cycle_stability.bifurcation_tests`)
+    are real only on a set closed under conjugation: with one multiplier of a pair left out,
+    ``NS = Re prod_{i<j} (mu_i mu_j - 1) / s`` changes sign wherever the phase of the pairs with
+    that multiplier turns, with no pair near product 1 (the shell by shooting, issue 19: an NS
+    reported at 145.79 on the saddle branch, 12 multipliers with a pair split at the 12th).
+    """
+    mu = np.asarray(mu, complex)
+    if not mu.size:
+        return mu, vectors
+    last = mu[-1]
+    if abs(last.imag) <= 1e-12 * abs(last) or np.any(np.abs(mu[:-1] - np.conj(last)) <= 1e-12 * abs(last)):
+        return mu, vectors
+    return np.append(mu, np.conj(last)), np.column_stack([vectors, np.conj(vectors[:, -1])])
 
 
 def _orthonormal_block(W, Q, rng):

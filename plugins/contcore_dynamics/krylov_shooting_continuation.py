@@ -66,7 +66,8 @@ class FloquetSettings:
     Parameters
     ----------
     k : int
-        Dominant multipliers computed (complex pairs count twice; at most ``2n``).
+        Dominant multipliers computed (complex pairs count twice; at most ``2n``; one more
+        where the ``k``-th is complex and its conjugate would be cut off).
     ncv : int
         Basis size: the block method's ``max_dim``, or ARPACK's Arnoldi basis (from ``2n`` on,
         the dense exact monodromy is diagonalised; 60 is enough for ARPACK on the shell).

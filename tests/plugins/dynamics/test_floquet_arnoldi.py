@@ -160,3 +160,24 @@ def test_bad_requests_are_named(panel):
         block_dominant_multipliers(tangent.apply, coordinates, k=4, separation=1.0)
     with pytest.raises(ProblemSpecError, match="`max_dim`"):
         block_dominant_multipliers(tangent.apply, coordinates, k=12, block=8, max_dim=20)
+
+
+@pytest.mark.parametrize("method", ["arpack", "block"])
+def test_a_complex_pair_cut_by_k_is_kept_whole(panel, method):
+    # k = 11 on the panel's ring of pairs cuts the sixth pair: its conjugate is added, so that
+    # the cycle tests (NS, a product over pairs) are those of a set closed under conjugation.
+    # With the pair split, the shell's shooting run reported an NS at 145.79 on its saddle
+    # branch (issue 19)
+    from contcore_model.cycle_stability import bifurcation_tests
+
+    tangent, coordinates, eigenvalues, _ = panel
+    if method == "arpack":
+        spectrum = dominant_multipliers(tangent.apply, coordinates, k=11, ncv=60, tol=1e-12)
+    else:
+        spectrum = block_dominant_multipliers(tangent.apply, coordinates, k=11, block=4, max_dim=120, tol=1e-12)
+    mu = spectrum.multipliers
+    assert abs(eigenvalues[10].imag) > 1e-3 and mu.size == 12
+    assert np.all(_nearest(mu, np.conj(mu)) <= 1e-14)
+    assert np.all(_nearest(eigenvalues, mu) <= 1e-10)
+    tests, dense = bifurcation_tests(mu), bifurcation_tests(eigenvalues[:12])
+    assert all(np.isclose(tests[e], dense[e], rtol=1e-6, atol=0) for e in ("PD", "SN", "NS"))
