@@ -170,11 +170,12 @@ def test_a_complex_pair_cut_by_k_is_kept_whole(panel, method):
     # branch (issue 19)
     from contcore_model.cycle_stability import bifurcation_tests
 
-    tangent, coordinates, eigenvalues, _ = panel
+    tangent, coordinates, eigenvalues, twelve = panel
     if method == "arpack":
-        spectrum = dominant_multipliers(tangent.apply, coordinates, k=11, ncv=60, tol=1e-12)
-    else:
-        spectrum = block_dominant_multipliers(tangent.apply, coordinates, k=11, block=4, max_dim=120, tol=1e-12)
+        spectrum = dominant_multipliers(tangent.apply, coordinates, k=11, ncv=60, tol=1e-12,
+                                        v0=twelve.start_vector())
+    else:  # three blocks of 48 span the panel's 144 dimensions (1280 products in blocks of 4)
+        spectrum = block_dominant_multipliers(tangent.apply, coordinates, k=11, block=48, max_dim=144, tol=1e-12)
     mu = spectrum.multipliers
     assert abs(eigenvalues[10].imag) > 1e-3 and mu.size == 12
     assert np.all(_nearest(mu, np.conj(mu)) <= 1e-14)
