@@ -29,7 +29,9 @@ previous point's dominant eigenvectors. The columns
 ``floquet_bounds`` (the bounds), ``floquet_margin`` (``min_i ||mu_i| - 1| - bound_i``:
 positive where every bound separates its multiplier from the unit circle) and
 ``floquet_products`` are recorded; ``n_unstable`` counts the multipliers outside the circle
-by more than their bound. The test values (PD, SN, NS) are NaN at a point where ARPACK did
+by more than their bound. The test values (PD, SN, NS) are the crossing tests of this
+partial spectrum (:func:`~contcore_model.cycle_stability.crossing_tests`: the largest
+``log |mu| / (2 pi)`` of each kind of multiplier), NaN at a point where the eigen-solver did
 not converge or a bound does not separate its multiplier from the circle, so the kernel
 reports a stability change only between points whose bounds separate it; a located event is
 kept only where the eigen-solver converged with every bound below ``bound_tol`` or separating
@@ -55,7 +57,7 @@ from contcore_dynamics.floquet_arnoldi import EnergyCoordinates, block_dominant_
 from contcore_dynamics.krylov_shooting import LinearModes, ModalPeriodPreconditioner
 from contcore_dynamics.period_map import StepMarcher
 from contcore_dynamics.period_tangent import PeriodTangent, tangent_march
-from contcore_model.cycle_stability import CycleStability, is_neimark_sacker
+from contcore_model.cycle_stability import CycleStability, crossing_tests, on_circle
 from contcore_model.periodic_orbit_method import PeriodicOrbitMethod
 
 
@@ -169,20 +171,21 @@ class ShootingModel(PeriodicOrbitMethod):
         spectrum = self.spectrum(v)[1]
         margin = float(np.min(spectrum.margins)) if spectrum.multipliers.size else np.nan
         return CycleStability(multipliers=spectrum.multipliers, n_unstable=spectrum.n_unstable,
-                              reliable=spectrum.separated,
+                              reliable=spectrum.separated, tests=crossing_tests(spectrum.multipliers),
                               columns={"floquet_bounds": spectrum.bounds, "floquet_margin": margin,
                                        "floquet_products": spectrum.n_products})
 
     def classify(self, v, event: str) -> str | None:
-        """A located event is kept where the eigen-solver converged and every multiplier's bound
+        """A located event is kept where the eigen-solver converged, every multiplier's bound
         is below ``bound_tol`` or separates it from the unit circle (the block method's
-        ``separation`` leaves the multipliers far from the circle less accurate)."""
+        ``separation`` leaves the multipliers far from the circle less accurate), and a
+        multiplier of the event's kind is on the circle
+        (:func:`~contcore_model.cycle_stability.on_circle`: a zero of the crossing tests, not a
+        jump where a real pair turns complex outside the circle)."""
         spectrum = self.spectrum(v)[1]
         if not spectrum.converged or not np.all((spectrum.bounds <= self.floquet.bound_tol) | (spectrum.margins > 0)):
             return None
-        if event == "NS":
-            return "NS" if is_neimark_sacker(spectrum.multipliers) else None
-        return event
+        return event if on_circle(spectrum.multipliers, event) else None
 
     def period(self, v) -> float:
         """``2 pi / Omega``."""

@@ -11,6 +11,8 @@ matrix-free monodromy, Hill's exponents of harmonic balance); what is done with 
 and lives here, once:
 
 * :func:`bifurcation_tests`: smooth test functions whose zeros are PD, SN and NS;
+* :func:`crossing_tests` and :func:`on_circle`: the same events from a partial spectrum (the
+  dominant multipliers of a matrix-free monodromy);
 * :func:`is_neimark_sacker`: tells an NS point from a neutral saddle (both zeros of ``NS``);
 * :func:`count_unstable`: the column ``n_unstable``;
 * :class:`CycleStability`: one point's multipliers, instability count and extra columns, as
@@ -53,6 +55,53 @@ def bifurcation_tests(mu: np.ndarray) -> dict:
         pairs = mu[i] * mu[j]
     ns = np.real(np.prod(_scaled(pairs, -1.0, np.angle(mu[i]) + np.angle(mu[j]))))
     return {"PD": float(pd), "SN": float(sn), "NS": float(ns)}
+
+
+#: A partial spectrum's event is kept where a multiplier of its kind has ``|log |mu|| / (2 pi)``
+#: below this (harmonic balance's ``ON_AXIS_TOL`` for ``|Re lambda| / Omega``, the same number).
+ON_CIRCLE_TOL = 1e-5
+
+
+def multiplier_kinds(mu: np.ndarray, imag_tol: float = 1e-6) -> np.ndarray:
+    """``"SN"`` (real positive), ``"PD"`` (real negative) or ``"NS"`` (complex) for each multiplier."""
+    mu = np.asarray(mu, complex)
+    real = np.abs(mu.imag) <= imag_tol * np.abs(mu)
+    kinds = np.full(mu.shape, "NS", dtype=object)
+    kinds[real & (mu.real > 0)] = "SN"
+    kinds[real & (mu.real < 0)] = "PD"
+    return kinds
+
+
+def crossing_tests(mu: np.ndarray, imag_tol: float = 1e-6) -> dict:
+    r"""Test values ``{PD, SN, NS}`` of a partial spectrum: the largest ``log |mu| / (2 pi)``
+    among the multipliers of each kind (:func:`multiplier_kinds`), ``-1`` for a kind without any.
+
+    Each changes sign where a multiplier of its kind crosses the unit circle: ``+1`` (SN),
+    ``-1`` (PD), a complex pair (NS).  ``log |mu| / (2 pi) = Re lambda / Omega`` for the Floquet
+    exponent ``lambda`` of a forcing period, harmonic balance's crossing tests
+    (``contcore_hb.hill.crossing_tests``).  Unlike :func:`bifurcation_tests`, whose products
+    over *all* multipliers change sign when a real multiplier inside the circle enters or
+    leaves the computed set (``mu - 1 < 0``), or a complex pair does (``|mu|^2 - 1 < 0`` in
+    ``NS``), a multiplier at the cut of a partial spectrum (inside the circle) never changes
+    their signs (the shell by shooting, issue 19: the membership of the 12 dominant
+    multipliers changed along the saddle branch and the products reported an SN at 146.85
+    and an NS at 145.79 with no multiplier near the circle).  A value also jumps where a real
+    pair turns complex outside the circle: :func:`on_circle` discards such an event.
+    """
+    mu = np.asarray(mu, complex)
+    kinds = multiplier_kinds(mu, imag_tol)
+    with np.errstate(divide="ignore"):
+        growth = np.log(np.abs(mu)) / (2 * np.pi)
+    return {kind: float(np.max(growth[kinds == kind])) if np.any(kinds == kind) else -1.0
+            for kind in ("PD", "SN", "NS")}
+
+
+def on_circle(mu: np.ndarray, event: str, tol: float = ON_CIRCLE_TOL, imag_tol: float = 1e-6) -> bool:
+    """Whether a multiplier of the kind ``event`` lies within ``tol`` of the unit circle (in
+    ``|log |mu|| / (2 pi)``): a zero of :func:`crossing_tests`, not one of its jumps."""
+    mu = np.asarray(mu, complex)
+    near = np.abs(np.log(np.abs(mu))) / (2 * np.pi) <= tol
+    return bool(np.any(near & (multiplier_kinds(mu, imag_tol) == event)))
 
 
 def _scaled(z: np.ndarray, shift: float, phase: np.ndarray | None = None) -> np.ndarray:

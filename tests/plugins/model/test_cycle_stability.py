@@ -66,3 +66,30 @@ def test_a_neutral_saddle_zero_of_ns_is_no_neimark_sacker_point():
     assert abs(saddle.values()[2]) < 1e-15
     assert saddle.classify("NS") is None
     assert CycleStability.of([np.exp(0.3j), np.exp(-0.3j), 0.2]).classify("NS") == "NS"
+
+
+def test_crossing_tests_keep_their_signs_when_a_multiplier_inside_the_circle_enters_the_set():
+    # the cut of a partial spectrum: a real multiplier or a complex pair inside the circle
+    # joins the dominant set. The products flip (SN by mu - 1 < 0, NS by |mu|^2 - 1 < 0), the
+    # crossing tests do not (the shell by shooting, issue 19: spurious SN and NS on its saddle branch)
+    from contcore_model.cycle_stability import crossing_tests
+
+    base = np.array([1.02, 0.95 * np.exp(0.4j), 0.95 * np.exp(-0.4j)])
+    for extra in ([0.9], [0.9 * np.exp(2j), 0.9 * np.exp(-2j)]):
+        wider = np.concatenate([base, extra])
+        before, after = bifurcation_tests(base), bifurcation_tests(wider)
+        assert any(np.sign(before[e]) != np.sign(after[e]) for e in ("SN", "NS"))
+        assert crossing_tests(base) == crossing_tests(wider)
+
+
+@pytest.mark.parametrize("mu, event", [(1.0 + 1e-7, "SN"), (-1.0 - 1e-7, "PD"), (np.exp(1e-7 + 0.3j), "NS")])
+def test_crossing_tests_change_sign_where_a_multiplier_of_their_kind_crosses_the_circle(mu, event):
+    from contcore_model.cycle_stability import crossing_tests, on_circle
+
+    rest = np.array([0.5, 0.8 * np.exp(1j), 0.8 * np.exp(-1j)])
+    pair = [mu, np.conj(mu)] if event == "NS" else [mu]
+    inside = np.concatenate([rest, np.array(pair) / (1 + 2e-7)])
+    outside = np.concatenate([rest, pair])
+    signs = {e: np.sign(crossing_tests(outside)[e]) * np.sign(crossing_tests(inside)[e]) for e in ("PD", "SN", "NS")}
+    assert signs == {e: (-1.0 if e == event else 1.0) for e in signs}
+    assert on_circle(outside, event) and not on_circle(rest, event)
