@@ -30,8 +30,9 @@ previous point's dominant eigenvectors. The columns
 positive where every bound separates its multiplier from the unit circle) and
 ``floquet_products`` are recorded; ``n_unstable`` counts the multipliers outside the circle
 by more than their bound. The test values (PD, SN, NS) are the crossing tests of this
-partial spectrum (:func:`~contcore_model.cycle_stability.crossing_tests`: the largest
-``log |mu| / (2 pi)`` of each kind of multiplier), NaN at a point where the eigen-solver did
+partial spectrum (:func:`~contcore_model.cycle_stability.crossing_tests`: the products of
+the shared tests with signs that a multiplier entering or leaving the computed set does not
+change), NaN at a point where the eigen-solver did
 not converge or a bound does not separate its multiplier from the circle, so the kernel
 reports a stability change only between points whose bounds separate it; a located event is
 kept only where the eigen-solver converged with every bound below ``bound_tol`` or separating
@@ -180,8 +181,8 @@ class ShootingModel(PeriodicOrbitMethod):
         is below ``bound_tol`` or separates it from the unit circle (the block method's
         ``separation`` leaves the multipliers far from the circle less accurate), and a
         multiplier of the event's kind is on the circle
-        (:func:`~contcore_model.cycle_stability.on_circle`: a zero of the crossing tests, not a
-        jump where a real pair turns complex outside the circle)."""
+        (:func:`~contcore_model.cycle_stability.on_circle`: a crossing, not a neutral saddle or
+        a sign change across the cut of the computed multipliers)."""
         spectrum = self.spectrum(v)[1]
         if not spectrum.converged or not np.all((spectrum.bounds <= self.floquet.bound_tol) | (spectrum.margins > 0)):
             return None

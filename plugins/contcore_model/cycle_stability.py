@@ -58,7 +58,7 @@ def bifurcation_tests(mu: np.ndarray) -> dict:
 
 
 #: A partial spectrum's event is kept where a multiplier of its kind has ``|log |mu|| / (2 pi)``
-#: below this (harmonic balance's ``ON_AXIS_TOL`` for ``|Re lambda| / Omega``, the same number).
+#: below this (harmonic balance's ``ON_AXIS_TOL`` for ``|Re lambda| / Omega``, the same quantity).
 ON_CIRCLE_TOL = 1e-5
 
 
@@ -72,33 +72,35 @@ def multiplier_kinds(mu: np.ndarray, imag_tol: float = 1e-6) -> np.ndarray:
     return kinds
 
 
-def crossing_tests(mu: np.ndarray, imag_tol: float = 1e-6) -> dict:
-    r"""Test values ``{PD, SN, NS}`` of a partial spectrum: the largest ``log |mu| / (2 pi)``
-    among the multipliers of each kind (:func:`multiplier_kinds`), ``-1`` for a kind without any.
+def crossing_tests(mu: np.ndarray) -> dict:
+    r"""Test values ``{PD, SN, NS}`` of a partial spectrum closed under conjugation (the
+    dominant multipliers, a complex pair at the cut kept whole):
 
-    Each changes sign where a multiplier of its kind crosses the unit circle: ``+1`` (SN),
-    ``-1`` (PD), a complex pair (NS).  ``log |mu| / (2 pi) = Re lambda / Omega`` for the Floquet
-    exponent ``lambda`` of a forcing period, harmonic balance's crossing tests
-    (``contcore_hb.hill.crossing_tests``).  Unlike :func:`bifurcation_tests`, whose products
-    over *all* multipliers change sign when a real multiplier inside the circle enters or
-    leaves the computed set (``mu - 1 < 0``), or a complex pair does (``|mu|^2 - 1 < 0`` in
-    ``NS``), a multiplier at the cut of a partial spectrum (inside the circle) never changes
-    their signs (the shell by shooting, issue 19: the membership of the 12 dominant
-    multipliers changed along the saddle branch and the products reported an SN at 146.85
-    and an NS at 145.79 with no multiplier near the circle).  A value also jumps where a real
-    pair turns complex outside the circle: :func:`on_circle` discards such an event.
+    * ``PD = Re prod_i (1 + mu_i) / s(mu_i)``;
+    * ``SN = Re prod_i (1 - mu_i) / s(mu_i)``;
+    * ``NS = Re prod_{i<j} (1 - mu_i mu_j) / s(mu_i mu_j)``,
+
+    i.e. :func:`bifurcation_tests` times ``(-1)^m`` (SN) and ``(-1)^{m (m - 1) / 2}`` (NS) for
+    ``m`` multipliers: the same zeros, smooth where a complex pair turns real, and every
+    factor of a multiplier inside the circle at the cut is positive (``1 - mu > 0`` for a real
+    one, ``|1 - mu|^2`` for a pair, ``1 - |mu|^2`` in NS), so that a multiplier entering or
+    leaving the computed set changes no sign.  The plain products do change sign then (a real
+    ``mu - 1 < 0``, a pair's ``|mu|^2 - 1 < 0``): on the shell by shooting (issue 19) the
+    membership of the 12 dominant multipliers changed along the saddle branch, and they
+    reported an SN at 146.85 and an NS at 145.79 with no multiplier near the circle.  What is
+    left: a real multiplier at the cut whose product with an unstable real one exceeds 1 (a
+    neutral saddle across the cut) flips NS; :func:`on_circle` discards such an event.
     """
     mu = np.asarray(mu, complex)
-    kinds = multiplier_kinds(mu, imag_tol)
-    with np.errstate(divide="ignore"):
-        growth = np.log(np.abs(mu)) / (2 * np.pi)
-    return {kind: float(np.max(growth[kinds == kind])) if np.any(kinds == kind) else -1.0
-            for kind in ("PD", "SN", "NS")}
+    m = mu.size
+    tests = bifurcation_tests(mu)
+    return {"PD": tests["PD"], "SN": (-1.0) ** m * tests["SN"], "NS": (-1.0) ** (m * (m - 1) // 2) * tests["NS"]}
 
 
 def on_circle(mu: np.ndarray, event: str, tol: float = ON_CIRCLE_TOL, imag_tol: float = 1e-6) -> bool:
-    """Whether a multiplier of the kind ``event`` lies within ``tol`` of the unit circle (in
-    ``|log |mu|| / (2 pi)``): a zero of :func:`crossing_tests`, not one of its jumps."""
+    """Whether a multiplier of the kind ``event`` (:func:`multiplier_kinds`) lies within ``tol``
+    of the unit circle (in ``|log |mu|| / (2 pi)``): a crossing, not a neutral saddle (an NS
+    zero of two real multipliers) or a sign change across the cut of a partial spectrum."""
     mu = np.asarray(mu, complex)
     near = np.abs(np.log(np.abs(mu))) / (2 * np.pi) <= tol
     return bool(np.any(near & (multiplier_kinds(mu, imag_tol) == event)))

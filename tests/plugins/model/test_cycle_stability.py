@@ -79,7 +79,7 @@ def test_crossing_tests_keep_their_signs_when_a_multiplier_inside_the_circle_ent
         wider = np.concatenate([base, extra])
         before, after = bifurcation_tests(base), bifurcation_tests(wider)
         assert any(np.sign(before[e]) != np.sign(after[e]) for e in ("SN", "NS"))
-        assert crossing_tests(base) == crossing_tests(wider)
+        assert all(np.sign(crossing_tests(base)[e]) == np.sign(crossing_tests(wider)[e]) for e in ("PD", "SN", "NS"))
 
 
 @pytest.mark.parametrize("mu, event", [(1.0 + 1e-7, "SN"), (-1.0 - 1e-7, "PD"), (np.exp(1e-7 + 0.3j), "NS")])
@@ -93,3 +93,14 @@ def test_crossing_tests_change_sign_where_a_multiplier_of_their_kind_crosses_the
     signs = {e: np.sign(crossing_tests(outside)[e]) * np.sign(crossing_tests(inside)[e]) for e in ("PD", "SN", "NS")}
     assert signs == {e: (-1.0 if e == event else 1.0) for e in signs}
     assert on_circle(outside, event) and not on_circle(rest, event)
+
+
+def test_crossing_tests_are_continuous_where_a_complex_pair_turns_real():
+    # mu = 0.99 +- i d and 0.99 +- d have the same products for d -> 0: no jump for the
+    # locator to chase (a largest-log|mu|-per-kind test jumps there from "no real one" to -0.0016)
+    from contcore_model.cycle_stability import crossing_tests
+
+    rest = np.array([0.9 * np.exp(1j), 0.9 * np.exp(-1j)])
+    pair = crossing_tests(np.concatenate([rest, [0.99 + 1e-7j, 0.99 - 1e-7j]]))
+    real = crossing_tests(np.concatenate([rest, [0.99 + 1e-7, 0.99 - 1e-7]]))
+    assert all(np.isclose(pair[e], real[e], rtol=1e-9, atol=0) for e in ("PD", "SN", "NS"))
