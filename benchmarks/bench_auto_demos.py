@@ -77,6 +77,13 @@ AUTO_TOR = [("HB nu", -0.589337), ("BP nu", -0.5), ("LP nu", -0.584335), ("BP(cy
             ("TR nu", -0.591650), ("PD nu", -0.614955)]
 
 
+# AUTO's demos leave the period out of the step norm of their cycle runs (THL = {11: 0.0} in
+# c.lor.*, c.chu, c.abc.*, c.ab.*, c.plp.ps, c.tor.*; c.pp2 has it commented out and c.plp.plp,
+# the LPC curve, sets none): the same runs here weigh T by 0 (:mod:`contcore.step_norm`), except
+# tor's (see :func:`tor`)
+PERIOD_OUT = {"T": 0.0}
+
+
 def _lorenz(x, p):
     r, b, s = p
     return np.array([s * (x[1] - x[0]), r * x[0] - x[1] - x[0] * x[2], x[0] * x[1] - b * x[2]])
@@ -114,7 +121,8 @@ def lor(start):
     settings = Settings(h0=0.5, hmax=25.0, hmin=1e-4, max_steps=50, directions=(-1,))
     bounds = {"r": (200.0, 281.0)}
     first = continuation(periodic_orbit(LORENZ, t, x, p, ntst=20, ncol=4),
-                         active=("r", "T"), bounds=bounds, settings=settings, name="lor1")
+                         active=("r", "T"), bounds=bounds, settings=settings, name="lor1",
+                         parameter_weights=PERIOD_OUT)
     runs, found = [first], []
     for k in range(2):
         pd = runs[-1].special("PD")[0]
@@ -122,7 +130,7 @@ def lor(start):
         start = doubled_cycles(LORENZ, pd, amplitude=1e-2)
         run = Continuation(start.problem, active=("r", "T"), bounds=bounds, name=f"lor{k + 2}",
                            settings=Settings(h0=0.1, hmax=25.0, hmin=1e-4, max_steps=50),
-                           start_tangent=start.start_tangent(("r", "T")))
+                           start_tangent=start.start_tangent(("r", "T")), parameter_weights=PERIOD_OUT)
         for _ in run:
             pass
         runs.append(run.branch())
@@ -168,7 +176,7 @@ def chu(start):
                       settings=Settings(h0=0.01, hmax=0.1, hmin=1e-4, max_steps=100, directions=(1,)))
     hb = eq.special("HB")[0]
     start = cycles_from_hopf(CHUA, hb, amplitude=1e-3, ntst=25, ncol=4)
-    run = Continuation(start.problem, active=("alpha", "T"), name="chu2",
+    run = Continuation(start.problem, active=("alpha", "T"), name="chu2", parameter_weights=PERIOD_OUT,
                        settings=Settings(h0=0.01, hmax=0.5, hmin=1e-4, max_steps=100, directions=(1,)),
                        start_tangent=start.start_tangent(("alpha", "T")))
     for _ in run:
@@ -257,6 +265,7 @@ def abc(start):
     for k, hb in enumerate(eq.special("HB")):
         cycles = cycles_from_hopf(ABC, hb, amplitude=1e-3, ntst=25, ncol=4)
         run = Continuation(cycles.problem, active=("D", "T"), stop={"D": 0.25}, name=f"abc{k + 2}",
+                           parameter_weights=PERIOD_OUT,
                            settings=Settings(h0=0.02 * AUTO_NORM, hmin=1e-3, hmax=0.1 * AUTO_NORM, max_steps=200,
                                              directions=(1,)),
                            start_tangent=cycles.start_tangent(("D", "T")))
@@ -279,28 +288,38 @@ def _ab_dfdx(x, p):
     return np.array([[-1 - d * e, d * (1 - x[0]) * e], [-d * b * e + zero, -1 - beta + d * b * (1 - x[0]) * e]])
 
 
-AB = VectorField(dim=2, parameters=("D", "B", "beta"), f=_ab, dfdx=_ab_dfdx, name="ab")
+def _ab_dfdp(x, p):
+    d, b, _ = p
+    g, zero = (1 - x[0]) * np.exp(x[1]), np.zeros_like(x[0])
+    return np.array([[g, zero, zero], [b * g, d * g, -x[1]]])
+
+
+AB = VectorField(dim=2, parameters=("D", "B", "beta"), f=_ab, dfdx=_ab_dfdx, dfdp=_ab_dfdp, name="ab")
 
 
 def ab(start):
     """AUTO demo ab: equilibria in D from 0 to D = 0.25 for B = 8, 14, ..., 18 (AUTO's first run
     labels them along the trivial solution at D = 0; DS 0.1, DSMAX 0.05, NMX 400: DS clipped to
     DSMAX here), then cycles from every HB to D = 0.25 or T = 1000 (NTST 70, DS 0.01, DSMAX 0.5,
-    NMX 500).
+    NMX 500; EPSL = EPSU = 1e-7 in both, the corrector's tolerance here).
 
     AUTO's IAD = 3 re-equidistributes the fixed NTST 70 every 3 steps; here the mesh is adapted
-    every step from NTST 70 up to at most 400 (:class:`MeshAdaptation`, tolerance 1e-7): on a
+    every 3 steps from NTST 70 up to at most 400 (:class:`MeshAdaptation`, tolerance 1e-7): on a
     re-equidistributed fixed NTST 70 (every 1 or 3 steps) the corrector fails on the last family
     at T = 333 and T = 663 (hmin reached).  AUTO leaves the period out of its step norm
-    (THL = {11: 0}); here it is in it.
+    (THL = {11: 0}), and so do the runs here (``parameter_weights={"T": 0.0}``,
+    :mod:`contcore.step_norm`).  AUTO's cycle runs detect no bifurcations (ILP = 0,
+    ISP = 1: Floquet multipliers computed, no LP, PD or TR located); here the multipliers and
+    their SN/PD/NS tests are evaluated at every point as in every other run.
     """
     n = np.sqrt(70 * 4 + 1)  # AUTO_NORM of NTST 70
-    adaptation = MeshAdaptation(ntst_min=70, ntst_max=400)
+    adaptation = MeshAdaptation(ntst_min=70, ntst_max=400, every=3)
     runs, hbs, folds = [], [], []
     for b in (8.0, 14.0, 15.0, 16.0, 17.0, 18.0):
         eq = continuation(equilibrium_problem(AB, np.zeros(2), np.array([0.0, b, 3.0])), ("D",), stop={"D": 0.25},
                           name=f"ab_B{b:g}",
-                          settings=Settings(h0=0.05, hmin=1e-3, hmax=0.05, max_steps=400, directions=(1,)))
+                          settings=Settings(h0=0.05, hmin=1e-3, hmax=0.05, max_steps=400, directions=(1,),
+                                            newton_tol=1e-7))
         runs.append(eq)
         hbs += eq.special("HB")
         folds += [pt.params["D"] for pt in eq.special("SN")]
@@ -308,8 +327,9 @@ def ab(start):
     for k, hb in enumerate(hbs):
         cycles = cycles_from_hopf(AB, hb, amplitude=1e-3, ntst=70, ncol=4, adaptation=adaptation)
         run = _finished(cycles.continuation(("D", "T"), stop={"D": 0.25, "T": 1000.0}, name=f"ab_cycles{k}",
+                                            parameter_weights=PERIOD_OUT,
                                             settings=Settings(h0=0.01 * n, hmin=1e-3, hmax=0.5 * n, max_steps=500,
-                                                              directions=(1,))))
+                                                              newton_tol=1e-7, directions=(1,))))
         runs.append(run)
         ends.append(run.special("EP")[-1])  # the stop at D = 0.25 or T = 1000 (a failed run: its start)
     hb_d = [pt.params["D"] for pt in hbs]
@@ -361,7 +381,8 @@ def plp(start):
     ends = []
     for k, hb in enumerate(eq.special("HB")):
         cycles = cycles_from_hopf(PLP, hb, amplitude=1e-2, ntst=20, ncol=4)
-        runs.append(_finished(cycles.continuation(("rho", "T"), stop={"rho": 4.0}, name=f"plp_ps{k}", settings=Settings(
+        runs.append(_finished(cycles.continuation(("rho", "T"), stop={"rho": 4.0}, name=f"plp_ps{k}",
+                                                  parameter_weights=PERIOD_OUT, settings=Settings(
             h0=0.1, hmin=1e-4, hmax=3.0 * n, max_steps=500, directions=(1,)))))
         lp = runs[-1].special("SN")[0]
         values += [lp.params["rho"], lp.params["T"]]
@@ -405,7 +426,10 @@ TOR = VectorField(dim=3, parameters=("nu", "beta", "gamma", "r", "a3", "b3"), f=
 def tor(start):
     """AUTO demo tor, runs 1-3: equilibria in nu on [-0.9, -0.4] (HB, BP; DS 0.001, DSMAX 0.01,
     NMX 125), cycles from the HB (NMX 125; LP, BP), the secondary family from the BP (NMX 90;
-    TR, PD); NTST 25.  AUTO's DS, DSMAX of cycles in its norm (:data:`AUTO_NORM`)."""
+    TR, PD); NTST 25.  AUTO's DS, DSMAX of cycles in its norm (:data:`AUTO_NORM`).  AUTO's THL =
+    {11: 0} is not applied: both cycle families run towards long periods (multipliers up to 1e4),
+    and on this fixed uniform NTST 25 mesh (AUTO adapts it, IAD = 3) steps blind to T take 1754
+    Newton iterations instead of 997 and leave SN/PD/BP events unlocated (same special points)."""
     eq = continuation(equilibrium_problem(TOR, np.zeros(3), TOR_START), ("nu",), bounds={"nu": (-0.9, -0.4)},
                       name="tor1", settings=Settings(h0=1e-3, hmin=1e-5, hmax=0.01, max_steps=125, directions=(1,),
                                                      detect_bp=True))
