@@ -11,6 +11,8 @@ matrix-free monodromy, Hill's exponents of harmonic balance); what is done with 
 and lives here, once:
 
 * :func:`bifurcation_tests`: smooth test functions whose zeros are PD, SN and NS;
+* :func:`crossing_tests` and :func:`on_circle`: the same events from a partial spectrum (the
+  dominant multipliers of a matrix-free monodromy);
 * :func:`is_neimark_sacker`: tells an NS point from a neutral saddle (both zeros of ``NS``);
 * :func:`count_unstable`: the column ``n_unstable``;
 * :class:`CycleStability`: one point's multipliers, instability count and extra columns, as
@@ -53,6 +55,55 @@ def bifurcation_tests(mu: np.ndarray) -> dict:
         pairs = mu[i] * mu[j]
     ns = np.real(np.prod(_scaled(pairs, -1.0, np.angle(mu[i]) + np.angle(mu[j]))))
     return {"PD": float(pd), "SN": float(sn), "NS": float(ns)}
+
+
+#: A partial spectrum's event is kept where a multiplier of its kind has ``|log |mu|| / (2 pi)``
+#: below this (harmonic balance's ``ON_AXIS_TOL`` for ``|Re lambda| / Omega``, the same quantity).
+ON_CIRCLE_TOL = 1e-5
+
+
+def multiplier_kinds(mu: np.ndarray, imag_tol: float = 1e-6) -> np.ndarray:
+    """``"SN"`` (real positive), ``"PD"`` (real negative) or ``"NS"`` (complex) for each multiplier."""
+    mu = np.asarray(mu, complex)
+    real = np.abs(mu.imag) <= imag_tol * np.abs(mu)
+    kinds = np.full(mu.shape, "NS", dtype=object)
+    kinds[real & (mu.real > 0)] = "SN"
+    kinds[real & (mu.real < 0)] = "PD"
+    return kinds
+
+
+def crossing_tests(mu: np.ndarray) -> dict:
+    r"""Test values ``{PD, SN, NS}`` of a partial spectrum closed under conjugation (the
+    dominant multipliers, a complex pair at the cut kept whole):
+
+    * ``PD = Re prod_i (1 + mu_i) / s(mu_i)``;
+    * ``SN = Re prod_i (1 - mu_i) / s(mu_i)``;
+    * ``NS = Re prod_{i<j} (1 - mu_i mu_j) / s(mu_i mu_j)``,
+
+    i.e. :func:`bifurcation_tests` times ``(-1)^m`` (SN) and ``(-1)^{m (m - 1) / 2}`` (NS) for
+    ``m`` multipliers: the same zeros, smooth where a complex pair turns real, and every
+    factor of a multiplier inside the circle at the cut is positive (``1 - mu > 0`` for a real
+    one, ``|1 - mu|^2`` for a pair, ``1 - |mu|^2`` in NS), so that a multiplier entering or
+    leaving the computed set changes no sign.  The plain products do change sign then (a real
+    ``mu - 1 < 0``, a pair's ``|mu|^2 - 1 < 0``): on the shell by shooting (issue 19) the
+    membership of the 12 dominant multipliers changed along the saddle branch, and they
+    reported an SN at 146.85 and an NS at 145.79 with no multiplier near the circle.  What is
+    left: a real multiplier at the cut whose product with an unstable real one exceeds 1 (a
+    neutral saddle across the cut) flips NS; :func:`on_circle` discards such an event.
+    """
+    mu = np.asarray(mu, complex)
+    m = mu.size
+    tests = bifurcation_tests(mu)
+    return {"PD": tests["PD"], "SN": (-1.0) ** m * tests["SN"], "NS": (-1.0) ** (m * (m - 1) // 2) * tests["NS"]}
+
+
+def on_circle(mu: np.ndarray, event: str, tol: float = ON_CIRCLE_TOL, imag_tol: float = 1e-6) -> bool:
+    """Whether a multiplier of the kind ``event`` (:func:`multiplier_kinds`) lies within ``tol``
+    of the unit circle (in ``|log |mu|| / (2 pi)``): a crossing, not a neutral saddle (an NS
+    zero of two real multipliers) or a sign change across the cut of a partial spectrum."""
+    mu = np.asarray(mu, complex)
+    near = np.abs(np.log(np.abs(mu))) / (2 * np.pi) <= tol
+    return bool(np.any(near & (multiplier_kinds(mu, imag_tol) == event)))
 
 
 def _scaled(z: np.ndarray, shift: float, phase: np.ndarray | None = None) -> np.ndarray:
