@@ -178,7 +178,10 @@ def _undamped_modes(system, k):
     K = sp.csc_array(system.K) if system.is_sparse else np.asarray(system.K)
     M = sp.csc_array(system.M) if system.is_sparse else np.asarray(system.M)
     try:
-        w2, U = spla.eigsh(K, k=k, M=M, sigma=0.0, which="LM", ncv=min(n - 1, max(2 * k + 1, 4 * k + 20)))
+        # a fixed start vector: ARPACK's own random one differs from process to process, and
+        # with it every mode, and every model built on them, past about 1e-13
+        w2, U = spla.eigsh(K, k=k, M=M, sigma=0.0, which="LM", ncv=min(n - 1, max(2 * k + 1, 4 * k + 20)),
+                           v0=np.random.default_rng(0).standard_normal(n))
     except spla.ArpackNoConvergence as exc:
         raise ConvergenceError(f"linear_spectrum: ARPACK did not converge for {k} undamped modes") from exc
     order = np.argsort(w2)
@@ -246,7 +249,8 @@ def _smallest_eigenpairs(A, B, k):
     lu = spla.splu(A)
     op = spla.LinearOperator(A.shape, matvec=lambda x: lu.solve(B @ x), dtype=float)
     try:
-        mu, V = spla.eigs(op, k=k, which="LM", ncv=min(A.shape[0] - 1, max(2 * k + 1, 4 * k + 20)))
+        mu, V = spla.eigs(op, k=k, which="LM", ncv=min(A.shape[0] - 1, max(2 * k + 1, 4 * k + 20)),
+                          v0=np.random.default_rng(0).standard_normal(A.shape[0]))  # reproducible (above)
     except spla.ArpackNoConvergence as exc:
         raise ConvergenceError(f"linear_spectrum: ARPACK did not converge for {k} eigenvalues") from exc
     return 1.0 / mu, V

@@ -115,6 +115,9 @@ class ShellFEModel:
         """
         if not 1 <= count < self.n:
             raise ProblemSpecError(f"natural_modes: `count` = {count!r} must lie in [1, {self.n})")
-        lam, phi = spla.eigsh(self.stiffness.tocsc(), k=count, M=self.mass.tocsc(), sigma=0.0, which="LM")
+        # a fixed start vector: ARPACK's own random one differs from process to process, and so
+        # would the modes past about 1e-13, and every reduced model and run built on them
+        lam, phi = spla.eigsh(self.stiffness.tocsc(), k=count, M=self.mass.tocsc(), sigma=0.0, which="LM",
+                              v0=np.random.default_rng(0).standard_normal(self.n))
         order = np.argsort(lam)
         return np.sqrt(lam[order]), phi[:, order]

@@ -64,6 +64,16 @@ def test_sparse_shift_invert_equals_dense_qz():
     np.testing.assert_allclose(sparse.theta, dense.theta, atol=1e-8)
 
 
+@pytest.mark.parametrize("rayleigh", [True, False])
+def test_sparse_spectra_are_the_same_bit_for_bit_on_every_call(rayleigh):
+    # undamped modes (Rayleigh damping) or the first-order pencil: ARPACK's own random start
+    # made both differ at round-off from call to call
+    system = _chain(40, sparse=True, rayleigh=rayleigh)
+    first, second = (linear_spectrum(system, n_modes=3, method="proportional" if rayleigh else "shift_invert")
+                     for _ in range(2))
+    assert np.array_equal(first.eigenvalues, second.eigenvalues) and np.array_equal(first.phi, second.phi)
+
+
 def test_proportional_rejects_non_proportional_damping():
     with pytest.raises(ProblemSpecError, match="proportional"):
         linear_spectrum(_chain(12, sparse=True, rayleigh=False), n_modes=3, method="proportional")

@@ -140,3 +140,10 @@ def test_rigidly_shifted_mesh_has_the_same_frequencies(paper_model, section):
                          supported_nodes=mesh.supported_nodes)
     omega, _ = ShellFEModel.build(shifted, section, supported_translations(shifted)).natural_modes(5)
     assert np.allclose(omega, paper_model.natural_modes(5)[0], rtol=1e-10)
+
+
+def test_natural_modes_are_the_same_bit_for_bit_on_every_call(paper_model):
+    # ARPACK's own random start changed them at 1e-11 from call to call and process to process,
+    # so two runs of one command stored different models
+    first, second = paper_model.natural_modes(4), paper_model.natural_modes(4)
+    assert np.array_equal(first[0], second[0]) and np.array_equal(first[1], second[1])
