@@ -33,6 +33,7 @@ from contcore.errors import ProblemSpecError
 from contcore.storage import SCHEMA, write_json
 from contcore.study import Study
 from contcore_dynamics import newmark, stroboscopic_section, stroboscopic_section_mechanical
+from contcore_model.problem_defaults import INTEGRATORS
 from contcore_po import segment_of
 
 log = logging.getLogger(__name__)
@@ -47,9 +48,6 @@ def cycle_samples(rom, branch, index: int, n_samples: int) -> np.ndarray:
     x = branch.solutions[index][: tau.size * field.dim].reshape(tau.size, field.dim)
     x = np.vstack([x[:-1], x[:1]])
     return CubicSpline(tau, x, bc_type="periodic")(np.linspace(0.0, 1.0, n_samples, endpoint=False)).T
-
-
-INTEGRATORS = ("dop853", "newmark")
 
 
 def torus_check(study: Study, rom, run: str, index: int, *, n_transient: int = 20, n_periods: int = 200,
