@@ -9,8 +9,11 @@
 
 * ``window FOLDER [MAX_STEPS]``: the shell's whole FRC-PO window [144, 153] by
   ``contcore_shell.full_frc.frc_po_shooting`` (the recipe's own settings) into the study
-  ``FOLDER``, with progress lines, the run's CPU and wall time, its work counters and its
-  special points;
+  ``FOLDER``, with a line per point (``Omega``, amplitude, unstable multipliers, process CPU),
+  the run's CPU and wall time, its work counters and its special points.  The run carries the
+  shell's system source (``recipes.full-system``), as ``contcore run shell frc-po-full`` does,
+  so a run cut short is continued from any of its labels by
+  ``contcore resume FOLDER/frc_po_full.up LABEL``;
 * ``resolution FOLDER INDEX``: point ``INDEX`` of that run corrected again at its ``Omega``
   with 200 and 400 steps per period (the Newmark discretisation error of the amplitude and of
   the dominant multipliers).
@@ -78,17 +81,26 @@ def paper():
 
 
 def window(folder, max_steps=None, method="block"):
-    import sys
-
     from contcore import Study
-    from contcore.progress import Progress
     from contcore_shell.full_frc import frc_po_shooting
 
+    import attrs
+    from contcore_recipes.rebuilders import full_system_spec
+    from contcore_shell.shell_model import ShellParameters
+
     system = shell()
-    study = Study(folder, save_every=1, progress=Progress(stream=sys.stdout, every=30.0))
     wall, cpu = time.perf_counter(), time.process_time()
+
+    def progress(run, point):
+        amp = point.columns.get("amp.z_out1", float("nan"))
+        print(f"point {point.index:4d} Omega = {point.params['Omega']:.7f} amp.z_out1 = {float(amp):.5e} "
+              f"unstable = {point.columns.get('n_unstable')} CPU {time.process_time() - cpu:7.0f} s "
+              f"{time.strftime('%H:%M:%S', time.gmtime())} UTC", flush=True)
+
+    study = Study(folder, save_every=1, progress=progress)
     (run,) = frc_po_shooting(study, system, (144.0, 153.0), max_steps=max_steps,
-                             floquet=FloquetSettings(method=method))
+                             floquet=FloquetSettings(method=method),
+                             source=full_system_spec("shell", attrs.asdict(ShellParameters())))
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     branch = study.load(run)
     work = branch.settings["work"]
@@ -99,7 +111,7 @@ def window(folder, max_steps=None, method="block"):
           f"smallest margin {np.nanmin(branch.column('floquet_margin')):.2e}")
     for p in branch.special_points:
         if p.kind != "EP":
-            print(f"  {p.kind} Omega = {p.params['Omega']:.8f}")
+            print(f"  {p.kind} Omega = {p.params['Omega']:.8f} (located to {p.uncertainty:.1e} in arclength)")
 
 
 def resolution(folder, index):

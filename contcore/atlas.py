@@ -193,8 +193,8 @@ class Continuation:
         return self.state.add_point(direction, U[: system.problem.dim], tangent, system.params(U), columns,
                                     arclength, step, tests)
 
-    def _label_point(self, kind, point, system):
-        return self.state.label(kind, point, system.problem.metadata, self.spec.name)
+    def _label_point(self, kind, point, system, uncertainty=float("nan")):
+        return self.state.label(kind, point, system.problem.metadata, self.spec.name, uncertainty)
 
     def _bp_sign(self, system, U, tangent, solver=None):
         return bp_sign(system, U, tangent, self.spec.settings, self.state.counters, solver)
@@ -315,7 +315,7 @@ class Continuation:
                                   scale)
                 scale = 1.0  # the step's later points share its arclength unit
                 if cls is not None:
-                    self._label_point(cls, pt, system)
+                    self._label_point(cls, pt, system, ev.width)
                 yield pt
             if stop:
                 state.say(f"direction {direction:+d}: {stop}")

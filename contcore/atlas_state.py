@@ -123,12 +123,14 @@ class AtlasState:
         self._points[direction].append(point)
         return point
 
-    def label(self, kind, point: Point, metadata, run_name: str) -> SpecialPoint:
-        """Label ``point`` as a special point of type ``kind`` (the next label number)."""
+    def label(self, kind, point: Point, metadata, run_name: str, uncertainty: float = float("nan")) -> SpecialPoint:
+        """Label ``point`` as a special point of type ``kind`` (the next label number), a
+        located event with its ``uncertainty`` (:class:`SpecialPoint`)."""
         self._label += 1
         sp_ = SpecialPoint(label=self._label, kind=str(kind), index=point.index, u=point.u,
                            tangent=point.tangent, params=point.params, columns=point.columns,
-                           metadata=dict(metadata), direction=point.direction, step=point.step)
+                           metadata=dict(metadata), direction=point.direction, step=point.step,
+                           uncertainty=float(uncertainty))
         self._specials.append(sp_)
         log.info("run %s: %s%d at %s", run_name, kind, self._label, point.params)
         return sp_
@@ -177,7 +179,8 @@ class AtlasState:
         specials = tuple(
             SpecialPoint(label=sp_.label, kind=sp_.kind, index=position(sp_), u=sp_.u,
                          tangent=sp_.tangent, params=sp_.params, columns=sp_.columns,
-                         metadata=sp_.metadata, direction=sp_.direction, step=sp_.step)
+                         metadata=sp_.metadata, direction=sp_.direction, step=sp_.step,
+                         uncertainty=sp_.uncertainty)
             for sp_ in self._specials
         )
         return Branch(name=spec.name, problem=spec.problem.name, active=spec.active,

@@ -37,6 +37,12 @@ class SpecialPoint:
 
     ``index`` is the point's position along the branch; ``metadata`` holds the arrays the
     problem's plugins need to rebuild a problem from this point (meshes, eigenvectors).
+    ``uncertainty`` is the arclength width of the bracket a located event was left in
+    (:attr:`contcore.event_location.Event.width`; NaN for labels that are no located event:
+    the start, the ends): a zero found to the event tolerance has a width below ten
+    tolerances, one whose test has no value near it (bound-guarded Floquet tests) about the
+    width of that zone.  A parameter crossing an event is uncertain by about
+    ``uncertainty |d param / ds|``; at a fold, where it is stationary, by far less.
     """
 
     label: int
@@ -49,10 +55,12 @@ class SpecialPoint:
     metadata: Mapping[str, np.ndarray] = field(factory=dict)
     direction: int = 1
     step: float = float("nan")
+    uncertainty: float = float("nan")
 
     def summary(self) -> dict:
-        """JSON-ready description: label, type, index and parameter values."""
-        return {
+        """JSON-ready description: label, type, index and parameter values (and the event's
+        ``uncertainty`` where it has one)."""
+        out = {
             "label": self.label,
             "type": self.kind,
             "index": self.index,
@@ -61,6 +69,9 @@ class SpecialPoint:
             "params": {k: float(v) for k, v in self.params.items()},
             "columns": {k: _jsonable(v) for k, v in self.columns.items()},
         }
+        if np.isfinite(self.uncertainty):
+            out["uncertainty"] = float(self.uncertainty)
+        return out
 
     def _repr_html_(self) -> str:
         from contcore.report import point_html

@@ -23,8 +23,15 @@ from contcore.special_points import PointType
 
 @frozen(kw_only=True)
 class Event:
-    """A located event: its type, arclength on the step, point, tangent and whether the
-    location met the tolerance (``source`` names a terminal event's origin)."""
+    """A located event: its type, arclength on the step, point, tangent, whether it was
+    located and to what width (``source`` names a terminal event's origin).
+
+    ``width`` is the arclength width of the bracket the zero was left in (0 for an exact
+    zero, the ends of a bound or a value crossing within the tolerance): the event's stated
+    uncertainty along the curve.  ``located`` is true where that bracket is within ten event
+    tolerances, or where it is resolved up to a zone in which the test has no value
+    (:func:`past_unknown`): then ``width`` is about that zone's width.
+    """
 
     kind: str
     s: float
@@ -32,6 +39,7 @@ class Event:
     tangent: np.ndarray
     located: bool
     source: str = ""
+    width: float = 0.0
 
 
 def evaluate_tests(problem, u, outputs=True):
@@ -200,13 +208,18 @@ class EventLocator:
         trial point whose value is not finite (a test paused there, e.g. a Floquet test whose
         multipliers are not accurate enough near a fold of cycles, or not separated by their
         error bounds from the unit circle right at the zero) tells nothing of the side of the
-        zero: it is kept as *unknown*, and while unknown points lie inside the bracket the
-        next trial is chosen by :func:`past_unknown` (just past a narrow undecided zone,
-        else a bisection search for a finite value), after which the Illinois steps resume.
+        zero: it is kept as *unknown*.  While unknown points lie inside the bracket, the
+        secant trial is taken where it falls in a gap between them and the bracket's ends
+        (:func:`in_gap`: the zero predicted beside a zone, e.g. one away from it), and the
+        next trial is chosen by :func:`past_unknown` where it falls in the zone (a search for
+        the zone's edges); once a finite value drops the unknown points from the bracket the
+        Illinois steps go on as before.
         Where the test is not finite around its zero the bracket cannot shrink below that
         zone: the search ends once both gaps between the zone and the bracket's ends are
-        within the tolerance, and the event is located if the bracket is within ten
-        tolerances (else returned unlocated).
+        within the tolerance or within a fraction of the zone's width (:func:`past_unknown`),
+        and the event is then located to the bracket's width, which it records
+        (:attr:`Event.width`); a bracket that ends otherwise (the trials spent, a corrector
+        failing) is located only if within ten tolerances, and returned unlocated else.
         """
         a, b = 0.0, s_end
         predict = (lambda s: U0 + s * t0) if t1 is None else step_predictor(U0, t0, U1, t1, s_end)
@@ -216,19 +229,20 @@ class EventLocator:
         side = 0
         tol = self.settings.event_tol * (1 + abs(s_end))
         unknown = []  # arclengths inside the bracket where g is not finite
+        resolved = False  # the bracket is resolved up to where the test has no value
         for _ in range(60):
             if abs(b - a) <= tol:
                 break
             lo, hi = min(a, b), max(a, b)
             unknown = [u for u in unknown if lo < u < hi]
-            if unknown:
+            c = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
+            if unknown and not in_gap(c, lo, hi, unknown, tol):
                 c = past_unknown(lo, hi, unknown, tol)
-                if c is None:  # the bracket is resolved up to where the test has no value
+                if c is None:
+                    resolved = True
                     break
-            else:
-                c = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
-                if not lo < c < hi:
-                    c = 0.5 * (a + b)
+            elif not lo < c < hi:
+                c = 0.5 * (a + b)
             Uc = self.point_at(system, U0, t0, c, predict(c))
             if Uc is None:  # exactly singular at c (e.g. a branch point): bisect instead
                 c = 0.5 * (a + b) if c != 0.5 * (a + b) else a + 0.25 * (b - a)
@@ -251,7 +265,7 @@ class EventLocator:
                 ga = ga * 0.5 if side == 1 else ga
                 side = 1
             b, gb, Ub = c, gc, Uc
-        located = abs(b - a) <= 10 * tol
+        located = resolved or abs(b - a) <= 10 * tol
         U = Ub if abs(gb) <= abs(ga) else Ua
         s = b if U is Ub else a
         tangent = self.tangent(system, U, t0, strict=False)
@@ -259,7 +273,7 @@ class EventLocator:
             tangent = (U1 - U0) / np.linalg.norm(U1 - U0)
         if tangent @ t0 < 0:
             tangent = -tangent
-        return Event(kind=kind, s=float(s), U=U, tangent=tangent, located=bool(located))
+        return Event(kind=kind, s=float(s), U=U, tangent=tangent, located=bool(located), width=float(abs(b - a)))
 
     @staticmethod
     def classify(system, ev):
@@ -274,39 +288,59 @@ class EventLocator:
         return ev.kind
 
 
-#: an undecided zone up to this many event tolerances wide is probed past its edges (wider ones
-#: are bisected): with both edges found the bracket is within ten tolerances, a located event
-NARROW_ZONE = 8.0
+#: an undecided zone up to this many event tolerances wide is probed at a distance of its own
+#: width past its edges (wider ones at the geometric mean of its width and the gap)
+NARROW_ZONE = 2.0
+
+#: the bracket is resolved up to an undecided zone when both gaps between it and the bracket's
+#: ends are within this fraction of the zone's width (or within the tolerance): the zero is
+#: then known to within at most ``1 + 2 ZONE_RESOLUTION`` times the zone's width
+ZONE_RESOLUTION = 0.25
+
+
+def in_gap(c, lo, hi, unknown, tol) -> bool:
+    """Whether ``c`` lies more than ``tol / 2`` inside one of the gaps between the bracket's
+    ends ``lo``, ``hi`` and the span of the ``unknown`` trial points."""
+    ul, uh = min(unknown), max(unknown)
+    margin = 0.5 * tol
+    return lo + margin < c < ul - margin or uh + margin < c < hi - margin
 
 
 def past_unknown(lo, hi, unknown, tol):
     """The next trial of the bracket ``(lo, hi)`` with trial points ``unknown`` inside it where
     the event function has no value, or ``None`` when both gaps between them and the
-    bracket's ends are within ``tol`` (nothing left to learn).
+    bracket's ends are within ``max(tol, ZONE_RESOLUTION * width)``, ``width`` the span of the
+    unknown points (nothing left to learn that the zone does not hide).
 
     A test guarded by error bounds (Floquet multipliers that must be separated from the unit
     circle) has no value exactly around its zero, in a zone about as wide as its bounds: the
-    secant steps aim at the zero and land in it.  While the unknown points span at most
-    :data:`NARROW_ZONE` tolerances, the trial is just past the edge of that span on the side
-    of the wider gap, at a distance doubling from ``tol / 2`` with every unknown trial
-    (``tol / 2``, then the span's width): a zone narrower than ``tol`` costs two trials and
-    leaves a bracket within ``tol``, one of a few tolerances a few more (a bisection of the
-    bracket toward it gains a bit a trial: about 25 trials from a bracket of ``1e-6`` measured
-    at the shell's first fold).  Past that width the trial is the midpoint of the widest
-    interval between the bracket's ends and the unknown points (a bisection search for a
-    finite value, which finds the zero where the paused zone is away from it).
+    secant steps aim at the zero and land in it.  Inside that zone the test cannot tell the
+    zero's side, so the zero is known no better than the zone's width, however many trials
+    are spent; and the zone need not be an interval (bounds that vary from trial to trial, as
+    ARPACK's do, leave finite values and NaN alternating in it: the shell's second fold by
+    shooting, issue 19, where bisecting toward such a zone down to the tolerance spent all
+    60 trials).  So its edges are resolved only to a fraction of its width.
+
+    The trial is past the edge of the unknown span on the side of the wider gap ``g``, at a
+    distance ``d``, at most ``g / 2``.  While the span is at most :data:`NARROW_ZONE`
+    tolerances wide, ``d`` is its width (``tol / 2`` for one point), doubling with every
+    unknown trial: a zone narrower than ``tol`` costs two trials and leaves a bracket within
+    ``tol``, one of a few tolerances a few more.  Past that width ``d = sqrt(width g)``, a
+    bisection in the logarithm of the distance: whether the zone's true edge is near its
+    known span or near the bracket's end, about ``log2 log2 (g / width)`` trials find it
+    (a plain bisection of the gap takes ``log2 (g / width)``, 20-odd trials of a march and a
+    spectrum each on the shell).  A finite value past the zone's far side (a zone away from
+    the zero) drops the unknown points from the bracket, and the secant steps resume.
     """
     ul, uh = min(unknown), max(unknown)
     gaps = (ul - lo, hi - uh)
-    if max(gaps) <= tol:
-        return None
     width = uh - ul
-    if width <= NARROW_ZONE * tol:
-        d = max(0.5 * tol, width)
-        return uh + min(d, 0.5 * gaps[1]) if gaps[1] >= gaps[0] else ul - min(d, 0.5 * gaps[0])
-    ends = np.array([lo, *sorted(unknown), hi])
-    k = int(np.argmax(np.diff(ends)))
-    return 0.5 * (ends[k] + ends[k + 1])
+    if max(gaps) <= max(tol, ZONE_RESOLUTION * width):
+        return None
+    gap = max(gaps)
+    d = max(0.5 * tol, width) if width <= NARROW_ZONE * tol else np.sqrt(width * gap)
+    d = min(d, 0.5 * gap)
+    return uh + d if gaps[1] >= gaps[0] else ul - d
 
 
 def step_predictor(U0, t0, U1, t1, s_end):

@@ -736,6 +736,7 @@ def _special_points(folder: Path, manifest: dict, points: Path) -> list:
             label=label, kind=kind, index=index, u=pt["u"], tangent=pt["tangent"], params=params,
             columns=cols, metadata={k[5:]: v for k, v in pt.items() if k.startswith("meta:")},
             direction=int(entry.get("direction", 1)), step=float(entry.get("step", np.nan)),
+            uncertainty=float(entry.get("uncertainty", np.nan)),
         ))
     return specials
 

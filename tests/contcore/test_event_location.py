@@ -116,24 +116,36 @@ def test_a_fold_is_located_past_trial_points_where_its_test_is_paused(make_fold)
     assert abs(event.U[1]) < 1e-15
 
 
-def test_a_fold_whose_test_is_paused_around_its_zero_is_kept_unlocated(make_fold):
+def _s(make_fold, x):
+    """The locator's arclength coordinate ``t0 . (U(x) - U0)`` of the curve point at ``x`` on
+    the step of :func:`_step_over_the_fold`."""
+    run = Continuation(make_fold(0.5), ("p",))
+    _, U0, t0 = run._start()
+    return float(-t0 @ (np.array([x, x * x, x * x]) - U0))
+
+
+def test_a_fold_whose_test_is_paused_around_its_zero_is_located_to_that_zone(make_fold):
     # no finite value closer to the zero than |x| = 0.1: the bracket cannot shrink below
-    # that, and the event says so instead of claiming a location
+    # that, and the event states it: located to the zone, its width covering it
     event = _step_over_the_fold(make_fold, paused=(-0.1, 0.1))
-    assert event.kind == "SN" and not event.located
+    zone = _s(make_fold, -0.1) - _s(make_fold, 0.1)
+    assert event.kind == "SN" and event.located
     assert abs(event.U[0]) >= 0.1
+    assert zone <= event.width <= 1.5 * zone + 1e-8  # ZONE_RESOLUTION: both gaps within zone / 4
 
 
-def _trials_over_the_fold(make_fold, half_width):
+def _trials_over_the_fold(make_fold, half_width, noisy=False):
     """The event and the number of test evaluations of :func:`_step_over_the_fold` with the
-    test paused on ``|x| < half_width``."""
+    test paused on ``|x| < half_width`` (with ``noisy``, only at about two trials in three
+    there, fixed by the digits of ``x``: finite values alternate with NaN inside the zone)."""
     from contcore.problem import TestResult
 
     calls = []
 
     def test(v, d):
         calls.append(v[0])
-        return TestResult(values=np.array([np.nan if abs(v[0]) < half_width else v[0]]))
+        paused = abs(v[0]) < half_width and (not noisy or int(abs(v[0]) * 1e15) % 3 != 0)
+        return TestResult(values=np.array([np.nan if paused else v[0]]))
 
     run = Continuation(make_fold(0.5, test=test), ("p",))
     system, U0, t0 = run._start()
@@ -157,6 +169,20 @@ def test_a_fold_whose_test_is_undecided_a_few_tolerances_around_its_zero_is_loca
     assert trials <= plain + 4
 
 
+def test_a_fold_whose_test_is_undecided_in_a_wide_noisy_zone_is_located_to_the_zone_in_a_few_trials(make_fold):
+    # the shell's second fold by shooting (issue 19): the multiplier's bound varies from
+    # trial to trial, so around the zero NaN and finite values alternate over hundreds of
+    # tolerances; the locator used to bisect toward that zone down to the tolerance and spent
+    # its 60 trials (10 min of CPU there). It now stops at the zone's edges, located to it
+    _, plain = _trials_over_the_fold(make_fold, 0.0)
+    event, trials = _trials_over_the_fold(make_fold, 1e-6, noisy=True)
+    zone = _s(make_fold, -1e-6) - _s(make_fold, 1e-6)  # about 600 tolerances
+    assert event.kind == "SN" and event.located
+    assert event.width <= 1.5 * zone + 1e-8  # both gaps within ZONE_RESOLUTION of the zone
+    assert abs(event.U[0]) < 1e-6 + event.width  # the zero x = 0 lies inside the stated width
+    assert trials <= plain + 12
+
+
 def test_the_step_predictor_lies_on_the_hyperplanes_fourth_order_close_to_the_curve():
     # the unit circle U(theta) = (cos, sin) over a step of theta = h from (1, 0)
     from contcore.event_location import step_predictor
@@ -174,3 +200,19 @@ def test_the_step_predictor_lies_on_the_hyperplanes_fourth_order_close_to_the_cu
         errors.append(float(np.linalg.norm(P - on_curve)))
         assert errors[-1] < 0.02 * float(np.linalg.norm(U0 + s * t0 - on_curve))  # the tangent's
     assert errors[0] / errors[1] == pytest.approx(16.0, rel=0.1)  # O(h^4)
+
+
+def test_a_located_events_uncertainty_is_kept_with_its_special_point_and_stored(make_fold, tmp_path):
+    from contcore import Study
+
+    study = Study(tmp_path / "study")
+    branch = study.run("fold", make_fold(0.5, test=_paused((-0.01, 0.01))), ("p",),
+                       settings=Settings(h0=0.3, hmax=0.3, max_steps=7, directions=(-1,)))
+    (sn,) = [p for p in branch.special_points if p.kind == "SN"]
+    # the step over the fold starts at x = 0.016, where the tangent is (1, 2x, 2x) / |.|: the
+    # zone's arclength along it is 0.02 to 0.1 %
+    zone = 0.02 * (1 - 1e-3)
+    assert zone <= sn.uncertainty <= 1.5 * 0.02  # the zone's width, as the event located it
+    assert np.isnan(branch.special_points[0].uncertainty)  # the start is no located event
+    loaded = study.load("fold")
+    assert [p.uncertainty for p in loaded.special_points if p.kind == "SN"] == [sn.uncertainty]
