@@ -33,8 +33,8 @@ that:
 5. is deterministic (same inputs, bit-identical result) and keeps no state between calls;
 6. optionally takes a keyword ``reuse``: then callers that use only the solution, not ``lu``
    (the trial points of event location), pass a relative distance within which it may solve
-   with an earlier iterate's factorisation (chord steps, :func:`~contcore.newton.bordered_newton`);
-   the solution must meet item 4 all the same.
+   with an earlier iterate's factorisation (chord steps, :func:`~contcore.newton.bordered_newton`;
+   never a matrix-free solver, which has none); the solution must meet item 4 all the same.
 
 :func:`check_corrector` refuses, with a :class:`~contcore.errors.ProblemSpecError`, an
 object that cannot be such a callable; a result that is not a ``NewtonResult`` is refused

@@ -76,6 +76,12 @@ class BorderedKrylovSolver:
         GMRES relative tolerance and product budget of one solve.
     """
 
+    #: a chord step (:func:`contcore.newton.bordered_newton` with ``reuse``) saves a
+    #: factorisation, and this solver has none: its products at an earlier iterate cost as
+    #: much as at the current one, and more where the problem keeps the linearisation of its
+    #: last point only (a shooting march: a chord step there marched the old orbit again)
+    reusable = False
+
     def __init__(self, system, U, row, residual, rtol: float, max_iter: int):
         problem = system.problem
         self.u = U[: problem.dim]

@@ -107,7 +107,9 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10, r
     is refined at the solution (:func:`contcore.extended_system.unit_null_vector`).
     ``reuse = 0`` (the default, every step of the atlas) is Newton's method, one factorisation
     per iteration; event location passes ``reuse`` for its trial points, whose factorisation
-    it does not use (:mod:`contcore.corrector`, point 6).
+    it does not use (:mod:`contcore.corrector`, point 6).  A solver with ``reusable = False``
+    (the matrix-free :class:`~contcore.krylov.BorderedKrylovSolver`, which has no
+    factorisation to save) is never reused.
     """
     x = np.array(x0, dtype=float)
     history = []
@@ -125,7 +127,7 @@ def bordered_newton(system, x0, row, target, counters, tol=1e-10, max_iter=10, r
             return NewtonResult(converged=False, x=x, iterations=it, history=tuple(history),
                                 message="Newton diverged", lu=lu, lu_at=at)
         xnorm = float(np.max(np.abs(x))) if x.size else 0.0
-        if drift > reuse * (1.0 + xnorm):
+        if drift > reuse * (1.0 + xnorm) or not getattr(lu, "reusable", True):
             counters.jacobians += 1
             lu = system.bordered_solver(x, row, res)
             at, drift = x, 0.0

@@ -93,3 +93,33 @@ def test_matrix_free_function_has_no_assembled_jacobian():
     problem = _cubic_problem(True)
     with pytest.raises(ProblemSpecError, match="matrix-free"):
         problem.jacobian(problem.u0)
+
+
+def test_a_matrix_free_corrector_takes_no_chord_steps_its_products_are_at_the_current_iterate():
+    # a chord step saves a factorisation, and GMRES has none: with ``reuse`` its products
+    # would be at an earlier iterate, which for a shooting problem (one march cached) meant
+    # marching that orbit again at every trial point of an event location (issue 19)
+    from contcore.extended_system import ExtendedSystem
+    from contcore.newton import WorkCounters, bordered_newton
+
+    at = []
+    b = ProblemBuilder("rotated cubics, products recorded")
+    ix = b.add_unknowns("x", Q @ np.full(N, -np.sqrt(3.0)))
+    ip = b.add_unknowns("p", [0.0])
+    iv = np.concatenate([ix, ip])
+    b.add_zero("cubics", _residual, iv, dim=N, jvp=lambda v, w, d: (at.append(v.copy()), _jvp(v, w, d))[1],
+               preconditioner=_crude_inverse)
+    b.add_parameters(("p",), ip)
+    problem = b.build()
+    work = WorkCounters()
+    system = ExtendedSystem(problem, ("p",), {"p": 0.0}, work, "COLAMD", (1e-10, 60))
+    U = system.unknowns(problem.u0)
+    row = np.zeros(U.size)
+    row[-1] = 1.0  # the parameter fixed at 0.5: the curve's point there from a guess 1e-2 away
+    guess = U + 1e-2 * np.r_[np.ones(N), 0.0, 0.0]
+    res = bordered_newton(system, guess, row, 0.5, work, tol=1e-10, reuse=1e-6)  # event location's TRIAL_REUSE
+    assert res.converged and res.iterations >= 3
+    assert np.max(np.abs(system.residual(res.x))) < 1e-9 and res.x[-1] == pytest.approx(0.5)
+    assert work.jacobians == res.iterations  # a new solver at every iterate
+    iterates = {tuple(np.round(v, 14)) for v in at}
+    assert len(iterates) == res.iterations  # the products of each solve at its own iterate
