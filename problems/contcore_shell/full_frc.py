@@ -31,7 +31,14 @@ from contcore_dynamics.krylov_shooting_continuation import FloquetSettings, kryl
 log = logging.getLogger(__name__)
 
 #: The paper's maximal step 0.5 (arclength in (state / ``length``, Omega)); GMRES to 1e-5.
-SHOOTING_SETTINGS = Settings(h0=0.1, hmin=1e-6, hmax=0.5, max_steps=400, newton_tol=1e-9, krylov_rtol=1e-5,
+#: Newton stops at updates ``|dx|_inf <= 2e-8 (1 + |x|_inf)``: ``|x|_inf`` is ``Omega`` (about
+#: 150), so about 3e-6 in units of ``length`` (6e-8 m against amplitudes of 0.1-1 mm). Newton's
+#: quadratic convergence leaves the point far closer than that: on the shell (146.3, issue 19)
+#: a step's residuals went 3.9e-4, 1.9e-6, 3.6e-10, and stopping after the second update
+#: (1e-9 stopped after the third) moved the amplitude by 6e-12 relative, against Newmark's
+#: 0.4 % at 200 steps. One march and one GMRES solve fewer a step (2 steps: 7 marches
+#: instead of 9), and an event's trial point takes one Newton iteration instead of two.
+SHOOTING_SETTINGS = Settings(h0=0.1, hmin=1e-6, hmax=0.5, max_steps=400, newton_tol=2e-8, krylov_rtol=1e-5,
                              max_krylov=60)
 
 
