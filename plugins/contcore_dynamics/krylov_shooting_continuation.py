@@ -78,7 +78,10 @@ class FloquetSettings:
         Relative accuracy of the Ritz values (ARPACK's ``tol``; the block method's relative
         residual).
     maxiter : int
-        ARPACK's implicit restarts allowed (the block method: ``maxiter * ncv`` product columns).
+        ARPACK's implicit restarts allowed (the block method: ``maxiter * block`` product
+        columns, i.e. ``maxiter`` blocks: 1600 columns by default, against 68-184 a point on the
+        shell's window; with ``maxiter * ncv``, 19200 columns, one trial point at the shell's
+        second fold spent over 8 min of CPU in a spectrum that did not converge, issue 19).
     bound_tol : float
         A located event is kept only where every bound is below this.
     method : {"block", "arpack"}
@@ -159,7 +162,7 @@ class ShootingModel(PeriodicOrbitMethod):
             if f.method == "block":
                 spectrum = block_dominant_multipliers(tangent.apply, coordinates, f.k, block=f.block, max_dim=f.ncv,
                                                       tol=f.tol, separation=f.separation,
-                                                      max_products=f.maxiter * f.ncv,
+                                                      max_products=f.maxiter * f.block,
                                                       start=None if last is None else last.start_block())
             else:
                 spectrum = dominant_multipliers(tangent.apply, coordinates, f.k, ncv=f.ncv, tol=f.tol,

@@ -99,6 +99,18 @@ def test_unconverged_eigen_solver_decides_nothing(coarse, free_branch, floquet):
     assert model.classify(v, "SN") is None
 
 
+def test_the_block_methods_budget_is_maxiter_blocks(free_branch):
+    # a spectrum that does not converge stops after ``maxiter`` blocks (on the shell the old
+    # budget, maxiter * ncv = 19200 columns, held one trial point for over 8 min of CPU)
+    problem, branch = free_branch
+    floquet = FloquetSettings(k=12, ncv=44, block=16, maxiter=2, separation=0.0, tol=1e-15)
+    model = attrs.evolve(problem.zeros[0].data, floquet=floquet, spectra={})
+    stability = model.stability(branch.solutions[-1])
+    assert not stability.reliable
+    # two blocks, then one product of the real and imaginary parts of at most k + 1 Ritz vectors
+    assert stability.columns["floquet_products"] <= 2 * 16 + 2 * 13
+
+
 def test_amplitude_column_is_the_output_maximum_of_the_orbit(coarse, free_branch):
     system, _, z0 = coarse
     problem, branch = free_branch
