@@ -169,18 +169,20 @@ def test_a_fold_whose_test_is_undecided_a_few_tolerances_around_its_zero_is_loca
     assert trials <= plain + 4
 
 
-def test_a_fold_whose_test_is_undecided_in_a_wide_noisy_zone_is_located_to_the_zone_in_a_few_trials(make_fold):
-    # the shell's second fold by shooting (issue 19): the multiplier's bound varies from
-    # trial to trial, so around the zero NaN and finite values alternate over hundreds of
-    # tolerances; the locator used to bisect toward that zone down to the tolerance and spent
-    # its 60 trials (10 min of CPU there). It now stops at the zone's edges, located to it
+@pytest.mark.parametrize("noisy", [False, True], ids=["zone", "noisy zone"])
+def test_a_fold_whose_test_is_undecided_in_a_wide_zone_is_located_to_the_zone_in_a_few_trials(make_fold, noisy):
+    # the shell's second fold by shooting (issue 19): around the zero the multiplier is within
+    # its bound of the circle (or its spectrum does not converge) over hundreds of tolerances,
+    # and where the bounds vary from trial to trial NaN and finite values alternate there.
+    # The old search resolved the zone's edges to the tolerance: on this zone of about 600
+    # tolerances it spent all 60 trials and left the event unlocated (19 on the noisy one)
     _, plain = _trials_over_the_fold(make_fold, 0.0)
-    event, trials = _trials_over_the_fold(make_fold, 1e-6, noisy=True)
-    zone = _s(make_fold, -1e-6) - _s(make_fold, 1e-6)  # about 600 tolerances
+    event, trials = _trials_over_the_fold(make_fold, 1e-6, noisy=noisy)
+    zone = _s(make_fold, -1e-6) - _s(make_fold, 1e-6)
     assert event.kind == "SN" and event.located
     assert event.width <= 1.5 * zone + 1e-8  # both gaps within ZONE_RESOLUTION of the zone
     assert abs(event.U[0]) < 1e-6 + event.width  # the zero x = 0 lies inside the stated width
-    assert trials <= plain + 12
+    assert trials <= plain + 10  # measured: 9 more (zone), 4 more (noisy zone)
 
 
 def test_the_step_predictor_lies_on_the_hyperplanes_fourth_order_close_to_the_curve():
