@@ -24,6 +24,7 @@ import numpy as np
 from contcore.adapter import checked_adaptation
 from contcore.atlas_state import AtlasState, status_of
 from contcore.branch import Branch
+from contcore.chord_check import chord_check
 from contcore.dense_output import branch_slopes
 from contcore.errors import ConvergenceError, ProblemSpecError, StartPointError
 from contcore.event_location import EventLocator, bp_sign, evaluate_tests
@@ -261,11 +262,20 @@ class Continuation:
                         U, tangent, res.x, t_new, j,
                         resolution=fold_guard_resolution(s.newton_tol, h, U[j], res.x[j]),
                         chord=norm.norm(res.x - U) if norm.weighted else None)
-                    if (angle <= s.max_angle and not hidden_folds) or h <= s.hmin:
+                    if h <= s.hmin:
                         accepted = (res, t_new, solver)
                         break
-                    reason = (f"angle between tangents {angle:.3f} > max_angle" if angle > s.max_angle
-                              else "the first active parameter turns twice inside the step")
+                    if angle > s.max_angle:
+                        reason = f"angle between tangents {angle:.3f} > max_angle"
+                    elif hidden_folds:
+                        reason = "the first active parameter turns twice inside the step"
+                    else:
+                        # the ends look fine: look inside the step (contcore.chord_check)
+                        reason = chord_check(lambda *a: spec.correct(*a, state.counters), system, norm, U,
+                                             tangent, res.x, t_new, s, state.counters) if s.chord_probes else None
+                        if not reason:
+                            accepted = (res, t_new, solver)
+                            break
                 else:
                     reason = res.message
                 if h <= s.hmin:

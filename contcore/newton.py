@@ -10,13 +10,16 @@ from attrs import define, frozen
 
 @define
 class WorkCounters:
-    """Work done by a run: residuals, Jacobians, LU factorisations, Newton iterations."""
+    """Work done by a run: residuals, Jacobians, LU factorisations, Newton iterations, and the
+    probes of the chord check (:mod:`contcore.chord_check`) with the steps they refused."""
 
     residuals: int = 0
     jacobians: int = 0
     factorizations: int = 0
     newton_iterations: int = 0
     krylov_iterations: int = 0
+    chord_probes: int = 0
+    chord_refusals: int = 0
 
     def as_dict(self) -> dict:
         """Counters as a plain dict."""
@@ -26,6 +29,8 @@ class WorkCounters:
             "factorizations": self.factorizations,
             "newton_iterations": self.newton_iterations,
             "krylov_iterations": self.krylov_iterations,
+            "chord_probes": self.chord_probes,
+            "chord_refusals": self.chord_refusals,
         }
 
 

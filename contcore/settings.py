@@ -89,6 +89,7 @@ class Settings:
     krylov_rtol: float = field(default=1e-8, validator=_positive)
     max_krylov: int = field(default=60, validator=_integer_at_least(1))
     guard_folds: bool = field(default=True, validator=_boolean)
+    chord_probes: int = field(default=0, validator=_integer_at_least(0))
 
     def __attrs_post_init__(self):
         if not self.hmin <= self.h0 <= self.hmax:
