@@ -8,65 +8,57 @@ the far side of it with both ends on the flat background and parallel tangents: 
 of those tests sees a straight step, and the feature is lost.  No end-point check can see
 it; a look inside the step can.
 
-The check (``Settings.chord_probes = k``) takes the points at the fractions
-``tau_i = i / (k + 1)`` of the chord ``c = U_1 - U_0``, of length ``L = ||c||`` and unit
-``e = c / L`` in the run's step norm (:mod:`contcore.step_norm`), and corrects each onto the
-curve on the hyperplane through it normal to the chord,
+The check (``Settings.chord_probes = k``) takes the chord ``c = U_1 - U_0``, of length
+``L = ||c||`` and unit ``e = c / L`` in the run's step norm (:mod:`contcore.step_norm`), and
+reads the step as a graph over the chord coordinate ``x = (W e) . (U - U_0)``, from 0 at
+``U_0`` to ``L`` at ``U_1``, with the slopes ``dU/dx = t_k / ((W e) . t_k)`` at the ends.  Its
+model is the cubic Hermite interpolant ``M(x)`` of these values and slopes
+(:func:`contcore.dense_output.hermite`), ``O(L^4)`` from a smooth curve and on the hyperplane
+``x = const`` exactly (as the step predictor of event location is on the step's hyperplanes,
+:func:`contcore.event_location.step_predictor`).  The points at ``x_i = tau_i L``,
+``tau_i = i / (k + 1)``, are corrected onto the curve on those hyperplanes,
 
-.. math:: H(U) = 0, \qquad (W e) \cdot (U - U_0) = \tau L,
+.. math:: H(U) = 0, \qquad (W e) \cdot (U - U_0) = \tau_i L,
 
-with the run's own corrector (one corrector solve per probe), starting from the step's cubic
-Hermite interpolant (the model that event location already interpolates the step with,
-:mod:`contcore.event_location`) moved onto the hyperplane.  Its offset from the chord is,
-with ``t_perp = t - (t \cdot_W e) e``,
+from ``M(x_i)`` with the run's own corrector: one corrector solve per probe, typically two
+iterations on a smooth step.  The step is refused (halved, like one that fails the angle
+test) when
 
-.. math:: P(\tau) = L \left[\tau (1-\tau)^2\, t_{0,\perp} - \tau^2 (1-\tau)\, t_{1,\perp}\right].
+* the chord lies more than ``max_angle`` from an end tangent: the step is no graph over its
+  chord to within the angle test, and its tangent turns somewhere inside by more than that
+  (a circular arc's chord lies ``theta / 2`` from its end tangents);
+* a probe does not converge: the hyperplane holds no curve point near the step's model;
+* a probe lands farther from the model than the model is allowed to bend,
+  ``||U_tau - M(tau L)||_W > L max_angle tau (1 - tau) / 2``.  That bound is the sagitta
+  profile of a circular arc whose tangent turns by ``max_angle`` (height
+  ``R (cos(theta (tau - 1/2)) - cos(theta / 2))`` over its chord ``L = 2 R sin(theta / 2)``, to
+  leading order in ``theta``: ``L max_angle / 8`` at the midpoint), the most the angle test
+  lets a step bend.  A smooth step departs from its model by ``O(L^4)``, for a circular arc
+  ``L theta^3 / 128``, far less; a curve farther from the model than the whole admissible
+  bend has done something inside the step that its ends do not show;
+* a probe's tangent lies more than ``max_angle`` from the model's direction ``M'(tau L)``
+  there: the angle test inside the step.
 
-The step is refused (halved, like one that fails the angle test) when a probe
+Both distance bounds get the corrector's accuracy ``10 newton_tol (1 + |U|_inf)`` added, so that
+a step at the rounding level of its unknowns is not refused for noise.
 
-* does not converge: the hyperplane holds no curve point near the step's model;
-* lands farther from the model than the model's own largest bend: ``||U_tau - U_0 - tau c -
-  P(tau)||_W > L max_angle tau (1 - tau) / 2``.  That bound is the sagitta profile of a circular
-  arc whose tangent turns by ``max_angle`` (``R (cos(theta (tau - 1/2)) - cos(theta / 2))`` with
-  ``L = 2 R sin(theta / 2)``, to leading order in ``theta``; ``L max_angle / 8`` at the
-  midpoint), the most the angle test lets a step bend.  A smooth curve departs from its cubic
-  Hermite interpolant by ``O(L^4)``, far less; a curve that is farther from the model than the
-  model could ever bend has done inside the step something its ends do not show;
-* has a tangent more than ``max_angle`` from the model's direction there, ``P'`` plus the
-  chord (the tangent of the step's cubic at ``tau``): the angle test applied inside the step.
-
-Both bounds get the corrector's accuracy ``10 newton_tol (1 + |U|_inf)`` added, so that a
-step at the rounding level of its unknowns is not refused for noise.
-
-Cost: ``k`` corrector solves per accepted step (from a start ``O(L^4)`` off the curve on a
-smooth step, typically 1-2 iterations) and one tangent solve each with the solver of the
-probe's last iteration.  What it sees: a feature that one of the probe hyperplanes cuts away
-from the chord's neighbourhood (a peak spanning a probe's place along the chord).  What it
-cannot see: a feature narrower than the probes' spacing that lies between them, or one whose
-hyperplane also meets the curve near the chord (inside a hysteresis loop, where the lower
-branch is the nearer solution); a step refused for another reason is halved and its probes
-look again, closer together.
+What it sees: a feature of the curve that one of the probe hyperplanes cuts away from the
+chord's neighbourhood (a peak spanning a probe's place along the chord; with ``k`` probes any
+feature longer along the chord than ``L / (k + 1)``).  What it cannot see: a feature narrower
+than the probes' spacing that lies between them, or one whose hyperplane also meets the curve
+near the model (inside a hysteresis loop, where the lower branch is the nearer solution).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from contcore.dense_output import hermite
+
 
 def probe_fractions(probes: int) -> np.ndarray:
     """The fractions ``tau_i = i / (probes + 1)`` of the chord where a step is probed."""
     return np.arange(1, probes + 1) / (probes + 1.0)
-
-
-def hermite_offset(t0, t1, e, length: float, tau: float, norm) -> tuple:
-    r"""``(P(tau), P'(tau))``: the offset from the chord of the step's cubic Hermite
-    interpolant at ``tau`` (module docstring) and its derivative in ``s = tau L`` plus the
-    chord's unit ``e``, the interpolant's direction there (to first order in the bend)."""
-    p0 = t0 - norm.inner(t0, e) * e
-    p1 = t1 - norm.inner(t1, e) * e
-    a, b = tau * (1 - tau) ** 2, tau * tau * (1 - tau)
-    da, db = (1 - tau) * (1 - 3 * tau), tau * (2 - 3 * tau)
-    return length * (a * p0 - b * p1), e + da * p0 - db * p1
 
 
 def allowed_offset(length: float, tau: float, max_angle: float) -> float:
@@ -75,46 +67,70 @@ def allowed_offset(length: float, tau: float, max_angle: float) -> float:
     return 0.5 * length * max_angle * tau * (1.0 - tau)
 
 
+def chord_model(U0, t0, U1, t1, norm):
+    """``(L, e, model)`` of the step ``U0 -> U1``: the chord's length and unit in the step
+    norm, and ``tau -> (M(tau L), M'(tau L))``, the step's cubic Hermite graph over its chord
+    and its slope (module docstring); ``None`` for the model where the chord lies more than 90
+    degrees from an end tangent (no graph over it)."""
+    chord = U1 - U0
+    length = norm.norm(chord)
+    e = chord / length
+    along0, along1 = norm.inner(e, t0), norm.inner(e, t1)
+    if along0 <= 0.0 or along1 <= 0.0:
+        return length, e, None
+    m0, m1 = t0 / along0, t1 / along1
+
+    def model(tau):
+        slope = ((6 * tau * tau - 6 * tau) * (U0 - U1) / length + (3 * tau * tau - 4 * tau + 1) * m0
+                 + (3 * tau * tau - 2 * tau) * m1)
+        return hermite(U0, m0, U1, m1, length, tau), slope
+
+    return length, e, model
+
+
 def chord_check(correct, system, norm, U0, t0, U1, t1, settings, counters) -> str | None:
-    """``None`` if every probe of the step ``U0 -> U1`` (unit tangents ``t0``, ``t1`` of the
-    step norm ``norm``) lies on the curve near the step's model, else why the step is refused.
+    """``None`` if the step ``U0 -> U1`` (unit tangents ``t0``, ``t1`` of the step norm
+    ``norm``) passes the chord check (module docstring), else why the step is refused.
 
     ``correct(system, x0, row, target)`` is the run's corrector (a
     :class:`~contcore.newton.NewtonResult`); ``settings`` the run's
     :class:`~contcore.settings.Settings` (``chord_probes``, ``max_angle``, ``newton_tol``);
-    ``counters`` the run's :class:`~contcore.newton.WorkCounters` (``chord_probes``,
-    ``chord_refusals``).
+    ``counters`` the run's :class:`~contcore.newton.WorkCounters` (``chord_probes``: probes
+    corrected, ``chord_refusals``: steps refused).
     """
-    chord = U1 - U0
-    length = norm.norm(chord)
-    if length == 0.0:  # a chord along parameters of weight 0: nothing to probe across
+    if norm.norm(U1 - U0) == 0.0:  # a chord along parameters of weight 0: nothing to probe across
         return None
-    e = chord / length
+    reason = _refusal(correct, system, norm, U0, t0, U1, t1, settings, counters)
+    if reason is not None:
+        counters.chord_refusals += 1
+    return reason
+
+
+def _refusal(correct, system, norm, U0, t0, U1, t1, settings, counters) -> str | None:
+    length, e, model = chord_model(U0, t0, U1, t1, norm)
+    turn = max(_angle(norm, e, t0), _angle(norm, e, t1))
+    if model is None or turn > settings.max_angle:
+        return f"the chord lies {turn:.3f} from the step's tangents > max_angle"
     row = norm.row(e)
     noise = 10.0 * settings.newton_tol * (1.0 + max(float(np.max(np.abs(U0))), float(np.max(np.abs(U1)))))
     for tau in probe_fractions(settings.chord_probes):
-        offset, direction = hermite_offset(t0, t1, e, length, tau, norm)
-        base = U0 + tau * chord
+        start, slope = model(tau)
         counters.chord_probes += 1
-        res = correct(system, base + offset, row, float(row @ base))
-        reason = None
+        res = correct(system, start, row, float(row @ U0) + tau * length)
         if not res.converged:
-            reason = f"the chord check at tau = {tau:.3g} found no curve point near the step ({res.message})"
-        else:
-            miss = norm.norm(res.x - base - offset)
-            if miss > allowed_offset(length, tau, settings.max_angle) + noise:
-                reason = (f"the curve at tau = {tau:.3g} of the step lies {miss:.3g} from the step's cubic, more "
-                          f"than its bend allows ({allowed_offset(length, tau, settings.max_angle):.3g})")
-            else:
-                # a tangent all but along parameters of weight 0 (``unit`` None) leaves the
-                # offset test alone to judge
-                t_probe = norm.unit(system.step_tangent(res, row, settings.newton_tol)[0])
-                model = direction / norm.norm(direction)
-                angle = 0.0 if t_probe is None else float(np.arccos(min(abs(norm.inner(t_probe, model)), 1.0)))
-                if angle > settings.max_angle:
-                    reason = (f"the curve's tangent at tau = {tau:.3g} of the step is {angle:.3f} from the "
-                              "step's cubic > max_angle")
-        if reason is not None:
-            counters.chord_refusals += 1
-            return reason
+            return f"the chord check at tau = {tau:.3g} found no curve point near the step ({res.message})"
+        miss, bound = norm.norm(res.x - start), allowed_offset(length, tau, settings.max_angle) + noise
+        if miss > bound:
+            return (f"the curve at tau = {tau:.3g} of the step lies {miss:.3g} from the step's cubic, more than "
+                    f"its bend allows ({bound:.3g})")
+        # a tangent all but along parameters of weight 0 (``unit`` None) leaves the distance alone to judge
+        t_probe = norm.unit(system.step_tangent(res, row, settings.newton_tol)[0])
+        angle = 0.0 if t_probe is None else _angle(norm, t_probe, slope / norm.norm(slope))
+        if angle > settings.max_angle:
+            return f"the curve's tangent at tau = {tau:.3g} of the step is {angle:.3f} from the step's cubic > max_angle"
     return None
+
+
+def _angle(norm, a, b) -> float:
+    """The angle between the unit vectors ``a`` and ``b`` of the step norm."""
+    return float(np.arccos(np.clip(norm.inner(a, b), -1.0, 1.0)))

@@ -27,7 +27,7 @@ from contcore_recipes.rebuilders import resumable
 
 log = logging.getLogger(__name__)
 
-PO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5e-2, max_steps=3000, directions=(1,))
+PO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5e-2, max_steps=3000, directions=(1,), chord_probes=1)
 QO_SETTINGS = Settings(h0=1e-2, hmin=1e-9, hmax=5.0, max_steps=QO_MAX_STEPS, directions=(1,), event_tol=1e-7)
 
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from contcore import Settings, continuation
-from contcore.chord_check import allowed_offset, chord_check, hermite_offset
+from contcore.chord_check import allowed_offset, chord_check, chord_model
 from contcore.errors import ProblemSpecError
 from contcore.newton import NewtonResult, WorkCounters
 from contcore.problem import ProblemBuilder
@@ -123,13 +123,15 @@ def test_the_bend_bound_is_the_sagitta_of_an_arc_turning_by_max_angle(theta):
     exact = np.sqrt(1 - (L * (tau - 0.5)) ** 2) - np.cos(theta / 2)
     bound = np.array([allowed_offset(L, t, theta) for t in tau])
     np.testing.assert_allclose(bound, exact, rtol=theta ** 2 / 10)
-    # and the step's cubic Hermite model bends the same way, to O(L theta^3) (the model's place
-    # along the chord is tau L to O(theta^2), where the profile's slope is O(L theta))
-    e = np.array([1.0, 0.0])
-    t0 = np.array([np.cos(theta / 2), np.sin(theta / 2)])
-    t1 = np.array([np.cos(theta / 2), -np.sin(theta / 2)])
-    model = np.array([hermite_offset(t0, t1, e, L, t, StepNorm())[0][1] for t in tau])
-    np.testing.assert_allclose(model, exact, rtol=0, atol=L * theta ** 3 / 100)
+    # and the step's model, its cubic Hermite graph over the chord, bends the same way, to
+    # within the cubic's error L^4 max|y''''| / 384 (y: the arc over its chord), L theta^3 / 128
+    # to leading order, a little more with y'''' growing off the arc's middle
+    U0, U1 = np.array([-np.sin(theta / 2), np.cos(theta / 2)]), np.array([np.sin(theta / 2), np.cos(theta / 2)])
+    t0, t1 = np.array([np.cos(theta / 2), np.sin(theta / 2)]), np.array([np.cos(theta / 2), -np.sin(theta / 2)])
+    length, e, model = chord_model(U0, t0, U1, t1, StepNorm())
+    assert length == pytest.approx(L) and np.allclose(e, [1.0, 0.0])
+    height = np.array([model(t)[0][1] for t in tau]) - np.cos(theta / 2)
+    np.testing.assert_allclose(height, exact, rtol=0, atol=L * theta ** 3 / 100)
 
 
 def test_a_probe_that_does_not_converge_refuses_the_step():

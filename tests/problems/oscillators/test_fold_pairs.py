@@ -5,8 +5,10 @@ FRC-PO of the two coupled oscillators (O(3), the paper's gauge) at ``eps = 0.000
 above the cusps where its two fold pairs are born (below ``eps = 0.0007`` the FRC-PO has no
 fold): the left pair is 2.6e-4 apart in ``Omega`` and the right pair 8e-6.  The reference is
 independent of the fold test: the turning points of ``Omega`` counted from the stored points
-of a run with ten times smaller steps than the recipe's.  ``docs/fidelity.md`` ("Fold pairs and
-the step size") has the measurements and the limit recorded by the xfail below.
+of a run with ten times smaller steps than the recipe's.  Steps long enough to cross the whole
+resonance peak (from 3x the recipe's ``hmax``) are refused by the recipe's chord check
+(``Settings.chord_probes``, :mod:`contcore.chord_check`).  ``docs/fidelity.md`` ("Fold pairs and
+the step size") has the measurements.
 """
 
 import attrs
@@ -28,8 +30,9 @@ def rom():
     return reduce(two_dof(eps=0.01), master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
 
 
-def _run(rom, folder, hmax):
-    settings = attrs.evolve(PO_SETTINGS, hmax=hmax, h0=min(hmax, PO_SETTINGS.h0), max_steps=5000)
+def _run(rom, folder, hmax, chord_probes=PO_SETTINGS.chord_probes):
+    settings = attrs.evolve(PO_SETTINGS, hmax=hmax, h0=min(hmax, PO_SETTINGS.h0), max_steps=5000,
+                            chord_probes=chord_probes)
     return frc_po(Study(folder, save_every=10**6), rom, WINDOW, eps=EPS, settings=settings, outputs=())
 
 
@@ -46,7 +49,8 @@ def _turning_points(branch):
 
 @pytest.fixture(scope="module")
 def reference(rom, tmp_path_factory):
-    return _turning_points(_run(rom, tmp_path_factory.mktemp("dense"), PO_SETTINGS.hmax / 10))
+    # without the chord check: the reference owes nothing to it either
+    return _turning_points(_run(rom, tmp_path_factory.mktemp("dense"), PO_SETTINGS.hmax / 10, chord_probes=0))
 
 
 def test_the_dense_run_resolves_two_fold_pairs_just_above_their_cusps(reference):
@@ -65,8 +69,13 @@ def test_the_recipes_step_and_twice_it_find_every_fold_of_the_pairs(rom, referen
     assert len(branch.special("HB")) == 2
 
 
-@pytest.mark.xfail(strict=True, reason="a step of 0.15 crosses the whole resonance peak (both HB points and "
-                                       "both fold pairs): its end points see nothing of it (docs/fidelity.md)")
-def test_three_times_the_recipes_step_finds_the_folds(rom, reference, tmp_path):
-    branch = _run(rom, tmp_path, 3 * PO_SETTINGS.hmax)
-    assert len(branch.special("SN")) == reference.size
+@pytest.mark.parametrize("factor", [3, 5])
+def test_three_and_five_times_the_recipes_step_find_the_folds(rom, reference, tmp_path, factor):
+    # from 3x on, one step of a run without the chord check crosses the whole resonance peak
+    # (16 points, no HB, no SN: docs/fidelity.md); the recipe's midpoint probe refuses it
+    assert PO_SETTINGS.chord_probes >= 1
+    branch = _run(rom, tmp_path, factor * PO_SETTINGS.hmax)
+    folds = np.sort([p.params["Omega"] for p in branch.special("SN")])
+    assert folds.size == reference.size and branch.settings["work"]["chord_refusals"] >= 1
+    np.testing.assert_allclose(folds, reference, atol=2e-6)
+    assert len(branch.special("HB")) == 2
