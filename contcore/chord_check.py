@@ -39,8 +39,12 @@ test) when
 * a probe's tangent lies more than ``max_angle`` from the model's direction ``M'(tau L)``
   there: the angle test inside the step.
 
-Both distance bounds get the corrector's accuracy ``10 newton_tol (1 + |U|_inf)`` added, so that
-a step at the rounding level of its unknowns is not refused for noise.
+The distance bound gets the corrector's accuracy ``10 newton_tol (1 + |U|_inf)`` added, so that
+a step at the rounding level of its unknowns is not refused for noise.  (Step-length controls
+in the literature measure the distance of the predictor from the curve, before the step, den
+Heijer & Rheinboldt, SIAM J. Numer. Anal. 18 (1981) 925-948, Allgower & Georg, *Introduction
+to Numerical Continuation Methods*, SIAM 2003, ch. 6; this check measures a corrected interior
+point of the converged step against the step's interpolant, after it.)
 
 What it sees: a feature of the curve that one of the probe hyperplanes cuts away from the
 chord's neighbourhood (a peak spanning a probe's place along the chord; with ``k`` probes any

@@ -46,8 +46,8 @@ STEP = np.sqrt(2.0)
 BOUNDS = {"p": (-0.6, 1.5)}
 
 
-def _run(p0, probes):
-    return continuation(_leaning_peak(p0), ["p"], bounds=BOUNDS,
+def _run(p0, probes, weights=None):
+    return continuation(_leaning_peak(p0), ["p"], bounds=BOUNDS, parameter_weights=weights,
                         settings=Settings(h0=STEP, hmax=STEP, directions=(1,), chord_probes=probes))
 
 
@@ -70,6 +70,16 @@ def test_a_step_across_a_narrow_peak_is_refused_by_its_midpoint(probes):
         np.testing.assert_allclose([s.u[0] for s in sn], x_folds[np.argsort(p_folds)], atol=1e-7)
     else:  # the failure mode the check exists for
         assert sn == [] and _jumped(branch)
+
+
+def test_in_a_weighted_step_norm_the_midpoint_probe_refuses_the_step_over_the_peak():
+    # the weight 4 on p halves its motion per step: from p = -0.25 the first step's midpoint
+    # is at p = 0 again, and the chord, the probe's hyperplane and its bound are those of the
+    # weighted norm (contcore.step_norm)
+    branch = _run(-0.25, 1, weights={"p": 4.0})
+    p_folds, _ = _peak_folds()
+    assert branch.settings["work"]["chord_refusals"] >= 1 and not _jumped(branch)
+    np.testing.assert_allclose(sorted(s.params["p"] for s in branch.special("SN")), np.sort(p_folds), atol=1e-9)
 
 
 @pytest.mark.parametrize("probes", [1, 3])
