@@ -56,7 +56,9 @@ of ``contcore_beam.coexisting_attractors``, 5000 time units after 3000; paper 0.
 and ``sb`` (eps_SBA / eps_SBB: the local minima of eps in (0.01, 0.011) along the fold curves of
 tori through SN1 of Isola1 and SN7 of Isola2, the kernel's EX events, as in
 ``examples/fig_isolapo2SN_3D.py``; the isolas are the branches through the stable cycles E and F
-at eps = 0.01; paper: figure only, between its levels 0.01 and 0.011).
+at eps = 0.01; paper: figure only, between its levels 0.01 and 0.011) and ``isola`` (the SN / PD
+counts on the first turn of each isola through E and F at eps = 0.01, as
+``examples/fig_isola_q2_L3.py``; paper Sect. 4.4: 4 SN and 2 PD each).
 
 Shell rows (``--problem shell``, eps = 0.03, gauges coincide, detuning 1.1e-3): ``hb``, ``sn``
 (FRC-PO over [144, 153]), ``qo`` (PD/SN counts of the FRC-QO from HB1 up to its first approach
@@ -66,7 +68,8 @@ to HB2: the run can step over the collapse and retrace the family, see
 
 Run: ``nice python benchmarks/fidelity_table.py --problem two-dof [--orders 3 5 7]
 [--gauges ssmtool normal-form] [--rows hb sn qo tinf cascade mle] [--full]`` (two-dof, all rows,
-three orders, two gauges: about an hour on 2 cores; ``--full`` adds the full system's FRC).
+three orders, two gauges: about an hour on 2 cores; ``--full`` adds the full system's FRC and,
+with ``mle`` in ``--rows``, its exponents on the same attractors: two-dof and beam).
 """
 
 from __future__ import annotations
@@ -98,7 +101,8 @@ PAPER = {
                 "qo": "10 / 20 / 22 PD and SN (O(7))", "Omega_homo": "0.9963", "eps_crit": "0.0232",
                 "cascade": "~1.0025, ~1.003", "mle": "0.001"},
     "beam": {"hb": "two (figure: in [39.44, 39.52])", "sn": "four (figure only)", "qo": "20 PD, 20 SN",
-             "mle": "0.0038, 0.0041", "sb": "figure only (in (0.01, 0.011))"},
+             "mle": "0.0038, 0.0041", "sb": "figure only (in (0.01, 0.011))",
+             "isola": "E: 4 SN / 2 PD, F: 4 SN / 2 PD"},
     "shell": {"hb": "two (figure)", "sn": "four (figure)", "qo": "12 PD, 6 SN", "mle": "0.0534"},
 }
 QO_EPS = (0.005, 0.01, 0.0135)
@@ -204,6 +208,8 @@ def rom_rows(problem, order, gauge, rows, qo_eps=QO_EPS, forcing_order=0, curve_
         out["mle"] = _mle(problem, rom)
     if "sb" in rows and problem == "beam":
         out["sb"], out["sb_extrema"] = _isola_merges(rom)
+    if "isola" in rows and problem == "beam":
+        out["isola"] = _isola_counts(rom)
     if problem != "two-dof":
         return out
     if "cascade" in rows:
@@ -374,14 +380,70 @@ def _isola_merges(rom):
     return merges, {name: eps_extrema(c) for name, c in zip(("SBA", "SBB"), curves)}
 
 
-def full_rows(problem):
-    """``{"hb": NS points, "sn": folds}`` of the full system's FRC-PO at eps = 0.01."""
-    system, window = _build(problem, 0.01)
+def _isola_counts(rom):
+    """``{"E": (closed, SN, PD), "F": ...}``: the SN / PD points of the first turn of each beam isola.
+
+    Each isola is the branch of cycles of ``rom`` continued in one direction from the stable
+    cycle reached by simulation at E (F) at eps = 0.01 (:func:`contcore_recipes.isola_loops.isola_turn`,
+    as ``examples/fig_isola_q2_L3.py``); ``closed`` says whether it came back to its start
+    within the run (paper Sect. 4.4: 4 SN and 2 PD on each).
+    """
+    from contcore_beam.coexisting_attractors import EPS, OMEGA_E, OMEGA_F, attractor_start
+    from contcore_recipes.isola_loops import isola_turn
     study = _study()
-    runs = [study.load(r) for r in frc_po_full(study, system, window)]
-    ns = sorted({round(w, 6) for b in runs for w in _omegas(b, ("NS",))})
-    sn = sorted({round(w, 5) for b in runs for w in _omegas(b, ("SN", "BP"))})
-    return {"hb": ns, "sn": sn}
+    counts = {}
+    for point, omega in zip("EF", (OMEGA_E, OMEGA_F)):
+        branch, _, _ = isola_turn(study, rom, omega, attractor_start(omega, "quasi-periodic"), eps=EPS,
+                                  name=f"isola_{point}", omega_range=ISOLA_WINDOW, outputs=("q1", "q2"))
+        counts[point] = ((False, 0, 0) if branch is None
+                         else (True, len(branch.special("SN")), len(branch.special("PD"))))
+    return counts
+
+
+def full_rows(problem, rows=("hb", "sn")):
+    """``{"hb": NS points, "sn": folds}`` of the full system's FRC-PO at eps = 0.01, and with
+    ``"mle"`` in ``rows`` the full system's exponents on the paper's strange attractors
+    (:func:`_full_mle`)."""
+    system, window = _build(problem, 0.01)
+    out = {}
+    if {"hb", "sn"} & set(rows):
+        study = _study()
+        runs = [study.load(r) for r in frc_po_full(study, system, window)]
+        out["hb"] = sorted({round(w, 6) for b in runs for w in _omegas(b, ("NS",))})
+        out["sn"] = sorted({round(w, 5) for b in runs for w in _omegas(b, ("SN", "BP"))})
+    if "mle" in rows and problem != "shell":
+        out["mle"] = _full_mle(problem, system)
+    return out
+
+
+def _full_mle(problem, system):
+    """Maximum Lyapunov exponent(s) of the full system on the attractors of the ``mle`` row.
+
+    The full model starts from the full state of the O(3) reduced model's attractor (paper's
+    gauge; ``rom.poincare_points`` of its state after a whole number of forcing periods, the
+    ``mle`` row's transient), settles for a transient of its own (two-dof: 500 forcing
+    periods; beam: 1000 time units) and is averaged over the ``mle`` row's time (two-dof 5000
+    forcing periods, QR every 10; beam 5000 time units, QR every 5): an independent check of
+    the reduced model's exponents (the paper gives the beam's for both models).
+    """
+    from contcore_dynamics import integrate, lyapunov_spectrum
+    rom = reduce(system, master=(0, 1), order=3, resonance=(1, 2), gauge="ssmtool")
+    field = system.first_order_field()
+    if problem == "two-dof":
+        period = 2 * np.pi / 1.0027
+        cases = [(1.0027, np.array([0.01, 0.0, 0.0, 0.0]), 1500, 500 * period, 5000 * period, 10 * period)]
+    else:
+        from contcore_beam.coexisting_attractors import attractor_start
+        cases = [(w, attractor_start(w, "chaotic"), int(round(3000.0 * w / (2 * np.pi))), 1000.0, 5000.0, 5.0)
+                 for w in (39.4745, 39.4834)]
+    values = []
+    for omega, start, n_transient, t_transient, t_total, dt in cases:
+        t_end = n_transient * 2 * np.pi / omega
+        z = integrate(rom.cartesian, start, [omega, 0.01], (0.0, t_end), t_eval=[t_end], rtol=1e-9, atol=1e-11).state
+        x0 = rom.poincare_points(z, omega, 0.01)[:, -1]
+        values.append(lyapunov_spectrum(field, x0, [omega, 0.01], t_total=t_total, t_transient=t_transient, dt=dt,
+                                        rtol=1e-8, atol=1e-10).maximum)
+    return values[0] if problem == "two-dof" else values
 
 
 def _fmt(value):
@@ -410,6 +472,9 @@ def _fmt(value):
                 + (", reaches 0.01" if reaches else "") + "; " + (", ".join(f"{k} {e:.6f}" for k, _, e in marks) or "no EX")
                 + ")" for label, w, through, reaches, marks, _ in found) or "none")
             for where, found in value.items())
+    if isinstance(value, dict) and value and all(isinstance(v, tuple) and len(v) == 3 for v in value.values()):
+        return ", ".join(f"{name}: {sn} SN / {pd} PD" + ("" if closed else " (not closed)")
+                         for name, (closed, sn, pd) in value.items())
     if isinstance(value, dict):
         return "; ".join(f"{name} " + (", ".join(f"{e:.7f} (Omega {w:.6f})" for w, e in found) or "none")
                          for name, found in value.items())
@@ -425,7 +490,7 @@ def main(argv=None):
     parser.add_argument("--problem", default="two-dof", choices=("two-dof", "beam", "shell"))
     parser.add_argument("--orders", type=int, nargs="+", default=[3, 5, 7])
     parser.add_argument("--gauges", nargs="+", default=["ssmtool", "normal-form"])
-    parser.add_argument("--rows", nargs="+", default=["hb", "sn", "qo", "curves", "tinf", "cascade", "mle", "sb"])
+    parser.add_argument("--rows", nargs="+", default=["hb", "sn", "qo", "curves", "tinf", "cascade", "mle", "sb", "isola"])
     parser.add_argument("--forcing", type=int, nargs="+", default=[0],
                         help="non-autonomous orders k (eps q^k terms; k <= order - 1 is run)")
     parser.add_argument("--qo-eps", type=float, nargs="+", default=None,
@@ -435,7 +500,8 @@ def main(argv=None):
     parser.add_argument("--curve-steps", type=int, default=None,
                         help="step limit of each PD / SN curve, each direction (default 400)")
     parser.add_argument("--curve-hmax", type=float, default=None, help="largest step of the curves (default 0.5)")
-    parser.add_argument("--full", action="store_true", help="also the full system's FRC-PO (forced collocation)")
+    parser.add_argument("--full", action="store_true",
+                        help="also the full system: its FRC-PO (forced collocation) and, with the mle row, its exponents")
     parser.add_argument("--json", default=None, help="write the values here as well")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.ERROR)
@@ -458,9 +524,9 @@ def main(argv=None):
                 print(f"# {column} done in {timing[column]:.0f} s: {results[column]}", file=sys.stderr, flush=True)
                 if args.json:  # after every column, so an interrupted run keeps what it has
                     _dump(args.json, results, {}, timing)
-    full = full_rows(args.problem) if args.full else {}
+    full = full_rows(args.problem, args.rows) if args.full else {}
     columns = list(results)
-    quantities = [q for q in ("hb", "sn", "qo", "turning_points", "curves", "unreached", "upper", "Omega_homo", "eps_crit", "cascade", "mle", "sb")
+    quantities = [q for q in ("hb", "sn", "qo", "turning_points", "curves", "unreached", "upper", "Omega_homo", "eps_crit", "cascade", "mle", "sb", "isola")
                   if any(q in r for r in results.values())]
     print("| quantity | paper | full system | " + " | ".join(columns) + " |")
     print("|---" * (len(columns) + 3) + "|")
