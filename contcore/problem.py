@@ -25,6 +25,12 @@ from contcore.rebuild import RebuildSpec
 from contcore.special_points import point_type
 
 
+def _boolean_flag(instance, attribute, value):
+    if not isinstance(value, (bool, np.bool_)):
+        raise ProblemSpecError(f"`{attribute.name}` of function {instance.name!r} must be True or False, "
+                               f"got {value!r}")
+
+
 def _index_array(idx) -> np.ndarray:
     arr = np.array(idx, dtype=np.int64).reshape(-1)
     arr.setflags(write=False)
@@ -68,6 +74,10 @@ class Function:
     remesh: Callable | None = None
     rebuild: RebuildSpec | None = None
     extension: bool = False
+    linear: bool = field(default=False, validator=_boolean_flag)
+    # the entries of a linear function's Jacobian, computed at its first call (its ``data`` is
+    # fixed: an update or a remesh makes a new Function, whose memo starts empty)
+    _entries: list = field(init=False, factory=list, repr=False)
 
     def evaluate(self, u: np.ndarray):
         """``fn(u[idx], data)``."""
@@ -121,7 +131,23 @@ class Function:
         constructing a COO matrix), and a COO Jacobian its triplets as they are: a function
         whose Jacobian has a fixed pattern builds the rows and columns once and only fills the
         values (duplicates are summed by every assembly, :mod:`contcore.assembly`).
+
+        A ``linear`` function (affine in ``u``: periodicity, an integral phase condition, the
+        identity of :meth:`ProblemBuilder.add_parameters`) has a Jacobian that depends on its
+        ``data`` only: its entries are computed once and returned (read-only) at every call.
         """
+        if self._entries:
+            return self._entries[0]
+        entries = self._jacobian_entries(u, f0)
+        if self.linear:
+            # copies: the entries may be views of the Jacobian the function keeps and returns
+            entries = tuple(np.array(part) for part in entries)
+            for part in entries:
+                part.setflags(write=False)
+            self._entries.append(entries)
+        return entries
+
+    def _jacobian_entries(self, u: np.ndarray, f0: np.ndarray | None):
         if self.jac is not None and self.jvp is None:
             jac = self.jac(u[self.idx], self.data)
             jac = jac if sp.issparse(jac) else np.atleast_2d(np.asarray(jac, dtype=float))
@@ -446,12 +472,14 @@ class ProblemBuilder:
         return GroupedDifferences(sparsity)
 
     def add_zero(self, name, fn, idx, dim, jac=None, sparsity=None, data=None, update=None,
-                 jvp=None, preconditioner=None, remesh=None, rebuild=None):
+                 jvp=None, preconditioner=None, remesh=None, rebuild=None, linear=False):
         """Add ``dim`` equations ``fn(u[idx], data) = 0``.
 
         ``jac(v, data)`` returns ``(dim, len(idx))`` (dense or sparse); without it a forward
         difference Jacobian with column grouping of ``sparsity`` (default dense) is used.
-        ``update(v, data)`` returns new data after every accepted point.
+        ``update(v, data)`` returns new data after every accepted point.  ``linear=True``
+        declares ``fn`` affine in ``v`` (its Jacobian depends on ``data`` only): the entries
+        are computed once per ``data`` instead of at every Newton iteration.
 
         A *matrix-free* function gives instead ``jvp(v, w, data) -> (dim,)``, the product
         ``(d fn / d v) w``, and ``preconditioner(v, data) -> (columns, solve)``: ``dim`` positions
@@ -473,7 +501,7 @@ class ProblemBuilder:
         self._functions["zero"].append(
             Function(name=name, kind="zero", fn=fn, idx=idx, dim=int(dim), jac=jac, data=data,
                      update=update, differences=differences, jvp=jvp, preconditioner=preconditioner,
-                     **self._pieces(remesh, rebuild))
+                     linear=linear, **self._pieces(remesh, rebuild))
         )
 
     def _pieces(self, remesh, rebuild) -> dict:
@@ -482,8 +510,9 @@ class ProblemBuilder:
         return {"remesh": remesh, "rebuild": rebuild, "extension": self._extending}
 
     def add_monitor(self, name, fn, idx, params, jac=None, data=None, update=None, remesh=None,
-                    rebuild=None):
-        """Add a monitor whose outputs define the continuation parameters ``params``."""
+                    rebuild=None, linear=False):
+        """Add a monitor whose outputs define the continuation parameters ``params``
+        (``linear``: as for :meth:`add_zero`)."""
         params = tuple(params)
         idx = self._check(name, idx)
         taken = {p for f in self._functions["monitor"] for p in f.params}
@@ -494,7 +523,7 @@ class ProblemBuilder:
             Function(name=name, kind="monitor", fn=fn, idx=idx, dim=len(params), jac=jac,
                      data=data, update=update, params=params,
                      differences=self._differences(name, idx, len(params), jac, None),
-                     **self._pieces(remesh, rebuild))
+                     linear=linear, **self._pieces(remesh, rebuild))
         )
 
     def add_parameters(self, params, idx):
@@ -505,7 +534,7 @@ class ProblemBuilder:
             raise ProblemSpecError(f"{len(params)} parameter names for {idx.size} indices")
         eye = sp.identity(idx.size, format="csr")
         self.add_monitor(
-            "parameters:" + ",".join(params), _identity, idx, params, jac=lambda v, d: eye
+            "parameters:" + ",".join(params), _identity, idx, params, jac=lambda v, d: eye, linear=True
         )
 
     def add_test(self, name, fn, idx, events, data=None, classify=None, update=None, remesh=None,

@@ -306,11 +306,11 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
     periodicity = np.hstack([-np.eye(dim), np.eye(dim)])  # dense: its entries go straight to triplets
     jump = spec.jump
     b.add_zero("po.periodicity", lambda v, d: v[dim:] - v[:dim] - jump, ends, dim=dim,
-               jac=lambda v, d: periodicity)
+               jac=lambda v, d: periodicity, linear=True)
     if field.autonomous:
         phase = PhaseCondition.from_orbit(mesh, x)
         b.add_zero("po.phase", lambda v, d: d.residual(v), ix, dim=1,
-                   jac=lambda v, d: d.weights.reshape(1, -1), data=phase,
+                   jac=lambda v, d: d.weights.reshape(1, -1), data=phase, linear=True,
                    update=lambda v, d: PhaseCondition.from_orbit(mesh, v.reshape(-1, dim)))
         b.add_parameters((PERIOD,), it)
     b.add_parameters(field.parameters, ip)

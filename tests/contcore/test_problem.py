@@ -1,8 +1,11 @@
+import attrs
 import numpy as np
 import pytest
 import scipy.sparse as sp
 
 from contcore import Continuation, ProblemSpecError
+from contcore.atlas import continuation
+from contcore.settings import Settings
 from contcore.problem import ProblemBuilder
 
 
@@ -100,3 +103,61 @@ def test_sparse_jacobian_entries_are_its_stored_entries(fmt):
     got = sp.coo_array((v, (r, c)), shape=(3, 4)).toarray()
     np.testing.assert_array_equal(got, block.toarray())
     np.testing.assert_array_equal(got, f.jacobian(np.zeros(4)).toarray())
+
+
+def _phase_like(calls):
+    """A problem with one linear zero function ``w . x - c`` whose weights ``w`` are its data,
+    replaced at every accepted point (the way a phase condition is); ``calls`` counts its
+    Jacobian evaluations."""
+    b = ProblemBuilder("linear")
+    ix = b.add_unknowns("x", [1.0, 2.0])
+    ip = b.add_unknowns("p", [0.5])
+
+    def jac(v, d):
+        calls.append(1)
+        return np.array([[d[0], d[1], 0.0]])
+
+    def update(v, d):  # new weights, and the offset that keeps the accepted point on the condition
+        return np.array([v[1], v[0], 2 * v[0] * v[1]])
+
+    b.add_zero("f", lambda v, d: [v[0] ** 2 + v[1] - v[2] - 2.5], np.r_[ix, ip], dim=1,
+               jac=lambda v, d: np.array([[2 * v[0], 1.0, -1.0]]))
+    b.add_zero("w", lambda v, d: [d[0] * v[0] + d[1] * v[1] - d[2]], np.r_[ix, ip], dim=1, jac=jac,
+               data=np.array([1.0, 2.0, 5.0]), update=update, linear=True)
+    b.add_parameters(["p"], ip)
+    return b.build()
+
+
+def test_a_linear_functions_jacobian_entries_are_computed_once_per_data():
+    calls = []
+    problem = _phase_like(calls)
+    f = problem.zeros[1]
+    first = f.jacobian_entries(np.array([1.0, 2.0, 0.5]))
+    again = f.jacobian_entries(np.array([3.0, -1.0, 0.7]))  # another point, the same data
+    assert len(calls) == 1 and all(a is b for a, b in zip(first, again))
+    np.testing.assert_array_equal(first[2], [1.0, 2.0])
+    with pytest.raises(ValueError):
+        first[2][0] = 0.0  # read-only: a caller cannot change the memo
+    g = problem.updated(np.array([3.0, -1.0, 0.7])).zeros[1]  # new data [-1, 3]
+    np.testing.assert_array_equal(g.jacobian_entries(np.array([3.0, -1.0, 0.7]))[2], [-1.0, 3.0])
+    assert len(calls) == 2
+
+
+def test_a_continuation_with_a_linear_function_is_that_without_the_declaration():
+    # the same run, the weights' function declared linear or not: every point identical
+    runs = []
+    for linear in (True, False):
+        problem = _phase_like([])
+        if not linear:
+            problem = attrs.evolve(problem, zeros=(problem.zeros[0], attrs.evolve(problem.zeros[1], linear=False)))
+        branch = continuation(problem, ("p",), settings=Settings(h0=0.1, max_steps=8, directions=(1,)))
+        assert branch.n_points == 9
+        runs.append(np.array(branch.solutions))
+    np.testing.assert_array_equal(runs[0], runs[1])
+
+
+def test_a_linear_flag_that_is_not_a_boolean_is_refused():
+    b = ProblemBuilder("bad")
+    ix = b.add_unknowns("x", [1.0])
+    with pytest.raises(ProblemSpecError, match="linear"):
+        b.add_zero("f", lambda v, d: [v[0]], ix, dim=1, linear="yes")

@@ -40,9 +40,10 @@ def copy_orbit(builder: ProblemBuilder, base: Problem) -> None:
         if name in base.slices:
             builder.add_unknowns(name, base.u0[base.slices[name]])
     for f in base.zeros:
-        builder.add_zero(f.name, f.fn, f.idx, f.dim, jac=f.jac, data=f.data, update=f.update)
+        builder.add_zero(f.name, f.fn, f.idx, f.dim, jac=f.jac, data=f.data, update=f.update, linear=f.linear)
     for m in base.monitors:
-        builder.add_monitor(m.name, m.fn, m.idx, m.params, jac=m.jac, data=m.data, update=m.update)
+        builder.add_monitor(m.name, m.fn, m.idx, m.params, jac=m.jac, data=m.data, update=m.update,
+                            linear=m.linear)
     for key, value in base.metadata.items():
         builder.set_metadata(key, value)
 
