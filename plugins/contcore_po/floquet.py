@@ -49,6 +49,9 @@ from contcore.arrays import readonly
 from contcore.errors import ConvergenceError
 from contcore_po.collocation.condensation import ChainReduction, end_pencil
 
+# flow vectors shorter than this have subnormal components, which carry no direction
+_TINY_FLOW = np.finfo(float).tiny / np.finfo(float).eps
+
 
 def interval_propagators(blocks: np.ndarray, dim: int) -> np.ndarray:
     """``-B_i^{-1} A_i`` for every interval: ``(ntst, ncol dim, dim)``.
@@ -147,7 +150,8 @@ def periodic_multipliers(a: np.ndarray, b: np.ndarray, flows: np.ndarray | None 
     ----------
     a, b : (n, dim, dim) arrays
         Condensed blocks between mesh points ``i`` and ``i + 1`` (``b_i`` invertible; the
-        transfer matrices are ``Phi_i = -b_i^{-1} a_i``).
+        transfer matrices are ``Phi_i = -b_i^{-1} a_i``).  ``b = None`` stands for identity
+        blocks (the chain of the transfer matrices ``-a_i`` themselves, no solve).
     flows : (n, dim) array or None
         ``f(x_i)`` at the mesh points ``0 .. n - 1`` of an autonomous orbit (the trivial
         multiplier is deflated); ``None`` for a forced orbit.
@@ -156,13 +160,16 @@ def periodic_multipliers(a: np.ndarray, b: np.ndarray, flows: np.ndarray | None 
         (:func:`bordered_multipliers`), called only where a fold or branch point of cycles is
         near (:func:`_near_one_from_chain`).
     """
-    transfers = np.linalg.solve(b, -a)
+    if b is None:
+        transfers, b = -a, np.broadcast_to(np.eye(a.shape[1]), a.shape)
+    else:
+        transfers = np.linalg.solve(b, -a)
     trivial = float("nan")
     if flows is not None:
         q = _flow_directions(flows, transfers)
         basis = np.linalg.qr(q[:, :, None], mode="complete")[0]  # first column +-q_i
         a_t = a @ basis
-        b_t = b @ np.roll(basis, -1, axis=0)
+        b_t = b @ np.concatenate([basis[1:], basis[:1]])  # the basis at i + 1
         house = np.swapaxes(np.linalg.qr(b_t[:, :, :1], mode="complete")[0], 1, 2)
         a_h, b_h = house @ a_t, house @ b_t  # b_h[:, 1:, 0] = 0
         all_mu = _pencil_multipliers(a, b)[0]
@@ -233,21 +240,21 @@ def _flow_directions(flows: np.ndarray, transfers: np.ndarray) -> np.ndarray:
     to the discretisation error).
     """
     norms = np.linalg.norm(flows, axis=1)
-    # below tiny / eps the components are subnormal and carry no direction
-    lost = ~(norms > np.finfo(float).tiny / np.finfo(float).eps)
+    lost = ~(norms > _TINY_FLOW)
+    if not np.any(lost):
+        return flows / norms[:, None]
+    if np.all(lost):
+        raise ConvergenceError("periodic_multipliers: the flow vanishes at every mesh point: "
+                               "the orbit is an equilibrium, not a cycle")
     q = np.zeros_like(flows)
     q[~lost] = flows[~lost] / norms[~lost, None]
-    if np.any(lost):
-        if np.all(lost):
-            raise ConvergenceError("periodic_multipliers: the flow vanishes at every mesh point: "
-                                   "the orbit is an equilibrium, not a cycle")
-        n = flows.shape[0]
-        start = int(np.flatnonzero(~lost)[0])
-        for k in range(1, n):
-            i = (start + k) % n
-            if lost[i]:
-                carried = transfers[i - 1] @ q[i - 1]
-                q[i] = carried / np.linalg.norm(carried)
+    n = flows.shape[0]
+    start = int(np.flatnonzero(~lost)[0])
+    for k in range(1, n):
+        i = (start + k) % n
+        if lost[i]:
+            carried = transfers[i - 1] @ q[i - 1]
+            q[i] = carried / np.linalg.norm(carried)
     return q
 
 

@@ -402,8 +402,7 @@ def multipliers_at(segment: CollocationSegment, v: np.ndarray):
         flows = segment.field.rhs(xm.T, p, period * mesh.breaks[:-1]).T
         bordered = lambda: bordered_multipliers(  # noqa: E731
             state, segment.jacobian_blocks(v)[1][:, :, 0], PhaseCondition.from_orbit(mesh, x).weights.reshape(-1, dim))
-    return periodic_multipliers(condensed, np.broadcast_to(np.eye(dim), condensed.shape), flows,
-                                bordered=bordered)
+    return periodic_multipliers(condensed, None, flows, bordered=bordered)
 
 
 def multiplier_error(floquet) -> float:

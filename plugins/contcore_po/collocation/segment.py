@@ -144,15 +144,18 @@ class CollocationSegment:
         """States at the collocation nodes, ``(ntst, ncol, dim)``."""
         return np.einsum("kj,ijd->ikd", self.mesh.basis.values, x[self._fixed["interval"]])
 
-    def _flat_nodes(self, x, T):
-        xc = self.node_states(x)
+    def _flat_nodes(self, x, T, gathered=None):
+        """``(node states, the same as (dim, m), node times)``; ``gathered``: ``x`` per interval
+        (``x[interval]``, ``(ntst, ncol + 1, dim)``) where already gathered."""
+        gathered = x[self._fixed["interval"]] if gathered is None else gathered
+        xc = np.einsum("kj,ijd->ikd", self.mesh.basis.values, gathered)
         xm = xc.reshape(-1, self.dim).T  # (dim, m): the field's vectorised convention
         tm = T * self._fixed["node_times"]
         return xc, xm, tm
 
     def _at(self, v: np.ndarray, with_field: bool):
-        """``(x, T, p, nodes, f)`` at ``v``: the split, :meth:`_flat_nodes` and the field at the
-        nodes ``(dim, m)`` (``None`` unless ``with_field``).
+        """``(x, T, p, nodes, f, gathered)`` at ``v``: the split, :meth:`_flat_nodes`, the field at
+        the nodes ``(dim, m)`` (``None`` unless ``with_field``) and ``x`` per interval.
 
         The last ``v``'s are kept (a copy of ``v`` is the key, replaced in one assignment): a
         Newton iteration evaluates the residual and then the Jacobian at the same point, and
@@ -162,23 +165,24 @@ class CollocationSegment:
         """
         last = self._last.get("v")
         if last is not None and np.array_equal(last[0], v):
-            key, x, T, p, nodes, f = last
+            key, x, T, p, nodes, f, gathered = last
             if f is None and with_field:
                 f = np.array(self.field.rhs(nodes[1], p, nodes[2]), dtype=float)
-                self._last["v"] = (key, x, T, p, nodes, f)
-            return x, T, p, nodes, f
+                self._last["v"] = (key, x, T, p, nodes, f, gathered)
+            return x, T, p, nodes, f, gathered
         key = np.array(v, dtype=float)
         x, T, p = self.split(key)
-        nodes = self._flat_nodes(x, T)
+        gathered = x[self._fixed["interval"]]
+        nodes = self._flat_nodes(x, T, gathered)
         f = np.array(self.field.rhs(nodes[1], p, nodes[2]), dtype=float) if with_field else None
-        self._last["v"] = (key, x, T, p, nodes, f)
-        return x, T, p, nodes, f
+        self._last["v"] = (key, x, T, p, nodes, f, gathered)
+        return x, T, p, nodes, f, gathered
 
     def residual(self, v: np.ndarray) -> np.ndarray:
         """The collocation residuals ``r_{ik}``, flattened to ``(ntst ncol dim,)``."""
-        x, T, p, _, f = self._at(v, True)
+        x, T, p, _, f, gathered = self._at(v, True)
         f = f.T.reshape(self.mesh.ntst, self.mesh.ncol, self.dim)
-        dx = np.einsum("kj,ijd->ikd", self.mesh.basis.derivatives, x[self._fixed["interval"]])
+        dx = np.einsum("kj,ijd->ikd", self.mesh.basis.derivatives, gathered)
         return (dx - self._fixed["h"][:, None, None] * T * f).ravel()
 
     def state_blocks(self, v: np.ndarray) -> np.ndarray:
@@ -215,21 +219,21 @@ class CollocationSegment:
         ntst, ncol, dim, npar = self.mesh.ntst, self.mesh.ncol, self.dim, self.field.npar
         _, xm, tm = nodes
         h = self._fixed["h"][:, None, None, None]
-        cols = []
+        n_t = self.n_period
+        # one array, its columns written in place (the left-out parameters' stay zero)
+        out = np.zeros((ntst, ncol, dim, n_t + npar))
         if self.field.autonomous:
             f = self.field.rhs(xm, p, tm) if f is None else f
-            cols.append(-h * f.T.reshape(ntst, ncol, dim, 1))
+            out[..., 0] = -h[..., 0] * f.T.reshape(ntst, ncol, dim)
         if npar:
             chosen = np.arange(npar) if parameters is None else np.asarray(parameters, dtype=np.int64)
-            dp = np.zeros((ntst, ncol, dim, npar))
             if chosen.size:
                 fp = self.field.jacobian_p(xm, p, tm, None if parameters is None else chosen)
-                dp[..., chosen] = -h * T * np.moveaxis(fp, 2, 0).reshape(ntst, ncol, dim, chosen.size)
+                out[..., n_t + chosen] = -h * T * np.moveaxis(fp, 2, 0).reshape(ntst, ncol, dim, chosen.size)
             if not self.field.autonomous and self.omega_index in chosen:
                 j = self.omega_index
-                dp[..., j] += (-h[..., 0] * (-T / p[j]) * self._time_rescaling(xm, p, tm, T))
-            cols.append(dp)
-        return np.concatenate(cols, axis=3)
+                out[..., n_t + j] += (-h[..., 0] * (-T / p[j]) * self._time_rescaling(xm, p, tm, T))
+        return out
 
     def _time_rescaling(self, xm, p, tm, T):
         """``d (T f(T tau, x, p)) / d T = f + t df/dt`` at the nodes, ``(ntst, ncol, dim)``.
@@ -252,7 +256,7 @@ class CollocationSegment:
         monitor): row operations with that row clear column ``j`` elsewhere, so solutions
         and the determinant are those of the full Jacobian.
         """
-        x, T, p, nodes, f = self._at(v, self.field.autonomous)
+        x, T, p, nodes, f, _ = self._at(v, self.field.autonomous)
         ntst, nd = self.mesh.ntst, self.mesh.ncol * self.dim
         state = self._state_values(nodes, T, p).reshape(ntst, nd, -1)
         return state, self._tail_values(nodes, T, p, parameters, f).reshape(ntst, nd, -1)

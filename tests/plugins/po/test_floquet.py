@@ -209,6 +209,17 @@ def test_multipliers_survive_a_flow_that_underflows_at_a_mesh_point():
     np.testing.assert_allclose(carried, exact, rtol=1e-12)
 
 
+def test_identity_blocks_given_as_none_give_the_same_multipliers_bit_for_bit():
+    # b = None: the chain of the transfer matrices -a themselves, without the solve with b = I
+    from contcore_po.floquet import periodic_multipliers
+
+    a, b, flows = _circle_chain(16, lam=0.3)
+    given, implied = periodic_multipliers(a, b, flows), periodic_multipliers(a, None, flows)
+    np.testing.assert_array_equal(implied.multipliers, given.multipliers)
+    np.testing.assert_array_equal(implied.transfers, given.transfers)
+    assert implied.trivial_error == given.trivial_error
+
+
 def test_a_flow_that_vanishes_everywhere_is_refused():
     from contcore.errors import ConvergenceError
     from contcore_po.floquet import periodic_multipliers
