@@ -277,10 +277,6 @@ class EventLocator:
 #: an undecided zone up to this many event tolerances wide is probed past its edges (wider ones
 #: are bisected): with both edges found the bracket is within ten tolerances, a located event
 NARROW_ZONE = 8.0
-#: the bisection search for a finite value ends once the trial points where the test has no
-#: value divide the bracket into intervals of at most 1/UNKNOWN_RESOLUTION of its width: the
-#: test is paused across the bracket, not only around its zero, and no finite value is near
-UNKNOWN_RESOLUTION = 16
 
 
 def past_unknown(lo, hi, unknown, tol):
@@ -298,13 +294,7 @@ def past_unknown(lo, hi, unknown, tol):
     bracket toward it gains a bit a trial: about 25 trials from a bracket of ``1e-6`` measured
     at the shell's first fold).  Past that width the trial is the midpoint of the widest
     interval between the bracket's ends and the unknown points (a bisection search for a
-    finite value, which finds the zero where the paused zone is away from it, or finite values
-    between unknown ones where the test is noisy).  That search ends (``None``) once the
-    intervals are all within ``1 / UNKNOWN_RESOLUTION`` of the bracket: the test is paused
-    across the bracket, and the finite values that the bisection would still find lie at its
-    ends and move them by less than that, never to ten tolerances of a zero inside the paused
-    zone (AUTO's ``ab``, a step of length 2.7 over a fold of cycles whose multipliers are
-    inaccurate on 1.7 of it: all 60 trials before, 29 now, unlocated both ways).
+    finite value, which finds the zero where the paused zone is away from it).
     """
     ul, uh = min(unknown), max(unknown)
     gaps = (ul - lo, hi - uh)
@@ -315,10 +305,7 @@ def past_unknown(lo, hi, unknown, tol):
         d = max(0.5 * tol, width)
         return uh + min(d, 0.5 * gaps[1]) if gaps[1] >= gaps[0] else ul - min(d, 0.5 * gaps[0])
     ends = np.array([lo, *sorted(unknown), hi])
-    spans = np.diff(ends)
-    k = int(np.argmax(spans))
-    if spans[k] <= (hi - lo) / UNKNOWN_RESOLUTION:
-        return None
+    k = int(np.argmax(np.diff(ends)))
     return 0.5 * (ends[k] + ends[k + 1])
 
 

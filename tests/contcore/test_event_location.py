@@ -157,18 +157,6 @@ def test_a_fold_whose_test_is_undecided_a_few_tolerances_around_its_zero_is_loca
     assert trials <= plain + 4
 
 
-def test_a_fold_whose_test_is_paused_across_the_step_is_given_up_after_a_bounded_search(make_fold):
-    # the test has no value on |x| < 0.1, a fifth of the step: no trial can bring the bracket
-    # within ten tolerances of the zero. The bisection search for a finite value sampled the
-    # zone until the 60-trial cap (each trial a corrector and, for a Floquet test, a spectrum:
-    # AUTO's ab spent 5 % of its run there); it now ends once its NaN trials divide the bracket
-    # into sixteenths
-    event, trials = _trials_over_the_fold(make_fold, 0.1)
-    assert event.kind == "SN" and not event.located
-    assert abs(event.U[0]) >= 0.1
-    assert trials <= 40
-
-
 def test_the_step_predictor_lies_on_the_hyperplanes_fourth_order_close_to_the_curve():
     # the unit circle U(theta) = (cos, sin) over a step of theta = h from (1, 0)
     from contcore.event_location import step_predictor
