@@ -309,8 +309,9 @@ def ab(start):
     at T = 333 and T = 663 (hmin reached).  AUTO leaves the period out of its step norm
     (THL = {11: 0}), and so do the runs here (``parameter_weights={"T": 0.0}``,
     :mod:`contcore.step_norm`).  AUTO's cycle runs detect no bifurcations (ILP = 0,
-    ISP = 1: Floquet multipliers computed, no LP, PD or TR located); here the multipliers and
-    their SN/PD/NS tests are evaluated at every point as in every other run.
+    ISP = 1: Floquet multipliers computed, no LP, PD or TR located), and neither do the runs
+    here (``Settings(detect_tests=False)``): the multipliers, their reliability and the
+    stability columns are computed at every point, no SN/PD/NS of the cycles is located.
     """
     n = np.sqrt(70 * 4 + 1)  # AUTO_NORM of NTST 70
     adaptation = MeshAdaptation(ntst_min=70, ntst_max=400, every=3)
@@ -329,7 +330,8 @@ def ab(start):
         run = _finished(cycles.continuation(("D", "T"), stop={"D": 0.25, "T": 1000.0}, name=f"ab_cycles{k}",
                                             parameter_weights=PERIOD_OUT,
                                             settings=Settings(h0=0.01 * n, hmin=1e-3, hmax=0.5 * n, max_steps=500,
-                                                              newton_tol=1e-7, directions=(1,))))
+                                                              newton_tol=1e-7, directions=(1,),
+                                                              detect_tests=False)))
         runs.append(run)
         ends.append(run.special("EP")[-1])  # the stop at D = 0.25 or T = 1000 (a failed run: its start)
     hb_d = [pt.params["D"] for pt in hbs]

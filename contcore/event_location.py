@@ -4,9 +4,10 @@ On the step from ``U0`` (tangent ``t0``) to ``U1`` every *event function* ``g`` 
 differs at the two ends has a zero inside; it is located on the arclength ``s`` of the step,
 each trial point corrected back onto the curve on the hyperplane ``t0 . (U - U0) = s``.
 Event functions are: a parameter minus a bound, a user value or a stop value (``EP``,
-``UZ``); the test functions of the problem (``SN``, ``HB``, ``PD``, ... and terminal
-``EP``); the tangent component ``d mu / ds`` of a parameter whose extrema are requested
-(``EX``); and the sign of the bordered determinant (``BP``, ``Settings.detect_bp``).
+``UZ``); the test functions of the problem (``SN``, ``HB``, ``PD``, ... unless
+``Settings.detect_tests`` is off, and terminal ``EP``); the tangent component ``d mu / ds``
+of a parameter whose extrema are requested (``EX``); and the sign of the bordered
+determinant (``BP``, ``Settings.detect_bp``).
 """
 
 from __future__ import annotations
@@ -144,6 +145,8 @@ class EventLocator:
                     found.append(attrs.evolve(ev, source=f"stop value {k} = {val:g}"))
         sources = [t.name for t in system.problem.tests for _ in t.events]
         for j, kind in enumerate(system.problem.events):
+            if not self.settings.detect_tests and kind != PointType.EP.value:
+                continue
             a, b = tests0[j], tests1[j]
             if np.isfinite(a) and np.isfinite(b) and a * b < 0:
                 g = lambda U, j=j: evaluate_tests(system.problem, system.split(U)[0], outputs=False)[0][j]

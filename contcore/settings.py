@@ -62,6 +62,12 @@ class Settings:
         Arclength tolerance of event location.
     detect_bp : bool
         Locate branch points (sign of ``det [H_U; t^T]``).
+    detect_tests : bool
+        Locate the events of the problem's test functions (``SN``, ``HB``, ``PD``, ``NS``, ...).
+        ``False``: the tests are still evaluated at every point (their columns are recorded:
+        eigenvalues, Floquet multipliers, stability counts), but none of their events is
+        located or labelled, except a terminal ``EP``, which still ends the run (AUTO's
+        ``ILP = 0`` with ``ISP = 1``: multipliers without located bifurcations of cycles).
     close_loops : bool
         End the run when the curve returns to its start point.
     krylov_rtol : float
@@ -85,6 +91,7 @@ class Settings:
     max_angle: float = field(default=0.3, validator=_positive)
     event_tol: float = field(default=1e-9, validator=_positive)
     detect_bp: bool = field(default=False, validator=_boolean)
+    detect_tests: bool = field(default=True, validator=_boolean)
     close_loops: bool = field(default=True, validator=_boolean)
     krylov_rtol: float = field(default=1e-8, validator=_positive)
     max_krylov: int = field(default=60, validator=_integer_at_least(1))

@@ -216,3 +216,26 @@ def test_a_located_events_uncertainty_is_kept_with_its_special_point_and_stored(
     assert np.isnan(branch.special_points[0].uncertainty)  # the start is no located event
     loaded = study.load("fold")
     assert [p.uncertainty for p in loaded.special_points if p.kind == "SN"] == [sn.uncertainty]
+
+
+def test_with_detect_tests_off_the_tests_are_recorded_and_only_their_terminal_ep_is_located(make_fold):
+    # AUTO's ILP = 0 with ISP = 1: the fold's SN test is evaluated at every point (its column
+    # recorded) but not located; a terminal EP test (a collapse test) still ends the run
+    from contcore.atlas import continuation
+    from contcore.problem import ProblemBuilder, TestResult
+    from contcore.settings import Settings
+
+    def tests(v, d):
+        return TestResult(values=np.array([v[0]]), columns={"x.test": float(v[0])})
+
+    b = ProblemBuilder.extend(make_fold(0.5, test=tests))
+    b.add_test("collapse", lambda v, d: [v[0] + 0.5], [0], events=["EP"])
+    runs = {}
+    for detect in (True, False):
+        settings = Settings(h0=0.05, hmax=0.05, max_steps=100, directions=(-1,), detect_tests=detect)
+        runs[detect] = continuation(b.build(), ("p",), settings=settings)
+    on, off = runs[True], runs[False]
+    assert [sp.kind for sp in on.special_points] == ["EP", "SN", "EP"]
+    assert [sp.kind for sp in off.special_points] == ["EP", "EP"]
+    assert off.special_points[-1].u[0] == pytest.approx(-0.5, abs=1e-8)  # the terminal EP at x = -0.5
+    np.testing.assert_allclose(off.columns["x.test"], np.array(off.solutions)[:, 0])

@@ -197,8 +197,9 @@ def test_continuation_rejects(case):
     (dict(h0="abc"), r"Settings: `h0` = 'abc' must be a finite number > 0"),
     (dict(max_steps=1.5), r"Settings: `max_steps` = 1\.5 must be an integer >= 0"),
     (dict(detect_bp="yes"), r"Settings: `detect_bp` = 'yes' must be True or False"),
+    (dict(detect_tests=1), r"Settings: `detect_tests` = 1 must be True or False"),
     (dict(directions=1), r"`directions` must be a tuple of \+1/-1, got 1"),
-], ids=["steps", "directions", "hmax-nan", "h0-string", "max-steps-fraction", "detect-bp-string",
+], ids=["steps", "directions", "hmax-nan", "h0-string", "max-steps-fraction", "detect-bp-string", "detect-tests-int",
         "directions-scalar"])
 def test_settings_reject(kwargs, pattern):
     with pytest.raises(ProblemSpecError, match=pattern):
