@@ -70,19 +70,40 @@ def _event_values(name: str, text: str, pairs: bool) -> dict:
     return {parts[0]: values}
 
 
+def _weights(text: str) -> dict:
+    """``"T:0,Omega:2"`` -> ``{"T": 0.0, "Omega": 2.0}`` (``parameter_weights``; the names and
+    values are checked by the run, :func:`contcore.step_norm.check_weights`)."""
+    out = {}
+    for pair in text.split(","):
+        name, sep, value = (part.strip() for part in pair.partition(":"))
+        try:
+            weight = float(value)
+        except ValueError:
+            weight = None
+        if not sep or not name or weight is None or name in out:
+            raise ProblemSpecError(f"--set parameter_weights={text!r}: expected NAME:w[,NAME:w...] with one "
+                                   "weight per active parameter, e.g. --set parameter_weights=T:0")
+        out[name] = weight
+    return out
+
+
 def run_arguments(texts: dict) -> tuple:
     """``--set`` texts of ``resume`` / ``continue`` -> ``(run arguments, switch options)``.
 
     Fields of :class:`~contcore.settings.Settings` (``max_steps=50``) are parsed by
     :func:`parse_value`; ``stop``, ``uz`` (``NAME:v1:v2``) and ``bounds`` (``NAME:lo:hi``) become
-    the run's dictionaries; every other name is a switch option (``amplitude=2e-3``,
-    ``ntst=30``: :func:`contcore.restart.plan_from`), checked by the switch that takes it.
+    the run's dictionaries, ``parameter_weights`` (``NAME:w[,NAME:w...]``, e.g. ``T:0``) the
+    weights of active parameters in its step norm (:mod:`contcore.step_norm`); every other name
+    is a switch option (``amplitude=2e-3``, ``ntst=30``: :func:`contcore.restart.plan_from`),
+    checked by the switch that takes it.
     """
     from contcore.restart import RUN_ARGUMENTS, run_argument_names
 
     arguments, options = {}, {}
     for name, text in texts.items():
-        if name in RUN_ARGUMENTS:
+        if name == "parameter_weights":
+            arguments[name] = _weights(text)
+        elif name in RUN_ARGUMENTS:
             arguments[name] = _event_values(name, text, pairs=name == "bounds")
         elif name in run_argument_names():
             arguments[name] = parse_value(text)
@@ -372,8 +393,10 @@ def cmd_resume(args) -> int:
         from contcore.restart import run_argument_names
 
         raise ProblemSpecError(
-            f"resume: unknown setting(s) {sorted(options)}; {did_you_mean(sorted(options), run_argument_names())}"
-            f"resume takes {sorted(run_argument_names())}; switch options go to `contcore continue`")
+            f"resume: unknown setting(s) {sorted(options)}; "
+            f"{did_you_mean(sorted(options), run_argument_names() | {'parameter_weights'})}"
+            f"resume takes {sorted(run_argument_names() | {'parameter_weights'})}; switch options go to "
+            "`contcore continue`")
     new = study.resume(run, label, new_name=args.name, **overrides)
     progress.done()
     print(f"resumed {run} from label {label} as {new.name}: {new.status}, {new.n_points} points — {new.message}")
@@ -468,7 +491,7 @@ def build_parser() -> argparse.ArgumentParser:
     resume.add_argument("--name", default=None)
     resume.add_argument("--set", action="append", metavar="NAME=VALUE",
                         help="override a setting of the run, e.g. max_steps=50, stop=Omega:1.05, "
-                             "bounds=Omega:0.9:1.1")
+                             "bounds=Omega:0.9:1.1, parameter_weights=T:0 (weights in the step norm)")
     resume.add_argument("--progress-every", type=_seconds, default=10.0, metavar="SECONDS")
     cont = add("continue", "start a new run at a labelled point, switching branches there (HB -> cycles, "
                "PD -> doubled, BP -> other branch, two parameters -> curves)", cmd_continue)
@@ -478,7 +501,8 @@ def build_parser() -> argparse.ArgumentParser:
     cont.add_argument("--name", default=None)
     cont.add_argument("--no-switch", action="store_true", help="continue the run's own branch")
     cont.add_argument("--set", action="append", metavar="NAME=VALUE",
-                      help="a setting of the new run (max_steps=50, stop=Omega:1.05, bounds=Omega:0.9:1.1) or an "
+                      help="a setting of the new run (max_steps=50, stop=Omega:1.05, bounds=Omega:0.9:1.1, "
+                           "parameter_weights=T:0) or an "
                            "option of the switch: amplitude (first cycle at an HB, perturbation at a PD), ntst and "
                            "ncol (mesh of the new cycles), step (at a BP of equilibria), curve (HH: 0 or 1)")
     cont.add_argument("--progress-every", type=_seconds, default=10.0, metavar="SECONDS")
