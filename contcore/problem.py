@@ -532,7 +532,8 @@ class ProblemBuilder:
         params = tuple(params)
         if idx.size != len(params):
             raise ProblemSpecError(f"{len(params)} parameter names for {idx.size} indices")
-        eye = sp.identity(idx.size, format="csr")
+        # dense: its entries go straight to triplets (a scipy constructor per problem costs more)
+        eye = np.eye(idx.size)
         self.add_monitor(
             "parameters:" + ",".join(params), _identity, idx, params, jac=lambda v, d: eye, linear=True
         )
