@@ -83,6 +83,9 @@ class CollocationBasis:
         ``l_j'(c_k)`` (derivative with respect to ``s``).
     nodal_bound : float
         ``max_{s in [0, 1]} prod_j |s - b_j|``, the constant of the interpolation-error bound.
+    highest : (ncol + 1,) array
+        The constant ``ncol``-th derivatives ``l_j^{(ncol)}`` (:func:`highest_derivative`), read
+        by the mesh's error indicators at every point.
     """
 
     ncol: int = field()
@@ -92,6 +95,7 @@ class CollocationBasis:
     values: np.ndarray = field(init=False)
     derivatives: np.ndarray = field(init=False)
     nodal_bound: float = field(init=False)
+    highest: np.ndarray = field(init=False)
 
     @ncol.validator
     def _check_ncol(self, _, value):
@@ -113,3 +117,4 @@ class CollocationBasis:
         s = np.linspace(0.0, 1.0, 4001)  # the maximum is attained inside an interval of b
         bound = float(np.max(np.abs(np.prod(s[:, None] - base[None, :], axis=1))))
         object.__setattr__(self, "nodal_bound", bound)
+        object.__setattr__(self, "highest", readonly_float(highest_derivative(base)))

@@ -24,7 +24,6 @@ import numpy as np
 from attrs import field, frozen, validators
 
 from contcore.errors import ProblemSpecError
-from contcore_po.collocation.basis import highest_derivative
 from contcore_po.collocation.mesh import Mesh
 
 
@@ -58,7 +57,7 @@ def derivative_density(mesh: Mesh, x: np.ndarray, periodic: bool = True) -> np.n
     """``||x^{(m+1)}||_inf`` per interval (derivatives in ``tau``), shape ``(ntst,)``."""
     m = mesh.ncol
     h = mesh.h
-    d = np.einsum("j,ijd->id", highest_derivative(mesh.basis.base), mesh.interval_states(x))
+    d = np.einsum("j,ijd->id", mesh.basis.highest, mesh.interval_states(x))
     d = d / h[:, None] ** m
     if mesh.ntst == 1:
         return np.zeros(1)

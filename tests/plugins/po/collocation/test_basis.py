@@ -32,6 +32,7 @@ def test_lagrange_matrices_reproduce_polynomials_of_degree_ncol(ncol):
     assert np.max(np.abs(basis.derivatives @ at_base - poly.deriv()(basis.nodes))) < 1e-10
     top = highest_derivative(basis.base) @ at_base
     assert abs(top - poly.deriv(ncol)(0.0)) < 1e-8 * max(1.0, abs(top))
+    assert basis.highest @ at_base == top  # the basis keeps the same constants
 
 
 def test_rejects_bad_ncol():
