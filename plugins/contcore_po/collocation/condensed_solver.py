@@ -84,6 +84,7 @@ class CondensedSolverFactory:
             [self.mesh_points[:-1], np.broadcast_to(self.tail, (ntst, self.tail.size))], axis=1)
         self._layouts: dict = {}
         self._system = None
+        self._border_rows = None
 
     def _layout(self, size: int, n_rows: int, coll_rows: np.ndarray) -> dict:
         key = (size, n_rows)
@@ -170,6 +171,30 @@ class CondensedSolverFactory:
         self._system = (system, checked)
         return checked
 
+    def _borders(self, system, U, row, residual, coll, lay) -> tuple:
+        """The border rows' coefficients on every interval's interior unknowns ``(m, ntst, .)``
+        and on the exterior unknowns ``(m, n_e)``.
+
+        Where every border function is linear (:meth:`~contcore.problem.ProblemBuilder.add_zero`;
+        periodicity, the phase condition and the parameters' identities are) they depend on
+        the system and the arclength row only, and are kept for the last pair: a step's
+        Newton iterations share them (read-only).
+        """
+        kept = self._border_rows
+        if kept is not None and kept[0] is system and np.array_equal(kept[1], row):
+            return kept[2]
+        rows, cols, vals = system.bordered_triplets(U, row, residual, skip=(coll,))
+        m, ntst = lay["border_rows"].size, self.segment.mesh.ntst
+        dense = np.bincount(lay["b_index"][rows] * U.size + cols, weights=vals,
+                            minlength=m * U.size).reshape(m, U.size)
+        borders = (dense[:, self.interior.ravel()].reshape(m, ntst, -1), dense[:, lay["exterior"]])
+        linear = all(f.linear for f in system.problem.zeros + system.problem.monitors if f is not coll)
+        if linear:
+            for part in borders:
+                part.setflags(write=False)
+            self._border_rows = (system, np.array(row), borders)
+        return borders
+
     def __call__(self, system, U, row, residual=None):
         problem = system.problem
         coll, coll_rows, n_rows, free, pinned, pinned_rows = self._checked(system)
@@ -178,16 +203,13 @@ class CondensedSolverFactory:
         lay = self._layout(U.size, n_rows, coll_rows)
         v = U[: problem.dim][self.positions]
         state, tail = seg.jacobian_blocks(v, free)
-        rows, cols, vals = system.bordered_triplets(U, row, residual, skip=(coll,))
         m = lay["border_rows"].size
-        dense = np.bincount(lay["b_index"][rows] * U.size + cols, weights=vals,
-                            minlength=m * U.size).reshape(m, U.size)
+        b_i, on_exterior = self._borders(system, U, row, residual, coll, lay)
         try:
             inverse = interval_inverses(state, dim)
             first = inverse @ np.concatenate([state[:, :, :dim], tail], axis=2)
-            b_i = dense[:, self.interior.ravel()].reshape(m, ntst, -1)
             n_e = lay["exterior"].size
-            b_e = dense[:, lay["exterior"]] - np.bincount(
+            b_e = on_exterior - np.bincount(
                 lay["scatter"], weights=np.swapaxes(np.swapaxes(b_i, 0, 1) @ first[:, :-dim], 0, 1).ravel(),
                 minlength=m * n_e).reshape(m, n_e)
             t = np.zeros((ntst, dim, lay["free"].size))

@@ -77,6 +77,36 @@ def test_solves_and_tangents_equal_sparse_lu(case):
         assert np.max(np.abs(condensed.solve(rhs) - expected)) < 1e-10 * np.max(np.abs(expected))
 
 
+def _with_energy(ntst, ncol):
+    """The vdp problem with a nonlinear monitor ``sum x^2`` among its border rows."""
+    base = _vdp_problem(ntst, ncol)
+    b = ProblemBuilder.extend(base)
+    b.add_monitor("energy", lambda v, d: np.array([v @ v]), base.slices["po.x"], ("energy",),
+                  jac=lambda v, d: 2 * v[None, :])
+    return b.build()
+
+
+@pytest.mark.parametrize("build, active", [(lambda: _vdp_problem(20, 4), ("mu", "T")),
+                                           (lambda: _with_energy(20, 4), ("mu", "T", "energy"))],
+                         ids=["linear-borders", "nonlinear-monitor"])
+def test_a_second_point_with_the_same_row_solves_as_sparse_lu_there(build, active):
+    # a step's Newton iterations factorise one system with one arclength row at moving points:
+    # the border rows kept from the first (linear border functions only) are those of the second
+    problem = build()
+    values = problem.parameter_values(problem.u0)
+    system = ExtendedSystem(problem, active, values, WorkCounters())
+    U = np.concatenate([problem.u0, [values[a] for a in active]])
+    rng = np.random.default_rng(7)
+    row = rng.standard_normal(U.size)
+    problem.linear_solver(system, U, row, None)
+    moved = U + 1e-2 * rng.standard_normal(U.size)
+    condensed = problem.linear_solver(system, moved, row, None)
+    lu = factorize(system.bordered_jacobian(moved, row), WorkCounters())
+    rhs = rng.standard_normal(U.size)
+    expected = lu.solve(rhs)
+    assert np.max(np.abs(condensed.solve(rhs) - expected)) < 1e-10 * np.max(np.abs(expected))
+
+
 def _three_d(ntst, ncol):
     """A 3-D orbit problem: the sign formula's terms in ``dim`` are odd here (even for dim 2)."""
     field = VectorField(dim=3, parameters=("mu",), f=lambda x, p: np.array(
