@@ -79,6 +79,12 @@ class Settings:
         two folds inside one step leave no sign change of any fold test, and the pair would
         be lost.  The check (:func:`turns_twice`) is the cubic Hermite interpolant of that
         parameter through the step's ends and tangents, whose slope changes sign twice.
+    chord_probes : int
+        Interior points of each accepted step corrected back onto the curve on the chord's
+        normal hyperplanes (:mod:`contcore.chord_check`); a step whose probes leave its cubic
+        model by more than an arc within ``max_angle`` bends, or do not converge, is halved.
+        It sees a feature that the end-point tests cannot (a resonance peak jumped whole);
+        ``0``: off (one extra corrector solve per probe and step).
     """
 
     h0: float = field(default=1e-2, validator=_positive)
