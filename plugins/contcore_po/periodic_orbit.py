@@ -306,11 +306,11 @@ def orbit_problem(spec: OrbitSpec, mesh: Mesh, x: np.ndarray, period: float, p: 
     periodicity = np.hstack([-np.eye(dim), np.eye(dim)])  # dense: its entries go straight to triplets
     jump = spec.jump
     b.add_zero("po.periodicity", lambda v, d: v[dim:] - v[:dim] - jump, ends, dim=dim,
-               jac=lambda v, d: periodicity)
+               jac=lambda v, d: periodicity, linear=True)
     if field.autonomous:
         phase = PhaseCondition.from_orbit(mesh, x)
         b.add_zero("po.phase", lambda v, d: d.residual(v), ix, dim=1,
-                   jac=lambda v, d: d.weights.reshape(1, -1), data=phase,
+                   jac=lambda v, d: d.weights.reshape(1, -1), data=phase, linear=True,
                    update=lambda v, d: PhaseCondition.from_orbit(mesh, v.reshape(-1, dim)))
         b.add_parameters((PERIOD,), it)
     b.add_parameters(field.parameters, ip)
@@ -402,8 +402,7 @@ def multipliers_at(segment: CollocationSegment, v: np.ndarray):
         flows = segment.field.rhs(xm.T, p, period * mesh.breaks[:-1]).T
         bordered = lambda: bordered_multipliers(  # noqa: E731
             state, segment.jacobian_blocks(v)[1][:, :, 0], PhaseCondition.from_orbit(mesh, x).weights.reshape(-1, dim))
-    return periodic_multipliers(condensed, np.broadcast_to(np.eye(dim), condensed.shape), flows,
-                                bordered=bordered)
+    return periodic_multipliers(condensed, None, flows, bordered=bordered)
 
 
 def multiplier_error(floquet) -> float:
