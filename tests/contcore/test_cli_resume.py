@@ -9,12 +9,17 @@ from contcore.cli import main
 from contcore.study import Study
 
 
-def test_the_start_label_of_a_backward_run_resumes_backward(tmp_path, capsys):
-    folder = tmp_path / "study"
+def _backward_run(folder):
+    """``(study, branch)``: the two-dof full system's FRC-PO from the upper end of [1.05, 1.06]."""
     assert main(["run", "two-dof", "frc-po-full", "--set", "Omega=1.05:1.06", "--set", "ntst=20",
                  "--out", str(folder)]) == 0
     study = Study(folder)
-    original = study.load("frc_po_full.down")
+    return study, study.load("frc_po_full.down")
+
+
+def test_the_start_label_of_a_backward_run_resumes_backward(tmp_path, capsys):
+    folder = tmp_path / "study"
+    study, original = _backward_run(folder)
     start, end = original.special_points
     assert study.manifest("frc_po_full.down")["settings"]["directions"] == [-1]
     # the start is the window's end as given; the end is located on the bound to the event
@@ -37,10 +42,7 @@ def test_resume_takes_parameter_weights_from_the_command_line(tmp_path, capsys):
     # Omega weighted 4 (contcore.step_norm) is kept in its manifest, and its first step, of
     # arclength h in that norm, moves Omega less than the run's own first step did
     folder = tmp_path / "study"
-    assert main(["run", "two-dof", "frc-po-full", "--set", "Omega=1.05:1.06", "--set", "ntst=20",
-                 "--out", str(folder)]) == 0
-    study = Study(folder)
-    original = study.load("frc_po_full.down")
+    _, original = _backward_run(folder)
     start = original.special_points[0]
     assert main(["resume", f"{folder}/frc_po_full.down", "--label", str(start.label), "--name", "weighted",
                  "--set", "parameter_weights=Omega:4", "--set", "max_steps=3"]) == 0
