@@ -23,7 +23,10 @@ The expensive runs are made once and the figure is drawn from their study folder
         --shooting S8/frc_po_full.up
 
 ``--rom`` is a stored SSM FRC-PO (``contcore run shell frc-po --out S``: run ``S/frc_po``).
-Either full run may be left out, and the title and the log say which is missing (at least one
+A full-system continuation stored in pieces (a run and the runs resumed from its labels, e.g.
+``--shooting W/frc_po_full.up W/frc_po_full.up-from3 W/frc_po_full.up-from3-from6``) is given as
+all of its runs: they are drawn as one method, with one legend entry and their special points
+counted together.  Either full run may be left out, and the title and the log say which is missing (at least one
 is needed).  ``--compute hb`` / ``--compute shooting`` instead compute the ROM and a full-system
 method into ``--out``'s study and draw from it (``--quick``: two continuation steps from 144, a
 few minutes).
@@ -162,9 +165,18 @@ def special_points(run: StoredRun, output: str) -> list:
             if p.kind in SPECIAL and 0 <= p.index < amp.size]
 
 
+def _by_method(full: list) -> dict:
+    """``{method: [StoredRun, ...]}``: the pieces of each method's continuation, in the order given."""
+    pieces = {}
+    for run in full:
+        pieces.setdefault(run.method, []).append(run)
+    return pieces
+
+
 def title(rom: StoredRun, full: list, missing: list) -> str:
     """``FRC-PO of the shell: SSM O(5) vs full-system ...``, naming what is missing."""
-    text = f"FRC-PO of the shell: {rom.name} vs the full system by\n" + ";\n".join(r.name for r in full)
+    names = [runs[0].name + (f", in {len(runs)} runs" if len(runs) > 1 else "") for runs in _by_method(full).values()]
+    text = f"FRC-PO of the shell: {rom.name} vs the full system by\n" + ";\n".join(names)
     if missing:
         text += "\n(no " + " and no ".join(f"{METHODS[m]} run" for m in missing) + " given)"
     return text
@@ -176,23 +188,26 @@ def axes(rom: StoredRun, full: list, missing: list, output: str):
     ax = plot_branch(rom.branch, "Omega", f"amp.{output}", color=colour, label=rom.name, markers=False)
     for kind, w, a in special_points(rom, output):
         ax.plot(w, a, SPECIAL[kind], color=colour, ms=10, linestyle="none", zorder=6, gid=f"rom:{kind}")
+    pieces = _by_method(full)
     for run in full:
         colour, size = STYLE[run.method]
         omega, amp = run.branch.column("Omega"), run.branch.column(f"amp.{output}")
         stable = run.branch.column("n_unstable") == 0
+        # one legend entry per method: a later piece of the same continuation has none
+        name = pieces[run.method][0].name if run is pieces[run.method][0] else None
         ax.plot(omega[stable], amp[stable], "o", mfc="none", color=colour, ms=size, linestyle="none",
-                gid=f"{run.method}:stable", label=f"{run.name}, stable")
+                gid=f"{run.method}:stable", label=f"{name}, stable" if name else "_nolegend_")
         ax.plot(omega[~stable], amp[~stable], "s", mfc="none", color=colour, ms=size, linestyle="none",
-                gid=f"{run.method}:unstable", label=f"{run.name}, unstable")
+                gid=f"{run.method}:unstable", label=f"{name}, unstable" if name else "_nolegend_")
         for kind, w, a in special_points(run, output):
             ax.plot(w, a, SPECIAL[kind], color=colour, ms=8, mec="w", mew=0.5, linestyle="none", zorder=7,
                     gid=f"{run.method}:{kind}")
-    for run in (rom, *full):  # one legend entry per kind and source, with its count
+    for runs in ([rom], *pieces.values()):  # one legend entry per kind and source, with its count
         for kind in ("SN", "HB", "NS"):
-            count = sum(1 for p in run.branch.special_points if p.kind == kind)
+            count = sum(1 for run in runs for p in run.branch.special_points if p.kind == kind)
             if count:
-                ax.plot([], [], SPECIAL[kind], color=STYLE[run.method][0], ms=7, linestyle="none",
-                        label=f"{run.method_name}: {kind} ({count})")
+                ax.plot([], [], SPECIAL[kind], color=STYLE[runs[0].method][0], ms=7, linestyle="none",
+                        label=f"{runs[0].method_name}: {kind} ({count})")
     ax.set_xlabel(r"$\Omega$ [rad/s]")
     ax.set_ylabel(LABELS[output])
     ax.set_title(title(rom, full, missing), fontsize=9)
@@ -204,8 +219,9 @@ def axes(rom: StoredRun, full: list, missing: list, output: str):
 def figure(out_dir, rom, hb=None, shooting=None, dofs: int | None = None) -> dict:
     """``verify_PO_z1z2_<output>.png`` drawn from stored runs (``STUDY/RUN`` paths).
 
-    ``rom``: the SSM FRC-PO; ``hb``, ``shooting``: the full-system runs, either may be None
-    (logged, and named in the title as missing), not both.  ``dofs``: the model's DOF count,
+    ``rom``: the SSM FRC-PO; ``hb``, ``shooting``: the full-system runs, each a ``STUDY/RUN``
+    path or a list of them (the pieces of one continuation, drawn as one method); either may be
+    None (logged, and named in the title as missing), not both.  ``dofs``: the model's DOF count,
     to read ``H`` off a harmonic-balance run that saved no rebuild spec.
 
     Returns ``{"figures", "rom", "full", "missing", "titles"}`` (``full``: the :class:`StoredRun` s).
@@ -214,11 +230,12 @@ def figure(out_dir, rom, hb=None, shooting=None, dofs: int | None = None) -> dic
     if not any(given.values()):
         raise ProblemSpecError("fig_verify_PO_z1z2: give at least one full-system run (--hb or --shooting), "
                                "or --compute a method")
-    missing = [m for m, p in given.items() if p is None]
+    missing = [m for m, p in given.items() if not p]
     for m in missing:
         log.warning("figure: no %s run given; the figure draws the others and says so in its title", METHODS[m])
     rom_run = read_run("rom", rom)
-    full = [read_run(m, p, dofs) for m, p in given.items() if p is not None]
+    full = [read_run(m, path, dofs) for m, p in given.items() if p
+            for path in ([p] if isinstance(p, (str, Path)) else p)]
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     figures = []
@@ -278,8 +295,9 @@ if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="figures", help="folder for the PNGs (and a computed study)")
     parser.add_argument("--rom", help="stored SSM FRC-PO run STUDY/RUN (default: computed, with --compute)")
-    parser.add_argument("--hb", help="stored harmonic-balance run STUDY/RUN")
-    parser.add_argument("--shooting", help="stored shooting run STUDY/RUN")
+    parser.add_argument("--hb", nargs="+", help="stored harmonic-balance run STUDY/RUN (or its pieces)")
+    parser.add_argument("--shooting", nargs="+", help="stored shooting run STUDY/RUN (or its pieces: a run "
+                                                       "and the runs resumed from its labels)")
     parser.add_argument("--compute", action="append", choices=sorted(METHODS),
                         help="compute this full-system method (and the ROM) into --out first")
     parser.add_argument("--quick", action="store_true", help="with --compute: two continuation steps")

@@ -124,3 +124,30 @@ def test_full_system_shooting_lies_on_the_ssm_curve(tmp_path):
     assert result["full"].n_points == 3
     assert np.max(result["gaps"]) < 5e-3
     assert np.all(result["full_stable"])  # below the first fold the orbits are stable
+
+
+def test_a_run_stored_in_pieces_is_drawn_as_one_method(system, stored, tmp_path):
+    """A harmonic-balance FRC-PO stored in two pieces (the window cut at 0.995, between its NS
+    points, each half in its own study and run from its outer end): the two runs given together are one method (one legend
+    entry, their NS counted together, the title saying so), and each piece's orbits and NS
+    points are markers at their stored places."""
+    rom, _ = stored
+    paths = []
+    for k, (window, end) in enumerate((((WINDOW[0], 0.995), "lo"), ((0.995, WINDOW[1]), "hi"))):
+        study = Study(tmp_path / f"piece{k}")
+        (run,) = frc_po_hb(study, system, window, harmonics=3, ends=(end,),
+                           settings=Settings(h0=0.01, hmin=1e-8, hmax=0.1, max_steps=200))
+        paths.append(study.folder / run)
+    module = load("fig_verify_PO_z1z2")
+    result = module.figure(tmp_path / "figures", rom, hb=paths, dofs=2)
+    assert len(result["full"]) == 2 and result["missing"] == ["shooting"]
+    assert "harmonic balance (H = 3), in 2 runs" in result["titles"][0]
+    ax = module.axes(result["rom"], result["full"], result["missing"], "z_out1")
+    ns = np.concatenate([_stored(p, "NS", "z_out1") for p in paths])
+    assert len(ns) == 2  # one NS in each half
+    np.testing.assert_array_equal(_markers(ax, "hb:NS"), ns[np.argsort(ns[:, 0])])
+    orbits = sum(Study(p.parent).load(p.name).n_points for p in paths)
+    assert len(_markers(ax, "hb:stable")) + len(_markers(ax, "hb:unstable")) == orbits
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert sum(label.startswith("harmonic balance (H = 3)") for label in labels) == 2  # stable, unstable
+    assert "harmonic balance: NS (2)" in labels
