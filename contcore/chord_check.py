@@ -57,7 +57,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from contcore.dense_output import hermite
+from contcore.dense_output import hermite, hermite_slope
 
 
 def probe_fractions(probes: int) -> np.ndarray:
@@ -85,9 +85,7 @@ def chord_model(U0, t0, U1, t1, norm):
     m0, m1 = t0 / along0, t1 / along1
 
     def model(tau):
-        slope = ((6 * tau * tau - 6 * tau) * (U0 - U1) / length + (3 * tau * tau - 4 * tau + 1) * m0
-                 + (3 * tau * tau - 2 * tau) * m1)
-        return hermite(U0, m0, U1, m1, length, tau), slope
+        return hermite(U0, m0, U1, m1, length, tau), hermite_slope(U0, m0, U1, m1, length, tau)
 
     return length, e, model
 

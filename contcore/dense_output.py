@@ -149,6 +149,13 @@ def hermite(c0, d0, c1, d1, delta: float, tau: np.ndarray) -> np.ndarray:
             + (-2 * tau**3 + 3 * tau**2) * c1 + (tau**3 - tau**2) * delta * d1)
 
 
+def hermite_slope(c0, d0, c1, d1, delta: float, tau: np.ndarray) -> np.ndarray:
+    """Slopes ``d/ds`` (``s = tau delta``) at ``tau`` of the interpolant :func:`hermite`."""
+    tau = np.asarray(tau, float)
+    return ((6 * tau**2 - 6 * tau) * (c0 - c1) / delta + (3 * tau**2 - 4 * tau + 1) * d0
+            + (3 * tau**2 - 2 * tau) * d1)
+
+
 def _pieces(branch, names, threshold: float, most: int) -> np.ndarray:
     """Pieces per interval: its largest move over ``threshold`` of a column's range, rounded up
     (at most ``most``; 1 where no column moves by more)."""

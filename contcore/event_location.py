@@ -17,6 +17,7 @@ import numpy as np
 from attrs import frozen
 from scipy.sparse.linalg import SuperLU
 
+from contcore.dense_output import hermite
 from contcore.newton import determinant_sign, factorize
 from contcore.run_spec import on_bound
 from contcore.special_points import PointType
@@ -361,10 +362,4 @@ def step_predictor(U0, t0, U1, t1, s_end):
         return lambda s: U0 + s * t0
     m1 = t1 / along
 
-    def predict(s):
-        tau = s / s_end
-        h00, h10 = 2 * tau**3 - 3 * tau**2 + 1, tau**3 - 2 * tau**2 + tau
-        h01, h11 = -2 * tau**3 + 3 * tau**2, tau**3 - tau**2
-        return h00 * U0 + h10 * s_end * t0 + h01 * U1 + h11 * s_end * m1
-
-    return predict
+    return lambda s: hermite(U0, t0, U1, m1, s_end, s / s_end)
